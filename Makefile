@@ -1,0 +1,167 @@
+# glint: OpenCL renderer of the classic illumination model.
+#   make            libglint.a, libglint.so and the glint CLI under build/
+#   make demo       install missing packages, render scenes/demo.gltf to out/demo.png
+#   make test       install missing packages, build and run the cmocka tests
+#   make deps       install missing Debian packages (apt-get; sudo when not root)
+#   make install    PREFIX=/usr/local DESTDIR=
+#   SANITIZER=address|undefined   V=1 (verbose)   BUILD_DIR=build
+BUILD_DIR ?= build
+PREFIX ?= /usr/local
+LIBDIR ?= $(PREFIX)/lib
+INCLUDEDIR ?= $(PREFIX)/include
+BINDIR ?= $(PREFIX)/bin
+PKG_CONFIG ?= pkg-config
+
+# Everything a fresh Debian 12 (make, gcc, g++, git) lacks for build, demo and tests.
+DEB_PACKAGES := pkg-config pocl-opencl-icd ocl-icd-opencl-dev opencl-c-headers \
+                libtinygltf-dev nlohmann-json3-dev libopenexr-dev libpng-dev libcmocka-dev \
+                python3 valgrind
+
+# Version from the header (one source of truth): soname libglint.so.MAJOR
+VERSION_MAJOR := $(shell sed -n 's/^\#define GLINT_VERSION_MAJOR \([0-9]*\).*/\1/p' include/glint.h)
+VERSION_MINOR := $(shell sed -n 's/^\#define GLINT_VERSION_MINOR \([0-9]*\).*/\1/p' include/glint.h)
+VERSION_PATCH := $(shell sed -n 's/^\#define GLINT_VERSION_PATCH \([0-9]*\).*/\1/p' include/glint.h)
+VERSION := $(VERSION_MAJOR).$(VERSION_MINOR).$(VERSION_PATCH)
+SONAME := libglint.so.$(VERSION_MAJOR)
+
+ifeq ($(V),1)
+Q :=
+else
+Q := @
+endif
+
+CC ?= cc
+CXX ?= c++
+OPT ?= -O2 -g
+WARN := -Wall -Wextra -Wshadow -Wno-unused-parameter
+DEPFLAGS = -MMD -MP
+PKGS := OpenCL libpng OpenEXR
+PKG_CFLAGS := $(shell $(PKG_CONFIG) --cflags $(PKGS) 2>/dev/null)
+PKG_LIBS := $(shell $(PKG_CONFIG) --libs OpenCL libpng 2>/dev/null) -lOpenEXRCore-3_1
+CMOCKA_LIBS := $(shell $(PKG_CONFIG) --libs cmocka 2>/dev/null)
+
+ifeq ($(SANITIZER),)
+SAN :=
+else ifeq ($(SANITIZER),address)
+SAN := -fsanitize=address -fno-omit-frame-pointer
+else ifeq ($(SANITIZER),undefined)
+SAN := -fsanitize=undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer
+else
+$(error SANITIZER must be address or undefined, not '$(SANITIZER)')
+endif
+
+CPPFLAGS += -Iinclude -I$(BUILD_DIR)/gen -D_GNU_SOURCE
+CFLAGS ?=
+CFLAGS += -std=c11 $(OPT) $(WARN) -fPIC -fvisibility=hidden $(SAN) $(PKG_CFLAGS)
+CXXFLAGS ?=
+CXXFLAGS += -std=c++17 $(OPT) -Wall -Wextra -Wno-unused-parameter -fPIC -fvisibility=hidden \
+            $(SAN) $(PKG_CFLAGS)
+LDFLAGS += $(SAN)
+LDLIBS := $(PKG_LIBS) -lstdc++ -lm -lpthread
+
+LIB_C := $(wildcard host/*.c)
+LIB_CXX := $(wildcard host/*.cpp)
+LIB_OBJ := $(LIB_C:%.c=$(BUILD_DIR)/%.o) $(LIB_CXX:%.cpp=$(BUILD_DIR)/%.o)
+KERNEL_SRC := kernels/glint_abi.h kernels/lighting.cl kernels/vertex.cl kernels/raster.cl \
+              kernels/output.cl
+CLI_OBJ := $(BUILD_DIR)/host/cli/glint.o
+TEST_SRC := $(wildcard tests/test_*.c)
+TEST_BIN := $(TEST_SRC:tests/%.c=$(BUILD_DIR)/tests/%)
+TEST_COMMON := $(patsubst %.c,$(BUILD_DIR)/%.o,$(filter-out $(TEST_SRC),$(wildcard tests/*.c)))
+
+STATIC := $(BUILD_DIR)/libglint.a
+SHARED := $(BUILD_DIR)/libglint.so.$(VERSION)
+CLI := $(BUILD_DIR)/glint
+
+all: $(STATIC) $(SHARED) $(CLI)
+
+# Kernels embedded as a byte array: the library reads no files at run time.
+$(BUILD_DIR)/gen/kernels_embed.h: $(KERNEL_SRC) $(BUILD_DIR)/embed
+	@mkdir -p $(@D)
+	$(Q)$(BUILD_DIR)/embed glint_kernel_source $(KERNEL_SRC) > $@.tmp && mv $@.tmp $@
+
+$(BUILD_DIR)/embed: host/tools/embed.c
+	@mkdir -p $(@D)
+	$(Q)$(CC) -O1 -o $@ $<
+
+$(BUILD_DIR)/host/program.o: $(BUILD_DIR)/gen/kernels_embed.h
+
+$(BUILD_DIR)/%.o: %.c
+	@mkdir -p $(@D)
+	@$(if $(Q),echo "  CC   $<")
+	$(Q)$(CC) $(CPPFLAGS) $(CFLAGS) $(DEPFLAGS) -c -o $@ $<
+
+$(BUILD_DIR)/%.o: %.cpp
+	@mkdir -p $(@D)
+	@$(if $(Q),echo "  CXX  $<")
+	$(Q)$(CXX) $(CPPFLAGS) $(CXXFLAGS) $(DEPFLAGS) -c -o $@ $<
+
+$(STATIC): $(LIB_OBJ)
+	$(Q)rm -f $@ && ar rcs $@ $^
+
+$(SHARED): $(LIB_OBJ)
+	$(Q)$(CXX) -shared -Wl,-soname,$(SONAME) $(LDFLAGS) -o $@ $^ $(LDLIBS)
+	$(Q)ln -sf libglint.so.$(VERSION) $(BUILD_DIR)/$(SONAME)
+	$(Q)ln -sf $(SONAME) $(BUILD_DIR)/libglint.so
+
+$(CLI): $(CLI_OBJ) $(STATIC)
+	$(Q)$(CC) $(LDFLAGS) -o $@ $^ $(LDLIBS)
+
+# Tests link the static library (they reach internal functions) and wrap a
+# few OpenCL entry points for fault injection (tests/cl_wrap.c).
+TEST_WRAP := -Wl,--wrap=clBuildProgram -Wl,--wrap=clCreateBuffer -Wl,--wrap=clEnqueueNDRangeKernel
+$(BUILD_DIR)/tests/%: $(BUILD_DIR)/tests/%.o $(TEST_COMMON) $(STATIC)
+	$(Q)$(CC) $(LDFLAGS) $(TEST_WRAP) -o $@ $^ $(CMOCKA_LIBS) $(LDLIBS)
+
+tests: $(TEST_BIN)
+
+# The README's test command. GLINT_SHARED: the models folder (skipped when absent).
+GLINT_SHARED ?= $(abspath ../shared)
+test: deps
+	$(Q)$(MAKE) --no-print-directory tests $(CLI)
+	$(Q)GLINT_SHARED=$(GLINT_SHARED) sh tests/run.sh $(BUILD_DIR) $(TEST_BIN)
+
+demo: deps
+	$(Q)$(MAKE) --no-print-directory $(CLI)
+	@mkdir -p out
+	$(Q)$(CLI) render scenes/demo.gltf -o out/demo.png --width 1280 --height 720
+	@echo "demo: wrote out/demo.png"
+
+deps:
+	@missing=""; for p in $(DEB_PACKAGES); do \
+	  dpkg-query -W -f='$${Status}' $$p 2>/dev/null | grep -q "install ok installed" || missing="$$missing $$p"; \
+	done; \
+	if [ -n "$$missing" ]; then \
+	  if [ "$$(id -u)" = 0 ]; then SUDO=; else SUDO=sudo; fi; \
+	  echo "deps: installing$$missing"; \
+	  for p in $$missing; do apt-cache show $$p >/dev/null 2>&1 || { $$SUDO apt-get update -qq; break; }; done; \
+	  DEBIAN_FRONTEND=noninteractive $$SUDO apt-get install -y -qq --no-install-recommends $$missing; \
+	fi
+
+$(BUILD_DIR)/glint.pc: glint.pc.in include/glint.h
+	@mkdir -p $(@D)
+	$(Q)sed -e 's|@PREFIX@|$(PREFIX)|' -e 's|@LIBDIR@|$(LIBDIR)|' -e 's|@INCLUDEDIR@|$(INCLUDEDIR)|' \
+	    -e 's|@VERSION@|$(VERSION)|' $< > $@
+
+install: all $(BUILD_DIR)/glint.pc
+	install -d $(DESTDIR)$(LIBDIR)/pkgconfig $(DESTDIR)$(INCLUDEDIR) $(DESTDIR)$(BINDIR)
+	install -m 644 include/glint.h $(DESTDIR)$(INCLUDEDIR)/
+	install -m 644 $(STATIC) $(DESTDIR)$(LIBDIR)/
+	install -m 755 $(SHARED) $(DESTDIR)$(LIBDIR)/
+	ln -sf libglint.so.$(VERSION) $(DESTDIR)$(LIBDIR)/$(SONAME)
+	ln -sf $(SONAME) $(DESTDIR)$(LIBDIR)/libglint.so
+	install -m 644 $(BUILD_DIR)/glint.pc $(DESTDIR)$(LIBDIR)/pkgconfig/
+	install -m 755 $(CLI) $(DESTDIR)$(BINDIR)/
+
+uninstall:
+	rm -f $(DESTDIR)$(INCLUDEDIR)/glint.h $(DESTDIR)$(LIBDIR)/libglint.a \
+	      $(DESTDIR)$(LIBDIR)/libglint.so* $(DESTDIR)$(LIBDIR)/pkgconfig/glint.pc \
+	      $(DESTDIR)$(BINDIR)/glint
+
+clean:
+	rm -rf $(BUILD_DIR)
+
+.PHONY: all tests test demo deps install uninstall clean
+.SECONDARY:
+
+-include $(shell find $(BUILD_DIR) -name '*.d' 2>/dev/null)

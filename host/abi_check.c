@@ -1,0 +1,21 @@
+/* abi_check.c: the host side of kernels/glint_abi.h must match what OpenCL C
+ * compiles: sizes and offsets of every struct crossing the boundary. */
+#include <stddef.h>
+
+#include "internal.h"
+
+_Static_assert(sizeof(glint_gpu_light) == 80, "glint_gpu_light layout");
+_Static_assert(offsetof(glint_gpu_light, p) == 8, "glint_gpu_light.p");
+_Static_assert(offsetof(glint_gpu_light, color) == 32, "glint_gpu_light.color");
+_Static_assert(offsetof(glint_gpu_light, inv_range2) == 56, "glint_gpu_light.inv_range2");
+_Static_assert(offsetof(glint_gpu_light, warn_p) == 68, "glint_gpu_light.warn_p");
+_Static_assert(sizeof(glint_gpu_material) == 48, "glint_gpu_material layout");
+_Static_assert(offsetof(glint_gpu_material, ns) == 24, "glint_gpu_material.ns");
+_Static_assert(offsetof(glint_gpu_material, double_sided) == 32, "glint_gpu_material.double_sided");
+_Static_assert(sizeof(glint_gpu_view) == 160, "glint_gpu_view layout");
+_Static_assert(offsetof(glint_gpu_view, eye) == 64, "glint_gpu_view.eye");
+_Static_assert(offsetof(glint_gpu_view, ambient) == 96, "glint_gpu_view.ambient");
+_Static_assert(offsetof(glint_gpu_view, num_lights) == 112, "glint_gpu_view.num_lights");
+_Static_assert(offsetof(glint_gpu_view, tri_stride) == 144, "glint_gpu_view.tri_stride");
+_Static_assert(GLINT_LUT_SIZE == 256, "the encode search assumes 256 entries");
+_Static_assert(GLINT_T_C0 + 9 == GLINT_T_BBX0, "setup record colour fields");

@@ -1,0 +1,185 @@
+/* camera.c: matrices, the camera (or the conventions' default camera), the
+ * headlight, and the per-frame view constants handed to the kernels.
+ *
+ * Depth convention (reversed Z): clip z / w is 1 on the near plane and 0 on
+ * the far plane (perspective: n (f - d) / (d (f - n)) at view depth d, or
+ * n / d with an infinite far plane; orthographic: (f - d) / (f - n)). The
+ * z-buffer stores it as float32 and a fragment wins with a strictly greater
+ * value, so of two equal depths the earlier primitive stays (docs/pipeline.md). */
+#include <math.h>
+#include <string.h>
+
+#include "internal.h"
+
+void glint__mat4_mul(const double a[16], const double b[16], double out[16])
+{
+    double r[16];
+    for (int c = 0; c < 4; ++c)
+        for (int i = 0; i < 4; ++i) {
+            double s = 0;
+            for (int k = 0; k < 4; ++k)
+                s += a[k * 4 + i] * b[c * 4 + k];
+            r[c * 4 + i] = s;
+        }
+    memcpy(out, r, sizeof r);
+}
+
+/* General 4x4 inverse by cofactors (column-major in and out). */
+bool glint__mat4_invert(const double m[16], double out[16])
+{
+    double inv[16];
+    inv[0] = m[5] * m[10] * m[15] - m[5] * m[11] * m[14] - m[9] * m[6] * m[15] +
+             m[9] * m[7] * m[14] + m[13] * m[6] * m[11] - m[13] * m[7] * m[10];
+    inv[4] = -m[4] * m[10] * m[15] + m[4] * m[11] * m[14] + m[8] * m[6] * m[15] -
+             m[8] * m[7] * m[14] - m[12] * m[6] * m[11] + m[12] * m[7] * m[10];
+    inv[8] = m[4] * m[9] * m[15] - m[4] * m[11] * m[13] - m[8] * m[5] * m[15] +
+             m[8] * m[7] * m[13] + m[12] * m[5] * m[11] - m[12] * m[7] * m[9];
+    inv[12] = -m[4] * m[9] * m[14] + m[4] * m[10] * m[13] + m[8] * m[5] * m[14] -
+              m[8] * m[6] * m[13] - m[12] * m[5] * m[10] + m[12] * m[6] * m[9];
+    inv[1] = -m[1] * m[10] * m[15] + m[1] * m[11] * m[14] + m[9] * m[2] * m[15] -
+             m[9] * m[3] * m[14] - m[13] * m[2] * m[11] + m[13] * m[3] * m[10];
+    inv[5] = m[0] * m[10] * m[15] - m[0] * m[11] * m[14] - m[8] * m[2] * m[15] +
+             m[8] * m[3] * m[14] + m[12] * m[2] * m[11] - m[12] * m[3] * m[10];
+    inv[9] = -m[0] * m[9] * m[15] + m[0] * m[11] * m[13] + m[8] * m[1] * m[15] -
+             m[8] * m[3] * m[13] - m[12] * m[1] * m[11] + m[12] * m[3] * m[9];
+    inv[13] = m[0] * m[9] * m[14] - m[0] * m[10] * m[13] - m[8] * m[1] * m[14] +
+              m[8] * m[2] * m[13] + m[12] * m[1] * m[10] - m[12] * m[2] * m[9];
+    inv[2] = m[1] * m[6] * m[15] - m[1] * m[7] * m[14] - m[5] * m[2] * m[15] +
+             m[5] * m[3] * m[14] + m[13] * m[2] * m[7] - m[13] * m[3] * m[6];
+    inv[6] = -m[0] * m[6] * m[15] + m[0] * m[7] * m[14] + m[4] * m[2] * m[15] -
+             m[4] * m[3] * m[14] - m[12] * m[2] * m[7] + m[12] * m[3] * m[6];
+    inv[10] = m[0] * m[5] * m[15] - m[0] * m[7] * m[13] - m[4] * m[1] * m[15] +
+              m[4] * m[3] * m[13] + m[12] * m[1] * m[7] - m[12] * m[3] * m[5];
+    inv[14] = -m[0] * m[5] * m[14] + m[0] * m[6] * m[13] + m[4] * m[1] * m[14] -
+              m[4] * m[2] * m[13] - m[12] * m[1] * m[6] + m[12] * m[2] * m[5];
+    inv[3] = -m[1] * m[6] * m[11] + m[1] * m[7] * m[10] + m[5] * m[2] * m[11] -
+             m[5] * m[3] * m[10] - m[9] * m[2] * m[7] + m[9] * m[3] * m[6];
+    inv[7] = m[0] * m[6] * m[11] - m[0] * m[7] * m[10] - m[4] * m[2] * m[11] +
+             m[4] * m[3] * m[10] + m[8] * m[2] * m[7] - m[8] * m[3] * m[6];
+    inv[11] = -m[0] * m[5] * m[11] + m[0] * m[7] * m[9] + m[4] * m[1] * m[11] -
+              m[4] * m[3] * m[9] - m[8] * m[1] * m[7] + m[8] * m[3] * m[5];
+    inv[15] = m[0] * m[5] * m[10] - m[0] * m[6] * m[9] - m[4] * m[1] * m[10] +
+              m[4] * m[2] * m[9] + m[8] * m[1] * m[6] - m[8] * m[2] * m[5];
+    double det = m[0] * inv[0] + m[1] * inv[4] + m[2] * inv[8] + m[3] * inv[12];
+    if (!(fabs(det) > 0) || !isfinite(det))
+        return false;
+    for (int i = 0; i < 16; ++i)
+        out[i] = inv[i] / det;
+    return true;
+}
+
+bool glint__normal_matrix(const double m[16], double out[9])
+{
+    /* cofactor matrix of the upper 3x3 = det * inverse transpose; only the
+     * direction matters (normals are renormalized), the sign is kept by det */
+#define E(r, c) m[(c) * 4 + (r)]
+    double C[3][3];
+    for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c) {
+            int r1 = (r + 1) % 3, r2 = (r + 2) % 3, c1 = (c + 1) % 3, c2 = (c + 2) % 3;
+            C[r][c] = E(r1, c1) * E(r2, c2) - E(r1, c2) * E(r2, c1);
+        }
+    double det = E(0, 0) * C[0][0] + E(0, 1) * C[0][1] + E(0, 2) * C[0][2];
+#undef E
+    if (!(fabs(det) > 0) || !isfinite(det))
+        return false;
+    double s = det < 0 ? -1 : 1;
+    for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c)
+            out[c * 3 + r] = C[r][c] * s;
+    return true;
+}
+
+static void normalize3(double v[3])
+{
+    double l = sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+    if (l > 0)
+        for (int i = 0; i < 3; ++i)
+            v[i] /= l;
+}
+
+glint_result glint__view_setup(const glint_scene *s, uint32_t width, uint32_t height,
+                               glint_view_setup *out)
+{
+    memset(out, 0, sizeof *out);
+    double aspect = (double)width / height;
+    glint_scene_camera cam = s->camera;
+    if (!cam.present) { /* the conventions' default camera */
+        double lo[3] = {-1, -1, -1}, hi[3] = {1, 1, 1};
+        if (s->nv)
+            for (int i = 0; i < 3; ++i)
+                lo[i] = s->bmin[i], hi[i] = s->bmax[i];
+        double c[3], r2 = 0;
+        for (int i = 0; i < 3; ++i) {
+            c[i] = (lo[i] + hi[i]) / 2;
+            r2 += (hi[i] - lo[i]) * (hi[i] - lo[i]) / 4;
+        }
+        double r = fmax(sqrt(r2), 1e-6);
+        cam.type = GLINT_CAMERA_PERSPECTIVE;
+        cam.yfov = M_PI / 4;
+        double half = fmin(cam.yfov / 2, atan(tan(cam.yfov / 2) * aspect));
+        double d = r / sin(half);
+        memset(cam.world, 0, sizeof cam.world);
+        cam.world[0] = cam.world[5] = cam.world[10] = cam.world[15] = 1;
+        cam.world[12] = c[0];
+        cam.world[13] = c[1];
+        cam.world[14] = c[2] + d;
+        cam.znear = fmax(d - r, d / 1000);
+        cam.zfar = d + r;
+    }
+    double view[16], proj[16] = {0};
+    if (!glint__mat4_invert(cam.world, view))
+        return glint__fail(s->ctx, GLINT_ERROR_INVALID_SCENE, "camera transform is singular");
+    double n = cam.znear, f = cam.zfar;
+    if (cam.type == GLINT_CAMERA_ORTHOGRAPHIC) {
+        double ym = cam.ymag, xm = cam.ymag * aspect;
+        proj[0] = 1 / xm;
+        proj[5] = 1 / ym;
+        proj[10] = 1 / (f - n); /* z/w = (z_view + f) / (f - n): 1 at near, 0 at far */
+        proj[14] = f / (f - n);
+        proj[15] = 1;
+    } else {
+        double t = 1 / tan(cam.yfov / 2);
+        proj[0] = t / aspect;
+        proj[5] = t;
+        proj[11] = -1; /* w = -z_view */
+        if (f > 0) {
+            proj[10] = n / (f - n);
+            proj[14] = n * f / (f - n);
+        } else {
+            proj[10] = 0; /* infinite far plane: z/w = n / depth */
+            proj[14] = n;
+        }
+    }
+    glint__mat4_mul(proj, view, out->view_proj);
+    for (int i = 0; i < 16; ++i)
+        out->view.view_proj[i] = (float)out->view_proj[i];
+    for (int i = 0; i < 3; ++i) {
+        out->eye[i] = cam.world[12 + i];
+        out->to_viewer[i] = cam.world[8 + i];
+    }
+    normalize3(out->to_viewer);
+    for (int i = 0; i < 3; ++i) {
+        out->view.eye[i] = (float)out->eye[i];
+        out->view.to_viewer[i] = (float)out->to_viewer[i];
+        out->view.ambient[i] = s->settings.ambient[i];
+    }
+    uint32_t m = width > height ? width : height;
+    out->view.guard = (float)(2.0 * GLINT_GUARD_PIXELS / m - 1.0);
+    out->view.width = width;
+    out->view.height = height;
+    out->view.tiles_x = (width + GLINT_TILE - 1) / GLINT_TILE;
+    out->view.tiles_y = (height + GLINT_TILE - 1) / GLINT_TILE;
+    out->view.interp_linear = 0;
+    /* headlight: white directional light travelling along the camera's forward axis */
+    out->use_headlight = s->nl == 0;
+    glint_gpu_light *h = &out->headlight;
+    h->type = GLINT_L_DIRECTIONAL;
+    h->att = GLINT_A_NONE;
+    for (int i = 0; i < 3; ++i) {
+        h->p[i] = (float)out->to_viewer[i]; /* towards the light = camera +Z */
+        h->axis[i] = (float)-out->to_viewer[i];
+        h->color[i] = 1;
+    }
+    return GLINT_OK;
+}

@@ -1,0 +1,193 @@
+/* context.c: OpenCL platform and device choice, context and queue. */
+#include <ctype.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "internal.h"
+
+#define MAX_PLATFORMS 16
+#define MAX_DEVICES 64
+
+/* Every device of every platform, in platform order. */
+typedef struct device_entry {
+    cl_platform_id platform;
+    cl_device_id device;
+    uint32_t p, d;
+    cl_device_type type;
+    char name[256];
+} device_entry;
+
+static uint32_t enumerate(device_entry *out, uint32_t cap)
+{
+    cl_platform_id plats[MAX_PLATFORMS];
+    cl_uint np = 0;
+    if (clGetPlatformIDs(MAX_PLATFORMS, plats, &np) != CL_SUCCESS)
+        return 0;
+    uint32_t n = 0;
+    for (cl_uint p = 0; p < np && p < MAX_PLATFORMS; ++p) {
+        cl_device_id devs[MAX_DEVICES];
+        cl_uint nd = 0;
+        if (clGetDeviceIDs(plats[p], CL_DEVICE_TYPE_ALL, MAX_DEVICES, devs, &nd) != CL_SUCCESS)
+            continue;
+        char pname[120] = "";
+        clGetPlatformInfo(plats[p], CL_PLATFORM_NAME, sizeof pname - 1, pname, NULL);
+        for (cl_uint d = 0; d < nd && d < MAX_DEVICES; ++d) {
+            if (n >= cap)
+                return n;
+            device_entry *e = &out[n++];
+            e->platform = plats[p];
+            e->device = devs[d];
+            e->p = p;
+            e->d = d;
+            e->type = 0;
+            clGetDeviceInfo(devs[d], CL_DEVICE_TYPE, sizeof e->type, &e->type, NULL);
+            char dname[128] = "";
+            clGetDeviceInfo(devs[d], CL_DEVICE_NAME, sizeof dname - 1, dname, NULL);
+            snprintf(e->name, sizeof e->name, "%s / %s", pname, dname);
+        }
+    }
+    return n;
+}
+
+glint_result glint_device_list(glint_device_info *out, uint32_t cap, uint32_t *count)
+{
+    if (!count || (cap && !out))
+        return GLINT_ERROR_INVALID_ARGUMENT;
+    device_entry all[MAX_DEVICES];
+    uint32_t n = enumerate(all, MAX_DEVICES);
+    for (uint32_t i = 0; i < n && i < cap; ++i) {
+        out[i].platform_index = all[i].p;
+        out[i].device_index = all[i].d;
+        out[i].is_cpu = (all[i].type & CL_DEVICE_TYPE_CPU) != 0;
+        out[i].is_gpu = (all[i].type & CL_DEVICE_TYPE_GPU) != 0;
+        snprintf(out[i].name, sizeof out[i].name, "%s", all[i].name);
+    }
+    *count = n;
+    return GLINT_OK;
+}
+
+static bool contains_nocase(const char *hay, const char *needle)
+{
+    size_t n = strlen(needle);
+    for (; *hay; ++hay) {
+        size_t i = 0;
+        while (i < n && hay[i] && tolower((unsigned char)hay[i]) == tolower((unsigned char)needle[i]))
+            ++i;
+        if (i == n)
+            return true;
+    }
+    return n == 0;
+}
+
+/* "P:D" index pair? */
+static bool parse_index(const char *sel, uint32_t *p, uint32_t *d)
+{
+    char *end;
+    unsigned long a = strtoul(sel, &end, 10);
+    if (end == sel || *end != ':')
+        return false;
+    const char *s2 = end + 1;
+    unsigned long b = strtoul(s2, &end, 10);
+    if (end == s2 || *end)
+        return false;
+    *p = (uint32_t)a;
+    *d = (uint32_t)b;
+    return true;
+}
+
+static glint_result choose(const glint_context *ctx, const char *sel, device_entry *chosen)
+{
+    device_entry all[MAX_DEVICES];
+    uint32_t n = enumerate(all, MAX_DEVICES);
+    if (n == 0)
+        return glint__fail(ctx, GLINT_ERROR_NO_DEVICE,
+                           "no OpenCL device found (is an ICD such as pocl-opencl-icd installed?)");
+    if (!sel || !*sel) {
+        for (uint32_t i = 0; i < n; ++i)
+            if (all[i].type & CL_DEVICE_TYPE_CPU) {
+                *chosen = all[i];
+                return GLINT_OK;
+            }
+        *chosen = all[0];
+        return GLINT_OK;
+    }
+    uint32_t p, d;
+    bool by_index = parse_index(sel, &p, &d);
+    for (uint32_t i = 0; i < n; ++i)
+        if (by_index ? (all[i].p == p && all[i].d == d) : contains_nocase(all[i].name, sel)) {
+            *chosen = all[i];
+            return GLINT_OK;
+        }
+    return glint__fail(ctx, GLINT_ERROR_NO_DEVICE,
+                       "no OpenCL device matches \"%s\" (%u devices; see 'glint devices')", sel, n);
+}
+
+glint_result glint_context_create(const glint_context_desc *desc, glint_context **out)
+{
+    if (!out)
+        return GLINT_ERROR_INVALID_ARGUMENT;
+    *out = NULL;
+    glint_context_desc zero = {0};
+    if (!desc)
+        desc = &zero;
+    if (!desc->allocator.alloc != !desc->allocator.free)
+        return GLINT_ERROR_INVALID_ARGUMENT; /* both or neither */
+    glint_context tmp = {0};
+    tmp.allocator = desc->allocator;
+    tmp.log = desc->log;
+    tmp.log_user = desc->log_user;
+    tmp.log_level = desc->log_level;
+    glint_context *ctx = glint__calloc(&tmp, 1, sizeof *ctx);
+    if (!ctx)
+        return glint__fail(&tmp, GLINT_ERROR_OUT_OF_MEMORY, "out of host memory (context)");
+    *ctx = tmp;
+
+    glint_result r = GLINT_OK;
+    device_entry e;
+    cl_int err = CL_SUCCESS;
+    GLINT_CHECK(r, choose(ctx, desc->device, &e));
+    ctx->platform = e.platform;
+    ctx->device = e.device;
+    snprintf(ctx->device_name, sizeof ctx->device_name, "%s", e.name);
+    clGetDeviceInfo(e.device, CL_DRIVER_VERSION, sizeof ctx->driver_version - 1,
+                    ctx->driver_version, NULL);
+    clGetDeviceInfo(e.device, CL_DEVICE_MAX_MEM_ALLOC_SIZE, sizeof ctx->max_alloc,
+                    &ctx->max_alloc, NULL);
+    clGetDeviceInfo(e.device, CL_DEVICE_GLOBAL_MEM_SIZE, sizeof ctx->global_mem,
+                    &ctx->global_mem, NULL);
+    cl_context_properties props[] = {CL_CONTEXT_PLATFORM, (cl_context_properties)e.platform, 0};
+    ctx->cl = clCreateContext(props, 1, &e.device, NULL, NULL, &err);
+    GLINT_CL(ctx, r, err, "clCreateContext");
+    ctx->queue = clCreateCommandQueue(ctx->cl, e.device, CL_QUEUE_PROFILING_ENABLE, &err);
+    GLINT_CL(ctx, r, err, "clCreateCommandQueue");
+    glint__info(ctx, "device %u:%u %s (driver %s)", e.p, e.d, ctx->device_name,
+                ctx->driver_version);
+    *out = ctx;
+    return GLINT_OK;
+cleanup:
+    glint_context_destroy(ctx);
+    return r;
+}
+
+void glint_context_destroy(glint_context *ctx)
+{
+    if (!ctx)
+        return;
+    glint__programs_release(ctx);
+    if (ctx->queue)
+        clReleaseCommandQueue(ctx->queue);
+    if (ctx->cl)
+        clReleaseContext(ctx->cl);
+    glint__free(ctx, ctx);
+}
+
+const char *glint_context_device_name(const glint_context *ctx)
+{
+    return ctx ? ctx->device_name : "";
+}
+
+const char *glint_context_driver_version(const glint_context *ctx)
+{
+    return ctx ? ctx->driver_version : "";
+}

@@ -1,0 +1,198 @@
+/* frame.c: the render target (device images, host copies read back on
+ * demand) and writing it to a file by extension. */
+#include <string.h>
+#include <strings.h>
+
+#include "internal.h"
+
+#define MAX_SIDE 16384u
+
+static void release_mem(cl_mem *m)
+{
+    if (*m)
+        clReleaseMemObject(*m);
+    *m = NULL;
+}
+
+static glint_result device_buffer(glint_context *ctx, size_t size, cl_mem *out, const char *what)
+{
+    cl_int err = CL_SUCCESS;
+    if (size > ctx->max_alloc)
+        return glint__fail(ctx, GLINT_ERROR_TOO_LARGE,
+                           "%s needs %zu bytes in one device buffer; the device allows %llu", what,
+                           size, (unsigned long long)ctx->max_alloc);
+    *out = clCreateBuffer(ctx->cl, CL_MEM_READ_WRITE, size, NULL, &err);
+    if (err != CL_SUCCESS) {
+        *out = NULL;
+        return glint__fail(ctx, err, "cannot allocate %zu bytes of device memory for %s: %s",
+                           size, what, glint_result_string(err));
+    }
+    return GLINT_OK;
+}
+
+glint_result glint_frame_create(glint_context *ctx, const glint_frame_desc *desc, glint_frame **out)
+{
+    if (!ctx || !out)
+        return glint__fail(ctx, GLINT_ERROR_INVALID_ARGUMENT, "glint_frame_create: NULL argument");
+    *out = NULL;
+    uint32_t w = desc && desc->width ? desc->width : 1920;
+    uint32_t h = desc && desc->height ? desc->height : 1080;
+    if (w > MAX_SIDE || h > MAX_SIDE)
+        return glint__fail(ctx, GLINT_ERROR_TOO_LARGE, "frame %u x %u exceeds %u x %u", w, h,
+                           MAX_SIDE, MAX_SIDE);
+    size_t px = (size_t)w * h;
+    /* colour 12 + depth 4 + rgb8 3 bytes per pixel on the device */
+    unsigned long long need = (unsigned long long)px * 19;
+    if (need > ctx->global_mem)
+        return glint__fail(ctx, GLINT_ERROR_TOO_LARGE,
+                           "frame %u x %u needs %llu bytes of device memory; the device has %llu",
+                           w, h, need, (unsigned long long)ctx->global_mem);
+    glint_frame *f = glint__calloc(ctx, 1, sizeof *f);
+    if (!f)
+        return glint__fail(ctx, GLINT_ERROR_OUT_OF_MEMORY, "out of host memory (frame)");
+    f->ctx = ctx;
+    f->width = w;
+    f->height = h;
+    f->tiles_x = (w + GLINT_TILE - 1) / GLINT_TILE;
+    f->tiles_y = (h + GLINT_TILE - 1) / GLINT_TILE;
+    f->lut_gamma = -1;
+    glint_result r = GLINT_OK;
+    GLINT_CHECK(r, device_buffer(ctx, sizeof(glint_gpu_view), &f->d_view, "view constants"));
+    GLINT_CHECK(r, device_buffer(ctx, px * 3 * sizeof(float), &f->d_color, "the colour image"));
+    GLINT_CHECK(r, device_buffer(ctx, px * sizeof(float), &f->d_depth, "the depth image"));
+    GLINT_CHECK(r, device_buffer(ctx, px * 3, &f->d_rgb8, "the 8-bit image"));
+    GLINT_CHECK(r, device_buffer(ctx, GLINT_LUT_SIZE * sizeof(float), &f->d_lut, "encode table"));
+    GLINT_CHECK(r, device_buffer(ctx, sizeof(glint_gpu_light), &f->d_headlight, "headlight"));
+    *out = f;
+    return GLINT_OK;
+cleanup:
+    glint_frame_destroy(f);
+    return r;
+}
+
+void glint_frame_destroy(glint_frame *f)
+{
+    if (!f)
+        return;
+    cl_mem *ms[] = {&f->d_view, &f->d_vout, &f->d_tri, &f->d_chunks, &f->d_color,
+                    &f->d_depth, &f->d_rgb8, &f->d_lut, &f->d_headlight};
+    for (size_t i = 0; i < sizeof ms / sizeof ms[0]; ++i)
+        release_mem(ms[i]);
+    glint__free(f->ctx, f->h_linear);
+    glint__free(f->ctx, f->h_depth);
+    glint__free(f->ctx, f->h_rgb8);
+    glint__free(f->ctx, f);
+}
+
+/* Grows a scene-size buffer to at least size bytes. */
+static glint_result grow(glint_frame *f, cl_mem *m, size_t *have, size_t size, const char *what)
+{
+    if (*m && *have >= size)
+        return GLINT_OK;
+    release_mem(m);
+    *have = 0;
+    GLINT_TRY(device_buffer(f->ctx, size, m, what));
+    *have = size;
+    return GLINT_OK;
+}
+
+glint_result glint__frame_reserve(glint_frame *f, uint32_t vstride, uint32_t tstride,
+                                  uint32_t nchunks)
+{
+    GLINT_TRY(grow(f, &f->d_vout, &f->vout_bytes,
+                   (size_t)vstride * GLINT_VOUT_FIELDS * sizeof(float), "vertex stage output"));
+    GLINT_TRY(grow(f, &f->d_tri, &f->tri_bytes, (size_t)tstride * GLINT_T_FIELDS * 4,
+                   "triangle setup records"));
+    return grow(f, &f->d_chunks, &f->chunk_bytes,
+                (size_t)(nchunks ? nchunks : 1) * GLINT_K_FIELDS * 4, "chunk bounds");
+}
+
+static glint_result read(glint_frame *f, cl_mem m, size_t bytes, void *dst)
+{
+    cl_int err = clEnqueueReadBuffer(f->ctx->queue, m, CL_TRUE, 0, bytes, dst, 0, NULL, NULL);
+    return err == CL_SUCCESS ? GLINT_OK : glint__fail_cl(f->ctx, err, "clEnqueueReadBuffer");
+}
+
+glint_result glint_frame_image(glint_frame *f, glint_image_kind kind, glint_image *out)
+{
+    if (!f || !out)
+        return glint__fail(f ? f->ctx : NULL, GLINT_ERROR_INVALID_ARGUMENT,
+                           "glint_frame_image: NULL argument");
+    if (!f->rendered)
+        return glint__fail(f->ctx, GLINT_ERROR_NOT_READY, "frame read before any render");
+    glint_context *ctx = f->ctx;
+    size_t px = (size_t)f->width * f->height;
+    memset(out, 0, sizeof *out);
+    out->width = f->width;
+    out->height = f->height;
+    switch (kind) {
+    case GLINT_IMAGE_RGB8:
+        if (!f->h_rgb8 && !(f->h_rgb8 = glint__alloc(ctx, px * 3)))
+            return glint__fail(ctx, GLINT_ERROR_OUT_OF_MEMORY, "out of host memory (image)");
+        if (!f->have_rgb)
+            GLINT_TRY(read(f, f->d_rgb8, px * 3, f->h_rgb8));
+        f->have_rgb = true;
+        out->channels = 3;
+        out->bytes_per_channel = 1;
+        out->data = f->h_rgb8;
+        break;
+    case GLINT_IMAGE_RGB_LINEAR:
+        if (!f->h_linear && !(f->h_linear = glint__alloc(ctx, px * 3 * sizeof(float))))
+            return glint__fail(ctx, GLINT_ERROR_OUT_OF_MEMORY, "out of host memory (image)");
+        if (!f->have_linear) {
+            float *planes = glint__alloc(ctx, px * 3 * sizeof(float));
+            if (!planes)
+                return glint__fail(ctx, GLINT_ERROR_OUT_OF_MEMORY, "out of host memory (image)");
+            glint_result r = read(f, f->d_color, px * 3 * sizeof(float), planes);
+            if (r == GLINT_OK)
+                for (size_t i = 0; i < px; ++i)
+                    for (int c = 0; c < 3; ++c)
+                        f->h_linear[3 * i + c] = planes[c * px + i];
+            glint__free(ctx, planes);
+            GLINT_TRY(r);
+        }
+        f->have_linear = true;
+        out->channels = 3;
+        out->bytes_per_channel = 4;
+        out->data = f->h_linear;
+        break;
+    case GLINT_IMAGE_DEPTH:
+        if (!f->h_depth && !(f->h_depth = glint__alloc(ctx, px * sizeof(float))))
+            return glint__fail(ctx, GLINT_ERROR_OUT_OF_MEMORY, "out of host memory (image)");
+        if (!f->have_depth)
+            GLINT_TRY(read(f, f->d_depth, px * sizeof(float), f->h_depth));
+        f->have_depth = true;
+        out->channels = 1;
+        out->bytes_per_channel = 4;
+        out->data = f->h_depth;
+        break;
+    default:
+        return glint__fail(ctx, GLINT_ERROR_INVALID_ARGUMENT, "unknown image kind %d", (int)kind);
+    }
+    return GLINT_OK;
+}
+
+static bool has_ext(const char *path, const char *ext)
+{
+    size_t n = strlen(path), e = strlen(ext);
+    return n > e && !strcasecmp(path + n - e, ext);
+}
+
+glint_result glint_frame_write(glint_frame *f, const char *path)
+{
+    if (!f || !path)
+        return glint__fail(f ? f->ctx : NULL, GLINT_ERROR_INVALID_ARGUMENT,
+                           "glint_frame_write: NULL argument");
+    glint_image im;
+    if (has_ext(path, ".exr")) {
+        GLINT_TRY(glint_frame_image(f, GLINT_IMAGE_RGB_LINEAR, &im));
+        return glint_write_exr(f->ctx, path, im.width, im.height, im.data, GLINT_EXR_HALF);
+    }
+    bool png = has_ext(path, ".png");
+    if (!png && !has_ext(path, ".ppm"))
+        return glint__fail(f->ctx, GLINT_ERROR_INVALID_ARGUMENT,
+                           "%s: unknown image type (use .png, .ppm or .exr)", path);
+    GLINT_TRY(glint_frame_image(f, GLINT_IMAGE_RGB8, &im));
+    return png ? glint_write_png(f->ctx, path, im.width, im.height, im.data)
+               : glint_write_ppm(f->ctx, path, im.width, im.height, im.data);
+}

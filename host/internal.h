@@ -1,0 +1,263 @@
+/*
+ * internal.h: what the host files share. Not installed.
+ *
+ * Host files, in pipeline order:
+ *   result.c        result names, version, logging, allocation (the error idiom)
+ *   context.c       OpenCL platform/device choice, queue
+ *   program.c       kernel program: -D options assembled in one place, cache
+ *   scene.c         scene building, validation, features      (scene_gltf.cpp loads glTF into it)
+ *   camera.c        camera, default camera, headlight, view constants
+ *   upload.c        scene -> device buffers (SoA)
+ *   vertex.c        stage 1: vertex lighting launch
+ *   raster.c        stage 2: clip/setup, chunk binning, tile raster launches
+ *   output.c        stage 3: exact encode tables and the encode launch
+ *   render.c        glint_render: the stages in order, timing
+ *   frame.c         render target, readback
+ *   image_png.c, image_ppm.c, image_exr.c   file writers (I/O at the edges)
+ */
+#ifndef GLINT_INTERNAL_H
+#define GLINT_INTERNAL_H
+
+#define CL_TARGET_OPENCL_VERSION 120
+#include <CL/cl.h>
+#include <stdarg.h>
+#include <stdbool.h>
+
+#include "glint.h"
+#include "../kernels/glint_abi.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* ------------------------------------------------------------ error idiom
+ * Every fallible internal function returns glint_result. A failure is
+ * reported once, where it is detected, with glint__fail (logs the message
+ * with the code, returns the code). Callers propagate with GLINT_TRY or
+ * jump to one cleanup label:
+ *
+ *     glint_result r = GLINT_OK;
+ *     GLINT_CHECK(r, step(...));          // r = step(); if (r) goto cleanup
+ *     GLINT_CL(ctx, r, clFoo(...), "clFoo");   // CL error -> logged, goto cleanup
+ *   cleanup:
+ *     release...; return r;
+ */
+#define GLINT_TRY(expr)                 \
+    do {                                \
+        glint_result glint__r = (expr); \
+        if (glint__r != GLINT_OK)       \
+            return glint__r;            \
+    } while (0)
+#define GLINT_CHECK(r, expr)   \
+    do {                       \
+        (r) = (expr);          \
+        if ((r) != GLINT_OK)   \
+            goto cleanup;      \
+    } while (0)
+#define GLINT_CL(ctx, r, call, what)                         \
+    do {                                                     \
+        cl_int glint__e = (call);                            \
+        if (glint__e != CL_SUCCESS) {                        \
+            (r) = glint__fail_cl((ctx), glint__e, (what));   \
+            goto cleanup;                                    \
+        }                                                    \
+    } while (0)
+
+glint_result glint__fail(const glint_context *ctx, glint_result code, const char *fmt, ...)
+    __attribute__((format(printf, 3, 4)));
+glint_result glint__fail_cl(const glint_context *ctx, cl_int err, const char *what);
+void glint__log(const glint_context *ctx, glint_log_level level, const char *fmt, ...)
+    __attribute__((format(printf, 3, 4)));
+#define glint__warn(ctx, ...) glint__log((ctx), GLINT_LOG_WARNING, __VA_ARGS__)
+#define glint__info(ctx, ...) glint__log((ctx), GLINT_LOG_INFO, __VA_ARGS__)
+
+/* Allocation through the context's allocator (ctx may be NULL: malloc). */
+void *glint__alloc(const glint_context *ctx, size_t size);
+void *glint__calloc(const glint_context *ctx, size_t count, size_t size);
+void glint__free(const glint_context *ctx, void *ptr);
+/* Grows *ptr (of *cap elements of size elem) to hold at least need elements. */
+glint_result glint__reserve(const glint_context *ctx, void **ptr, size_t *cap, size_t need,
+                            size_t elem);
+double glint__now_ms(void);
+
+/* ------------------------------------------------------------ context */
+
+#define GLINT_MAX_PROGRAMS 16
+
+typedef struct glint_program {
+    char *options; /* key together with the device: the embedded source is fixed */
+    cl_program program;
+    cl_kernel k_vertex, k_setup, k_chunks, k_raster, k_encode;
+} glint_program;
+
+struct glint_context {
+    glint_allocator allocator;
+    glint_log_fn log;
+    void *log_user;
+    glint_log_level log_level;
+    cl_platform_id platform;
+    cl_device_id device;
+    cl_context cl;
+    cl_command_queue queue;
+    cl_ulong max_alloc, global_mem;
+    char device_name[512];
+    char driver_version[128];
+    glint_program programs[GLINT_MAX_PROGRAMS];
+    uint32_t num_programs;
+};
+
+/* ------------------------------------------------------------ program */
+
+/* Kernel features a render needs; program.c turns them into -D options. */
+typedef struct glint_kernel_features {
+    bool spot, range, empirical, fresnel, phong, infinite_viewer, two_sided;
+    bool coverage; /* tests only: raster counts covering triangles per pixel in R */
+} glint_kernel_features;
+
+/* The built program for these features (cached in the context). *built_ms
+ * gets the build time, 0 when it came from the cache. */
+glint_result glint__program_get(glint_context *ctx, const glint_kernel_features *f,
+                                glint_program **out, double *built_ms);
+void glint__programs_release(glint_context *ctx);
+
+/* ------------------------------------------------------------ scene */
+
+typedef struct glint_scene_camera {
+    bool present;
+    glint_camera_type type;
+    double world[16]; /* camera -> world, column-major */
+    double yfov, ymag, znear, zfar;
+} glint_scene_camera;
+
+struct glint_scene {
+    glint_context *ctx;
+    /* vertices, world space, SoA */
+    uint32_t nv;
+    size_t cap_v;
+    float *px, *py, *pz, *nx, *ny, *nz, *kdr, *kdg, *kdb;
+    uint32_t *mat; /* material index per vertex */
+    /* triangles */
+    uint32_t nt;
+    size_t cap_t;
+    uint32_t *idx; /* 3 per triangle, into the scene's vertices */
+    /* materials: kd of the material (before COLOR_0) is kept for info */
+    uint32_t nm;
+    size_t cap_m;
+    glint_material_desc *materials;
+    /* lights, ready for the device (area lights expanded) */
+    uint32_t nl;
+    size_t cap_l;
+    glint_gpu_light *lights;
+    uint32_t punctual_lights, area_lights;
+    glint_scene_camera camera;
+    glint_scene_settings settings;
+    uint32_t used_features; /* GLINT_FEATURE_* accumulated while building */
+    float bmin[3], bmax[3];
+    /* device copy (upload.c) */
+    uint64_t generation, uploaded_generation;
+    cl_mem d_vin, d_vmat, d_idx, d_mat, d_lights;
+    uint32_t d_vstride, d_nl_cap;
+    /* set by the glTF loader around each builder call: scene.c prefixes its
+     * messages with it ("file.gltf: mesh 2 primitive 0 (node 5)") */
+    const char *log_context;
+};
+
+/* Computes the scene's features (glint_scene_info.features) */
+uint32_t glint__scene_features(const glint_scene *s);
+/* Kernel features of a scene (program specialization). */
+void glint__scene_kernel_features(const glint_scene *s, glint_kernel_features *f);
+void glint__scene_release_device(glint_scene *s);
+
+/* glTF loading (scene_gltf.cpp): fills an empty scene through the public
+ * builder calls. data/size: the file contents; is_glb: binary container;
+ * base_dir: where relative URIs resolve (NULL: data: URIs only). */
+glint_result glint__gltf_load(glint_scene *scene, const void *data, size_t size, bool is_glb,
+                              const char *base_dir, const char *name);
+
+/* ------------------------------------------------------------ camera */
+
+typedef struct glint_view_setup {
+    glint_gpu_view view;
+    glint_gpu_light headlight; /* used when the scene has no lights */
+    bool use_headlight;
+    double view_proj[16];     /* the double-precision matrix (tests, reference) */
+    double eye[3], to_viewer[3];
+} glint_view_setup;
+
+/* Camera (or the default camera) for an image of width x height. */
+glint_result glint__view_setup(const glint_scene *s, uint32_t width, uint32_t height,
+                               glint_view_setup *out);
+
+/* ------------------------------------------------------------ upload */
+
+glint_result glint__scene_upload(glint_scene *s, double *upload_ms);
+
+/* ------------------------------------------------------------ frame */
+
+struct glint_frame {
+    glint_context *ctx;
+    uint32_t width, height;
+    uint32_t tiles_x, tiles_y;
+    cl_mem d_view;    /* glint_gpu_view */
+    cl_mem d_vout;    /* vertex stage output SoA */
+    size_t vout_bytes;
+    cl_mem d_tri;     /* setup records SoA */
+    size_t tri_bytes;
+    cl_mem d_chunks;  /* chunk tile bounds SoA */
+    size_t chunk_bytes;
+    cl_mem d_color;   /* float R, G, B planes */
+    cl_mem d_depth;   /* float plane */
+    cl_mem d_rgb8;    /* uint8 RGB interleaved */
+    cl_mem d_lut;     /* encode thresholds */
+    cl_mem d_headlight; /* one glint_gpu_light */
+    float lut_gamma;  /* gamma the LUT holds (0 = sRGB), -1 = none yet */
+    bool rendered;
+    bool have_rgb, have_linear, have_depth; /* host copies current */
+    float *h_linear, *h_depth;
+    uint8_t *h_rgb8;
+};
+
+/* Makes sure the per-scene-size buffers of the frame are large enough. */
+glint_result glint__frame_reserve(glint_frame *f, uint32_t nv_fields_stride, uint32_t ntri_stride,
+                                  uint32_t nchunks);
+
+/* ------------------------------------------------------------ render */
+
+/* glint_render with the kernel features forced on top of the scene's
+ * (tests: coverage counting). */
+glint_result glint__render(glint_context *ctx, glint_scene *s, const glint_render_desc *desc,
+                           glint_frame *f, const glint_kernel_features *extra);
+
+/* ------------------------------------------------------------ stages */
+
+typedef struct glint_stage_events {
+    cl_event vertex, setup, chunks, raster, encode;
+} glint_stage_events;
+
+glint_result glint__vertex_stage(glint_context *ctx, glint_program *p, glint_scene *s,
+                                 glint_frame *f, bool headlight, cl_event *ev);
+glint_result glint__raster_stage(glint_context *ctx, glint_program *p, glint_scene *s,
+                                 glint_frame *f, uint32_t local_size, glint_stage_events *ev);
+glint_result glint__output_stage(glint_context *ctx, glint_program *p, glint_frame *f,
+                                 float gamma, cl_event *ev);
+
+/* ------------------------------------------------------------ output tables
+ * Exact 8-bit encoding: thresholds such that for every float x,
+ * code(x) = #{k in 1..255 : x >= t[k]} = round_half_up(255 * encode64(clamp(x,0,1))),
+ * where encode64 is the float64 sRGB (IEC 61966-2-1) curve, or x^(1/gamma). */
+void glint__encode_thresholds(float gamma, float t[GLINT_LUT_SIZE]);
+/* The host twin of the device encode (same table, same search). */
+uint8_t glint__encode_lut(const float t[GLINT_LUT_SIZE], float x);
+/* float64 reference: round_half_up(255 * encode64(clamp(x, 0, 1))); NaN -> 0. */
+uint8_t glint__encode_reference(float gamma, double x);
+
+/* ------------------------------------------------------------ math helpers (camera.c) */
+void glint__mat4_mul(const double a[16], const double b[16], double out[16]);
+bool glint__mat4_invert(const double m[16], double out[16]);
+/* inverse transpose of the upper 3x3 of m, as a column-major 3x3; false if singular */
+bool glint__normal_matrix(const double m[16], double out[9]);
+
+#ifdef __cplusplus
+}
+#endif
+#endif /* GLINT_INTERNAL_H */

@@ -1,0 +1,120 @@
+/* program.c: the kernel program. The embedded source is specialized to the
+ * features a scene uses by -D options assembled here, in one place; built
+ * programs are cached in the context by their options (the source and the
+ * device are fixed per context), and PoCL persists binaries in its own
+ * kernel cache across processes. Every build logs its options. */
+#include <stdio.h>
+#include <string.h>
+
+#include "internal.h"
+#include "kernels_embed.h" /* glint_kernel_source: the kernels/ files, generated */
+
+static void options_for(const glint_kernel_features *f, char *buf, size_t n)
+{
+    snprintf(buf, n,
+             "-cl-std=CL1.2 -DGLINT_HAS_SPOT=%d -DGLINT_HAS_RANGE=%d -DGLINT_HAS_EMPIRICAL=%d "
+             "-DGLINT_HAS_FRESNEL=%d -DGLINT_PHONG=%d -DGLINT_INFINITE_VIEWER=%d "
+             "-DGLINT_TWO_SIDED=%d -DGLINT_COVERAGE=%d",
+             f->spot, f->range, f->empirical, f->fresnel, f->phong, f->infinite_viewer,
+             f->two_sided, f->coverage);
+}
+
+static void release(glint_program *p)
+{
+    cl_kernel *ks[] = {&p->k_vertex, &p->k_setup, &p->k_chunks, &p->k_raster, &p->k_encode};
+    for (size_t i = 0; i < sizeof ks / sizeof ks[0]; ++i)
+        if (*ks[i])
+            clReleaseKernel(*ks[i]);
+    if (p->program)
+        clReleaseProgram(p->program);
+    memset(p, 0, sizeof *p);
+}
+
+void glint__programs_release(glint_context *ctx)
+{
+    for (uint32_t i = 0; i < ctx->num_programs; ++i) {
+        glint__free(ctx, ctx->programs[i].options);
+        release(&ctx->programs[i]);
+    }
+    ctx->num_programs = 0;
+}
+
+static glint_result build_log_fail(glint_context *ctx, cl_program prog, cl_int err,
+                                   const char *options)
+{
+    size_t len = 0;
+    clGetProgramBuildInfo(prog, ctx->device, CL_PROGRAM_BUILD_LOG, 0, NULL, &len);
+    char *log = len ? glint__alloc(ctx, len + 1) : NULL;
+    if (log) {
+        log[0] = 0;
+        clGetProgramBuildInfo(prog, ctx->device, CL_PROGRAM_BUILD_LOG, len, log, NULL);
+        log[len] = 0;
+    }
+    glint_result r = glint__fail(ctx, GLINT_ERROR_BUILD,
+                                 "kernel program build failed (%s, %d) with options \"%s\"%s%.700s",
+                                 glint_result_string(err), (int)err, options,
+                                 log && log[0] ? ":\n" : "", log ? log : "");
+    glint__free(ctx, log);
+    return r;
+}
+
+glint_result glint__program_get(glint_context *ctx, const glint_kernel_features *f,
+                                glint_program **out, double *built_ms)
+{
+    char options[512];
+    options_for(f, options, sizeof options);
+    *built_ms = 0;
+    for (uint32_t i = 0; i < ctx->num_programs; ++i)
+        if (!strcmp(ctx->programs[i].options, options)) {
+            *out = &ctx->programs[i];
+            return GLINT_OK;
+        }
+    if (ctx->num_programs == GLINT_MAX_PROGRAMS) { /* full: drop the oldest */
+        glint__free(ctx, ctx->programs[0].options);
+        release(&ctx->programs[0]);
+        memmove(&ctx->programs[0], &ctx->programs[1],
+                sizeof ctx->programs[0] * (GLINT_MAX_PROGRAMS - 1));
+        memset(&ctx->programs[GLINT_MAX_PROGRAMS - 1], 0, sizeof ctx->programs[0]);
+        ctx->num_programs--;
+    }
+    glint_program p = {0};
+    glint_result r = GLINT_OK;
+    cl_int err = CL_SUCCESS;
+    double t0 = glint__now_ms();
+    glint__info(ctx, "building kernel program: %s", options);
+    const char *src = glint_kernel_source;
+    p.program = clCreateProgramWithSource(ctx->cl, 1, &src, NULL, &err);
+    GLINT_CL(ctx, r, err, "clCreateProgramWithSource");
+    err = clBuildProgram(p.program, 1, &ctx->device, options, NULL, NULL);
+    if (err != CL_SUCCESS) {
+        r = build_log_fail(ctx, p.program, err, options);
+        goto cleanup;
+    }
+    struct {
+        cl_kernel *k;
+        const char *name;
+    } ks[] = {{&p.k_vertex, "glint_vertex"},
+              {&p.k_setup, "glint_setup"},
+              {&p.k_chunks, "glint_chunks"},
+              {&p.k_raster, "glint_raster"},
+              {&p.k_encode, "glint_encode"}};
+    for (size_t i = 0; i < sizeof ks / sizeof ks[0]; ++i) {
+        *ks[i].k = clCreateKernel(p.program, ks[i].name, &err);
+        GLINT_CL(ctx, r, err, ks[i].name);
+    }
+    size_t n = strlen(options) + 1;
+    p.options = glint__alloc(ctx, n);
+    if (!p.options) {
+        r = glint__fail(ctx, GLINT_ERROR_OUT_OF_MEMORY, "out of host memory (program)");
+        goto cleanup;
+    }
+    memcpy(p.options, options, n);
+    *built_ms = glint__now_ms() - t0;
+    glint__info(ctx, "kernel program built in %.1f ms", *built_ms);
+    ctx->programs[ctx->num_programs] = p;
+    *out = &ctx->programs[ctx->num_programs++];
+    return GLINT_OK;
+cleanup:
+    release(&p);
+    return r;
+}

@@ -1,0 +1,106 @@
+/* render.c: glint_render, the stages in order:
+ *   upload (when the scene changed) -> program for the scene's features ->
+ *   view constants -> vertex lighting -> setup -> chunk bounds -> tile
+ *   raster -> encode. frame_ms is the wall time from the first enqueue of
+ *   the frame to its completion on the device; stage times come from the
+ *   queue's profiling events. */
+#include <string.h>
+
+#include "internal.h"
+
+static double event_ms(cl_event e)
+{
+    cl_ulong a = 0, b = 0;
+    if (!e || clGetEventProfilingInfo(e, CL_PROFILING_COMMAND_START, sizeof a, &a, NULL) ||
+        clGetEventProfilingInfo(e, CL_PROFILING_COMMAND_END, sizeof b, &b, NULL))
+        return 0;
+    return (b - a) * 1e-6;
+}
+
+glint_result glint_render(glint_context *ctx, glint_scene *s, const glint_render_desc *desc,
+                          glint_frame *f)
+{
+    return glint__render(ctx, s, desc, f, NULL);
+}
+
+glint_result glint__render(glint_context *ctx, glint_scene *s, const glint_render_desc *desc,
+                           glint_frame *f, const glint_kernel_features *extra)
+{
+    if (!ctx || !s || !f)
+        return glint__fail(ctx, GLINT_ERROR_INVALID_ARGUMENT, "glint_render: NULL argument");
+    if (s->ctx != ctx || f->ctx != ctx)
+        return glint__fail(ctx, GLINT_ERROR_INVALID_ARGUMENT,
+                           "glint_render: scene and frame must belong to this context");
+    glint_render_desc zero = {0};
+    if (!desc)
+        desc = &zero;
+    if (desc->interp != GLINT_INTERP_PERSPECTIVE && desc->interp != GLINT_INTERP_LINEAR)
+        return glint__fail(ctx, GLINT_ERROR_INVALID_ARGUMENT, "unknown interpolation %d",
+                           (int)desc->interp);
+    if (!(desc->gamma >= 0) || desc->gamma > 100)
+        return glint__fail(ctx, GLINT_ERROR_INVALID_ARGUMENT,
+                           "gamma must be 0 (sRGB) or in (0, 100], not %g", (double)desc->gamma);
+    if (desc->local_size > 256 || (desc->local_size & (desc->local_size - 1)))
+        return glint__fail(ctx, GLINT_ERROR_INVALID_ARGUMENT,
+                           "local_size must be 0 or a power of two up to 256, not %u",
+                           desc->local_size);
+    glint_render_stats st = {0};
+    glint_result r = GLINT_OK;
+    glint_stage_events ev = {0};
+    f->rendered = false;
+    f->have_rgb = f->have_linear = f->have_depth = false;
+
+    GLINT_CHECK(r, glint__scene_upload(s, &st.upload_ms));
+    glint_kernel_features kf = {0};
+    glint__scene_kernel_features(s, &kf);
+    if (extra)
+        kf.coverage = extra->coverage;
+    glint_program *prog;
+    GLINT_CHECK(r, glint__program_get(ctx, &kf, &prog, &st.build_ms));
+
+    glint_view_setup vs;
+    GLINT_CHECK(r, glint__view_setup(s, f->width, f->height, &vs));
+    uint32_t tstride = (s->nt + 15u) & ~15u;
+    uint32_t nchunks = (s->nt + GLINT_CHUNK - 1) / GLINT_CHUNK;
+    vs.view.num_lights = vs.use_headlight ? 1 : s->nl;
+    vs.view.num_vertices = s->nv;
+    vs.view.num_triangles = s->nt;
+    vs.view.vertex_stride = s->d_vstride;
+    vs.view.tri_stride = tstride ? tstride : 16;
+    vs.view.num_chunks = nchunks;
+    vs.view.interp_linear = desc->interp == GLINT_INTERP_LINEAR;
+    GLINT_CHECK(r, glint__frame_reserve(f, s->d_vstride, vs.view.tri_stride, nchunks));
+
+    double t0 = glint__now_ms();
+    GLINT_CL(ctx, r,
+             clEnqueueWriteBuffer(ctx->queue, f->d_view, CL_FALSE, 0, sizeof vs.view, &vs.view, 0,
+                                  NULL, NULL),
+             "clEnqueueWriteBuffer (view)");
+    if (vs.use_headlight)
+        GLINT_CL(ctx, r,
+                 clEnqueueWriteBuffer(ctx->queue, f->d_headlight, CL_FALSE, 0, sizeof vs.headlight,
+                                      &vs.headlight, 0, NULL, NULL),
+                 "clEnqueueWriteBuffer (headlight)");
+    GLINT_CHECK(r, glint__vertex_stage(ctx, prog, s, f, vs.use_headlight, &ev.vertex));
+    GLINT_CHECK(r, glint__raster_stage(ctx, prog, s, f, desc->local_size, &ev));
+    GLINT_CHECK(r, glint__output_stage(ctx, prog, f, desc->gamma, &ev.encode));
+    GLINT_CL(ctx, r, clFinish(ctx->queue), "clFinish");
+    st.frame_ms = glint__now_ms() - t0;
+    st.vertex_ms = event_ms(ev.vertex);
+    st.setup_ms = event_ms(ev.setup);
+    st.bin_ms = event_ms(ev.chunks);
+    st.raster_ms = event_ms(ev.raster);
+    st.output_ms = event_ms(ev.encode);
+    st.vertex_light_evals = (uint64_t)s->nv * vs.view.num_lights;
+    f->rendered = true;
+    if (desc->stats)
+        *desc->stats = st;
+cleanup:
+    if (r != GLINT_OK)
+        clFinish(ctx->queue); /* nothing of this frame may still run on failure */
+    cl_event *es[] = {&ev.vertex, &ev.setup, &ev.chunks, &ev.raster, &ev.encode};
+    for (size_t i = 0; i < sizeof es / sizeof es[0]; ++i)
+        if (*es[i])
+            clReleaseEvent(*es[i]);
+    return r;
+}

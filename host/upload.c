@@ -1,0 +1,78 @@
+/* upload.c: the scene's device copy: vertex SoA, material index, triangle
+ * indices, materials and lights. Re-uploaded when the scene changed since
+ * (scene->generation). */
+#include <string.h>
+
+#include "internal.h"
+
+/* SoA stride: a multiple of 16 elements, so every field starts aligned */
+static uint32_t soa_stride(uint32_t n) { return n ? (n + 15u) & ~15u : 16u; }
+
+/* Creates a buffer initialized from host memory; size 0 gets a small one
+ * (OpenCL buffers cannot be empty). */
+static glint_result make_buffer(glint_context *ctx, size_t size, const void *data, cl_mem *out,
+                                const char *what)
+{
+    cl_int err = CL_SUCCESS;
+    size_t n = size ? size : 64;
+    if (n > ctx->max_alloc)
+        return glint__fail(ctx, GLINT_ERROR_TOO_LARGE,
+                           "%s needs a %zu-byte device buffer; the device allows %llu", what, n,
+                           (unsigned long long)ctx->max_alloc);
+    *out = clCreateBuffer(ctx->cl, CL_MEM_READ_ONLY | (size ? CL_MEM_COPY_HOST_PTR : 0), n,
+                          size ? (void *)data : NULL, &err);
+    if (err != CL_SUCCESS) {
+        *out = NULL;
+        return glint__fail(ctx, err, "cannot allocate %zu bytes of device memory for %s: %s", n,
+                           what, glint_result_string(err));
+    }
+    return GLINT_OK;
+}
+
+glint_result glint__scene_upload(glint_scene *s, double *upload_ms)
+{
+    *upload_ms = 0;
+    if (s->d_vin && s->uploaded_generation == s->generation)
+        return GLINT_OK;
+    glint_context *ctx = s->ctx;
+    double t0 = glint__now_ms();
+    glint__scene_release_device(s);
+    glint_result r = GLINT_OK;
+    uint32_t st = soa_stride(s->nv);
+    size_t vin_bytes = (size_t)st * GLINT_VIN_FIELDS * sizeof(float);
+    float *vin = glint__calloc(ctx, (size_t)st * GLINT_VIN_FIELDS, sizeof(float));
+    glint_gpu_material *mats = glint__calloc(ctx, s->nm ? s->nm : 1, sizeof *mats);
+    if (!vin || !mats) {
+        r = glint__fail(ctx, GLINT_ERROR_OUT_OF_MEMORY, "out of host memory (scene upload)");
+        goto cleanup;
+    }
+    const float *fields[GLINT_VIN_FIELDS] = {s->px, s->py, s->pz, s->nx, s->ny,
+                                              s->nz, s->kdr, s->kdg, s->kdb};
+    for (int f = 0; f < GLINT_VIN_FIELDS; ++f)
+        if (s->nv)
+            memcpy(vin + (size_t)f * st, fields[f], s->nv * sizeof(float));
+    for (uint32_t i = 0; i < s->nm; ++i) {
+        const glint_material_desc *m = &s->materials[i];
+        memcpy(mats[i].ka, m->ka, sizeof m->ka);
+        memcpy(mats[i].ks, m->ks, sizeof m->ks);
+        mats[i].ns = m->ns;
+        mats[i].fresnel = m->fresnel != 0;
+        mats[i].double_sided = m->double_sided != 0;
+    }
+    GLINT_CHECK(r, make_buffer(ctx, s->nv ? vin_bytes : 0, vin, &s->d_vin, "vertex data"));
+    GLINT_CHECK(r, make_buffer(ctx, (size_t)s->nv * 4, s->mat, &s->d_vmat, "vertex materials"));
+    GLINT_CHECK(r, make_buffer(ctx, (size_t)s->nt * 12, s->idx, &s->d_idx, "triangle indices"));
+    GLINT_CHECK(r, make_buffer(ctx, (size_t)(s->nm ? s->nm : 1) * sizeof *mats, mats, &s->d_mat,
+                               "materials"));
+    GLINT_CHECK(r, make_buffer(ctx, (size_t)s->nl * sizeof(glint_gpu_light), s->lights,
+                               &s->d_lights, "lights"));
+    s->d_vstride = st;
+    s->uploaded_generation = s->generation;
+    *upload_ms = glint__now_ms() - t0;
+cleanup:
+    if (r != GLINT_OK)
+        glint__scene_release_device(s);
+    glint__free(ctx, vin);
+    glint__free(ctx, mats);
+    return r;
+}

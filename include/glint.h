@@ -1,0 +1,368 @@
+/*
+ * glint: an OpenCL data-parallel renderer of the classic illumination model.
+ *
+ * Pipeline: scene (glTF or built through this API) -> vertex lighting (all
+ * lights, per unique vertex) -> clip/setup -> tile rasterization into a
+ * z-buffer with Gouraud interpolation -> output encoding (sRGB or a pure
+ * power gamma through exact lookup tables).
+ *
+ * Objects: glint_context (OpenCL platform, device, queue, built programs),
+ * glint_scene (flattened world-space geometry, materials, lights, camera),
+ * glint_frame (render target: linear float RGB, depth, 8-bit RGB).
+ * Each has a create/destroy pair; destroy accepts NULL.
+ *
+ * Errors: every fallible call returns a glint_result. 0 is success. OpenCL's
+ * own error codes (negative) pass through unchanged; glint's own codes are
+ * positive, from 1000 up. glint_result_string() names either kind. The
+ * detailed message goes to the context's log callback (silent without one).
+ *
+ * Thread-safety: calls on different contexts, and on objects created from
+ * different contexts, may run concurrently. Calls on one context or on any
+ * object created from it must be serialized by the caller. The functions that
+ * take no object (glint_result_string, glint_version_*, glint_device_list)
+ * may be called from any thread at any time.
+ *
+ * Desc structs: zero-initialize, set what you need; zero means the default
+ * written beside each field.
+ */
+#ifndef GLINT_H
+#define GLINT_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define GLINT_VERSION_MAJOR 0
+#define GLINT_VERSION_MINOR 1
+#define GLINT_VERSION_PATCH 0
+#define GLINT_VERSION_NUMBER \
+    (GLINT_VERSION_MAJOR * 10000 + GLINT_VERSION_MINOR * 100 + GLINT_VERSION_PATCH)
+
+#if defined(__GNUC__)
+#define GLINT_API __attribute__((visibility("default")))
+#else
+#define GLINT_API
+#endif
+
+/* ------------------------------------------------------------------ results */
+
+typedef int32_t glint_result;
+enum {
+    GLINT_OK = 0,
+    /* Negative values are OpenCL error codes (CL_OUT_OF_RESOURCES = -5,
+     * CL_BUILD_PROGRAM_FAILURE = -11, ...), passed through unchanged. */
+    GLINT_ERROR_INVALID_ARGUMENT = 1000, /* NULL where an object is needed, bad enum */
+    GLINT_ERROR_OUT_OF_MEMORY = 1001,    /* host allocation failed */
+    GLINT_ERROR_NO_DEVICE = 1002,        /* no OpenCL platform/device matches */
+    GLINT_ERROR_IO = 1003,               /* file cannot be opened, read or written */
+    GLINT_ERROR_PARSE = 1004,            /* malformed glTF (JSON, GLB container) */
+    GLINT_ERROR_INVALID_SCENE = 1005,    /* scene content breaks the conventions */
+    GLINT_ERROR_UNSUPPORTED = 1006,      /* valid input glint cannot handle */
+    GLINT_ERROR_TOO_LARGE = 1007,        /* size beyond limits or device memory */
+    GLINT_ERROR_BUILD = 1008,            /* kernel program build failed */
+    GLINT_ERROR_NOT_READY = 1009,        /* frame read before any render */
+    GLINT_ERROR_INTERNAL = 1010          /* a glint bug: please report */
+};
+
+/* Static name of a result: "GLINT_OK", "CL_OUT_OF_RESOURCES", ... Never NULL. */
+GLINT_API const char *glint_result_string(glint_result r);
+
+/* Run-time version, equal to GLINT_VERSION_NUMBER of the header it was built with. */
+GLINT_API int glint_version_number(void);
+GLINT_API const char *glint_version_string(void); /* "0.1.0" */
+
+/* ------------------------------------------------------------------ context */
+
+typedef struct glint_context glint_context;
+typedef struct glint_scene glint_scene;
+typedef struct glint_frame glint_frame;
+
+typedef enum glint_log_level {
+    GLINT_LOG_ERROR = 0,
+    GLINT_LOG_WARNING = 1,
+    GLINT_LOG_INFO = 2, /* program builds and their options, device chosen */
+    GLINT_LOG_DEBUG = 3
+} glint_log_level;
+
+/* code is the result the message explains (GLINT_OK for warnings/info). */
+typedef void (*glint_log_fn)(void *user, glint_log_level level, glint_result code,
+                             const char *message);
+
+/* Host allocator. Both or neither: with only one set, create fails with
+ * GLINT_ERROR_INVALID_ARGUMENT. alloc returns NULL on failure; free(NULL)
+ * must be accepted. Used for every host allocation glint owns, except the
+ * temporary parse tree of the glTF parser (C++ standard allocator). */
+typedef struct glint_allocator {
+    void *(*alloc)(void *user, size_t size); /* NULL = malloc */
+    void (*free)(void *user, void *ptr);     /* NULL = free */
+    void *user;
+} glint_allocator;
+
+typedef struct glint_context_desc {
+    /* Device selector: NULL or "" = the first CPU device of any platform,
+     * else the first device of any type. "P:D" = device D of platform P
+     * (indices as glint_device_list gives them). Anything else: the first
+     * device whose "platform name / device name" contains it (case-insensitive).
+     * The library does not read GLINT_DEVICE; the tools pass it here. */
+    const char *device;
+    glint_log_fn log;         /* NULL = silent */
+    void *log_user;           /* passed to log */
+    glint_log_level log_level; /* 0 = GLINT_LOG_ERROR: the most verbose level passed to log */
+    glint_allocator allocator; /* zero = malloc/free */
+} glint_context_desc;
+
+GLINT_API glint_result glint_context_create(const glint_context_desc *desc, glint_context **out);
+GLINT_API void glint_context_destroy(glint_context *ctx);
+/* "platform name / device name" of the context's device. */
+GLINT_API const char *glint_context_device_name(const glint_context *ctx);
+/* Driver version string of the device (CL_DRIVER_VERSION). */
+GLINT_API const char *glint_context_driver_version(const glint_context *ctx);
+
+typedef struct glint_device_info {
+    uint32_t platform_index, device_index;
+    uint32_t is_cpu, is_gpu;
+    char name[256]; /* "platform name / device name" */
+} glint_device_info;
+
+/* Lists every OpenCL device. Fills up to cap entries of out (out may be NULL
+ * when cap is 0) and sets *count to the total number of devices. */
+GLINT_API glint_result glint_device_list(glint_device_info *out, uint32_t cap, uint32_t *count);
+
+/* ------------------------------------------------------------------ scenes */
+
+/* Model features a scene uses (glint_scene_info.features). */
+enum {
+    GLINT_FEATURE_POINT = 1u << 0,
+    GLINT_FEATURE_DIRECTIONAL = 1u << 1,
+    GLINT_FEATURE_SPOT_SMOOTH = 1u << 2,  /* KHR smooth cone */
+    GLINT_FEATURE_SPOT_WARN = 1u << 3,    /* Warn cos^p cone */
+    GLINT_FEATURE_AREA = 1u << 4,         /* area lights (as sampled Warn emitters) */
+    GLINT_FEATURE_ATT_INVSQ = 1u << 5,    /* 1/max(d^2,1e-4) */
+    GLINT_FEATURE_ATT_RANGE = 1u << 6,    /* KHR range window */
+    GLINT_FEATURE_ATT_EMPIRICAL = 1u << 7, /* min(1, 1/(a0+a1 d+a2 d^2)) */
+    GLINT_FEATURE_BLINN = 1u << 8,        /* N.H specular */
+    GLINT_FEATURE_PHONG = 1u << 9,        /* V.R specular */
+    GLINT_FEATURE_FRESNEL = 1u << 10,     /* Schlick W(theta) on some material */
+    GLINT_FEATURE_SPECULAR = 1u << 11,    /* some material has ks != 0 */
+    GLINT_FEATURE_INFINITE_VIEWER = 1u << 12,
+    GLINT_FEATURE_AMBIENT = 1u << 13,     /* Ia != 0 */
+    GLINT_FEATURE_TWO_SIDED = 1u << 14,   /* doubleSided material */
+    GLINT_FEATURE_VERTEX_COLOR = 1u << 15, /* COLOR_0 */
+    GLINT_FEATURE_TRANSMISSION = 1u << 16, /* kt > 0 (drawn opaque for now) */
+    GLINT_FEATURE_HEADLIGHT = 1u << 17,   /* no light in the scene: headlight added */
+    GLINT_FEATURE_ORTHOGRAPHIC = 1u << 18,
+    GLINT_FEATURE_DEFAULT_CAMERA = 1u << 19
+};
+
+typedef struct glint_material_desc {
+    float ka[3], kd[3], ks[3]; /* RGB, linear; all zero is a valid black material */
+    float ns;                  /* specular exponent, >= 0 */
+    float kt;                  /* transmission 0..1 (kept; drawn opaque for now) */
+    uint32_t fresnel;          /* 0 = constant ks; 1 = Schlick with ks as F0 */
+    uint32_t double_sided;     /* 0 = one-sided lighting; 1 = two-sided */
+} glint_material_desc;
+
+typedef struct glint_mesh_desc {
+    uint32_t vertex_count;
+    const float *positions; /* required: 3 floats per vertex */
+    const float *normals;   /* NULL = area-weighted smooth normals per vertex */
+    const float *colors;    /* NULL = white; else RGB per vertex, multiplies kd */
+    uint32_t index_count;   /* multiple of 3; 0 with indices NULL = non-indexed */
+    const uint32_t *indices; /* NULL = vertices taken three by three */
+    uint32_t material;      /* index returned by glint_scene_add_material */
+    const float *transform; /* NULL = identity; else 16 floats, column-major, model->world */
+} glint_mesh_desc;
+
+typedef enum glint_light_type {
+    GLINT_LIGHT_POINT = 0,
+    GLINT_LIGHT_DIRECTIONAL = 1,
+    GLINT_LIGHT_SPOT = 2
+} glint_light_type;
+
+typedef enum glint_attenuation {
+    GLINT_ATT_DEFAULT = 0,   /* range > 0 ? GLINT_ATT_RANGE : GLINT_ATT_INVSQ */
+    GLINT_ATT_INVSQ = 1,     /* 1 / max(d^2, 1e-4) */
+    GLINT_ATT_RANGE = 2,     /* clamp(1-(d/range)^4,0,1)^2 / max(d^2,1e-4) */
+    GLINT_ATT_EMPIRICAL = 3  /* min(1, 1/(a0 + a1 d + a2 d^2)) */
+} glint_attenuation;
+
+typedef struct glint_light_desc {
+    glint_light_type type;   /* 0 = point */
+    float position[3];       /* world space (point, spot) */
+    float direction[3];      /* world space, the way the light travels (spot axis,
+                                directional); zero = (0,0,-1) */
+    float color[3];          /* zero = white */
+    float intensity;         /* I = color * intensity; 0 = dark light */
+    glint_attenuation attenuation; /* 0 = by range */
+    float range;             /* > 0 with GLINT_ATT_RANGE */
+    float a[3];              /* empirical coefficients a0, a1, a2 */
+    float inner_cone, outer_cone; /* spot half-angles in radians; outer 0 = pi/4 */
+    uint32_t warn;           /* 0 = KHR smooth cone; 1 = Warn cos^p inside outer_cone */
+    float warn_exponent;     /* p with warn = 1 */
+} glint_light_desc;
+
+/* A rectangle in the light's local XY plane facing its local -Z, emitting as
+ * samples[0]*samples[1] point samples at cell centres, each a Warn spot with
+ * p = 1 aimed down -Z, with intensity/(nx*ny) each. */
+typedef struct glint_area_light_desc {
+    const float *transform;  /* NULL = identity; 16 floats column-major, local->world */
+    float size[2];           /* zero = 1 x 1 */
+    uint32_t samples[2];     /* zero = 1 */
+    float color[3];          /* zero = white */
+    float intensity;
+} glint_area_light_desc;
+
+typedef enum glint_camera_type {
+    GLINT_CAMERA_PERSPECTIVE = 0,
+    GLINT_CAMERA_ORTHOGRAPHIC = 1
+} glint_camera_type;
+
+typedef struct glint_camera_desc {
+    glint_camera_type type; /* 0 = perspective */
+    const float *transform; /* NULL = identity; camera->world (looks down -Z, +Y up) */
+    float yfov;             /* perspective vertical field of view, radians; 0 = pi/4 */
+    float ymag;             /* orthographic half height; 0 = 1 */
+    float znear;            /* > 0 (perspective); 0 = 0.1 */
+    float zfar;             /* 0 = infinite (perspective only) */
+} glint_camera_desc;
+
+typedef enum glint_specular_model {
+    GLINT_SPECULAR_BLINN = 0, /* max(N.H,0)^ns */
+    GLINT_SPECULAR_PHONG = 1  /* max(V.R,0)^ns */
+} glint_specular_model;
+
+typedef struct glint_scene_settings {
+    float ambient[3];              /* Ia; zero = none */
+    glint_specular_model specular; /* 0 = Blinn */
+    uint32_t infinite_viewer;      /* 0 = local viewer */
+} glint_scene_settings;
+
+/* An empty scene. Add materials, meshes and lights; set a camera. */
+GLINT_API glint_result glint_scene_create(glint_context *ctx, glint_scene **out);
+/* Loads .gltf (with its .bin files beside it) or .glb by file name. */
+GLINT_API glint_result glint_scene_load_file(glint_context *ctx, const char *path,
+                                             glint_scene **out);
+/* Loads from memory: GLB, or glTF JSON whose buffers are data: URIs. base_dir
+ * (may be NULL) resolves relative buffer URIs of JSON input. */
+GLINT_API glint_result glint_scene_load_memory(glint_context *ctx, const void *data, size_t size,
+                                               const char *base_dir, glint_scene **out);
+GLINT_API void glint_scene_destroy(glint_scene *scene);
+
+GLINT_API glint_result glint_scene_add_material(glint_scene *scene, const glint_material_desc *m,
+                                                uint32_t *out_index);
+/* Copies the data, transforms to world space, validates (NaN/inf positions,
+ * indices out of range: errors; zero-length or NaN normals: recomputed with
+ * a warning). Degenerate triangles are kept (they draw nothing). */
+GLINT_API glint_result glint_scene_add_mesh(glint_scene *scene, const glint_mesh_desc *m);
+GLINT_API glint_result glint_scene_add_light(glint_scene *scene, const glint_light_desc *l);
+GLINT_API glint_result glint_scene_add_area_light(glint_scene *scene,
+                                                  const glint_area_light_desc *a);
+/* Without a camera, the default camera of the conventions frames the scene. */
+GLINT_API glint_result glint_scene_set_camera(glint_scene *scene, const glint_camera_desc *c);
+GLINT_API glint_result glint_scene_set_settings(glint_scene *scene,
+                                                const glint_scene_settings *s);
+
+typedef struct glint_scene_info {
+    uint32_t triangles, vertices;
+    uint32_t lights;          /* point lights after area-light expansion, headlight excluded */
+    uint32_t punctual_lights, area_lights;
+    uint32_t materials;
+    uint32_t transmissive_materials; /* kt > 0: drawn opaque for now */
+    uint32_t features;        /* GLINT_FEATURE_* bits */
+    float bounds_min[3], bounds_max[3]; /* world-space box of the vertices */
+} glint_scene_info;
+
+GLINT_API glint_result glint_scene_info_get(const glint_scene *scene, glint_scene_info *info);
+/* Name of one GLINT_FEATURE_* bit ("point", "spot-warn", ...); NULL if unknown. */
+GLINT_API const char *glint_feature_name(uint32_t feature_bit);
+
+/* ------------------------------------------------------------------ frames */
+
+typedef struct glint_frame_desc {
+    uint32_t width, height; /* 0 = 1920 x 1080; each at most 16384 */
+} glint_frame_desc;
+
+GLINT_API glint_result glint_frame_create(glint_context *ctx, const glint_frame_desc *desc,
+                                          glint_frame **out);
+GLINT_API void glint_frame_destroy(glint_frame *frame);
+
+typedef enum glint_image_kind {
+    GLINT_IMAGE_RGB_LINEAR = 0, /* float RGB interleaved, linear radiance, unclamped */
+    GLINT_IMAGE_DEPTH = 1,      /* float, reversed-Z: 1 at near, 0 at far and background */
+    GLINT_IMAGE_RGB8 = 2        /* uint8 RGB interleaved, encoded (sRGB or gamma) */
+} glint_image_kind;
+
+typedef struct glint_image {
+    uint32_t width, height;
+    uint32_t channels;       /* 3 or 1 */
+    uint32_t bytes_per_channel; /* 4 (float) or 1 (uint8) */
+    const void *data;        /* rows top to bottom, tightly packed; owned by the frame */
+} glint_image;
+
+/* The frame's image of the last render, read back from the device on first
+ * use after each render (time this call to measure readback; it is not part
+ * of glint_render_stats.frame_ms). Valid until the next render or destroy. */
+GLINT_API glint_result glint_frame_image(glint_frame *frame, glint_image_kind kind,
+                                         glint_image *out);
+
+/* ------------------------------------------------------------------ render */
+
+typedef enum glint_interp {
+    GLINT_INTERP_PERSPECTIVE = 0, /* perspective-correct Gouraud */
+    GLINT_INTERP_LINEAR = 1       /* classic screen-linear Gouraud */
+} glint_interp;
+
+typedef struct glint_render_stats {
+    double frame_ms;     /* wall time: scene resident on device -> image on device */
+    double upload_ms;    /* scene upload to the device (0 when already resident) */
+    /* per stage, from OpenCL profiling events (device time) */
+    double vertex_ms, setup_ms, bin_ms, raster_ms, output_ms;
+    double build_ms;     /* program builds this render needed (0 when cached) */
+    uint64_t vertex_light_evals; /* vertices x lights */
+} glint_render_stats;
+
+typedef struct glint_render_desc {
+    glint_interp interp; /* 0 = perspective-correct */
+    float gamma;         /* 0 = exact sRGB; > 0 = pure power V = I^(1/gamma) */
+    uint32_t local_size; /* raster work-group size, 0 = automatic; output
+                            bytes are the same for every value */
+    glint_render_stats *stats; /* NULL = not reported */
+} glint_render_desc;
+
+/* Renders scene into frame (uploading the scene first if needed). Device
+ * work completes before it returns; images are read back on demand. */
+GLINT_API glint_result glint_render(glint_context *ctx, glint_scene *scene,
+                                    const glint_render_desc *desc, glint_frame *frame);
+
+/* ------------------------------------------------------------------ image files */
+
+/* 8-bit RGB as PNG (libpng) or binary PPM (P6), rows top to bottom. */
+GLINT_API glint_result glint_write_png(glint_context *ctx, const char *path, uint32_t width,
+                                       uint32_t height, const uint8_t *rgb);
+GLINT_API glint_result glint_write_ppm(glint_context *ctx, const char *path, uint32_t width,
+                                       uint32_t height, const uint8_t *rgb);
+
+typedef enum glint_exr_type {
+    GLINT_EXR_HALF = 0,
+    GLINT_EXR_FLOAT = 1
+} glint_exr_type;
+
+/* Linear float RGB (interleaved) as OpenEXR (R, G, B channels, ZIP compression). */
+GLINT_API glint_result glint_write_exr(glint_context *ctx, const char *path, uint32_t width,
+                                       uint32_t height, const float *rgb, glint_exr_type type);
+/* Reads an RGB EXR back as float RGB interleaved; *rgb is allocated with the
+ * context's allocator and released with glint_free. */
+GLINT_API glint_result glint_read_exr(glint_context *ctx, const char *path, uint32_t *width,
+                                      uint32_t *height, float **rgb);
+/* Writes by extension: .png, .ppm (RGB8) or .exr (half) of the frame. */
+GLINT_API glint_result glint_frame_write(glint_frame *frame, const char *path);
+
+GLINT_API void glint_free(glint_context *ctx, void *ptr);
+
+#ifdef __cplusplus
+}
+#endif
+#endif /* GLINT_H */

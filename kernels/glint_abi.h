@@ -1,0 +1,155 @@
+/*
+ * glint_abi.h: every struct and buffer layout that crosses the host/kernel
+ * boundary. Included by the host (C11) and prepended to the kernel sources
+ * (OpenCL C 1.2). Fixed-size types only, explicit padding, sizes checked by
+ * _Static_assert on the host (host/abi_check.c).
+ *
+ * Per-vertex and per-triangle data are structure-of-arrays: one buffer,
+ * field f of element i at [f * stride + i], stride >= count (PoCL vectorizes
+ * scalar SoA loads across work-items; float3/float4 structs it does not).
+ */
+#ifndef GLINT_ABI_H
+#define GLINT_ABI_H
+
+#ifdef __OPENCL_VERSION__
+typedef uint glint_u32;
+typedef int glint_i32;
+typedef float glint_f32;
+#else
+#include <stdint.h>
+typedef uint32_t glint_u32;
+typedef int32_t glint_i32;
+typedef float glint_f32;
+#endif
+
+/* Screen tiles: one work-item owns one tile for the whole raster pass. */
+#define GLINT_TILE 32
+/* Triangles per binning chunk (the raster pass skips whole chunks). */
+#define GLINT_CHUNK 128
+/* Sub-pixel precision of the fixed-point vertex positions. */
+#define GLINT_SUBPIXEL_BITS 8
+#define GLINT_SUBPIXEL (1 << GLINT_SUBPIXEL_BITS)
+/* Screen coordinates are kept inside +-GLINT_GUARD_PIXELS by guard-band
+ * clipping, so fixed-point coordinates fit 28 bits and 64-bit edge
+ * functions are exact. */
+#define GLINT_GUARD_PIXELS (1 << 19)
+
+/* Light kinds (glint_gpu_light.type). Area lights arrive as WARN samples. */
+#define GLINT_L_DIRECTIONAL 0u
+#define GLINT_L_POINT 1u
+#define GLINT_L_SPOT_SMOOTH 2u
+#define GLINT_L_SPOT_WARN 3u
+/* Attenuation rules (glint_gpu_light.att). */
+#define GLINT_A_NONE 0u
+#define GLINT_A_INVSQ 1u
+#define GLINT_A_RANGE 2u
+#define GLINT_A_EMPIRICAL 3u
+
+typedef struct glint_gpu_light {
+    glint_u32 type, att;
+    glint_f32 p[3];     /* position; for directional: unit direction towards the light */
+    glint_f32 axis[3];  /* spot axis, unit, the way the light travels */
+    glint_f32 color[3]; /* I = colour * intensity */
+    glint_f32 a[3];     /* empirical a0, a1, a2 */
+    glint_f32 inv_range2; /* 1 / range^2 (range window) */
+    glint_f32 cos_outer;
+    glint_f32 spot_scale; /* smooth: 1 / max(0.001, cos_inner - cos_outer) */
+    glint_f32 warn_p;     /* Warn exponent */
+    glint_u32 pad[2];
+} glint_gpu_light; /* 80 bytes */
+
+typedef struct glint_gpu_material {
+    glint_f32 ka[3];
+    glint_f32 ks[3];
+    glint_f32 ns;
+    glint_u32 fresnel;      /* Schlick W with ks as F0 */
+    glint_u32 double_sided; /* two-sided lighting */
+    glint_u32 pad[3];
+} glint_gpu_material; /* 48 bytes */
+
+/* Per-frame constants, one instance in a constant buffer. */
+typedef struct glint_gpu_view {
+    glint_f32 view_proj[16]; /* column-major world -> clip (reversed Z) */
+    glint_f32 eye[3];        /* camera position (local viewer) */
+    glint_f32 pad0;
+    glint_f32 to_viewer[3];  /* unit, towards the viewer (infinite viewer) */
+    glint_f32 pad1;
+    glint_f32 ambient[3];
+    glint_f32 guard;         /* guard band: |x|,|y| <= guard * w in clip space */
+    glint_u32 num_lights, num_vertices, num_triangles, vertex_stride;
+    glint_u32 width, height, tiles_x, tiles_y;
+    glint_u32 tri_stride, num_chunks, interp_linear, pad2;
+} glint_gpu_view; /* 160 bytes */
+
+/* Vertex-stage input fields (float SoA, stride glint_gpu_view.vertex_stride). */
+#define GLINT_VIN_PX 0
+#define GLINT_VIN_PY 1
+#define GLINT_VIN_PZ 2
+#define GLINT_VIN_NX 3
+#define GLINT_VIN_NY 4
+#define GLINT_VIN_NZ 5
+#define GLINT_VIN_KDR 6
+#define GLINT_VIN_KDG 7
+#define GLINT_VIN_KDB 8
+#define GLINT_VIN_FIELDS 9
+/* (the material index of each vertex is a separate uint buffer) */
+
+/* Vertex-stage output fields: clip position and the intensity of the front
+ * side, then (two-sided scenes only) of the back side. */
+#define GLINT_VOUT_CX 0
+#define GLINT_VOUT_CY 1
+#define GLINT_VOUT_CZ 2
+#define GLINT_VOUT_CW 3
+#define GLINT_VOUT_R 4
+#define GLINT_VOUT_G 5
+#define GLINT_VOUT_B 6
+#define GLINT_VOUT_BR 7
+#define GLINT_VOUT_BG 8
+#define GLINT_VOUT_BB 9
+#define GLINT_VOUT_FIELDS_ONE_SIDED 7
+#define GLINT_VOUT_FIELDS 10
+
+/* Triangle setup records (32-bit SoA, stride glint_gpu_view.tri_stride).
+ * X/Y: 24.8 fixed-point screen position (y down), Z: reversed depth,
+ * IW: 1/w, C: intensities. BB: inclusive pixel bounding box. */
+#define GLINT_T_FLAGS 0
+#define GLINT_T_X0 1
+#define GLINT_T_Y0 2
+#define GLINT_T_X1 3
+#define GLINT_T_Y1 4
+#define GLINT_T_X2 5
+#define GLINT_T_Y2 6
+#define GLINT_T_Z0 7
+#define GLINT_T_Z1 8
+#define GLINT_T_Z2 9
+#define GLINT_T_IW0 10
+#define GLINT_T_IW1 11
+#define GLINT_T_IW2 12
+#define GLINT_T_C0 13 /* r0 g0 b0 r1 g1 b1 r2 g2 b2: 13..21 */
+#define GLINT_T_BBX0 22
+#define GLINT_T_BBY0 23
+#define GLINT_T_BBX1 24
+#define GLINT_T_BBY1 25
+#define GLINT_T_FIELDS 26
+
+/* GLINT_T_FLAGS values */
+#define GLINT_TF_EMPTY 0u  /* culled: outside, degenerate, non-finite */
+#define GLINT_TF_DIRECT 1u /* snapped record is complete */
+#define GLINT_TF_CLIP 2u   /* crosses the near or a guard-band plane: the raster
+                              pass clips it from the vertex data */
+#define GLINT_TF_BACK 4u   /* back-facing: two-sided materials use the back intensity */
+
+/* Chunk bounds (int SoA, stride num_chunks): inclusive tile range of the
+ * union of the chunk's triangle boxes; x0 > x1 when the chunk is empty. */
+#define GLINT_K_TX0 0
+#define GLINT_K_TY0 1
+#define GLINT_K_TX1 2
+#define GLINT_K_TY1 3
+#define GLINT_K_FIELDS 4
+
+/* Output encode table: thresholds[k] (k = 1..255) is the smallest float
+ * whose correctly rounded 8-bit code is >= k; thresholds[0] = 0, and
+ * thresholds[256..] pad the table to a power of two for the search. */
+#define GLINT_LUT_SIZE 256
+
+#endif /* GLINT_ABI_H */

@@ -1,0 +1,92 @@
+/* lighting.cl: the illumination model of the scene conventions, one
+ * definition for every stage that lights (the vertex stage now; per-pixel
+ * shading later). Scalar arguments, no float3 (PoCL vectorizes scalar code
+ * across work-items).
+ *
+ *   I = ka Ia + sum_i f_i spot_i I_i [kd max(N.L,0) + W_i max(N.H,0)^ns]
+ *
+ * with the specular term only where N.L > 0, W = ks or Schlick's
+ * ks + (1 - ks)(1 - L.H)^5, H = normalize(L + V) (0 when |L + V| ~ 0), or
+ * Phong's max(V.R, 0)^ns with R = 2(N.L)N - L. A light exactly at the point
+ * (d = 0) has no direction and contributes nothing.
+ *
+ * Specialization (-D, host/program.c): GLINT_HAS_SPOT, GLINT_HAS_RANGE,
+ * GLINT_HAS_EMPIRICAL, GLINT_HAS_FRESNEL, GLINT_PHONG, GLINT_INFINITE_VIEWER. */
+
+inline void glint_shade(float px, float py, float pz, float nx, float ny, float nz,
+                        float vx, float vy, float vz, /* unit, towards the viewer */
+                        float kdr, float kdg, float kdb, __global const glint_gpu_material *m,
+                        __global const glint_gpu_light *lights, uint num_lights,
+                        float iar, float iag, float iab, float *outr, float *outg, float *outb)
+{
+    const float ksr = m->ks[0], ksg = m->ks[1], ksb = m->ks[2], ns = m->ns;
+    float cr = m->ka[0] * iar, cg = m->ka[1] * iag, cb = m->ka[2] * iab;
+#if GLINT_HAS_FRESNEL
+    const uint fresnel = m->fresnel;
+#endif
+    for (uint i = 0; i < num_lights; ++i) {
+        __global const glint_gpu_light *l = &lights[i];
+        float lx = l->p[0], ly = l->p[1], lz = l->p[2], f = 1.0f;
+        if (l->type != GLINT_L_DIRECTIONAL) {
+            float dx = lx - px, dy = ly - py, dz = lz - pz;
+            float d2 = dx * dx + dy * dy + dz * dz, dist = sqrt(d2);
+            float inv = dist > 0.0f ? 1.0f / dist : 0.0f; /* d = 0: L = 0, no light */
+            lx = dx * inv;
+            ly = dy * inv;
+            lz = dz * inv;
+            f = 1.0f / fmax(d2, 1e-4f);
+#if GLINT_HAS_RANGE
+            if (l->att == GLINT_A_RANGE) {
+                float r = d2 * l->inv_range2, w = clamp(1.0f - r * r, 0.0f, 1.0f);
+                f *= w * w;
+            }
+#endif
+#if GLINT_HAS_EMPIRICAL
+            if (l->att == GLINT_A_EMPIRICAL)
+                f = fmin(1.0f, 1.0f / (l->a[0] + l->a[1] * dist + l->a[2] * d2));
+#endif
+#if GLINT_HAS_SPOT
+            float cd = -(l->axis[0] * lx + l->axis[1] * ly + l->axis[2] * lz);
+            if (l->type == GLINT_L_SPOT_WARN)
+                f *= (cd >= l->cos_outer && cd > 0.0f) ? pow(cd, l->warn_p) : 0.0f;
+            else if (l->type == GLINT_L_SPOT_SMOOTH) {
+                float t = clamp((cd - l->cos_outer) * l->spot_scale, 0.0f, 1.0f);
+                f *= t * t;
+            }
+#endif
+        }
+        float ndl = nx * lx + ny * ly + nz * lz;
+        if (ndl <= 0.0f || f <= 0.0f)
+            continue;
+        float s = 0.0f, wr = ksr, wg = ksg, wb = ksb;
+        float hx = lx + vx, hy = ly + vy, hz = lz + vz;
+        float hl = sqrt(hx * hx + hy * hy + hz * hz);
+#if GLINT_PHONG
+        float k2 = 2.0f * ndl;
+        float vr = vx * (k2 * nx - lx) + vy * (k2 * ny - ly) + vz * (k2 * nz - lz);
+        if (vr > 0.0f)
+            s = pow(vr, ns);
+#else
+        if (hl > 1e-6f) {
+            float nh = (nx * hx + ny * hy + nz * hz) / hl;
+            if (nh > 0.0f)
+                s = pow(nh, ns);
+        }
+#endif
+#if GLINT_HAS_FRESNEL
+        if (fresnel && hl > 1e-6f) {
+            float x = 1.0f - (lx * hx + ly * hy + lz * hz) / hl, x2 = x * x, x5 = x2 * x2 * x;
+            wr = ksr + (1.0f - ksr) * x5;
+            wg = ksg + (1.0f - ksg) * x5;
+            wb = ksb + (1.0f - ksb) * x5;
+        }
+#endif
+        float fr = f * l->color[0], fg = f * l->color[1], fb = f * l->color[2];
+        cr += fr * (kdr * ndl + wr * s);
+        cg += fg * (kdg * ndl + wg * s);
+        cb += fb * (kdb * ndl + wb * s);
+    }
+    *outr = cr;
+    *outg = cg;
+    *outb = cb;
+}

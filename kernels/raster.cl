@@ -1,0 +1,389 @@
+/* raster.cl: stage 2. glint_setup (one work-item per triangle) classifies,
+ * snaps to 24.8 fixed point and writes a setup record; glint_chunks (one per
+ * chunk of GLINT_CHUNK triangles) bounds each chunk in tiles; glint_raster
+ * (one work-item per GLINT_TILE^2 screen tile) owns its tile's colour and
+ * depth and draws every triangle touching it in primitive order, so there
+ * are no framebuffer atomics and the output does not depend on scheduling.
+ *
+ * Rules: near-plane clipping before the divide (reversed Z: inside where
+ * z <= w), guard-band clipping at |x|,|y| <= guard * w so fixed-point values
+ * stay below 2^28; exact 64-bit integer edge functions; pixel centres at
+ * (x + 1/2, y + 1/2); the top-left fill rule (y down: a pixel centre on an
+ * edge belongs to a triangle whose interior lies to its right or, for a
+ * horizontal edge, below it). Depth: a fragment is written when its
+ * reversed-Z depth is strictly greater than the stored one (cleared to 0:
+ * far and background), so of two equal depths the earlier primitive wins. */
+
+#pragma OPENCL FP_CONTRACT OFF /* bit-identical snapping wherever a vertex is snapped */
+
+typedef struct glint_cvert {
+    float x, y, z, w, r, g, b;
+} glint_cvert;
+
+#define GLINT_CLIP_MAX 9 /* 3 vertices + one per clip plane (5 planes) + 1 */
+
+inline int glint_snap_x(float cx, float cw, float width)
+{
+    return (int)rint((cx / cw * 0.5f + 0.5f) * width * (float)GLINT_SUBPIXEL);
+}
+
+inline int glint_snap_y(float cy, float cw, float height)
+{
+    return (int)rint((0.5f - cy / cw * 0.5f) * height * (float)GLINT_SUBPIXEL);
+}
+
+inline float glint_plane(const glint_cvert *v, int plane, float g)
+{
+    switch (plane) {
+    case 0:
+        return v->w - v->z; /* near */
+    case 1:
+        return g * v->w - v->x;
+    case 2:
+        return g * v->w + v->x;
+    case 3:
+        return g * v->w - v->y;
+    default:
+        return g * v->w + v->y;
+    }
+}
+
+/* The point where the edge between an inside and an outside vertex crosses
+ * a plane, always computed from the inside vertex, so the two triangles
+ * sharing an edge get bit-identical vertices there. */
+inline glint_cvert glint_cross(const glint_cvert *in, float din, const glint_cvert *out, float dout)
+{
+    float t = din / (din - dout);
+    glint_cvert c;
+    c.x = in->x + t * (out->x - in->x);
+    c.y = in->y + t * (out->y - in->y);
+    c.z = in->z + t * (out->z - in->z);
+    c.w = in->w + t * (out->w - in->w);
+    c.r = in->r + t * (out->r - in->r);
+    c.g = in->g + t * (out->g - in->g);
+    c.b = in->b + t * (out->b - in->b);
+    return c;
+}
+
+/* Sutherland-Hodgman against the near and guard-band planes. poly holds n
+ * vertices in, the clipped polygon out; returns its vertex count. */
+inline int glint_clip(glint_cvert *poly, int n, float g)
+{
+    glint_cvert tmp[GLINT_CLIP_MAX];
+    for (int plane = 0; plane < 5 && n > 0; ++plane) {
+        int m = 0;
+        for (int i = 0; i < n; ++i) {
+            const glint_cvert *a = &poly[i], *b = &poly[(i + 1) % n];
+            float da = glint_plane(a, plane, g), db = glint_plane(b, plane, g);
+            if (da >= 0.0f)
+                tmp[m++] = *a;
+            if ((da >= 0.0f) != (db >= 0.0f))
+                tmp[m++] = da >= 0.0f ? glint_cross(a, da, b, db) : glint_cross(b, db, a, da);
+        }
+        for (int i = 0; i < m; ++i)
+            poly[i] = tmp[i];
+        n = m;
+    }
+    return n;
+}
+
+inline int glint_ceil_div(int a, int b) { return a >= 0 ? (a + b - 1) / b : -((-a) / b); }
+inline int glint_floor_div(int a, int b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
+
+/* Fixed-point triangle with its interpolants, oriented with positive area. */
+typedef struct glint_stri {
+    int x[3], y[3];
+    float z[3], iw[3], c[9];
+    int bx0, by0, bx1, by1; /* inclusive pixel box, clamped to the screen */
+} glint_stri;
+
+/* Snaps three clip-space vertices; false when the triangle covers no pixel
+ * centre for certain (zero area, empty box). */
+inline bool glint_snap_tri(const glint_cvert *a, const glint_cvert *b, const glint_cvert *c,
+                           float width, float height, glint_stri *t)
+{
+    const glint_cvert *v[3] = {a, b, c};
+    for (int k = 0; k < 3; ++k) {
+        t->x[k] = glint_snap_x(v[k]->x, v[k]->w, width);
+        t->y[k] = glint_snap_y(v[k]->y, v[k]->w, height);
+        t->z[k] = v[k]->z / v[k]->w;
+        t->iw[k] = 1.0f / v[k]->w;
+        t->c[3 * k] = v[k]->r;
+        t->c[3 * k + 1] = v[k]->g;
+        t->c[3 * k + 2] = v[k]->b;
+    }
+    long area = (long)(t->x[1] - t->x[0]) * (t->y[2] - t->y[0]) -
+                (long)(t->x[2] - t->x[0]) * (t->y[1] - t->y[0]);
+    if (area == 0)
+        return false;
+    if (area < 0) { /* orient: swap vertices 1 and 2 */
+        int ti;
+        float tf;
+        ti = t->x[1], t->x[1] = t->x[2], t->x[2] = ti;
+        ti = t->y[1], t->y[1] = t->y[2], t->y[2] = ti;
+        tf = t->z[1], t->z[1] = t->z[2], t->z[2] = tf;
+        tf = t->iw[1], t->iw[1] = t->iw[2], t->iw[2] = tf;
+        for (int k = 0; k < 3; ++k)
+            tf = t->c[3 + k], t->c[3 + k] = t->c[6 + k], t->c[6 + k] = tf;
+    }
+    int xmin = min(t->x[0], min(t->x[1], t->x[2])), xmax = max(t->x[0], max(t->x[1], t->x[2]));
+    int ymin = min(t->y[0], min(t->y[1], t->y[2])), ymax = max(t->y[0], max(t->y[1], t->y[2]));
+    const int hp = GLINT_SUBPIXEL / 2; /* half a pixel */
+    t->bx0 = max(glint_ceil_div(xmin - hp, GLINT_SUBPIXEL), 0);
+    t->by0 = max(glint_ceil_div(ymin - hp, GLINT_SUBPIXEL), 0);
+    t->bx1 = min(glint_floor_div(xmax - hp, GLINT_SUBPIXEL), (int)width - 1);
+    t->by1 = min(glint_floor_div(ymax - hp, GLINT_SUBPIXEL), (int)height - 1);
+    return t->bx0 <= t->bx1 && t->by0 <= t->by1;
+}
+
+inline void glint_load_cvert(__global const float *vout, uint st, uint i, bool back,
+                             glint_cvert *v)
+{
+    v->x = vout[GLINT_VOUT_CX * st + i];
+    v->y = vout[GLINT_VOUT_CY * st + i];
+    v->z = vout[GLINT_VOUT_CZ * st + i];
+    v->w = vout[GLINT_VOUT_CW * st + i];
+#if GLINT_TWO_SIDED
+    if (back) {
+        v->r = vout[GLINT_VOUT_BR * st + i];
+        v->g = vout[GLINT_VOUT_BG * st + i];
+        v->b = vout[GLINT_VOUT_BB * st + i];
+        return;
+    }
+#endif
+    v->r = vout[GLINT_VOUT_R * st + i];
+    v->g = vout[GLINT_VOUT_G * st + i];
+    v->b = vout[GLINT_VOUT_B * st + i];
+}
+
+/* outcode bits: outside x>w, x<-w, y>w, y<-w, z>w (near), z<0 (far) */
+inline uint glint_outcode(const glint_cvert *v)
+{
+    return (v->x > v->w) | (v->x < -v->w) << 1 | (v->y > v->w) << 2 | (v->y < -v->w) << 3 |
+           (v->z > v->w) << 4 | (v->z < 0.0f) << 5;
+}
+
+inline bool glint_needs_clip(const glint_cvert *v, float g)
+{
+    return !(v->z <= v->w) || !(fabs(v->x) <= g * v->w) || !(fabs(v->y) <= g * v->w);
+}
+
+inline bool glint_finite(const glint_cvert *v)
+{
+    return isfinite(v->x) && isfinite(v->y) && isfinite(v->z) && isfinite(v->w) &&
+           isfinite(v->r) && isfinite(v->g) && isfinite(v->b);
+}
+
+/* Loads triangle t's clipped polygon; returns its vertex count (0: nothing). */
+inline int glint_load_clipped(__constant glint_gpu_view *view, __global const uint *idx,
+                              __global const float *vout, uint t, bool back, glint_cvert *poly)
+{
+    const uint st = view->vertex_stride;
+    for (int k = 0; k < 3; ++k)
+        glint_load_cvert(vout, st, idx[3 * t + k], back, &poly[k]);
+    return glint_clip(poly, 3, view->guard);
+}
+
+__kernel void glint_setup(__constant glint_gpu_view *view, __global const uint *idx,
+                          __global const float *vout, __global int *tri)
+{
+    const uint t = get_global_id(0);
+    if (t >= view->num_triangles)
+        return;
+    const uint ts = view->tri_stride, st = view->vertex_stride;
+    const float width = (float)view->width, height = (float)view->height;
+    glint_cvert v[GLINT_CLIP_MAX];
+    for (int k = 0; k < 3; ++k)
+        glint_load_cvert(vout, st, idx[3 * t + k], false, &v[k]);
+    uint flags = GLINT_TF_EMPTY;
+    if (!glint_finite(&v[0]) || !glint_finite(&v[1]) || !glint_finite(&v[2]) ||
+        (glint_outcode(&v[0]) & glint_outcode(&v[1]) & glint_outcode(&v[2]))) {
+        tri[GLINT_T_FLAGS * ts + t] = (int)flags;
+        return;
+    }
+    /* facing from the homogeneous determinant: valid across w = 0 */
+    float det = v[0].x * (v[1].y * v[2].w - v[2].y * v[1].w) -
+                v[1].x * (v[0].y * v[2].w - v[2].y * v[0].w) +
+                v[2].x * (v[0].y * v[1].w - v[1].y * v[0].w);
+    bool back = det < 0.0f;
+    uint side = back ? GLINT_TF_BACK : 0u;
+#if GLINT_TWO_SIDED
+    if (back)
+        for (int k = 0; k < 3; ++k)
+            glint_load_cvert(vout, st, idx[3 * t + k], true, &v[k]);
+#endif
+    glint_stri s;
+    if (glint_needs_clip(&v[0], view->guard) || glint_needs_clip(&v[1], view->guard) ||
+        glint_needs_clip(&v[2], view->guard)) {
+        int n = glint_clip(v, 3, view->guard);
+        int bx0 = INT_MAX, by0 = INT_MAX, bx1 = INT_MIN, by1 = INT_MIN;
+        for (int k = 1; k + 1 < n; ++k)
+            if (glint_snap_tri(&v[0], &v[k], &v[k + 1], width, height, &s)) {
+                bx0 = min(bx0, s.bx0), by0 = min(by0, s.by0);
+                bx1 = max(bx1, s.bx1), by1 = max(by1, s.by1);
+            }
+        if (bx0 <= bx1) {
+            flags = GLINT_TF_CLIP | side;
+            tri[GLINT_T_BBX0 * ts + t] = bx0;
+            tri[GLINT_T_BBY0 * ts + t] = by0;
+            tri[GLINT_T_BBX1 * ts + t] = bx1;
+            tri[GLINT_T_BBY1 * ts + t] = by1;
+        }
+    } else if (glint_snap_tri(&v[0], &v[1], &v[2], width, height, &s)) {
+        flags = GLINT_TF_DIRECT | side;
+        for (int k = 0; k < 3; ++k) {
+            tri[(GLINT_T_X0 + 2 * k) * ts + t] = s.x[k];
+            tri[(GLINT_T_Y0 + 2 * k) * ts + t] = s.y[k];
+            tri[(GLINT_T_Z0 + k) * ts + t] = as_int(s.z[k]);
+            tri[(GLINT_T_IW0 + k) * ts + t] = as_int(s.iw[k]);
+        }
+        for (int k = 0; k < 9; ++k)
+            tri[(GLINT_T_C0 + k) * ts + t] = as_int(s.c[k]);
+        tri[GLINT_T_BBX0 * ts + t] = s.bx0;
+        tri[GLINT_T_BBY0 * ts + t] = s.by0;
+        tri[GLINT_T_BBX1 * ts + t] = s.bx1;
+        tri[GLINT_T_BBY1 * ts + t] = s.by1;
+    }
+    tri[GLINT_T_FLAGS * ts + t] = (int)flags;
+}
+
+__kernel void glint_chunks(__constant glint_gpu_view *view, __global const int *tri,
+                           __global int *chunks)
+{
+    const uint c = get_global_id(0);
+    if (c >= view->num_chunks)
+        return;
+    const uint ts = view->tri_stride, nc = view->num_chunks;
+    const uint t0 = c * GLINT_CHUNK, t1 = min(t0 + GLINT_CHUNK, view->num_triangles);
+    int bx0 = INT_MAX, by0 = INT_MAX, bx1 = INT_MIN, by1 = INT_MIN;
+    for (uint t = t0; t < t1; ++t) {
+        if (tri[GLINT_T_FLAGS * ts + t] == (int)GLINT_TF_EMPTY)
+            continue;
+        bx0 = min(bx0, tri[GLINT_T_BBX0 * ts + t]);
+        by0 = min(by0, tri[GLINT_T_BBY0 * ts + t]);
+        bx1 = max(bx1, tri[GLINT_T_BBX1 * ts + t]);
+        by1 = max(by1, tri[GLINT_T_BBY1 * ts + t]);
+    }
+    bool empty = bx0 > bx1;
+    chunks[GLINT_K_TX0 * nc + c] = empty ? 1 : bx0 / GLINT_TILE;
+    chunks[GLINT_K_TY0 * nc + c] = empty ? 1 : by0 / GLINT_TILE;
+    chunks[GLINT_K_TX1 * nc + c] = empty ? 0 : bx1 / GLINT_TILE;
+    chunks[GLINT_K_TY1 * nc + c] = empty ? 0 : by1 / GLINT_TILE;
+}
+
+/* Draws one snapped triangle into the pixel rectangle [x0,x1] x [y0,y1]. */
+inline void glint_draw(const glint_stri *t, int x0, int y0, int x1, int y1, uint width,
+                       uint plane, bool linear, __global float *color, __global float *depth)
+{
+    x0 = max(x0, t->bx0), y0 = max(y0, t->by0);
+    x1 = min(x1, t->bx1), y1 = min(y1, t->by1);
+    if (x0 > x1 || y0 > y1)
+        return;
+    const long A = (long)(t->x[1] - t->x[0]) * (t->y[2] - t->y[0]) -
+                   (long)(t->x[2] - t->x[0]) * (t->y[1] - t->y[0]);
+    const float invA = 1.0f / (float)A;
+    long ex[3], ey[3], e0[3];
+    int bias[3];
+    const int hp = GLINT_SUBPIXEL / 2; /* half a pixel */
+    const long X0 = (long)x0 * GLINT_SUBPIXEL + hp, Y0 = (long)y0 * GLINT_SUBPIXEL + hp;
+    for (int k = 0; k < 3; ++k) { /* edge k: from vertex k+1 to vertex k+2 */
+        int i = (k + 1) % 3, j = (k + 2) % 3;
+        long dx = t->x[j] - t->x[i], dy = t->y[j] - t->y[i];
+        ex[k] = -dy * GLINT_SUBPIXEL; /* per pixel step in x */
+        ey[k] = dx * GLINT_SUBPIXEL;  /* per pixel step in y */
+        e0[k] = dx * (Y0 - t->y[i]) - dy * (X0 - t->x[i]);
+        bias[k] = (dy < 0 || (dy == 0 && dx > 0)) ? 0 : -1; /* top-left */
+    }
+    const float z0 = t->z[0], z1 = t->z[1], z2 = t->z[2];
+    const float w0 = t->iw[0], w1 = t->iw[1], w2 = t->iw[2];
+    for (int y = y0; y <= y1; ++y) {
+        const long r0 = e0[0] + (y - y0) * ey[0], r1 = e0[1] + (y - y0) * ey[1],
+                   r2 = e0[2] + (y - y0) * ey[2];
+        const uint row = (uint)y * width;
+        for (int x = x0; x <= x1; ++x) {
+            const long d = x - x0;
+            const long a0 = r0 + d * ex[0], a1 = r1 + d * ex[1], a2 = r2 + d * ex[2];
+            if (a0 + bias[0] < 0 || a1 + bias[1] < 0 || a2 + bias[2] < 0)
+                continue;
+            const float l0 = (float)a0 * invA, l1 = (float)a1 * invA, l2 = (float)a2 * invA;
+            const float z = l0 * z0 + l1 * z1 + l2 * z2;
+            const uint p = row + (uint)x;
+#if GLINT_COVERAGE /* test mode: count the triangles covering each pixel centre */
+            color[p] += 1.0f;
+            continue;
+#endif
+            if (!(z > depth[p]))
+                continue;
+            depth[p] = z;
+            float q0 = l0, q1 = l1, q2 = l2;
+            if (!linear) {
+                q0 *= w0, q1 *= w1, q2 *= w2;
+                const float s = 1.0f / (q0 + q1 + q2);
+                q0 *= s, q1 *= s, q2 *= s;
+            }
+            color[p] = q0 * t->c[0] + q1 * t->c[3] + q2 * t->c[6];
+            color[plane + p] = q0 * t->c[1] + q1 * t->c[4] + q2 * t->c[7];
+            color[2 * plane + p] = q0 * t->c[2] + q1 * t->c[5] + q2 * t->c[8];
+        }
+    }
+}
+
+__kernel void glint_raster(__constant glint_gpu_view *view, __global const uint *idx,
+                           __global const float *vout, __global const int *tri,
+                           __global const int *chunks, __global float *color,
+                           __global float *depth)
+{
+    const uint tile = get_global_id(0);
+    const uint tx_n = view->tiles_x;
+    if (tile >= tx_n * view->tiles_y)
+        return;
+    const int tx = (int)(tile % tx_n), ty = (int)(tile / tx_n);
+    const uint width = view->width, plane = view->width * view->height;
+    const int x0 = tx * GLINT_TILE, y0 = ty * GLINT_TILE;
+    const int x1 = min(x0 + GLINT_TILE, (int)width) - 1;
+    const int y1 = min(y0 + GLINT_TILE, (int)view->height) - 1;
+    const bool linear = view->interp_linear != 0;
+    for (int y = y0; y <= y1; ++y)
+        for (int x = x0; x <= x1; ++x) {
+            const uint p = (uint)y * width + (uint)x;
+            depth[p] = 0.0f;
+            color[p] = color[plane + p] = color[2 * plane + p] = 0.0f;
+        }
+    const uint ts = view->tri_stride, nc = view->num_chunks, nt = view->num_triangles;
+    const float fw = (float)view->width, fh = (float)view->height;
+    for (uint c = 0; c < nc; ++c) {
+        if (tx < chunks[GLINT_K_TX0 * nc + c] || tx > chunks[GLINT_K_TX1 * nc + c] ||
+            ty < chunks[GLINT_K_TY0 * nc + c] || ty > chunks[GLINT_K_TY1 * nc + c])
+            continue;
+        const uint t1 = min((c + 1) * GLINT_CHUNK, nt);
+        for (uint t = c * GLINT_CHUNK; t < t1; ++t) {
+            const uint flags = (uint)tri[GLINT_T_FLAGS * ts + t];
+            if (flags == GLINT_TF_EMPTY || tri[GLINT_T_BBX0 * ts + t] > x1 ||
+                tri[GLINT_T_BBX1 * ts + t] < x0 || tri[GLINT_T_BBY0 * ts + t] > y1 ||
+                tri[GLINT_T_BBY1 * ts + t] < y0)
+                continue;
+            glint_stri s;
+            if (flags & GLINT_TF_DIRECT) {
+                for (int k = 0; k < 3; ++k) {
+                    s.x[k] = tri[(GLINT_T_X0 + 2 * k) * ts + t];
+                    s.y[k] = tri[(GLINT_T_Y0 + 2 * k) * ts + t];
+                    s.z[k] = as_float(tri[(GLINT_T_Z0 + k) * ts + t]);
+                    s.iw[k] = as_float(tri[(GLINT_T_IW0 + k) * ts + t]);
+                }
+                for (int k = 0; k < 9; ++k)
+                    s.c[k] = as_float(tri[(GLINT_T_C0 + k) * ts + t]);
+                s.bx0 = tri[GLINT_T_BBX0 * ts + t];
+                s.by0 = tri[GLINT_T_BBY0 * ts + t];
+                s.bx1 = tri[GLINT_T_BBX1 * ts + t];
+                s.by1 = tri[GLINT_T_BBY1 * ts + t];
+                glint_draw(&s, x0, y0, x1, y1, width, plane, linear, color, depth);
+            } else { /* clipped: the same clip the setup did, then a fan */
+                glint_cvert poly[GLINT_CLIP_MAX];
+                int n = glint_load_clipped(view, idx, vout, t, (flags & GLINT_TF_BACK) != 0, poly);
+                for (int k = 1; k + 1 < n; ++k)
+                    if (glint_snap_tri(&poly[0], &poly[k], &poly[k + 1], fw, fh, &s))
+                        glint_draw(&s, x0, y0, x1, y1, width, plane, linear, color, depth);
+            }
+        }
+    }
+}

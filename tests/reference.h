@@ -1,0 +1,42 @@
+/* reference.h: float64 CPU reference of the illumination model and of
+ * Gouraud interpolation, written from docs (scene conventions), not from the
+ * kernels, for the tests and the bench. */
+#ifndef GLINT_TEST_REFERENCE_H
+#define GLINT_TEST_REFERENCE_H
+#include "../host/internal.h"
+
+typedef struct ref_material {
+    double ka[3], kd[3], ks[3], ns;
+    int fresnel;
+} ref_material;
+
+typedef struct ref_stats {
+    double magnitude[3]; /* sum of |terms|: the scale of the float rounding error */
+    double max_ns;       /* highest exponent met in an active specular term */
+} ref_stats;
+
+/* Intensity at point P with normal N (not renormalized), viewer direction V
+ * (unit). phong: V.R specular; else Blinn. lights as the scene stores them. */
+void ref_shade(const double P[3], const double N[3], const double V[3], const ref_material *m,
+               const glint_gpu_light *lights, uint32_t nl, const double Ia[3], int phong,
+               double out[3], ref_stats *stats);
+
+/* The reference intensity of scene vertex i (front side, or back with the
+ * flipped normal), with the camera of the view setup. */
+void ref_vertex(const glint_scene *s, const glint_view_setup *vs, uint32_t i, int back,
+                double out[3], ref_stats *stats);
+
+/* Clip-space position of vertex i, in float64. */
+void ref_clip(const glint_view_setup *vs, const glint_scene *s, uint32_t i, double clip[4]);
+
+/* Perspective-correct (or screen-linear) interpolation of per-vertex values
+ * c[3][3] at pixel centre (px, py) of a width x height image, for a triangle
+ * with clip positions clip[3][4]. Returns 0 when the centre is outside the
+ * triangle (by more than eps in barycentric terms) or it is degenerate. */
+int ref_interp(const double clip[3][4], const double c[3][3], double px, double py,
+               uint32_t width, uint32_t height, int linear, double eps, double out[3]);
+
+/* sRGB encode of a linear value, float64, clamped, rounded half up to 8 bits */
+uint8_t ref_srgb8(double x);
+
+#endif

@@ -1,0 +1,214 @@
+/* test_lighting.c: the vertex stage against the float64 reference on random
+ * scenes that use every light type (directional, point, smooth and Warn
+ * spots, area lights), every attenuation rule and every material option
+ * (constant ks and Schlick, two-sided, vertex colours), with Blinn and
+ * Phong specular and local and infinite viewers. Tolerance: 1e-5 of the
+ * sum of the magnitudes of the terms (the scale of float32 rounding). */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "reference.h"
+#include "util.h"
+
+static uint32_t rng = 777;
+static double urand(void) /* [0, 1) */
+{
+    rng = rng * 1664525u + 1013904223u;
+    return (rng >> 8) / 16777216.0;
+}
+static double srand1(void) { return 2 * urand() - 1; }
+
+typedef struct config {
+    const char *name;
+    glint_specular_model specular;
+    int infinite_viewer;
+    int lights_mask; /* bit 0 dir, 1 point, 2 spot smooth, 3 spot warn, 4 area */
+    int fresnel, two_sided;
+    double max_ns;
+} config;
+
+static glint_scene *random_scene(test_env *e, const config *cf, uint32_t nv)
+{
+    glint_scene *s;
+    assert_int_equal(glint_scene_create(e->ctx, &s), GLINT_OK);
+    glint_scene_settings st = {{0.05f, 0.04f, 0.03f}, cf->specular, (uint32_t)cf->infinite_viewer};
+    assert_int_equal(glint_scene_set_settings(s, &st), GLINT_OK);
+    float cam[16] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0.3f, -0.2f, 6, 1};
+    glint_camera_desc c = {0};
+    c.transform = cam;
+    c.znear = 0.1f;
+    assert_int_equal(glint_scene_set_camera(s, &c), GLINT_OK);
+    enum { NM = 6 };
+    uint32_t mats[NM];
+    for (int m = 0; m < NM; ++m) {
+        glint_material_desc md = {0};
+        for (int k = 0; k < 3; ++k) {
+            md.ka[k] = (float)urand();
+            md.kd[k] = (float)urand();
+            md.ks[k] = (float)(0.5 * urand());
+        }
+        md.ns = (float)(1 + urand() * (cf->max_ns - 1));
+        md.fresnel = cf->fresnel && (m & 1);
+        md.double_sided = cf->two_sided && (m & 2);
+        assert_int_equal(glint_scene_add_material(s, &md, &mats[m]), GLINT_OK);
+    }
+    /* one mesh per material: random points, random (unnormalized) normals */
+    for (int m = 0; m < NM; ++m) {
+        uint32_t n = nv / NM / 3 * 3; /* non-indexed: whole triangles */
+        float *p = malloc(n * 12), *nn = malloc(n * 12), *col = malloc(n * 12);
+        assert_non_null(p);
+        assert_non_null(nn);
+        assert_non_null(col);
+        for (uint32_t i = 0; i < n * 3; ++i) {
+            p[i] = (float)(2.5 * srand1());
+            nn[i] = (float)srand1();
+            col[i] = (float)(0.2 + 0.8 * urand());
+        }
+        glint_mesh_desc md = {0};
+        md.vertex_count = n;
+        md.positions = p;
+        md.normals = nn;
+        md.colors = (m % 3) ? col : NULL;
+        md.material = mats[m];
+        assert_int_equal(glint_scene_add_mesh(s, &md), GLINT_OK);
+        free(p);
+        free(nn);
+        free(col);
+    }
+    for (int i = 0; i < 30; ++i) {
+        int kind = i % 5;
+        if (!(cf->lights_mask & (1 << kind)))
+            continue;
+        if (kind == 4) {
+            float tr[16] = {1, 0, 0, 0, 0, 0, -1, 0, 0, 1, 0, 0, 0, 3.5f, 0, 1}; /* faces -Y */
+            tr[12] = (float)srand1();
+            glint_area_light_desc a = {0};
+            a.transform = tr;
+            a.size[0] = 2;
+            a.size[1] = 1;
+            a.samples[0] = 3;
+            a.samples[1] = 2;
+            a.color[0] = 1, a.color[1] = 0.9f, a.color[2] = 0.8f;
+            a.intensity = (float)(5 * urand());
+            assert_int_equal(glint_scene_add_area_light(s, &a), GLINT_OK);
+            continue;
+        }
+        glint_light_desc l = {0};
+        l.type = kind == 0 ? GLINT_LIGHT_DIRECTIONAL : kind == 1 ? GLINT_LIGHT_POINT : GLINT_LIGHT_SPOT;
+        for (int k = 0; k < 3; ++k) {
+            l.position[k] = (float)(4 * srand1());
+            l.direction[k] = (float)srand1();
+            l.color[k] = (float)(0.3 + urand());
+        }
+        l.intensity = (float)(3 * urand());
+        int att = i / 5 % 3;
+        if (kind != 0) {
+            l.attenuation = att == 0 ? GLINT_ATT_INVSQ : att == 1 ? GLINT_ATT_RANGE : GLINT_ATT_EMPIRICAL;
+            l.range = (float)(2 + 4 * urand());
+            l.a[0] = (float)(0.5 + urand());
+            l.a[1] = (float)urand();
+            l.a[2] = (float)urand();
+        }
+        if (kind >= 2) {
+            l.outer_cone = (float)(0.3 + urand());
+            l.inner_cone = (float)(l.outer_cone * urand());
+            l.warn = kind == 3;
+            l.warn_exponent = (float)(1 + 30 * urand());
+        }
+        assert_int_equal(glint_scene_add_light(s, &l), GLINT_OK);
+    }
+    return s;
+}
+
+static void check_config(test_env *e, const config *cf)
+{
+    glint_scene *s = random_scene(e, cf, 6000);
+    enum { FW = 32, FH = 32 };
+    glint_frame *f = test_render(e, s, FW, FH, NULL);
+    glint_view_setup vs;
+    assert_int_equal(glint__view_setup(s, FW, FH, &vs), GLINT_OK);
+    uint32_t st = s->d_vstride, nf = GLINT_VOUT_FIELDS;
+    float *vout = malloc((size_t)st * nf * 4);
+    assert_non_null(vout);
+    glint_kernel_features kf;
+    glint__scene_kernel_features(s, &kf);
+    if (!kf.two_sided)
+        nf = GLINT_VOUT_FIELDS_ONE_SIDED;
+    assert_int_equal(clEnqueueReadBuffer(e->ctx->queue, f->d_vout, CL_TRUE, 0,
+                                         (size_t)st * nf * 4, vout, 0, NULL, NULL), CL_SUCCESS);
+    double worst = 0, nonzero = 0;
+    int bad = 0;
+    for (uint32_t i = 0; i < s->nv; ++i)
+        for (int back = 0; back <= (kf.two_sided ? 1 : 0); ++back) {
+            double want[3];
+            ref_stats rs;
+            const glint_material_desc *md = &s->materials[s->mat[i]];
+            ref_vertex(s, &vs, i, back && md->double_sided, want, &rs);
+            for (int c = 0; c < 3; ++c) {
+                int field = (back ? GLINT_VOUT_BR : GLINT_VOUT_R) + c;
+                double got = vout[(size_t)field * st + i];
+                double scale = rs.magnitude[c] > 1e-30 ? rs.magnitude[c] : 1e-30;
+                double err = fabs(got - want[c]) / scale;
+                worst = fmax(worst, err);
+                nonzero += want[c] > 1e-3;
+                if (err > 1e-5 && bad++ < 5)
+                    print_error("%s: vertex %u side %d ch %d: device %.9g, float64 %.9g "
+                                "(rel err %.3g of %.3g)\n",
+                                cf->name, i, back, c, got, want[c], err, scale);
+            }
+        }
+    printf("  %-28s worst error %.3g of the term magnitude (%.0f lit channels)\n", cf->name, worst,
+           nonzero);
+    assert_int_equal(bad, 0);
+    assert_true(nonzero > s->nv / 2); /* most vertices are really lit */
+    free(vout);
+    glint_frame_destroy(f);
+    glint_scene_destroy(s);
+}
+
+static void test_all_features_blinn(void **state)
+{
+    config cf = {"all lights, Blinn, local", GLINT_SPECULAR_BLINN, 0, 31, 1, 1, 32};
+    check_config(*state, &cf);
+}
+static void test_all_features_phong(void **state)
+{
+    config cf = {"all lights, Phong, local", GLINT_SPECULAR_PHONG, 0, 31, 1, 1, 32};
+    check_config(*state, &cf);
+}
+static void test_infinite_viewer(void **state)
+{
+    config cf = {"all lights, Blinn, infinite", GLINT_SPECULAR_BLINN, 1, 31, 1, 0, 32};
+    check_config(*state, &cf);
+}
+static void test_directional_only(void **state)
+{
+    config cf = {"directional, constant ks", GLINT_SPECULAR_BLINN, 1, 1, 0, 0, 32};
+    check_config(*state, &cf);
+}
+static void test_points_no_spot(void **state)
+{
+    config cf = {"point lights, fresnel", GLINT_SPECULAR_BLINN, 0, 2, 1, 0, 32};
+    check_config(*state, &cf);
+}
+
+/* The headlight of a scene without lights: V.N lighting only from the eye. */
+static void test_headlight(void **state)
+{
+    config cf = {"no lights (headlight)", GLINT_SPECULAR_BLINN, 0, 0, 0, 1, 16};
+    check_config(*state, &cf);
+}
+
+int main(int argc, char **argv)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_all_features_blinn), cmocka_unit_test(test_all_features_phong),
+        cmocka_unit_test(test_infinite_viewer),    cmocka_unit_test(test_directional_only),
+        cmocka_unit_test(test_points_no_spot),     cmocka_unit_test(test_headlight),
+    };
+    if (argc > 1)
+        cmocka_set_test_filter(argv[1]);
+    return cmocka_run_group_tests_name("lighting", tests, test_env_setup, test_env_teardown);
+}

@@ -61,7 +61,7 @@ glint_result glint_frame_create(glint_context *ctx, const glint_frame_desc *desc
     GLINT_CHECK(r, device_buffer(ctx, px * 3 * sizeof(float), &f->d_color, "the colour image"));
     GLINT_CHECK(r, device_buffer(ctx, px * sizeof(float), &f->d_depth, "the depth image"));
     GLINT_CHECK(r, device_buffer(ctx, px * 3, &f->d_rgb8, "the 8-bit image"));
-    GLINT_CHECK(r, device_buffer(ctx, GLINT_LUT_SIZE * sizeof(float), &f->d_lut, "encode table"));
+    GLINT_CHECK(r, device_buffer(ctx, (GLINT_LUT_SIZE + 1) * sizeof(float), &f->d_lut, "encode table"));
     GLINT_CHECK(r, device_buffer(ctx, sizeof(glint_gpu_light), &f->d_headlight, "headlight"));
     *out = f;
     return GLINT_OK;
@@ -75,7 +75,7 @@ void glint_frame_destroy(glint_frame *f)
     if (!f)
         return;
     cl_mem *ms[] = {&f->d_view, &f->d_vout, &f->d_tri, &f->d_chunks, &f->d_color,
-                    &f->d_depth, &f->d_rgb8, &f->d_lut, &f->d_headlight};
+                    &f->d_depth, &f->d_rgb8, &f->d_lut, &f->d_lut_index, &f->d_headlight};
     for (size_t i = 0; i < sizeof ms / sizeof ms[0]; ++i)
         release_mem(ms[i]);
     glint__free(f->ctx, f->h_linear);

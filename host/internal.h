@@ -208,9 +208,11 @@ struct glint_frame {
     cl_mem d_color;   /* float R, G, B planes */
     cl_mem d_depth;   /* float plane */
     cl_mem d_rgb8;    /* uint8 RGB interleaved */
-    cl_mem d_lut;     /* encode thresholds */
+    cl_mem d_lut;     /* encode thresholds t[0..256] */
+    cl_mem d_lut_index; /* encode bucket index (uint8) */
     cl_mem d_headlight; /* one glint_gpu_light */
     float lut_gamma;  /* gamma the LUT holds (0 = sRGB), -1 = none yet */
+    uint32_t lut_shift;
     bool rendered;
     bool have_rgb, have_linear, have_depth; /* host copies current */
     float *h_linear, *h_depth;
@@ -238,16 +240,33 @@ glint_result glint__vertex_stage(glint_context *ctx, glint_program *p, glint_sce
                                  glint_frame *f, bool headlight, cl_event *ev);
 glint_result glint__raster_stage(glint_context *ctx, glint_program *p, glint_scene *s,
                                  glint_frame *f, uint32_t local_size, glint_stage_events *ev);
+/* Makes the frame's encode tables hold gamma (f->lut_shift for the view). */
+glint_result glint__output_prepare(glint_context *ctx, glint_frame *f, float gamma);
 glint_result glint__output_stage(glint_context *ctx, glint_program *p, glint_frame *f,
-                                 float gamma, cl_event *ev);
+                                 cl_event *ev);
 
 /* ------------------------------------------------------------ output tables
- * Exact 8-bit encoding: thresholds such that for every float x,
- * code(x) = #{k in 1..255 : x >= t[k]} = round_half_up(255 * encode64(clamp(x,0,1))),
- * where encode64 is the float64 sRGB (IEC 61966-2-1) curve, or x^(1/gamma). */
-void glint__encode_thresholds(float gamma, float t[GLINT_LUT_SIZE]);
-/* The host twin of the device encode (same table, same search). */
-uint8_t glint__encode_lut(const float t[GLINT_LUT_SIZE], float x);
+ * Exact 8-bit encoding. t[k] (k = 1..255) is the smallest float whose
+ * correctly rounded code round_half_up(255 * E(clamp(x, 0, 1))) is >= k, E the
+ * float64 sRGB curve (IEC 61966-2-1) or x^(1/gamma); t[0] = 0, t[256] = +inf.
+ * index[i] is the code of the first float of bucket i = bits(x) >> shift;
+ * shift is chosen so that no bucket holds two thresholds, hence for x in
+ * [0, 1] code(x) = index[i] + (x >= t[index[i] + 1]), exactly. */
+typedef struct glint_encode_lut {
+    float gamma;      /* 0 = sRGB */
+    uint32_t shift;   /* bucket = float bits >> shift */
+    uint32_t count;   /* index entries: (bits(1.0f) >> shift) + 1 */
+    float t[GLINT_LUT_SIZE + 1];
+    uint8_t *index;   /* count entries, context allocator */
+} glint_encode_lut;
+
+/* gamma 0 (sRGB) or in [GLINT_GAMMA_MIN, GLINT_GAMMA_MAX] */
+#define GLINT_GAMMA_MIN 0.2f
+#define GLINT_GAMMA_MAX 10.0f
+glint_result glint__encode_lut_build(const glint_context *ctx, float gamma, glint_encode_lut *out);
+void glint__encode_lut_free(const glint_context *ctx, glint_encode_lut *lut);
+/* The host twin of the device encode (same table, same steps). */
+uint8_t glint__encode_lut_apply(const glint_encode_lut *lut, float x);
 /* float64 reference: round_half_up(255 * encode64(clamp(x, 0, 1))); NaN -> 0. */
 uint8_t glint__encode_reference(float gamma, double x);
 

@@ -1,14 +1,17 @@
 /* output.c: stage 3. The exact encode tables and the encode launch.
  *
  * Table design: the 8-bit code of a linear value x is the correctly rounded
- * float64 evaluation round(255 * E(clamp(x, 0, 1))), E the sRGB curve of
- * IEC 61966-2-1 or x^(1/gamma). E is monotonic, so the code is a step
+ * float64 evaluation round_half_up(255 * E(clamp(x, 0, 1))), E the sRGB curve
+ * of IEC 61966-2-1 or x^(1/gamma). E is monotonic, so the code is a step
  * function of x with 255 steps; t[k] is the smallest float32 whose code is
  * >= k, found by bisection over the ordered float bit patterns in [0, 1]
- * using the float64 evaluation itself. The device finds the code with an
- * 8-step binary search over t. The worst-case error is therefore 0 codes for
- * every float input (NaN and x <= 0 give 0, x >= 1 gives 255); the bench
- * checks all floats in [0, 1], the tests a dense sample. */
+ * using the float64 evaluation itself. A bucket index by the float's bits
+ * (bits >> shift, the largest shift <= 16 that leaves at most one threshold
+ * in any bucket: 16 for sRGB, 16K entries) gives the code at the bucket's
+ * start; one compare with the next threshold finishes. The worst-case error
+ * is therefore 0 codes for every float input (NaN and x <= 0 give 0, x >= 1
+ * gives 255); the bench checks all floats in [0, 1], the tests a dense
+ * sample. */
 #include <math.h>
 #include <string.h>
 
@@ -38,14 +41,28 @@ static float from_bits(uint32_t u)
     return f;
 }
 
-void glint__encode_thresholds(float gamma, float t[GLINT_LUT_SIZE])
+static uint32_t to_bits(float f)
 {
-    t[0] = 0.0f;
-    const uint32_t one = 0x3f800000u;
+    uint32_t u;
+    memcpy(&u, &f, 4);
+    return u;
+}
+
+#define ONE_BITS 0x3f800000u
+
+glint_result glint__encode_lut_build(const glint_context *ctx, float gamma, glint_encode_lut *out)
+{
+    memset(out, 0, sizeof *out);
+    if (gamma != 0 && !(gamma >= GLINT_GAMMA_MIN && gamma <= GLINT_GAMMA_MAX))
+        return glint__fail(ctx, GLINT_ERROR_INVALID_ARGUMENT,
+                           "gamma must be 0 (sRGB) or in [%g, %g], not %g", GLINT_GAMMA_MIN,
+                           GLINT_GAMMA_MAX, gamma);
+    out->gamma = gamma;
+    out->t[0] = 0.0f;
     for (int k = 1; k < GLINT_LUT_SIZE; ++k) {
-        /* smallest bit pattern u in (0, one] with code(u) >= k; positive
-         * floats order like their bit patterns */
-        uint32_t lo = 0, hi = one; /* code(lo) < k <= code(hi) */
+        /* smallest u in (0, 1.0f] with code(u) >= k; positive floats order
+         * like their bit patterns */
+        uint32_t lo = 0, hi = ONE_BITS; /* code(lo) < k <= code(hi) */
         while (hi - lo > 1) {
             uint32_t mid = lo + (hi - lo) / 2;
             if (glint__encode_reference(gamma, from_bits(mid)) >= k)
@@ -53,35 +70,81 @@ void glint__encode_thresholds(float gamma, float t[GLINT_LUT_SIZE])
             else
                 lo = mid;
         }
-        t[k] = from_bits(hi);
+        out->t[k] = from_bits(hi);
     }
+    out->t[GLINT_LUT_SIZE] = INFINITY;
+    uint32_t shift = 16;
+    for (;; --shift) { /* no two thresholds in one bucket */
+        bool ok = true;
+        for (int k = 2; k < GLINT_LUT_SIZE && ok; ++k)
+            ok = (to_bits(out->t[k]) >> shift) != (to_bits(out->t[k - 1]) >> shift);
+        if (ok)
+            break;
+        if (shift == 8)
+            return glint__fail(ctx, GLINT_ERROR_INTERNAL, "no encode table for gamma %g", gamma);
+    }
+    out->shift = shift;
+    out->count = (ONE_BITS >> shift) + 1;
+    out->index = glint__alloc(ctx, out->count);
+    if (!out->index)
+        return glint__fail(ctx, GLINT_ERROR_OUT_OF_MEMORY, "out of host memory (encode table)");
+    uint32_t k = 0;
+    for (uint32_t i = 0; i < out->count; ++i) {
+        uint32_t first = i << shift; /* code of the bucket's first float */
+        while (k + 1 < GLINT_LUT_SIZE && to_bits(out->t[k + 1]) <= first)
+            ++k;
+        out->index[i] = (uint8_t)k;
+    }
+    return GLINT_OK;
 }
 
-uint8_t glint__encode_lut(const float t[GLINT_LUT_SIZE], float x)
+void glint__encode_lut_free(const glint_context *ctx, glint_encode_lut *lut)
 {
-    unsigned k = 0;
-    for (unsigned s = 128; s > 0; s >>= 1)
-        k += (x >= t[k + s]) ? s : 0u;
-    return (uint8_t)k;
+    glint__free(ctx, lut->index);
+    lut->index = NULL;
+}
+
+uint8_t glint__encode_lut_apply(const glint_encode_lut *lut, float c)
+{
+    float x = fminf(fmaxf(c, 0.0f), 1.0f); /* fmaxf(NaN, 0) = 0 */
+    uint32_t k = lut->index[to_bits(x) >> lut->shift];
+    return (uint8_t)(k + (x >= lut->t[k + 1]));
+}
+
+glint_result glint__output_prepare(glint_context *ctx, glint_frame *f, float gamma)
+{
+    if (f->lut_gamma == gamma && f->d_lut_index)
+        return GLINT_OK;
+    glint_result r = GLINT_OK;
+    glint_encode_lut lut = {0};
+    cl_int err = CL_SUCCESS;
+    GLINT_CHECK(r, glint__encode_lut_build(ctx, gamma, &lut));
+    if (f->d_lut_index)
+        clReleaseMemObject(f->d_lut_index);
+    f->d_lut_index = clCreateBuffer(ctx->cl, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, lut.count,
+                                    lut.index, &err);
+    GLINT_CL(ctx, r, err, "clCreateBuffer (encode index)");
+    GLINT_CL(ctx, r,
+             clEnqueueWriteBuffer(ctx->queue, f->d_lut, CL_TRUE, 0, sizeof lut.t, lut.t, 0, NULL,
+                                  NULL),
+             "clEnqueueWriteBuffer (encode table)");
+    f->lut_gamma = gamma;
+    f->lut_shift = lut.shift;
+cleanup:
+    if (r != GLINT_OK)
+        f->lut_gamma = -1; /* rebuild next time */
+    glint__encode_lut_free(ctx, &lut);
+    return r;
 }
 
 glint_result glint__output_stage(glint_context *ctx, glint_program *p, glint_frame *f,
-                                 float gamma, cl_event *ev)
+                                 cl_event *ev)
 {
     glint_result r = GLINT_OK;
-    if (f->lut_gamma != gamma) {
-        float t[GLINT_LUT_SIZE];
-        glint__encode_thresholds(gamma, t);
-        GLINT_CL(ctx, r,
-                 clEnqueueWriteBuffer(ctx->queue, f->d_lut, CL_TRUE, 0, sizeof t, t, 0, NULL, NULL),
-                 "clEnqueueWriteBuffer (encode table)");
-        f->lut_gamma = gamma;
-    }
     cl_kernel k = p->k_encode;
-    GLINT_CL(ctx, r, clSetKernelArg(k, 0, sizeof(cl_mem), &f->d_view), "clSetKernelArg");
-    GLINT_CL(ctx, r, clSetKernelArg(k, 1, sizeof(cl_mem), &f->d_color), "clSetKernelArg");
-    GLINT_CL(ctx, r, clSetKernelArg(k, 2, sizeof(cl_mem), &f->d_lut), "clSetKernelArg");
-    GLINT_CL(ctx, r, clSetKernelArg(k, 3, sizeof(cl_mem), &f->d_rgb8), "clSetKernelArg");
+    cl_mem args[] = {f->d_view, f->d_color, f->d_lut, f->d_lut_index, f->d_rgb8};
+    for (cl_uint i = 0; i < 5; ++i)
+        GLINT_CL(ctx, r, clSetKernelArg(k, i, sizeof(cl_mem), &args[i]), "clSetKernelArg");
     size_t n = (size_t)f->width * f->height, ls = 64, gs = (n + ls - 1) / ls * ls;
     GLINT_CL(ctx, r, clEnqueueNDRangeKernel(ctx->queue, k, 1, NULL, &gs, &ls, 0, NULL, ev),
              "clEnqueueNDRangeKernel (glint_encode)");

@@ -37,9 +37,10 @@ glint_result glint__render(glint_context *ctx, glint_scene *s, const glint_rende
     if (desc->interp != GLINT_INTERP_PERSPECTIVE && desc->interp != GLINT_INTERP_LINEAR)
         return glint__fail(ctx, GLINT_ERROR_INVALID_ARGUMENT, "unknown interpolation %d",
                            (int)desc->interp);
-    if (!(desc->gamma >= 0) || desc->gamma > 100)
+    if (desc->gamma != 0 && !(desc->gamma >= GLINT_GAMMA_MIN && desc->gamma <= GLINT_GAMMA_MAX))
         return glint__fail(ctx, GLINT_ERROR_INVALID_ARGUMENT,
-                           "gamma must be 0 (sRGB) or in (0, 100], not %g", (double)desc->gamma);
+                           "gamma must be 0 (sRGB) or in [%g, %g], not %g", GLINT_GAMMA_MIN,
+                           GLINT_GAMMA_MAX, (double)desc->gamma);
     if (desc->local_size > 256 || (desc->local_size & (desc->local_size - 1)))
         return glint__fail(ctx, GLINT_ERROR_INVALID_ARGUMENT,
                            "local_size must be 0 or a power of two up to 256, not %u",
@@ -69,6 +70,8 @@ glint_result glint__render(glint_context *ctx, glint_scene *s, const glint_rende
     vs.view.tri_stride = tstride ? tstride : 16;
     vs.view.num_chunks = nchunks;
     vs.view.interp_linear = desc->interp == GLINT_INTERP_LINEAR;
+    GLINT_CHECK(r, glint__output_prepare(ctx, f, desc->gamma));
+    vs.view.encode_shift = f->lut_shift;
     GLINT_CHECK(r, glint__frame_reserve(f, s->d_vstride, vs.view.tri_stride, nchunks));
 
     double t0 = glint__now_ms();
@@ -83,7 +86,7 @@ glint_result glint__render(glint_context *ctx, glint_scene *s, const glint_rende
                  "clEnqueueWriteBuffer (headlight)");
     GLINT_CHECK(r, glint__vertex_stage(ctx, prog, s, f, vs.use_headlight, &ev.vertex));
     GLINT_CHECK(r, glint__raster_stage(ctx, prog, s, f, desc->local_size, &ev));
-    GLINT_CHECK(r, glint__output_stage(ctx, prog, f, desc->gamma, &ev.encode));
+    GLINT_CHECK(r, glint__output_stage(ctx, prog, f, &ev.encode));
     GLINT_CL(ctx, r, clFinish(ctx->queue), "clFinish");
     st.frame_ms = glint__now_ms() - t0;
     st.vertex_ms = event_ms(ev.vertex);

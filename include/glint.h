@@ -326,7 +326,7 @@ typedef struct glint_render_stats {
 
 typedef struct glint_render_desc {
     glint_interp interp; /* 0 = perspective-correct */
-    float gamma;         /* 0 = exact sRGB; > 0 = pure power V = I^(1/gamma) */
+    float gamma;         /* 0 = exact sRGB; else pure power V = I^(1/gamma), gamma in [0.2, 10] */
     uint32_t local_size; /* raster work-group size, 0 = automatic; output
                             bytes are the same for every value */
     glint_render_stats *stats; /* NULL = not reported */

@@ -12,6 +12,9 @@
 #define GLINT_ABI_H
 
 #ifdef __OPENCL_VERSION__
+/* Kernel helpers must inline: a call inside PoCL's work-item loop stops
+ * its vectorization across work-items. */
+#define GLINT_INLINE inline __attribute__((always_inline))
 typedef uint glint_u32;
 typedef int glint_i32;
 typedef float glint_f32;
@@ -78,7 +81,7 @@ typedef struct glint_gpu_view {
     glint_f32 guard;         /* guard band: |x|,|y| <= guard * w in clip space */
     glint_u32 num_lights, num_vertices, num_triangles, vertex_stride;
     glint_u32 width, height, tiles_x, tiles_y;
-    glint_u32 tri_stride, num_chunks, interp_linear, pad2;
+    glint_u32 tri_stride, num_chunks, interp_linear, encode_shift;
 } glint_gpu_view; /* 160 bytes */
 
 /* Vertex-stage input fields (float SoA, stride glint_gpu_view.vertex_stride). */
@@ -147,9 +150,9 @@ typedef struct glint_gpu_view {
 #define GLINT_K_TY1 3
 #define GLINT_K_FIELDS 4
 
-/* Output encode table: thresholds[k] (k = 1..255) is the smallest float
- * whose correctly rounded 8-bit code is >= k; thresholds[0] = 0, and
- * thresholds[256..] pad the table to a power of two for the search. */
+/* Output encode tables (host/output.c): thresholds t[0..GLINT_LUT_SIZE]
+ * (float) and a bucket index by float bits (uint8); the shift travels in
+ * glint_gpu_view.encode_shift. */
 #define GLINT_LUT_SIZE 256
 
 #endif /* GLINT_ABI_H */

@@ -13,7 +13,46 @@
  * Specialization (-D, host/program.c): GLINT_HAS_SPOT, GLINT_HAS_RANGE,
  * GLINT_HAS_EMPIRICAL, GLINT_HAS_FRESNEL, GLINT_PHONG, GLINT_INFINITE_VIEWER. */
 
-inline void glint_shade(float px, float py, float pz, float nx, float ny, float nz,
+/* x^y for x > 0 as exp(y ln x), with Cephes' single-precision polynomials
+ * (about 1e-7 relative, before the conditioning |y ln x| that any float pow
+ * shares). Pure arithmetic and bit moves, so PoCL vectorizes it; its
+ * built-in pow is a scalar library call (4x the vertex stage's time). */
+GLINT_INLINE float glint_pow(float x, float y)
+{
+    int e = ((as_int(x) >> 23) & 0xff) - 126;
+    float m = as_float((as_int(x) & 0x007fffff) | 0x3f000000); /* [0.5, 1) */
+    if (m < 0.70710678f) {
+        m += m;
+        e -= 1;
+    }
+    const float f = m - 1.0f, z = f * f;
+    float p = 7.0376836292e-2f;
+    p = p * f - 1.1514610310e-1f;
+    p = p * f + 1.1676998740e-1f;
+    p = p * f - 1.2420140846e-1f;
+    p = p * f + 1.4249322787e-1f;
+    p = p * f - 1.6668057665e-1f;
+    p = p * f + 2.0000714765e-1f;
+    p = p * f - 2.4999993993e-1f;
+    p = p * f + 3.3333331174e-1f;
+    const float fe = (float)e;
+    const float ln = f + (f * z * p - 2.12194440e-4f * fe - 0.5f * z) + 0.693359375f * fe;
+    const float t = y * ln; /* exp(t) */
+    if (t < -87.0f)
+        return 0.0f;
+    const float n = rint(fmin(t, 88.0f) * 1.44269504089f);
+    const float r = (t - n * 0.693359375f) + n * 2.12194440e-4f;
+    float q = 1.9875691500e-4f;
+    q = q * r + 1.3981999507e-3f;
+    q = q * r + 8.3334519073e-3f;
+    q = q * r + 4.1665795894e-2f;
+    q = q * r + 1.6666665459e-1f;
+    q = q * r + 5.0000001201e-1f;
+    q = q * r * r + r + 1.0f;
+    return q * as_float(((int)n + 127) << 23);
+}
+
+GLINT_INLINE void glint_shade(float px, float py, float pz, float nx, float ny, float nz,
                         float vx, float vy, float vz, /* unit, towards the viewer */
                         float kdr, float kdg, float kdb, __global const glint_gpu_material *m,
                         __global const glint_gpu_light *lights, uint num_lights,
@@ -48,7 +87,7 @@ inline void glint_shade(float px, float py, float pz, float nx, float ny, float 
 #if GLINT_HAS_SPOT
             float cd = -(l->axis[0] * lx + l->axis[1] * ly + l->axis[2] * lz);
             if (l->type == GLINT_L_SPOT_WARN)
-                f *= (cd >= l->cos_outer && cd > 0.0f) ? pow(cd, l->warn_p) : 0.0f;
+                f *= (cd >= l->cos_outer && cd > 0.0f) ? glint_pow(cd, l->warn_p) : 0.0f;
             else if (l->type == GLINT_L_SPOT_SMOOTH) {
                 float t = clamp((cd - l->cos_outer) * l->spot_scale, 0.0f, 1.0f);
                 f *= t * t;
@@ -65,12 +104,12 @@ inline void glint_shade(float px, float py, float pz, float nx, float ny, float 
         float k2 = 2.0f * ndl;
         float vr = vx * (k2 * nx - lx) + vy * (k2 * ny - ly) + vz * (k2 * nz - lz);
         if (vr > 0.0f)
-            s = pow(vr, ns);
+            s = glint_pow(vr, ns);
 #else
         if (hl > 1e-6f) {
             float nh = (nx * hx + ny * hy + nz * hz) / hl;
             if (nh > 0.0f)
-                s = pow(nh, ns);
+                s = glint_pow(nh, ns);
         }
 #endif
 #if GLINT_HAS_FRESNEL

@@ -1,24 +1,26 @@
 /* output.cl: stage 3, one work-item per pixel: clamp and encode the linear
- * colour to 8 bits through the threshold table (host/output.c builds it so
- * that the result equals a correctly rounded float64 evaluation of the sRGB
- * or pure-power curve for every float; NaN and negatives give 0). */
+ * colour to 8 bits through the tables of host/output.c, which make the
+ * result equal a correctly rounded float64 evaluation of the sRGB or
+ * pure-power curve for every float (NaN and negatives give 0). Two gathers
+ * and a compare per channel, no loop: PoCL vectorizes it. */
 
-inline uint glint_encode8(__constant const float *t, float x)
+GLINT_INLINE uint glint_encode8(__global const float *t, __global const uchar *index, uint shift,
+                                float c)
 {
-    uint k = 0;
-    for (uint s = 128; s > 0; s >>= 1) /* branch-free binary search, 8 steps */
-        k += (x >= t[k + s]) ? s : 0u;
-    return k;
+    const float x = fmin(fmax(c, 0.0f), 1.0f); /* fmax(NaN, 0) = 0 */
+    const uint k = index[as_uint(x) >> shift];
+    return k + (x >= t[k + 1] ? 1u : 0u);
 }
 
 __kernel void glint_encode(__constant glint_gpu_view *view, __global const float *color,
-                           __constant const float *lut, __global uchar *rgb8)
+                           __global const float *t, __global const uchar *index,
+                           __global uchar *rgb8)
 {
     const uint p = get_global_id(0);
-    const uint plane = view->width * view->height;
+    const uint plane = view->width * view->height, shift = view->encode_shift;
     if (p >= plane)
         return;
-    rgb8[3 * p] = (uchar)glint_encode8(lut, color[p]);
-    rgb8[3 * p + 1] = (uchar)glint_encode8(lut, color[plane + p]);
-    rgb8[3 * p + 2] = (uchar)glint_encode8(lut, color[2 * plane + p]);
+    rgb8[3 * p] = (uchar)glint_encode8(t, index, shift, color[p]);
+    rgb8[3 * p + 1] = (uchar)glint_encode8(t, index, shift, color[plane + p]);
+    rgb8[3 * p + 2] = (uchar)glint_encode8(t, index, shift, color[2 * plane + p]);
 }

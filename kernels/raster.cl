@@ -22,17 +22,17 @@ typedef struct glint_cvert {
 
 #define GLINT_CLIP_MAX 9 /* 3 vertices + one per clip plane (5 planes) + 1 */
 
-inline int glint_snap_x(float cx, float cw, float width)
+GLINT_INLINE int glint_snap_x(float cx, float cw, float width)
 {
     return (int)rint((cx / cw * 0.5f + 0.5f) * width * (float)GLINT_SUBPIXEL);
 }
 
-inline int glint_snap_y(float cy, float cw, float height)
+GLINT_INLINE int glint_snap_y(float cy, float cw, float height)
 {
     return (int)rint((0.5f - cy / cw * 0.5f) * height * (float)GLINT_SUBPIXEL);
 }
 
-inline float glint_plane(const glint_cvert *v, int plane, float g)
+GLINT_INLINE float glint_plane(const glint_cvert *v, int plane, float g)
 {
     switch (plane) {
     case 0:
@@ -51,7 +51,7 @@ inline float glint_plane(const glint_cvert *v, int plane, float g)
 /* The point where the edge between an inside and an outside vertex crosses
  * a plane, always computed from the inside vertex, so the two triangles
  * sharing an edge get bit-identical vertices there. */
-inline glint_cvert glint_cross(const glint_cvert *in, float din, const glint_cvert *out, float dout)
+GLINT_INLINE glint_cvert glint_cross(const glint_cvert *in, float din, const glint_cvert *out, float dout)
 {
     float t = din / (din - dout);
     glint_cvert c;
@@ -67,7 +67,7 @@ inline glint_cvert glint_cross(const glint_cvert *in, float din, const glint_cve
 
 /* Sutherland-Hodgman against the near and guard-band planes. poly holds n
  * vertices in, the clipped polygon out; returns its vertex count. */
-inline int glint_clip(glint_cvert *poly, int n, float g)
+GLINT_INLINE int glint_clip(glint_cvert *poly, int n, float g)
 {
     glint_cvert tmp[GLINT_CLIP_MAX];
     for (int plane = 0; plane < 5 && n > 0; ++plane) {
@@ -87,8 +87,8 @@ inline int glint_clip(glint_cvert *poly, int n, float g)
     return n;
 }
 
-inline int glint_ceil_div(int a, int b) { return a >= 0 ? (a + b - 1) / b : -((-a) / b); }
-inline int glint_floor_div(int a, int b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
+GLINT_INLINE int glint_ceil_div(int a, int b) { return a >= 0 ? (a + b - 1) / b : -((-a) / b); }
+GLINT_INLINE int glint_floor_div(int a, int b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
 
 /* Fixed-point triangle with its interpolants, oriented with positive area. */
 typedef struct glint_stri {
@@ -99,7 +99,7 @@ typedef struct glint_stri {
 
 /* Snaps three clip-space vertices; false when the triangle covers no pixel
  * centre for certain (zero area, empty box). */
-inline bool glint_snap_tri(const glint_cvert *a, const glint_cvert *b, const glint_cvert *c,
+GLINT_INLINE bool glint_snap_tri(const glint_cvert *a, const glint_cvert *b, const glint_cvert *c,
                            float width, float height, glint_stri *t)
 {
     const glint_cvert *v[3] = {a, b, c};
@@ -136,7 +136,7 @@ inline bool glint_snap_tri(const glint_cvert *a, const glint_cvert *b, const gli
     return t->bx0 <= t->bx1 && t->by0 <= t->by1;
 }
 
-inline void glint_load_cvert(__global const float *vout, uint st, uint i, bool back,
+GLINT_INLINE void glint_load_cvert(__global const float *vout, uint st, uint i, bool back,
                              glint_cvert *v)
 {
     v->x = vout[GLINT_VOUT_CX * st + i];
@@ -157,25 +157,25 @@ inline void glint_load_cvert(__global const float *vout, uint st, uint i, bool b
 }
 
 /* outcode bits: outside x>w, x<-w, y>w, y<-w, z>w (near), z<0 (far) */
-inline uint glint_outcode(const glint_cvert *v)
+GLINT_INLINE uint glint_outcode(const glint_cvert *v)
 {
     return (v->x > v->w) | (v->x < -v->w) << 1 | (v->y > v->w) << 2 | (v->y < -v->w) << 3 |
            (v->z > v->w) << 4 | (v->z < 0.0f) << 5;
 }
 
-inline bool glint_needs_clip(const glint_cvert *v, float g)
+GLINT_INLINE bool glint_needs_clip(const glint_cvert *v, float g)
 {
     return !(v->z <= v->w) || !(fabs(v->x) <= g * v->w) || !(fabs(v->y) <= g * v->w);
 }
 
-inline bool glint_finite(const glint_cvert *v)
+GLINT_INLINE bool glint_finite(const glint_cvert *v)
 {
     return isfinite(v->x) && isfinite(v->y) && isfinite(v->z) && isfinite(v->w) &&
            isfinite(v->r) && isfinite(v->g) && isfinite(v->b);
 }
 
 /* Loads triangle t's clipped polygon; returns its vertex count (0: nothing). */
-inline int glint_load_clipped(__constant glint_gpu_view *view, __global const uint *idx,
+GLINT_INLINE int glint_load_clipped(__constant glint_gpu_view *view, __global const uint *idx,
                               __global const float *vout, uint t, bool back, glint_cvert *poly)
 {
     const uint st = view->vertex_stride;
@@ -272,7 +272,7 @@ __kernel void glint_chunks(__constant glint_gpu_view *view, __global const int *
 }
 
 /* Draws one snapped triangle into the pixel rectangle [x0,x1] x [y0,y1]. */
-inline void glint_draw(const glint_stri *t, int x0, int y0, int x1, int y1, uint width,
+GLINT_INLINE void glint_draw(const glint_stri *t, int x0, int y0, int x1, int y1, uint width,
                        uint plane, bool linear, __global float *color, __global float *depth)
 {
     x0 = max(x0, t->bx0), y0 = max(y0, t->by0);

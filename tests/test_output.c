@@ -44,8 +44,9 @@ static size_t make_sample(const float t[GLINT_LUT_SIZE], float *out, size_t cap)
 
 static void check_host(float gamma)
 {
-    float t[GLINT_LUT_SIZE];
-    glint__encode_thresholds(gamma, t);
+    glint_encode_lut lut;
+    assert_int_equal(glint__encode_lut_build(NULL, gamma, &lut), GLINT_OK);
+    const float *t = lut.t;
     size_t cap = (0x3f800000u / 61) + 4000;
     float *x = malloc(cap * sizeof *x);
     assert_non_null(x);
@@ -55,11 +56,12 @@ static void check_host(float gamma)
         uint8_t want = glint__encode_reference(gamma, x[i]);
         if (gamma == 0)
             assert_int_equal(want, ref_srgb8(x[i])); /* independent formula agrees */
-        if (glint__encode_lut(t, x[i]) != want && bad++ < 5)
+        if (glint__encode_lut_apply(&lut, x[i]) != want && bad++ < 5)
             print_error("gamma %g: x = %a: lut %d, float64 %d\n", gamma, x[i],
-                        glint__encode_lut(t, x[i]), want);
+                        glint__encode_lut_apply(&lut, x[i]), want);
     }
     free(x);
+    glint__encode_lut_free(NULL, &lut);
     assert_int_equal(bad, 0);
 }
 
@@ -69,13 +71,16 @@ static void test_gamma_lut_exact_host(void **state)
     check_host(2.2f);
     check_host(1.0f);
     check_host(1.8f);
+    check_host(0.2f);
+    check_host(10.0f);
 }
 
 /* The device kernel over the same sample, through a frame's colour planes. */
 static void check_device(glint_context *ctx, float gamma)
 {
-    float t[GLINT_LUT_SIZE];
-    glint__encode_thresholds(gamma, t);
+    glint_encode_lut lut;
+    assert_int_equal(glint__encode_lut_build(NULL, gamma, &lut), GLINT_OK);
+    const float *t = lut.t;
     const uint32_t W = 4096, H = 1024; /* 3 channels x 4M pixels */
     size_t plane = (size_t)W * H, cap = plane * 3;
     float *x = malloc(cap * sizeof *x);
@@ -86,9 +91,11 @@ static void check_device(glint_context *ctx, float gamma)
     glint_frame *f;
     glint_frame_desc fd = {W, H};
     assert_int_equal(glint_frame_create(ctx, &fd, &f), GLINT_OK);
+    assert_int_equal(glint__output_prepare(ctx, f, gamma), GLINT_OK);
     glint_gpu_view v = {0};
     v.width = W;
     v.height = H;
+    v.encode_shift = f->lut_shift;
     assert_int_equal(clEnqueueWriteBuffer(ctx->queue, f->d_view, CL_TRUE, 0, sizeof v, &v, 0,
                                           NULL, NULL), CL_SUCCESS);
     assert_int_equal(clEnqueueWriteBuffer(ctx->queue, f->d_color, CL_TRUE, 0, cap * 4, x, 0,
@@ -98,7 +105,7 @@ static void check_device(glint_context *ctx, float gamma)
     double ms;
     assert_int_equal(glint__program_get(ctx, &kf, &p, &ms), GLINT_OK);
     cl_event ev;
-    assert_int_equal(glint__output_stage(ctx, p, f, gamma, &ev), GLINT_OK);
+    assert_int_equal(glint__output_stage(ctx, p, f, &ev), GLINT_OK);
     clReleaseEvent(ev);
     uint8_t *rgb = malloc(cap);
     assert_non_null(rgb);
@@ -114,6 +121,7 @@ static void check_device(glint_context *ctx, float gamma)
         }
     free(rgb);
     free(x);
+    glint__encode_lut_free(NULL, &lut);
     glint_frame_destroy(f);
     assert_int_equal(bad, 0);
 }
@@ -123,13 +131,32 @@ static void test_gamma_device_exact(void **state) { check_device(*state, 2.2f); 
 
 static void test_thresholds_monotonic(void **state)
 {
-    float t[GLINT_LUT_SIZE];
-    glint__encode_thresholds(0, t);
-    for (int k = 2; k < GLINT_LUT_SIZE; ++k)
+    glint_encode_lut lut;
+    assert_int_equal(glint__encode_lut_build(NULL, 0, &lut), GLINT_OK);
+    const float *t = lut.t;
+    for (int k = 2; k <= GLINT_LUT_SIZE; ++k)
         assert_true(t[k] > t[k - 1]);
     assert_true(t[255] <= 1.0f);
+    assert_true(isinf(t[256]));
     /* the first step of sRGB: 12.92 x * 255 = 0.5 */
     assert_true(fabs(t[1] - 0.5 / 255 / 12.92) < 1e-9);
+    assert_int_equal(lut.shift, 16); /* 16K-entry index for sRGB */
+    glint__encode_lut_free(NULL, &lut);
+}
+
+static void test_gamma_range(void **state)
+{
+    const float gammas[] = {0.2f, 0.5f, 1.0f, 2.2f, 10.0f};
+    for (size_t i = 0; i < sizeof gammas / sizeof gammas[0]; ++i) {
+        glint_encode_lut lut;
+        assert_int_equal(glint__encode_lut_build(NULL, gammas[i], &lut), GLINT_OK);
+        for (int k = 2; k < GLINT_LUT_SIZE; ++k) /* each threshold in its own bucket */
+            assert_true(lut.t[k] > lut.t[k - 1]);
+        glint__encode_lut_free(NULL, &lut);
+    }
+    glint_encode_lut lut;
+    assert_int_equal(glint__encode_lut_build(NULL, 0.1f, &lut), GLINT_ERROR_INVALID_ARGUMENT);
+    assert_int_equal(glint__encode_lut_build(NULL, NAN, &lut), GLINT_ERROR_INVALID_ARGUMENT);
 }
 
 static int setup(void **state)
@@ -151,6 +178,7 @@ int main(int argc, char **argv)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_thresholds_monotonic),
+        cmocka_unit_test(test_gamma_range),
         cmocka_unit_test(test_srgb_lut_exact_host),
         cmocka_unit_test(test_gamma_lut_exact_host),
         cmocka_unit_test(test_srgb_device_exact),

@@ -50,6 +50,11 @@ else
 $(error SANITIZER must be address or undefined, not '$(SANITIZER)')
 endif
 
+# PoCL and LLVM keep process-lifetime allocations: suppressed by library name
+SAN_ENV := ASAN_OPTIONS=detect_leaks=1:abort_on_error=0 \
+           LSAN_OPTIONS=suppressions=$(CURDIR)/tests/lsan.supp:print_suppressions=0 \
+           UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+
 CPPFLAGS += -Iinclude -I$(BUILD_DIR)/gen -D_GNU_SOURCE
 CFLAGS ?=
 CFLAGS += -std=c11 $(OPT) $(WARN) -fPIC -fvisibility=hidden $(SAN) $(PKG_CFLAGS)
@@ -99,8 +104,9 @@ $(BUILD_DIR)/%.o: %.cpp
 $(STATIC): $(LIB_OBJ)
 	$(Q)rm -f $@ && ar rcs $@ $^
 
-$(SHARED): $(LIB_OBJ)
-	$(Q)$(CXX) -shared -Wl,-soname,$(SONAME) $(LDFLAGS) -o $@ $^ $(LDLIBS)
+$(SHARED): $(LIB_OBJ) host/glint.map
+	$(Q)$(CXX) -shared -Wl,-soname,$(SONAME) -Wl,--version-script=host/glint.map $(LDFLAGS) \
+	    -o $@ $(LIB_OBJ) $(LDLIBS)
 	$(Q)ln -sf libglint.so.$(VERSION) $(BUILD_DIR)/$(SONAME)
 	$(Q)ln -sf $(SONAME) $(BUILD_DIR)/libglint.so
 
@@ -119,7 +125,14 @@ tests: $(TEST_BIN)
 GLINT_SHARED ?= $(abspath ../shared)
 test: deps
 	$(Q)$(MAKE) --no-print-directory tests $(CLI)
-	$(Q)GLINT_SHARED=$(GLINT_SHARED) sh tests/run.sh $(BUILD_DIR) $(TEST_BIN)
+	$(Q)GLINT_SHARED=$(GLINT_SHARED) $(SAN_ENV) sh tests/run.sh $(CLI) $(TEST_BIN)
+
+# The tests under valgrind's memcheck (slow: PoCL's JIT runs under it too).
+VALGRIND := valgrind -q --error-exitcode=9 --leak-check=full --errors-for-leak-kinds=definite \
+            --show-leak-kinds=definite --suppressions=$(CURDIR)/tests/valgrind.supp
+valgrind: deps
+	$(Q)$(MAKE) --no-print-directory tests $(CLI)
+	$(Q)GLINT_SHARED=$(GLINT_SHARED) TEST_WRAPPER="$(VALGRIND)" sh tests/run.sh $(CLI) $(TEST_BIN)
 
 demo: deps
 	$(Q)$(MAKE) --no-print-directory $(CLI)
@@ -161,7 +174,7 @@ uninstall:
 clean:
 	rm -rf $(BUILD_DIR)
 
-.PHONY: all tests test demo deps install uninstall clean
+.PHONY: all tests test valgrind demo deps install uninstall clean
 .SECONDARY:
 
 -include $(shell find $(BUILD_DIR) -name '*.d' 2>/dev/null)

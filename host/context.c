@@ -191,3 +191,24 @@ const char *glint_context_driver_version(const glint_context *ctx)
 {
     return ctx ? ctx->driver_version : "";
 }
+
+glint_result glint__device_buffer(const glint_context *ctx, cl_mem_flags flags, size_t size,
+                                  const void *host, cl_mem *out, const char *what)
+{
+    *out = NULL;
+    size_t n = size ? size : 64; /* OpenCL buffers cannot be empty */
+    if (n > ctx->max_alloc)
+        return glint__fail(ctx, GLINT_ERROR_TOO_LARGE,
+                           "%s needs %zu bytes in one device buffer; the device allows %llu", what,
+                           n, (unsigned long long)ctx->max_alloc);
+    if (size && host)
+        flags |= CL_MEM_COPY_HOST_PTR;
+    cl_int err = CL_SUCCESS;
+    cl_mem m = clCreateBuffer(ctx->cl, flags, n, size ? (void *)host : NULL, &err);
+    if (err != CL_SUCCESS || !m)
+        return glint__fail(ctx, err ? err : CL_MEM_OBJECT_ALLOCATION_FAILURE,
+                           "cannot allocate %zu bytes of device memory for %s: %s", n, what,
+                           glint_result_string(err));
+    *out = m;
+    return GLINT_OK;
+}

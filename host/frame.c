@@ -16,18 +16,7 @@ static void release_mem(cl_mem *m)
 
 static glint_result device_buffer(glint_context *ctx, size_t size, cl_mem *out, const char *what)
 {
-    cl_int err = CL_SUCCESS;
-    if (size > ctx->max_alloc)
-        return glint__fail(ctx, GLINT_ERROR_TOO_LARGE,
-                           "%s needs %zu bytes in one device buffer; the device allows %llu", what,
-                           size, (unsigned long long)ctx->max_alloc);
-    *out = clCreateBuffer(ctx->cl, CL_MEM_READ_WRITE, size, NULL, &err);
-    if (err != CL_SUCCESS) {
-        *out = NULL;
-        return glint__fail(ctx, err, "cannot allocate %zu bytes of device memory for %s: %s",
-                           size, what, glint_result_string(err));
-    }
-    return GLINT_OK;
+    return glint__device_buffer(ctx, CL_MEM_READ_WRITE, size, NULL, out, what);
 }
 
 glint_result glint_frame_create(glint_context *ctx, const glint_frame_desc *desc, glint_frame **out)

@@ -21,6 +21,7 @@
 #define CL_TARGET_OPENCL_VERSION 120
 #include <CL/cl.h>
 #include <stdarg.h>
+#include <stdio.h>
 #include <stdbool.h>
 
 #include "glint.h"
@@ -105,6 +106,11 @@ struct glint_context {
     glint_program programs[GLINT_MAX_PROGRAMS];
     uint32_t num_programs;
 };
+
+/* A device buffer of size bytes (initialized from host when not NULL);
+ * failures name what it was for and how many bytes it needed. */
+glint_result glint__device_buffer(const glint_context *ctx, cl_mem_flags flags, size_t size,
+                                  const void *host, cl_mem *out, const char *what);
 
 /* ------------------------------------------------------------ program */
 
@@ -269,6 +275,17 @@ void glint__encode_lut_free(const glint_context *ctx, glint_encode_lut *lut);
 uint8_t glint__encode_lut_apply(const glint_encode_lut *lut, float x);
 /* float64 reference: round_half_up(255 * encode64(clamp(x, 0, 1))); NaN -> 0. */
 uint8_t glint__encode_reference(float gamma, double x);
+
+/* ------------------------------------------------------------ image files (image_ppm.c)
+ * Shared by the writers: argument check (format names the file type in
+ * messages), fopen with the errno text, and a close that checks fclose and
+ * removes a partial regular file after any failure (r != GLINT_OK). */
+glint_result glint__image_args(const glint_context *ctx, const char *format, const char *path,
+                               uint32_t width, uint32_t height, const void *pixels);
+glint_result glint__image_open(const glint_context *ctx, const char *format, const char *path,
+                               FILE **out);
+glint_result glint__image_close(const glint_context *ctx, const char *format, const char *path,
+                                FILE *f, glint_result r);
 
 /* ------------------------------------------------------------ math helpers (camera.c) */
 void glint__mat4_mul(const double a[16], const double b[16], double out[16]);

@@ -117,13 +117,11 @@ glint_result glint__output_prepare(glint_context *ctx, glint_frame *f, float gam
         return GLINT_OK;
     glint_result r = GLINT_OK;
     glint_encode_lut lut = {0};
-    cl_int err = CL_SUCCESS;
     GLINT_CHECK(r, glint__encode_lut_build(ctx, gamma, &lut));
     if (f->d_lut_index)
         clReleaseMemObject(f->d_lut_index);
-    f->d_lut_index = clCreateBuffer(ctx->cl, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, lut.count,
-                                    lut.index, &err);
-    GLINT_CL(ctx, r, err, "clCreateBuffer (encode index)");
+    GLINT_CHECK(r, glint__device_buffer(ctx, CL_MEM_READ_ONLY, lut.count, lut.index,
+                                        &f->d_lut_index, "the encode index"));
     GLINT_CL(ctx, r,
              clEnqueueWriteBuffer(ctx->queue, f->d_lut, CL_TRUE, 0, sizeof lut.t, lut.t, 0, NULL,
                                   NULL),

@@ -8,27 +8,6 @@
 /* SoA stride: a multiple of 16 elements, so every field starts aligned */
 static uint32_t soa_stride(uint32_t n) { return n ? (n + 15u) & ~15u : 16u; }
 
-/* Creates a buffer initialized from host memory; size 0 gets a small one
- * (OpenCL buffers cannot be empty). */
-static glint_result make_buffer(glint_context *ctx, size_t size, const void *data, cl_mem *out,
-                                const char *what)
-{
-    cl_int err = CL_SUCCESS;
-    size_t n = size ? size : 64;
-    if (n > ctx->max_alloc)
-        return glint__fail(ctx, GLINT_ERROR_TOO_LARGE,
-                           "%s needs a %zu-byte device buffer; the device allows %llu", what, n,
-                           (unsigned long long)ctx->max_alloc);
-    *out = clCreateBuffer(ctx->cl, CL_MEM_READ_ONLY | (size ? CL_MEM_COPY_HOST_PTR : 0), n,
-                          size ? (void *)data : NULL, &err);
-    if (err != CL_SUCCESS) {
-        *out = NULL;
-        return glint__fail(ctx, err, "cannot allocate %zu bytes of device memory for %s: %s", n,
-                           what, glint_result_string(err));
-    }
-    return GLINT_OK;
-}
-
 glint_result glint__scene_upload(glint_scene *s, double *upload_ms)
 {
     *upload_ms = 0;
@@ -59,13 +38,17 @@ glint_result glint__scene_upload(glint_scene *s, double *upload_ms)
         mats[i].fresnel = m->fresnel != 0;
         mats[i].double_sided = m->double_sided != 0;
     }
-    GLINT_CHECK(r, make_buffer(ctx, s->nv ? vin_bytes : 0, vin, &s->d_vin, "vertex data"));
-    GLINT_CHECK(r, make_buffer(ctx, (size_t)s->nv * 4, s->mat, &s->d_vmat, "vertex materials"));
-    GLINT_CHECK(r, make_buffer(ctx, (size_t)s->nt * 12, s->idx, &s->d_idx, "triangle indices"));
-    GLINT_CHECK(r, make_buffer(ctx, (size_t)(s->nm ? s->nm : 1) * sizeof *mats, mats, &s->d_mat,
-                               "materials"));
-    GLINT_CHECK(r, make_buffer(ctx, (size_t)s->nl * sizeof(glint_gpu_light), s->lights,
-                               &s->d_lights, "lights"));
+    const cl_mem_flags ro = CL_MEM_READ_ONLY;
+    GLINT_CHECK(r, glint__device_buffer(ctx, ro, s->nv ? vin_bytes : 0, vin, &s->d_vin,
+                                        "vertex data"));
+    GLINT_CHECK(r, glint__device_buffer(ctx, ro, (size_t)s->nv * 4, s->mat, &s->d_vmat,
+                                        "vertex materials"));
+    GLINT_CHECK(r, glint__device_buffer(ctx, ro, (size_t)s->nt * 12, s->idx, &s->d_idx,
+                                        "triangle indices"));
+    GLINT_CHECK(r, glint__device_buffer(ctx, ro, (size_t)(s->nm ? s->nm : 1) * sizeof *mats, mats,
+                                        &s->d_mat, "materials"));
+    GLINT_CHECK(r, glint__device_buffer(ctx, ro, (size_t)s->nl * sizeof(glint_gpu_light),
+                                        s->lights, &s->d_lights, "lights"));
     s->d_vstride = st;
     s->uploaded_generation = s->generation;
     *upload_ms = glint__now_ms() - t0;

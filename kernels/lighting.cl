@@ -17,6 +17,14 @@
  * (about 1e-7 relative, before the conditioning |y ln x| that any float pow
  * shares). Pure arithmetic and bit moves, so PoCL vectorizes it; its
  * built-in pow is a scalar library call (4x the vertex stage's time). */
+/* clamp to [0, 1] by compares (PoCL's clamp/fmin/fmax builtins stop its
+ * vectorizer); NaN gives 0 */
+GLINT_INLINE float glint_sat(float x)
+{
+    x = x > 0.0f ? x : 0.0f;
+    return x < 1.0f ? x : 1.0f;
+}
+
 GLINT_INLINE float glint_pow(float x, float y)
 {
     int e = ((as_int(x) >> 23) & 0xff) - 126;
@@ -40,7 +48,8 @@ GLINT_INLINE float glint_pow(float x, float y)
     const float t = y * ln; /* exp(t) */
     if (t < -87.0f)
         return 0.0f;
-    const float n = rint(fmin(t, 88.0f) * 1.44269504089f);
+    const float tc = t < 88.0f ? t : 88.0f, nf = tc * 1.44269504089f;
+    const float n = (float)(int)(nf + (nf >= 0.0f ? 0.5f : -0.5f)); /* round, as casts */
     const float r = (t - n * 0.693359375f) + n * 2.12194440e-4f;
     float q = 1.9875691500e-4f;
     q = q * r + 1.3981999507e-3f;
@@ -73,23 +82,26 @@ GLINT_INLINE void glint_shade(float px, float py, float pz, float nx, float ny, 
             lx = dx * inv;
             ly = dy * inv;
             lz = dz * inv;
-            f = 1.0f / fmax(d2, 1e-4f);
+            f = 1.0f / (d2 > 1e-4f ? d2 : 1e-4f);
 #if GLINT_HAS_RANGE
             if (l->att == GLINT_A_RANGE) {
-                float r = d2 * l->inv_range2, w = clamp(1.0f - r * r, 0.0f, 1.0f);
+                float r = d2 * l->inv_range2, w = glint_sat(1.0f - r * r);
                 f *= w * w;
             }
 #endif
 #if GLINT_HAS_EMPIRICAL
             if (l->att == GLINT_A_EMPIRICAL)
-                f = fmin(1.0f, 1.0f / (l->a[0] + l->a[1] * dist + l->a[2] * d2));
+            {
+                const float e = 1.0f / (l->a[0] + l->a[1] * dist + l->a[2] * d2);
+                f = e < 1.0f ? e : 1.0f;
+            }
 #endif
 #if GLINT_HAS_SPOT
             float cd = -(l->axis[0] * lx + l->axis[1] * ly + l->axis[2] * lz);
             if (l->type == GLINT_L_SPOT_WARN)
                 f *= (cd >= l->cos_outer && cd > 0.0f) ? glint_pow(cd, l->warn_p) : 0.0f;
             else if (l->type == GLINT_L_SPOT_SMOOTH) {
-                float t = clamp((cd - l->cos_outer) * l->spot_scale, 0.0f, 1.0f);
+                float t = glint_sat((cd - l->cos_outer) * l->spot_scale);
                 f *= t * t;
             }
 #endif

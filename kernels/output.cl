@@ -7,14 +7,14 @@
 GLINT_INLINE uint glint_encode8(__global const float *t, __global const uchar *index, uint shift,
                                 float c)
 {
-    const float x = fmin(fmax(c, 0.0f), 1.0f); /* fmax(NaN, 0) = 0 */
+    const float x = glint_sat(c);
     const uint k = index[as_uint(x) >> shift];
     return k + (x >= t[k + 1] ? 1u : 0u);
 }
 
-__kernel void glint_encode(__constant glint_gpu_view *view, __global const float *color,
-                           __global const float *t, __global const uchar *index,
-                           __global uchar *rgb8)
+__kernel void glint_encode(__constant glint_gpu_view *view, __global const float *restrict color,
+                           __global const float *restrict t, __global const uchar *restrict index,
+                           __global uchar *restrict rgb8)
 {
     const uint p = get_global_id(0);
     const uint plane = view->width * view->height, shift = view->encode_shift;

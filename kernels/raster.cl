@@ -184,8 +184,8 @@ GLINT_INLINE int glint_load_clipped(__constant glint_gpu_view *view, __global co
     return glint_clip(poly, 3, view->guard);
 }
 
-__kernel void glint_setup(__constant glint_gpu_view *view, __global const uint *idx,
-                          __global const float *vout, __global int *tri)
+__kernel void glint_setup(__constant glint_gpu_view *view, __global const uint *restrict idx,
+                          __global const float *restrict vout, __global int *restrict tri)
 {
     const uint t = get_global_id(0);
     if (t >= view->num_triangles)
@@ -247,8 +247,8 @@ __kernel void glint_setup(__constant glint_gpu_view *view, __global const uint *
     tri[GLINT_T_FLAGS * ts + t] = (int)flags;
 }
 
-__kernel void glint_chunks(__constant glint_gpu_view *view, __global const int *tri,
-                           __global int *chunks)
+__kernel void glint_chunks(__constant glint_gpu_view *view, __global const int *restrict tri,
+                           __global int *restrict chunks)
 {
     const uint c = get_global_id(0);
     if (c >= view->num_chunks)
@@ -273,7 +273,7 @@ __kernel void glint_chunks(__constant glint_gpu_view *view, __global const int *
 
 /* Draws one snapped triangle into the pixel rectangle [x0,x1] x [y0,y1]. */
 GLINT_INLINE void glint_draw(const glint_stri *t, int x0, int y0, int x1, int y1, uint width,
-                       uint plane, bool linear, __global float *color, __global float *depth)
+                       uint plane, bool linear, __global float *restrict color, __global float *restrict depth)
 {
     x0 = max(x0, t->bx0), y0 = max(y0, t->by0);
     x1 = min(x1, t->bx1), y1 = min(y1, t->by1);
@@ -328,10 +328,10 @@ GLINT_INLINE void glint_draw(const glint_stri *t, int x0, int y0, int x1, int y1
     }
 }
 
-__kernel void glint_raster(__constant glint_gpu_view *view, __global const uint *idx,
-                           __global const float *vout, __global const int *tri,
-                           __global const int *chunks, __global float *color,
-                           __global float *depth)
+__kernel void glint_raster(__constant glint_gpu_view *view, __global const uint *restrict idx,
+                           __global const float *restrict vout, __global const int *restrict tri,
+                           __global const int *restrict chunks, __global float *restrict color,
+                           __global float *restrict depth)
 {
     const uint tile = get_global_id(0);
     const uint tx_n = view->tiles_x;

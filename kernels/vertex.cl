@@ -2,10 +2,10 @@
  * the vertex intensity for all lights (front side, and for two-sided
  * materials the back side with the flipped normal). */
 
-__kernel void glint_vertex(__constant glint_gpu_view *view, __global const float *vin,
-                           __global const uint *vmat,
-                           __global const glint_gpu_material *materials,
-                           __global const glint_gpu_light *lights, __global float *vout)
+__kernel void glint_vertex(__constant glint_gpu_view *view, __global const float *restrict vin,
+                           __global const uint *restrict vmat,
+                           __global const glint_gpu_material *restrict materials,
+                           __global const glint_gpu_light *restrict lights, __global float *restrict vout)
 {
     const uint i = get_global_id(0);
     const uint n = view->num_vertices, st = view->vertex_stride;

@@ -1,0 +1,326 @@
+/* image_exr.c: OpenEXR writer and reader of linear float RGB, through the C
+ * API of OpenEXR 3.1 (OpenEXRCore). Scanline files only; the reader takes
+ * the first part of a multi-part file and the channels named R, G, B. */
+#include <errno.h>
+#include <openexr.h>
+#include <stdio.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "internal.h"
+
+
+/* ------------------------------------------------------------ errors
+ * OpenEXRCore gives the details of an error only to the context's error
+ * handler, on the thread that made the failing call. The handler has no
+ * user pointer, and exr_get_user_data would take the context's mutex, which
+ * the library may hold while it reports (a deadlock in write mode). So the
+ * handler keeps the first message of the current call in a thread-local
+ * buffer, cleared when each call starts (make_initializer). */
+static _Thread_local char exr_error_text[256];
+
+static void on_exr_error(exr_const_context_t exr, exr_result_t code, const char *message)
+{
+    (void)exr;
+    if (exr_error_text[0] == '\0')
+        snprintf(exr_error_text, sizeof exr_error_text, "%s",
+                 message ? message : exr_get_default_error_message(code));
+}
+
+/* The glint error for a failed OpenEXR call that returned rv. */
+static glint_result fail_exr(const glint_context *ctx, const char *doing, const char *path,
+                             exr_result_t rv)
+{
+    return glint__fail(ctx, GLINT_ERROR_IO, "cannot %s EXR file '%s': %s", doing, path,
+                       exr_error_text[0] ? exr_error_text : exr_get_default_error_message(rv));
+}
+
+static exr_context_initializer_t make_initializer(void)
+{
+    exr_context_initializer_t init = EXR_DEFAULT_CONTEXT_INITIALIZER;
+    init.error_handler_fn = on_exr_error;
+    exr_error_text[0] = '\0';
+    return init;
+}
+
+/* Interleaved position of the channel: R, G, B -> 0, 1, 2; others -1. */
+static int rgb_component(const char *name)
+{
+    if (name && name[0] && !name[1]) {
+        const char *p = strchr("RGB", name[0]);
+        if (p)
+            return (int)(p - "RGB");
+    }
+    return -1;
+}
+
+/* ------------------------------------------------------------ writing */
+
+/* Our own stream instead of the library's file I/O: the library unlinks the
+ * path when a write fails, whatever it names (a device, a symbolic link);
+ * with this one the three writers share one open/close/cleanup policy
+ * (glint__image_close). pwrite, not fwrite: the library gives an offset per
+ * write (the chunk table goes last, at an offset before the chunks) and may
+ * write from several threads; nothing goes through the FILE buffer. */
+static int64_t stream_write(exr_const_context_t exr, void *user, const void *buffer, uint64_t size,
+                            uint64_t offset, exr_stream_error_func_ptr_t error_cb)
+{
+    int fd = fileno((FILE *)user);
+    const uint8_t *p = buffer;
+    uint64_t done = 0;
+    while (done < size) {
+        ssize_t n = pwrite(fd, p + done, (size_t)(size - done), (off_t)(offset + done));
+        if (n < 0 && errno == EINTR)
+            continue;
+        if (n <= 0) {
+            error_cb(exr, EXR_ERR_WRITE_IO, "short write (%s)",
+                     n < 0 ? strerror(errno) : "no progress");
+            return -1;
+        }
+        done += (uint64_t)n;
+    }
+    return (int64_t)done;
+}
+
+/* Defines the part and writes every scanline chunk; exr_finish (by the
+ * caller) writes the chunk table. */
+static exr_result_t encode_rgb(exr_context_t exr, uint32_t width, uint32_t height,
+                               const float *rgb, exr_pixel_type_t type)
+{
+    int part;
+    exr_result_t rv = exr_add_part(exr, NULL, EXR_STORAGE_SCANLINE, &part);
+    if (rv == EXR_ERR_SUCCESS)
+        rv = exr_initialize_required_attr_simple(exr, part, (int32_t)width, (int32_t)height,
+                                                 EXR_COMPRESSION_ZIP);
+    /* Added in the order EXR stores them (alphabetical). */
+    for (const char *c = "BGR"; rv == EXR_ERR_SUCCESS && *c; c++) {
+        char name[2] = {*c, '\0'};
+        rv = exr_add_channel(exr, part, name, type, EXR_PERCEPTUALLY_LOGARITHMIC, 1, 1);
+    }
+    if (rv == EXR_ERR_SUCCESS)
+        rv = exr_write_header(exr);
+    int32_t lines = 0;
+    if (rv == EXR_ERR_SUCCESS)
+        rv = exr_get_scanlines_per_chunk(exr, part, &lines);
+
+    exr_encode_pipeline_t enc = EXR_ENCODE_PIPELINE_INITIALIZER;
+    bool started = false;
+    const int32_t pixel_stride = 3 * sizeof(float);
+    for (int64_t y = 0; rv == EXR_ERR_SUCCESS && y < height; y += lines) {
+        exr_chunk_info_t chunk;
+        rv = exr_write_scanline_chunk_info(exr, part, (int)y, &chunk);
+        if (rv != EXR_ERR_SUCCESS)
+            break;
+        rv = started ? exr_encoding_update(exr, part, &chunk, &enc)
+                     : exr_encoding_initialize(exr, part, &chunk, &enc);
+        if (rv != EXR_ERR_SUCCESS)
+            break;
+        /* The library converts our floats to the file's type (half: round
+         * to nearest even, overflow to infinity) while it packs. */
+        for (int c = 0; c < enc.channel_count; c++) {
+            exr_coding_channel_info_t *ch = &enc.channels[c];
+            int k = rgb_component(ch->channel_name);
+            ch->user_data_type = EXR_PIXEL_FLOAT;
+            ch->user_bytes_per_element = sizeof(float);
+            ch->user_pixel_stride = pixel_stride;
+            ch->user_line_stride = (int32_t)width * pixel_stride;
+            ch->encode_from_ptr = (const uint8_t *)(rgb + (size_t)y * width * 3 + k);
+        }
+        if (!started) {
+            started = true;
+            rv = exr_encoding_choose_default_routines(exr, part, &enc);
+            if (rv != EXR_ERR_SUCCESS)
+                break;
+        }
+        rv = exr_encoding_run(exr, part, &enc);
+    }
+    if (started) {
+        exr_result_t drv = exr_encoding_destroy(exr, &enc);
+        if (rv == EXR_ERR_SUCCESS)
+            rv = drv;
+    }
+    return rv;
+}
+
+glint_result glint_write_exr(glint_context *ctx, const char *path, uint32_t width,
+                             uint32_t height, const float *rgb, glint_exr_type type)
+{
+    GLINT_TRY(glint__image_args(ctx, "EXR", path, width, height, rgb));
+    if (type != GLINT_EXR_HALF && type != GLINT_EXR_FLOAT)
+        return glint__fail(ctx, GLINT_ERROR_INVALID_ARGUMENT, "EXR writer: unknown pixel type %d",
+                           (int)type);
+    /* The format's sizes are int32, and so are the library's line strides. */
+    if (width > INT32_MAX / (3 * sizeof(float)) || height > INT32_MAX)
+        return glint__fail(ctx, GLINT_ERROR_TOO_LARGE,
+                           "EXR writer: image size %ux%u exceeds the library's limit", width,
+                           height);
+    FILE *f;
+    GLINT_TRY(glint__image_open(ctx, "EXR", path, &f));
+
+    exr_context_initializer_t init = make_initializer();
+    init.user_data = f;
+    init.write_fn = stream_write;
+    exr_context_t exr = NULL;
+    exr_result_t rv = exr_start_write(&exr, path, EXR_WRITE_FILE_DIRECTLY, &init);
+    if (rv == EXR_ERR_SUCCESS)
+        rv = encode_rgb(exr, width, height, rgb,
+                        type == GLINT_EXR_HALF ? EXR_PIXEL_HALF : EXR_PIXEL_FLOAT);
+    /* Always finish: it frees the context, and on success writes the chunk table. */
+    exr_result_t frv = exr_finish(&exr);
+    if (rv == EXR_ERR_SUCCESS)
+        rv = frv;
+
+    glint_result r = rv == EXR_ERR_SUCCESS ? GLINT_OK : fail_exr(ctx, "write", path, rv);
+    return glint__image_close(ctx, "EXR", path, f, r);
+}
+
+/* ------------------------------------------------------------ reading */
+
+/* Checks that part 0 is a scanline image with R, G, B channels glint can
+ * read; gets its data window and the size of that window. */
+static glint_result check_input(const glint_context *ctx, exr_const_context_t exr,
+                                const char *path, exr_attr_box2i_t *window, uint32_t *width,
+                                uint32_t *height)
+{
+    exr_storage_t storage;
+    exr_result_t rv = exr_get_storage(exr, 0, &storage);
+    if (rv != EXR_ERR_SUCCESS)
+        return fail_exr(ctx, "read", path, rv);
+    if (storage != EXR_STORAGE_SCANLINE)
+        return glint__fail(ctx, GLINT_ERROR_UNSUPPORTED,
+                           "EXR file '%s': only scanline images are supported, not %s", path,
+                           storage == EXR_STORAGE_TILED ? "tiled" : "deep");
+
+    const exr_attr_chlist_t *channels;
+    rv = exr_get_channels(exr, 0, &channels);
+    if (rv == EXR_ERR_SUCCESS)
+        rv = exr_get_data_window(exr, 0, window);
+    if (rv != EXR_ERR_SUCCESS)
+        return fail_exr(ctx, "read", path, rv);
+
+    bool found[3] = {false, false, false};
+    for (int i = 0; i < channels->num_channels; i++) {
+        const exr_attr_chlist_entry_t *e = &channels->entries[i];
+        int k = rgb_component(e->name.str);
+        if (k < 0)
+            continue; /* other channels (A, Z, ...) are skipped */
+        if (e->pixel_type != EXR_PIXEL_HALF && e->pixel_type != EXR_PIXEL_FLOAT)
+            return glint__fail(ctx, GLINT_ERROR_UNSUPPORTED,
+                               "EXR file '%s': channel %s is not half or float", path,
+                               e->name.str);
+        if (e->x_sampling != 1 || e->y_sampling != 1)
+            return glint__fail(ctx, GLINT_ERROR_UNSUPPORTED,
+                               "EXR file '%s': channel %s is subsampled", path, e->name.str);
+        found[k] = true;
+    }
+    if (!found[0] || !found[1] || !found[2])
+        return glint__fail(ctx, GLINT_ERROR_UNSUPPORTED,
+                           "EXR file '%s': R, G and B channels are required", path);
+
+    /* In 64 bits: no window, however corrupt, overflows. */
+    int64_t w = (int64_t)window->max.x - window->min.x + 1;
+    int64_t h = (int64_t)window->max.y - window->min.y + 1;
+    if (w <= 0 || h <= 0)
+        return glint__fail(ctx, GLINT_ERROR_UNSUPPORTED, "EXR file '%s': empty data window",
+                           path);
+    if (w > INT32_MAX / (int64_t)(3 * sizeof(float)) || h > UINT32_MAX ||
+        (uint64_t)w * (uint64_t)h > SIZE_MAX / (3 * sizeof(float)))
+        return glint__fail(ctx, GLINT_ERROR_TOO_LARGE,
+                           "EXR file '%s': image of %lldx%lld is too large", path, (long long)w,
+                           (long long)h);
+    *width = (uint32_t)w;
+    *height = (uint32_t)h;
+    return GLINT_OK;
+}
+
+/* Decodes every scanline chunk of part 0 into out (interleaved float RGB). */
+static exr_result_t decode_rgb(exr_const_context_t exr, const exr_attr_box2i_t *window, float *out)
+{
+    const int32_t width = window->max.x - window->min.x + 1;
+    const int32_t pixel_stride = 3 * sizeof(float);
+    int32_t lines = 0;
+    exr_result_t rv = exr_get_scanlines_per_chunk(exr, 0, &lines);
+
+    exr_decode_pipeline_t dec = EXR_DECODE_PIPELINE_INITIALIZER;
+    bool started = false;
+    /* Chunks start at min.y and every `lines` rows after it. */
+    for (int64_t y = window->min.y; rv == EXR_ERR_SUCCESS && y <= window->max.y; y += lines) {
+        exr_chunk_info_t chunk;
+        rv = exr_read_scanline_chunk_info(exr, 0, (int)y, &chunk);
+        if (rv != EXR_ERR_SUCCESS)
+            break;
+        rv = started ? exr_decoding_update(exr, 0, &chunk, &dec)
+                     : exr_decoding_initialize(exr, 0, &chunk, &dec);
+        if (rv != EXR_ERR_SUCCESS)
+            break;
+        float *row = out + (size_t)(chunk.start_y - window->min.y) * (size_t)width * 3;
+        for (int c = 0; c < dec.channel_count; c++) {
+            exr_coding_channel_info_t *ch = &dec.channels[c];
+            int k = rgb_component(ch->channel_name);
+            /* A NULL pointer makes the library skip the channel. */
+            ch->decode_to_ptr = k < 0 ? NULL : (uint8_t *)(row + k);
+            ch->user_data_type = EXR_PIXEL_FLOAT;
+            ch->user_bytes_per_element = sizeof(float);
+            ch->user_pixel_stride = pixel_stride;
+            ch->user_line_stride = width * pixel_stride;
+        }
+        if (!started) {
+            started = true;
+            rv = exr_decoding_choose_default_routines(exr, 0, &dec);
+            if (rv != EXR_ERR_SUCCESS)
+                break;
+        }
+        rv = exr_decoding_run(exr, 0, &dec);
+    }
+    if (started) {
+        exr_result_t drv = exr_decoding_destroy(exr, &dec);
+        if (rv == EXR_ERR_SUCCESS)
+            rv = drv;
+    }
+    return rv;
+}
+
+glint_result glint_read_exr(glint_context *ctx, const char *path, uint32_t *width,
+                            uint32_t *height, float **rgb)
+{
+    if (!path || !path[0] || !width || !height || !rgb)
+        return glint__fail(ctx, GLINT_ERROR_INVALID_ARGUMENT,
+                           "EXR reader: path and output pointers must not be NULL");
+    *rgb = NULL;
+    *width = *height = 0;
+
+    exr_context_initializer_t init = make_initializer();
+    exr_context_t exr = NULL;
+    exr_result_t rv = exr_start_read(&exr, path, &init);
+    if (rv != EXR_ERR_SUCCESS) {
+        exr_finish(&exr); /* start_read has freed it already; NULL is accepted */
+        return fail_exr(ctx, "read", path, rv);
+    }
+
+    exr_attr_box2i_t window;
+    uint32_t w = 0, h = 0;
+    float *out = NULL;
+    glint_result r;
+    GLINT_CHECK(r, check_input(ctx, exr, path, &window, &w, &h));
+    size_t bytes = (size_t)w * h * 3 * sizeof(float);
+    out = glint__alloc(ctx, bytes);
+    if (!out) {
+        r = glint__fail(ctx, GLINT_ERROR_OUT_OF_MEMORY,
+                        "EXR file '%s': out of host memory (%zu bytes)", path, bytes);
+        goto cleanup;
+    }
+    rv = decode_rgb(exr, &window, out);
+    if (rv != EXR_ERR_SUCCESS) {
+        r = fail_exr(ctx, "read", path, rv);
+        goto cleanup;
+    }
+    *rgb = out;
+    *width = w;
+    *height = h;
+    out = NULL;
+
+cleanup:
+    glint__free(ctx, out);
+    exr_finish(&exr);
+    return r;
+}

@@ -1,0 +1,245 @@
+#!/bin/sh
+# test_cli.sh: end-to-end tests of the glint command-line tool.
+# usage: test_cli.sh GLINT_BINARY SCENES_DIR
+# Prints one line per check and "N passed, M failed" last; exits non-zero on
+# any failure. GLINT_TEST_VALGRIND=1 adds leak checks under valgrind (slow).
+glint=$1
+scenes=$2
+if [ -z "$glint" ] || [ -z "$scenes" ]; then
+  echo "usage: $0 GLINT_BINARY SCENES_DIR" >&2
+  exit 2
+fi
+case $glint in /*) ;; *) glint=$(pwd)/$glint ;; esac
+header=$(dirname "$0")/../include/glint.h
+
+tmp=$(mktemp -d "${TMPDIR:-/tmp}/glint_cli.XXXXXX") || exit 1
+trap 'rm -rf "$tmp"' EXIT
+trap 'rm -rf "$tmp"; exit 1' HUP INT TERM
+
+pass=0
+fail=0
+quad=$scenes/quad.gltf
+
+ok() { pass=$((pass + 1)); echo "ok:   $1"; }
+bad() {
+  fail=$((fail + 1)); echo "FAIL: $1"
+  if [ -s "$tmp/err" ]; then sed 's/^/      stderr: /' "$tmp/err" | head -n 8; fi
+}
+
+# run EXPECTED_RC NAME ARGS...: runs glint, stdout to $tmp/out, stderr to $tmp/err.
+run() {
+  want=$1; name=$2; shift 2
+  "$glint" "$@" >"$tmp/out" 2>"$tmp/err"
+  got=$?
+  if [ "$got" -eq "$want" ]; then ok "$name"; return 0; fi
+  bad "$name (exit $got, want $want)"
+  return 1
+}
+
+# expect_stderr NAME PATTERN: the last run's stderr matches PATTERN (grep -E).
+expect_stderr() {
+  if grep -Eq "$2" "$tmp/err"; then ok "$1"; else bad "$1 (stderr lacks /$2/)"; fi
+}
+
+# magic NAME FILE HEX: FILE exists and starts with the bytes HEX.
+magic() {
+  n=$((${#3} / 2))
+  if [ ! -s "$2" ]; then bad "$1 ($2 missing or empty)"; return; fi
+  got=$(od -An -tx1 -N"$n" "$2" | tr -d ' \n')
+  if [ "$got" = "$3" ]; then ok "$1"; else bad "$1 (starts with $got, want $3)"; fi
+}
+
+have_python=0
+if command -v python3 >/dev/null 2>&1; then have_python=1; fi
+
+# json_check NAME PYTHON_ASSERTS: the last run's stdout is one line of JSON
+# (bound to d) for which the Python statements hold.
+json_check() {
+  if [ "$have_python" -eq 0 ]; then echo "skip: $1 (no python3)"; return; fi
+  lines=$(wc -l <"$tmp/out" | tr -d ' ')
+  if [ "$lines" != 1 ]; then bad "$1 ($lines lines on stdout, want 1)"; return; fi
+  if python3 -c '
+import json, math, sys
+d = json.loads(sys.stdin.read())
+def num(x): return isinstance(x, (int, float)) and not isinstance(x, bool) and math.isfinite(x)
+def has(*keys):
+    missing = [k for k in keys if k not in d]
+    assert not missing, "missing keys: %s" % missing
+'"$2" <"$tmp/out" 2>"$tmp/err"; then
+    ok "$1"
+  else
+    bad "$1"
+  fi
+}
+
+# ---------------------------------------------------------------- no scene needed
+run 0 "--help exits 0" --help
+if grep -q "usage" "$tmp/out"; then ok "--help prints usage on stdout"; else bad "--help prints usage on stdout"; fi
+run 0 "-h exits 0" -h
+run 0 "render --help exits 0" render --help
+if grep -q "usage: glint render" "$tmp/out"; then ok "render --help text"; else bad "render --help text"; fi
+run 0 "info --help exits 0" info --help
+run 0 "devices --help exits 0" devices --help
+run 2 "no arguments -> usage error"
+
+run 0 "--version exits 0" --version
+if grep -Eq '^glint [0-9]+\.[0-9]+\.[0-9]+$' "$tmp/out"; then ok "--version prints glint X.Y.Z"
+else bad "--version prints glint X.Y.Z (got: $(cat "$tmp/out"))"; fi
+if [ -f "$header" ]; then
+  v=""
+  for part in MAJOR MINOR PATCH; do
+    n=$(sed -n "s/^#define GLINT_VERSION_$part \\([0-9]*\\).*/\\1/p" "$header")
+    v=${v:+$v.}$n
+  done
+  if [ "$(cat "$tmp/out")" = "glint $v" ]; then ok "--version matches the header ($v)"
+  else bad "--version matches the header ($v)"; fi
+fi
+
+run 2 "unknown option -> 2" --no-such-option
+expect_stderr "unknown option is named" "no-such-option"
+run 2 "unknown command -> 2" frobnicate
+run 2 "render: unknown option -> 2" render "$quad" -o "$tmp/u.png" --bogus
+run 2 "render: option missing its argument -> 2" render "$quad" -o "$tmp/u.png" --width
+run 2 "render: flag given an argument -> 2" render "$quad" -o "$tmp/u.png" --json=1
+
+for w in 0 -1 16385 abc 64x "" 1e3 " 64" 99999999999999999999; do
+  run 2 "bad --width '$w' -> 2" render "$quad" -o "$tmp/u.png" --width "$w"
+done
+expect_stderr "bad width names the option" "width"
+run 2 "bad --height -> 2" render "$quad" -o "$tmp/u.png" --height 0
+expect_stderr "bad height names the option" "height"
+for f in -1 100001 2.5 x; do
+  run 2 "bad --frames '$f' -> 2" render "$quad" -o "$tmp/u.png" --frames "$f"
+done
+for g in 0 -2.2 abc inf nan 2.2x; do
+  run 2 "bad --gamma '$g' -> 2" render "$quad" -o "$tmp/u.png" --gamma "$g"
+done
+run 2 "bad --interp -> 2" render "$quad" -o "$tmp/u.png" --interp cubic
+run 2 "unknown output extension -> 2" render "$quad" -o "$tmp/u.jpg"
+run 2 "output without extension -> 2" render "$quad" -o "$tmp/u"
+run 2 "render without -o -> 2" render "$quad"
+run 2 "render without SCENE -> 2" render -o "$tmp/u.png"
+run 2 "render with two scenes -> 2" render "$quad" "$quad" -o "$tmp/u.png"
+run 2 "info without SCENE -> 2" info
+if [ -e "$tmp/u.png" ] || [ -e "$tmp/u.jpg" ]; then bad "usage errors write no file"; else ok "usage errors write no file"; fi
+
+run 1 "missing scene file -> 1" render "$tmp/no-such-scene.gltf" -o "$tmp/m.png" --width 64 --height 48
+expect_stderr "missing scene: error on stderr" "^glint: error: "
+if [ -s "$tmp/out" ]; then bad "missing scene: nothing on stdout"; else ok "missing scene: nothing on stdout"; fi
+run 1 "info: missing scene file -> 1" info "$tmp/no-such-scene.gltf"
+expect_stderr "info: missing scene: error on stderr" "^glint: error: "
+
+# ---------------------------------------------------------------- devices
+run 0 "devices exits 0" devices
+first_dev=$(sed -n 's/^\([0-9]*:[0-9]*\)  .*/\1/p' "$tmp/out" | head -n 1)
+if grep -Eq '^[0-9]+:[0-9]+  .+  \[(CPU|GPU|other)\]$' "$tmp/out"; then ok "devices lists P:D  name  [type]"
+else bad "devices lists P:D  name  [type] (got: $(head -n 3 "$tmp/out"))"; fi
+
+# ---------------------------------------------------------------- rendering
+if [ ! -f "$quad" ]; then
+  bad "scene $quad exists"
+else
+  run 0 "render quad.gltf 64x48 PNG -> 0" render "$quad" -o "$tmp/x.png" --width 64 --height 48
+  magic "PNG written with the PNG signature" "$tmp/x.png" 89504e470d0a1a0a
+  expect_stderr "human summary on stderr" "^rendered 64 x 48, [0-9]+ triangles, [0-9]+ lights in [0-9.]+ ms -> "
+  if [ -s "$tmp/out" ]; then bad "no stdout without --json"; else ok "no stdout without --json"; fi
+
+  run 0 "render PPM -> 0" render "$quad" -o "$tmp/x.ppm" --width 64 --height 48
+  magic "PPM written as P6" "$tmp/x.ppm" 5036
+  if [ -s "$tmp/x.ppm" ]; then
+    size=$(wc -c <"$tmp/x.ppm" | tr -d ' ')
+    if [ "$size" -ge $((64 * 48 * 3)) ]; then ok "PPM holds 64x48x3 bytes"; else bad "PPM holds 64x48x3 bytes ($size)"; fi
+  fi
+
+  run 0 "render EXR (half) -> 0" render "$quad" -o "$tmp/x.exr" --width 64 --height 48
+  magic "EXR written with the OpenEXR magic" "$tmp/x.exr" 762f3101
+  run 0 "render EXR --exr-float -> 0" render "$quad" -o "$tmp/f.exr" --width 64 --height 48 --exr-float
+  magic "float EXR written" "$tmp/f.exr" 762f3101
+  if [ -s "$tmp/x.exr" ] && [ -s "$tmp/f.exr" ]; then
+    hs=$(wc -c <"$tmp/x.exr"); fs=$(wc -c <"$tmp/f.exr")
+    if [ "$hs" -ne "$fs" ]; then ok "half and float EXR differ in size"; else bad "half and float EXR differ in size"; fi
+  fi
+
+  run 0 "--interp linear --gamma 2.2 -> 0" render "$quad" -o "$tmp/g.png" --width 64 --height 48 --interp linear --gamma 2.2
+  magic "gamma PNG written" "$tmp/g.png" 89504e470d0a1a0a
+  run 0 "--gamma srgb, options before SCENE -> 0" render --width=32 --height=24 --gamma srgb -o "$tmp/s.png" "$quad"
+  magic "PNG written (options first)" "$tmp/s.png" 89504e470d0a1a0a
+
+  run 0 "render --json --frames 2 -> 0" render "$quad" -o "$tmp/j.png" --width 64 --height 48 --json --frames 2
+  json_check "--json --frames 2: one JSON line with the statistics" '
+has("glint_version", "device", "driver", "scene", "triangles", "vertices", "lights", "width",
+    "height", "frames", "interp", "load_ms", "upload_ms", "first_frame_ms", "frame_ms_median",
+    "frame_ms_min", "readback_ms", "build_ms", "vertex_ms", "setup_ms", "bin_ms", "raster_ms",
+    "output_ms", "vertex_light_evals_per_s")
+assert d["width"] == 64 and d["height"] == 48 and d["frames"] == 2, d
+assert d["interp"] == "perspective", d
+assert isinstance(d["device"], str) and d["device"], d
+assert isinstance(d["glint_version"], str), d
+assert d["scene"].endswith("quad.gltf"), d
+assert isinstance(d["triangles"], int) and d["triangles"] >= 1, d
+for k in ("load_ms", "upload_ms", "first_frame_ms", "frame_ms_median", "frame_ms_min",
+          "readback_ms", "build_ms", "vertex_ms", "setup_ms", "bin_ms", "raster_ms", "output_ms"):
+    assert num(d[k]) and d[k] >= 0, (k, d[k])
+assert d["frame_ms_min"] <= d["frame_ms_median"], d
+assert d["vertex_light_evals_per_s"] is None or num(d["vertex_light_evals_per_s"]), d
+'
+  magic "--json output PNG written" "$tmp/j.png" 89504e470d0a1a0a
+
+  run 0 "render --json without --frames -> 0" render "$quad" -o "$tmp/k.ppm" --width 16 --height 16 --json --interp linear
+  json_check "--json without frames: medians are null" '
+has("frame_ms_median", "frame_ms_min", "vertex_ms", "first_frame_ms")
+assert d["frames"] == 0 and d["interp"] == "linear", d
+for k in ("frame_ms_median", "frame_ms_min", "vertex_ms", "setup_ms", "bin_ms", "raster_ms", "output_ms"):
+    assert d[k] is None, (k, d[k])
+assert num(d["first_frame_ms"]), d
+'
+
+  # A scene path that needs JSON escaping: copy the quad (and its buffers).
+  # shellcheck disable=SC2089,SC2090  # the quotes and backslash are meant literally
+  odd="$tmp/odd \"dir\" \\ x"
+  mkdir -p "$odd" && cp "$scenes"/quad.* "$odd"/ 2>/dev/null
+  # shellcheck disable=SC2090
+  GLINT_TEST_SCENE="$odd/quad.gltf"; export GLINT_TEST_SCENE
+  run 0 "render a scene path with quotes and backslashes" render "$odd/quad.gltf" -o "$tmp/o.png" --width 8 --height 8 --json
+  json_check "scene path JSON-escaped" '
+import os
+assert d["scene"] == os.environ["GLINT_TEST_SCENE"], d["scene"]
+'
+
+  run 1 "unknown device -> 1" render "$quad" -o "$tmp/d.png" --width 8 --height 8 --device no-such-device-xyzzy
+  expect_stderr "unknown device: error on stderr" "^glint: error: "
+  GLINT_DEVICE=no-such-device-xyzzy "$glint" render "$quad" -o "$tmp/e.png" --width 8 --height 8 >"$tmp/out" 2>"$tmp/err"
+  rc=$?
+  if [ "$rc" -eq 1 ]; then ok "GLINT_DEVICE is used when --device is absent"; else bad "GLINT_DEVICE is used when --device is absent"; fi
+  if GLINT_DEVICE=no-such-device-xyzzy "$glint" render "$quad" -o "$tmp/e.png" --width 8 --height 8 \
+      --device "${first_dev:-0:0}" >"$tmp/out" 2>"$tmp/err"; then ok "--device overrides GLINT_DEVICE"; else bad "--device overrides GLINT_DEVICE"; fi
+
+  run 1 "unwritable output -> 1" render "$quad" -o "$tmp/no/such/dir/x.png" --width 8 --height 8
+  expect_stderr "unwritable output: error on stderr" "^glint: error: "
+
+  run 0 "-v render -> 0" -v render "$quad" -o "$tmp/v.png" --width 8 --height 8
+
+  run 0 "info exits 0" info "$quad"
+  if grep -q "triangles" "$tmp/out"; then ok "info prints counts"; else bad "info prints counts"; fi
+  run 0 "info --json exits 0" info "$quad" --json
+  json_check "info --json: one JSON line with counts, bounds, features" '
+has("triangles", "vertices", "lights", "punctual_lights", "area_lights", "materials",
+    "transmissive_materials", "bounds_min", "bounds_max", "features")
+assert isinstance(d["features"], list) and all(isinstance(f, str) for f in d["features"]), d
+assert len(d["bounds_min"]) == 3 and len(d["bounds_max"]) == 3, d
+assert d["triangles"] >= 1, d
+'
+
+  if [ "${GLINT_TEST_VALGRIND:-0}" = 1 ] && command -v valgrind >/dev/null 2>&1; then
+    for args in "render $quad -o $tmp/vg.png --width 16 --height 16 --frames 1 --json" \
+                "render $tmp/no-such.gltf -o $tmp/vg.png" "info $quad --json"; do
+      # shellcheck disable=SC2086
+      valgrind -q --leak-check=full --errors-for-leak-kinds=definite --error-exitcode=99 \
+        "$glint" $args >"$tmp/out" 2>"$tmp/err"
+      if [ $? -ne 99 ]; then ok "valgrind: no leaks: $args"; else bad "valgrind: no leaks: $args"; fi
+    done
+  fi
+fi
+
+echo "$pass passed, $fail failed"
+[ "$fail" -eq 0 ]

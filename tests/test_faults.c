@@ -1,0 +1,250 @@
+/* test_faults.c: failures get their documented code and a message, never a
+ * crash or a leak: OpenCL program build, buffer allocation and enqueue
+ * failures injected through link-time wrapping (cl_wrap.c), a missing
+ * device, absurd frame sizes, and the n-th host allocation failing for
+ * every n along a whole load + render. */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "cl_wrap.h"
+#include "util.h"
+
+static glint_scene *small_scene(test_env *e)
+{
+    glint_scene *s;
+    assert_int_equal(glint_scene_create(e->ctx, &s), GLINT_OK);
+    uint32_t mat = test_flat_material(s);
+    test_add_front_light(s);
+    const double xy[] = {4, 4, 60, 4, 4, 60};
+    test_ortho_pixels(s, 64, 64);
+    test_add_screen_tris(s, 64, 64, xy, 1, 0, mat, NULL);
+    return s;
+}
+
+static void test_build_failure(void **state)
+{
+    test_env *e = *state;
+    /* a fresh context: the programs of the group's context are cached */
+    glint_context_desc d = {0};
+    d.log = e->ctx->log;
+    d.log_user = e;
+    glint_context *ctx;
+    assert_int_equal(glint_context_create(&d, &ctx), GLINT_OK);
+    glint_scene *s;
+    assert_int_equal(glint_scene_create(ctx, &s), GLINT_OK);
+    glint_frame *f;
+    glint_frame_desc fd = {32, 32};
+    assert_int_equal(glint_frame_create(ctx, &fd, &f), GLINT_OK);
+    test_env_clear(e);
+    cl_wrap.fail_build = 1;
+    assert_int_equal(glint_render(ctx, s, NULL, f), GLINT_ERROR_BUILD);
+    assert_int_equal(e->last_code, GLINT_ERROR_BUILD);
+    assert_non_null(strstr(e->last_error, "build failed"));
+    assert_non_null(strstr(e->last_error, "-DGLINT_")); /* the options are named */
+    cl_wrap.fail_build = 0;
+    assert_int_equal(glint_render(ctx, s, NULL, f), GLINT_OK); /* recovers */
+    glint_frame_destroy(f);
+    glint_scene_destroy(s);
+    glint_context_destroy(ctx);
+}
+
+static void test_buffer_failure_every_call(void **state)
+{
+    test_env *e = *state;
+    glint_scene *s = small_scene(e);
+    /* fail the n-th buffer creation of frame create + render, for every n */
+    for (long n = 1;; ++n) {
+        test_env_clear(e);
+        cl_wrap.buffer_calls = 0;
+        cl_wrap.fail_buffer = n;
+        glint_scene_destroy(s); /* fresh scene: its upload creates buffers too */
+        cl_wrap.fail_buffer = 0;
+        s = small_scene(e);
+        cl_wrap.fail_buffer = n;
+        glint_frame *f = NULL;
+        glint_frame_desc fd = {64, 64};
+        glint_result r = glint_frame_create(e->ctx, &fd, &f);
+        if (r == GLINT_OK)
+            r = glint_render(e->ctx, s, NULL, f);
+        long calls = cl_wrap.buffer_calls;
+        cl_wrap.fail_buffer = 0;
+        glint_frame_destroy(f);
+        if (calls < n) { /* every buffer creation has been failed once */
+            assert_int_equal(r, GLINT_OK);
+            assert_true(n > 5);
+            break;
+        }
+        assert_int_equal(r, CL_MEM_OBJECT_ALLOCATION_FAILURE);
+        assert_int_equal(e->last_code, CL_MEM_OBJECT_ALLOCATION_FAILURE);
+        assert_non_null(strstr(e->last_error, "bytes"));
+    }
+    glint_scene_destroy(s);
+}
+
+static void test_enqueue_failure(void **state)
+{
+    test_env *e = *state;
+    glint_scene *s = small_scene(e);
+    glint_frame *f;
+    glint_frame_desc fd = {64, 64};
+    assert_int_equal(glint_frame_create(e->ctx, &fd, &f), GLINT_OK);
+    for (long n = 1; n <= 5; ++n) { /* vertex, setup, chunks, raster, encode */
+        test_env_clear(e);
+        cl_wrap.fail_enqueue = n;
+        assert_int_equal(glint_render(e->ctx, s, NULL, f), CL_OUT_OF_RESOURCES);
+        assert_non_null(strstr(e->last_error, "clEnqueueNDRangeKernel"));
+        glint_image im;
+        assert_int_equal(glint_frame_image(f, GLINT_IMAGE_RGB8, &im), GLINT_ERROR_NOT_READY);
+    }
+    cl_wrap.fail_enqueue = 0;
+    assert_int_equal(glint_render(e->ctx, s, NULL, f), GLINT_OK);
+    glint_frame_destroy(f);
+    glint_scene_destroy(s);
+}
+
+static void capture(void *user, glint_log_level level, glint_result code, const char *msg)
+{
+    snprintf(user, 512, "%s", msg);
+}
+
+static void test_no_device(void **state)
+{
+    char msg[512] = "";
+    glint_context_desc d = {0};
+    d.device = "no such device anywhere";
+    d.log = capture;
+    d.log_user = msg;
+    glint_context *ctx = (glint_context *)1;
+    assert_int_equal(glint_context_create(&d, &ctx), GLINT_ERROR_NO_DEVICE);
+    assert_null(ctx);
+    assert_non_null(strstr(msg, "no such device anywhere"));
+    d.device = "7:7";
+    assert_int_equal(glint_context_create(&d, &ctx), GLINT_ERROR_NO_DEVICE);
+    d.device = "0:0"; /* the index form works */
+    assert_int_equal(glint_context_create(&d, &ctx), GLINT_OK);
+    glint_context_destroy(ctx);
+    /* an allocator needs both functions */
+    glint_context_desc bad = {0};
+    bad.allocator.alloc = (void *(*)(void *, size_t))1;
+    assert_int_equal(glint_context_create(&bad, &ctx), GLINT_ERROR_INVALID_ARGUMENT);
+    glint_device_info info[4];
+    uint32_t n = 0;
+    assert_int_equal(glint_device_list(info, 4, &n), GLINT_OK);
+    assert_true(n >= 1);
+    assert_int_equal(glint_device_list(NULL, 1, &n), GLINT_ERROR_INVALID_ARGUMENT);
+}
+
+static void test_absurd_sizes(void **state)
+{
+    test_env *e = *state;
+    glint_frame *f = NULL;
+    glint_frame_desc fd = {16385, 16};
+    test_env_clear(e);
+    assert_int_equal(glint_frame_create(e->ctx, &fd, &f), GLINT_ERROR_TOO_LARGE);
+    assert_null(f);
+    assert_non_null(strstr(e->last_error, "16385"));
+    glint_render_desc rd = {0};
+    glint_scene *s = small_scene(e);
+    fd.width = fd.height = 16;
+    assert_int_equal(glint_frame_create(e->ctx, &fd, &f), GLINT_OK);
+    rd.gamma = -1;
+    assert_int_equal(glint_render(e->ctx, s, &rd, f), GLINT_ERROR_INVALID_ARGUMENT);
+    rd.gamma = 0;
+    rd.local_size = 3;
+    assert_int_equal(glint_render(e->ctx, s, &rd, f), GLINT_ERROR_INVALID_ARGUMENT);
+    rd.local_size = 0;
+    rd.interp = (glint_interp)7;
+    assert_int_equal(glint_render(e->ctx, s, &rd, f), GLINT_ERROR_INVALID_ARGUMENT);
+    assert_int_equal(glint_render(e->ctx, NULL, NULL, f), GLINT_ERROR_INVALID_ARGUMENT);
+    glint_frame_destroy(f);
+    glint_scene_destroy(s);
+}
+
+/* ------------------------------------------------------------ allocator */
+
+typedef struct counting_alloc {
+    long n, fail_at, live;
+} counting_alloc;
+
+static void *ca_alloc(void *user, size_t size)
+{
+    counting_alloc *a = user;
+    if (++a->n == a->fail_at)
+        return NULL;
+    void *p = malloc(size);
+    if (p)
+        a->live++;
+    return p;
+}
+
+static void ca_free(void *user, void *p)
+{
+    counting_alloc *a = user;
+    if (p)
+        a->live--;
+    free(p);
+}
+
+/* Fail the n-th host allocation for every n along context creation, a glTF
+ * load, a render, readback and a PNG write: every failure is a clean error
+ * and nothing allocated through the hook is left behind. */
+static void test_allocation_failure_every_n(void **state)
+{
+    char dir[] = "/tmp/glint-faults-XXXXXX";
+    assert_non_null(mkdtemp(dir));
+    char png[64];
+    snprintf(png, sizeof png, "%s/x.png", dir);
+    long total = -1;
+    for (long n = 1;; ++n) {
+        counting_alloc a = {0, n, 0};
+        glint_context_desc d = {0};
+        d.allocator.alloc = ca_alloc;
+        d.allocator.free = ca_free;
+        d.allocator.user = &a;
+        glint_context *ctx = NULL;
+        glint_scene *s = NULL;
+        glint_frame *f = NULL;
+        glint_result r = glint_context_create(&d, &ctx);
+        if (!r)
+            r = glint_scene_load_file(ctx, "scenes/primitives.gltf", &s);
+        glint_frame_desc fd = {96, 64};
+        if (!r)
+            r = glint_frame_create(ctx, &fd, &f);
+        if (!r)
+            r = glint_render(ctx, s, NULL, f);
+        if (!r)
+            r = glint_frame_write(f, png);
+        glint_frame_destroy(f);
+        glint_scene_destroy(s);
+        glint_context_destroy(ctx);
+        assert_int_equal(a.live, 0); /* no leak through the hook */
+        if (a.n < n) { /* the whole sequence ran without reaching n */
+            assert_int_equal(r, GLINT_OK);
+            total = a.n;
+            break;
+        }
+        if (r != GLINT_ERROR_OUT_OF_MEMORY)
+            fail_msg("allocation %ld failed: got %s", n, glint_result_string(r));
+    }
+    printf("  %ld allocations along the path, each failed once\n", total);
+    assert_true(total > 10);
+    remove(png);
+    rmdir(dir);
+}
+
+int main(int argc, char **argv)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_build_failure),
+        cmocka_unit_test(test_buffer_failure_every_call),
+        cmocka_unit_test(test_enqueue_failure),
+        cmocka_unit_test(test_no_device),
+        cmocka_unit_test(test_absurd_sizes),
+        cmocka_unit_test(test_allocation_failure_every_n),
+    };
+    if (argc > 1)
+        cmocka_set_test_filter(argv[1]);
+    return cmocka_run_group_tests_name("faults", tests, test_env_setup, test_env_teardown);
+}

@@ -39,17 +39,24 @@ void glint__programs_release(glint_context *ctx)
     ctx->num_programs = 0;
 }
 
-static glint_result build_log_fail(glint_context *ctx, cl_program prog, cl_int err,
-                                   const char *options)
+/* The build log (compiler messages), or NULL; free with glint__free. */
+static char *build_log(glint_context *ctx, cl_program prog)
 {
     size_t len = 0;
     clGetProgramBuildInfo(prog, ctx->device, CL_PROGRAM_BUILD_LOG, 0, NULL, &len);
-    char *log = len ? glint__alloc(ctx, len + 1) : NULL;
+    char *log = len > 1 ? glint__alloc(ctx, len + 1) : NULL;
     if (log) {
         log[0] = 0;
         clGetProgramBuildInfo(prog, ctx->device, CL_PROGRAM_BUILD_LOG, len, log, NULL);
         log[len] = 0;
     }
+    return log;
+}
+
+static glint_result build_log_fail(glint_context *ctx, cl_program prog, cl_int err,
+                                   const char *options)
+{
+    char *log = build_log(ctx, prog);
     glint_result r = glint__fail(ctx, GLINT_ERROR_BUILD,
                                  "kernel program build failed (%s, %d) with options \"%s\"%s%.700s",
                                  glint_result_string(err), (int)err, options,
@@ -111,6 +118,10 @@ glint_result glint__program_get(glint_context *ctx, const glint_kernel_features 
     memcpy(p.options, options, n);
     *built_ms = glint__now_ms() - t0;
     glint__info(ctx, "kernel program built in %.1f ms", *built_ms);
+    char *log = build_log(ctx, p.program);
+    if (log && log[0] && log[1])
+        glint__log(ctx, GLINT_LOG_DEBUG, "kernel build log:\n%.1500s", log);
+    glint__free(ctx, log);
     ctx->programs[ctx->num_programs] = p;
     *out = &ctx->programs[ctx->num_programs++];
     return GLINT_OK;

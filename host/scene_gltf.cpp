@@ -30,8 +30,7 @@
 
 #include "internal.h"
 
-namespace
-{
+namespace {
 
 using tinygltf::Value;
 

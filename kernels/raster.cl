@@ -271,59 +271,120 @@ __kernel void glint_chunks(__constant glint_gpu_view *view, __global const int *
     chunks[GLINT_K_TY1 * nc + c] = empty ? 0 : by1 / GLINT_TILE;
 }
 
-/* Draws one snapped triangle into the pixel rectangle [x0,x1] x [y0,y1]. */
-GLINT_INLINE void glint_draw(const glint_stri *t, int x0, int y0, int x1, int y1, uint width,
-                       uint plane, bool linear, __global float *restrict color, __global float *restrict depth)
+/* Stores v into the 8 pixels from p where mask is set (old holds their
+ * current values). A block inside the image is one vector store; a block
+ * reaching past the right edge (width not a multiple of 8) stores lane by
+ * lane, since the pixels past the edge belong to another tile's row. */
+GLINT_INLINE void glint_store8(__global float *restrict dst, uint p, float8 old, float8 v,
+                               int8 mask, bool whole)
 {
+    const float8 out = select(old, v, mask);
+    if (whole) {
+        vstore8(out, 0, dst + p);
+        return;
+    }
+    const float o[8] = {out.s0, out.s1, out.s2, out.s3, out.s4, out.s5, out.s6, out.s7};
+    const int m[8] = {mask.s0, mask.s1, mask.s2, mask.s3, mask.s4, mask.s5, mask.s6, mask.s7};
+    for (int k = 0; k < 8; ++k)
+        if (m[k])
+            dst[p + k] = o[k];
+}
+
+GLINT_INLINE float8 glint_load8(__global const float *restrict src, uint p, bool whole, int n)
+{
+    if (whole)
+        return vload8(0, src + p);
+    float v[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+    for (int k = 0; k < n; ++k)
+        v[k] = src[p + k];
+    return (float8)(v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7]);
+}
+
+/* Draws one snapped triangle into the pixel rectangle [x0,x1] x [y0,y1] of
+ * a tile, in blocks of 8 pixels aligned to the tile (explicit vectors:
+ * PoCL keeps them as SIMD). Coverage is decided by the exact 64-bit edge
+ * functions; barycentrics are float32 from the edge value at each block
+ * start plus the per-pixel step. */
+GLINT_INLINE void glint_draw(const glint_stri *t, int x0, int y0, int x1, int y1, uint width,
+                             uint plane, bool linear, __global float *restrict color,
+                             __global float *restrict depth)
+{
+    const int tile_x0 = x0;
     x0 = max(x0, t->bx0), y0 = max(y0, t->by0);
     x1 = min(x1, t->bx1), y1 = min(y1, t->by1);
     if (x0 > x1 || y0 > y1)
         return;
+    const int xb0 = x0 - ((x0 - tile_x0) & 7); /* first block, aligned in the tile */
     const long A = (long)(t->x[1] - t->x[0]) * (t->y[2] - t->y[0]) -
                    (long)(t->x[2] - t->x[0]) * (t->y[1] - t->y[0]);
     const float invA = 1.0f / (float)A;
-    long ex[3], ey[3], e0[3];
-    int bias[3];
     const int hp = GLINT_SUBPIXEL / 2; /* half a pixel */
-    const long X0 = (long)x0 * GLINT_SUBPIXEL + hp, Y0 = (long)y0 * GLINT_SUBPIXEL + hp;
+    const long X0 = (long)xb0 * GLINT_SUBPIXEL + hp, Y0 = (long)y0 * GLINT_SUBPIXEL + hp;
+    const long8 lanes = (long8)(0, 1, 2, 3, 4, 5, 6, 7);
+    const float8 lanef = (float8)(0, 1, 2, 3, 4, 5, 6, 7);
+    const int8 lanei = (int8)(0, 1, 2, 3, 4, 5, 6, 7);
+    long ex[3], ey[3], e0[3];
+    long8 exl[3];
+    long bias[3];
     for (int k = 0; k < 3; ++k) { /* edge k: from vertex k+1 to vertex k+2 */
         int i = (k + 1) % 3, j = (k + 2) % 3;
         long dx = t->x[j] - t->x[i], dy = t->y[j] - t->y[i];
         ex[k] = -dy * GLINT_SUBPIXEL; /* per pixel step in x */
         ey[k] = dx * GLINT_SUBPIXEL;  /* per pixel step in y */
         e0[k] = dx * (Y0 - t->y[i]) - dy * (X0 - t->x[i]);
+        exl[k] = lanes * ex[k];
         bias[k] = (dy < 0 || (dy == 0 && dx > 0)) ? 0 : -1; /* top-left */
     }
     const float z0 = t->z[0], z1 = t->z[1], z2 = t->z[2];
     const float w0 = t->iw[0], w1 = t->iw[1], w2 = t->iw[2];
     for (int y = y0; y <= y1; ++y) {
-        const long r0 = e0[0] + (y - y0) * ey[0], r1 = e0[1] + (y - y0) * ey[1],
-                   r2 = e0[2] + (y - y0) * ey[2];
         const uint row = (uint)y * width;
-        for (int x = x0; x <= x1; ++x) {
-            const long d = x - x0;
-            const long a0 = r0 + d * ex[0], a1 = r1 + d * ex[1], a2 = r2 + d * ex[2];
-            if (a0 + bias[0] < 0 || a1 + bias[1] < 0 || a2 + bias[2] < 0)
+        long r[3];
+        for (int k = 0; k < 3; ++k)
+            r[k] = e0[k] + (y - y0) * ey[k];
+        for (int xb = xb0; xb <= x1; xb += 8) {
+            const long8 a0 = r[0] + exl[0] + bias[0], a1 = r[1] + exl[1] + bias[1],
+                        a2 = r[2] + exl[2] + bias[2];
+            const int8 xs = xb + lanei;
+            /* all three >= 0 <=> the sign of (a0 | a1 | a2) is clear, and a long's
+             * sign is its high word's: a shuffle, not a (slow) convert_int8 */
+            const int8 hi = as_int16(a0 | a1 | a2).odd;
+            const int8 in = (hi >= 0) & (xs >= x0) & (xs <= x1);
+            const float l0s = (float)r[0] * invA, l1s = (float)r[1] * invA,
+                        l2s = (float)r[2] * invA; /* at the block start */
+            for (int k = 0; k < 3; ++k)
+                r[k] += 8 * ex[k];
+            if (!any(in))
                 continue;
-            const float l0 = (float)a0 * invA, l1 = (float)a1 * invA, l2 = (float)a2 * invA;
-            const float z = l0 * z0 + l1 * z1 + l2 * z2;
-            const uint p = row + (uint)x;
+            const uint p = row + (uint)xb;
+            const bool whole = (uint)xb + 8 <= width;
+            const int n = whole ? 8 : (int)width - xb;
 #if GLINT_COVERAGE /* test mode: count the triangles covering each pixel centre */
-            color[p] += 1.0f;
+            const float8 cov = glint_load8(color, p, whole, n);
+            glint_store8(color, p, cov, cov + 1.0f, in, whole);
             continue;
 #endif
-            if (!(z > depth[p]))
+            const float8 l0 = l0s + lanef * ((float)ex[0] * invA);
+            const float8 l1 = l1s + lanef * ((float)ex[1] * invA);
+            const float8 l2 = l2s + lanef * ((float)ex[2] * invA);
+            const float8 z = l0 * z0 + l1 * z1 + l2 * z2;
+            const float8 d = glint_load8(depth, p, whole, n);
+            const int8 pass = in & (z > d);
+            if (!any(pass))
                 continue;
-            depth[p] = z;
-            float q0 = l0, q1 = l1, q2 = l2;
+            glint_store8(depth, p, d, z, pass, whole);
+            float8 q0 = l0, q1 = l1, q2 = l2;
             if (!linear) {
                 q0 *= w0, q1 *= w1, q2 *= w2;
-                const float s = 1.0f / (q0 + q1 + q2);
+                const float8 s = 1.0f / (q0 + q1 + q2);
                 q0 *= s, q1 *= s, q2 *= s;
             }
-            color[p] = q0 * t->c[0] + q1 * t->c[3] + q2 * t->c[6];
-            color[plane + p] = q0 * t->c[1] + q1 * t->c[4] + q2 * t->c[7];
-            color[2 * plane + p] = q0 * t->c[2] + q1 * t->c[5] + q2 * t->c[8];
+            for (int c = 0; c < 3; ++c) {
+                const uint pc = c * plane + p;
+                const float8 old = glint_load8(color, pc, whole, n);
+                const float8 v = q0 * t->c[c] + q1 * t->c[3 + c] + q2 * t->c[6 + c];
+                glint_store8(color, pc, old, v, pass, whole);
+            }
         }
     }
 }

@@ -400,6 +400,58 @@ static void test_depth_order(void **state)
     }
 }
 
+/* Depth precision at a far/near ratio of 1e6 (near 0.01, far 1e4): two
+ * parallel squares 5e-6 of their view depth apart are resolved, in both
+ * drawing orders, at depths from 0.05 to 5000 (docs/pipeline.md). */
+static void test_depth_precision(void **state)
+{
+    test_env *e = *state;
+    const double depths[] = {0.05, 3, 1000, 5000};
+    for (size_t k = 0; k < sizeof depths / sizeof depths[0]; ++k)
+        for (int order = 0; order < 2; ++order) {
+            glint_scene *s = new_scene(e);
+            uint32_t mat = test_flat_material(s);
+            test_add_front_light(s);
+            glint_camera_desc c = {0};
+            c.yfov = 0.5f;
+            c.znear = 0.01f;
+            c.zfar = 1e4f;
+            assert_int_equal(glint_scene_set_camera(s, &c), GLINT_OK);
+            double d[2] = {depths[k], depths[k] * (1 + 5e-6)}; /* near, far */
+            for (int q = 0; q < 2; ++q) {
+                int which = order ? 1 - q : q;
+                float z = (float)-d[which], h = (float)(d[which] * 0.2);
+                const float P[4][3] = {{-h, -h, z}, {h, -h, z}, {h, h, z}, {-h, h, z}};
+                float col[12] = {0};
+                for (int v = 0; v < 4; ++v)
+                    col[3 * v + which] = 1; /* near: red, far: green */
+                const uint32_t idx[6] = {0, 1, 2, 0, 2, 3};
+                glint_mesh_desc m = {0};
+                m.vertex_count = 4;
+                m.positions = &P[0][0];
+                m.colors = col;
+                m.index_count = 6;
+                m.indices = idx;
+                m.material = mat;
+                assert_int_equal(glint_scene_add_mesh(s, &m), GLINT_OK);
+            }
+            glint_frame *f = test_render(e, s, 48, 48, NULL);
+            glint_image im;
+            assert_int_equal(glint_frame_image(f, GLINT_IMAGE_RGB_LINEAR, &im), GLINT_OK);
+            const float *rgb = im.data;
+            int red = 0, green = 0;
+            for (int p = 0; p < 48 * 48; ++p) {
+                red += rgb[3 * p] > 0.5f;
+                green += rgb[3 * p + 1] > 0.5f;
+            }
+            if (green || red < 100)
+                fail_msg("depth %g, order %d: %d near pixels, %d far pixels showing", depths[k],
+                         order, red, green);
+            glint_frame_destroy(f);
+            glint_scene_destroy(s);
+        }
+}
+
 /* A receding quad with per-vertex colours: perspective-correct mode matches
  * the float64 perspective interpolation, linear mode the screen-linear one,
  * and the two differ (so the test can tell them apart). */
@@ -532,6 +584,56 @@ static void test_deterministic_local_sizes(void **state)
     glint_scene_destroy(s);
 }
 
+/* Widths that are not a multiple of the 8-pixel blocks (the last block of
+ * a row stores lane by lane): the same screen-space triangles at widths 61
+ * and 64 give identical pixels where both images exist. */
+static void test_odd_width(void **state)
+{
+    test_env *e = *state;
+    enum { NT = 400, OH = 37 };
+    double *xy = malloc(sizeof(double) * NT * 6);
+    float *col = malloc(sizeof(float) * NT * 9);
+    assert_non_null(xy);
+    assert_non_null(col);
+    for (int i = 0; i < NT * 3; ++i) { /* on a 1/8-pixel grid: exact in both */
+        xy[2 * i] = (rnd() % (61 * 8)) / 8.0;
+        xy[2 * i + 1] = (rnd() % (OH * 8)) / 8.0;
+        for (int c = 0; c < 3; ++c)
+            col[3 * i + c] = (rnd() % 256) / 255.0f;
+    }
+    float *img[2];
+    const uint32_t widths[2] = {61, 64};
+    for (int k = 0; k < 2; ++k) {
+        glint_scene *s = new_scene(e);
+        test_ortho_pixels(s, widths[k], OH);
+        uint32_t mat = test_flat_material(s);
+        test_add_front_light(s);
+        test_add_screen_tris(s, widths[k], OH, xy, NT, 0, mat, col);
+        glint_frame *f = test_render(e, s, widths[k], OH, NULL);
+        glint_image im;
+        assert_int_equal(glint_frame_image(f, GLINT_IMAGE_RGB_LINEAR, &im), GLINT_OK);
+        img[k] = malloc(widths[k] * OH * 3 * sizeof(float));
+        assert_non_null(img[k]);
+        memcpy(img[k], im.data, widths[k] * OH * 3 * sizeof(float));
+        glint_frame_destroy(f);
+        glint_scene_destroy(s);
+    }
+    int covered = 0;
+    for (int y = 0; y < OH; ++y)
+        for (int x = 0; x < 61; ++x) {
+            const float *a = &img[0][3 * (y * 61 + x)], *b = &img[1][3 * (y * 64 + x)];
+            covered += a[0] + a[1] + a[2] > 0;
+            if (memcmp(a, b, 3 * sizeof(float)))
+                fail_msg("pixel (%d,%d): width 61 gives %g %g %g, width 64 %g %g %g", x, y, a[0],
+                         a[1], a[2], b[0], b[1], b[2]);
+        }
+    assert_true(covered > 61 * OH / 2);
+    free(img[0]);
+    free(img[1]);
+    free(xy);
+    free(col);
+}
+
 int main(int argc, char **argv)
 {
     const struct CMUnitTest tests[] = {
@@ -542,8 +644,10 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_guard_band),
         cmocka_unit_test(test_near_clip),
         cmocka_unit_test(test_depth_order),
+        cmocka_unit_test(test_depth_precision),
         cmocka_unit_test(test_perspective_vs_linear),
         cmocka_unit_test(test_deterministic_local_sizes),
+        cmocka_unit_test(test_odd_width),
     };
     if (argc > 1)
         cmocka_set_test_filter(argv[1]);

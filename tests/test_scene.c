@@ -59,21 +59,6 @@ static glint_scene_info info(void)
     return i;
 }
 
-#define assert_near(a, b) assert_float_equal((a), (b), 1e-5)
-#define assert_contains(text, part)                                     \
-    do {                                                                \
-        if (!strstr((text), (part)))                                    \
-            fail_msg("\"%s\" does not contain \"%s\"", (text), (part)); \
-    } while (0)
-/* call fails with code, logging exactly one error that contains part */
-#define assert_error(call, code, part)                    \
-    do {                                                  \
-        int errors_before = env->errors;                  \
-        assert_int_equal((call), (code));                 \
-        assert_int_equal(env->errors, errors_before + 1); \
-        assert_int_equal(env->last_code, (code));         \
-        assert_contains(env->last_error, (part));         \
-    } while (0)
 
 /* One triangle in the XY plane facing +Z. */
 static const float tri_pos[9] = {0, 0, 0, 1, 0, 0, 0, 1, 0};

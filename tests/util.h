@@ -6,6 +6,7 @@
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
+#include <string.h>
 
 #include <cmocka.h>
 
@@ -17,6 +18,23 @@ typedef struct test_env {
     glint_result last_code;
     char last_error[2048], last_warning[2048];
 } test_env;
+
+#define assert_near(a, b) assert_float_equal((a), (b), 1e-5)
+#define assert_contains(text, part)                                     \
+    do {                                                                \
+        if (!strstr((text), (part)))                                    \
+            fail_msg("\"%s\" does not contain \"%s\"", (text), (part)); \
+    } while (0)
+/* call fails with code, logging exactly one error that contains part
+ * (needs the test_env *env in scope) */
+#define assert_error(call, code, part)                    \
+    do {                                                  \
+        int errors_before = env->errors;                  \
+        assert_int_equal((call), (code));                 \
+        assert_int_equal(env->errors, errors_before + 1); \
+        assert_int_equal(env->last_code, (code));         \
+        assert_contains(env->last_error, (part));         \
+    } while (0)
 
 /* cmocka group setup/teardown: *state = test_env * */
 int test_env_setup(void **state);

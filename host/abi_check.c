@@ -18,4 +18,6 @@ _Static_assert(offsetof(glint_gpu_view, ambient) == 96, "glint_gpu_view.ambient"
 _Static_assert(offsetof(glint_gpu_view, num_lights) == 112, "glint_gpu_view.num_lights");
 _Static_assert(offsetof(glint_gpu_view, tri_stride) == 144, "glint_gpu_view.tri_stride");
 _Static_assert(GLINT_LUT_SIZE == 256, "the encode search assumes 256 entries");
-_Static_assert(GLINT_T_C0 + 9 == GLINT_T_BBX0, "setup record colour fields");
+_Static_assert(GLINT_T_C0 + 9 == GLINT_T_BB0, "setup record colour fields");
+_Static_assert(GLINT_T_BB1 + 1 == GLINT_T_FIELDS, "setup record size");
+_Static_assert(16384 < 0x7fff, "packed boxes hold pixel coordinates of frames up to 16384");

@@ -93,7 +93,8 @@ glint_result glint__frame_reserve(glint_frame *f, uint32_t vstride, uint32_t tst
     GLINT_TRY(grow(f, &f->d_tri, &f->tri_bytes, (size_t)tstride * GLINT_T_FIELDS * 4,
                    "triangle setup records"));
     return grow(f, &f->d_chunks, &f->chunk_bytes,
-                (size_t)(nchunks ? nchunks : 1) * GLINT_K_FIELDS * 4, "chunk bounds");
+                ((size_t)nchunks + (nchunks + GLINT_GROUP - 1) / GLINT_GROUP + 1) * 2 * 4,
+                "chunk bounds");
 }
 
 static glint_result read(glint_frame *f, cl_mem m, size_t bytes, void *dst)

@@ -30,7 +30,8 @@ glint_result glint__raster_stage(glint_context *ctx, glint_program *p, glint_sce
     cl_mem chunk_args[] = {f->d_view, f->d_tri, f->d_chunks};
     GLINT_TRY(set_args(ctx, p->k_chunks, chunk_args, 3));
     size_t nchunks = ((size_t)s->nt + GLINT_CHUNK - 1) / GLINT_CHUNK;
-    GLINT_TRY(launch(ctx, p->k_chunks, nchunks, 16, &ev->chunks,
+    size_t ngroups = (nchunks + GLINT_GROUP - 1) / GLINT_GROUP;
+    GLINT_TRY(launch(ctx, p->k_chunks, ngroups, 4, &ev->chunks,
                      "clEnqueueNDRangeKernel (glint_chunks)"));
     cl_mem raster_args[] = {f->d_view, s->d_idx, f->d_vout, f->d_tri,
                             f->d_chunks, f->d_color, f->d_depth};

@@ -114,7 +114,9 @@ typedef struct glint_gpu_view {
 
 /* Triangle setup records (32-bit SoA, stride glint_gpu_view.tri_stride).
  * X/Y: 24.8 fixed-point screen position (y down), Z: reversed depth,
- * IW: 1/w, C: intensities. BB: inclusive pixel bounding box. */
+ * IW: 1/w, C: intensities. BB0/BB1: the inclusive pixel bounding box,
+ * packed x | y << 16 (min corner, max corner); an empty triangle has
+ * BB0 = GLINT_BB_EMPTY, BB1 = 0, which overlaps no tile. */
 #define GLINT_T_FLAGS 0
 #define GLINT_T_X0 1
 #define GLINT_T_Y0 2
@@ -129,11 +131,10 @@ typedef struct glint_gpu_view {
 #define GLINT_T_IW1 11
 #define GLINT_T_IW2 12
 #define GLINT_T_C0 13 /* r0 g0 b0 r1 g1 b1 r2 g2 b2: 13..21 */
-#define GLINT_T_BBX0 22
-#define GLINT_T_BBY0 23
-#define GLINT_T_BBX1 24
-#define GLINT_T_BBY1 25
-#define GLINT_T_FIELDS 26
+#define GLINT_T_BB0 22
+#define GLINT_T_BB1 23
+#define GLINT_T_FIELDS 24
+#define GLINT_BB_EMPTY 0x7fff7fff
 
 /* GLINT_T_FLAGS values */
 #define GLINT_TF_EMPTY 0u  /* culled: outside, degenerate, non-finite */
@@ -142,13 +143,11 @@ typedef struct glint_gpu_view {
                               pass clips it from the vertex data */
 #define GLINT_TF_BACK 4u   /* back-facing: two-sided materials use the back intensity */
 
-/* Chunk bounds (int SoA, stride num_chunks): inclusive tile range of the
- * union of the chunk's triangle boxes; x0 > x1 when the chunk is empty. */
-#define GLINT_K_TX0 0
-#define GLINT_K_TY0 1
-#define GLINT_K_TX1 2
-#define GLINT_K_TY1 3
-#define GLINT_K_FIELDS 4
+/* Culling hierarchy: chunks of GLINT_CHUNK consecutive triangles, groups of
+ * GLINT_GROUP chunks. Bounds buffer (int): chunk c's tile box at [2c],
+ * [2c + 1] (packed like BB0/BB1, in tiles), then group g's at
+ * [2 num_chunks + 2g], [2 num_chunks + 2g + 1]. */
+#define GLINT_GROUP 32
 
 /* Output encode tables (host/output.c): thresholds t[0..GLINT_LUT_SIZE]
  * (float) and a bucket index by float bits (uint8); the shift travels in

@@ -22,14 +22,25 @@ typedef struct glint_cvert {
 
 #define GLINT_CLIP_MAX 9 /* 3 vertices + one per clip plane (5 planes) + 1 */
 
-GLINT_INLINE int glint_snap_x(float cx, float cw, float width)
+/* Round to nearest, halves away from zero, from casts only (PoCL's rint is
+ * an out-of-line call). Exact for |v| < 2^23 (v - trunc(v) is exact); larger
+ * floats are integers already. Snapping only has to be one deterministic
+ * function of the vertex: this is it, everywhere a vertex is snapped. */
+GLINT_INLINE int glint_round(float v)
 {
-    return (int)rint((cx / cw * 0.5f + 0.5f) * width * (float)GLINT_SUBPIXEL);
+    const int t = (int)v;
+    const float f = v - (float)t;
+    return t + (f >= 0.5f ? 1 : 0) - (f <= -0.5f ? 1 : 0);
 }
 
-GLINT_INLINE int glint_snap_y(float cy, float cw, float height)
+GLINT_INLINE int glint_snap_x(float cx, float iw, float width)
 {
-    return (int)rint((0.5f - cy / cw * 0.5f) * height * (float)GLINT_SUBPIXEL);
+    return glint_round((cx * iw * 0.5f + 0.5f) * width * (float)GLINT_SUBPIXEL);
+}
+
+GLINT_INLINE int glint_snap_y(float cy, float iw, float height)
+{
+    return glint_round((0.5f - cy * iw * 0.5f) * height * (float)GLINT_SUBPIXEL);
 }
 
 GLINT_INLINE float glint_plane(const glint_cvert *v, int plane, float g)
@@ -104,10 +115,11 @@ GLINT_INLINE bool glint_snap_tri(const glint_cvert *a, const glint_cvert *b, con
 {
     const glint_cvert *v[3] = {a, b, c};
     for (int k = 0; k < 3; ++k) {
-        t->x[k] = glint_snap_x(v[k]->x, v[k]->w, width);
-        t->y[k] = glint_snap_y(v[k]->y, v[k]->w, height);
-        t->z[k] = v[k]->z / v[k]->w;
-        t->iw[k] = 1.0f / v[k]->w;
+        const float iw = 1.0f / v[k]->w;
+        t->x[k] = glint_snap_x(v[k]->x, iw, width);
+        t->y[k] = glint_snap_y(v[k]->y, iw, height);
+        t->z[k] = v[k]->z * iw;
+        t->iw[k] = iw;
         t->c[3 * k] = v[k]->r;
         t->c[3 * k + 1] = v[k]->g;
         t->c[3 * k + 2] = v[k]->b;
@@ -184,6 +196,13 @@ GLINT_INLINE int glint_load_clipped(__constant glint_gpu_view *view, __global co
     return glint_clip(poly, 3, view->guard);
 }
 
+GLINT_INLINE void glint_put_box(__global int *restrict tri, uint ts, uint t, int bx0, int by0,
+                                int bx1, int by1)
+{
+    tri[GLINT_T_BB0 * ts + t] = bx0 | by0 << 16;
+    tri[GLINT_T_BB1 * ts + t] = bx1 | by1 << 16;
+}
+
 __kernel void glint_setup(__constant glint_gpu_view *view, __global const uint *restrict idx,
                           __global const float *restrict vout, __global int *restrict tri)
 {
@@ -191,31 +210,34 @@ __kernel void glint_setup(__constant glint_gpu_view *view, __global const uint *
     if (t >= view->num_triangles)
         return;
     const uint ts = view->tri_stride, st = view->vertex_stride;
-    const float width = (float)view->width, height = (float)view->height;
-    glint_cvert v[GLINT_CLIP_MAX];
-    for (int k = 0; k < 3; ++k)
-        glint_load_cvert(vout, st, idx[3 * t + k], false, &v[k]);
-    uint flags = GLINT_TF_EMPTY;
-    if (!glint_finite(&v[0]) || !glint_finite(&v[1]) || !glint_finite(&v[2]) ||
-        (glint_outcode(&v[0]) & glint_outcode(&v[1]) & glint_outcode(&v[2]))) {
-        tri[GLINT_T_FLAGS * ts + t] = (int)flags;
+    const float width = (float)view->width, height = (float)view->height, g = view->guard;
+    const uint i0 = idx[3 * t], i1 = idx[3 * t + 1], i2 = idx[3 * t + 2];
+    glint_cvert a, b, c; /* scalars, not an array: the common path stays in registers */
+    glint_load_cvert(vout, st, i0, false, &a);
+    glint_load_cvert(vout, st, i1, false, &b);
+    glint_load_cvert(vout, st, i2, false, &c);
+    tri[GLINT_T_FLAGS * ts + t] = (int)GLINT_TF_EMPTY;
+    glint_put_box(tri, ts, t, 0x7fff, 0x7fff, 0, 0); /* GLINT_BB_EMPTY */
+    if (!glint_finite(&a) || !glint_finite(&b) || !glint_finite(&c) ||
+        (glint_outcode(&a) & glint_outcode(&b) & glint_outcode(&c)))
         return;
-    }
     /* facing from the homogeneous determinant: valid across w = 0 */
-    float det = v[0].x * (v[1].y * v[2].w - v[2].y * v[1].w) -
-                v[1].x * (v[0].y * v[2].w - v[2].y * v[0].w) +
-                v[2].x * (v[0].y * v[1].w - v[1].y * v[0].w);
-    bool back = det < 0.0f;
-    uint side = back ? GLINT_TF_BACK : 0u;
+    const float det = a.x * (b.y * c.w - c.y * b.w) - b.x * (a.y * c.w - c.y * a.w) +
+                      c.x * (a.y * b.w - b.y * a.w);
+    const bool back = det < 0.0f;
+    const uint side = back ? GLINT_TF_BACK : 0u;
 #if GLINT_TWO_SIDED
-    if (back)
-        for (int k = 0; k < 3; ++k)
-            glint_load_cvert(vout, st, idx[3 * t + k], true, &v[k]);
+    if (back) {
+        glint_load_cvert(vout, st, i0, true, &a);
+        glint_load_cvert(vout, st, i1, true, &b);
+        glint_load_cvert(vout, st, i2, true, &c);
+    }
 #endif
     glint_stri s;
-    if (glint_needs_clip(&v[0], view->guard) || glint_needs_clip(&v[1], view->guard) ||
-        glint_needs_clip(&v[2], view->guard)) {
-        int n = glint_clip(v, 3, view->guard);
+    if (glint_needs_clip(&a, g) || glint_needs_clip(&b, g) || glint_needs_clip(&c, g)) {
+        glint_cvert v[GLINT_CLIP_MAX];
+        v[0] = a, v[1] = b, v[2] = c;
+        const int n = glint_clip(v, 3, g);
         int bx0 = INT_MAX, by0 = INT_MAX, bx1 = INT_MIN, by1 = INT_MIN;
         for (int k = 1; k + 1 < n; ++k)
             if (glint_snap_tri(&v[0], &v[k], &v[k + 1], width, height, &s)) {
@@ -223,52 +245,61 @@ __kernel void glint_setup(__constant glint_gpu_view *view, __global const uint *
                 bx1 = max(bx1, s.bx1), by1 = max(by1, s.by1);
             }
         if (bx0 <= bx1) {
-            flags = GLINT_TF_CLIP | side;
-            tri[GLINT_T_BBX0 * ts + t] = bx0;
-            tri[GLINT_T_BBY0 * ts + t] = by0;
-            tri[GLINT_T_BBX1 * ts + t] = bx1;
-            tri[GLINT_T_BBY1 * ts + t] = by1;
+            tri[GLINT_T_FLAGS * ts + t] = (int)(GLINT_TF_CLIP | side);
+            glint_put_box(tri, ts, t, bx0, by0, bx1, by1);
         }
-    } else if (glint_snap_tri(&v[0], &v[1], &v[2], width, height, &s)) {
-        flags = GLINT_TF_DIRECT | side;
-        for (int k = 0; k < 3; ++k) {
-            tri[(GLINT_T_X0 + 2 * k) * ts + t] = s.x[k];
-            tri[(GLINT_T_Y0 + 2 * k) * ts + t] = s.y[k];
-            tri[(GLINT_T_Z0 + k) * ts + t] = as_int(s.z[k]);
-            tri[(GLINT_T_IW0 + k) * ts + t] = as_int(s.iw[k]);
-        }
-        for (int k = 0; k < 9; ++k)
-            tri[(GLINT_T_C0 + k) * ts + t] = as_int(s.c[k]);
-        tri[GLINT_T_BBX0 * ts + t] = s.bx0;
-        tri[GLINT_T_BBY0 * ts + t] = s.by0;
-        tri[GLINT_T_BBX1 * ts + t] = s.bx1;
-        tri[GLINT_T_BBY1 * ts + t] = s.by1;
+        return;
     }
-    tri[GLINT_T_FLAGS * ts + t] = (int)flags;
+    if (!glint_snap_tri(&a, &b, &c, width, height, &s))
+        return;
+    tri[GLINT_T_FLAGS * ts + t] = (int)(GLINT_TF_DIRECT | side);
+    for (int k = 0; k < 3; ++k) {
+        tri[(GLINT_T_X0 + 2 * k) * ts + t] = s.x[k];
+        tri[(GLINT_T_Y0 + 2 * k) * ts + t] = s.y[k];
+        tri[(GLINT_T_Z0 + k) * ts + t] = as_int(s.z[k]);
+        tri[(GLINT_T_IW0 + k) * ts + t] = as_int(s.iw[k]);
+    }
+    for (int k = 0; k < 9; ++k)
+        tri[(GLINT_T_C0 + k) * ts + t] = as_int(s.c[k]);
+    glint_put_box(tri, ts, t, s.bx0, s.by0, s.bx1, s.by1);
 }
 
+/* Tile bounds of chunks and chunk groups: one work-item per group, in
+ * triangle order. Packed like the boxes, in tiles; empty: BB_EMPTY, 0. */
 __kernel void glint_chunks(__constant glint_gpu_view *view, __global const int *restrict tri,
-                           __global int *restrict chunks)
+                           __global int *restrict bounds)
 {
-    const uint c = get_global_id(0);
-    if (c >= view->num_chunks)
+    const uint grp = get_global_id(0), nc = view->num_chunks;
+    const uint c0 = grp * GLINT_GROUP, c1 = min(c0 + GLINT_GROUP, nc);
+    if (c0 >= nc)
         return;
-    const uint ts = view->tri_stride, nc = view->num_chunks;
-    const uint t0 = c * GLINT_CHUNK, t1 = min(t0 + GLINT_CHUNK, view->num_triangles);
-    int bx0 = INT_MAX, by0 = INT_MAX, bx1 = INT_MIN, by1 = INT_MIN;
-    for (uint t = t0; t < t1; ++t) {
-        if (tri[GLINT_T_FLAGS * ts + t] == (int)GLINT_TF_EMPTY)
-            continue;
-        bx0 = min(bx0, tri[GLINT_T_BBX0 * ts + t]);
-        by0 = min(by0, tri[GLINT_T_BBY0 * ts + t]);
-        bx1 = max(bx1, tri[GLINT_T_BBX1 * ts + t]);
-        by1 = max(by1, tri[GLINT_T_BBY1 * ts + t]);
+    const uint ts = view->tri_stride, nt = view->num_triangles;
+    int gx0 = INT_MAX, gy0 = INT_MAX, gx1 = -1, gy1 = -1;
+    for (uint c = c0; c < c1; ++c) {
+        int x0 = INT_MAX, y0 = INT_MAX, x1 = -1, y1 = -1;
+        const uint t1 = min((c + 1) * GLINT_CHUNK, nt);
+        for (uint t = c * GLINT_CHUNK; t < t1; ++t) {
+            const int b0 = tri[GLINT_T_BB0 * ts + t], b1 = tri[GLINT_T_BB1 * ts + t];
+            if (b0 == GLINT_BB_EMPTY)
+                continue;
+            x0 = min(x0, b0 & 0xffff), y0 = min(y0, b0 >> 16);
+            x1 = max(x1, b1 & 0xffff), y1 = max(y1, b1 >> 16);
+        }
+        const bool empty = x1 < 0;
+        bounds[2 * c] = empty ? GLINT_BB_EMPTY : (x0 / GLINT_TILE) | (y0 / GLINT_TILE) << 16;
+        bounds[2 * c + 1] = empty ? 0 : (x1 / GLINT_TILE) | (y1 / GLINT_TILE) << 16;
+        gx0 = min(gx0, x0), gy0 = min(gy0, y0), gx1 = max(gx1, x1), gy1 = max(gy1, y1);
     }
-    bool empty = bx0 > bx1;
-    chunks[GLINT_K_TX0 * nc + c] = empty ? 1 : bx0 / GLINT_TILE;
-    chunks[GLINT_K_TY0 * nc + c] = empty ? 1 : by0 / GLINT_TILE;
-    chunks[GLINT_K_TX1 * nc + c] = empty ? 0 : bx1 / GLINT_TILE;
-    chunks[GLINT_K_TY1 * nc + c] = empty ? 0 : by1 / GLINT_TILE;
+    const bool empty = gx1 < 0;
+    bounds[2 * nc + 2 * grp] = empty ? GLINT_BB_EMPTY
+                                     : (gx0 / GLINT_TILE) | (gy0 / GLINT_TILE) << 16;
+    bounds[2 * nc + 2 * grp + 1] = empty ? 0 : (gx1 / GLINT_TILE) | (gy1 / GLINT_TILE) << 16;
+}
+
+/* Does the packed box (b0, b1) overlap the packed point range [x0,x1]x[y0,y1]? */
+GLINT_INLINE bool glint_overlaps(int b0, int b1, int x0, int y0, int x1, int y1)
+{
+    return (b0 & 0xffff) <= x1 && (b1 & 0xffff) >= x0 && (b0 >> 16) <= y1 && (b1 >> 16) >= y0;
 }
 
 /* Stores v into the 8 pixels from p where mask is set (old holds their
@@ -320,7 +351,6 @@ GLINT_INLINE void glint_draw(const glint_stri *t, int x0, int y0, int x1, int y1
     const float invA = 1.0f / (float)A;
     const int hp = GLINT_SUBPIXEL / 2; /* half a pixel */
     const long X0 = (long)xb0 * GLINT_SUBPIXEL + hp, Y0 = (long)y0 * GLINT_SUBPIXEL + hp;
-    const long8 lanes = (long8)(0, 1, 2, 3, 4, 5, 6, 7);
     const float8 lanef = (float8)(0, 1, 2, 3, 4, 5, 6, 7);
     const int8 lanei = (int8)(0, 1, 2, 3, 4, 5, 6, 7);
     long ex[3], ey[3], e0[3];
@@ -332,7 +362,8 @@ GLINT_INLINE void glint_draw(const glint_stri *t, int x0, int y0, int x1, int y1
         ex[k] = -dy * GLINT_SUBPIXEL; /* per pixel step in x */
         ey[k] = dx * GLINT_SUBPIXEL;  /* per pixel step in y */
         e0[k] = dx * (Y0 - t->y[i]) - dy * (X0 - t->x[i]);
-        exl[k] = lanes * ex[k];
+        const long e = ex[k]; /* lane offsets by adds: AVX2 has no 64-bit multiply */
+        exl[k] = (long8)(0, e, 2 * e, 3 * e, 4 * e, 5 * e, 6 * e, 7 * e);
         bias[k] = (dy < 0 || (dy == 0 && dx > 0)) ? 0 : -1; /* top-left */
     }
     const float z0 = t->z[0], z1 = t->z[1], z2 = t->z[2];
@@ -389,9 +420,59 @@ GLINT_INLINE void glint_draw(const glint_stri *t, int x0, int y0, int x1, int y1
     }
 }
 
+/* A clipped triangle (rare): the same clip the setup did, then a fan. Kept
+ * out of line: inlined, its code made LLVM compile the hot per-tile loop
+ * about 8x slower (measured). */
+__attribute__((noinline)) void glint_draw_clipped(__constant glint_gpu_view *view,
+                                                  __global const uint *restrict idx,
+                                                  __global const float *restrict vout, uint t,
+                                                  bool back, int x0, int y0, int x1, int y1,
+                                                  __global float *restrict color,
+                                                  __global float *restrict depth)
+{
+    const uint width = view->width, plane = width * view->height;
+    const bool linear = view->interp_linear != 0;
+    glint_cvert poly[GLINT_CLIP_MAX];
+    const int n = glint_load_clipped(view, idx, vout, t, back, poly);
+    const float fw = (float)width, fh = (float)view->height;
+    glint_stri s;
+    for (int k = 1; k + 1 < n; ++k)
+        if (glint_snap_tri(&poly[0], &poly[k], &poly[k + 1], fw, fh, &s))
+            glint_draw(&s, x0, y0, x1, y1, width, plane, linear, color, depth);
+}
+
+/* Draws triangle t (its setup record, or clipped again from the vertex
+ * data) into the tile's pixel rectangle. */
+GLINT_INLINE void glint_draw_triangle(__constant glint_gpu_view *view,
+                                      __global const uint *restrict idx,
+                                      __global const float *restrict vout,
+                                      __global const int *restrict tri, uint t, uint flags, int x0,
+                                      int y0, int x1, int y1, __global float *restrict color,
+                                      __global float *restrict depth)
+{
+    if (!(flags & GLINT_TF_DIRECT)) {
+        glint_draw_clipped(view, idx, vout, t, (flags & GLINT_TF_BACK) != 0, x0, y0, x1, y1, color,
+                           depth);
+        return;
+    }
+    const uint ts = view->tri_stride, width = view->width, plane = width * view->height;
+    glint_stri s;
+    for (int k = 0; k < 3; ++k) {
+        s.x[k] = tri[(GLINT_T_X0 + 2 * k) * ts + t];
+        s.y[k] = tri[(GLINT_T_Y0 + 2 * k) * ts + t];
+        s.z[k] = as_float(tri[(GLINT_T_Z0 + k) * ts + t]);
+        s.iw[k] = as_float(tri[(GLINT_T_IW0 + k) * ts + t]);
+    }
+    for (int k = 0; k < 9; ++k)
+        s.c[k] = as_float(tri[(GLINT_T_C0 + k) * ts + t]);
+    const int b0 = tri[GLINT_T_BB0 * ts + t], b1 = tri[GLINT_T_BB1 * ts + t];
+    s.bx0 = b0 & 0xffff, s.by0 = b0 >> 16, s.bx1 = b1 & 0xffff, s.by1 = b1 >> 16;
+    glint_draw(&s, x0, y0, x1, y1, width, plane, view->interp_linear != 0, color, depth);
+}
+
 __kernel void glint_raster(__constant glint_gpu_view *view, __global const uint *restrict idx,
                            __global const float *restrict vout, __global const int *restrict tri,
-                           __global const int *restrict chunks, __global float *restrict color,
+                           __global const int *restrict bounds, __global float *restrict color,
                            __global float *restrict depth)
 {
     const uint tile = get_global_id(0);
@@ -403,48 +484,30 @@ __kernel void glint_raster(__constant glint_gpu_view *view, __global const uint 
     const int x0 = tx * GLINT_TILE, y0 = ty * GLINT_TILE;
     const int x1 = min(x0 + GLINT_TILE, (int)width) - 1;
     const int y1 = min(y0 + GLINT_TILE, (int)view->height) - 1;
-    const bool linear = view->interp_linear != 0;
     for (int y = y0; y <= y1; ++y)
         for (int x = x0; x <= x1; ++x) {
             const uint p = (uint)y * width + (uint)x;
             depth[p] = 0.0f;
             color[p] = color[plane + p] = color[2 * plane + p] = 0.0f;
         }
+    /* groups of chunks, chunks, triangles: each level skipped when its tile
+     * box misses this tile; triangles in primitive order */
     const uint ts = view->tri_stride, nc = view->num_chunks, nt = view->num_triangles;
-    const float fw = (float)view->width, fh = (float)view->height;
-    for (uint c = 0; c < nc; ++c) {
-        if (tx < chunks[GLINT_K_TX0 * nc + c] || tx > chunks[GLINT_K_TX1 * nc + c] ||
-            ty < chunks[GLINT_K_TY0 * nc + c] || ty > chunks[GLINT_K_TY1 * nc + c])
+    const uint ng = (nc + GLINT_GROUP - 1) / GLINT_GROUP;
+    __global const int *restrict groups = bounds + 2 * nc;
+    for (uint g = 0; g < ng; ++g) {
+        if (!glint_overlaps(groups[2 * g], groups[2 * g + 1], tx, ty, tx, ty))
             continue;
-        const uint t1 = min((c + 1) * GLINT_CHUNK, nt);
-        for (uint t = c * GLINT_CHUNK; t < t1; ++t) {
-            const uint flags = (uint)tri[GLINT_T_FLAGS * ts + t];
-            if (flags == GLINT_TF_EMPTY || tri[GLINT_T_BBX0 * ts + t] > x1 ||
-                tri[GLINT_T_BBX1 * ts + t] < x0 || tri[GLINT_T_BBY0 * ts + t] > y1 ||
-                tri[GLINT_T_BBY1 * ts + t] < y0)
+        const uint c1 = min((g + 1) * GLINT_GROUP, nc);
+        for (uint c = g * GLINT_GROUP; c < c1; ++c) {
+            if (!glint_overlaps(bounds[2 * c], bounds[2 * c + 1], tx, ty, tx, ty))
                 continue;
-            glint_stri s;
-            if (flags & GLINT_TF_DIRECT) {
-                for (int k = 0; k < 3; ++k) {
-                    s.x[k] = tri[(GLINT_T_X0 + 2 * k) * ts + t];
-                    s.y[k] = tri[(GLINT_T_Y0 + 2 * k) * ts + t];
-                    s.z[k] = as_float(tri[(GLINT_T_Z0 + k) * ts + t]);
-                    s.iw[k] = as_float(tri[(GLINT_T_IW0 + k) * ts + t]);
-                }
-                for (int k = 0; k < 9; ++k)
-                    s.c[k] = as_float(tri[(GLINT_T_C0 + k) * ts + t]);
-                s.bx0 = tri[GLINT_T_BBX0 * ts + t];
-                s.by0 = tri[GLINT_T_BBY0 * ts + t];
-                s.bx1 = tri[GLINT_T_BBX1 * ts + t];
-                s.by1 = tri[GLINT_T_BBY1 * ts + t];
-                glint_draw(&s, x0, y0, x1, y1, width, plane, linear, color, depth);
-            } else { /* clipped: the same clip the setup did, then a fan */
-                glint_cvert poly[GLINT_CLIP_MAX];
-                int n = glint_load_clipped(view, idx, vout, t, (flags & GLINT_TF_BACK) != 0, poly);
-                for (int k = 1; k + 1 < n; ++k)
-                    if (glint_snap_tri(&poly[0], &poly[k], &poly[k + 1], fw, fh, &s))
-                        glint_draw(&s, x0, y0, x1, y1, width, plane, linear, color, depth);
-            }
+            const uint t1 = min((c + 1) * GLINT_CHUNK, nt);
+            for (uint t = c * GLINT_CHUNK; t < t1; ++t)
+                if (glint_overlaps(tri[GLINT_T_BB0 * ts + t], tri[GLINT_T_BB1 * ts + t], x0, y0,
+                                   x1, y1))
+                    glint_draw_triangle(view, idx, vout, tri, t, (uint)tri[GLINT_T_FLAGS * ts + t],
+                                        x0, y0, x1, y1, color, depth);
         }
     }
 }

@@ -21,7 +21,8 @@ glint_result glint__scene_upload(glint_scene *s, double *upload_ms)
     size_t vin_bytes = (size_t)st * GLINT_VIN_FIELDS * sizeof(float);
     float *vin = glint__calloc(ctx, (size_t)st * GLINT_VIN_FIELDS, sizeof(float));
     glint_gpu_material *mats = glint__calloc(ctx, s->nm ? s->nm : 1, sizeof *mats);
-    if (!vin || !mats) {
+    uint32_t *vmat = glint__calloc(ctx, st, sizeof *vmat); /* padded: blocks of 8 read it */
+    if (!vin || !mats || !vmat) {
         r = glint__fail(ctx, GLINT_ERROR_OUT_OF_MEMORY, "out of host memory (scene upload)");
         goto cleanup;
     }
@@ -30,6 +31,8 @@ glint_result glint__scene_upload(glint_scene *s, double *upload_ms)
     for (int f = 0; f < GLINT_VIN_FIELDS; ++f)
         if (s->nv)
             memcpy(vin + (size_t)f * st, fields[f], s->nv * sizeof(float));
+    if (s->nv)
+        memcpy(vmat, s->mat, s->nv * sizeof *vmat);
     for (uint32_t i = 0; i < s->nm; ++i) {
         const glint_material_desc *m = &s->materials[i];
         memcpy(mats[i].ka, m->ka, sizeof m->ka);
@@ -41,7 +44,7 @@ glint_result glint__scene_upload(glint_scene *s, double *upload_ms)
     const cl_mem_flags ro = CL_MEM_READ_ONLY;
     GLINT_CHECK(r, glint__device_buffer(ctx, ro, s->nv ? vin_bytes : 0, vin, &s->d_vin,
                                         "vertex data"));
-    GLINT_CHECK(r, glint__device_buffer(ctx, ro, (size_t)s->nv * 4, s->mat, &s->d_vmat,
+    GLINT_CHECK(r, glint__device_buffer(ctx, ro, (size_t)st * 4, vmat, &s->d_vmat,
                                         "vertex materials"));
     GLINT_CHECK(r, glint__device_buffer(ctx, ro, (size_t)s->nt * 12, s->idx, &s->d_idx,
                                         "triangle indices"));
@@ -57,5 +60,6 @@ cleanup:
         glint__scene_release_device(s);
     glint__free(ctx, vin);
     glint__free(ctx, mats);
+    glint__free(ctx, vmat);
     return r;
 }

@@ -1,4 +1,5 @@
-/* vertex.c: stage 1 launch: every unique vertex is lit once, for all lights. */
+/* vertex.c: stage 1 launch: every unique vertex is lit once, for all
+ * lights, 8 vertices per work-item. */
 #include "internal.h"
 
 glint_result glint__vertex_stage(glint_context *ctx, glint_program *p, glint_scene *s,
@@ -10,7 +11,8 @@ glint_result glint__vertex_stage(glint_context *ctx, glint_program *p, glint_sce
     cl_mem args[] = {f->d_view, s->d_vin, s->d_vmat, s->d_mat, lights, f->d_vout};
     for (cl_uint i = 0; i < sizeof args / sizeof args[0]; ++i)
         GLINT_CL(ctx, r, clSetKernelArg(k, i, sizeof(cl_mem), &args[i]), "clSetKernelArg (vertex)");
-    size_t ls = 64, gs = ((size_t)s->nv + ls - 1) / ls * ls;
+    size_t items = ((size_t)s->nv + 7) / 8; /* 8 vertices per work-item */
+    size_t ls = 8, gs = (items + ls - 1) / ls * ls;
     if (gs == 0)
         gs = ls;
     GLINT_CL(ctx, r, clEnqueueNDRangeKernel(ctx->queue, k, 1, NULL, &gs, &ls, 0, NULL, ev),

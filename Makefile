@@ -68,7 +68,7 @@ LIB_C := $(wildcard host/*.c)
 LIB_CXX := $(wildcard host/*.cpp)
 LIB_OBJ := $(LIB_C:%.c=$(BUILD_DIR)/%.o) $(LIB_CXX:%.cpp=$(BUILD_DIR)/%.o)
 KERNEL_SRC := kernels/glint_abi.h kernels/lighting.cl kernels/vertex.cl kernels/raster.cl \
-              kernels/output.cl
+              kernels/shade.cl kernels/output.cl
 CLI_OBJ := $(BUILD_DIR)/host/cli/glint.o
 TEST_SRC := $(wildcard tests/test_*.c)
 TEST_BIN := $(TEST_SRC:tests/%.c=$(BUILD_DIR)/tests/%)

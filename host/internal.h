@@ -10,6 +10,7 @@
  *   upload.c        scene -> device buffers (SoA)
  *   vertex.c        stage 1: vertex lighting launch
  *   raster.c        stage 2: clip/setup, chunk binning, tile raster launches
+ *   shade.c         stage 2b: per-pixel lighting (GLINT_SHADING_PHONG)
  *   output.c        stage 3: exact encode tables and the encode launch
  *   render.c        glint_render: the stages in order, timing
  *   frame.c         render target, readback
@@ -88,7 +89,7 @@ double glint__now_ms(void);
 typedef struct glint_program {
     char *options; /* key together with the device: the embedded source is fixed */
     cl_program program;
-    cl_kernel k_vertex, k_setup, k_chunks, k_raster, k_encode;
+    cl_kernel k_vertex, k_setup, k_chunks, k_raster, k_shade, k_encode;
 } glint_program;
 
 struct glint_context {
@@ -117,6 +118,7 @@ glint_result glint__device_buffer(const glint_context *ctx, cl_mem_flags flags, 
 /* Kernel features a render needs; program.c turns them into -D options. */
 typedef struct glint_kernel_features {
     bool spot, range, empirical, fresnel, phong, infinite_viewer, two_sided;
+    bool per_pixel; /* GLINT_SHADING_PHONG: visibility buffer, then a shade pass */
     bool coverage; /* tests only: raster counts covering triangles per pixel in R */
 } glint_kernel_features;
 
@@ -239,13 +241,16 @@ glint_result glint__render(glint_context *ctx, glint_scene *s, const glint_rende
 /* ------------------------------------------------------------ stages */
 
 typedef struct glint_stage_events {
-    cl_event vertex, setup, chunks, raster, encode;
+    cl_event vertex, setup, chunks, raster, shade, encode;
 } glint_stage_events;
 
 glint_result glint__vertex_stage(glint_context *ctx, glint_program *p, glint_scene *s,
                                  glint_frame *f, bool headlight, cl_event *ev);
 glint_result glint__raster_stage(glint_context *ctx, glint_program *p, glint_scene *s,
                                  glint_frame *f, uint32_t local_size, glint_stage_events *ev);
+/* Per-pixel lighting of the visibility buffer the raster stage left. */
+glint_result glint__shade_stage(glint_context *ctx, glint_program *p, glint_scene *s,
+                                glint_frame *f, bool headlight, cl_event *ev);
 /* Makes the frame's encode tables hold gamma (f->lut_shift for the view). */
 glint_result glint__output_prepare(glint_context *ctx, glint_frame *f, float gamma);
 glint_result glint__output_stage(glint_context *ctx, glint_program *p, glint_frame *f,

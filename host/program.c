@@ -14,14 +14,15 @@ static void options_for(const glint_kernel_features *f, char *buf, size_t n)
     snprintf(buf, n,
              "-cl-std=CL1.2 -DGLINT_HAS_SPOT=%d -DGLINT_HAS_RANGE=%d -DGLINT_HAS_EMPIRICAL=%d "
              "-DGLINT_HAS_FRESNEL=%d -DGLINT_PHONG=%d -DGLINT_INFINITE_VIEWER=%d "
-             "-DGLINT_TWO_SIDED=%d -DGLINT_COVERAGE=%d",
+             "-DGLINT_TWO_SIDED=%d -DGLINT_PER_PIXEL=%d -DGLINT_COVERAGE=%d",
              f->spot, f->range, f->empirical, f->fresnel, f->phong, f->infinite_viewer,
-             f->two_sided, f->coverage);
+             f->two_sided, f->per_pixel, f->coverage);
 }
 
 static void release(glint_program *p)
 {
-    cl_kernel *ks[] = {&p->k_vertex, &p->k_setup, &p->k_chunks, &p->k_raster, &p->k_encode};
+    cl_kernel *ks[] = {&p->k_vertex, &p->k_setup, &p->k_chunks,
+                       &p->k_raster, &p->k_shade, &p->k_encode};
     for (size_t i = 0; i < sizeof ks / sizeof ks[0]; ++i)
         if (*ks[i])
             clReleaseKernel(*ks[i]);
@@ -104,6 +105,7 @@ glint_result glint__program_get(glint_context *ctx, const glint_kernel_features 
               {&p.k_setup, "glint_setup"},
               {&p.k_chunks, "glint_chunks"},
               {&p.k_raster, "glint_raster"},
+              {&p.k_shade, "glint_shade"},
               {&p.k_encode, "glint_encode"}};
     for (size_t i = 0; i < sizeof ks / sizeof ks[0]; ++i) {
         *ks[i].k = clCreateKernel(p.program, ks[i].name, &err);

@@ -1,7 +1,7 @@
 /* render.c: glint_render, the stages in order:
  *   upload (when the scene changed) -> program for the scene's features ->
  *   view constants -> vertex lighting -> setup -> chunk bounds -> tile
- *   raster -> encode. frame_ms is the wall time from the first enqueue of
+ *   raster -> (per-pixel shading) -> encode. frame_ms is the wall time from the first enqueue of
  *   the frame to its completion on the device; stage times come from the
  *   queue's profiling events. */
 #include <string.h>
@@ -37,6 +37,9 @@ glint_result glint__render(glint_context *ctx, glint_scene *s, const glint_rende
     if (desc->interp != GLINT_INTERP_PERSPECTIVE && desc->interp != GLINT_INTERP_LINEAR)
         return glint__fail(ctx, GLINT_ERROR_INVALID_ARGUMENT, "unknown interpolation %d",
                            (int)desc->interp);
+    if (desc->shading != GLINT_SHADING_GOURAUD && desc->shading != GLINT_SHADING_PHONG)
+        return glint__fail(ctx, GLINT_ERROR_INVALID_ARGUMENT, "unknown shading %d",
+                           (int)desc->shading);
     if (desc->gamma != 0 && !(desc->gamma >= GLINT_GAMMA_MIN && desc->gamma <= GLINT_GAMMA_MAX))
         return glint__fail(ctx, GLINT_ERROR_INVALID_ARGUMENT,
                            "gamma must be 0 (sRGB) or in [%g, %g], not %g", GLINT_GAMMA_MIN,
@@ -54,6 +57,7 @@ glint_result glint__render(glint_context *ctx, glint_scene *s, const glint_rende
     GLINT_CHECK(r, glint__scene_upload(s, &st.upload_ms));
     glint_kernel_features kf = {0};
     glint__scene_kernel_features(s, &kf);
+    kf.per_pixel = desc->shading == GLINT_SHADING_PHONG;
     if (extra)
         kf.coverage = extra->coverage;
     glint_program *prog;
@@ -86,6 +90,8 @@ glint_result glint__render(glint_context *ctx, glint_scene *s, const glint_rende
                  "clEnqueueWriteBuffer (headlight)");
     GLINT_CHECK(r, glint__vertex_stage(ctx, prog, s, f, vs.use_headlight, &ev.vertex));
     GLINT_CHECK(r, glint__raster_stage(ctx, prog, s, f, desc->local_size, &ev));
+    if (kf.per_pixel && !kf.coverage)
+        GLINT_CHECK(r, glint__shade_stage(ctx, prog, s, f, vs.use_headlight, &ev.shade));
     GLINT_CHECK(r, glint__output_stage(ctx, prog, f, &ev.encode));
     GLINT_CL(ctx, r, clFinish(ctx->queue), "clFinish");
     st.frame_ms = glint__now_ms() - t0;
@@ -93,15 +99,16 @@ glint_result glint__render(glint_context *ctx, glint_scene *s, const glint_rende
     st.setup_ms = event_ms(ev.setup);
     st.bin_ms = event_ms(ev.chunks);
     st.raster_ms = event_ms(ev.raster);
+    st.shade_ms = event_ms(ev.shade);
     st.output_ms = event_ms(ev.encode);
-    st.vertex_light_evals = (uint64_t)s->nv * vs.view.num_lights;
+    st.vertex_light_evals = kf.per_pixel ? 0 : (uint64_t)s->nv * vs.view.num_lights;
     f->rendered = true;
     if (desc->stats)
         *desc->stats = st;
 cleanup:
     if (r != GLINT_OK)
         clFinish(ctx->queue); /* nothing of this frame may still run on failure */
-    cl_event *es[] = {&ev.vertex, &ev.setup, &ev.chunks, &ev.raster, &ev.encode};
+    cl_event *es[] = {&ev.vertex, &ev.setup, &ev.chunks, &ev.raster, &ev.shade, &ev.encode};
     for (size_t i = 0; i < sizeof es / sizeof es[0]; ++i)
         if (*es[i])
             clReleaseEvent(*es[i]);

@@ -315,17 +315,26 @@ typedef enum glint_interp {
     GLINT_INTERP_LINEAR = 1       /* classic screen-linear Gouraud */
 } glint_interp;
 
+typedef enum glint_shading {
+    GLINT_SHADING_GOURAUD = 0, /* light each vertex, interpolate the intensity */
+    GLINT_SHADING_PHONG = 1    /* per pixel: interpolate position and normal
+                                  (renormalized) and light each visible pixel
+                                  once, with the same model */
+} glint_shading;
+
 typedef struct glint_render_stats {
     double frame_ms;     /* wall time: scene resident on device -> image on device */
     double upload_ms;    /* scene upload to the device (0 when already resident) */
     /* per stage, from OpenCL profiling events (device time) */
     double vertex_ms, setup_ms, bin_ms, raster_ms, output_ms;
+    double shade_ms;     /* per-pixel lighting (GLINT_SHADING_PHONG), else 0 */
     double build_ms;     /* program builds this render needed (0 when cached) */
     uint64_t vertex_light_evals; /* vertices x lights */
 } glint_render_stats;
 
 typedef struct glint_render_desc {
     glint_interp interp; /* 0 = perspective-correct */
+    glint_shading shading; /* 0 = Gouraud */
     float gamma;         /* 0 = exact sRGB; else pure power V = I^(1/gamma), gamma in [0.2, 10] */
     uint32_t local_size; /* raster work-group size, 0 = automatic; output
                             bytes are the same for every value */

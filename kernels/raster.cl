@@ -148,13 +148,24 @@ GLINT_INLINE bool glint_snap_tri(const glint_cvert *a, const glint_cvert *b, con
     return t->bx0 <= t->bx1 && t->by0 <= t->by1;
 }
 
-GLINT_INLINE void glint_load_cvert(__global const float *vout, uint st, uint i, bool back,
-                             glint_cvert *v)
+/* Clip position of vertex i, and the attributes the raster interpolates:
+ * its intensity (front or back side), or in per-pixel mode the unit
+ * barycentric basis of its corner, so that interpolation (and clipping,
+ * which interpolates linearly in clip space) yields perspective-correct
+ * barycentrics in the original triangle. */
+GLINT_INLINE void glint_load_cvert(__global const float *vout, uint st, uint i, int corner,
+                                   bool back, glint_cvert *v)
 {
     v->x = vout[GLINT_VOUT_CX * st + i];
     v->y = vout[GLINT_VOUT_CY * st + i];
     v->z = vout[GLINT_VOUT_CZ * st + i];
     v->w = vout[GLINT_VOUT_CW * st + i];
+#if GLINT_PER_PIXEL
+    v->r = corner == 0 ? 1.0f : 0.0f;
+    v->g = corner == 1 ? 1.0f : 0.0f;
+    v->b = corner == 2 ? 1.0f : 0.0f;
+    return;
+#endif
 #if GLINT_TWO_SIDED
     if (back) {
         v->r = vout[GLINT_VOUT_BR * st + i];
@@ -192,7 +203,7 @@ GLINT_INLINE int glint_load_clipped(__constant glint_gpu_view *view, __global co
 {
     const uint st = view->vertex_stride;
     for (int k = 0; k < 3; ++k)
-        glint_load_cvert(vout, st, idx[3 * t + k], back, &poly[k]);
+        glint_load_cvert(vout, st, idx[3 * t + k], k, back, &poly[k]);
     return glint_clip(poly, 3, view->guard);
 }
 
@@ -213,9 +224,9 @@ __kernel void glint_setup(__constant glint_gpu_view *view, __global const uint *
     const float width = (float)view->width, height = (float)view->height, g = view->guard;
     const uint i0 = idx[3 * t], i1 = idx[3 * t + 1], i2 = idx[3 * t + 2];
     glint_cvert a, b, c; /* scalars, not an array: the common path stays in registers */
-    glint_load_cvert(vout, st, i0, false, &a);
-    glint_load_cvert(vout, st, i1, false, &b);
-    glint_load_cvert(vout, st, i2, false, &c);
+    glint_load_cvert(vout, st, i0, 0, false, &a);
+    glint_load_cvert(vout, st, i1, 1, false, &b);
+    glint_load_cvert(vout, st, i2, 2, false, &c);
     tri[GLINT_T_FLAGS * ts + t] = (int)GLINT_TF_EMPTY;
     glint_put_box(tri, ts, t, 0x7fff, 0x7fff, 0, 0); /* GLINT_BB_EMPTY */
     if (!glint_finite(&a) || !glint_finite(&b) || !glint_finite(&c) ||
@@ -228,9 +239,9 @@ __kernel void glint_setup(__constant glint_gpu_view *view, __global const uint *
     const uint side = back ? GLINT_TF_BACK : 0u;
 #if GLINT_TWO_SIDED
     if (back) {
-        glint_load_cvert(vout, st, i0, true, &a);
-        glint_load_cvert(vout, st, i1, true, &b);
-        glint_load_cvert(vout, st, i2, true, &c);
+        glint_load_cvert(vout, st, i0, 0, true, &a);
+        glint_load_cvert(vout, st, i1, 1, true, &b);
+        glint_load_cvert(vout, st, i2, 2, true, &c);
     }
 #endif
     glint_stri s;
@@ -337,7 +348,7 @@ GLINT_INLINE float8 glint_load8(__global const float *restrict src, uint p, bool
  * functions; barycentrics are float32 from the edge value at each block
  * start plus the per-pixel step. */
 GLINT_INLINE void glint_draw(const glint_stri *t, int x0, int y0, int x1, int y1, uint width,
-                             uint plane, bool linear, __global float *restrict color,
+                             uint plane, bool linear, float id, __global float *restrict color,
                              __global float *restrict depth)
 {
     const int tile_x0 = x0;
@@ -413,12 +424,20 @@ GLINT_INLINE void glint_draw(const glint_stri *t, int x0, int y0, int x1, int y1
             for (int c = 0; c < 3; ++c) {
                 const uint pc = c * plane + p;
                 const float8 old = glint_load8(color, pc, whole, n);
-                const float8 v = q0 * t->c[c] + q1 * t->c[3 + c] + q2 * t->c[6 + c];
+                float8 v = q0 * t->c[c] + q1 * t->c[3 + c] + q2 * t->c[6 + c];
+#if GLINT_PER_PIXEL /* visibility buffer: triangle id, barycentrics 1 and 2 */
+                if (c == 0)
+                    v = id;
+#endif
                 glint_store8(color, pc, old, v, pass, whole);
             }
         }
     }
 }
+
+/* Per-pixel mode: the visibility buffer's first plane holds the triangle
+ * index and its facing (bit 31) as float bits. */
+GLINT_INLINE float glint_vis_id(uint t, bool back) { return as_float(t | (back ? 0x80000000u : 0u)); }
 
 /* A clipped triangle (rare): the same clip the setup did, then a fan. Kept
  * out of line: inlined, its code made LLVM compile the hot per-tile loop
@@ -438,7 +457,8 @@ __attribute__((noinline)) void glint_draw_clipped(__constant glint_gpu_view *vie
     glint_stri s;
     for (int k = 1; k + 1 < n; ++k)
         if (glint_snap_tri(&poly[0], &poly[k], &poly[k + 1], fw, fh, &s))
-            glint_draw(&s, x0, y0, x1, y1, width, plane, linear, color, depth);
+            glint_draw(&s, x0, y0, x1, y1, width, plane, linear, glint_vis_id(t, back), color,
+                       depth);
 }
 
 /* Draws triangle t (its setup record, or clipped again from the vertex
@@ -467,7 +487,8 @@ GLINT_INLINE void glint_draw_triangle(__constant glint_gpu_view *view,
         s.c[k] = as_float(tri[(GLINT_T_C0 + k) * ts + t]);
     const int b0 = tri[GLINT_T_BB0 * ts + t], b1 = tri[GLINT_T_BB1 * ts + t];
     s.bx0 = b0 & 0xffff, s.by0 = b0 >> 16, s.bx1 = b1 & 0xffff, s.by1 = b1 >> 16;
-    glint_draw(&s, x0, y0, x1, y1, width, plane, view->interp_linear != 0, color, depth);
+    glint_draw(&s, x0, y0, x1, y1, width, plane, view->interp_linear != 0,
+               glint_vis_id(t, (flags & GLINT_TF_BACK) != 0), color, depth);
 }
 
 __kernel void glint_raster(__constant glint_gpu_view *view, __global const uint *restrict idx,

@@ -32,6 +32,9 @@ __kernel void glint_vertex(__constant glint_gpu_view *view, __global const float
     vstore8(M[2] * px + M[6] * py + M[10] * pz + M[14], 0, vout + GLINT_VOUT_CZ * st + i);
     vstore8(M[3] * px + M[7] * py + M[11] * pz + M[15], 0, vout + GLINT_VOUT_CW * st + i);
 
+#if GLINT_PER_PIXEL
+    return; /* per-pixel shading: the vertex stage only transforms */
+#endif
 #if GLINT_INFINITE_VIEWER
     const glint_vf vx = view->to_viewer[0], vy = view->to_viewer[1], vz = view->to_viewer[2];
 #else

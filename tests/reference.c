@@ -3,6 +3,7 @@
  *   where N.L > 0; W = ks or Schlick ks + (1-ks)(1-L.H)^5; H = norm(L+V), none
  *   when |L+V| ~ 0; Phong: max(V.R,0)^ns, R = 2(N.L)N - L. */
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "reference.h"
@@ -98,23 +99,19 @@ void ref_clip(const glint_view_setup *vs, const glint_scene *s, uint32_t i, doub
     }
 }
 
-void ref_vertex(const glint_scene *s, const glint_view_setup *vs, uint32_t i, int back,
-                double out[3], ref_stats *stats)
+void ref_point(const glint_scene *s, const glint_view_setup *vs, const double P[3],
+               const double N[3], uint32_t mat, const double kd[3], double out[3],
+               ref_stats *stats)
 {
-    const glint_material_desc *md = &s->materials[s->mat[i]];
+    const glint_material_desc *md = &s->materials[mat];
     ref_material m;
     for (int c = 0; c < 3; ++c) {
         m.ka[c] = md->ka[c];
         m.ks[c] = md->ks[c];
+        m.kd[c] = kd[c];
     }
-    m.kd[0] = s->kdr[i];
-    m.kd[1] = s->kdg[i];
-    m.kd[2] = s->kdb[i];
     m.ns = md->ns;
     m.fresnel = md->fresnel != 0;
-    double P[3] = {s->px[i], s->py[i], s->pz[i]};
-    double sg = back ? -1 : 1;
-    double N[3] = {sg * s->nx[i], sg * s->ny[i], sg * s->nz[i]};
     double V[3];
     if (s->settings.infinite_viewer) {
         memcpy(V, vs->to_viewer, sizeof V);
@@ -133,6 +130,16 @@ void ref_vertex(const glint_scene *s, const glint_view_setup *vs, uint32_t i, in
     uint32_t nl = vs->use_headlight ? 1 : s->nl;
     ref_shade(P, N, V, &m, lights, nl, Ia, s->settings.specular == GLINT_SPECULAR_PHONG, out,
               stats);
+}
+
+void ref_vertex(const glint_scene *s, const glint_view_setup *vs, uint32_t i, int back,
+                double out[3], ref_stats *stats)
+{
+    double P[3] = {s->px[i], s->py[i], s->pz[i]};
+    double sg = back ? -1 : 1;
+    double N[3] = {sg * s->nx[i], sg * s->ny[i], sg * s->nz[i]};
+    double kd[3] = {s->kdr[i], s->kdg[i], s->kdb[i]};
+    ref_point(s, vs, P, N, s->mat[i], kd, out, stats);
 }
 
 int ref_interp(const double clip[3][4], const double c[3][3], double px, double py,
@@ -165,6 +172,145 @@ int ref_interp(const double clip[3][4], const double c[3][3], double px, double 
         for (int k = 0; k < 3; ++k)
             out[ch] += q[k] / qs * c[k][ch];
     }
+    return 1;
+}
+
+/* Perspective-correct barycentrics of pixel centre (px, py) in the
+ * triangle with clip positions c[3][4]; 0 when outside or degenerate. */
+static int ref_bary(const double c[3][4], double px, double py, uint32_t width, uint32_t height,
+                    double q[3], double *zw)
+{
+    double sx[3], sy[3];
+    for (int k = 0; k < 3; ++k) {
+        if (!(c[k][3] > 0))
+            return 0;
+        sx[k] = (c[k][0] / c[k][3] * 0.5 + 0.5) * width;
+        sy[k] = (0.5 - c[k][1] / c[k][3] * 0.5) * height;
+    }
+    double A = (sx[1] - sx[0]) * (sy[2] - sy[0]) - (sx[2] - sx[0]) * (sy[1] - sy[0]);
+    if (A == 0)
+        return 0;
+    double l[3], qs = 0;
+    *zw = 0;
+    for (int k = 0; k < 3; ++k) {
+        int i = (k + 1) % 3, j = (k + 2) % 3;
+        l[k] = ((sx[j] - sx[i]) * (py - sy[i]) - (sy[j] - sy[i]) * (px - sx[i])) / A;
+        if (l[k] < 0)
+            return 0;
+        *zw += l[k] * c[k][2] / c[k][3];
+        q[k] = l[k] / c[k][3];
+        qs += q[k];
+    }
+    for (int k = 0; k < 3; ++k)
+        q[k] /= qs;
+    return 1;
+}
+
+void ref_frame_init(ref_frame *rf, const glint_scene *s, const glint_view_setup *vs,
+                    uint32_t width, uint32_t height)
+{
+    rf->s = s, rf->vs = vs, rf->width = width, rf->height = height;
+    rf->clip = malloc(sizeof(double) * 4 * (s->nv ? s->nv : 1));
+    rf->box = malloc(sizeof(float) * 4 * (s->nt ? s->nt : 1));
+    for (uint32_t i = 0; i < s->nv; ++i)
+        ref_clip(vs, s, i, &rf->clip[4 * i]);
+    for (uint32_t t = 0; t < s->nt; ++t) {
+        float *b = &rf->box[4 * t];
+        b[0] = b[1] = 1e30f, b[2] = b[3] = -1e30f;
+        for (int k = 0; k < 3; ++k) {
+            const double *c = &rf->clip[4 * s->idx[3 * t + k]];
+            if (!(c[3] > 0)) { /* behind the eye: ref_bary rejects it anyway */
+                b[0] = 1e30f, b[2] = -1e30f;
+                break;
+            }
+            double sx = (c[0] / c[3] * 0.5 + 0.5) * width, sy = (0.5 - c[1] / c[3] * 0.5) * height;
+            b[0] = fminf(b[0], (float)sx), b[1] = fminf(b[1], (float)sy);
+            b[2] = fmaxf(b[2], (float)sx), b[3] = fmaxf(b[3], (float)sy);
+        }
+    }
+}
+
+void ref_frame_free(ref_frame *rf)
+{
+    free(rf->clip);
+    free(rf->box);
+}
+
+int ref_pixel(const ref_frame *rf, uint32_t x, uint32_t y, double out[3], double *margin,
+              uint32_t *tri)
+{
+    const glint_scene *s = rf->s;
+    const glint_view_setup *vs = rf->vs;
+    double px = x + 0.5, py = y + 0.5, best = 0, bq[3] = {0, 0, 0};
+    int hit = -1;
+    for (uint32_t t = 0; t < s->nt; ++t) {
+        const float *b = &rf->box[4 * t];
+        if (px < b[0] || px > b[2] || py < b[1] || py > b[3])
+            continue;
+        double c[3][4], q[3], zw;
+        for (int k = 0; k < 3; ++k)
+            memcpy(c[k], &rf->clip[4 * s->idx[3 * t + k]], sizeof c[k]);
+        if (!ref_bary(c, px, py, rf->width, rf->height, q, &zw) || !(zw > best) || zw > 1)
+            continue;
+        best = zw, hit = (int)t;
+        memcpy(bq, q, sizeof bq);
+    }
+    if (hit < 0)
+        return 0;
+    const uint32_t *v = &s->idx[3 * hit];
+    double P[3] = {0, 0, 0}, N[3] = {0, 0, 0}, nl = 0;
+    ref_material m;
+    const glint_material_desc *md = &s->materials[s->mat[v[0]]];
+    for (int c = 0; c < 3; ++c) {
+        m.ka[c] = md->ka[c];
+        m.ks[c] = md->ks[c];
+        m.kd[c] = 0;
+    }
+    m.ns = md->ns;
+    m.fresnel = md->fresnel != 0;
+    for (int k = 0; k < 3; ++k) {
+        const double pk[3] = {s->px[v[k]], s->py[v[k]], s->pz[v[k]]};
+        const double nk[3] = {s->nx[v[k]], s->ny[v[k]], s->nz[v[k]]};
+        const double kd[3] = {s->kdr[v[k]], s->kdg[v[k]], s->kdb[v[k]]};
+        for (int c = 0; c < 3; ++c) {
+            P[c] += bq[k] * pk[c];
+            N[c] += bq[k] * nk[c];
+            m.kd[c] += bq[k] * kd[c];
+        }
+    }
+    nl = sqrt(N[0] * N[0] + N[1] * N[1] + N[2] * N[2]);
+    for (int c = 0; c < 3; ++c)
+        N[c] = nl > 0 ? N[c] / nl : 0;
+    /* two-sided: a back-facing triangle is lit with the flipped normal */
+    double c3[3][4];
+    for (int k = 0; k < 3; ++k)
+        memcpy(c3[k], &rf->clip[4 * v[k]], sizeof c3[k]);
+    double det = c3[0][0] * (c3[1][1] * c3[2][3] - c3[2][1] * c3[1][3]) -
+                 c3[1][0] * (c3[0][1] * c3[2][3] - c3[2][1] * c3[0][3]) +
+                 c3[2][0] * (c3[0][1] * c3[1][3] - c3[1][1] * c3[0][3]);
+    if (md->double_sided && det < 0)
+        for (int c = 0; c < 3; ++c)
+            N[c] = -N[c];
+    double V[3];
+    if (s->settings.infinite_viewer) {
+        memcpy(V, vs->to_viewer, sizeof V);
+    } else {
+        double l = 0;
+        for (int c = 0; c < 3; ++c) {
+            V[c] = vs->eye[c] - P[c];
+            l += V[c] * V[c];
+        }
+        l = sqrt(l);
+        for (int c = 0; c < 3; ++c)
+            V[c] = l > 0 ? V[c] / l : 0;
+    }
+    double Ia[3] = {s->settings.ambient[0], s->settings.ambient[1], s->settings.ambient[2]};
+    const glint_gpu_light *lights = vs->use_headlight ? &vs->headlight : s->lights;
+    uint32_t nlights = vs->use_headlight ? 1 : s->nl;
+    ref_shade(P, N, V, &m, lights, nlights, Ia, s->settings.specular == GLINT_SPECULAR_PHONG, out,
+              NULL);
+    *margin = fmin(bq[0], fmin(bq[1], bq[2]));
+    *tri = (uint32_t)hit;
     return 1;
 }
 

@@ -1,6 +1,6 @@
 /* reference.h: float64 CPU reference of the illumination model and of
  * Gouraud interpolation, written from docs (scene conventions), not from the
- * kernels, for the tests and the bench. */
+ * kernels, for the tests and the bench (bench/accuracy.c). */
 #ifndef GLINT_TEST_REFERENCE_H
 #define GLINT_TEST_REFERENCE_H
 #include "../host/internal.h"
@@ -21,6 +21,14 @@ void ref_shade(const double P[3], const double N[3], const double V[3], const re
                const glint_gpu_light *lights, uint32_t nl, const double Ia[3], int phong,
                double out[3], ref_stats *stats);
 
+/* The reference intensity at world point P with normal N (not renormalized)
+ * of a surface with material mat and diffuse colour kd (kd x COLOR_0), under
+ * the scene's lights (or the headlight), ambient, specular model and viewer,
+ * with the camera of the view setup. The bench's per-pixel truth uses it. */
+void ref_point(const glint_scene *s, const glint_view_setup *vs, const double P[3],
+               const double N[3], uint32_t mat, const double kd[3], double out[3],
+               ref_stats *stats);
+
 /* The reference intensity of scene vertex i (front side, or back with the
  * flipped normal), with the camera of the view setup. */
 void ref_vertex(const glint_scene *s, const glint_view_setup *vs, uint32_t i, int back,
@@ -35,6 +43,28 @@ void ref_clip(const glint_view_setup *vs, const glint_scene *s, uint32_t i, doub
  * triangle (by more than eps in barycentric terms) or it is degenerate. */
 int ref_interp(const double clip[3][4], const double c[3][3], double px, double py,
                uint32_t width, uint32_t height, int linear, double eps, double out[3]);
+
+/* Per-pixel reference renderer: clip coordinates of every vertex and the
+ * screen box of every triangle, computed once per image. */
+typedef struct ref_frame {
+    const glint_scene *s;
+    const glint_view_setup *vs;
+    uint32_t width, height;
+    double *clip;  /* 4 per vertex */
+    float *box;    /* x0 y0 x1 y1 per triangle (pixels; empty when behind the eye) */
+} ref_frame;
+
+void ref_frame_init(ref_frame *rf, const glint_scene *s, const glint_view_setup *vs,
+                    uint32_t width, uint32_t height);
+void ref_frame_free(ref_frame *rf);
+
+/* The reference at the centre of pixel (x, y): the nearest triangle
+ * (largest reversed-Z depth), its perspective-correct position, normal
+ * (renormalized) and kd, lit by ref_shade in float64. Returns 0 for the
+ * background; *margin gets the smallest barycentric of the hit (how far
+ * from an edge), *tri the triangle. */
+int ref_pixel(const ref_frame *rf, uint32_t x, uint32_t y, double out[3], double *margin,
+              uint32_t *tri);
 
 /* sRGB encode of a linear value, float64, clamped, rounded half up to 8 bits */
 uint8_t ref_srgb8(double x);

@@ -160,6 +160,7 @@ static const char usage_render[] =
     "      --width W             image width, 1..16384 (default 1920)\n"
     "      --height H            image height, 1..16384 (default 1080)\n"
     "      --interp MODE         perspective (default) or linear Gouraud interpolation\n"
+    "      --shading MODE        gouraud (default) or phong (per-pixel lighting)\n"
     "      --gamma srgb|G        output encoding: exact sRGB (default) or power 1/G, G > 0\n"
     "      --device SEL          OpenCL device: \"P:D\" or part of \"platform / device\"\n"
     "                            (default: $GLINT_DEVICE, else the first CPU device)\n"
@@ -503,6 +504,7 @@ enum {
     OPT_WIDTH = 256,
     OPT_HEIGHT,
     OPT_INTERP,
+    OPT_SHADING,
     OPT_GAMMA,
     OPT_DEVICE,
     OPT_FRAMES,
@@ -517,6 +519,7 @@ static int cmd_render(int argc, char **argv)
         {"width", required_argument, NULL, OPT_WIDTH},
         {"height", required_argument, NULL, OPT_HEIGHT},
         {"interp", required_argument, NULL, OPT_INTERP},
+        {"shading", required_argument, NULL, OPT_SHADING},
         {"gamma", required_argument, NULL, OPT_GAMMA},
         {"device", required_argument, NULL, OPT_DEVICE},
         {"frames", required_argument, NULL, OPT_FRAMES},
@@ -529,6 +532,7 @@ static int cmd_render(int argc, char **argv)
     const char *scene_path = NULL, *out_path = NULL, *device_opt = NULL;
     long width = 1920, height = 1080, frames = 0;
     glint_interp interp = GLINT_INTERP_PERSPECTIVE;
+    glint_shading shading = GLINT_SHADING_GOURAUD;
     float gamma = 0.0f;
     double gamma_exact = 0.0; /* as given, for the JSON */
     int json = 0, exr_float = 0;
@@ -570,6 +574,15 @@ static int cmd_render(int argc, char **argv)
                 interp = GLINT_INTERP_LINEAR;
             else
                 return usage_error(cmd, "--interp must be 'perspective' or 'linear', not '%s'",
+                                   optarg);
+            break;
+        case OPT_SHADING:
+            if (strcmp(optarg, "gouraud") == 0)
+                shading = GLINT_SHADING_GOURAUD;
+            else if (strcmp(optarg, "phong") == 0)
+                shading = GLINT_SHADING_PHONG;
+            else
+                return usage_error(cmd, "--shading must be 'gouraud' or 'phong', not '%s'",
                                    optarg);
             break;
         case OPT_GAMMA:
@@ -649,6 +662,7 @@ static int cmd_render(int argc, char **argv)
         glint_render_desc rd;
         memset(&rd, 0, sizeof rd);
         rd.interp = interp;
+        rd.shading = shading;
         rd.gamma = gamma;
         rd.stats = &st[i];
         mark = lg.errors;
@@ -707,7 +721,8 @@ static int cmd_render(int argc, char **argv)
     for (size_t i = 0; i < renders; ++i)
         build_ms += st[i].build_ms;
     double med = NAN, fmin = NAN, fmax = NAN, fmean = NAN;
-    double med_vertex = NAN, med_setup = NAN, med_bin = NAN, med_raster = NAN, med_output = NAN;
+    double med_vertex = NAN, med_setup = NAN, med_bin = NAN, med_raster = NAN, med_output = NAN,
+           med_shade = NAN;
     if (ts) {
         fmin = fmax = ts[0].frame_ms;
         double sum = 0.0;
@@ -723,6 +738,7 @@ static int cmd_render(int argc, char **argv)
         med_bin = stats_median(ts, timed, offsetof(glint_render_stats, bin_ms), tmp);
         med_raster = stats_median(ts, timed, offsetof(glint_render_stats, raster_ms), tmp);
         med_output = stats_median(ts, timed, offsetof(glint_render_stats, output_ms), tmp);
+        med_shade = stats_median(ts, timed, offsetof(glint_render_stats, shade_ms), tmp);
     }
     double evals_per_s = ts && med > 0.0 ? (double)last->vertex_light_evals / (med * 1e-3) : NAN;
 
@@ -741,6 +757,7 @@ static int cmd_render(int argc, char **argv)
         jw_uint(&w, "height", (unsigned long long)height);
         jw_uint(&w, "frames", (unsigned long long)timed);
         jw_str(&w, "interp", interp == GLINT_INTERP_LINEAR ? "linear" : "perspective");
+        jw_str(&w, "shading", shading == GLINT_SHADING_PHONG ? "phong" : "gouraud");
         if (gamma > 0.0f)
             jw_num(&w, "gamma", gamma_exact);
         else
@@ -759,6 +776,7 @@ static int cmd_render(int argc, char **argv)
         jw_num(&w, "setup_ms", med_setup);
         jw_num(&w, "bin_ms", med_bin);
         jw_num(&w, "raster_ms", med_raster);
+        jw_num(&w, "shade_ms", med_shade);
         jw_num(&w, "output_ms", med_output);
         jw_uint(&w, "vertex_light_evals", (unsigned long long)last->vertex_light_evals);
         if (isfinite(evals_per_s))

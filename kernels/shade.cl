@@ -1,0 +1,99 @@
+/* shade.cl: per-pixel shading (GLINT_SHADING_PHONG), after the raster pass
+ * left a visibility buffer: plane 0 the triangle index (bit 31: back
+ * facing) as float bits, planes 1 and 2 its perspective-correct
+ * barycentrics l1, l2 (l0 = 1 - l1 - l2); depth 0 marks the background.
+ * Each work-item shades 8 consecutive pixels once each, whatever the
+ * overdraw: the position, normal (renormalized) and kd are interpolated
+ * from the triangle's world-space vertices, and the model is the same
+ * glint_shade8 the vertex stage uses. The result replaces the buffer. */
+
+/* Lane k of the 8 values of field f at the vertices vi (one per lane). */
+GLINT_INLINE glint_vf glint_gather(__global const float *restrict vin, uint f, uint st,
+                                   const uint *vi)
+{
+    const uint b = f * st;
+    return (glint_vf)(vin[b + vi[0]], vin[b + vi[1]], vin[b + vi[2]], vin[b + vi[3]],
+                      vin[b + vi[4]], vin[b + vi[5]], vin[b + vi[6]], vin[b + vi[7]]);
+}
+
+__kernel void glint_shade(__constant glint_gpu_view *view, __global const uint *restrict idx,
+                          __global const float *restrict vin, __global const uint *restrict vmat,
+                          __global const glint_gpu_material *restrict materials,
+                          __global const glint_gpu_light *restrict lights,
+                          __global float *restrict color, __global const float *restrict depth)
+{
+    const uint plane = view->width * view->height, p = 8 * get_global_id(0);
+    if (p >= plane)
+        return;
+    const bool whole = p + 8 <= plane;
+    const int n = whole ? 8 : (int)(plane - p);
+    const glint_vi covered = glint_load8(depth, p, whole, n) > 0.0f;
+    if (!any(covered))
+        return;
+    const glint_vf l1 = glint_load8(color, plane + p, whole, n);
+    const glint_vf l2 = glint_load8(color, 2 * plane + p, whole, n);
+    const glint_vf l0 = 1.0f - l1 - l2;
+    const glint_vi ids = as_int8(glint_load8(color, p, whole, n));
+    const glint_vi back = select((glint_vi)0, (glint_vi)-1, ids < 0); /* bit 31 */
+    /* the triangle's three vertices per lane (lane 0's for uncovered lanes) */
+    const int id[8] = {ids.s0, ids.s1, ids.s2, ids.s3, ids.s4, ids.s5, ids.s6, ids.s7};
+    const int cov[8] = {covered.s0, covered.s1, covered.s2, covered.s3,
+                        covered.s4, covered.s5, covered.s6, covered.s7};
+    uint v0[8], v1[8], v2[8], t0 = 0;
+    for (int k = 0; k < 8; ++k)
+        if (cov[k]) {
+            t0 = (uint)id[k] & 0x7fffffffu;
+            break;
+        }
+    for (int k = 0; k < 8; ++k) {
+        const uint t = cov[k] ? (uint)id[k] & 0x7fffffffu : t0;
+        v0[k] = idx[3 * t], v1[k] = idx[3 * t + 1], v2[k] = idx[3 * t + 2];
+    }
+    const uint st = view->vertex_stride;
+#define GLINT_LERP(f) \
+    (l0 * glint_gather(vin, f, st, v0) + l1 * glint_gather(vin, f, st, v1) + \
+     l2 * glint_gather(vin, f, st, v2))
+    const glint_vf px = GLINT_LERP(GLINT_VIN_PX), py = GLINT_LERP(GLINT_VIN_PY),
+                   pz = GLINT_LERP(GLINT_VIN_PZ);
+    glint_vf nx = GLINT_LERP(GLINT_VIN_NX), ny = GLINT_LERP(GLINT_VIN_NY),
+             nz = GLINT_LERP(GLINT_VIN_NZ);
+    const glint_vf kdr = GLINT_LERP(GLINT_VIN_KDR), kdg = GLINT_LERP(GLINT_VIN_KDG),
+                   kdb = GLINT_LERP(GLINT_VIN_KDB);
+#undef GLINT_LERP
+    const glint_vf nl = sqrt(nx * nx + ny * ny + nz * nz);
+    const glint_vf ninv = select((glint_vf)0.0f, 1.0f / nl, nl > 0.0f);
+    nx *= ninv, ny *= ninv, nz *= ninv;
+    float ka[3][8], ks[3][8], ns[8];
+    int fr[8], two[8];
+    for (int k = 0; k < 8; ++k) { /* materials are per primitive: vertex 0's */
+        __global const glint_gpu_material *m = &materials[vmat[v0[k]]];
+        for (int c = 0; c < 3; ++c)
+            ka[c][k] = m->ka[c], ks[c][k] = m->ks[c];
+        ns[k] = m->ns;
+        fr[k] = m->fresnel ? -1 : 0;
+        two[k] = m->double_sided ? -1 : 0;
+    }
+    glint_vmaterial vm;
+    vm.kar = vload8(0, ka[0]), vm.kag = vload8(0, ka[1]), vm.kab = vload8(0, ka[2]);
+    vm.ksr = vload8(0, ks[0]), vm.ksg = vload8(0, ks[1]), vm.ksb = vload8(0, ks[2]);
+    vm.ns = vload8(0, ns);
+    vm.fresnel = vload8(0, fr);
+    /* two-sided: a back-facing triangle is lit with the flipped normal */
+    const glint_vi flip = back & vload8(0, two);
+    nx = select(nx, -nx, flip), ny = select(ny, -ny, flip), nz = select(nz, -nz, flip);
+#if GLINT_INFINITE_VIEWER
+    const glint_vf vx = view->to_viewer[0], vy = view->to_viewer[1], vz = view->to_viewer[2];
+#else
+    glint_vf vx = view->eye[0] - px, vy = view->eye[1] - py, vz = view->eye[2] - pz;
+    const glint_vf vl = sqrt(vx * vx + vy * vy + vz * vz);
+    const glint_vf vinv = select((glint_vf)0.0f, 1.0f / vl, vl > 0.0f);
+    vx *= vinv, vy *= vinv, vz *= vinv;
+#endif
+    glint_vf r, g, b;
+    glint_shade8(px, py, pz, nx, ny, nz, vx, vy, vz, kdr, kdg, kdb, &vm, lights, view->num_lights,
+                 view->ambient[0], view->ambient[1], view->ambient[2], &r, &g, &b);
+    const glint_vf zero = 0.0f;
+    glint_store8(color, p, zero, r, covered, whole);
+    glint_store8(color, plane + p, zero, g, covered, whole);
+    glint_store8(color, 2 * plane + p, zero, b, covered, whole);
+}

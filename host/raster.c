@@ -26,7 +26,8 @@ glint_result glint__raster_stage(glint_context *ctx, glint_program *p, glint_sce
 {
     cl_mem setup_args[] = {f->d_view, s->d_idx, f->d_vout, f->d_tri};
     GLINT_TRY(set_args(ctx, p->k_setup, setup_args, 4));
-    GLINT_TRY(launch(ctx, p->k_setup, s->nt, 64, &ev->setup, "clEnqueueNDRangeKernel (glint_setup)"));
+    GLINT_TRY(launch(ctx, p->k_setup, ((size_t)s->nt + 7) / 8, 8, &ev->setup,
+                     "clEnqueueNDRangeKernel (glint_setup)")); /* 8 triangles per work-item */
     cl_mem chunk_args[] = {f->d_view, f->d_tri, f->d_chunks};
     GLINT_TRY(set_args(ctx, p->k_chunks, chunk_args, 3));
     size_t nchunks = ((size_t)s->nt + GLINT_CHUNK - 1) / GLINT_CHUNK;

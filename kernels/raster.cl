@@ -214,12 +214,15 @@ GLINT_INLINE void glint_put_box(__global int *restrict tri, uint ts, uint t, int
     tri[GLINT_T_BB1 * ts + t] = bx1 | by1 << 16;
 }
 
-__kernel void glint_setup(__constant glint_gpu_view *view, __global const uint *restrict idx,
-                          __global const float *restrict vout, __global int *restrict tri)
+/* Setup of one triangle, scalar: the reference form of what glint_setup
+ * does 8 triangles at a time, and its path for triangles that need
+ * clipping (the same float operations in the same order, so a vertex snaps
+ * to the same point either way). */
+GLINT_INLINE void glint_setup_one(__constant glint_gpu_view *view,
+                                  __global const uint *restrict idx,
+                                  __global const float *restrict vout, __global int *restrict tri,
+                                  uint t)
 {
-    const uint t = get_global_id(0);
-    if (t >= view->num_triangles)
-        return;
     const uint ts = view->tri_stride, st = view->vertex_stride;
     const float width = (float)view->width, height = (float)view->height, g = view->guard;
     const uint i0 = idx[3 * t], i1 = idx[3 * t + 1], i2 = idx[3 * t + 2];
@@ -273,6 +276,175 @@ __kernel void glint_setup(__constant glint_gpu_view *view, __global const uint *
     for (int k = 0; k < 9; ++k)
         tri[(GLINT_T_C0 + k) * ts + t] = as_int(s.c[k]);
     glint_put_box(tri, ts, t, s.bx0, s.by0, s.bx1, s.by1);
+}
+
+/* Lane k of the 8 values of field f at the vertices vi (one per lane). */
+GLINT_INLINE float8 glint_gather(__global const float *restrict v, uint f, uint st, const uint *vi)
+{
+    const uint b = f * st;
+    return (float8)(v[b + vi[0]], v[b + vi[1]], v[b + vi[2]], v[b + vi[3]], v[b + vi[4]],
+                    v[b + vi[5]], v[b + vi[6]], v[b + vi[7]]);
+}
+
+/* finite, by the exponent bits (isfinite is an out-of-line call) */
+GLINT_INLINE int8 glint_finite8(float8 x) { return (as_int8(x) & 0x7fffffff) < 0x7f800000; }
+
+/* glint_round for 8 lanes: the same casts, so the same results */
+GLINT_INLINE int8 glint_round8(float8 v)
+{
+    const int8 t = convert_int8(v); /* toward zero, as (int) */
+    const float8 f = v - convert_float8(t);
+    return t - (f >= 0.5f) + (f <= -0.5f); /* comparisons give -1 for true */
+}
+
+/* A corner of 8 triangles: clip position and the interpolated attributes. */
+typedef struct glint_corner8 {
+    float8 x, y, z, w, r, g, b;
+} glint_corner8;
+
+GLINT_INLINE void glint_load_corner8(__global const float *restrict vout, uint st, const uint *vi,
+                                     int corner, int8 back, glint_corner8 *c)
+{
+    c->x = glint_gather(vout, GLINT_VOUT_CX, st, vi);
+    c->y = glint_gather(vout, GLINT_VOUT_CY, st, vi);
+    c->z = glint_gather(vout, GLINT_VOUT_CZ, st, vi);
+    c->w = glint_gather(vout, GLINT_VOUT_CW, st, vi);
+#if GLINT_PER_PIXEL
+    c->r = corner == 0 ? 1.0f : 0.0f;
+    c->g = corner == 1 ? 1.0f : 0.0f;
+    c->b = corner == 2 ? 1.0f : 0.0f;
+#else
+    c->r = glint_gather(vout, GLINT_VOUT_R, st, vi);
+    c->g = glint_gather(vout, GLINT_VOUT_G, st, vi);
+    c->b = glint_gather(vout, GLINT_VOUT_B, st, vi);
+#if GLINT_TWO_SIDED
+    if (any(back)) {
+        c->r = select(c->r, glint_gather(vout, GLINT_VOUT_BR, st, vi), back);
+        c->g = select(c->g, glint_gather(vout, GLINT_VOUT_BG, st, vi), back);
+        c->b = select(c->b, glint_gather(vout, GLINT_VOUT_BB, st, vi), back);
+    }
+#endif
+#endif
+}
+
+GLINT_INLINE int8 glint_corner_finite(const glint_corner8 *c)
+{
+    return glint_finite8(c->x) & glint_finite8(c->y) & glint_finite8(c->z) & glint_finite8(c->w) &
+           glint_finite8(c->r) & glint_finite8(c->g) & glint_finite8(c->b);
+}
+
+/* glint_outcode for 8 lanes */
+GLINT_INLINE int8 glint_outcode8(const glint_corner8 *c)
+{
+    return (-(c->x > c->w)) | (-(c->x < -c->w)) << 1 | (-(c->y > c->w)) << 2 |
+           (-(c->y < -c->w)) << 3 | (-(c->z > c->w)) << 4 | (-(c->z < 0.0f)) << 5;
+}
+
+GLINT_INLINE int8 glint_needs_clip8(const glint_corner8 *c, float g)
+{
+    return !(c->z <= c->w) | !(fabs(c->x) <= g * c->w) | !(fabs(c->y) <= g * c->w);
+}
+
+/* Stage 2a, one work-item per 8 consecutive triangles (one per lane):
+ * classify, snap to 24.8 fixed point, orient, bound, and write the setup
+ * records with contiguous vector stores (the SoA stride is a multiple of
+ * 16, so lanes past the last triangle write padding). Triangles that need
+ * clipping go through glint_setup_one afterwards. */
+__kernel void glint_setup(__constant glint_gpu_view *view, __global const uint *restrict idx,
+                          __global const float *restrict vout, __global int *restrict tri)
+{
+    const uint t0 = 8 * get_global_id(0), nt = view->num_triangles;
+    if (t0 >= nt)
+        return;
+    const uint ts = view->tri_stride, st = view->vertex_stride;
+    const float width = (float)view->width, height = (float)view->height, g = view->guard;
+    uint via[8], vib[8], vic[8];
+    for (int k = 0; k < 8; ++k) { /* lanes past the end repeat the last triangle */
+        const uint t = min(t0 + k, nt - 1);
+        via[k] = idx[3 * t], vib[k] = idx[3 * t + 1], vic[k] = idx[3 * t + 2];
+    }
+    glint_corner8 a, b, c;
+    a.x = glint_gather(vout, GLINT_VOUT_CX, st, via), a.y = glint_gather(vout, GLINT_VOUT_CY, st, via);
+    a.w = glint_gather(vout, GLINT_VOUT_CW, st, via);
+    b.x = glint_gather(vout, GLINT_VOUT_CX, st, vib), b.y = glint_gather(vout, GLINT_VOUT_CY, st, vib);
+    b.w = glint_gather(vout, GLINT_VOUT_CW, st, vib);
+    c.x = glint_gather(vout, GLINT_VOUT_CX, st, vic), c.y = glint_gather(vout, GLINT_VOUT_CY, st, vic);
+    c.w = glint_gather(vout, GLINT_VOUT_CW, st, vic);
+    /* facing from the homogeneous determinant: valid across w = 0 */
+    const float8 det = a.x * (b.y * c.w - c.y * b.w) - b.x * (a.y * c.w - c.y * a.w) +
+                       c.x * (a.y * b.w - b.y * a.w);
+    const int8 back = det < 0.0f;
+    glint_load_corner8(vout, st, via, 0, back, &a);
+    glint_load_corner8(vout, st, vib, 1, back, &b);
+    glint_load_corner8(vout, st, vic, 2, back, &c);
+    const int8 live = glint_corner_finite(&a) & glint_corner_finite(&b) &
+                      glint_corner_finite(&c) &
+                      ((glint_outcode8(&a) & glint_outcode8(&b) & glint_outcode8(&c)) == 0);
+    const int8 clip = live & (glint_needs_clip8(&a, g) | glint_needs_clip8(&b, g) |
+                              glint_needs_clip8(&c, g));
+    /* snap: the float operations of glint_snap_tri, in the same order */
+    const float sx = width * (float)GLINT_SUBPIXEL, sy = height * (float)GLINT_SUBPIXEL;
+    const float8 iwa = 1.0f / a.w, iwb = 1.0f / b.w, iwc = 1.0f / c.w;
+    const int8 xa = glint_round8((a.x * iwa * 0.5f + 0.5f) * sx);
+    const int8 ya = glint_round8((0.5f - a.y * iwa * 0.5f) * sy);
+    int8 xb = glint_round8((b.x * iwb * 0.5f + 0.5f) * sx);
+    int8 yb = glint_round8((0.5f - b.y * iwb * 0.5f) * sy);
+    int8 xc = glint_round8((c.x * iwc * 0.5f + 0.5f) * sx);
+    int8 yc = glint_round8((0.5f - c.y * iwc * 0.5f) * sy);
+    /* exact 64-bit area per lane (scalar multiplies: AVX2 has no 64-bit one) */
+    int dxb[8], dyb[8], dxc[8], dyc[8], sign[8];
+    vstore8(xb - xa, 0, dxb), vstore8(yb - ya, 0, dyb);
+    vstore8(xc - xa, 0, dxc), vstore8(yc - ya, 0, dyc);
+    for (int k = 0; k < 8; ++k) {
+        const long area = (long)dxb[k] * dyc[k] - (long)dxc[k] * dyb[k];
+        sign[k] = area > 0 ? 1 : area < 0 ? -1 : 0;
+    }
+    const int8 area_sign = vload8(0, sign);
+    const int8 flip = area_sign < 0; /* orient: swap vertices 1 and 2 */
+    float8 zb = b.z * iwb, zc = c.z * iwc, wb = iwb, wc = iwc;
+    float8 rb = b.r, gb = b.g, bb = b.b, rc = c.r, gc = c.g, bc = c.b;
+    {
+        const int8 txb = xb, tyb = yb;
+        xb = select(xb, xc, flip), yb = select(yb, yc, flip);
+        xc = select(xc, txb, flip), yc = select(yc, tyb, flip);
+        const float8 tz = zb, tw = wb, tr = rb, tg = gb, tb = bb;
+        zb = select(zb, zc, flip), wb = select(wb, wc, flip);
+        zc = select(zc, tz, flip), wc = select(wc, tw, flip);
+        rb = select(rb, rc, flip), gb = select(gb, gc, flip), bb = select(bb, bc, flip);
+        rc = select(rc, tr, flip), gc = select(gc, tg, flip), bc = select(bc, tb, flip);
+    }
+    /* inclusive pixel box of the centres, clamped to the screen: the
+     * arithmetic shifts are glint_ceil_div / glint_floor_div by 256 */
+    const int hp = GLINT_SUBPIXEL / 2;
+    const int8 bx0 = max(-((hp - min(xa, min(xb, xc))) >> GLINT_SUBPIXEL_BITS), 0);
+    const int8 by0 = max(-((hp - min(ya, min(yb, yc))) >> GLINT_SUBPIXEL_BITS), 0);
+    const int8 bx1 = min((max(xa, max(xb, xc)) - hp) >> GLINT_SUBPIXEL_BITS, (int)view->width - 1);
+    const int8 by1 = min((max(ya, max(yb, yc)) - hp) >> GLINT_SUBPIXEL_BITS, (int)view->height - 1);
+    const int8 drawn = live & ~clip & (area_sign != 0) & (bx0 <= bx1) & (by0 <= by1);
+    const int8 flags = select((int8)GLINT_TF_EMPTY,
+                              (int8)GLINT_TF_DIRECT | select((int8)0, (int8)GLINT_TF_BACK, back),
+                              drawn);
+    __global int *restrict r = tri + t0;
+    vstore8(flags, 0, r + GLINT_T_FLAGS * ts);
+    vstore8(select((int8)GLINT_BB_EMPTY, bx0 | by0 << 16, drawn), 0, r + GLINT_T_BB0 * ts);
+    vstore8(select((int8)0, bx1 | by1 << 16, drawn), 0, r + GLINT_T_BB1 * ts);
+    vstore8(xa, 0, r + GLINT_T_X0 * ts), vstore8(ya, 0, r + GLINT_T_Y0 * ts);
+    vstore8(xb, 0, r + GLINT_T_X1 * ts), vstore8(yb, 0, r + GLINT_T_Y1 * ts);
+    vstore8(xc, 0, r + GLINT_T_X2 * ts), vstore8(yc, 0, r + GLINT_T_Y2 * ts);
+    vstore8(as_int8(a.z * iwa), 0, r + GLINT_T_Z0 * ts);
+    vstore8(as_int8(zb), 0, r + GLINT_T_Z1 * ts), vstore8(as_int8(zc), 0, r + GLINT_T_Z2 * ts);
+    vstore8(as_int8(iwa), 0, r + GLINT_T_IW0 * ts);
+    vstore8(as_int8(wb), 0, r + GLINT_T_IW1 * ts), vstore8(as_int8(wc), 0, r + GLINT_T_IW2 * ts);
+    const float8 col[9] = {a.r, a.g, a.b, rb, gb, bb, rc, gc, bc};
+    for (int k = 0; k < 9; ++k)
+        vstore8(as_int8(col[k]), 0, r + (GLINT_T_C0 + k) * ts);
+    if (any(clip)) { /* rare: the scalar path clips and bounds those lanes */
+        int cl[8];
+        vstore8(clip, 0, cl);
+        for (int k = 0; k < 8; ++k)
+            if (cl[k] && t0 + k < nt)
+                glint_setup_one(view, idx, vout, tri, t0 + k);
+    }
 }
 
 /* Tile bounds of chunks and chunk groups: one work-item per group, in

@@ -7,15 +7,6 @@
  * from the triangle's world-space vertices, and the model is the same
  * glint_shade8 the vertex stage uses. The result replaces the buffer. */
 
-/* Lane k of the 8 values of field f at the vertices vi (one per lane). */
-GLINT_INLINE glint_vf glint_gather(__global const float *restrict vin, uint f, uint st,
-                                   const uint *vi)
-{
-    const uint b = f * st;
-    return (glint_vf)(vin[b + vi[0]], vin[b + vi[1]], vin[b + vi[2]], vin[b + vi[3]],
-                      vin[b + vi[4]], vin[b + vi[5]], vin[b + vi[6]], vin[b + vi[7]]);
-}
-
 __kernel void glint_shade(__constant glint_gpu_view *view, __global const uint *restrict idx,
                           __global const float *restrict vin, __global const uint *restrict vmat,
                           __global const glint_gpu_material *restrict materials,

@@ -82,6 +82,43 @@ typedef struct glint_vmaterial {
     glint_vi fresnel; /* -1 where Schlick */
 } glint_vmaterial;
 
+/* The materials of 8 points (mi: their material indices); *two_sided gets
+ * -1 in the lanes whose material is two-sided. */
+GLINT_INLINE void glint_load_vmaterial(__global const glint_gpu_material *restrict materials,
+                                       const uint *mi, glint_vmaterial *vm, glint_vi *two_sided)
+{
+    float ka[3][8], ks[3][8], ns[8];
+    int fr[8], two[8];
+    for (int k = 0; k < 8; ++k) {
+        __global const glint_gpu_material *m = &materials[mi[k]];
+        for (int c = 0; c < 3; ++c)
+            ka[c][k] = m->ka[c], ks[c][k] = m->ks[c];
+        ns[k] = m->ns;
+        fr[k] = m->fresnel ? -1 : 0;
+        two[k] = m->double_sided ? -1 : 0;
+    }
+    vm->kar = vload8(0, ka[0]), vm->kag = vload8(0, ka[1]), vm->kab = vload8(0, ka[2]);
+    vm->ksr = vload8(0, ks[0]), vm->ksg = vload8(0, ks[1]), vm->ksb = vload8(0, ks[2]);
+    vm->ns = vload8(0, ns);
+    vm->fresnel = vload8(0, fr);
+    *two_sided = vload8(0, two);
+}
+
+/* V, unit, from 8 points towards the viewer (or the infinite viewer's
+ * constant direction). */
+GLINT_INLINE void glint_view_dir8(__constant glint_gpu_view *view, glint_vf px, glint_vf py,
+                                  glint_vf pz, glint_vf *vx, glint_vf *vy, glint_vf *vz)
+{
+#if GLINT_INFINITE_VIEWER
+    *vx = view->to_viewer[0], *vy = view->to_viewer[1], *vz = view->to_viewer[2];
+#else
+    const glint_vf x = view->eye[0] - px, y = view->eye[1] - py, z = view->eye[2] - pz;
+    const glint_vf l = sqrt(x * x + y * y + z * z);
+    const glint_vf inv = select((glint_vf)0.0f, 1.0f / l, l > 0.0f);
+    *vx = x * inv, *vy = y * inv, *vz = z * inv;
+#endif
+}
+
 GLINT_INLINE void glint_shade8(glint_vf px, glint_vf py, glint_vf pz, glint_vf nx, glint_vf ny,
                                glint_vf nz, glint_vf vx, glint_vf vy, glint_vf vz,
                                glint_vf kdr, glint_vf kdg, glint_vf kdb,

@@ -54,32 +54,17 @@ __kernel void glint_shade(__constant glint_gpu_view *view, __global const uint *
     const glint_vf nl = sqrt(nx * nx + ny * ny + nz * nz);
     const glint_vf ninv = select((glint_vf)0.0f, 1.0f / nl, nl > 0.0f);
     nx *= ninv, ny *= ninv, nz *= ninv;
-    float ka[3][8], ks[3][8], ns[8];
-    int fr[8], two[8];
-    for (int k = 0; k < 8; ++k) { /* materials are per primitive: vertex 0's */
-        __global const glint_gpu_material *m = &materials[vmat[v0[k]]];
-        for (int c = 0; c < 3; ++c)
-            ka[c][k] = m->ka[c], ks[c][k] = m->ks[c];
-        ns[k] = m->ns;
-        fr[k] = m->fresnel ? -1 : 0;
-        two[k] = m->double_sided ? -1 : 0;
-    }
-    glint_vmaterial vm;
-    vm.kar = vload8(0, ka[0]), vm.kag = vload8(0, ka[1]), vm.kab = vload8(0, ka[2]);
-    vm.ksr = vload8(0, ks[0]), vm.ksg = vload8(0, ks[1]), vm.ksb = vload8(0, ks[2]);
-    vm.ns = vload8(0, ns);
-    vm.fresnel = vload8(0, fr);
+    glint_vmaterial vm; /* materials are per primitive: vertex 0's */
+    glint_vi two_sided;
+    uint mi[8];
+    for (int k = 0; k < 8; ++k)
+        mi[k] = vmat[v0[k]];
+    glint_load_vmaterial(materials, mi, &vm, &two_sided);
     /* two-sided: a back-facing triangle is lit with the flipped normal */
-    const glint_vi flip = back & vload8(0, two);
+    const glint_vi flip = back & two_sided;
     nx = select(nx, -nx, flip), ny = select(ny, -ny, flip), nz = select(nz, -nz, flip);
-#if GLINT_INFINITE_VIEWER
-    const glint_vf vx = view->to_viewer[0], vy = view->to_viewer[1], vz = view->to_viewer[2];
-#else
-    glint_vf vx = view->eye[0] - px, vy = view->eye[1] - py, vz = view->eye[2] - pz;
-    const glint_vf vl = sqrt(vx * vx + vy * vy + vz * vz);
-    const glint_vf vinv = select((glint_vf)0.0f, 1.0f / vl, vl > 0.0f);
-    vx *= vinv, vy *= vinv, vz *= vinv;
-#endif
+    glint_vf vx, vy, vz;
+    glint_view_dir8(view, px, py, pz, &vx, &vy, &vz);
     glint_vf r, g, b;
     glint_shade8(px, py, pz, nx, ny, nz, vx, vy, vz, kdr, kdg, kdb, &vm, lights, view->num_lights,
                  view->ambient[0], view->ambient[1], view->ambient[2], &r, &g, &b);

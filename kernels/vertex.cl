@@ -35,30 +35,14 @@ __kernel void glint_vertex(__constant glint_gpu_view *view, __global const float
 #if GLINT_PER_PIXEL
     return; /* per-pixel shading: the vertex stage only transforms */
 #endif
-#if GLINT_INFINITE_VIEWER
-    const glint_vf vx = view->to_viewer[0], vy = view->to_viewer[1], vz = view->to_viewer[2];
-#else
-    glint_vf vx = view->eye[0] - px, vy = view->eye[1] - py, vz = view->eye[2] - pz;
-    const glint_vf vl = sqrt(vx * vx + vy * vy + vz * vz);
-    const glint_vf vinv = select((glint_vf)0.0f, 1.0f / vl, vl > 0.0f);
-    vx *= vinv, vy *= vinv, vz *= vinv;
-#endif
-    /* the material of each lane */
-    float ka[3][8], ks[3][8], ns[8];
-    int fr[8], two[8];
-    for (int k = 0; k < 8; ++k) {
-        __global const glint_gpu_material *m = &materials[vmat[i + k]];
-        for (int c = 0; c < 3; ++c)
-            ka[c][k] = m->ka[c], ks[c][k] = m->ks[c];
-        ns[k] = m->ns;
-        fr[k] = m->fresnel ? -1 : 0;
-        two[k] = m->double_sided ? -1 : 0;
-    }
+    glint_vf vx, vy, vz;
+    glint_view_dir8(view, px, py, pz, &vx, &vy, &vz);
     glint_vmaterial vm;
-    vm.kar = vload8(0, ka[0]), vm.kag = vload8(0, ka[1]), vm.kab = vload8(0, ka[2]);
-    vm.ksr = vload8(0, ks[0]), vm.ksg = vload8(0, ks[1]), vm.ksb = vload8(0, ks[2]);
-    vm.ns = vload8(0, ns);
-    vm.fresnel = vload8(0, fr);
+    glint_vi two_sided;
+    uint mi[8];
+    for (int k = 0; k < 8; ++k)
+        mi[k] = vmat[i + k];
+    glint_load_vmaterial(materials, mi, &vm, &two_sided);
     const uint nl = view->num_lights;
     const float iar = view->ambient[0], iag = view->ambient[1], iab = view->ambient[2];
     glint_vf r, g, b;
@@ -68,7 +52,6 @@ __kernel void glint_vertex(__constant glint_gpu_view *view, __global const float
     vstore8(g, 0, vout + GLINT_VOUT_G * st + i);
     vstore8(b, 0, vout + GLINT_VOUT_B * st + i);
 #if GLINT_TWO_SIDED
-    const glint_vi two_sided = vload8(0, two);
     if (any(two_sided)) {
         glint_vf br, bg, bb;
         glint_shade8(px, py, pz, -nx, -ny, -nz, vx, vy, vz, kdr, kdg, kdb, &vm, lights, nl, iar,

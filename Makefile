@@ -3,6 +3,8 @@
 #   make demo       install missing packages, render scenes/demo.gltf to out/demo.png
 #   make test       install missing packages, build and run the cmocka tests
 #   make deps       install missing Debian packages (apt-get; sudo when not root)
+#   make bench      build/glint-bench: the default benchmark suite and its charts (not in test)
+#   make fuzz       fuzz the glTF loader with libFuzzer (clang); not part of make test
 #   make install    PREFIX=/usr/local DESTDIR=
 #   SANITIZER=address|undefined   V=1 (verbose)   BUILD_DIR=build
 BUILD_DIR ?= build
@@ -119,6 +121,9 @@ TEST_WRAP := -Wl,--wrap=clBuildProgram -Wl,--wrap=clCreateBuffer -Wl,--wrap=clEn
 $(BUILD_DIR)/tests/%: $(BUILD_DIR)/tests/%.o $(TEST_COMMON) $(STATIC)
 	$(Q)$(CC) $(LDFLAGS) $(TEST_WRAP) -o $@ $^ $(CMOCKA_LIBS) $(LDLIBS)
 
+# The corpus replay links the fuzz target itself (without libFuzzer).
+$(BUILD_DIR)/tests/test_fuzz_corpus: $(BUILD_DIR)/tests/fuzz/fuzz_gltf.o
+
 tests: $(TEST_BIN)
 
 # The README's test command. GLINT_SHARED: the models folder (skipped when absent).
@@ -133,6 +138,70 @@ VALGRIND := valgrind -q --error-exitcode=9 --leak-check=full --errors-for-leak-k
 valgrind: deps
 	$(Q)$(MAKE) --no-print-directory tests $(CLI)
 	$(Q)GLINT_SHARED=$(GLINT_SHARED) TEST_WRAPPER="$(VALGRIND)" sh tests/run.sh $(CLI) $(TEST_BIN)
+
+# libFuzzer on the glTF loader (tests/fuzz/): the library and the target built
+# with clang under ASan + UBSan in $(FUZZ_DIR), seeded from scenes/ and the
+# shared models, run for FUZZ_TIME seconds by FUZZ_JOBS processes (fork mode:
+# a crash is saved and fuzzing goes on). New inputs go to $(FUZZ_DIR)/corpus,
+# crashes to $(FUZZ_DIR)/crash-*. make fuzz-merge
+# minimizes them into the committed tests/fuzz/corpus; a fixed crasher goes
+# to tests/fuzz/crashers. make test replays both (tests/test_fuzz_corpus.c).
+FUZZ_CC ?= clang-15
+FUZZ_CXX ?= clang++-15
+FUZZ_DIR ?= build-fuzz
+FUZZ_TIME ?= 600
+FUZZ_JOBS ?= 2
+FUZZ_SAN := -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer
+FUZZ_ABS := $(abspath $(FUZZ_DIR))
+FUZZ_FLAGS := -dict=$(CURDIR)/tests/fuzz/gltf.dict -max_len=65536 -timeout=10 -rss_limit_mb=2048
+
+fuzz-build:
+	$(Q)$(MAKE) --no-print-directory BUILD_DIR=$(FUZZ_DIR) CC=$(FUZZ_CC) CXX=$(FUZZ_CXX) \
+	    SAN="-fsanitize=fuzzer-no-link $(FUZZ_SAN)" $(FUZZ_DIR)/libglint.a
+	$(Q)$(FUZZ_CC) $(CPPFLAGS) $(OPT) $(WARN) -std=c11 -fsanitize=fuzzer $(FUZZ_SAN) \
+	    -c -o $(FUZZ_DIR)/fuzz_gltf.o tests/fuzz/fuzz_gltf.c
+	$(Q)$(FUZZ_CXX) -fsanitize=fuzzer $(FUZZ_SAN) -o $(FUZZ_DIR)/fuzz_gltf \
+	    $(FUZZ_DIR)/fuzz_gltf.o $(FUZZ_DIR)/libglint.a $(LDLIBS)
+
+fuzz: fuzz-build
+	$(Q)mkdir -p $(FUZZ_DIR)/corpus
+	$(Q)python3 tests/fuzz/make_seeds.py $(FUZZ_DIR)/seeds scenes $(GLINT_SHARED)/models
+	$(Q)cd $(FUZZ_DIR) && ./fuzz_gltf $(FUZZ_FLAGS) -fork=$(FUZZ_JOBS) -ignore_crashes=1 \
+	    -max_total_time=$(FUZZ_TIME) -artifact_prefix=$(FUZZ_ABS)/ corpus \
+	    $(CURDIR)/tests/fuzz/corpus $(CURDIR)/tests/fuzz/crashers seeds
+
+fuzz-merge: fuzz-build
+	$(Q)rm -rf $(FUZZ_DIR)/merged && mkdir -p $(FUZZ_DIR)/merged $(FUZZ_DIR)/corpus tests/fuzz/corpus
+	$(Q)$(FUZZ_DIR)/fuzz_gltf -merge=1 $(FUZZ_FLAGS) $(FUZZ_DIR)/merged tests/fuzz/corpus \
+	    $(FUZZ_DIR)/corpus $(FUZZ_DIR)/seeds
+	$(Q)rm -f tests/fuzz/corpus/* && mv $(FUZZ_DIR)/merged/* tests/fuzz/corpus/
+	@echo "fuzz-merge: $$(ls tests/fuzz/corpus | wc -l) inputs," \
+	    "$$(du -sk tests/fuzz/corpus | cut -f1) KB in tests/fuzz/corpus"
+
+# The bench (bench/; never part of make test): build/glint-bench runs the
+# suite BENCH_SUITE into BENCH_OUT (JSON lines, CSV, gnuplot data) and
+# bench/charts.gp draws its charts there. gnuplot is a bench-only package
+# (BENCH_PACKAGES, installed by this target alone). gl-peer runs beside glint
+# when GLINT_PEER names it (default: $TMPDIR/gl-peer/gl-peer when built there).
+# BENCH_QUICK=1: a smoke run. docs/bench/ is make bench BENCH_OUT=docs/bench.
+BENCH_PACKAGES := gnuplot-nox
+BENCH := $(BUILD_DIR)/glint-bench
+BENCH_OBJ := $(BUILD_DIR)/bench/glint_bench.o $(BUILD_DIR)/bench/accuracy.o \
+             $(BUILD_DIR)/tests/reference.o
+BENCH_OUT ?= $(BUILD_DIR)/bench
+BENCH_SUITE ?= default
+GLINT_PEER ?= $(wildcard $(or $(TMPDIR),/tmp)/gl-peer/gl-peer)
+
+$(BENCH): $(BENCH_OBJ) $(STATIC)
+	$(Q)$(CC) $(LDFLAGS) -o $@ $^ $(LDLIBS)
+
+bench: deps
+	$(Q)$(MAKE) --no-print-directory deps DEB_PACKAGES="$(BENCH_PACKAGES)"
+	$(Q)$(MAKE) --no-print-directory $(BENCH)
+	$(Q)GLINT_SHARED=$(GLINT_SHARED) GLINT_PEER=$(GLINT_PEER) $(BENCH) --suite $(BENCH_SUITE) \
+	    --out $(BENCH_OUT)
+	$(Q)gnuplot -e "dir='$(BENCH_OUT)'" bench/charts.gp
+	@echo "bench: wrote $(BENCH_OUT)/ (charts: accuracy.png, sweeps.png and their .svg)"
 
 demo: deps
 	$(Q)$(MAKE) --no-print-directory $(CLI)
@@ -174,7 +243,7 @@ uninstall:
 clean:
 	rm -rf $(BUILD_DIR)
 
-.PHONY: all tests test valgrind demo deps install uninstall clean
+.PHONY: all tests test valgrind demo deps install uninstall clean fuzz fuzz-build fuzz-merge bench
 .SECONDARY:
 
 -include $(shell find $(BUILD_DIR) -name '*.d' 2>/dev/null)

@@ -4,6 +4,7 @@
  *   glint render SCENE -o OUT.png|OUT.ppm|OUT.exr [options]
  *   glint info SCENE [--json]
  *   glint devices
+ *   glint bench [ARGS]   (runs glint-bench, built beside this program by make bench)
  *   glint --help | --version
  *
  * Messages go to stderr ("glint: error: ...", "glint: warning: ..."); results
@@ -23,6 +24,7 @@
 #include <string.h>
 #include <strings.h>
 #include <time.h>
+#include <unistd.h>
 
 #include "glint.h"
 
@@ -137,6 +139,7 @@ static const char usage_main[] =
     "  render SCENE -o OUT   render a scene to OUT.png, OUT.ppm or OUT.exr\n"
     "  info SCENE            print the scene's counts, bounds and features\n"
     "  devices               list the OpenCL devices\n"
+    "  bench [ARGS]          run the benchmark (glint-bench, built by make bench)\n"
     "  help [COMMAND]        print this text or a command's help\n"
     "\n"
     "options:\n"
@@ -984,6 +987,31 @@ static int cmd_devices(int argc, char **argv)
     return finish_stdout(EXIT_OK);
 }
 
+/* ------------------------------------------------------------------ bench */
+
+/* glint bench ARGS: the benchmark is its own program (bench/glint_bench.c,
+ * which links the library's internals and the tests' float64 reference),
+ * built by make bench as glint-bench beside this binary; run it in place. */
+static int cmd_bench(char **argv)
+{
+    static const char name[] = "glint-bench";
+    char path[4096];
+    ssize_t n = readlink("/proc/self/exe", path, sizeof path - sizeof name);
+    if (n > 0)
+        path[n] = '\0';
+    char *slash = n > 0 ? strrchr(path, '/') : NULL;
+    if (!slash) {
+        cli_error("cannot find the folder of this program (where %s is)", name);
+        return EXIT_FAIL;
+    }
+    memcpy(slash + 1, name, sizeof name);
+    argv[0] = path;
+    execv(path, argv);
+    cli_error("cannot run '%s': %s (build it with 'make bench' or 'make build/%s')", path,
+              strerror(errno), name);
+    return EXIT_FAIL;
+}
+
 /* ------------------------------------------------------------------ main */
 
 static int cmd_version(void)
@@ -1045,6 +1073,8 @@ int main(int argc, char **argv)
         return cmd_info(sub_argc, sub_argv);
     if (strcmp(cmd, "devices") == 0)
         return cmd_devices(sub_argc, sub_argv);
+    if (strcmp(cmd, "bench") == 0)
+        return cmd_bench(sub_argv);
     if (strcmp(cmd, "version") == 0)
         return cmd_version();
     if (strcmp(cmd, "help") == 0) {

@@ -1,0 +1,70 @@
+# charts.gp: the bench's charts from the data glint-bench writes (--out DIR):
+#   gnuplot -e "dir='build/bench'" bench/charts.gp      (make bench runs it)
+# DIR/accuracy.png|svg  speed against accuracy: PSNR of every series against its
+#                       best frame time; left all pixels, right away from silhouettes
+# DIR/sweeps.png|svg    best frame time of glint and gl-peer along each sweep
+# A data file that is missing (suite not run) leaves its chart out.
+if (!exists("dir")) dir = "build/bench"
+have(f) = system("test -s '".f."' && echo 1 || echo 0") eq "1"
+acc = dir."/accuracy.dat"
+set datafile columnheaders
+set grid
+set key outside bottom center horizontal maxrows 3 font ",9"
+set logscale x
+set format x "%g"
+# Okabe-Ito colours (distinct in colour-blind vision too), one per series
+array colour[8] = ["#000000", "#E69F00", "#56B4E9", "#009E73", "#0072B2", "#D55E00", \
+                   "#CC79A7", "#999999"]
+do for [i=1:8] { set linetype i lc rgb colour[i] lw 1.5 pt (i + 3) }
+
+do for [fmt in "png svg"] {
+    if (fmt eq "png") {
+        set terminal pngcairo size 1280,560 font "sans,10"
+    } else {
+        set terminal svg size 1280,560 font "sans,10"
+    }
+    if (have(acc)) {
+        stats acc nooutput
+        nblocks = STATS_blocks
+        set output dir."/accuracy.".fmt
+        set multiplot layout 1,2 title "glint: error against the float64 truth vs frame time " . \
+            "(1280x720; points along a line: tessellation levels, coarse to fine)"
+        set xlabel "frame time, ms (best of the timed frames)"
+        set ylabel "PSNR, dB (8-bit sRGB, all pixels)"
+        set title "all pixels (silhouettes against the 4x4-supersampled truth)"
+        plot for [i=0:nblocks-1] acc index i using 1:2 with linespoints lt (i + 1) \
+            title columnheader(1)
+        set ylabel "PSNR, dB (pixels away from silhouettes)"
+        set title "away from silhouettes (shading error only)"
+        plot for [i=0:nblocks-1] acc index i using 1:3 with linespoints lt (i + 1) \
+            title columnheader(1)
+        unset multiplot
+        unset title
+    }
+    names = "triangles lights resolution"
+    xlabels = "'triangles' 'lights' 'megapixels'"
+    if (have(dir."/sweep-triangles.dat") || have(dir."/sweep-lights.dat") || \
+        have(dir."/sweep-resolution.dat")) {
+        set output dir."/sweeps.".fmt
+        set multiplot layout 1,3 title "glint and gl-peer (llvmpipe): best frame time " . \
+            "(spheres scene; 100k triangles, 8 lights, 1920x1080 unless swept)"
+        set logscale y
+        set ylabel "frame time, ms"
+        set key inside top left vertical
+        do for [k=1:3] {
+            f = dir."/sweep-".word(names, k).".dat"
+            if (have(f)) {
+                set xlabel word(xlabels, k)
+                set title "sweep: ".word(names, k)
+                set format x (k == 1 ? "%.0s%c" : "%g")
+                plot f using 1:2 with linespoints lt 5 pt 7 title "glint", \
+                     f using 1:4 with linespoints lt 6 pt 5 title "gl-peer"
+            }
+        }
+        unset multiplot
+        unset logscale y
+        unset title
+        set key outside bottom center horizontal maxrows 3
+        set format x "%g"
+    }
+}

@@ -170,13 +170,18 @@ fuzz: fuzz-build
 	    -max_total_time=$(FUZZ_TIME) -artifact_prefix=$(FUZZ_ABS)/ corpus \
 	    $(CURDIR)/tests/fuzz/corpus $(CURDIR)/tests/fuzz/crashers seeds
 
+# The committed corpus: the inputs up to FUZZ_MERGE_MAX bytes (~90% of the
+# coverage of everything, in a few hundred KB), reduced to a set cover.
+FUZZ_MERGE_MAX ?= 2048
 fuzz-merge: fuzz-build
-	$(Q)rm -rf $(FUZZ_DIR)/merged && mkdir -p $(FUZZ_DIR)/merged $(FUZZ_DIR)/corpus tests/fuzz/corpus
-	$(Q)$(FUZZ_DIR)/fuzz_gltf -merge=1 $(FUZZ_FLAGS) $(FUZZ_DIR)/merged tests/fuzz/corpus \
-	    $(FUZZ_DIR)/corpus $(FUZZ_DIR)/seeds
+	$(Q)rm -rf $(FUZZ_DIR)/small $(FUZZ_DIR)/merged
+	$(Q)mkdir -p $(FUZZ_DIR)/small $(FUZZ_DIR)/merged $(FUZZ_DIR)/corpus tests/fuzz/corpus
+	$(Q)find tests/fuzz/corpus $(FUZZ_DIR)/corpus $(FUZZ_DIR)/seeds -type f \
+	    -size -$$(($(FUZZ_MERGE_MAX) + 1))c -exec cp {} $(FUZZ_DIR)/small/ \;
+	$(Q)$(FUZZ_DIR)/fuzz_gltf -set_cover_merge=1 $(FUZZ_FLAGS) $(FUZZ_DIR)/merged $(FUZZ_DIR)/small
 	$(Q)rm -f tests/fuzz/corpus/* && mv $(FUZZ_DIR)/merged/* tests/fuzz/corpus/
 	@echo "fuzz-merge: $$(ls tests/fuzz/corpus | wc -l) inputs," \
-	    "$$(du -sk tests/fuzz/corpus | cut -f1) KB in tests/fuzz/corpus"
+	    "$$(cat tests/fuzz/corpus/* | wc -c) bytes in tests/fuzz/corpus"
 
 # The bench (bench/; never part of make test): build/glint-bench runs the
 # suite BENCH_SUITE into BENCH_OUT (JSON lines, CSV, gnuplot data) and

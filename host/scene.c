@@ -184,8 +184,10 @@ glint_result glint_scene_add_material(glint_scene *s, const glint_material_desc 
 {
     if (!s || !m)
         return GLINT_ERROR_INVALID_ARGUMENT;
-    GLINT_TRY(check_nonneg(s, "material ka", m->ka, 3));
+    /* kd first: the glTF loader copies a given kd into a missing ka, and the
+     * message must name what the file says */
     GLINT_TRY(check_nonneg(s, "material kd", m->kd, 3));
+    GLINT_TRY(check_nonneg(s, "material ka", m->ka, 3));
     GLINT_TRY(check_nonneg(s, "material ks", m->ks, 3));
     GLINT_TRY(check_nonneg(s, "material ns", &m->ns, 1));
     if (!(m->kt >= 0 && m->kt <= 1))
@@ -403,10 +405,11 @@ glint_result glint_scene_add_mesh(glint_scene *s, const glint_mesh_desc *m)
                   "computed normals",
                   bad, nv);
 
-    uint32_t *idx = s->idx + 3 * (size_t)s->nt;
+    /* no triangles (an index count truncated to 0): s->idx may still be NULL,
+     * and NULL + 0 is undefined (found by tests/fuzz) */
     for (uint32_t t = 0; t < ntri; ++t)
         for (int k = 0; k < 3; ++k)
-            idx[3 * (size_t)t + k] = base + tri_vertex(m, t, k);
+            s->idx[3 * ((size_t)s->nt + t) + k] = base + tri_vertex(m, t, k);
 
     /* commit */
     s->nv += nv;

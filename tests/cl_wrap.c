@@ -13,7 +13,7 @@ cl_int __real_clEnqueueNDRangeKernel(cl_command_queue, cl_kernel, cl_uint, const
 cl_wrap_state cl_wrap = {0};
 
 /* true when this call (counted from 1) is the one to fail */
-static int hit(long *countdown)
+static int hit(_Atomic long *countdown)
 {
     if (*countdown <= 0)
         return 0;

@@ -323,3 +323,27 @@ uint8_t ref_srgb8(double x)
     double v = x <= 0.0031308 ? 12.92 * x : 1.055 * pow(x, 1 / 2.4) - 0.055;
     return (uint8_t)floor(255 * v + 0.5);
 }
+
+int ref_covers(const double x[3], const double y[3], int px, int py)
+{
+    /* in 1/256 pixel units: integers, so every product below is exact */
+    double X[3], Y[3];
+    for (int k = 0; k < 3; ++k)
+        X[k] = x[k] * 256, Y[k] = y[k] * 256;
+    double area = (X[1] - X[0]) * (Y[2] - Y[0]) - (X[2] - X[0]) * (Y[1] - Y[0]);
+    if (area == 0)
+        return 0;
+    int o[3] = {0, 1, 2}; /* the vertex order with positive area (y down: clockwise on screen) */
+    if (area < 0)
+        o[1] = 2, o[2] = 1;
+    const double cx = px * 256.0 + 128, cy = py * 256.0 + 128;
+    for (int k = 0; k < 3; ++k) {
+        int i = o[k], j = o[(k + 1) % 3];
+        double dx = X[j] - X[i], dy = Y[j] - Y[i];
+        double e = dx * (cy - Y[i]) - dy * (cx - X[i]); /* > 0: the interior side */
+        int top_left = dy < 0 || (dy == 0 && dx > 0);
+        if (e < 0 || (e == 0 && !top_left))
+            return 0;
+    }
+    return 1;
+}

@@ -69,4 +69,12 @@ int ref_pixel(const ref_frame *rf, uint32_t x, uint32_t y, double out[3], double
 /* sRGB encode of a linear value, float64, clamped, rounded half up to 8 bits */
 uint8_t ref_srgb8(double x);
 
+/* Coverage by the fill rule of docs/pipeline.md: does the triangle with
+ * screen vertices (x[k], y[k]) (pixels, y down, multiples of 1/256 as the
+ * rasterizer snaps them) own the centre of pixel (px, py)? A centre strictly
+ * inside, or on a top edge (horizontal, interior below) or a left edge
+ * (interior to its right); never for zero area. Exact (the products stay
+ * below 2^53) for coordinates within 2^13 pixels. */
+int ref_covers(const double x[3], const double y[3], int px, int py);
+
 #endif

@@ -406,50 +406,6 @@ static void test_file_errors(void **state)
 
 /* ------------------------------------------------------------ glTF built in memory */
 
-static char *base64(const unsigned char *d, size_t n)
-{
-    static const char tab[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-    char *out = malloc(4 * ((n + 2) / 3) + 1), *o = out;
-    assert_non_null(out);
-    for (size_t i = 0; i < n; i += 3) {
-        uint32_t v = (uint32_t)d[i] << 16 | (i + 1 < n ? (uint32_t)d[i + 1] << 8 : 0) |
-                     (i + 2 < n ? d[i + 2] : 0);
-        *o++ = tab[v >> 18 & 63];
-        *o++ = tab[v >> 12 & 63];
-        *o++ = i + 1 < n ? tab[v >> 6 & 63] : '=';
-        *o++ = i + 2 < n ? tab[v & 63] : '=';
-    }
-    *o = 0;
-    return out;
-}
-
-/* The JSON text with @URI@ replaced by a base64 data: URI of the buffer and
- * @LEN@ by its length (malloc'd). */
-static char *with_buffer(const char *json, const void *buf, size_t n)
-{
-    char *b64 = base64(buf, n);
-    char uri[8192], len[32];
-    snprintf(uri, sizeof uri, "data:application/octet-stream;base64,%s", b64);
-    snprintf(len, sizeof len, "%zu", n);
-    free(b64);
-    size_t cap = strlen(json) + 2 * strlen(uri) + 64;
-    char *out = malloc(cap), *o = out;
-    assert_non_null(out);
-    for (const char *p = json; *p;) {
-        if (!strncmp(p, "@URI@", 5)) {
-            o += sprintf(o, "%s", uri);
-            p += 5;
-        } else if (!strncmp(p, "@LEN@", 5)) {
-            o += sprintf(o, "%s", len);
-            p += 5;
-        } else {
-            *o++ = *p++;
-        }
-    }
-    *o = 0;
-    return out;
-}
-
 /* One triangle: positions (36 bytes) then u16 indices (6 bytes, 2 padding). */
 typedef struct tri_buffer {
     float pos[9];
@@ -474,7 +430,7 @@ static const tri_buffer good_tri = {{0, 0, 0, 1, 0, 0, 0, 1, 0}, {0, 1, 2, 0}};
 
 static glint_result load_json(const char *json, const tri_buffer *buf)
 {
-    char *text = with_buffer(json, buf, sizeof *buf);
+    char *text = test_with_buffer(json, buf, sizeof *buf);
     glint_scene_destroy(scene);
     scene = NULL;
     glint_result r = glint_scene_load_memory(env->ctx, text, strlen(text), NULL, &scene);
@@ -728,7 +684,7 @@ static void test_conventions_extras(void **state)
     conv_buffer b = {{0, 0, 0, 1, 0, 0, 0, 1, 0},
                      {255, 0, 0, 255, 0, 255, 0, 255, 0, 0, 128, 7},
                      {65535, 32768, 0, 0, 65535, 0, 0, 0, 65535, 0}};
-    char *text = with_buffer(conventions_json, &b, sizeof b);
+    char *text = test_with_buffer(conventions_json, &b, sizeof b);
     glint_result r = glint_scene_load_memory(env->ctx, text, strlen(text), NULL, &scene);
     free(text);
     if (r != GLINT_OK)

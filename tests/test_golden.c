@@ -3,7 +3,6 @@
  * scale: 3 codes at 8 bits) and an allowed fraction of pixels beyond it
  * (0.5%: silhouette pixels may flip on another OpenCL device). Set
  * GLINT_UPDATE_GOLDEN=1 to rewrite the references (then look at them). */
-#include <png.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -14,25 +13,6 @@
 #define GH 180
 #define TOLERANCE 3
 #define ALLOWED_FRACTION 0.005
-
-static uint8_t *read_png(const char *path, uint32_t *w, uint32_t *h)
-{
-    png_image im;
-    memset(&im, 0, sizeof im);
-    im.version = PNG_IMAGE_VERSION;
-    if (!png_image_begin_read_from_file(&im, path))
-        return NULL;
-    im.format = PNG_FORMAT_RGB;
-    uint8_t *buf = malloc(PNG_IMAGE_SIZE(im));
-    if (!buf || !png_image_finish_read(&im, NULL, buf, 0, NULL)) {
-        free(buf);
-        png_image_free(&im);
-        return NULL;
-    }
-    *w = im.width;
-    *h = im.height;
-    return buf;
-}
 
 static void check_scene(test_env *e, const char *name)
 {
@@ -59,7 +39,7 @@ static void check_scene(test_env *e, const char *name)
         printf("  rewrote %s\n", golden);
     } else {
         uint32_t w = 0, h = 0;
-        uint8_t *ref = read_png(golden, &w, &h);
+        uint8_t *ref = test_read_png(golden, &w, &h);
         if (!ref)
             fail_msg("%s missing or unreadable (GLINT_UPDATE_GOLDEN=1 writes it)", golden);
         assert_int_equal(w, GW);

@@ -18,7 +18,6 @@
 #include <float.h>
 #include <math.h>
 #include <openexr.h>
-#include <png.h>
 #include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -28,7 +27,7 @@
 #include <sys/sysmacros.h>
 #include <unistd.h>
 
-#include "../host/internal.h"
+#include "util.h"
 
 /* ------------------------------------------------------------ fixtures */
 
@@ -56,22 +55,6 @@ static bool file_exists(const char *path)
 {
     struct stat st;
     return stat(path, &st) == 0;
-}
-
-static uint8_t *read_whole_file(const char *path, size_t *size)
-{
-    FILE *f = fopen(path, "rb");
-    assert_non_null(f);
-    assert_int_equal(fseek(f, 0, SEEK_END), 0);
-    long n = ftell(f);
-    assert_true(n >= 0);
-    rewind(f);
-    uint8_t *data = malloc((size_t)n + 1);
-    assert_non_null(data);
-    assert_int_equal(fread(data, 1, (size_t)n, f), (size_t)n);
-    fclose(f);
-    *size = (size_t)n;
-    return data;
 }
 
 static uint32_t rng_state = 12345;
@@ -153,46 +136,6 @@ static glint_context *fake_context(capture *c)
 
 /* ------------------------------------------------------------ PNG */
 
-/* Decodes with libpng and checks the format is 8-bit RGB, not interlaced. */
-static uint8_t *read_png(const char *path, uint32_t *w, uint32_t *h)
-{
-    FILE *f = fopen(path, "rb");
-    assert_non_null(f);
-    png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, NULL, NULL, NULL);
-    assert_non_null(png);
-    png_infop info = png_create_info_struct(png);
-    assert_non_null(info);
-    uint8_t *volatile pixels = NULL;
-    png_bytep *volatile rows = NULL;
-    if (setjmp(png_jmpbuf(png))) {
-        png_destroy_read_struct(&png, &info, NULL);
-        fclose(f);
-        free(pixels);
-        free(rows);
-        fail_msg("libpng could not read %s", path);
-    }
-    png_init_io(png, f);
-    png_read_info(png, info);
-    *w = png_get_image_width(png, info);
-    *h = png_get_image_height(png, info);
-    assert_int_equal(png_get_bit_depth(png, info), 8);
-    assert_int_equal(png_get_color_type(png, info), PNG_COLOR_TYPE_RGB);
-    assert_int_equal(png_get_interlace_type(png, info), PNG_INTERLACE_NONE);
-    assert_int_equal(png_get_rowbytes(png, info), (size_t)*w * 3);
-    pixels = malloc((size_t)*w * *h * 3);
-    rows = malloc(*h * sizeof *rows);
-    assert_non_null(pixels);
-    assert_non_null(rows);
-    for (uint32_t y = 0; y < *h; y++)
-        rows[y] = pixels + (size_t)y * *w * 3;
-    png_read_image(png, rows);
-    png_read_end(png, NULL); /* checks the trailing chunks' CRCs too */
-    png_destroy_read_struct(&png, &info, NULL);
-    fclose(f);
-    free(rows);
-    return pixels;
-}
-
 static void test_png_round_trip(void **state)
 {
     char path[256], path2[256];
@@ -201,7 +144,8 @@ static void test_png_round_trip(void **state)
     assert_int_equal(glint_write_png(NULL, tmp_path(path, "a.png"), w, h, rgb), GLINT_OK);
 
     uint32_t rw, rh;
-    uint8_t *back = read_png(path, &rw, &rh);
+    uint8_t *back = test_read_png(path, &rw, &rh);
+    assert_non_null(back);
     assert_int_equal(rw, w);
     assert_int_equal(rh, h);
     assert_memory_equal(back, rgb, (size_t)w * h * 3);
@@ -209,7 +153,7 @@ static void test_png_round_trip(void **state)
     /* Deterministic: the same pixels give the same bytes. */
     assert_int_equal(glint_write_png(NULL, tmp_path(path2, "b.png"), w, h, rgb), GLINT_OK);
     size_t n1, n2;
-    uint8_t *f1 = read_whole_file(path, &n1), *f2 = read_whole_file(path2, &n2);
+    uint8_t *f1 = test_read_file(path, &n1), *f2 = test_read_file(path2, &n2);
     assert_int_equal(n1, n2);
     assert_memory_equal(f1, f2, n1);
 
@@ -227,7 +171,8 @@ static void test_png_one_pixel(void **state)
     const uint8_t px[3] = {255, 0, 128};
     assert_int_equal(glint_write_png(NULL, tmp_path(path, "one.png"), 1, 1, px), GLINT_OK);
     uint32_t w, h;
-    uint8_t *back = read_png(path, &w, &h);
+    uint8_t *back = test_read_png(path, &w, &h);
+    assert_non_null(back);
     assert_int_equal(w, 1);
     assert_int_equal(h, 1);
     assert_memory_equal(back, px, 3);
@@ -245,7 +190,7 @@ static void test_ppm_round_trip(void **state)
     assert_int_equal(glint_write_ppm(NULL, tmp_path(path, "a.ppm"), w, h, rgb), GLINT_OK);
 
     size_t n;
-    uint8_t *file = read_whole_file(path, &n);
+    uint8_t *file = test_read_file(path, &n);
     const char header[] = "P6\n13 7\n255\n";
     size_t hl = sizeof header - 1;
     assert_int_equal(n, hl + (size_t)w * h * 3);

@@ -129,15 +129,10 @@ static void check_config(test_env *e, const config *cf)
     glint_frame *f = test_render(e, s, FW, FH, NULL);
     glint_view_setup vs;
     assert_int_equal(glint__view_setup(s, FW, FH, &vs), GLINT_OK);
-    uint32_t st = s->d_vstride, nf = GLINT_VOUT_FIELDS;
-    float *vout = malloc((size_t)st * nf * 4);
-    assert_non_null(vout);
+    uint32_t st = s->d_vstride;
+    float *vout = test_vertex_out(e, s, f);
     glint_kernel_features kf;
     glint__scene_kernel_features(s, &kf);
-    if (!kf.two_sided)
-        nf = GLINT_VOUT_FIELDS_ONE_SIDED;
-    assert_int_equal(clEnqueueReadBuffer(e->ctx->queue, f->d_vout, CL_TRUE, 0,
-                                         (size_t)st * nf * 4, vout, 0, NULL, NULL), CL_SUCCESS);
     double worst = 0, nonzero = 0;
     int bad = 0;
     for (uint32_t i = 0; i < s->nv; ++i)

@@ -12,8 +12,8 @@
 
 #include <cmocka.h>
 
-#include "../host/internal.h"
 #include "reference.h"
+#include "util.h"
 
 static float bits(uint32_t u)
 {
@@ -88,29 +88,7 @@ static void check_device(glint_context *ctx, float gamma)
     size_t n = make_sample(t, x, cap);
     for (size_t i = n; i < cap; ++i)
         x[i] = x[i % n];
-    glint_frame *f;
-    glint_frame_desc fd = {W, H};
-    assert_int_equal(glint_frame_create(ctx, &fd, &f), GLINT_OK);
-    assert_int_equal(glint__output_prepare(ctx, f, gamma), GLINT_OK);
-    glint_gpu_view v = {0};
-    v.width = W;
-    v.height = H;
-    v.encode_shift = f->lut_shift;
-    assert_int_equal(clEnqueueWriteBuffer(ctx->queue, f->d_view, CL_TRUE, 0, sizeof v, &v, 0,
-                                          NULL, NULL), CL_SUCCESS);
-    assert_int_equal(clEnqueueWriteBuffer(ctx->queue, f->d_color, CL_TRUE, 0, cap * 4, x, 0,
-                                          NULL, NULL), CL_SUCCESS);
-    glint_kernel_features kf = {0};
-    glint_program *p;
-    double ms;
-    assert_int_equal(glint__program_get(ctx, &kf, &p, &ms), GLINT_OK);
-    cl_event ev;
-    assert_int_equal(glint__output_stage(ctx, p, f, &ev), GLINT_OK);
-    clReleaseEvent(ev);
-    uint8_t *rgb = malloc(cap);
-    assert_non_null(rgb);
-    assert_int_equal(clEnqueueReadBuffer(ctx->queue, f->d_rgb8, CL_TRUE, 0, cap, rgb, 0, NULL,
-                                         NULL), CL_SUCCESS);
+    uint8_t *rgb = test_encode_planes(ctx, W, H, x, gamma);
     size_t bad = 0;
     for (size_t c = 0; c < 3; ++c)
         for (size_t i = 0; i < plane; ++i) {
@@ -122,7 +100,6 @@ static void check_device(glint_context *ctx, float gamma)
     free(rgb);
     free(x);
     glint__encode_lut_free(NULL, &lut);
-    glint_frame_destroy(f);
     assert_int_equal(bad, 0);
 }
 

@@ -330,18 +330,16 @@ static void test_near_clip(void **state)
     glint_image im;
     assert_int_equal(glint_frame_image(f, GLINT_IMAGE_RGB_LINEAR, &im), GLINT_OK);
     const float *rgb = im.data;
-    double t = tan(1.2 / 2), aspect = (double)PW / PH;
     int checked = 0, bad = 0, sky_covered = 0;
     for (int y = 0; y < PH; ++y)
         for (int x = 0; x < PW; ++x) {
-            double dx = ((x + 0.5) / PW * 2 - 1) * t * aspect, dy = (1 - (y + 0.5) / PH * 2) * t;
             const float *px = &rgb[3 * (y * PW + x)];
-            if (dy >= -1.0 / 100) { /* at or above the far edge: only sky */
-                sky_covered += dy > 0 && px[2] != 0;
+            double hx, hz;
+            if (!test_ground_hit(1.2, PW, PH, x, y, &hx, &hz)) { /* above the horizon: sky */
+                sky_covered += px[2] != 0;
                 continue;
             }
-            double k = -1 / dy, hx = dx * k, hz = -k; /* hit (hx, -1, hz) */
-            if (hz < -99 || fabs(hx) > 49)
+            if (hz < -99 || fabs(hx) > 49) /* beyond the far edge or the sides */
                 continue;
             double want_r = (hx + 50) / 100, want_g = (hz + 100) / 120;
             checked++;

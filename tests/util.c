@@ -1,4 +1,6 @@
 /* util.c: see util.h. */
+#include <math.h>
+#include <png.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -136,4 +138,168 @@ void test_coverage(test_env *e, glint_scene *s, uint32_t w, uint32_t h, float *o
     for (size_t i = 0; i < (size_t)w * h; ++i)
         out[i] = rgb[3 * i];
     glint_frame_destroy(f);
+}
+
+float *test_vertex_out(test_env *e, const glint_scene *s, const glint_frame *f)
+{
+    const size_t st = s->d_vstride;
+    float *vout = calloc(st * GLINT_VOUT_FIELDS, sizeof *vout);
+    assert_non_null(vout);
+    glint_kernel_features kf;
+    glint__scene_kernel_features(s, &kf);
+    /* one-sided programs write only the front fields: the rest stays zero */
+    size_t fields = kf.two_sided ? GLINT_VOUT_FIELDS : GLINT_VOUT_FIELDS_ONE_SIDED;
+    assert_int_equal(clEnqueueReadBuffer(e->ctx->queue, f->d_vout, CL_TRUE, 0,
+                                         st * fields * sizeof *vout, vout, 0, NULL, NULL),
+                     CL_SUCCESS);
+    return vout;
+}
+
+uint8_t *test_encode_planes(glint_context *ctx, uint32_t w, uint32_t h, const float *planes,
+                            float gamma)
+{
+    const size_t n = (size_t)w * h * 3;
+    glint_frame *f;
+    glint_frame_desc fd = {w, h};
+    assert_int_equal(glint_frame_create(ctx, &fd, &f), GLINT_OK);
+    assert_int_equal(glint__output_prepare(ctx, f, gamma), GLINT_OK);
+    glint_gpu_view v = {0};
+    v.width = w;
+    v.height = h;
+    v.encode_shift = f->lut_shift;
+    assert_int_equal(clEnqueueWriteBuffer(ctx->queue, f->d_view, CL_TRUE, 0, sizeof v, &v, 0,
+                                          NULL, NULL), CL_SUCCESS);
+    assert_int_equal(clEnqueueWriteBuffer(ctx->queue, f->d_color, CL_TRUE, 0, n * sizeof(float),
+                                          planes, 0, NULL, NULL), CL_SUCCESS);
+    glint_kernel_features kf = {0};
+    glint_program *p;
+    double ms;
+    assert_int_equal(glint__program_get(ctx, &kf, &p, &ms), GLINT_OK);
+    cl_event ev;
+    assert_int_equal(glint__output_stage(ctx, p, f, &ev), GLINT_OK);
+    clReleaseEvent(ev);
+    uint8_t *rgb = malloc(n);
+    assert_non_null(rgb);
+    assert_int_equal(clEnqueueReadBuffer(ctx->queue, f->d_rgb8, CL_TRUE, 0, n, rgb, 0, NULL,
+                                         NULL), CL_SUCCESS);
+    glint_frame_destroy(f);
+    return rgb;
+}
+
+bool test_ground_hit(double yfov, uint32_t w, uint32_t h, uint32_t x, uint32_t y, double *hx,
+                     double *hz)
+{
+    double t = tan(yfov / 2), aspect = (double)w / h;
+    double dx = ((x + 0.5) / w * 2 - 1) * t * aspect, dy = (1 - (y + 0.5) / h * 2) * t;
+    if (!(dy < 0))
+        return false;
+    double k = -1 / dy; /* the ray (dx, dy, -1) scaled to reach y = -1 */
+    *hx = dx * k;
+    *hz = -k;
+    return true;
+}
+
+/* ------------------------------------------------------------ files */
+
+uint8_t *test_read_file(const char *path, size_t *size)
+{
+    FILE *f = fopen(path, "rb");
+    if (!f)
+        fail_msg("cannot open %s", path);
+    assert_int_equal(fseek(f, 0, SEEK_END), 0);
+    long n = ftell(f);
+    assert_true(n >= 0);
+    rewind(f);
+    uint8_t *data = malloc((size_t)n + 1);
+    assert_non_null(data);
+    assert_int_equal(fread(data, 1, (size_t)n, f), (size_t)n);
+    fclose(f);
+    data[n] = 0;
+    *size = (size_t)n;
+    return data;
+}
+
+uint8_t *test_read_png(const char *path, uint32_t *w, uint32_t *h)
+{
+    FILE *f = fopen(path, "rb");
+    if (!f)
+        return NULL;
+    png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, NULL, NULL, NULL);
+    assert_non_null(png);
+    png_infop info = png_create_info_struct(png);
+    assert_non_null(info);
+    uint8_t *volatile pixels = NULL;
+    png_bytep *volatile rows = NULL;
+    if (setjmp(png_jmpbuf(png))) {
+        png_destroy_read_struct(&png, &info, NULL);
+        fclose(f);
+        free(pixels);
+        free(rows);
+        fail_msg("libpng could not read %s", path);
+    }
+    png_init_io(png, f);
+    png_read_info(png, info);
+    *w = png_get_image_width(png, info);
+    *h = png_get_image_height(png, info);
+    assert_int_equal(png_get_bit_depth(png, info), 8);
+    assert_int_equal(png_get_color_type(png, info), PNG_COLOR_TYPE_RGB);
+    assert_int_equal(png_get_interlace_type(png, info), PNG_INTERLACE_NONE);
+    assert_int_equal(png_get_rowbytes(png, info), (size_t)*w * 3);
+    pixels = malloc((size_t)*w * *h * 3);
+    rows = malloc(*h * sizeof *rows);
+    assert_non_null(pixels);
+    assert_non_null(rows);
+    for (uint32_t y = 0; y < *h; y++)
+        rows[y] = pixels + (size_t)y * *w * 3;
+    png_read_image(png, rows);
+    png_read_end(png, NULL); /* checks the trailing chunks' CRCs too */
+    png_destroy_read_struct(&png, &info, NULL);
+    fclose(f);
+    free(rows);
+    return pixels;
+}
+
+/* ------------------------------------------------------------ glTF in memory */
+
+static char *base64(const unsigned char *d, size_t n)
+{
+    static const char tab[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    char *out = malloc(4 * ((n + 2) / 3) + 1), *o = out;
+    assert_non_null(out);
+    for (size_t i = 0; i < n; i += 3) {
+        uint32_t v = (uint32_t)d[i] << 16 | (i + 1 < n ? (uint32_t)d[i + 1] << 8 : 0) |
+                     (i + 2 < n ? d[i + 2] : 0);
+        *o++ = tab[v >> 18 & 63];
+        *o++ = tab[v >> 12 & 63];
+        *o++ = i + 1 < n ? tab[v >> 6 & 63] : '=';
+        *o++ = i + 2 < n ? tab[v & 63] : '=';
+    }
+    *o = 0;
+    return out;
+}
+
+char *test_with_buffer(const char *json, const void *buf, size_t n)
+{
+    static const char prefix[] = "data:application/octet-stream;base64,";
+    char *b64 = base64(buf, n), len[32];
+    snprintf(len, sizeof len, "%zu", n);
+    size_t cap = strlen(json) + 1;
+    for (const char *p = json; (p = strchr(p, '@')); ++p)
+        cap += sizeof prefix + strlen(b64) + sizeof len; /* room for either */
+    char *out = malloc(cap), *o = out;
+    assert_non_null(out);
+    for (const char *p = json; *p;) {
+        if (!strncmp(p, "@URI@", 5)) {
+            o += sprintf(o, "%s%s", prefix, b64);
+            p += 5;
+        } else if (!strncmp(p, "@LEN@", 5)) {
+            o += sprintf(o, "%s", len);
+            p += 5;
+        } else {
+            *o++ = *p++;
+        }
+    }
+    *o = 0;
+    free(b64);
+    return out;
 }

@@ -4,6 +4,7 @@
 #define GLINT_TEST_UTIL_H
 #include <setjmp.h>
 #include <stdarg.h>
+#include <stdbool.h>
 #include <stddef.h>
 #include <stdint.h>
 #include <string.h>
@@ -59,5 +60,34 @@ void test_coverage(test_env *e, glint_scene *s, uint32_t w, uint32_t h, float *o
 /* Renders and returns the frame (caller destroys). */
 glint_frame *test_render(test_env *e, glint_scene *s, uint32_t w, uint32_t h,
                          const glint_render_desc *desc);
+/* The vertex stage's output of the last render of s into f (malloc'd, all
+ * GLINT_VOUT_FIELDS fields, field k of vertex i at [k * s->d_vstride + i];
+ * the back-side fields are zero in one-sided scenes). */
+float *test_vertex_out(test_env *e, const glint_scene *s, const glint_frame *f);
+/* The device encode (the frame's output stage) of w x h linear RGB given as
+ * three planes (R, G, B, each w * h floats); returns RGB8 interleaved (malloc'd). */
+uint8_t *test_encode_planes(glint_context *ctx, uint32_t w, uint32_t h, const float *planes,
+                            float gamma);
+
+/* The camera direction through the centre of pixel (x, y) of a w x h image,
+ * for a perspective camera at the origin looking down -Z with vertical field
+ * of view yfov: where that ray meets the plane y = -1 (hx, -1, hz). False
+ * when it does not (at or above the horizon). */
+bool test_ground_hit(double yfov, uint32_t w, uint32_t h, uint32_t x, uint32_t y, double *hx,
+                     double *hz);
+
+/* ------------------------------------------------------------ files */
+
+/* The whole file (malloc'd, with one NUL byte past the end); fails the test
+ * when it cannot be read. */
+uint8_t *test_read_file(const char *path, size_t *size);
+/* An 8-bit RGB PNG decoded by libpng (malloc'd), or NULL when the file
+ * cannot be opened; a file that opens but is not 8-bit RGB, non-interlaced,
+ * with valid chunks fails the test. */
+uint8_t *test_read_png(const char *path, uint32_t *w, uint32_t *h);
+
+/* glTF JSON with @URI@ replaced by a base64 data: URI of buf (n bytes) and
+ * @LEN@ by n (malloc'd): a self-contained file for glint_scene_load_memory. */
+char *test_with_buffer(const char *json, const void *buf, size_t n);
 
 #endif

@@ -1,0 +1,100 @@
+/* fuzz_gltf.c: libFuzzer target for the glTF loader and scene validation, in
+ * cgltf's shape (fuzz/main.c there): parse from memory, check, free.
+ *
+ * The input is loaded as glint_scene_load_memory would load a file (GLB, or
+ * JSON whose buffers are data: URIs; no base directory, so nothing is read
+ * from disk), then the scene is asked for its info and its view constants
+ * (the default camera frames the bounds). Beyond the sanitizers, the target
+ * aborts on a broken contract: a failure must return one of glint's codes,
+ * leave no scene, and log exactly one error with that code; a success must
+ * log none and give finite view constants (except one known limitation:
+ * the default camera of a scene whose bounds approach FLT_MAX lies beyond
+ * float range, docs/stability.md; such scenes are not held against it, so
+ * the fuzzer keeps looking for other ways to the same failure).
+ *
+ * Loading needs no OpenCL device, so the context is a bare struct (only its
+ * log fields set): the target runs without PoCL (a few hundred inputs a
+ * second per process under ASan and UBSan). The same file is linked into
+ * tests/test_fuzz_corpus.c, which replays tests/fuzz/corpus/ in make test
+ * without libFuzzer. */
+#include <math.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "../../host/internal.h"
+
+int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
+
+typedef struct fuzz_log {
+    int errors;
+    glint_result code;
+} fuzz_log;
+
+static void count(void *user, glint_log_level level, glint_result code, const char *message)
+{
+    fuzz_log *l = user;
+    (void)message; /* formatted all the same: the messages are fuzzed too */
+    if (level == GLINT_LOG_ERROR) {
+        l->errors++;
+        l->code = code;
+    }
+}
+
+/* The default camera stands r / sin(half fov) from the centre of the bounds,
+ * up to 4e4 r for a 1 x 16384 frame: beyond float range once r nears 1e34. */
+static bool known_camera_overflow(const glint_scene *s)
+{
+    if (s->camera.present)
+        return false;
+    for (int i = 0; i < 3; ++i)
+        if (fabsf(s->bmin[i]) > 1e32f || fabsf(s->bmax[i]) > 1e32f)
+            return true;
+    return false;
+}
+
+static bool finite_view(const glint_view_setup *vs)
+{
+    for (int i = 0; i < 16; ++i)
+        if (!isfinite(vs->view.view_proj[i]))
+            return false;
+    for (int i = 0; i < 3; ++i)
+        if (!isfinite(vs->view.eye[i]) || !isfinite(vs->view.to_viewer[i]))
+            return false;
+    return true;
+}
+
+int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
+{
+    fuzz_log log = {0, GLINT_OK};
+    glint_context ctx;
+    memset(&ctx, 0, sizeof ctx);
+    ctx.log = count;
+    ctx.log_user = &log;
+    ctx.log_level = GLINT_LOG_DEBUG; /* every message is formatted */
+
+    glint_scene *scene = (glint_scene *)&ctx; /* must come back NULL on failure */
+    glint_result r = glint_scene_load_memory(&ctx, data, size, NULL, &scene);
+    if (r != GLINT_OK) {
+        bool own_code = r >= GLINT_ERROR_INVALID_ARGUMENT && r <= GLINT_ERROR_INTERNAL;
+        if (!own_code || r == GLINT_ERROR_INTERNAL || scene || log.errors != 1 || log.code != r)
+            abort();
+        return 0;
+    }
+    if (!scene || log.errors)
+        abort();
+    glint_scene_info info;
+    if (glint_scene_info_get(scene, &info) != GLINT_OK || info.triangles != scene->nt)
+        abort();
+    /* the extremes of the frame sizes a render accepts */
+    const uint32_t sizes[3][2] = {{64, 48}, {16384, 1}, {1, 16384}};
+    for (int k = 0; k < 3; ++k) {
+        glint_view_setup vs;
+        if (glint__view_setup(scene, sizes[k][0], sizes[k][1], &vs) != GLINT_OK)
+            abort();
+        if (!finite_view(&vs) && !known_camera_overflow(scene))
+            abort();
+    }
+    glint_scene_destroy(scene);
+    return 0;
+}

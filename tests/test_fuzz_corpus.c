@@ -1,0 +1,71 @@
+/* test_fuzz_corpus.c: the regression driver of the glTF fuzz target
+ * (tests/fuzz/fuzz_gltf.c, linked in), in zstd's way: every input of the
+ * committed corpus (tests/fuzz/corpus, minimized by make fuzz-merge) and
+ * every past crasher (tests/fuzz/crashers) goes through the target without
+ * libFuzzer, so make test (under the sanitizers too) keeps them fixed. The
+ * target aborts on a broken contract; the sanitizers catch the rest.
+ * GLINT_FUZZ_INPUT=FILE_OR_DIR replays something else (a fresh crash). */
+#include <dirent.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <sys/stat.h>
+
+#include "util.h"
+
+int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
+
+/* Runs the target on path, or on every regular file in it; returns how
+ * many inputs ran. */
+static int replay(const char *path)
+{
+    struct stat st;
+    if (stat(path, &st) != 0)
+        return 0;
+    if (S_ISREG(st.st_mode)) {
+        size_t n;
+        uint8_t *data = test_read_file(path, &n);
+        LLVMFuzzerTestOneInput(data, n);
+        free(data);
+        return 1;
+    }
+    DIR *d = opendir(path);
+    if (!d)
+        fail_msg("cannot open %s", path);
+    int count = 0;
+    for (struct dirent *e; (e = readdir(d));) {
+        if (e->d_name[0] == '.')
+            continue;
+        char sub[4096];
+        snprintf(sub, sizeof sub, "%s/%s", path, e->d_name);
+        if (stat(sub, &st) == 0 && S_ISREG(st.st_mode))
+            count += replay(sub);
+    }
+    closedir(d);
+    return count;
+}
+
+static void test_replay_corpus(void **state)
+{
+    (void)state;
+    const char *input = getenv("GLINT_FUZZ_INPUT");
+    if (input && *input) {
+        int n = replay(input);
+        printf("  %d inputs from %s\n", n, input);
+        assert_true(n > 0);
+        return;
+    }
+    int corpus = replay("tests/fuzz/corpus"), crashers = replay("tests/fuzz/crashers");
+    printf("  %d corpus inputs, %d past crashers\n", corpus, crashers);
+    assert_true(corpus > 50);
+    assert_true(crashers >= 1);
+}
+
+int main(int argc, char **argv)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_replay_corpus),
+    };
+    if (argc > 1)
+        cmocka_set_test_filter(argv[1]);
+    return cmocka_run_group_tests_name("fuzz corpus", tests, NULL, NULL);
+}

@@ -70,7 +70,7 @@ LIB_C := $(wildcard host/*.c)
 LIB_CXX := $(wildcard host/*.cpp)
 LIB_OBJ := $(LIB_C:%.c=$(BUILD_DIR)/%.o) $(LIB_CXX:%.cpp=$(BUILD_DIR)/%.o)
 KERNEL_SRC := kernels/glint_abi.h kernels/lighting.cl kernels/vertex.cl kernels/raster.cl \
-              kernels/shade.cl kernels/output.cl
+              kernels/shade.cl kernels/glint_post.h kernels/output.cl kernels/dither.cl
 CLI_OBJ := $(BUILD_DIR)/host/cli/glint.o
 TEST_SRC := $(wildcard tests/test_*.c)
 TEST_BIN := $(TEST_SRC:tests/%.c=$(BUILD_DIR)/tests/%)
@@ -208,6 +208,19 @@ bench: deps
 	$(Q)gnuplot -e "dir='$(BENCH_OUT)'" bench/charts.gp
 	@echo "bench: wrote $(BENCH_OUT)/ (charts: accuracy.png, sweeps.png and their .svg)"
 
+# The post stage's bench (bench/dither.c; never part of make test): the
+# device's Floyd-Steinberg wavefront against the serial C reference, the
+# ordered dither as the floor, ImageMagick when installed, quality figures
+# per method and every float of the 8-bit tables. BENCH_DITHER_ARGS: e.g.
+# --rounds 11 --no-lut.
+BENCH_DITHER := $(BUILD_DIR)/bench-dither
+$(BENCH_DITHER): $(BUILD_DIR)/bench/dither.o $(STATIC)
+	$(Q)$(CC) $(LDFLAGS) -o $@ $^ $(LDLIBS)
+
+bench-dither: deps
+	$(Q)$(MAKE) --no-print-directory $(BENCH_DITHER)
+	$(Q)$(BENCH_DITHER) $(BENCH_DITHER_ARGS)
+
 demo: deps
 	$(Q)$(MAKE) --no-print-directory $(CLI)
 	@mkdir -p out
@@ -248,7 +261,8 @@ uninstall:
 clean:
 	rm -rf $(BUILD_DIR)
 
-.PHONY: all tests test valgrind demo deps install uninstall clean fuzz fuzz-build fuzz-merge bench
+.PHONY: all tests test valgrind demo deps install uninstall clean fuzz fuzz-build fuzz-merge bench \
+        bench-dither
 .SECONDARY:
 
 -include $(shell find $(BUILD_DIR) -name '*.d' 2>/dev/null)

@@ -44,13 +44,12 @@ glint_result glint_frame_create(glint_context *ctx, const glint_frame_desc *desc
     f->height = h;
     f->tiles_x = (w + GLINT_TILE - 1) / GLINT_TILE;
     f->tiles_y = (h + GLINT_TILE - 1) / GLINT_TILE;
-    f->lut_gamma = -1;
     glint_result r = GLINT_OK;
     GLINT_CHECK(r, device_buffer(ctx, sizeof(glint_gpu_view), &f->d_view, "view constants"));
     GLINT_CHECK(r, device_buffer(ctx, px * 3 * sizeof(float), &f->d_color, "the colour image"));
     GLINT_CHECK(r, device_buffer(ctx, px * sizeof(float), &f->d_depth, "the depth image"));
     GLINT_CHECK(r, device_buffer(ctx, px * 3, &f->d_rgb8, "the 8-bit image"));
-    GLINT_CHECK(r, device_buffer(ctx, (GLINT_LUT_SIZE + 1) * sizeof(float), &f->d_lut, "encode table"));
+    f->rgb8_bytes = px * 3; /* the post stage grows it for halftone output */
     GLINT_CHECK(r, device_buffer(ctx, sizeof(glint_gpu_light), &f->d_headlight, "headlight"));
     *out = f;
     return GLINT_OK;
@@ -64,12 +63,13 @@ void glint_frame_destroy(glint_frame *f)
     if (!f)
         return;
     cl_mem *ms[] = {&f->d_view, &f->d_vout, &f->d_tri, &f->d_chunks, &f->d_color,
-                    &f->d_depth, &f->d_rgb8, &f->d_lut, &f->d_lut_index, &f->d_headlight};
+                    &f->d_depth, &f->d_rgb8, &f->d_headlight};
     for (size_t i = 0; i < sizeof ms / sizeof ms[0]; ++i)
         release_mem(ms[i]);
     glint__free(f->ctx, f->h_linear);
     glint__free(f->ctx, f->h_depth);
     glint__free(f->ctx, f->h_rgb8);
+    glint__post_release(f);
     glint__free(f->ctx, f);
 }
 
@@ -116,16 +116,25 @@ glint_result glint_frame_image(glint_frame *f, glint_image_kind kind, glint_imag
     out->width = f->width;
     out->height = f->height;
     switch (kind) {
-    case GLINT_IMAGE_RGB8:
-        if (!f->h_rgb8 && !(f->h_rgb8 = glint__alloc(ctx, px * 3)))
+    case GLINT_IMAGE_RGB8: { /* the post stage's size: halftone output is larger */
+        size_t bytes = (size_t)f->post.out_width * f->post.out_height * 3;
+        out->width = f->post.out_width;
+        out->height = f->post.out_height;
+        if (f->h_rgb8 && f->h_rgb8_bytes != bytes) {
+            glint__free(ctx, f->h_rgb8);
+            f->h_rgb8 = NULL;
+        }
+        if (!f->h_rgb8 && !(f->h_rgb8 = glint__alloc(ctx, bytes)))
             return glint__fail(ctx, GLINT_ERROR_OUT_OF_MEMORY, "out of host memory (image)");
+        f->h_rgb8_bytes = bytes;
         if (!f->have_rgb)
-            GLINT_TRY(read(f, f->d_rgb8, px * 3, f->h_rgb8));
+            GLINT_TRY(read(f, f->d_rgb8, bytes, f->h_rgb8));
         f->have_rgb = true;
         out->channels = 3;
         out->bytes_per_channel = 1;
         out->data = f->h_rgb8;
         break;
+    }
     case GLINT_IMAGE_RGB_LINEAR:
         if (!f->h_linear && !(f->h_linear = glint__alloc(ctx, px * 3 * sizeof(float))))
             return glint__fail(ctx, GLINT_ERROR_OUT_OF_MEMORY, "out of host memory (image)");

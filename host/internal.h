@@ -11,7 +11,10 @@
  *   vertex.c        stage 1: vertex lighting launch
  *   raster.c        stage 2: clip/setup, chunk binning, tile raster launches
  *   shade.c         stage 2b: per-pixel lighting (GLINT_SHADING_PHONG)
- *   output.c        stage 3: exact encode tables and the encode launch
+ *   output.c        stage 3: the exact lookup tables of the post stage (post.h)
+ *   dither.c        post stage parameters, tables, the serial C reference
+ *   post.c          stage 3 on the device: encode, dither, halftone launches;
+ *                   glint_encode_image
  *   render.c        glint_render: the stages in order, timing
  *   frame.c         render target, readback
  *   image_png.c, image_ppm.c, image_exr.c   file writers (I/O at the edges)
@@ -27,6 +30,7 @@
 
 #include "glint.h"
 #include "../kernels/glint_abi.h"
+#include "../kernels/glint_post.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -90,6 +94,12 @@ typedef struct glint_program {
     char *options; /* key together with the device: the embedded source is fixed */
     cl_program program;
     cl_kernel k_vertex, k_setup, k_chunks, k_raster, k_shade, k_encode;
+    /* post stage (post.c): maximum, ordered/random, halftone, and per error
+     * diffusion kernel (GLINT_PM_FS..ATKINSON) the raster wavefront and the
+     * serpentine scan */
+    cl_kernel k_encode_grey, k_post_max, k_halftone;
+    cl_kernel k_ordered[4]; /* by 2 grey + linear */
+    cl_kernel k_diffuse[GLINT_PM_ATKINSON + 1], k_serpentine[GLINT_PM_ATKINSON + 1];
 } glint_program;
 
 struct glint_context {
@@ -200,6 +210,8 @@ glint_result glint__view_setup(const glint_scene *s, uint32_t width, uint32_t he
 
 glint_result glint__scene_upload(glint_scene *s, double *upload_ms);
 
+#include "post.h"
+
 /* ------------------------------------------------------------ frame */
 
 struct glint_frame {
@@ -215,16 +227,16 @@ struct glint_frame {
     size_t chunk_bytes;
     cl_mem d_color;   /* float R, G, B planes */
     cl_mem d_depth;   /* float plane */
-    cl_mem d_rgb8;    /* uint8 RGB interleaved */
-    cl_mem d_lut;     /* encode thresholds t[0..256] */
-    cl_mem d_lut_index; /* encode bucket index (uint8) */
+    cl_mem d_rgb8;    /* uint8 RGB interleaved, the post stage's output */
+    size_t rgb8_bytes; /* its size (halftone output is larger than the frame) */
     cl_mem d_headlight; /* one glint_gpu_light */
-    float lut_gamma;  /* gamma the LUT holds (0 = sRGB), -1 = none yet */
-    uint32_t lut_shift;
+    glint_post_state post; /* post.c */
+    uint32_t lut_shift; /* the code table's bucket shift (as the view had it) */
     bool rendered;
     bool have_rgb, have_linear, have_depth; /* host copies current */
     float *h_linear, *h_depth;
     uint8_t *h_rgb8;
+    size_t h_rgb8_bytes;
 };
 
 /* Makes sure the per-scene-size buffers of the frame are large enough. */
@@ -241,7 +253,7 @@ glint_result glint__render(glint_context *ctx, glint_scene *s, const glint_rende
 /* ------------------------------------------------------------ stages */
 
 typedef struct glint_stage_events {
-    cl_event vertex, setup, chunks, raster, shade, encode;
+    cl_event vertex, setup, chunks, raster, shade, encode, encode_last;
 } glint_stage_events;
 
 glint_result glint__vertex_stage(glint_context *ctx, glint_program *p, glint_scene *s,
@@ -251,35 +263,6 @@ glint_result glint__raster_stage(glint_context *ctx, glint_program *p, glint_sce
 /* Per-pixel lighting of the visibility buffer the raster stage left. */
 glint_result glint__shade_stage(glint_context *ctx, glint_program *p, glint_scene *s,
                                 glint_frame *f, bool headlight, cl_event *ev);
-/* Makes the frame's encode tables hold gamma (f->lut_shift for the view). */
-glint_result glint__output_prepare(glint_context *ctx, glint_frame *f, float gamma);
-glint_result glint__output_stage(glint_context *ctx, glint_program *p, glint_frame *f,
-                                 cl_event *ev);
-
-/* ------------------------------------------------------------ output tables
- * Exact 8-bit encoding. t[k] (k = 1..255) is the smallest float whose
- * correctly rounded code round_half_up(255 * E(clamp(x, 0, 1))) is >= k, E the
- * float64 sRGB curve (IEC 61966-2-1) or x^(1/gamma); t[0] = 0, t[256] = +inf.
- * index[i] is the code of the first float of bucket i = bits(x) >> shift;
- * shift is chosen so that no bucket holds two thresholds, hence for x in
- * [0, 1] code(x) = index[i] + (x >= t[index[i] + 1]), exactly. */
-typedef struct glint_encode_lut {
-    float gamma;      /* 0 = sRGB */
-    uint32_t shift;   /* bucket = float bits >> shift */
-    uint32_t count;   /* index entries: (bits(1.0f) >> shift) + 1 */
-    float t[GLINT_LUT_SIZE + 1];
-    uint8_t *index;   /* count entries, context allocator */
-} glint_encode_lut;
-
-/* gamma 0 (sRGB) or in [GLINT_GAMMA_MIN, GLINT_GAMMA_MAX] */
-#define GLINT_GAMMA_MIN 0.2f
-#define GLINT_GAMMA_MAX 10.0f
-glint_result glint__encode_lut_build(const glint_context *ctx, float gamma, glint_encode_lut *out);
-void glint__encode_lut_free(const glint_context *ctx, glint_encode_lut *lut);
-/* The host twin of the device encode (same table, same steps). */
-uint8_t glint__encode_lut_apply(const glint_encode_lut *lut, float x);
-/* float64 reference: round_half_up(255 * encode64(clamp(x, 0, 1))); NaN -> 0. */
-uint8_t glint__encode_reference(float gamma, double x);
 
 /* ------------------------------------------------------------ image files (image_ppm.c)
  * Shared by the writers: argument check (format names the file type in

@@ -19,13 +19,25 @@ static void options_for(const glint_kernel_features *f, char *buf, size_t n)
              f->two_sided, f->per_pixel, f->coverage);
 }
 
+/* The error diffusion kernels of the post stage, by GLINT_PM_* (dither.cl). */
+static const char *const diffuse_names[GLINT_PM_ATKINSON + 1] = {
+    NULL, "fs", "jjn", "stucki", "sierra", "atkinson"};
+
 static void release(glint_program *p)
 {
-    cl_kernel *ks[] = {&p->k_vertex, &p->k_setup, &p->k_chunks,
-                       &p->k_raster, &p->k_shade, &p->k_encode};
+    cl_kernel *ks[] = {&p->k_vertex,     &p->k_setup,      &p->k_chunks,     &p->k_raster,
+                       &p->k_shade,      &p->k_encode,     &p->k_encode_grey, &p->k_post_max,
+                       &p->k_ordered[0], &p->k_ordered[1], &p->k_ordered[2], &p->k_ordered[3],
+                       &p->k_halftone};
     for (size_t i = 0; i < sizeof ks / sizeof ks[0]; ++i)
         if (*ks[i])
             clReleaseKernel(*ks[i]);
+    for (int m = 0; m <= GLINT_PM_ATKINSON; ++m) {
+        if (p->k_diffuse[m])
+            clReleaseKernel(p->k_diffuse[m]);
+        if (p->k_serpentine[m])
+            clReleaseKernel(p->k_serpentine[m]);
+    }
     if (p->program)
         clReleaseProgram(p->program);
     memset(p, 0, sizeof *p);
@@ -106,10 +118,26 @@ glint_result glint__program_get(glint_context *ctx, const glint_kernel_features 
               {&p.k_chunks, "glint_chunks"},
               {&p.k_raster, "glint_raster"},
               {&p.k_shade, "glint_shade"},
-              {&p.k_encode, "glint_encode"}};
+              {&p.k_encode, "glint_encode"},
+              {&p.k_encode_grey, "glint_encode_grey"},
+              {&p.k_post_max, "glint_post_max"},
+              {&p.k_ordered[0], "glint_ordered"},
+              {&p.k_ordered[1], "glint_ordered_linear"},
+              {&p.k_ordered[2], "glint_ordered_grey"},
+              {&p.k_ordered[3], "glint_ordered_grey_linear"},
+              {&p.k_halftone, "glint_halftone"}};
     for (size_t i = 0; i < sizeof ks / sizeof ks[0]; ++i) {
         *ks[i].k = clCreateKernel(p.program, ks[i].name, &err);
         GLINT_CL(ctx, r, err, ks[i].name);
+    }
+    for (int m = GLINT_PM_FS; m <= GLINT_PM_ATKINSON; ++m) {
+        char name[48];
+        snprintf(name, sizeof name, "glint_diffuse_%s", diffuse_names[m]);
+        p.k_diffuse[m] = clCreateKernel(p.program, name, &err);
+        GLINT_CL(ctx, r, err, name);
+        snprintf(name, sizeof name, "glint_serpentine_%s", diffuse_names[m]);
+        p.k_serpentine[m] = clCreateKernel(p.program, name, &err);
+        GLINT_CL(ctx, r, err, name);
     }
     size_t n = strlen(options) + 1;
     p.options = glint__alloc(ctx, n);

@@ -17,6 +17,16 @@ static double event_ms(cl_event e)
     return (b - a) * 1e-6;
 }
 
+/* From the start of a's command to the end of b's (the same queue). */
+static double span_ms(cl_event a, cl_event b)
+{
+    cl_ulong s = 0, e = 0;
+    if (!a || !b || clGetEventProfilingInfo(a, CL_PROFILING_COMMAND_START, sizeof s, &s, NULL) ||
+        clGetEventProfilingInfo(b, CL_PROFILING_COMMAND_END, sizeof e, &e, NULL) || e < s)
+        return 0;
+    return (e - s) * 1e-6;
+}
+
 glint_result glint_render(glint_context *ctx, glint_scene *s, const glint_render_desc *desc,
                           glint_frame *f)
 {
@@ -40,10 +50,10 @@ glint_result glint__render(glint_context *ctx, glint_scene *s, const glint_rende
     if (desc->shading != GLINT_SHADING_GOURAUD && desc->shading != GLINT_SHADING_PHONG)
         return glint__fail(ctx, GLINT_ERROR_INVALID_ARGUMENT, "unknown shading %d",
                            (int)desc->shading);
-    if (desc->gamma != 0 && !(desc->gamma >= GLINT_GAMMA_MIN && desc->gamma <= GLINT_GAMMA_MAX))
-        return glint__fail(ctx, GLINT_ERROR_INVALID_ARGUMENT,
-                           "gamma must be 0 (sRGB) or in [%g, %g], not %g", GLINT_GAMMA_MIN,
-                           GLINT_GAMMA_MAX, (double)desc->gamma);
+    glint_encode_desc post_desc;
+    glint__post_desc_of_render(desc, &post_desc);
+    glint_post_params post;
+    GLINT_TRY(glint__post_params(ctx, &post_desc, &post));
     if (desc->local_size > 256 || (desc->local_size & (desc->local_size - 1)))
         return glint__fail(ctx, GLINT_ERROR_INVALID_ARGUMENT,
                            "local_size must be 0 or a power of two up to 256, not %u",
@@ -74,7 +84,7 @@ glint_result glint__render(glint_context *ctx, glint_scene *s, const glint_rende
     vs.view.tri_stride = tstride ? tstride : 16;
     vs.view.num_chunks = nchunks;
     vs.view.interp_linear = desc->interp == GLINT_INTERP_LINEAR;
-    GLINT_CHECK(r, glint__output_prepare(ctx, f, desc->gamma));
+    GLINT_CHECK(r, glint__post_prepare(ctx, f, &post));
     vs.view.encode_shift = f->lut_shift;
     GLINT_CHECK(r, glint__frame_reserve(f, s->d_vstride, vs.view.tri_stride, nchunks));
 
@@ -92,7 +102,7 @@ glint_result glint__render(glint_context *ctx, glint_scene *s, const glint_rende
     GLINT_CHECK(r, glint__raster_stage(ctx, prog, s, f, desc->local_size, &ev));
     if (kf.per_pixel && !kf.coverage)
         GLINT_CHECK(r, glint__shade_stage(ctx, prog, s, f, vs.use_headlight, &ev.shade));
-    GLINT_CHECK(r, glint__output_stage(ctx, prog, f, &ev.encode));
+    GLINT_CHECK(r, glint__post_stage(ctx, prog, f, &ev.encode, &ev.encode_last));
     GLINT_CL(ctx, r, clFinish(ctx->queue), "clFinish");
     st.frame_ms = glint__now_ms() - t0;
     st.vertex_ms = event_ms(ev.vertex);
@@ -100,7 +110,7 @@ glint_result glint__render(glint_context *ctx, glint_scene *s, const glint_rende
     st.bin_ms = event_ms(ev.chunks);
     st.raster_ms = event_ms(ev.raster);
     st.shade_ms = event_ms(ev.shade);
-    st.output_ms = event_ms(ev.encode);
+    st.output_ms = span_ms(ev.encode, ev.encode_last); /* dithering: many launches */
     st.vertex_light_evals = kf.per_pixel ? 0 : (uint64_t)s->nv * vs.view.num_lights;
     f->rendered = true;
     if (desc->stats)
@@ -108,7 +118,8 @@ glint_result glint__render(glint_context *ctx, glint_scene *s, const glint_rende
 cleanup:
     if (r != GLINT_OK)
         clFinish(ctx->queue); /* nothing of this frame may still run on failure */
-    cl_event *es[] = {&ev.vertex, &ev.setup, &ev.chunks, &ev.raster, &ev.shade, &ev.encode};
+    cl_event *es[] = {&ev.vertex, &ev.setup,  &ev.chunks,     &ev.raster,
+                      &ev.shade,  &ev.encode, &ev.encode_last};
     for (size_t i = 0; i < sizeof es / sizeof es[0]; ++i)
         if (*es[i])
             clReleaseEvent(*es[i]);

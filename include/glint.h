@@ -3,8 +3,9 @@
  *
  * Pipeline: scene (glTF or built through this API) -> vertex lighting (all
  * lights, per unique vertex) -> clip/setup -> tile rasterization into a
- * z-buffer with Gouraud interpolation -> output encoding (sRGB or a pure
- * power gamma through exact lookup tables).
+ * z-buffer with Gouraud interpolation -> the post stage: output encoding
+ * (sRGB or a pure power gamma through exact lookup tables) at 1 to 8 bits,
+ * with error diffusion, ordered or random dithering, or halftone cells.
  *
  * Objects: glint_context (OpenCL platform, device, queue, built programs),
  * glint_scene (flattened world-space geometry, materials, lights, camera),
@@ -292,7 +293,9 @@ GLINT_API void glint_frame_destroy(glint_frame *frame);
 typedef enum glint_image_kind {
     GLINT_IMAGE_RGB_LINEAR = 0, /* float RGB interleaved, linear radiance, unclamped */
     GLINT_IMAGE_DEPTH = 1,      /* float, reversed-Z: 1 at near, 0 at far and background */
-    GLINT_IMAGE_RGB8 = 2        /* uint8 RGB interleaved, encoded (sRGB or gamma) */
+    GLINT_IMAGE_RGB8 = 2        /* uint8 RGB interleaved, the post stage's output
+                                   (glint_render_desc); n times the frame's width
+                                   and height under GLINT_DITHER_HALFTONEn */
 } glint_image_kind;
 
 typedef struct glint_image {
@@ -307,6 +310,71 @@ typedef struct glint_image {
  * of glint_render_stats.frame_ms). Valid until the next render or destroy. */
 GLINT_API glint_result glint_frame_image(glint_frame *frame, glint_image_kind kind,
                                          glint_image *out);
+
+/* ------------------------------------------------------------------ post stage
+ * What turns linear radiance into the encoded 8-bit image, in this order:
+ * Rec. 709 luminance (grey), exposure and saturation, the display transfer
+ * through exact tables, then quantization to 2^bits levels by rounding,
+ * error diffusion, ordered or random thresholds, or halftone cells.
+ * docs/dithering.md defines every step exactly; the device result equals
+ * glint's serial C reference bit for bit. */
+
+typedef enum glint_saturate {
+    GLINT_SATURATE_CLAMP = 0, /* values outside [0, 1] (after exposure) are clamped */
+    GLINT_SATURATE_MAX = 1    /* divide by the image's largest finite value first
+                                 (instead of display_max), then clamp */
+} glint_saturate;
+
+typedef enum glint_dither {
+    GLINT_DITHER_NONE = 0,      /* the nearest code, correctly rounded */
+    GLINT_DITHER_FS = 1,        /* error diffusion: Floyd-Steinberg */
+    GLINT_DITHER_JJN = 2,       /* error diffusion: Jarvis-Judice-Ninke */
+    GLINT_DITHER_STUCKI = 3,    /* error diffusion: Stucki */
+    GLINT_DITHER_SIERRA = 4,    /* error diffusion: Sierra (three rows) */
+    GLINT_DITHER_ATKINSON = 5,  /* error diffusion: Atkinson (keeps 6/8 of the error) */
+    GLINT_DITHER_BAYER = 6,     /* ordered, Bayer 8x8 */
+    GLINT_DITHER_RANDOM = 7,    /* random threshold: a hash of (x, y, channel, seed) */
+    GLINT_DITHER_HALFTONE2 = 8, /* each pixel becomes a 2x2 cell of output pixels: */
+    GLINT_DITHER_HALFTONE3 = 9, /*   the RGB8 image is n times wider and taller, */
+    GLINT_DITHER_HALFTONE4 = 10 /*   with n^2 (2^bits - 1) + 1 levels per channel */
+} glint_dither;
+
+typedef enum glint_scan {
+    GLINT_SCAN_RASTER = 0,    /* every row left to right */
+    GLINT_SCAN_SERPENTINE = 1 /* odd rows right to left, the kernel mirrored */
+} glint_scan;
+
+typedef enum glint_domain {
+    GLINT_DOMAIN_DISPLAY = 0, /* dither the display code values (the common way) */
+    GLINT_DOMAIN_LINEAR = 1   /* dither linear light towards the displayed linear
+                                 value of each output level (keeps the displayed mean) */
+} glint_domain;
+
+typedef struct glint_encode_desc {
+    float gamma;        /* 0 = exact sRGB (IEC 61966-2-1); else the pure power
+                           V = (I / a)^(1 / gamma), gamma in [0.2, 10] */
+    float display_max;  /* a: the display's maximum, I = a V^gamma; 0 = 1; > 0, finite */
+    float exposure;     /* EV: intensities are multiplied by 2^EV first; 0 = none; |EV| <= 64 */
+    glint_saturate saturate; /* 0 = clamp */
+    uint32_t bits;      /* bits per channel of the output codes, 1..8; 0 = 8. The RGB8
+                           image stores code k of L = 2^bits - 1 as round(255 k / L) */
+    uint32_t grey;      /* 0 = RGB; 1 = one luminance channel (Rec. 709 weights on
+                           linear RGB, before exposure), stored in R = G = B */
+    glint_dither dither; /* 0 = none */
+    glint_scan scan;    /* error diffusion only; 0 = raster */
+    glint_domain domain; /* error diffusion, ordered, random, halftone; 0 = display */
+    uint32_t seed;      /* GLINT_DITHER_RANDOM: the seed of the threshold hash */
+} glint_encode_desc;
+
+/* Runs the post stage on a linear float RGB image (interleaved, rows top to
+ * bottom, as glint_read_exr returns it) on the context's device: the same
+ * code path as glint_render's. desc NULL = defaults. *out gets out_width x
+ * out_height RGB8 pixels (halftone: n times the input size), allocated with
+ * the context's allocator; release it with glint_free. */
+GLINT_API glint_result glint_encode_image(glint_context *ctx, const glint_encode_desc *desc,
+                                          uint32_t width, uint32_t height, const float *rgb,
+                                          uint8_t **out, uint32_t *out_width,
+                                          uint32_t *out_height);
 
 /* ------------------------------------------------------------------ render */
 
@@ -339,6 +407,18 @@ typedef struct glint_render_desc {
     uint32_t local_size; /* raster work-group size, 0 = automatic; output
                             bytes are the same for every value */
     glint_render_stats *stats; /* NULL = not reported */
+    /* The post stage that makes GLINT_IMAGE_RGB8: the fields of
+     * glint_encode_desc (see there), gamma being the one above. Zero = exact
+     * sRGB (or gamma) to 8 bits, clamped, no dither. */
+    float display_max;       /* 0 = 1 */
+    float exposure;          /* EV, 0 = none */
+    glint_saturate saturate; /* 0 = clamp */
+    uint32_t bits;           /* 0 = 8 */
+    uint32_t grey;           /* 0 = RGB */
+    glint_dither dither;     /* 0 = none */
+    glint_scan scan;         /* 0 = raster */
+    glint_domain domain;     /* 0 = display code values */
+    uint32_t seed;           /* random dither seed */
 } glint_render_desc;
 
 /* Renders scene into frame (uploading the scene first if needed). Device

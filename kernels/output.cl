@@ -1,26 +1,35 @@
-/* output.cl: stage 3, one work-item per pixel: clamp and encode the linear
- * colour to 8 bits through the tables of host/output.c, which make the
- * result equal a correctly rounded float64 evaluation of the sRGB or
- * pure-power curve for every float (NaN and negatives give 0). Two gathers
- * and a compare per channel, no loop: PoCL vectorizes it. */
+/* output.cl: stage 3 without dithering, one work-item per pixel: exposure
+ * and clamp, then the output code through the tables of host/output.c,
+ * which make it equal a correctly rounded float64 evaluation of the sRGB or
+ * pure-power curve for every float (NaN and negatives give 0), stored as 8
+ * bits through qtab. No branch and no loop: PoCL vectorizes them across
+ * work-items (a select between grey and RGB stopped it, hence two kernels). */
 
-GLINT_INLINE uint glint_encode8(__global const float *t, __global const uchar *index, uint shift,
-                                float c)
+__kernel void glint_encode(__constant glint_gpu_post *pp, __global const float *restrict color,
+                           __global const float *restrict t, __global const ushort *restrict index,
+                           __global const uchar *restrict qtab, __global uchar *restrict rgb8)
 {
-    const float x = glint_sat(c);
-    const uint k = index[as_uint(x) >> shift];
-    return k + (x >= t[k + 1] ? 1u : 0u);
-}
-
-__kernel void glint_encode(__constant glint_gpu_view *view, __global const float *restrict color,
-                           __global const float *restrict t, __global const uchar *restrict index,
-                           __global uchar *restrict rgb8)
-{
-    const uint p = get_global_id(0);
-    const uint plane = view->width * view->height, shift = view->encode_shift;
+    const uint p = get_global_id(0), plane = pp->plane;
     if (p >= plane)
         return;
-    rgb8[3 * p] = (uchar)glint_encode8(t, index, shift, color[p]);
-    rgb8[3 * p + 1] = (uchar)glint_encode8(t, index, shift, color[plane + p]);
-    rgb8[3 * p + 2] = (uchar)glint_encode8(t, index, shift, color[2 * plane + p]);
+    const float r = color[p], g = color[plane + p], b = color[2 * plane + p];
+    rgb8[3 * p] = qtab[glint_post_code(pp, t, index, r)];
+    rgb8[3 * p + 1] = qtab[glint_post_code(pp, t, index, g)];
+    rgb8[3 * p + 2] = qtab[glint_post_code(pp, t, index, b)];
+}
+
+/* Grey: the Rec. 709 luminance, in all three channels. */
+__kernel void glint_encode_grey(__constant glint_gpu_post *pp, __global const float *restrict color,
+                                __global const float *restrict t,
+                                __global const ushort *restrict index,
+                                __global const uchar *restrict qtab, __global uchar *restrict rgb8)
+{
+    const uint p = get_global_id(0), plane = pp->plane;
+    if (p >= plane)
+        return;
+    const uchar v = qtab[glint_post_code(
+        pp, t, index, glint_post_luma(color[p], color[plane + p], color[2 * plane + p]))];
+    rgb8[3 * p] = v;
+    rgb8[3 * p + 1] = v;
+    rgb8[3 * p + 2] = v;
 }

@@ -80,6 +80,9 @@ run 0 "render --help exits 0" render --help
 if grep -q "usage: glint render" "$tmp/out"; then ok "render --help text"; else bad "render --help text"; fi
 run 0 "info --help exits 0" info --help
 run 0 "devices --help exits 0" devices --help
+run 0 "encode --help exits 0" encode --help
+if grep -q "usage: glint encode" "$tmp/out" && grep -q -- "--dither" "$tmp/out"; then ok "encode --help text"; else bad "encode --help text"; fi
+if "$glint" render --help | grep -q -- "--dither"; then ok "render --help lists the post stage options"; else bad "render --help lists the post stage options"; fi
 run 2 "no arguments -> usage error"
 
 run 0 "--version exits 0" --version
@@ -121,6 +124,19 @@ run 2 "render without -o -> 2" render "$quad"
 run 2 "render without SCENE -> 2" render -o "$tmp/u.png"
 run 2 "render with two scenes -> 2" render "$quad" "$quad" -o "$tmp/u.png"
 run 2 "info without SCENE -> 2" info
+run 2 "encode without IN -> 2" encode -o "$tmp/u.png"
+run 2 "encode without -o -> 2" encode "$tmp/in.exr"
+run 2 "encode to .exr -> 2" encode "$tmp/in.exr" -o "$tmp/u.exr"
+for opt in "--dither floyd" "--dither ''" "--bits 0" "--bits 9" "--bits 2.5" "--scan spiral" \
+           "--domain log" "--saturate wrap" "--exposure abc" "--exposure 65" "--exposure nan" \
+           "--display-max 0" "--display-max -1" "--seed -1" "--seed 4294967296" "--gamma 0"; do
+  eval "set -- $opt"
+  run 2 "encode: bad $opt -> 2" encode "$tmp/in.exr" -o "$tmp/u.png" "$@"
+  run 2 "render: bad $opt -> 2" render "$quad" -o "$tmp/u.png" "$@"
+done
+expect_stderr "bad post option names it" "gamma"
+run 1 "encode: missing input file -> 1" encode "$tmp/no-such.exr" -o "$tmp/m.png"
+expect_stderr "encode: missing input: error on stderr" "^glint: error: "
 if [ -e "$tmp/u.png" ] || [ -e "$tmp/u.jpg" ]; then bad "usage errors write no file"; else ok "usage errors write no file"; fi
 
 run 1 "missing scene file -> 1" render "$tmp/no-such-scene.gltf" -o "$tmp/m.png" --width 64 --height 48
@@ -206,6 +222,35 @@ import os
 assert d["scene"] == os.environ["GLINT_TEST_SCENE"], d["scene"]
 '
 
+  # ------------------------------------------------------------ encode
+  run 0 "render PPM and float EXR of the same frame" render "$quad" -o "$tmp/same.ppm" --width 64 --height 48
+  run 0 "render float EXR" render "$quad" -o "$tmp/same.exr" --width 64 --height 48 --exr-float
+  run 0 "encode float EXR to PPM -> 0" encode "$tmp/same.exr" -o "$tmp/enc.ppm"
+  expect_stderr "encode: summary on stderr" "^encoded 64 x 48 -> 64 x 48 "
+  if cmp -s "$tmp/same.ppm" "$tmp/enc.ppm"; then ok "encode equals render's own post stage"; else bad "encode equals render's own post stage"; fi
+  run 0 "render with Floyd-Steinberg to 2 bits" render "$quad" -o "$tmp/fs2.ppm" --width 64 --height 48 --dither fs --bits 2 --scan serpentine
+  run 0 "encode with Floyd-Steinberg to 2 bits" encode "$tmp/same.exr" -o "$tmp/efs2.ppm" --dither fs --bits 2 --scan serpentine
+  if cmp -s "$tmp/fs2.ppm" "$tmp/efs2.ppm"; then ok "dithered render equals dithered encode"; else bad "dithered render equals dithered encode"; fi
+  if cmp -s "$tmp/fs2.ppm" "$tmp/same.ppm"; then bad "dithering changes the image"; else ok "dithering changes the image"; fi
+  run 0 "encode PNG, grey, JJN, linear domain -> 0" encode "$tmp/x.exr" -o "$tmp/g.png" --grey --dither jjn --domain linear --bits 1 --exposure 0.5 --saturate max
+  magic "encode PNG written" "$tmp/g.png" 89504e470d0a1a0a
+  run 0 "encode halftone3 --json -> 0" encode "$tmp/x.exr" -o "$tmp/h3.ppm" --dither halftone3 --bits 1 --json
+  json_check "encode --json: sizes and settings" '
+has("input", "output", "width", "height", "out_width", "out_height", "dither", "bits", "grey",
+    "gamma", "exposure", "saturate", "scan", "domain", "seed", "read_ms", "encode_ms", "write_ms")
+assert d["width"] == 64 and d["height"] == 48, d
+assert d["out_width"] == 192 and d["out_height"] == 144, d
+assert d["dither"] == "halftone3" and d["bits"] == 1 and d["grey"] is False, d
+'
+  if [ "$(head -c 20 "$tmp/h3.ppm" | sed -n 2p)" = "192 144" ]; then ok "halftone3 PPM is 3 times larger"; else bad "halftone3 PPM is 3 times larger"; fi
+  run 0 "render halftone2 PNG -> 0" render "$quad" -o "$tmp/h2.png" --width 32 --height 24 --dither halftone2 --grey
+  magic "halftone PNG written" "$tmp/h2.png" 89504e470d0a1a0a
+  for m in none fs jjn stucki sierra atkinson bayer random halftone4; do
+    run 0 "encode --dither $m -> 0" encode "$tmp/x.exr" -o "$tmp/m.ppm" --dither "$m" --bits 4 --seed 9
+  done
+  run 0 "render EXR with post options (ignored) -> 0" render "$quad" -o "$tmp/w.exr" --width 16 --height 16 --dither fs
+  expect_stderr "post options on EXR output: warning" "^glint: warning: .*post stage"
+
   run 1 "unknown device -> 1" render "$quad" -o "$tmp/d.png" --width 8 --height 8 --device no-such-device-xyzzy
   expect_stderr "unknown device: error on stderr" "^glint: error: "
   GLINT_DEVICE=no-such-device-xyzzy "$glint" render "$quad" -o "$tmp/e.png" --width 8 --height 8 >"$tmp/out" 2>"$tmp/err"
@@ -232,6 +277,7 @@ assert d["triangles"] >= 1, d
 
   if [ "${GLINT_TEST_VALGRIND:-0}" = 1 ] && command -v valgrind >/dev/null 2>&1; then
     for args in "render $quad -o $tmp/vg.png --width 16 --height 16 --frames 1 --json" \
+                "encode $tmp/x.exr -o $tmp/vg.ppm --dither fs --bits 1" \
                 "render $tmp/no-such.gltf -o $tmp/vg.png" "info $quad --json"; do
       # shellcheck disable=SC2086
       valgrind -q --leak-check=full --errors-for-leak-kinds=definite --error-exitcode=99 \

@@ -2,6 +2,7 @@
  * glint.c: the glint command-line tool. Uses only the public API (glint.h).
  *
  *   glint render SCENE -o OUT.png|OUT.ppm|OUT.exr [options]
+ *   glint encode IN.exr -o OUT.png|OUT.ppm [options]
  *   glint info SCENE [--json]
  *   glint devices
  *   glint bench [ARGS]   (runs glint-bench, built beside this program by make bench)
@@ -137,6 +138,8 @@ static const char usage_main[] =
     "\n"
     "commands:\n"
     "  render SCENE -o OUT   render a scene to OUT.png, OUT.ppm or OUT.exr\n"
+    "  encode IN.exr -o OUT  run the post stage (gamma, dithering, halftoning) on an\n"
+    "                        HDR image, to OUT.png or OUT.ppm\n"
     "  info SCENE            print the scene's counts, bounds and features\n"
     "  devices               list the OpenCL devices\n"
     "  bench [ARGS]          run the benchmark (glint-bench, built by make bench)\n"
@@ -152,6 +155,25 @@ static const char usage_main[] =
     "\n"
     "Run 'glint COMMAND --help' for a command's options.\n";
 
+/* The post stage's options, shared by render and encode. */
+#define POST_OPTIONS_HELP                                                                     \
+    "post stage (PNG and PPM output; docs/dithering.md):\n"                                  \
+    "      --exposure EV         multiply intensities by 2^EV first, |EV| <= 64 (default 0)\n"  \
+    "      --saturate MODE       clamp (default): values above 1 saturate; max: divide by\n"   \
+    "                            the image's largest finite value first\n"                     \
+    "      --gamma srgb|G        transfer: exact sRGB (default) or power 1/G, G in 0.2..10\n"  \
+    "      --display-max A       the display's maximum a, V = (I / a)^(1/G) (default 1)\n"     \
+    "      --bits N              output bits per channel, 1..8 (default 8), stored as\n"       \
+    "                            round(255 k / (2^N - 1)) in 8-bit files\n"                    \
+    "      --grey                one Rec. 709 luminance channel (stored as R = G = B)\n"       \
+    "      --dither METHOD       none (default), fs, jjn, stucki, sierra, atkinson (error\n"   \
+    "                            diffusion), bayer (ordered 8x8), random, halftone2,\n"        \
+    "                            halftone3, halftone4 (n x n cells: n times larger output)\n"  \
+    "      --scan ORDER          raster (default) or serpentine (error diffusion)\n"           \
+    "      --domain DOMAIN       display (default): dither code values; linear: dither\n"      \
+    "                            linear light (keeps the displayed mean)\n"                    \
+    "      --seed N              seed of --dither random, 0..4294967295 (default 0)\n"
+
 static const char usage_render[] =
     "usage: glint render SCENE -o OUT.png|OUT.ppm|OUT.exr [options]\n"
     "\n"
@@ -164,7 +186,6 @@ static const char usage_render[] =
     "      --height H            image height, 1..16384 (default 1080)\n"
     "      --interp MODE         perspective (default) or linear Gouraud interpolation\n"
     "      --shading MODE        gouraud (default) or phong (per-pixel lighting)\n"
-    "      --gamma srgb|G        output encoding: exact sRGB (default) or power 1/G, G > 0\n"
     "      --device SEL          OpenCL device: \"P:D\" or part of \"platform / device\"\n"
     "                            (default: $GLINT_DEVICE, else the first CPU device)\n"
     "      --frames N            render one warm-up frame, then N timed frames,\n"
@@ -172,7 +193,22 @@ static const char usage_render[] =
     "      --json                print one line of JSON statistics on stdout\n"
     "      --exr-float           write 32-bit float EXR (default: half)\n"
     "  -v, --verbose             log more (program builds, device chosen)\n"
-    "  -h, --help                print this text and exit\n";
+    "  -h, --help                print this text and exit\n"
+    "\n" POST_OPTIONS_HELP;
+
+static const char usage_encode[] =
+    "usage: glint encode IN.exr -o OUT.png|OUT.ppm [options]\n"
+    "\n"
+    "Reads a linear RGB OpenEXR image and runs glint render's post stage on it,\n"
+    "on the OpenCL device, to an 8-bit PNG or PPM (halftone: n times larger).\n"
+    "\n"
+    "options:\n"
+    "  -o, --output FILE         output file, .png or .ppm\n"
+    "      --device SEL          OpenCL device (default: $GLINT_DEVICE, else the first CPU)\n"
+    "      --json                print one line of JSON (sizes, settings, times) on stdout\n"
+    "  -v, --verbose             log more\n"
+    "  -h, --help                print this text and exit\n"
+    "\n" POST_OPTIONS_HELP;
 
 static const char usage_info[] =
     "usage: glint info SCENE [options]\n"
@@ -512,8 +548,155 @@ enum {
     OPT_DEVICE,
     OPT_FRAMES,
     OPT_JSON,
-    OPT_EXR_FLOAT
+    OPT_EXR_FLOAT,
+    OPT_EXPOSURE,
+    OPT_SATURATE,
+    OPT_DISPLAY_MAX,
+    OPT_BITS,
+    OPT_GREY,
+    OPT_DITHER,
+    OPT_SCAN,
+    OPT_DOMAIN,
+    OPT_SEED
 };
+
+/* ------------------------------------------------------------------ post stage options */
+
+#define POST_LONG_OPTIONS                                         \
+    {"gamma", required_argument, NULL, OPT_GAMMA},                \
+    {"exposure", required_argument, NULL, OPT_EXPOSURE},          \
+    {"saturate", required_argument, NULL, OPT_SATURATE},          \
+    {"display-max", required_argument, NULL, OPT_DISPLAY_MAX},    \
+    {"bits", required_argument, NULL, OPT_BITS},                  \
+    {"grey", no_argument, NULL, OPT_GREY},                        \
+    {"dither", required_argument, NULL, OPT_DITHER},              \
+    {"scan", required_argument, NULL, OPT_SCAN},                  \
+    {"domain", required_argument, NULL, OPT_DOMAIN},              \
+    {"seed", required_argument, NULL, OPT_SEED}
+
+/* Names by enum value (glint_dither, glint_scan, glint_domain, glint_saturate). */
+static const char *const dither_names[] = {"none",     "fs",     "jjn",       "stucki",
+                                           "sierra",   "atkinson", "bayer",   "random",
+                                           "halftone2", "halftone3", "halftone4"};
+static const char *const scan_names[] = {"raster", "serpentine"};
+static const char *const domain_names[] = {"display", "linear"};
+static const char *const saturate_names[] = {"clamp", "max"};
+
+typedef struct cli_post {
+    glint_encode_desc d;
+    double gamma_exact; /* as given, for the JSON */
+    int given;          /* some post option was given (EXR output ignores them) */
+} cli_post;
+
+static int name_index(const char *s, const char *const *names, int n)
+{
+    for (int i = 0; i < n; ++i)
+        if (strcmp(s, names[i]) == 0)
+            return i;
+    return -1;
+}
+
+/* A finite number in [lo, hi] (the whole string). */
+static int parse_double(const char *s, double lo, double hi, double *out)
+{
+    if (!s || !*s || !(s[0] == '+' || s[0] == '-' || s[0] == '.' || (s[0] >= '0' && s[0] <= '9')))
+        return 0;
+    char *end = NULL;
+    errno = 0;
+    double v = strtod(s, &end);
+    if (end == s || *end != '\0' || errno == ERANGE || !isfinite(v) || v < lo || v > hi)
+        return 0;
+    *out = v;
+    return 1;
+}
+
+/* One post stage option: 0 = not one, 1 = taken, EXIT_USAGE (2) = a usage error,
+ * reported. */
+static int post_option(const char *cmd, int c, const char *arg, cli_post *p)
+{
+    double v;
+    long n;
+    int i;
+    switch (c) {
+    case OPT_GAMMA:
+        if (!parse_gamma(arg, &p->d.gamma, &p->gamma_exact))
+            return usage_error(cmd, "--gamma must be 'srgb' or a number > 0, not '%s'", arg);
+        break;
+    case OPT_EXPOSURE:
+        if (!parse_double(arg, -64, 64, &v))
+            return usage_error(cmd, "--exposure must be a number of EV in -64..64, not '%s'",
+                               arg);
+        p->d.exposure = (float)v;
+        break;
+    case OPT_SATURATE:
+        if ((i = name_index(arg, saturate_names, 2)) < 0)
+            return usage_error(cmd, "--saturate must be 'clamp' or 'max', not '%s'", arg);
+        p->d.saturate = (glint_saturate)i;
+        break;
+    case OPT_DISPLAY_MAX:
+        if (!parse_double(arg, 0, FLT_MAX, &v) || !((float)v > 0))
+            return usage_error(cmd, "--display-max must be a number > 0, not '%s'", arg);
+        p->d.display_max = (float)v;
+        break;
+    case OPT_BITS:
+        if (!parse_long(arg, 1, 8, &n))
+            return usage_error(cmd, "--bits must be an integer in 1..8, not '%s'", arg);
+        p->d.bits = (uint32_t)n;
+        break;
+    case OPT_GREY: p->d.grey = 1; break;
+    case OPT_DITHER:
+        if ((i = name_index(arg, dither_names, 11)) < 0)
+            return usage_error(cmd,
+                               "--dither must be none, fs, jjn, stucki, sierra, atkinson, "
+                               "bayer, random, halftone2, halftone3 or halftone4, not '%s'",
+                               arg);
+        p->d.dither = (glint_dither)i;
+        break;
+    case OPT_SCAN:
+        if ((i = name_index(arg, scan_names, 2)) < 0)
+            return usage_error(cmd, "--scan must be 'raster' or 'serpentine', not '%s'", arg);
+        p->d.scan = (glint_scan)i;
+        break;
+    case OPT_DOMAIN:
+        if ((i = name_index(arg, domain_names, 2)) < 0)
+            return usage_error(cmd, "--domain must be 'display' or 'linear', not '%s'", arg);
+        p->d.domain = (glint_domain)i;
+        break;
+    case OPT_SEED:
+        if (!parse_long(arg, 0, 4294967295L, &n))
+            return usage_error(cmd, "--seed must be an integer in 0..4294967295, not '%s'", arg);
+        p->d.seed = (uint32_t)n;
+        break;
+    default: return 0;
+    }
+    p->given = 1;
+    return 1;
+}
+
+/* The post stage's output size for a width x height image (halftone n: n times). */
+static uint32_t post_scale_of(const cli_post *p)
+{
+    return p->d.dither >= GLINT_DITHER_HALFTONE2 ? (uint32_t)p->d.dither - GLINT_DITHER_HALFTONE2 + 2
+                                                 : 1;
+}
+
+static void jw_post(json_writer *w, const cli_post *p)
+{
+    if (p->d.gamma > 0.0f)
+        jw_num(w, "gamma", p->gamma_exact);
+    else
+        jw_str(w, "gamma", "srgb");
+    jw_num(w, "exposure", p->d.exposure);
+    jw_str(w, "saturate", saturate_names[p->d.saturate]);
+    jw_num(w, "display_max", p->d.display_max > 0 ? p->d.display_max : 1.0);
+    jw_uint(w, "bits", p->d.bits ? p->d.bits : 8);
+    jw_key(w, "grey");
+    fputs(p->d.grey ? "true" : "false", w->f);
+    jw_str(w, "dither", dither_names[p->d.dither]);
+    jw_str(w, "scan", scan_names[p->d.scan]);
+    jw_str(w, "domain", domain_names[p->d.domain]);
+    jw_uint(w, "seed", p->d.seed);
+}
 
 static int cmd_render(int argc, char **argv)
 {
@@ -523,7 +706,7 @@ static int cmd_render(int argc, char **argv)
         {"height", required_argument, NULL, OPT_HEIGHT},
         {"interp", required_argument, NULL, OPT_INTERP},
         {"shading", required_argument, NULL, OPT_SHADING},
-        {"gamma", required_argument, NULL, OPT_GAMMA},
+        POST_LONG_OPTIONS,
         {"device", required_argument, NULL, OPT_DEVICE},
         {"frames", required_argument, NULL, OPT_FRAMES},
         {"json", no_argument, NULL, OPT_JSON},
@@ -536,8 +719,8 @@ static int cmd_render(int argc, char **argv)
     long width = 1920, height = 1080, frames = 0;
     glint_interp interp = GLINT_INTERP_PERSPECTIVE;
     glint_shading shading = GLINT_SHADING_GOURAUD;
-    float gamma = 0.0f;
-    double gamma_exact = 0.0; /* as given, for the JSON */
+    cli_post post;
+    memset(&post, 0, sizeof post);
     int json = 0, exr_float = 0;
 
     opterr = 0;
@@ -588,11 +771,6 @@ static int cmd_render(int argc, char **argv)
                 return usage_error(cmd, "--shading must be 'gouraud' or 'phong', not '%s'",
                                    optarg);
             break;
-        case OPT_GAMMA:
-            if (!parse_gamma(optarg, &gamma, &gamma_exact))
-                return usage_error(cmd, "--gamma must be 'srgb' or a number > 0, not '%s'",
-                                   optarg);
-            break;
         case OPT_DEVICE: device_opt = optarg; break;
         case OPT_FRAMES:
             if (!parse_long(optarg, 0, 100000, &frames))
@@ -603,7 +781,12 @@ static int cmd_render(int argc, char **argv)
         case OPT_EXR_FLOAT: exr_float = 1; break;
         case 'v': g_verbose++; break;
         case 'h': fputs(usage_render, stdout); return finish_stdout(EXIT_OK);
-        default: return option_error(cmd, c, opts, argv);
+        default: {
+            int taken = post_option(cmd, c, optarg, &post);
+            if (taken == 1)
+                break;
+            return taken ? EXIT_USAGE : option_error(cmd, c, opts, argv);
+        }
         }
     }
     if (!scene_path)
@@ -616,6 +799,8 @@ static int cmd_render(int argc, char **argv)
                            out_path);
     if (exr_float && fmt != OUT_EXR)
         cli_warning("--exr-float applies to .exr output only; ignored");
+    if (post.given && fmt == OUT_EXR)
+        cli_warning("the post stage options apply to .png and .ppm output only; ignored");
 
     const char *device = device_selector(device_opt);
     int status = EXIT_FAIL;
@@ -666,7 +851,16 @@ static int cmd_render(int argc, char **argv)
         memset(&rd, 0, sizeof rd);
         rd.interp = interp;
         rd.shading = shading;
-        rd.gamma = gamma;
+        rd.gamma = post.d.gamma;
+        rd.display_max = post.d.display_max;
+        rd.exposure = post.d.exposure;
+        rd.saturate = post.d.saturate;
+        rd.bits = post.d.bits;
+        rd.grey = post.d.grey;
+        rd.dither = post.d.dither;
+        rd.scan = post.d.scan;
+        rd.domain = post.d.domain;
+        rd.seed = post.d.seed;
         rd.stats = &st[i];
         mark = lg.errors;
         rc = glint_render(ctx, scene, &rd, frame);
@@ -695,7 +889,8 @@ static int cmd_render(int argc, char **argv)
                        fmt == OUT_EXR ? "linear" : "RGB8");
         goto done;
     }
-    if (!img.data || img.width != (uint32_t)width || img.height != (uint32_t)height ||
+    uint32_t n = fmt == OUT_EXR ? 1 : post_scale_of(&post); /* halftone: n x larger */
+    if (!img.data || img.width != (uint32_t)width * n || img.height != (uint32_t)height * n ||
         img.channels != 3 || img.bytes_per_channel != want_bpc) {
         cli_error("unexpected image from the library (%u x %u, %u channels, %u bytes each)",
                   img.width, img.height, img.channels, img.bytes_per_channel);
@@ -761,10 +956,7 @@ static int cmd_render(int argc, char **argv)
         jw_uint(&w, "frames", (unsigned long long)timed);
         jw_str(&w, "interp", interp == GLINT_INTERP_LINEAR ? "linear" : "perspective");
         jw_str(&w, "shading", shading == GLINT_SHADING_PHONG ? "phong" : "gouraud");
-        if (gamma > 0.0f)
-            jw_num(&w, "gamma", gamma_exact);
-        else
-            jw_str(&w, "gamma", "srgb");
+        jw_post(&w, &post);
         jw_num(&w, "load_ms", load_ms);
         jw_num(&w, "upload_ms", st[0].upload_ms);
         jw_num(&w, "first_frame_ms", st[0].frame_ms);
@@ -809,6 +1001,138 @@ done:
     glint_context_destroy(ctx);
     free(tmp);
     free(st);
+    return finish_stdout(status);
+}
+
+/* ------------------------------------------------------------------ encode */
+
+static int cmd_encode(int argc, char **argv)
+{
+    static const struct option opts[] = {
+        {"output", required_argument, NULL, 'o'},
+        POST_LONG_OPTIONS,
+        {"device", required_argument, NULL, OPT_DEVICE},
+        {"json", no_argument, NULL, OPT_JSON},
+        {"verbose", no_argument, NULL, 'v'},
+        {"help", no_argument, NULL, 'h'},
+        {NULL, 0, NULL, 0}};
+    const char *cmd = "encode";
+    const char *in_path = NULL, *out_path = NULL, *device_opt = NULL;
+    cli_post post;
+    memset(&post, 0, sizeof post);
+    int json = 0;
+
+    opterr = 0;
+    for (;;) {
+        int c = getopt_long(argc, argv, "-:o:vh", opts, NULL);
+        if (c == -1) { /* the end, or "--": the rest is positional */
+            for (; optind < argc; ++optind) {
+                if (in_path)
+                    return usage_error(cmd, "unexpected argument '%s'", argv[optind]);
+                in_path = argv[optind];
+            }
+            break;
+        }
+        switch (c) {
+        case 1:
+            if (in_path)
+                return usage_error(cmd, "unexpected argument '%s'", optarg);
+            in_path = optarg;
+            break;
+        case 'o': out_path = optarg; break;
+        case OPT_DEVICE: device_opt = optarg; break;
+        case OPT_JSON: json = 1; break;
+        case 'v': g_verbose++; break;
+        case 'h': fputs(usage_encode, stdout); return finish_stdout(EXIT_OK);
+        default: {
+            int taken = post_option(cmd, c, optarg, &post);
+            if (taken == 1)
+                break;
+            return taken ? EXIT_USAGE : option_error(cmd, c, opts, argv);
+        }
+        }
+    }
+    if (!in_path)
+        return usage_error(cmd, "missing IN.exr");
+    if (!out_path)
+        return usage_error(cmd, "missing -o OUT (.png or .ppm)");
+    out_format fmt;
+    if (!output_format(out_path, &fmt) || fmt == OUT_EXR)
+        return usage_error(cmd, "output '%s': unknown extension (use .png or .ppm)", out_path);
+
+    int status = EXIT_FAIL;
+    cli_log lg = {0};
+    glint_context *ctx = NULL;
+    float *rgb = NULL;
+    uint8_t *out = NULL;
+    glint_context_desc cd;
+    const char *device = device_selector(device_opt);
+    cli_context_desc(&cd, &lg, device);
+    unsigned mark = lg.errors;
+    glint_result rc = glint_context_create(&cd, &ctx);
+    if (rc != GLINT_OK) {
+        if (device && *device)
+            report_failure(&lg, mark, rc, "cannot open OpenCL device '%s'", device);
+        else
+            report_failure(&lg, mark, rc, "cannot open an OpenCL device");
+        goto done;
+    }
+    uint32_t w = 0, h = 0, ow = 0, oh = 0;
+    mark = lg.errors;
+    double t0 = now_ms();
+    rc = glint_read_exr(ctx, in_path, &w, &h, &rgb);
+    double read_ms = now_ms() - t0;
+    if (rc != GLINT_OK) {
+        report_failure(&lg, mark, rc, "cannot read '%s'", in_path);
+        goto done;
+    }
+    mark = lg.errors;
+    t0 = now_ms();
+    rc = glint_encode_image(ctx, &post.d, w, h, rgb, &out, &ow, &oh);
+    double encode_ms = now_ms() - t0; /* upload, tables, the device stage, readback */
+    if (rc != GLINT_OK) {
+        report_failure(&lg, mark, rc, "encoding '%s' failed", in_path);
+        goto done;
+    }
+    mark = lg.errors;
+    t0 = now_ms();
+    rc = fmt == OUT_PNG ? glint_write_png(ctx, out_path, ow, oh, out)
+                        : glint_write_ppm(ctx, out_path, ow, oh, out);
+    double write_ms = now_ms() - t0;
+    if (rc != GLINT_OK) {
+        report_failure(&lg, mark, rc, "cannot write '%s'", out_path);
+        goto done;
+    }
+    if (json) {
+        json_writer jw;
+        jw_begin(&jw, stdout);
+        jw_str(&jw, "glint_version", glint_version_string());
+        jw_str(&jw, "device", glint_context_device_name(ctx));
+        jw_str(&jw, "input", in_path);
+        jw_str(&jw, "output", out_path);
+        jw_uint(&jw, "width", w);
+        jw_uint(&jw, "height", h);
+        jw_uint(&jw, "out_width", ow);
+        jw_uint(&jw, "out_height", oh);
+        jw_post(&jw, &post);
+        jw_num(&jw, "read_ms", read_ms);
+        jw_num(&jw, "encode_ms", encode_ms);
+        jw_num(&jw, "write_ms", write_ms);
+        jw_end(&jw);
+    } else {
+        uint32_t bits = post.d.bits ? post.d.bits : 8;
+        fprintf(stderr, "encoded %u x %u -> %u x %u (%s, %u bit%s%s) in %.3f ms -> %s\n", w, h,
+                ow, oh, dither_names[post.d.dither], bits, bits > 1 ? "s" : "",
+                post.d.grey ? ", grey" : "", encode_ms, out_path);
+    }
+    status = EXIT_OK;
+
+done:
+    if (ctx) {
+        glint_free(ctx, rgb);
+        glint_free(ctx, out);
+    }
+    glint_context_destroy(ctx);
     return finish_stdout(status);
 }
 
@@ -1069,6 +1393,8 @@ int main(int argc, char **argv)
     char **sub_argv = argv + i;
     if (strcmp(cmd, "render") == 0)
         return cmd_render(sub_argc, sub_argv);
+    if (strcmp(cmd, "encode") == 0)
+        return cmd_encode(sub_argc, sub_argv);
     if (strcmp(cmd, "info") == 0)
         return cmd_info(sub_argc, sub_argv);
     if (strcmp(cmd, "devices") == 0)
@@ -1081,6 +1407,7 @@ int main(int argc, char **argv)
         const char *topic = i + 1 < argc ? argv[i + 1] : NULL;
         const char *text = !topic                        ? usage_main
                            : strcmp(topic, "render") == 0  ? usage_render
+                           : strcmp(topic, "encode") == 0  ? usage_encode
                            : strcmp(topic, "info") == 0    ? usage_info
                            : strcmp(topic, "devices") == 0 ? usage_devices
                                                            : NULL;

@@ -258,16 +258,8 @@ int ref_pixel(const ref_frame *rf, uint32_t x, uint32_t y, double out[3], double
     if (hit < 0)
         return 0;
     const uint32_t *v = &s->idx[3 * hit];
-    double P[3] = {0, 0, 0}, N[3] = {0, 0, 0}, nl = 0;
-    ref_material m;
-    const glint_material_desc *md = &s->materials[s->mat[v[0]]];
-    for (int c = 0; c < 3; ++c) {
-        m.ka[c] = md->ka[c];
-        m.ks[c] = md->ks[c];
-        m.kd[c] = 0;
-    }
-    m.ns = md->ns;
-    m.fresnel = md->fresnel != 0;
+    const uint32_t mat = s->mat[v[0]]; /* materials are per primitive */
+    double P[3] = {0, 0, 0}, N[3] = {0, 0, 0}, kdi[3] = {0, 0, 0}, nl = 0;
     for (int k = 0; k < 3; ++k) {
         const double pk[3] = {s->px[v[k]], s->py[v[k]], s->pz[v[k]]};
         const double nk[3] = {s->nx[v[k]], s->ny[v[k]], s->nz[v[k]]};
@@ -275,7 +267,7 @@ int ref_pixel(const ref_frame *rf, uint32_t x, uint32_t y, double out[3], double
         for (int c = 0; c < 3; ++c) {
             P[c] += bq[k] * pk[c];
             N[c] += bq[k] * nk[c];
-            m.kd[c] += bq[k] * kd[c];
+            kdi[c] += bq[k] * kd[c];
         }
     }
     nl = sqrt(N[0] * N[0] + N[1] * N[1] + N[2] * N[2]);
@@ -288,27 +280,10 @@ int ref_pixel(const ref_frame *rf, uint32_t x, uint32_t y, double out[3], double
     double det = c3[0][0] * (c3[1][1] * c3[2][3] - c3[2][1] * c3[1][3]) -
                  c3[1][0] * (c3[0][1] * c3[2][3] - c3[2][1] * c3[0][3]) +
                  c3[2][0] * (c3[0][1] * c3[1][3] - c3[1][1] * c3[0][3]);
-    if (md->double_sided && det < 0)
+    if (s->materials[mat].double_sided && det < 0)
         for (int c = 0; c < 3; ++c)
             N[c] = -N[c];
-    double V[3];
-    if (s->settings.infinite_viewer) {
-        memcpy(V, vs->to_viewer, sizeof V);
-    } else {
-        double l = 0;
-        for (int c = 0; c < 3; ++c) {
-            V[c] = vs->eye[c] - P[c];
-            l += V[c] * V[c];
-        }
-        l = sqrt(l);
-        for (int c = 0; c < 3; ++c)
-            V[c] = l > 0 ? V[c] / l : 0;
-    }
-    double Ia[3] = {s->settings.ambient[0], s->settings.ambient[1], s->settings.ambient[2]};
-    const glint_gpu_light *lights = vs->use_headlight ? &vs->headlight : s->lights;
-    uint32_t nlights = vs->use_headlight ? 1 : s->nl;
-    ref_shade(P, N, V, &m, lights, nlights, Ia, s->settings.specular == GLINT_SPECULAR_PHONG, out,
-              NULL);
+    ref_point(s, vs, P, N, mat, kdi, out, NULL);
     *margin = fmin(bq[0], fmin(bq[1], bq[2]));
     *tri = (uint32_t)hit;
     return 1;

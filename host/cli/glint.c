@@ -116,6 +116,18 @@ static void cli_warning(const char *fmt, ...)
 
 /* Usage error: message, a pointer to help, exit status 2. cmd may be NULL. */
 static int usage_error(const char *cmd, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+
+/* The command's one positional argument: the first fills *slot, another is
+ * a usage error (non-zero). */
+static int take_positional(const char *cmd, const char **slot, const char *arg)
+{
+    if (*slot)
+        return usage_error(cmd, "unexpected argument '%s'", arg);
+    *slot = arg;
+    return 0;
+}
+
+static int usage_error(const char *cmd, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
 static int usage_error(const char *cmd, const char *fmt, ...)
 {
     va_list ap;
@@ -729,18 +741,15 @@ static int cmd_render(int argc, char **argv)
          * options may follow SCENE; after "--" the rest is positional. */
         int c = getopt_long(argc, argv, "-:o:vh", opts, NULL);
         if (c == -1) { /* the end, or "--": the rest is positional */
-            for (; optind < argc; ++optind) {
-                if (scene_path)
-                    return usage_error(cmd, "unexpected argument '%s'", argv[optind]);
-                scene_path = argv[optind];
-            }
+            for (; optind < argc; ++optind)
+                if (take_positional(cmd, &scene_path, argv[optind]))
+                    return EXIT_USAGE;
             break;
         }
         switch (c) {
         case 1:
-            if (scene_path)
-                return usage_error(cmd, "unexpected argument '%s'", optarg);
-            scene_path = optarg;
+            if (take_positional(cmd, &scene_path, optarg))
+                return EXIT_USAGE;
             break;
         case 'o': out_path = optarg; break;
         case OPT_WIDTH:
@@ -1026,18 +1035,15 @@ static int cmd_encode(int argc, char **argv)
     for (;;) {
         int c = getopt_long(argc, argv, "-:o:vh", opts, NULL);
         if (c == -1) { /* the end, or "--": the rest is positional */
-            for (; optind < argc; ++optind) {
-                if (in_path)
-                    return usage_error(cmd, "unexpected argument '%s'", argv[optind]);
-                in_path = argv[optind];
-            }
+            for (; optind < argc; ++optind)
+                if (take_positional(cmd, &in_path, argv[optind]))
+                    return EXIT_USAGE;
             break;
         }
         switch (c) {
         case 1:
-            if (in_path)
-                return usage_error(cmd, "unexpected argument '%s'", optarg);
-            in_path = optarg;
+            if (take_positional(cmd, &in_path, optarg))
+                return EXIT_USAGE;
             break;
         case 'o': out_path = optarg; break;
         case OPT_DEVICE: device_opt = optarg; break;
@@ -1156,18 +1162,15 @@ static int cmd_info(int argc, char **argv)
          * options may follow SCENE; after "--" the rest is positional. */
         int c = getopt_long(argc, argv, "-:vh", opts, NULL);
         if (c == -1) { /* the end, or "--": the rest is positional */
-            for (; optind < argc; ++optind) {
-                if (scene_path)
-                    return usage_error(cmd, "unexpected argument '%s'", argv[optind]);
-                scene_path = argv[optind];
-            }
+            for (; optind < argc; ++optind)
+                if (take_positional(cmd, &scene_path, argv[optind]))
+                    return EXIT_USAGE;
             break;
         }
         switch (c) {
         case 1:
-            if (scene_path)
-                return usage_error(cmd, "unexpected argument '%s'", optarg);
-            scene_path = optarg;
+            if (take_positional(cmd, &scene_path, optarg))
+                return EXIT_USAGE;
             break;
         case OPT_JSON: json = 1; break;
         case OPT_DEVICE: device_opt = optarg; break;

@@ -50,7 +50,8 @@ glint_result glint_frame_create(glint_context *ctx, const glint_frame_desc *desc
     GLINT_CHECK(r, device_buffer(ctx, px * sizeof(float), &f->d_depth, "the depth image"));
     GLINT_CHECK(r, device_buffer(ctx, px * 3, &f->d_rgb8, "the 8-bit image"));
     f->rgb8_bytes = px * 3; /* the post stage grows it for halftone output */
-    GLINT_CHECK(r, device_buffer(ctx, sizeof(glint_gpu_light), &f->d_headlight, "headlight"));
+    GLINT_CHECK(r, device_buffer(ctx, GLINT_LIGHTS_PADDED(1) * sizeof(glint_gpu_light), &f->d_headlight,
+                                 "headlight"));
     *out = f;
     return GLINT_OK;
 cleanup:

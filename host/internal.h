@@ -127,7 +127,14 @@ glint_result glint__device_buffer(const glint_context *ctx, cl_mem_flags flags, 
 
 /* Kernel features a render needs; program.c turns them into -D options. */
 typedef struct glint_kernel_features {
-    bool spot, range, empirical, fresnel, phong, infinite_viewer, two_sided;
+    /* what the lights and materials need (each false removes code whose
+     * value would be zero for the scene) */
+    bool directional, positional, spot_smooth, spot_warn, range, empirical;
+    bool diffuse, specular, fresnel, two_sided;
+    /* model choices */
+    bool phong, infinite_viewer;
+    bool general; /* tests and bench: every "needs" flag on (the unspecialized kernel) */
+    bool no_cull; /* tests: skip no work whose value is exactly 0 (GLINT_CULL=0) */
     bool per_pixel; /* GLINT_SHADING_PHONG: visibility buffer, then a shade pass */
     bool coverage; /* tests only: raster counts covering triangles per pixel in R */
 } glint_kernel_features;
@@ -174,7 +181,7 @@ struct glint_scene {
     /* device copy (upload.c) */
     uint64_t generation, uploaded_generation;
     cl_mem d_vin, d_vmat, d_idx, d_mat, d_lights;
-    uint32_t d_vstride, d_nl_cap;
+    uint32_t d_vstride, d_nl; /* d_nl: lights on the device, ordered and padded */
     /* set by the glTF loader around each builder call: scene.c prefixes its
      * messages with it ("file.gltf: mesh 2 primitive 0 (node 5)") */
     const char *log_context;
@@ -209,6 +216,15 @@ glint_result glint__view_setup(const glint_scene *s, uint32_t width, uint32_t he
 /* ------------------------------------------------------------ upload */
 
 glint_result glint__scene_upload(glint_scene *s, double *upload_ms);
+/* The lights in the kernel's order: grouped by class (kind, attenuation
+ * rule, Warn p = 1), scene order within a class, each class padded to a
+ * multiple of GLINT_LIGHT_GROUP with copies of colour 0 (they add exactly
+ * 0). out holds GLINT_LIGHTS_PADDED(n); returns the count written. */
+#define GLINT_LIGHTS_PADDED(n) \
+    ((size_t)(n) + (GLINT_LIGHT_GROUP - 1) * ((n) < 32u ? (size_t)(n) : 32u))
+/* glint_gpu_material.spec_cut for the exponent ns */
+float glint__spec_cut(float ns);
+uint32_t glint__lights_ordered(const glint_gpu_light *in, uint32_t n, glint_gpu_light *out);
 
 #include "post.h"
 

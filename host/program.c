@@ -11,12 +11,17 @@
 
 static void options_for(const glint_kernel_features *f, char *buf, size_t n)
 {
+    const bool g = f->general;
     snprintf(buf, n,
-             "-cl-std=CL1.2 -DGLINT_HAS_SPOT=%d -DGLINT_HAS_RANGE=%d -DGLINT_HAS_EMPIRICAL=%d "
-             "-DGLINT_HAS_FRESNEL=%d -DGLINT_PHONG=%d -DGLINT_INFINITE_VIEWER=%d "
-             "-DGLINT_TWO_SIDED=%d -DGLINT_PER_PIXEL=%d -DGLINT_COVERAGE=%d",
-             f->spot, f->range, f->empirical, f->fresnel, f->phong, f->infinite_viewer,
-             f->two_sided, f->per_pixel, f->coverage);
+             "-cl-std=CL1.2 -DGLINT_HAS_DIRECTIONAL=%d -DGLINT_HAS_POSITIONAL=%d "
+             "-DGLINT_HAS_SPOT_SMOOTH=%d -DGLINT_HAS_SPOT_WARN=%d -DGLINT_HAS_RANGE=%d "
+             "-DGLINT_HAS_EMPIRICAL=%d -DGLINT_HAS_DIFFUSE=%d -DGLINT_HAS_SPECULAR=%d "
+             "-DGLINT_HAS_FRESNEL=%d -DGLINT_TWO_SIDED=%d -DGLINT_PHONG=%d "
+             "-DGLINT_INFINITE_VIEWER=%d -DGLINT_CULL=%d -DGLINT_PER_PIXEL=%d -DGLINT_COVERAGE=%d",
+             g || f->directional, g || f->positional, g || f->spot_smooth, g || f->spot_warn,
+             g || f->range, g || f->empirical, g || f->diffuse, g || f->specular, g || f->fresnel,
+             g || f->two_sided, f->phong, f->infinite_viewer, !f->no_cull, f->per_pixel,
+             f->coverage);
 }
 
 /* The error diffusion kernels of the post stage, by GLINT_PM_* (dither.cl). */

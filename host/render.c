@@ -68,8 +68,11 @@ glint_result glint__render(glint_context *ctx, glint_scene *s, const glint_rende
     glint_kernel_features kf = {0};
     glint__scene_kernel_features(s, &kf);
     kf.per_pixel = desc->shading == GLINT_SHADING_PHONG;
-    if (extra)
+    if (extra) {
         kf.coverage = extra->coverage;
+        kf.general = extra->general;
+        kf.no_cull = extra->no_cull;
+    }
     glint_program *prog;
     GLINT_CHECK(r, glint__program_get(ctx, &kf, &prog, &st.build_ms));
 
@@ -77,7 +80,10 @@ glint_result glint__render(glint_context *ctx, glint_scene *s, const glint_rende
     GLINT_CHECK(r, glint__view_setup(s, f->width, f->height, &vs));
     uint32_t tstride = (s->nt + 15u) & ~15u;
     uint32_t nchunks = (s->nt + GLINT_CHUNK - 1) / GLINT_CHUNK;
-    vs.view.num_lights = vs.use_headlight ? 1 : s->nl;
+    glint_gpu_light headlight[GLINT_LIGHTS_PADDED(1)]; /* with its pad (adds 0) */
+    const uint32_t real_lights = vs.use_headlight ? 1 : s->nl;
+    vs.view.num_lights = vs.use_headlight ? glint__lights_ordered(&vs.headlight, 1, headlight)
+                                          : s->d_nl;
     vs.view.num_vertices = s->nv;
     vs.view.num_triangles = s->nt;
     vs.view.vertex_stride = s->d_vstride;
@@ -95,8 +101,8 @@ glint_result glint__render(glint_context *ctx, glint_scene *s, const glint_rende
              "clEnqueueWriteBuffer (view)");
     if (vs.use_headlight)
         GLINT_CL(ctx, r,
-                 clEnqueueWriteBuffer(ctx->queue, f->d_headlight, CL_FALSE, 0, sizeof vs.headlight,
-                                      &vs.headlight, 0, NULL, NULL),
+                 clEnqueueWriteBuffer(ctx->queue, f->d_headlight, CL_FALSE, 0, sizeof headlight,
+                                      headlight, 0, NULL, NULL),
                  "clEnqueueWriteBuffer (headlight)");
     GLINT_CHECK(r, glint__vertex_stage(ctx, prog, s, f, vs.use_headlight, &ev.vertex));
     GLINT_CHECK(r, glint__raster_stage(ctx, prog, s, f, desc->local_size, &ev));
@@ -111,7 +117,7 @@ glint_result glint__render(glint_context *ctx, glint_scene *s, const glint_rende
     st.raster_ms = event_ms(ev.raster);
     st.shade_ms = event_ms(ev.shade);
     st.output_ms = span_ms(ev.encode, ev.encode_last); /* dithering: many launches */
-    st.vertex_light_evals = kf.per_pixel ? 0 : (uint64_t)s->nv * vs.view.num_lights;
+    st.vertex_light_evals = kf.per_pixel ? 0 : (uint64_t)s->nv * real_lights;
     f->rendered = true;
     if (desc->stats)
         *desc->stats = st;

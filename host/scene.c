@@ -145,7 +145,7 @@ void glint__scene_release_device(glint_scene *s)
             clReleaseMemObject(*mems[i]);
             *mems[i] = NULL;
         }
-    s->d_vstride = s->d_nl_cap = 0;
+    s->d_vstride = s->d_nl = 0;
     s->uploaded_generation = 0;
 }
 
@@ -172,6 +172,8 @@ static uint32_t material_features(const glint_material_desc *m)
         f |= GLINT_FEATURE_FRESNEL;
     if (m->ks[0] != 0 || m->ks[1] != 0 || m->ks[2] != 0)
         f |= GLINT_FEATURE_SPECULAR;
+    if (m->kd[0] != 0 || m->kd[1] != 0 || m->kd[2] != 0)
+        f |= GLINT_FEATURE_DIFFUSE;
     if (m->double_sided)
         f |= GLINT_FEATURE_TWO_SIDED;
     if (m->kt > 0)
@@ -682,9 +684,16 @@ void glint__scene_kernel_features(const glint_scene *s, glint_kernel_features *k
 {
     uint32_t f = glint__scene_features(s);
     memset(k, 0, sizeof *k);
-    k->spot = (f & (GLINT_FEATURE_SPOT_SMOOTH | GLINT_FEATURE_SPOT_WARN | GLINT_FEATURE_AREA)) != 0;
+    k->directional = (f & (GLINT_FEATURE_DIRECTIONAL | GLINT_FEATURE_HEADLIGHT)) != 0;
+    k->positional = (f & (GLINT_FEATURE_POINT | GLINT_FEATURE_SPOT_SMOOTH |
+                          GLINT_FEATURE_SPOT_WARN | GLINT_FEATURE_AREA)) != 0;
+    k->spot_smooth = (f & GLINT_FEATURE_SPOT_SMOOTH) != 0;
+    k->spot_warn = (f & (GLINT_FEATURE_SPOT_WARN | GLINT_FEATURE_AREA)) != 0;
     k->range = (f & GLINT_FEATURE_ATT_RANGE) != 0;
     k->empirical = (f & GLINT_FEATURE_ATT_EMPIRICAL) != 0;
+    k->diffuse = (f & GLINT_FEATURE_DIFFUSE) != 0;
+    /* Schlick's W is not zero where ks is */
+    k->specular = (f & (GLINT_FEATURE_SPECULAR | GLINT_FEATURE_FRESNEL)) != 0;
     k->fresnel = (f & GLINT_FEATURE_FRESNEL) != 0;
     k->phong = (f & GLINT_FEATURE_PHONG) != 0;
     k->infinite_viewer = (f & GLINT_FEATURE_INFINITE_VIEWER) != 0;
@@ -719,7 +728,8 @@ const char *glint_feature_name(uint32_t bit)
         "point",        "directional",  "spot-smooth",     "spot-warn",    "area",
         "att-invsq",    "att-range",    "att-empirical",   "blinn",        "phong",
         "fresnel",      "specular",     "infinite-viewer", "ambient",      "two-sided",
-        "vertex-color", "transmission", "headlight",       "orthographic", "default-camera"};
+        "vertex-color", "transmission", "headlight",       "orthographic", "default-camera",
+        "diffuse"};
     for (unsigned i = 0; i < sizeof names / sizeof names[0]; ++i)
         if (bit == 1u << i)
             return names[i];

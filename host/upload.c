@@ -1,12 +1,57 @@
 /* upload.c: the scene's device copy: vertex SoA, material index, triangle
  * indices, materials and lights. Re-uploaded when the scene changed since
  * (scene->generation). */
+#include <math.h>
 #include <string.h>
 
 #include "internal.h"
 
 /* SoA stride: a multiple of 16 elements, so every field starts aligned */
 static uint32_t soa_stride(uint32_t n) { return n ? (n + 15u) & ~15u : 16u; }
+
+/* The kernel's light loop (kernels/lighting.cl: glint_light8) takes
+ * GLINT_LIGHT_GROUP lights of one class at a time: kind, attenuation rule,
+ * and Warn p = 1. */
+static uint32_t light_class(const glint_gpu_light *l)
+{
+    return (l->type & 3u) * 8u + (l->att & 3u) * 2u + (l->warn_p == 1.0f);
+}
+#define LIGHT_CLASSES 32u
+
+uint32_t glint__lights_ordered(const glint_gpu_light *in, uint32_t n, glint_gpu_light *out)
+{
+    const uint32_t g = GLINT_LIGHT_GROUP;
+    uint32_t count[LIGHT_CLASSES] = {0}, at[LIGHT_CLASSES];
+    for (uint32_t i = 0; i < n; ++i)
+        count[light_class(&in[i])]++;
+    uint32_t total = 0;
+    for (uint32_t c = 0; c < LIGHT_CLASSES; ++c) {
+        at[c] = total;
+        total += (count[c] + g - 1) / g * g;
+    }
+    for (uint32_t i = 0; i < n; ++i) /* stable: scene order within a class */
+        out[at[light_class(&in[i])]++] = in[i];
+    for (uint32_t c = 0; c < LIGHT_CLASSES; ++c)
+        for (uint32_t k = count[c]; k % g; ++k, ++at[c]) { /* pads: the last light, colour 0 */
+            out[at[c]] = out[at[c] - 1];
+            memset(out[at[c]].color, 0, sizeof out[at[c]].color);
+        }
+    return total;
+}
+
+float glint__spec_cut(float ns)
+{
+    if (!(ns > 0))
+        return 0;
+    /* x <= c: ns ln(x) <= -100, log2 of x^ns below -144 (underflow at -125,
+     * a margin far above any rounding of c); below 1 always, as x = 1
+     * gives 1 whatever ns */
+    const double c = exp(-100.0 / ns);
+    float f = (float)c;
+    if ((double)f > c)
+        f = nextafterf(f, 0);
+    return f < 1.0f ? f : nextafterf(1.0f, 0);
+}
 
 glint_result glint__scene_upload(glint_scene *s, double *upload_ms)
 {
@@ -22,7 +67,8 @@ glint_result glint__scene_upload(glint_scene *s, double *upload_ms)
     float *vin = glint__calloc(ctx, (size_t)st * GLINT_VIN_FIELDS, sizeof(float));
     glint_gpu_material *mats = glint__calloc(ctx, s->nm ? s->nm : 1, sizeof *mats);
     uint32_t *vmat = glint__calloc(ctx, st, sizeof *vmat); /* padded: blocks of 8 read it */
-    if (!vin || !mats || !vmat) {
+    glint_gpu_light *lights = glint__calloc(ctx, GLINT_LIGHTS_PADDED(s->nl), sizeof *lights);
+    if (!vin || !mats || !vmat || !lights) {
         r = glint__fail(ctx, GLINT_ERROR_OUT_OF_MEMORY, "out of host memory (scene upload)");
         goto cleanup;
     }
@@ -38,6 +84,7 @@ glint_result glint__scene_upload(glint_scene *s, double *upload_ms)
         memcpy(mats[i].ka, m->ka, sizeof m->ka);
         memcpy(mats[i].ks, m->ks, sizeof m->ks);
         mats[i].ns = m->ns;
+        mats[i].spec_cut = glint__spec_cut(m->ns);
         mats[i].fresnel = m->fresnel != 0;
         mats[i].double_sided = m->double_sided != 0;
     }
@@ -50,9 +97,11 @@ glint_result glint__scene_upload(glint_scene *s, double *upload_ms)
                                         "triangle indices"));
     GLINT_CHECK(r, glint__device_buffer(ctx, ro, (size_t)(s->nm ? s->nm : 1) * sizeof *mats, mats,
                                         &s->d_mat, "materials"));
-    GLINT_CHECK(r, glint__device_buffer(ctx, ro, (size_t)s->nl * sizeof(glint_gpu_light),
-                                        s->lights, &s->d_lights, "lights"));
+    const uint32_t nl = glint__lights_ordered(s->lights, s->nl, lights);
+    GLINT_CHECK(r, glint__device_buffer(ctx, ro, (size_t)nl * sizeof(glint_gpu_light), lights,
+                                        &s->d_lights, "lights"));
     s->d_vstride = st;
+    s->d_nl = nl;
     s->uploaded_generation = s->generation;
     *upload_ms = glint__now_ms() - t0;
 cleanup:
@@ -61,5 +110,6 @@ cleanup:
     glint__free(ctx, vin);
     glint__free(ctx, mats);
     glint__free(ctx, vmat);
+    glint__free(ctx, lights);
     return r;
 }

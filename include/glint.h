@@ -155,7 +155,8 @@ enum {
     GLINT_FEATURE_TRANSMISSION = 1u << 16, /* kt > 0 (drawn opaque for now) */
     GLINT_FEATURE_HEADLIGHT = 1u << 17,   /* no light in the scene: headlight added */
     GLINT_FEATURE_ORTHOGRAPHIC = 1u << 18,
-    GLINT_FEATURE_DEFAULT_CAMERA = 1u << 19
+    GLINT_FEATURE_DEFAULT_CAMERA = 1u << 19,
+    GLINT_FEATURE_DIFFUSE = 1u << 20      /* some material has kd != 0 */
 };
 
 typedef struct glint_material_desc {

@@ -25,6 +25,13 @@ typedef int32_t glint_i32;
 typedef float glint_f32;
 #endif
 
+/* Lights the vertex stage's loop takes at a time (kernels/lighting.cl);
+ * the host pads each light class to a multiple of it. */
+#define GLINT_LIGHT_GROUP 1
+/* Lights summed into partial sums before the totals (blocked summation);
+ * a multiple of GLINT_LIGHT_GROUP. */
+#define GLINT_LIGHT_CHUNK 64
+
 /* Screen tiles: one work-item owns one tile for the whole raster pass. */
 #define GLINT_TILE 32
 /* Triangles per binning chunk (the raster pass skips whole chunks). */
@@ -67,7 +74,11 @@ typedef struct glint_gpu_material {
     glint_f32 ns;
     glint_u32 fresnel;      /* Schlick W with ks as F0 */
     glint_u32 double_sided; /* two-sided lighting */
-    glint_u32 pad[3];
+    glint_f32 spec_cut; /* exp(-100 / ns) rounded down: a specular cosine at
+                           or below it gives x^ns = exactly 0 in the kernel's
+                           pow (its exponent is below -125 in log2), so the
+                           kernel may skip it */
+    glint_u32 pad[2];
 } glint_gpu_material; /* 48 bytes */
 
 /* Per-frame constants, one instance in a constant buffer. */

@@ -1,22 +1,40 @@
 /* lighting.cl: the illumination model of the scene conventions, one
- * definition for every stage that lights (the vertex stage now; per-pixel
- * shading later), evaluated for 8 points at once in explicit float8 lanes
+ * definition for every stage that lights (the vertex stage and per-pixel
+ * shading), evaluated for blocks of 8 points in explicit float8 lanes
  * (PoCL does not vectorize its work-item loop around the loop over lights,
  * but keeps explicit vectors as SIMD).
  *
  *   I = ka Ia + sum_i f_i spot_i I_i [kd max(N.L,0) + W_i max(N.H,0)^ns]
  *
  * with the specular term only where N.L > 0, W = ks or Schlick's
- * ks + (1 - ks)(1 - L.H)^5, H = normalize(L + V) (0 when |L + V| ~ 0), or
- * Phong's max(V.R, 0)^ns with R = 2(N.L)N - L. A light exactly at the point
- * (d = 0) has no direction and contributes nothing.
+ * ks + (1 - ks)(1 - L.H)^5, H = normalize(L + V) (none when |L + V| <= 1e-6),
+ * or Phong's max(V.R, 0)^ns with R = 2(N.L)N - L. A light exactly at the
+ * point (d = 0) has no direction and contributes nothing.
+ *
+ * Each light's terms are summed in light order (deterministic) into
+ * D = sum f I max(N.L,0) and S = sum f I [W] s, and the point's colour is
+ * ka Ia + kd D + ks S at the end (W inside S only for Schlick materials).
  *
  * Per-light choices (kind, attenuation rule) are branches: every lane sees
  * the same light. Per-point conditions are masks (select), taken after the
  * arithmetic so that no lane's NaN or inf can leak into another's result.
+ * Work is skipped only where its value is exactly zero: a block none of
+ * whose lanes faces the light (or is inside its cone or range window) skips
+ * the specular part, which is then exactly 0.
  *
- * Specialization (-D, host/program.c): GLINT_HAS_SPOT, GLINT_HAS_RANGE,
- * GLINT_HAS_EMPIRICAL, GLINT_HAS_FRESNEL, GLINT_PHONG, GLINT_INFINITE_VIEWER. */
+ * Specialization (-D, assembled in host/program.c from the scene's
+ * features): GLINT_HAS_DIRECTIONAL, GLINT_HAS_POSITIONAL,
+ * GLINT_HAS_SPOT_SMOOTH, GLINT_HAS_SPOT_WARN, GLINT_HAS_RANGE,
+ * GLINT_HAS_EMPIRICAL, GLINT_HAS_DIFFUSE, GLINT_HAS_SPECULAR,
+ * GLINT_HAS_FRESNEL, GLINT_PHONG, GLINT_INFINITE_VIEWER (H and V.L are
+ * then constant per directional light). Each 0 removes code whose value
+ * would be zero or unused for the scene, never an approximation. */
+
+/* GLINT_CULL=0 (tests): no work skipped, to show that skipping changes no
+ * result bit. */
+#ifndef GLINT_CULL
+#define GLINT_CULL 1
+#endif
 
 typedef float8 glint_vf;
 typedef int8 glint_vi;
@@ -35,50 +53,93 @@ GLINT_INLINE glint_vf glint_vsat(glint_vf x)
     return select((glint_vf)1.0f, x, x < 1.0f);
 }
 
-/* x^y for x > 0 as exp(y ln x), with Cephes' single-precision polynomials
- * (about 1e-7 relative, before the conditioning |y ln x| that any float pow
- * shares). Arithmetic and bit moves only: PoCL's pow is an out-of-line
- * scalar call. Lanes with x <= 0 give garbage: callers mask them. */
+GLINT_INLINE glint_vf glint_vmax(glint_vf a, glint_vf b)
+{
+    return select(b, a, a > b);
+}
+
+/* PoCL lowers native_rsqrt and native_recip to a square root and a
+ * divide, so on x86 with AVX the estimate instructions are called by name. */
+#if defined(__AVX__) && defined(__has_builtin)
+#if __has_builtin(__builtin_ia32_rsqrtps256) && __has_builtin(__builtin_ia32_rcpps256)
+#define GLINT_X86_ESTIMATES 1
+#endif
+#endif
+
+/* 1/sqrt(x) for normal, finite x > 0: the estimate and one Newton step
+ * (a few ulp; 0 and inf give NaN: callers mask them). */
+GLINT_INLINE glint_vf glint_vrsqrt(glint_vf x)
+{
+#ifdef GLINT_X86_ESTIMATES
+    const glint_vf y = __builtin_ia32_rsqrtps256(x);
+#else
+    const glint_vf y = native_rsqrt(x);
+#endif
+    return y * (1.5f - 0.5f * x * y * y);
+}
+
+/* any lane set (0 or -1 lanes): an OR tree the compiler lowers to a few
+ * vector ops (PoCL's any() tests the lanes one branch at a time) */
+GLINT_INLINE bool glint_any(glint_vi m)
+{
+    const int4 a = m.lo | m.hi;
+    const int2 b = a.lo | a.hi;
+    return (b.x | b.y) < 0;
+}
+
+/* 1/x for normal, finite x > 0: the estimate and one Newton step. */
+GLINT_INLINE glint_vf glint_vrcp(glint_vf x)
+{
+#ifdef GLINT_X86_ESTIMATES
+    const glint_vf y = __builtin_ia32_rcpps256(x);
+    return y * (2.0f - x * y);
+#else
+    return 1.0f / x;
+#endif
+}
+
+/* x^y for x > 0 as 2^(y log2 x), arithmetic and bit moves only (PoCL's
+ * pow is an out-of-line scalar call). log2 x = e + log2 m with m in
+ * [sqrt(1/2), sqrt(2)), log2 m = (2 / ln 2) atanh(s), s = (m - 1)/(m + 1)
+ * in +-0.1716, by its series to s^9 (truncation 2e-9); 2^t = 2^n 2^r,
+ * n = round(t), r in +-1/2, with Cephes' exp2f polynomial. About 2e-7
+ * relative before the conditioning |t| that any float pow shares. Lanes
+ * with x <= 0 give garbage: callers mask them. The result is exactly 0
+ * where t < -125 (callers may skip lanes that are sure to get there). */
 GLINT_INLINE glint_vf glint_vpow(glint_vf x, glint_vf y)
 {
     const glint_vi xi = as_int8(x);
-    glint_vi e = ((xi >> 23) & 0xff) - 126;
-    glint_vf m = as_float8((xi & 0x007fffff) | 0x3f000000); /* [0.5, 1) */
-    const glint_vi small = m < 0.70710678f;
-    m = select(m, m + m, small);
-    e = e + small; /* small is -1 where true */
-    const glint_vf f = m - 1.0f, z = f * f;
-    glint_vf p = 7.0376836292e-2f;
-    p = p * f - 1.1514610310e-1f;
-    p = p * f + 1.1676998740e-1f;
-    p = p * f - 1.2420140846e-1f;
-    p = p * f + 1.4249322787e-1f;
-    p = p * f - 1.6668057665e-1f;
-    p = p * f + 2.0000714765e-1f;
-    p = p * f - 2.4999993993e-1f;
-    p = p * f + 3.3333331174e-1f;
-    const glint_vf fe = convert_float8(e);
-    const glint_vf ln = f + (f * z * p - 2.12194440e-4f * fe - 0.5f * z) + 0.693359375f * fe;
-    const glint_vf t = y * ln; /* exp(t) */
-    const glint_vf tc = select((glint_vf)88.0f, t, t < 88.0f);
-    const glint_vf nf = tc * 1.44269504089f;
-    const glint_vi ni = convert_int8(nf + select((glint_vf)-0.5f, (glint_vf)0.5f, nf >= 0.0f));
-    const glint_vf n = convert_float8(ni); /* nearest integer, ties away from zero */
-    const glint_vf r = (tc - n * 0.693359375f) + n * 2.12194440e-4f;
-    glint_vf q = 1.9875691500e-4f;
-    q = q * r + 1.3981999507e-3f;
-    q = q * r + 8.3334519073e-3f;
-    q = q * r + 4.1665795894e-2f;
-    q = q * r + 1.6666665459e-1f;
-    q = q * r + 5.0000001201e-1f;
-    q = q * r * r + r + 1.0f;
+    glint_vi e = (xi >> 23) - 127;
+    glint_vf m = as_float8((xi & 0x007fffff) | 0x3f800000); /* [1, 2) */
+    const glint_vi big = m > 1.41421356f;
+    m = select(m, 0.5f * m, big);
+    e = e - big; /* big is -1 where true */
+    const glint_vf sv = (m - 1.0f) * glint_vrcp(m + 1.0f), z = sv * sv;
+    glint_vf p = 0.32059889797532520f;
+    p = p * z + 0.41219858311113240f;
+    p = p * z + 0.57707801635558540f;
+    p = p * z + 0.96179669392597560f;
+    p = p * z + 2.88539008177792680f;
+    const glint_vf t0 = y * (convert_float8(e) + sv * p); /* log2 of the result */
+    const glint_vf t = select(t0, (glint_vf)127.0f, t0 > 127.0f);
+    const glint_vf tm = t + 12582912.0f; /* 1.5 2^23: rounds t to an integer */
+    const glint_vf n = tm - 12582912.0f, r = t - n;
+    glint_vf q = 1.535336188319500e-4f;
+    q = q * r + 1.339887440266574e-3f;
+    q = q * r + 9.618437357674640e-3f;
+    q = q * r + 5.550332471162809e-2f;
+    q = q * r + 2.402264791363012e-1f;
+    q = q * r + 6.931472028550421e-1f;
+    q = q * r + 1.0f;
+    const glint_vi ni = as_int8(tm) - 0x4b400000; /* n */
     const glint_vf v = q * as_float8((ni + 127) << 23);
-    return select(v, (glint_vf)0.0f, t < -87.0f); /* underflow */
+    return select(v, (glint_vf)0.0f, t < -125.0f); /* underflow */
 }
 
 /* The material of 8 points, one per lane. */
 typedef struct glint_vmaterial {
     glint_vf kar, kag, kab, ksr, ksg, ksb, ns;
+    glint_vf cut; /* specular cosines <= cut give exactly 0 (glint_gpu_material) */
     glint_vi fresnel; /* -1 where Schlick */
 } glint_vmaterial;
 
@@ -87,116 +148,317 @@ typedef struct glint_vmaterial {
 GLINT_INLINE void glint_load_vmaterial(__global const glint_gpu_material *restrict materials,
                                        const uint *mi, glint_vmaterial *vm, glint_vi *two_sided)
 {
-    float ka[3][8], ks[3][8], ns[8];
+    float ka[3][8], ks[3][8], ns[8], cut[8];
     int fr[8], two[8];
     for (int k = 0; k < 8; ++k) {
         __global const glint_gpu_material *m = &materials[mi[k]];
         for (int c = 0; c < 3; ++c)
             ka[c][k] = m->ka[c], ks[c][k] = m->ks[c];
         ns[k] = m->ns;
+        cut[k] = GLINT_CULL ? m->spec_cut : 0.0f;
         fr[k] = m->fresnel ? -1 : 0;
         two[k] = m->double_sided ? -1 : 0;
     }
     vm->kar = vload8(0, ka[0]), vm->kag = vload8(0, ka[1]), vm->kab = vload8(0, ka[2]);
     vm->ksr = vload8(0, ks[0]), vm->ksg = vload8(0, ks[1]), vm->ksb = vload8(0, ks[2]);
     vm->ns = vload8(0, ns);
+    vm->cut = vload8(0, cut);
     vm->fresnel = vload8(0, fr);
     *two_sided = vload8(0, two);
 }
 
-/* V, unit, from 8 points towards the viewer (or the infinite viewer's
- * constant direction). */
-GLINT_INLINE void glint_view_dir8(__constant glint_gpu_view *view, glint_vf px, glint_vf py,
-                                  glint_vf pz, glint_vf *vx, glint_vf *vy, glint_vf *vz)
+/* 8 points to light: position, unit normal, unit V towards the viewer,
+ * N.V, diffuse colour and material. */
+typedef struct glint_vpoint {
+    glint_vf px, py, pz, nx, ny, nz, vx, vy, vz, ndv, kdr, kdg, kdb;
+    glint_vmaterial m;
+} glint_vpoint;
+
+/* The sums of one block over the lights (see the top of the file). */
+typedef struct glint_vsum {
+    glint_vf dr, dg, db, sr, sg, sb;
+} glint_vsum;
+
+/* Fills p: V from the points towards the viewer (or the infinite viewer's
+ * constant direction) and N.V. The eye vector is scaled by its largest
+ * component before its length is taken, so that no squared length
+ * overflows or underflows (an eye 1e20 away, or 1e-25 away, still gives a
+ * unit V); the eye exactly at the point gives V = 0. */
+GLINT_INLINE void glint_vpoint_init(__constant glint_gpu_view *view, glint_vf px, glint_vf py,
+                                    glint_vf pz, glint_vf nx, glint_vf ny, glint_vf nz,
+                                    glint_vf kdr, glint_vf kdg, glint_vf kdb,
+                                    const glint_vmaterial *m, glint_vpoint *p)
 {
+    p->px = px, p->py = py, p->pz = pz, p->nx = nx, p->ny = ny, p->nz = nz;
+    p->kdr = kdr, p->kdg = kdg, p->kdb = kdb, p->m = *m;
 #if GLINT_INFINITE_VIEWER
-    *vx = view->to_viewer[0], *vy = view->to_viewer[1], *vz = view->to_viewer[2];
+    p->vx = view->to_viewer[0], p->vy = view->to_viewer[1], p->vz = view->to_viewer[2];
 #else
-    const glint_vf x = view->eye[0] - px, y = view->eye[1] - py, z = view->eye[2] - pz;
-    const glint_vf l = sqrt(x * x + y * y + z * z);
-    const glint_vf inv = select((glint_vf)0.0f, 1.0f / l, l > 0.0f);
-    *vx = x * inv, *vy = y * inv, *vz = z * inv;
+    glint_vf x = view->eye[0] - px, y = view->eye[1] - py, z = view->eye[2] - pz;
+    const glint_vf s = glint_vmax(glint_vmax(fabs(x), fabs(y)), fabs(z));
+    const glint_vf is = select((glint_vf)0.0f, 1.0f / s, s >= 1.17549435e-38f);
+    x *= is, y *= is, z *= is; /* the largest component is +-1 */
+    const glint_vf l2 = x * x + y * y + z * z;
+    const glint_vf inv = select((glint_vf)0.0f, 1.0f / sqrt(l2), l2 > 0.0f);
+    p->vx = x * inv, p->vy = y * inv, p->vz = z * inv;
+#endif
+    p->ndv = nx * p->vx + ny * p->vy + nz * p->vz;
+}
+
+GLINT_INLINE void glint_vsum_zero(glint_vsum *a)
+{
+    a->dr = a->dg = a->db = a->sr = a->sg = a->sb = 0.0f;
+}
+
+/* Direction L (unit, or 0 where d = 0) and attenuation f (with the spot
+ * factor) of one positional light at 8 points. */
+GLINT_INLINE void glint_positional8(const glint_gpu_light *l, const glint_vpoint *p, glint_vf *olx,
+                                    glint_vf *oly, glint_vf *olz, glint_vf *of)
+{
+    const glint_vf zero = 0.0f;
+    const glint_vf dx = l->p[0] - p->px, dy = l->p[1] - p->py, dz = l->p[2] - p->pz;
+    glint_vf d2 = dx * dx + dy * dy + dz * dz;
+    glint_vf inv = glint_vrsqrt(d2); /* 1 / |d| */
+    glint_vf lx = dx * inv, ly = dy * inv, lz = dz * inv;
+    glint_vf f = select((glint_vf)1e4f, inv * inv, d2 > 1e-4f); /* 1 / max(d2, 1e-4) */
+    glint_vf dist = d2 * inv;
+    const glint_vi odd = (d2 < 1e-30f) | (d2 > 1e30f);
+    if (glint_any(odd)) {
+        /* |d|^2 out of float range, or d = 0: scale d by its largest
+         * component first (a light beyond 1e15 or within 1e-15 of the
+         * point); d below 1.2e-38 counts as d = 0, which has no direction:
+         * L = 0, f = 0 */
+        const glint_vf s = glint_vmax(glint_vmax(fabs(dx), fabs(dy)), fabs(dz));
+        const glint_vi some = s >= 1.17549435e-38f;
+        const glint_vf is = select(zero, 1.0f / s, some);
+        const glint_vf sx = dx * is, sy = dy * is, sz = dz * is;
+        const glint_vf q = sx * sx + sy * sy + sz * sz; /* in [1, 3] */
+        const glint_vf iq = select(zero, 1.0f / sqrt(q), some);
+        const glint_vf id = iq * is, sd = s * (q * iq); /* 1 / |d|, |d| */
+        lx = select(lx, sx * iq, odd), ly = select(ly, sy * iq, odd), lz = select(lz, sz * iq, odd);
+        inv = select(inv, id, odd);
+        dist = select(dist, sd, odd);
+        d2 = select(d2, sd * sd, odd); /* may be inf */
+        const glint_vf fo = select((glint_vf)1e4f, id * id, sd > 1e-2f);
+        f = select(f, select(zero, fo, some), odd);
+    }
+#if GLINT_HAS_RANGE
+    if (l->att == GLINT_A_RANGE) {
+        const glint_vf r = d2 * l->inv_range2, w = glint_vsat(1.0f - r * r);
+        f *= w * w;
+    }
+#endif
+#if GLINT_HAS_EMPIRICAL
+    if (l->att == GLINT_A_EMPIRICAL) { /* Horner: no inf * 0 for huge d */
+        const glint_vf e = 1.0f / (l->a[0] + dist * (l->a[1] + l->a[2] * dist));
+        f = select(zero, select((glint_vf)1.0f, e, e < 1.0f), inv > 0.0f);
+    }
+#endif
+#if GLINT_HAS_SPOT_SMOOTH || GLINT_HAS_SPOT_WARN
+    if (l->type != GLINT_L_POINT) {
+        const glint_vf cd = -(l->axis[0] * lx + l->axis[1] * ly + l->axis[2] * lz);
+#if GLINT_HAS_SPOT_WARN
+#if GLINT_HAS_SPOT_SMOOTH
+        if (l->type == GLINT_L_SPOT_WARN)
+#endif
+        {
+            const glint_vi inside = (cd >= l->cos_outer) & (cd > 0.0f);
+            if (GLINT_CULL && !glint_any(inside)) {
+                f = zero; /* outside the cone everywhere */
+            } else {
+                /* p = 1 (area light samples): the cosine itself */
+                const glint_vf w = l->warn_p == 1.0f ? cd : glint_vpow(cd, (glint_vf)l->warn_p);
+                f = select(zero, f * w, inside);
+            }
+        }
+#endif
+#if GLINT_HAS_SPOT_SMOOTH
+#if GLINT_HAS_SPOT_WARN
+        else
+#endif
+        {
+            const glint_vf t = glint_vsat((cd - l->cos_outer) * l->spot_scale);
+            f *= t * t;
+        }
+#endif
+    }
+#endif
+    *olx = lx, *oly = ly, *olz = lz, *of = f;
+}
+
+/* The specular cosine cs (Blinn's N.H, Phong's V.R) where *has_s, and L.H
+ * (Schlick) where *has_h, of a light direction L (unit, or 0) with N.L = ndl
+ * at 8 points. With an infinite viewer and a directional light, H is the
+ * same for every point: the caller passes it (hc: unit H, hc_ok, ldv_c). */
+GLINT_INLINE void glint_spec8(const glint_vpoint *p, glint_vf lx, glint_vf ly, glint_vf lz,
+                              glint_vf ndl, glint_vf *cs, glint_vi *has_s, glint_vf *ldh,
+                              glint_vi *has_h)
+{
+    const glint_vf hx = lx + p->vx, hy = ly + p->vy, hz = lz + p->vz;
+    const glint_vf hh = hx * hx + hy * hy + hz * hz;
+    *has_h = hh > 1e-12f; /* |L + V| > 1e-6 */
+    const glint_vf ihl = glint_vrsqrt(hh);
+#if GLINT_PHONG
+    *cs = 2.0f * ndl * p->ndv - (lx * p->vx + ly * p->vy + lz * p->vz); /* V.R */
+    *has_s = (glint_vi)-1;
+#else
+    *cs = (p->nx * hx + p->ny * hy + p->nz * hz) * ihl;
+    *has_s = *has_h;
+#endif
+#if GLINT_HAS_FRESNEL
+    *ldh = (lx * hx + ly * hy + lz * hz) * ihl;
+#else
+    *ldh = 0.0f;
 #endif
 }
 
-GLINT_INLINE void glint_shade8(glint_vf px, glint_vf py, glint_vf pz, glint_vf nx, glint_vf ny,
-                               glint_vf nz, glint_vf vx, glint_vf vy, glint_vf vz,
-                               glint_vf kdr, glint_vf kdg, glint_vf kdb,
-                               const glint_vmaterial *m, __global const glint_gpu_light *lights,
-                               uint num_lights, float iar, float iag, float iab, glint_vf *outr,
-                               glint_vf *outg, glint_vf *outb)
+/* The same for the constant H of a directional light and an infinite
+ * viewer: h = L + V (scalars). */
+GLINT_INLINE void glint_spec8_const(const glint_vpoint *p, float lx, float ly, float lz,
+                                    glint_vf ndl, glint_vf *cs, glint_vi *has_s, glint_vf *ldh,
+                                    glint_vi *has_h)
 {
-    const glint_vf zero = 0.0f;
-    glint_vf cr = m->kar * iar, cg = m->kag * iag, cb = m->kab * iab;
-    for (uint i = 0; i < num_lights; ++i) {
-        __global const glint_gpu_light *l = &lights[i];
-        glint_vf lx, ly, lz, f;
-        if (l->type == GLINT_L_DIRECTIONAL) {
-            lx = l->p[0], ly = l->p[1], lz = l->p[2], f = 1.0f;
-        } else {
-            const glint_vf dx = l->p[0] - px, dy = l->p[1] - py, dz = l->p[2] - pz;
-            const glint_vf d2 = dx * dx + dy * dy + dz * dz, dist = sqrt(d2);
-            const glint_vf inv = select(zero, 1.0f / dist, dist > 0.0f); /* d = 0: no light */
-            lx = dx * inv, ly = dy * inv, lz = dz * inv;
-            f = 1.0f / select((glint_vf)1e-4f, d2, d2 > 1e-4f);
-#if GLINT_HAS_RANGE
-            if (l->att == GLINT_A_RANGE) {
-                const glint_vf r = d2 * l->inv_range2, w = glint_vsat(1.0f - r * r);
-                f *= w * w;
-            }
-#endif
-#if GLINT_HAS_EMPIRICAL
-            if (l->att == GLINT_A_EMPIRICAL) {
-                const glint_vf e = 1.0f / (l->a[0] + l->a[1] * dist + l->a[2] * d2);
-                f = select((glint_vf)1.0f, e, e < 1.0f);
-            }
-#endif
-#if GLINT_HAS_SPOT
-            if (l->type != GLINT_L_POINT) {
-                const glint_vf cd = -(l->axis[0] * lx + l->axis[1] * ly + l->axis[2] * lz);
-                if (l->type == GLINT_L_SPOT_WARN) {
-                    const glint_vi inside = (cd >= l->cos_outer) & (cd > 0.0f);
-                    f = select(zero, f * glint_vpow(cd, (glint_vf)l->warn_p), inside);
-                } else {
-                    const glint_vf t = glint_vsat((cd - l->cos_outer) * l->spot_scale);
-                    f *= t * t;
-                }
-            }
-#endif
-        }
-        const glint_vf ndl = nx * lx + ny * ly + nz * lz;
-        const glint_vi lit = (ndl > 0.0f) & (f > 0.0f);
-        if (!any(lit))
-            continue;
-        const glint_vf hx = lx + vx, hy = ly + vy, hz = lz + vz;
-        const glint_vf hl = sqrt(hx * hx + hy * hy + hz * hz);
-        const glint_vi has_h = hl > 1e-6f;
-        const glint_vf ihl = select(zero, 1.0f / hl, has_h);
+    const float hx = lx + p->vx.s0, hy = ly + p->vy.s0, hz = lz + p->vz.s0;
+    const float hh = hx * hx + hy * hy + hz * hz;
+    const bool ok = hh > 1e-12f;
+    const float ihl = ok ? 1.0f / sqrt(hh) : 0.0f;
+    *has_h = (glint_vi)(ok ? -1 : 0);
 #if GLINT_PHONG
-        const glint_vf k2 = 2.0f * ndl;
-        const glint_vf vr = vx * (k2 * nx - lx) + vy * (k2 * ny - ly) + vz * (k2 * nz - lz);
-        const glint_vf s = select(zero, glint_vpow(vr, m->ns), vr > 0.0f);
+    *cs = 2.0f * ndl * p->ndv - (lx * p->vx.s0 + ly * p->vy.s0 + lz * p->vz.s0);
+    *has_s = (glint_vi)-1;
 #else
-        const glint_vf nh = (nx * hx + ny * hy + nz * hz) * ihl;
-        const glint_vf s = select(zero, glint_vpow(nh, m->ns), has_h & (nh > 0.0f));
+    *cs = p->nx * (hx * ihl) + p->ny * (hy * ihl) + p->nz * (hz * ihl);
+    *has_s = *has_h;
 #endif
-        glint_vf wr = m->ksr, wg = m->ksg, wb = m->ksb;
+    *ldh = (glint_vf)((lx * hx + ly * hy + lz * hz) * ihl);
+}
+
+/* W s for one light where spec (s: the specular power times f): adds
+ * f I W s to the S sums. */
+GLINT_INLINE void glint_add_spec8(const glint_vpoint *p, glint_vsum *a, glint_vf s, glint_vf ldh,
+                                  glint_vi has_h, const float *color)
+{
 #if GLINT_HAS_FRESNEL
-        const glint_vi schlick = m->fresnel & has_h;
-        if (any(schlick)) {
-            const glint_vf x = 1.0f - (lx * hx + ly * hy + lz * hz) * ihl, x2 = x * x,
-                           x5 = x2 * x2 * x;
-            wr = select(wr, wr + (1.0f - wr) * x5, schlick);
-            wg = select(wg, wg + (1.0f - wg) * x5, schlick);
-            wb = select(wb, wb + (1.0f - wb) * x5, schlick);
+    const glint_vi schlick = p->m.fresnel & has_h;
+    glint_vf wr = p->m.ksr, wg = p->m.ksg, wb = p->m.ksb;
+    if (glint_any(schlick)) {
+        const glint_vf x = 1.0f - ldh, x2 = x * x, x5 = x2 * x2 * x;
+        wr = select(wr, wr + (1.0f - wr) * x5, schlick);
+        wg = select(wg, wg + (1.0f - wg) * x5, schlick);
+        wb = select(wb, wb + (1.0f - wb) * x5, schlick);
+    }
+    a->sr += s * color[0] * wr, a->sg += s * color[1] * wg, a->sb += s * color[2] * wb;
+#else
+    a->sr += s * color[0], a->sg += s * color[1], a->sb += s * color[2];
+#endif
+}
+
+/* All lights at 8 points: *a gets the D and S sums. The host orders the
+ * lights by class (kind, attenuation rule, Warn p = 1), so the per-light
+ * branches come in long uniform runs the branch predictor gets right, and
+ * pads each class to a multiple of GLINT_LIGHT_GROUP with lights of colour
+ * 0 (they add exactly 0): the loop takes a group of lights of one class at
+ * a time. Groups of 2 and 4 (independent dependency chains side by side)
+ * measured the same as 1 on the CPU device, which is bound by instruction
+ * count, not latency; the knob stays for devices where it is not. */
+GLINT_INLINE void glint_light8(__constant glint_gpu_view *view, const glint_vpoint *p,
+                               glint_vsum *a, __global const glint_gpu_light *restrict lights)
+{
+    enum { K = GLINT_LIGHT_GROUP };
+    const glint_vf zero = 0.0f;
+    glint_vsum_zero(a);
+#if GLINT_HAS_DIFFUSE || GLINT_HAS_SPECULAR
+    const uint nl = view->num_lights; /* a multiple of K */
+    glint_vsum total = *a;
+    for (uint c = 0; c < nl; c += GLINT_LIGHT_CHUNK) {
+    /* blocked summation: each chunk of lights sums from 0 and then into the
+     * totals, so float error grows with chunk + lights / chunk terms, not
+     * with the number of lights (10^4 lights: 50 times less) */
+    glint_vsum_zero(a);
+    const uint end = nl - c < GLINT_LIGHT_CHUNK ? nl : c + GLINT_LIGHT_CHUNK;
+    for (uint i = c; i < end; i += K) {
+        glint_gpu_light l[K];
+        glint_vf lx[K], ly[K], lz[K], f[K], ndl[K], fl[K];
+        glint_vi lit[K];
+        _Pragma("unroll") for (int k = 0; k < K; ++k) l[k] = lights[i + k];
+        bool directional = false;
+#if GLINT_HAS_DIRECTIONAL
+#if GLINT_HAS_POSITIONAL
+        directional = l[0].type == GLINT_L_DIRECTIONAL;
+#else
+        directional = true;
+#endif
+        if (directional) {
+            _Pragma("unroll") for (int k = 0; k < K; ++k) {
+                lx[k] = l[k].p[0], ly[k] = l[k].p[1], lz[k] = l[k].p[2], f[k] = 1.0f;
+            }
         }
 #endif
-        const float ir = l->color[0], ig = l->color[1], ib = l->color[2];
-        cr += select(zero, f * ir * (kdr * ndl + wr * s), lit);
-        cg += select(zero, f * ig * (kdg * ndl + wg * s), lit);
-        cb += select(zero, f * ib * (kdb * ndl + wb * s), lit);
+#if GLINT_HAS_POSITIONAL
+        if (!directional) {
+            _Pragma("unroll") for (int k = 0; k < K; ++k)
+                glint_positional8(&l[k], p, &lx[k], &ly[k], &lz[k], &f[k]);
+        }
+#endif
+        glint_vi any_lit = 0;
+        _Pragma("unroll") for (int k = 0; k < K; ++k) {
+            ndl[k] = p->nx * lx[k] + p->ny * ly[k] + p->nz * lz[k];
+            lit[k] = ndl[k] > 0.0f;
+            any_lit |= lit[k] & (f[k] > 0.0f);
+        }
+        if (GLINT_CULL && !glint_any(any_lit))
+            continue; /* every term is exactly 0 in every lane */
+        _Pragma("unroll") for (int k = 0; k < K; ++k) {
+            fl[k] = select(zero, f[k], lit[k]);
+#if GLINT_HAS_DIFFUSE
+            const glint_vf d = fl[k] * ndl[k];
+            a->dr += d * l[k].color[0], a->dg += d * l[k].color[1], a->db += d * l[k].color[2];
+#endif
+        }
+#if GLINT_HAS_SPECULAR
+        glint_vf cs[K], ldh[K];
+        glint_vi has_s[K], has_h[K], spec[K], any_spec = 0;
+        _Pragma("unroll") for (int k = 0; k < K; ++k) {
+#if GLINT_INFINITE_VIEWER && GLINT_HAS_DIRECTIONAL
+            if (directional)
+                glint_spec8_const(p, l[k].p[0], l[k].p[1], l[k].p[2], ndl[k], &cs[k], &has_s[k],
+                                  &ldh[k], &has_h[k]);
+            else
+#endif
+                glint_spec8(p, lx[k], ly[k], lz[k], ndl[k], &cs[k], &has_s[k], &ldh[k], &has_h[k]);
+            /* cs <= cut: the power underflows to exactly 0 (cut >= 0) */
+            spec[k] = lit[k] & has_s[k] & (cs[k] > p->m.cut) & (cs[k] > 0.0f);
+            any_spec |= spec[k];
+        }
+        if (GLINT_CULL && !glint_any(any_spec))
+            continue; /* no specular term in any lane */
+        _Pragma("unroll") for (int k = 0; k < K; ++k) {
+            const glint_vf sk = fl[k] * select(zero, glint_vpow(cs[k], p->m.ns), spec[k]);
+            glint_add_spec8(p, a, sk, ldh[k], has_h[k], l[k].color);
+        }
+#endif
     }
-    *outr = cr;
-    *outg = cg;
-    *outb = cb;
+    total.dr += a->dr, total.dg += a->dg, total.db += a->db;
+    total.sr += a->sr, total.sg += a->sg, total.sb += a->sb;
+    }
+    *a = total;
+#endif
+}
+
+/* The colour of a block from its sums: ka Ia + kd D + ks S. */
+GLINT_INLINE void glint_vfinish(__constant glint_gpu_view *view, const glint_vpoint *p,
+                                const glint_vsum *a, glint_vf *r, glint_vf *g, glint_vf *b)
+{
+    const glint_vmaterial *m = &p->m;
+    *r = m->kar * view->ambient[0], *g = m->kag * view->ambient[1], *b = m->kab * view->ambient[2];
+#if GLINT_HAS_DIFFUSE
+    *r += p->kdr * a->dr, *g += p->kdg * a->dg, *b += p->kdb * a->db;
+#endif
+#if GLINT_HAS_SPECULAR
+#if GLINT_HAS_FRESNEL
+    *r += a->sr, *g += a->sg, *b += a->sb;
+#else
+    *r += m->ksr * a->sr, *g += m->ksg * a->sg, *b += m->ksb * a->sb;
+#endif
+#endif
 }

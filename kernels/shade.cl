@@ -5,7 +5,7 @@
  * Each work-item shades 8 consecutive pixels once each, whatever the
  * overdraw: the position, normal (renormalized) and kd are interpolated
  * from the triangle's world-space vertices, and the model is the same
- * glint_shade8 the vertex stage uses. The result replaces the buffer. */
+ * glint_light8 the vertex stage uses. The result replaces the buffer. */
 
 __kernel void glint_shade(__constant glint_gpu_view *view, __global const uint *restrict idx,
                           __global const float *restrict vin, __global const uint *restrict vmat,
@@ -63,11 +63,12 @@ __kernel void glint_shade(__constant glint_gpu_view *view, __global const uint *
     /* two-sided: a back-facing triangle is lit with the flipped normal */
     const glint_vi flip = back & two_sided;
     nx = select(nx, -nx, flip), ny = select(ny, -ny, flip), nz = select(nz, -nz, flip);
-    glint_vf vx, vy, vz;
-    glint_view_dir8(view, px, py, pz, &vx, &vy, &vz);
+    glint_vpoint pt;
+    glint_vpoint_init(view, px, py, pz, nx, ny, nz, kdr, kdg, kdb, &vm, &pt);
+    glint_vsum sum;
+    glint_light8(view, &pt, &sum, lights);
     glint_vf r, g, b;
-    glint_shade8(px, py, pz, nx, ny, nz, vx, vy, vz, kdr, kdg, kdb, &vm, lights, view->num_lights,
-                 view->ambient[0], view->ambient[1], view->ambient[2], &r, &g, &b);
+    glint_vfinish(view, &pt, &sum, &r, &g, &b);
     const glint_vf zero = 0.0f;
     glint_store8(color, p, zero, r, covered, whole);
     glint_store8(color, plane + p, zero, g, covered, whole);

@@ -60,7 +60,8 @@ void ref_shade(const double P[3], const double N[3], const double V[3], const re
             }
         }
         double ndl = dot3(N, L);
-        if (ndl <= 0 || f <= 0)
+        const int terminator = fabs(ndl) < 1e-6 && f > 0;
+        if ((ndl <= 0 || f <= 0) && !terminator)
             continue;
         double s = 0, W[3] = {m->ks[0], m->ks[1], m->ks[2]};
         double H[3] = {L[0] + V[0], L[1] + V[1], L[2] + V[2]}, hl = sqrt(dot3(H, H));
@@ -82,7 +83,11 @@ void ref_shade(const double P[3], const double N[3], const double V[3], const re
                 W[c] = m->ks[c] + (1 - m->ks[c]) * x5;
         }
         for (int c = 0; c < 3; ++c) {
-            double term = f * l->color[c] * (m->kd[c] * ndl + W[c] * s);
+            double term = f * l->color[c] * (m->kd[c] * fmax(ndl, 0) + W[c] * s);
+            if (terminator)
+                st->ambiguous[c] += fabs(term);
+            if (ndl <= 0)
+                continue;
             out[c] += term;
             st->magnitude[c] += fabs(term);
         }

@@ -13,6 +13,10 @@ typedef struct ref_material {
 typedef struct ref_stats {
     double magnitude[3]; /* sum of |terms|: the scale of the float rounding error */
     double max_ns;       /* highest exponent met in an active specular term */
+    /* terms of lights at the terminator (|N.L| < 1e-6, below the float32
+     * rounding of N.L): float32 may count them or not, so a comparison
+     * allows their size (the specular term jumps there) */
+    double ambiguous[3];
 } ref_stats;
 
 /* Intensity at point P with normal N (not renormalized), viewer direction V

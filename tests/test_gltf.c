@@ -185,7 +185,7 @@ static void test_box(void **state)
     assert_near(m->ks[1], 0.04f);
     assert_near(m->ns, 1); /* 2 / 1 - 2 = 0, clamped to 1 */
     assert_int_equal(i.features, GLINT_FEATURE_BLINN | GLINT_FEATURE_SPECULAR |
-                                     GLINT_FEATURE_HEADLIGHT | GLINT_FEATURE_DEFAULT_CAMERA);
+                                     GLINT_FEATURE_DIFFUSE | GLINT_FEATURE_HEADLIGHT | GLINT_FEATURE_DEFAULT_CAMERA);
 }
 
 static void test_box_interleaved_equals_box(void **state)
@@ -799,7 +799,7 @@ static void test_conventions_extras(void **state)
                     GLINT_FEATURE_ATT_RANGE | GLINT_FEATURE_ATT_EMPIRICAL | GLINT_FEATURE_PHONG |
                     GLINT_FEATURE_FRESNEL | GLINT_FEATURE_SPECULAR | GLINT_FEATURE_INFINITE_VIEWER |
                     GLINT_FEATURE_AMBIENT | GLINT_FEATURE_TWO_SIDED | GLINT_FEATURE_VERTEX_COLOR |
-                    GLINT_FEATURE_TRANSMISSION | GLINT_FEATURE_ORTHOGRAPHIC;
+                    GLINT_FEATURE_TRANSMISSION | GLINT_FEATURE_ORTHOGRAPHIC | GLINT_FEATURE_DIFFUSE;
     assert_int_equal(i.features, want);
 }
 

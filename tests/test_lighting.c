@@ -3,7 +3,11 @@
  * spots, area lights), every attenuation rule and every material option
  * (constant ks and Schlick, two-sided, vertex colours), with Blinn and
  * Phong specular and local and infinite viewers. Tolerance: 1e-5 of the
- * sum of the magnitudes of the terms (the scale of float32 rounding). */
+ * sum of the magnitudes of the terms (the scale of float32 rounding).
+ * Each scene is lit three ways: by the program specialized to its features
+ * (host/program.c), by the general program (every feature compiled in),
+ * and by the specialized one with no work skipped (GLINT_CULL=0), which
+ * must give the same bits as the culled one. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -27,7 +31,10 @@ typedef struct config {
     int lights_mask; /* bit 0 dir, 1 point, 2 spot smooth, 3 spot warn, 4 area */
     int fresnel, two_sided;
     double max_ns;
+    int materials; /* 0: random kd, ks; MAT_DIFFUSE: ks = 0; MAT_AMBIENT: kd = ks = 0 */
+    uint32_t lights; /* how many to add (0: 30) */
 } config;
+enum { MAT_DIFFUSE = 1, MAT_AMBIENT = 2 };
 
 static glint_scene *random_scene(test_env *e, const config *cf, uint32_t nv)
 {
@@ -46,8 +53,8 @@ static glint_scene *random_scene(test_env *e, const config *cf, uint32_t nv)
         glint_material_desc md = {0};
         for (int k = 0; k < 3; ++k) {
             md.ka[k] = (float)urand();
-            md.kd[k] = (float)urand();
-            md.ks[k] = (float)(0.5 * urand());
+            md.kd[k] = cf->materials == MAT_AMBIENT ? 0 : (float)urand();
+            md.ks[k] = cf->materials ? 0 : (float)(0.5 * urand());
         }
         md.ns = (float)(1 + urand() * (cf->max_ns - 1));
         md.fresnel = cf->fresnel && (m & 1);
@@ -77,7 +84,8 @@ static glint_scene *random_scene(test_env *e, const config *cf, uint32_t nv)
         free(nn);
         free(col);
     }
-    for (int i = 0; i < 30; ++i) {
+    const int nl = cf->lights ? (int)cf->lights : 30;
+    for (int i = 0; i < nl; ++i) {
         int kind = i % 5;
         if (!(cf->lights_mask & (1 << kind)))
             continue;
@@ -122,19 +130,28 @@ static glint_scene *random_scene(test_env *e, const config *cf, uint32_t nv)
     return s;
 }
 
-static void check_config(test_env *e, const config *cf)
+/* The vertex stage's output of scene s rendered with kernel features extra. */
+static float *vertex_out(test_env *e, glint_scene *s, const glint_kernel_features *extra)
 {
-    glint_scene *s = random_scene(e, cf, 6000);
-    enum { FW = 32, FH = 32 };
-    glint_frame *f = test_render(e, s, FW, FH, NULL);
-    glint_view_setup vs;
-    assert_int_equal(glint__view_setup(s, FW, FH, &vs), GLINT_OK);
-    uint32_t st = s->d_vstride;
+    glint_frame *f = test_render_with(e, s, 32, 32, NULL, extra);
     float *vout = test_vertex_out(e, s, f);
+    glint_frame_destroy(f);
+    return vout;
+}
+
+/* Worst error of vout against the reference, in units of the term
+ * magnitude; prints up to 5 vertices over 1e-5 and counts them in *bad. */
+static double against_reference(test_env *e, const config *cf, glint_scene *s, const float *vout,
+                                const char *program, int *bad, double *lit)
+{
+    glint_view_setup vs;
+    assert_int_equal(glint__view_setup(s, 32, 32, &vs), GLINT_OK);
+    const uint32_t st = s->d_vstride;
     glint_kernel_features kf;
     glint__scene_kernel_features(s, &kf);
-    double worst = 0, nonzero = 0;
-    int bad = 0;
+    double worst = 0;
+    *lit = 0;
+    (void)e;
     for (uint32_t i = 0; i < s->nv; ++i)
         for (int back = 0; back <= (kf.two_sided ? 1 : 0); ++back) {
             double want[3];
@@ -144,64 +161,166 @@ static void check_config(test_env *e, const config *cf)
             for (int c = 0; c < 3; ++c) {
                 int field = (back ? GLINT_VOUT_BR : GLINT_VOUT_R) + c;
                 double got = vout[(size_t)field * st + i];
-                double scale = rs.magnitude[c] > 1e-30 ? rs.magnitude[c] : 1e-30;
-                double err = fabs(got - want[c]) / scale;
+                /* a light at the terminator may count or not (ref_stats) */
+                double scale = fmax(rs.magnitude[c] + rs.ambiguous[c], 1e-30);
+                double err = fmax(fabs(got - want[c]) - rs.ambiguous[c], 0) / scale;
                 worst = fmax(worst, err);
-                nonzero += want[c] > 1e-3;
-                if (err > 1e-5 && bad++ < 5)
-                    print_error("%s: vertex %u side %d ch %d: device %.9g, float64 %.9g "
-                                "(rel err %.3g of %.3g)\n",
-                                cf->name, i, back, c, got, want[c], err, scale);
+                *lit += want[c] > 1e-3;
+                if (err > 1e-5 && (*bad)++ < 5)
+                    print_error("%s (%s program): vertex %u side %d ch %d: device %.9g, "
+                                "float64 %.9g (rel err %.3g of %.3g)\n",
+                                cf->name, program, i, back, c, got, want[c], err, scale);
             }
         }
-    printf("  %-28s worst error %.3g of the term magnitude (%.0f lit channels)\n", cf->name, worst,
-           nonzero);
+    return worst;
+}
+
+static void check_config(test_env *e, const config *cf)
+{
+    glint_scene *s = random_scene(e, cf, cf->lights > 1000 ? 1200 : 6000);
+    glint_kernel_features general = {0}, no_cull = {0};
+    general.general = true;
+    no_cull.no_cull = true;
+    float *spec = vertex_out(e, s, NULL), *gen = vertex_out(e, s, &general),
+          *all = vertex_out(e, s, &no_cull);
+    int bad = 0;
+    double lit, lit_gen;
+    double worst = against_reference(e, cf, s, spec, "specialized", &bad, &lit);
+    double worst_gen = against_reference(e, cf, s, gen, "general", &bad, &lit_gen);
+    printf("  %-30s worst error %.3g (general %.3g) of the term magnitude (%.0f lit channels)\n",
+           cf->name, worst, worst_gen, lit);
     assert_int_equal(bad, 0);
-    assert_true(nonzero > s->nv / 2); /* most vertices are really lit */
-    free(vout);
-    glint_frame_destroy(f);
+    assert_true(lit > s->nv / 2); /* most vertices are really lit */
+    /* skipping work whose value is exactly 0 changes no bit */
+    glint_kernel_features kf;
+    glint__scene_kernel_features(s, &kf);
+    const int fields = kf.two_sided ? GLINT_VOUT_FIELDS : GLINT_VOUT_FIELDS_ONE_SIDED;
+    for (int fi = 0; fi < fields; ++fi) /* the vertices, not the stride's padding */
+        assert_memory_equal(spec + (size_t)fi * s->d_vstride, all + (size_t)fi * s->d_vstride,
+                            s->nv * sizeof *spec);
+    free(spec);
+    free(gen);
+    free(all);
     glint_scene_destroy(s);
 }
 
 static void test_all_features_blinn(void **state)
 {
-    config cf = {"all lights, Blinn, local", GLINT_SPECULAR_BLINN, 0, 31, 1, 1, 32};
+    config cf = {"all lights, Blinn, local", GLINT_SPECULAR_BLINN, 0, 31, 1, 1, 32, 0, 0};
     check_config(*state, &cf);
 }
 static void test_all_features_phong(void **state)
 {
-    config cf = {"all lights, Phong, local", GLINT_SPECULAR_PHONG, 0, 31, 1, 1, 32};
+    config cf = {"all lights, Phong, local", GLINT_SPECULAR_PHONG, 0, 31, 1, 1, 32, 0, 0};
     check_config(*state, &cf);
 }
 static void test_infinite_viewer(void **state)
 {
-    config cf = {"all lights, Blinn, infinite", GLINT_SPECULAR_BLINN, 1, 31, 1, 0, 32};
+    config cf = {"all lights, Blinn, infinite", GLINT_SPECULAR_BLINN, 1, 31, 1, 0, 32, 0, 0};
+    check_config(*state, &cf);
+}
+static void test_phong_infinite_fresnel(void **state)
+{
+    config cf = {"all lights, Phong, infinite", GLINT_SPECULAR_PHONG, 1, 31, 1, 1, 32, 0, 0};
     check_config(*state, &cf);
 }
 static void test_directional_only(void **state)
 {
-    config cf = {"directional, constant ks", GLINT_SPECULAR_BLINN, 1, 1, 0, 0, 32};
+    config cf = {"directional, constant ks", GLINT_SPECULAR_BLINN, 1, 1, 0, 0, 32, 0, 0};
+    check_config(*state, &cf);
+}
+static void test_directional_local_fresnel(void **state)
+{
+    config cf = {"directional, local, fresnel", GLINT_SPECULAR_BLINN, 0, 1, 1, 1, 64, 0, 0};
     check_config(*state, &cf);
 }
 static void test_points_no_spot(void **state)
 {
-    config cf = {"point lights, fresnel", GLINT_SPECULAR_BLINN, 0, 2, 1, 0, 32};
+    config cf = {"point lights, fresnel", GLINT_SPECULAR_BLINN, 0, 2, 1, 0, 32, 0, 0};
+    check_config(*state, &cf);
+}
+static void test_smooth_spots_only(void **state)
+{
+    config cf = {"smooth spots only", GLINT_SPECULAR_BLINN, 0, 4, 0, 0, 32, 0, 0};
+    check_config(*state, &cf);
+}
+static void test_warn_spots_only(void **state)
+{
+    config cf = {"Warn spots only", GLINT_SPECULAR_BLINN, 0, 8, 0, 0, 32, 0, 0};
+    check_config(*state, &cf);
+}
+static void test_area_lights_only(void **state)
+{
+    config cf = {"area lights only", GLINT_SPECULAR_PHONG, 0, 16, 0, 1, 32, 0, 0};
+    check_config(*state, &cf);
+}
+static void test_diffuse_only(void **state) /* ks = 0 everywhere: no specular code */
+{
+    config cf = {"ks = 0, all lights", GLINT_SPECULAR_BLINN, 0, 31, 0, 1, 32, MAT_DIFFUSE, 0};
+    check_config(*state, &cf);
+}
+static void test_ambient_only(void **state) /* kd = ks = 0: no light loop */
+{
+    config cf = {"kd = ks = 0, all lights", GLINT_SPECULAR_BLINN, 0, 31, 0, 0, 32, MAT_AMBIENT, 0};
+    check_config(*state, &cf);
+}
+static void test_ten_thousand_lights(void **state)
+{
+    config cf = {"10^4 lights, all kinds", GLINT_SPECULAR_BLINN, 0, 31, 1, 0, 64, 0, 10000};
     check_config(*state, &cf);
 }
 
 /* The headlight of a scene without lights: V.N lighting only from the eye. */
 static void test_headlight(void **state)
 {
-    config cf = {"no lights (headlight)", GLINT_SPECULAR_BLINN, 0, 0, 0, 1, 16};
+    config cf = {"no lights (headlight)", GLINT_SPECULAR_BLINN, 0, 0, 0, 1, 16, 0, 0};
     check_config(*state, &cf);
+}
+
+/* The light order the kernel sums in: classes, scene order within a
+ * class, pads of colour 0 up to the group size; deterministic. */
+static void test_light_order(void **state)
+{
+    (void)state;
+    glint_gpu_light in[7] = {{0}}, out[GLINT_LIGHTS_PADDED(7)];
+    const uint32_t kinds[7] = {GLINT_L_SPOT_WARN, GLINT_L_POINT, GLINT_L_DIRECTIONAL, GLINT_L_POINT,
+                               GLINT_L_SPOT_WARN, GLINT_L_POINT, GLINT_L_SPOT_SMOOTH};
+    for (int i = 0; i < 7; ++i) {
+        in[i].type = kinds[i];
+        in[i].att = kinds[i] == GLINT_L_DIRECTIONAL ? GLINT_A_NONE : GLINT_A_INVSQ;
+        in[i].warn_p = i == 4 ? 1.0f : 8.0f; /* light 4: an area sample (p = 1) */
+        in[i].color[0] = (float)(i + 1);
+    }
+    uint32_t n = glint__lights_ordered(in, 7, out), g = GLINT_LIGHT_GROUP;
+    assert_true(n >= 7 && n % g == 0 && n <= GLINT_LIGHTS_PADDED(7));
+    /* the real lights in order: directional, points (scene order), smooth, Warn p 8, Warn p 1 */
+    const int want[7] = {2, 1, 3, 5, 6, 0, 4};
+    int k = 0;
+    double total = 0;
+    for (uint32_t i = 0; i < n; ++i) {
+        total += out[i].color[0];
+        if (out[i].color[0] == 0) { /* a pad: same class as the light before it */
+            assert_true(i > 0 && out[i].type == out[i - 1].type && out[i].att == out[i - 1].att);
+            continue;
+        }
+        assert_true(k < 7);
+        assert_int_equal((int)out[i].color[0], want[k++] + 1);
+    }
+    assert_int_equal(k, 7);
+    assert_true(total == 28);
 }
 
 int main(int argc, char **argv)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_all_features_blinn), cmocka_unit_test(test_all_features_phong),
-        cmocka_unit_test(test_infinite_viewer),    cmocka_unit_test(test_directional_only),
-        cmocka_unit_test(test_points_no_spot),     cmocka_unit_test(test_headlight),
+        cmocka_unit_test(test_all_features_blinn),  cmocka_unit_test(test_all_features_phong),
+        cmocka_unit_test(test_infinite_viewer),     cmocka_unit_test(test_phong_infinite_fresnel),
+        cmocka_unit_test(test_directional_only),    cmocka_unit_test(test_directional_local_fresnel),
+        cmocka_unit_test(test_points_no_spot),      cmocka_unit_test(test_smooth_spots_only),
+        cmocka_unit_test(test_warn_spots_only),     cmocka_unit_test(test_area_lights_only),
+        cmocka_unit_test(test_diffuse_only),        cmocka_unit_test(test_ambient_only),
+        cmocka_unit_test(test_ten_thousand_lights), cmocka_unit_test(test_headlight),
+        cmocka_unit_test(test_light_order),
     };
     if (argc > 1)
         cmocka_set_test_filter(argv[1]);

@@ -511,7 +511,9 @@ static void test_light_conversion(void **state)
     assert_int_equal(i.features, want);
     glint_kernel_features k;
     glint__scene_kernel_features(scene, &k);
-    assert_true(k.spot && k.range && k.empirical);
+    assert_true(k.spot_smooth && k.spot_warn && k.range && k.empirical);
+    assert_true(k.directional && k.positional);
+    assert_false(k.diffuse || k.specular); /* no mesh uses a material yet */
     assert_false(k.fresnel || k.phong || k.infinite_viewer || k.two_sided);
 }
 
@@ -596,7 +598,7 @@ static void test_area_light(void **state)
         }
     glint_kernel_features k;
     glint__scene_kernel_features(scene, &k);
-    assert_true(k.spot);
+    assert_true(k.spot_warn && k.positional && !k.spot_smooth);
     /* defaults: identity, 1 x 1, one sample, white */
     glint_area_light_desc def = {0};
     def.intensity = 1;
@@ -702,14 +704,14 @@ static void test_settings_and_material_features(void **state)
     assert_int_equal(info().features & mf, mf);
     glint__scene_kernel_features(scene, &k);
     assert_true(k.fresnel && k.two_sided);
-    assert_false(k.spot || k.range || k.empirical);
+    assert_false(k.spot_smooth || k.spot_warn || k.range || k.empirical);
 }
 
 static void test_feature_names(void **state)
 {
     (void)state;
     const char *seen[32] = {0};
-    for (uint32_t b = 0; b < 20; ++b) {
+    for (uint32_t b = 0; b < 21; ++b) {
         const char *n = glint_feature_name(1u << b);
         assert_non_null(n);
         for (uint32_t j = 0; j < b; ++j)
@@ -720,7 +722,8 @@ static void test_feature_names(void **state)
     assert_string_equal(glint_feature_name(GLINT_FEATURE_DEFAULT_CAMERA), "default-camera");
     assert_null(glint_feature_name(0));
     assert_null(glint_feature_name(3));
-    assert_null(glint_feature_name(1u << 20));
+    assert_string_equal(glint_feature_name(GLINT_FEATURE_DIFFUSE), "diffuse");
+    assert_null(glint_feature_name(1u << 21));
 }
 
 int main(int argc, char **argv)

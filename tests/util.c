@@ -114,10 +114,16 @@ void test_add_front_light(glint_scene *s)
 glint_frame *test_render(test_env *e, glint_scene *s, uint32_t w, uint32_t h,
                          const glint_render_desc *desc)
 {
+    return test_render_with(e, s, w, h, desc, NULL);
+}
+
+glint_frame *test_render_with(test_env *e, glint_scene *s, uint32_t w, uint32_t h,
+                              const glint_render_desc *desc, const glint_kernel_features *extra)
+{
     glint_frame *f;
     glint_frame_desc fd = {w, h};
     assert_int_equal(glint_frame_create(e->ctx, &fd, &f), GLINT_OK);
-    glint_result r = glint_render(e->ctx, s, desc, f);
+    glint_result r = extra ? glint__render(e->ctx, s, desc, f, extra) : glint_render(e->ctx, s, desc, f);
     if (r != GLINT_OK)
         print_error("render: %s: %s\n", glint_result_string(r), e->last_error);
     assert_int_equal(r, GLINT_OK);

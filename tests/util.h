@@ -63,6 +63,10 @@ glint_frame *test_render(test_env *e, glint_scene *s, uint32_t w, uint32_t h,
 /* The vertex stage's output of the last render of s into f (malloc'd, all
  * GLINT_VOUT_FIELDS fields, field k of vertex i at [k * s->d_vstride + i];
  * the back-side fields are zero in one-sided scenes). */
+/* test_render with kernel features forced (glint__render's extra: the
+ * general kernel, no culling, coverage) */
+glint_frame *test_render_with(test_env *e, glint_scene *s, uint32_t w, uint32_t h,
+                              const glint_render_desc *desc, const glint_kernel_features *extra);
 float *test_vertex_out(test_env *e, const glint_scene *s, const glint_frame *f);
 /* The device encode (the frame's output stage) of w x h linear RGB given as
  * three planes (R, G, B, each w * h floats); returns RGB8 interleaved (malloc'd). */

@@ -947,7 +947,9 @@ static int cmd_render(int argc, char **argv)
         med_output = stats_median(ts, timed, offsetof(glint_render_stats, output_ms), tmp);
         med_shade = stats_median(ts, timed, offsetof(glint_render_stats, shade_ms), tmp);
     }
-    double evals_per_s = ts && med > 0.0 ? (double)last->vertex_light_evals / (med * 1e-3) : NAN;
+    /* the lighting stage's rate: evaluations over the vertex stage's time */
+    double evals_per_s =
+        ts && med_vertex > 0.0 ? (double)last->vertex_light_evals / (med_vertex * 1e-3) : NAN;
 
     if (json) {
         json_writer w;

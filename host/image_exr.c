@@ -82,6 +82,33 @@ static int64_t stream_write(exr_const_context_t exr, void *user, const void *buf
     return (int64_t)done;
 }
 
+/* The ZIP step of OpenEXR 3.1 (3.1.5 here) keeps the zlib bytes of a chunk
+ * whose compressed size equals its packed size, and every reader (this
+ * library's among them) takes a chunk of exactly the packed size for raw
+ * data: the pixels come back as garbage (upstream issue #2306, fixed by PR
+ * #2307, which stores the raw bytes unless zlib makes them strictly
+ * smaller). This step runs the library's and applies that rule after it;
+ * with a fixed library it changes nothing. */
+typedef struct exr_compress_step {
+    exr_result_t (*library_fn)(exr_encode_pipeline_t *enc);
+} exr_compress_step;
+
+static exr_result_t compress_strictly_smaller(exr_encode_pipeline_t *enc)
+{
+    const exr_compress_step *step = enc->encoding_user_data;
+    exr_result_t rv = step->library_fn(enc);
+    if (rv != EXR_ERR_SUCCESS || enc->compressed_bytes < enc->packed_bytes)
+        return rv;
+    /* the library sized the buffer for the worst case, never below the
+     * packed size (and copies the packed bytes into it itself when zlib
+     * makes them larger) */
+    if (!enc->compressed_buffer || enc->compressed_alloc_size < enc->packed_bytes)
+        return EXR_ERR_OUT_OF_MEMORY;
+    memcpy(enc->compressed_buffer, enc->packed_buffer, (size_t)enc->packed_bytes);
+    enc->compressed_bytes = (size_t)enc->packed_bytes;
+    return EXR_ERR_SUCCESS;
+}
+
 /* Defines the part and writes every scanline chunk; exr_finish (by the
  * caller) writes the chunk table. */
 static exr_result_t encode_rgb(exr_context_t exr, uint32_t width, uint32_t height,
@@ -104,6 +131,7 @@ static exr_result_t encode_rgb(exr_context_t exr, uint32_t width, uint32_t heigh
         rv = exr_get_scanlines_per_chunk(exr, part, &lines);
 
     exr_encode_pipeline_t enc = EXR_ENCODE_PIPELINE_INITIALIZER;
+    exr_compress_step step = {NULL};
     bool started = false;
     const int32_t pixel_stride = 3 * sizeof(float);
     for (int64_t y = 0; rv == EXR_ERR_SUCCESS && y < height; y += lines) {
@@ -131,6 +159,11 @@ static exr_result_t encode_rgb(exr_context_t exr, uint32_t width, uint32_t heigh
             rv = exr_encoding_choose_default_routines(exr, part, &enc);
             if (rv != EXR_ERR_SUCCESS)
                 break;
+            if (enc.compress_fn) { /* kept by exr_encoding_update */
+                step.library_fn = enc.compress_fn;
+                enc.encoding_user_data = &step;
+                enc.compress_fn = compress_strictly_smaller;
+            }
         }
         rv = exr_encoding_run(exr, part, &enc);
     }

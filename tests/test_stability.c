@@ -1711,8 +1711,8 @@ static glint_frame *gradient_frame(test_env *e, uint32_t w, uint32_t h)
 static void test_tiny_images(void **state)
 {
     test_env *e = *state;
-    /* (1 x 37 is in test_exr_zip_equal_size: its EXR hits an OpenEXR bug) */
-    const uint32_t sizes[][2] = {{1, 1}, {1, 36}, {37, 1}, {1, 1000}, {1000, 1}, {2, 3}};
+    /* 1 x 37: its last EXR chunk zlib does not shrink (test_exr_zip_equal_size) */
+    const uint32_t sizes[][2] = {{1, 1}, {1, 36}, {1, 37}, {37, 1}, {1, 1000}, {1000, 1}, {2, 3}};
     char dir[] = "/tmp/glint-stability-XXXXXX";
     assert_non_null(mkdtemp(dir));
     for (size_t k = 0; k < sizeof sizes / sizeof sizes[0]; ++k) {
@@ -1770,17 +1770,17 @@ static void test_tiny_images(void **state)
 
 /* OpenEXR 3.1's ZIP encoder (Debian 12's libopenexr 3.1.5) stores the zlib
  * bytes of a chunk whose compressed size equals its packed size, and every
- * reader takes a chunk of that size for uncompressed data: the pixels come
- * back as garbage (upstream issue #2306, fixed in 2026 by PR #2307). Tiny
- * chunks make the coincidence common: a 1 x 37 half image (its last chunk,
- * 5 rows of 30 bytes) and this 37 x 1 float one (444 bytes) both hit it.
- * glint_write_exr could work around it (a compress step that stores the
- * packed bytes when zlib does not make them smaller); until then: */
+ * reader takes a chunk of that size for uncompressed data: the pixels came
+ * back as garbage (upstream issue #2306, fixed by PR #2307). Tiny chunks
+ * make the coincidence common: a 1 x 37 half image (its last chunk, 5 rows
+ * of 30 bytes) and this 37 x 1 float one (444 bytes) both hit it.
+ * glint_write_exr's compress step stores the packed bytes unless zlib makes
+ * them strictly smaller: every value must come back (float bit for bit,
+ * half within its rounding), and an image zlib can shrink must still be
+ * written compressed. */
 static void test_exr_zip_equal_size(void **state)
 {
     test_env *e = *state;
-    if (!getenv("GLINT_RUN_KNOWN_FAILURES"))
-        skip(); /* known failure: host/image_exr.c, see the comment above */
     float rgb[37 * 3];
     for (int i = 0; i < 37 * 3; ++i)
         rgb[i] = 0.3f + 0.001f * (i % 100);
@@ -1809,6 +1809,25 @@ static void test_exr_zip_equal_size(void **state)
     if (bad_float || bad_half)
         fail_msg("%d of 111 float values and %d of 111 half values came back wrong", bad_float,
                  bad_half);
+    /* ZIP is kept where it pays: a smooth 64 x 64 float image takes far
+     * less than its 48 KiB of raw pixels, and comes back bit for bit */
+    enum { N = 64 };
+    float *big = malloc(sizeof(float) * 3 * N * N);
+    assert_non_null(big);
+    for (int i = 0; i < 3 * N * N; ++i)
+        big[i] = 0.25f + (float)(i / 3 / N) / 256;
+    assert_int_equal(glint_write_exr(e->ctx, path, N, N, big, GLINT_EXR_FLOAT), GLINT_OK);
+    size_t bytes;
+    uint8_t *file = test_read_file(path, &bytes);
+    assert_non_null(file);
+    free(file);
+    assert_true(bytes < sizeof(float) * 3 * N * N / 8);
+    assert_int_equal(glint_read_exr(e->ctx, path, &w, &h, &back), GLINT_OK);
+    unlink(path);
+    assert_true(w == N && h == N);
+    assert_memory_equal(back, big, sizeof(float) * 3 * N * N);
+    glint_free(e->ctx, back);
+    free(big);
 }
 
 int main(int argc, char **argv)

@@ -98,17 +98,46 @@ static void normalize3(double v[3])
             v[i] /= l;
 }
 
+/* The largest magnitude any partial sum of the float world -> clip product
+ * (vertex.cl: M[r] px + M[r + 4] py + M[r + 8] pz + M[r + 12]) can reach for
+ * positions with |p_j| <= a[j], and the largest entry of m itself. */
+static double clip_bound(const double m[16], const double a[3])
+{
+    double b = 0;
+    for (int r = 0; r < 4; ++r) {
+        double sum = fabs(m[12 + r]);
+        for (int j = 0; j < 3; ++j)
+            sum += fabs(m[4 * j + r]) * a[j];
+        if (!isfinite(sum)) /* a NaN or inf entry makes the sum NaN or inf */
+            return INFINITY;
+        b = fmax(b, sum);
+        for (int j = 0; j < 3; ++j)
+            b = fmax(b, fabs(m[4 * j + r]));
+    }
+    return b;
+}
+
+/* Clip coordinates are homogeneous: a world -> clip matrix scaled by any
+ * k > 0 gives the same x/w, y/w, z/w and the same clipping (z <= w,
+ * |x| <= guard w). The matrix is scaled by a power of two (exact in float
+ * wherever nothing underflows) when its clip coordinates could pass 2^100,
+ * down to 2^100: guard * w (guard <= 2^20) then stays finite, and scenes
+ * below it keep their matrix bit for bit. A default camera for bounds
+ * near FLT_MAX stands beyond float range, its view constants as they were
+ * would be inf (a black image); scaled they are finite. */
+#define GLINT_CLIP_MAX_LOG2 100
+
 glint_result glint__view_setup(const glint_scene *s, uint32_t width, uint32_t height,
                                glint_view_setup *out)
 {
     memset(out, 0, sizeof *out);
     double aspect = (double)width / height;
     glint_scene_camera cam = s->camera;
-    if (!cam.present) { /* the conventions' default camera */
-        double lo[3] = {-1, -1, -1}, hi[3] = {1, 1, 1};
-        if (s->nv)
-            for (int i = 0; i < 3; ++i)
-                lo[i] = s->bmin[i], hi[i] = s->bmax[i];
+    double lo[3] = {-1, -1, -1}, hi[3] = {1, 1, 1}; /* the bounds (an empty scene: a unit box) */
+    if (s->nv)
+        for (int i = 0; i < 3; ++i)
+            lo[i] = s->bmin[i], hi[i] = s->bmax[i];
+    if (!cam.present) { /* the conventions' default camera, placed in double */
         double c[3], r2 = 0;
         for (int i = 0; i < 3; ++i) {
             c[i] = (lo[i] + hi[i]) / 2;
@@ -151,19 +180,60 @@ glint_result glint__view_setup(const glint_scene *s, uint32_t width, uint32_t he
             proj[14] = n;
         }
     }
-    glint__mat4_mul(proj, view, out->view_proj);
-    for (int i = 0; i < 16; ++i)
+    const char *which = cam.present ? "camera" : "default camera";
+    double vp[16], a[3];
+    glint__mat4_mul(proj, view, vp);
+    for (int i = 0; i < 3; ++i)
+        a[i] = fmax(fabs(lo[i]), fabs(hi[i]));
+    double bound = clip_bound(vp, a);
+    if (!isfinite(bound))
+        return glint__fail(s->ctx, GLINT_ERROR_INVALID_SCENE,
+                           "the %s's view-projection is not finite (scene bounds [%g, %g] x "
+                           "[%g, %g] x [%g, %g])",
+                           which, lo[0], hi[0], lo[1], hi[1], lo[2], hi[2]);
+    int e = 0;
+    if (bound > 0x1p100)
+        e = GLINT_CLIP_MAX_LOG2 - ilogb(bound);
+    out->clip_scale_log2 = e;
+    for (int i = 0; i < 16; ++i) {
+        out->view_proj[i] = ldexp(vp[i], e);
         out->view.view_proj[i] = (float)out->view_proj[i];
+    }
     for (int i = 0; i < 3; ++i) {
         out->eye[i] = cam.world[12 + i];
         out->to_viewer[i] = cam.world[8 + i];
     }
     normalize3(out->to_viewer);
+    /* Lighting stays in world space: V is eye - P (local viewer) or
+     * to_viewer (infinite viewer), neither touched by the clip scale. The
+     * kernels read the eye only for the local viewer. */
+    const bool local_viewer = !s->settings.infinite_viewer;
     for (int i = 0; i < 3; ++i) {
-        out->view.eye[i] = (float)out->eye[i];
+        float ev = (float)out->eye[i];
+        out->view.eye[i] = isfinite(ev) || local_viewer ? ev : 0.0f; /* unread: infinite viewer */
         out->view.to_viewer[i] = (float)out->to_viewer[i];
         out->view.ambient[i] = s->settings.ambient[i];
     }
+    if (local_viewer && !(isfinite(out->view.eye[0]) && isfinite(out->view.eye[1]) &&
+                          isfinite(out->view.eye[2])))
+        return glint__fail(s->ctx, GLINT_ERROR_INVALID_SCENE,
+                           "the %s for scene bounds [%g, %g] x [%g, %g] x [%g, %g] stands at "
+                           "(%g, %g, %g), beyond float range, and the local viewer needs the "
+                           "eye in float (set a camera, or the infinite viewer)",
+                           which, lo[0], hi[0], lo[1], hi[1], lo[2], hi[2], out->eye[0],
+                           out->eye[1], out->eye[2]);
+    /* whatever the camera: no non-finite constant reaches the kernels (a
+     * black image); after the scale above this is a guard, not a path */
+    for (int i = 0; i < 16; ++i)
+        if (!isfinite(out->view.view_proj[i]))
+            return glint__fail(s->ctx, GLINT_ERROR_INVALID_SCENE,
+                               "the %s's view-projection does not fit float (element %d = %g "
+                               "scaled by 2^%d; scene bounds [%g, %g] x [%g, %g] x [%g, %g])",
+                               which, i, vp[i], e, lo[0], hi[0], lo[1], hi[1], lo[2], hi[2]);
+    for (int i = 0; i < 3; ++i)
+        if (!isfinite(out->view.to_viewer[i]))
+            return glint__fail(s->ctx, GLINT_ERROR_INVALID_SCENE,
+                               "the %s's viewing direction is not finite", which);
     uint32_t m = width > height ? width : height;
     out->view.guard = (float)(2.0 * GLINT_GUARD_PIXELS / m - 1.0);
     out->view.width = width;

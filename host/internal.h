@@ -198,8 +198,10 @@ typedef struct glint_view_setup {
     glint_gpu_view view;
     glint_gpu_light headlight; /* used when the scene has no lights */
     bool use_headlight;
-    double view_proj[16];     /* the double-precision matrix (tests, reference) */
-    double eye[3], to_viewer[3];
+    double view_proj[16];     /* the double-precision matrix (tests, reference); world ->
+                                 clip times 2^clip_scale_log2 (homogeneous: the same image) */
+    int clip_scale_log2;      /* <= 0: scenes whose clip coordinates would pass 2^100 */
+    double eye[3], to_viewer[3]; /* world space, unscaled */
 } glint_view_setup;
 
 /* Camera (or the default camera) for an image of width x height. */

@@ -1257,39 +1257,151 @@ static void test_coordinates_huge_and_tiny(void **state)
     glint_scene_destroy(s);
 }
 
-/* The default camera of a scene whose bounds reach 1e38: it stands
- * r / sin(fov / 2) from the centre (2.6 r here), beyond float range, so the
- * view constants hold inf and every triangle is culled: a silent black
- * image (found by tests/fuzz). Want: the scene framed (positions are finite
- * and accepted), or a clear error from glint_render. host/camera.c could
- * place the camera in double and fail when the float view does not fit. */
-static void test_default_camera_huge_bounds(void **state)
+/* A default-camera scene: one triangle with colours, its normals given
+ * (computed ones would square the positions), kd 1 under a directional
+ * light, positions (q0, q1, q2) times k; infinite viewer or local. */
+static glint_scene *bounds_scene(test_env *e, const float q[9], float k, bool infinite)
 {
-    test_env *e = *state;
-    if (!getenv("GLINT_RUN_KNOWN_FAILURES"))
-        skip(); /* known failure: host/camera.c, see the comment above */
     uint32_t mat;
     glint_scene *s = flat_scene(e, &mat);
-    const float P[9] = {-1e38f, -1e38f, 0, 1e38f, -1e38f, 0, 0, 1e38f, 0};
+    if (infinite) {
+        glint_scene_settings st = {{0}, GLINT_SPECULAR_BLINN, 1};
+        assert_int_equal(glint_scene_set_settings(s, &st), GLINT_OK);
+    }
+    float P[9];
+    for (int i = 0; i < 9; ++i)
+        P[i] = q[i] * k;
+    const float N[9] = {0, 0, 1, 0, 0, 1, 0, 0, 1};
+    const float C[9] = {0.2f, 0.5f, 0.9f, 0.9f, 0.2f, 0.5f, 0.5f, 0.9f, 0.2f};
     glint_mesh_desc m = {0};
     m.vertex_count = 3;
     m.positions = P;
+    m.normals = N;
+    m.colors = C;
     m.material = mat;
     assert_int_equal(glint_scene_add_mesh(s, &m), GLINT_OK);
+    return s;
+}
+
+/* The image of bounds_scene at scale k (a power of two), and its view. */
+static float *bounds_image(test_env *e, const float q[9], float k, bool infinite, uint32_t w,
+                           uint32_t h, glint_view_setup *vs)
+{
+    glint_scene *s = bounds_scene(e, q, k, infinite);
+    assert_int_equal(glint__view_setup(s, w, h, vs), GLINT_OK);
+    glint_frame *f = test_render(e, s, w, h, NULL);
+    float *img = malloc(sizeof(float) * 3 * w * h);
+    assert_non_null(img);
+    memcpy(img, linear_image(f), sizeof(float) * 3 * w * h);
+    glint_frame_destroy(f);
+    glint_scene_destroy(s);
+    return img;
+}
+
+static bool view_finite(const glint_view_setup *vs)
+{
+    for (int i = 0; i < 16; ++i)
+        if (!isfinite(vs->view.view_proj[i]))
+            return false;
+    for (int i = 0; i < 3; ++i)
+        if (!isfinite(vs->view.eye[i]) || !isfinite(vs->view.to_viewer[i]))
+            return false;
+    return true;
+}
+
+/* Bounds near FLT_MAX under the default camera (found by tests/fuzz). It
+ * stands r / sin(fov / 2) from the centre of the bounds, placed in double;
+ * the world -> clip matrix its float view constants hold was inf (every
+ * triangle culled: a silent black image) and is now scaled by a power of
+ * two, which changes no x/w, y/w, z/w. So a scene at 2^100 times a
+ * moderate one must give that scene's image bit for bit:
+ * - bounds 1e38, 64 x 48, infinite viewer: the camera 3.7e38 away;
+ * - bounds 1e35, 16 x 2048, local viewer: the camera is finite (4.4e37
+ *   away) but the depth constants n f / (f - n) reach 7e39.
+ * With the local viewer, bounds 1e38 put the eye itself beyond float, and
+ * the kernels need it in float (V = eye - P): glint_render fails with one
+ * error naming the bounds. A camera whose view constants are not finite
+ * (not reachable through the public API, which validates cameras) fails
+ * the same way rather than drawing nothing. */
+static void test_default_camera_huge_bounds(void **state)
+{
+    test_env *e = *state;
+    const float q[9] = {-1, -1, 0, 1, -1, 0, 0, 1, 0};
+    const float k100 = 0x1p100f;
+    const struct {
+        float scale; /* world size of the moderate scene (times k100: the huge one) */
+        uint32_t w, h;
+        bool infinite;
+    } cases[2] = {{1e38f / 0x1p100f, 64, 48, true}, {1e35f / 0x1p100f, 16, 2048, false}};
+    for (int c = 0; c < 2; ++c) {
+        const uint32_t w = cases[c].w, h = cases[c].h;
+        glint_view_setup vs_small, vs_huge;
+        float *small = bounds_image(e, q, cases[c].scale, cases[c].infinite, w, h, &vs_small);
+        float *huge = bounds_image(e, q, cases[c].scale * k100, cases[c].infinite, w, h, &vs_huge);
+        assert_int_equal(vs_small.clip_scale_log2, 0);
+        assert_true(vs_huge.clip_scale_log2 < 0);
+        assert_true(view_finite(&vs_huge));
+        /* the triangle's area in pixels through the (scaled) double matrix */
+        double sx[3], sy[3], area = 0, perimeter = 0;
+        for (int v = 0; v < 3; ++v) {
+            double P[4] = {q[3 * v] * (double)(cases[c].scale * k100),
+                           q[3 * v + 1] * (double)(cases[c].scale * k100), 0, 1}, clip[4];
+            for (int r = 0; r < 4; ++r) {
+                clip[r] = 0;
+                for (int j = 0; j < 4; ++j)
+                    clip[r] += vs_huge.view_proj[4 * j + r] * P[j];
+            }
+            sx[v] = (clip[0] / clip[3] * 0.5 + 0.5) * w;
+            sy[v] = (0.5 - clip[1] / clip[3] * 0.5) * h;
+        }
+        for (int v = 0; v < 3; ++v) {
+            int u = (v + 1) % 3;
+            area += (sx[v] * sy[u] - sx[u] * sy[v]) / 2;
+            perimeter += hypot(sx[u] - sx[v], sy[u] - sy[v]);
+        }
+        area = fabs(area);
+        int covered = 0;
+        for (uint32_t p = 0; p < 3 * w * h; ++p) {
+            covered += p % 3 == 0 && small[p] > 0;
+            if (memcmp(&huge[p], &small[p], sizeof(float)))
+                fail_msg("%ux%u, bounds %g: pixel %u ch %u = %a, at bounds %g %a", w, h,
+                         (double)(cases[c].scale * k100), p / 3, p % 3, huge[p],
+                         (double)cases[c].scale, small[p]);
+        }
+        printf("  %ux%u, bounds %g, %s viewer: view scaled by 2^%d, %d pixels lit (area %.1f), "
+               "the same bits as at bounds %g\n",
+               w, h, (double)(cases[c].scale * k100), cases[c].infinite ? "infinite" : "local",
+               vs_huge.clip_scale_log2, covered, area, (double)cases[c].scale);
+        /* it is framed: the pixels lit are the triangle's, to within its edges */
+        assert_true(area > 50);
+        assert_true(fabs(covered - area) <= perimeter / 2 + 1);
+        free(small);
+        free(huge);
+    }
+    /* local viewer, bounds 1e38: the eye does not fit float */
+    glint_scene *s = bounds_scene(e, q, 1e38f, false);
     glint_frame *f;
     glint_frame_desc fd = {64, 48};
     assert_int_equal(glint_frame_create(e->ctx, &fd, &f), GLINT_OK);
     test_env_clear(e);
-    glint_result r = glint_render(e->ctx, s, NULL, f);
-    if (r == GLINT_OK) { /* then it must show the triangle */
-        const float *lin = linear_image(f);
-        int covered = 0;
-        for (int p = 0; p < 3 * 64 * 48; ++p)
-            covered += lin[p] > 0;
-        assert_true(covered > 0); /* got: 0, the view constants are inf */
-    } else {
-        assert_int_equal(e->errors, 1);
-    }
+    assert_int_equal(glint_render(e->ctx, s, NULL, f), GLINT_ERROR_INVALID_SCENE);
+    assert_int_equal(e->errors, 1);
+    assert_contains(e->last_error, "default camera for scene bounds [-1e+38, 1e+38]");
+    assert_contains(e->last_error, "beyond float range");
+    glint_frame_destroy(f);
+    glint_scene_destroy(s);
+    /* any camera: non-finite view constants are an error, not a black image */
+    s = bounds_scene(e, q, 1, true);
+    float cam[16] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 5, 1};
+    glint_camera_desc cd = {0};
+    cd.transform = cam;
+    assert_int_equal(glint_scene_set_camera(s, &cd), GLINT_OK);
+    s->camera.yfov = NAN; /* what glint_scene_set_camera refuses */
+    assert_int_equal(glint_frame_create(e->ctx, &fd, &f), GLINT_OK);
+    test_env_clear(e);
+    assert_int_equal(glint_render(e->ctx, s, NULL, f), GLINT_ERROR_INVALID_SCENE);
+    assert_int_equal(e->errors, 1);
+    assert_contains(e->last_error, "the camera's view-projection is not finite");
     glint_frame_destroy(f);
     glint_scene_destroy(s);
 }

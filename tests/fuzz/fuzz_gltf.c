@@ -7,10 +7,10 @@
  * (the default camera frames the bounds). Beyond the sanitizers, the target
  * aborts on a broken contract: a failure must return one of glint's codes,
  * leave no scene, and log exactly one error with that code; a success must
- * log none and give finite view constants (except one known limitation:
- * the default camera of a scene whose bounds approach FLT_MAX lies beyond
- * float range, docs/stability.md; such scenes are not held against it, so
- * the fuzzer keeps looking for other ways to the same failure).
+ * log none and give finite view constants, or (the one way a loaded scene
+ * may fail there) the default camera of a local-viewer scene whose bounds
+ * approach FLT_MAX stands beyond float range: GLINT_ERROR_INVALID_SCENE
+ * with exactly one error (docs/stability.md).
  *
  * Loading needs no OpenCL device, so the context is a bare struct (only its
  * log fields set): the target runs without PoCL (a few hundred inputs a
@@ -41,14 +41,15 @@ static void count(void *user, glint_log_level level, glint_result code, const ch
     }
 }
 
-/* The default camera stands r / sin(half fov) from the centre of the bounds,
- * up to 4e4 r for a 1 x 16384 frame: beyond float range once r nears 1e34. */
-static bool known_camera_overflow(const glint_scene *s)
+/* The default camera stands r / sin(half fov) from the centre of the
+ * bounds, up to 4e4 r for a 1 x 16384 frame: beyond float range once the
+ * bounds near 1e34, and the local viewer needs the eye in float. */
+static bool eye_may_overflow(const glint_scene *s)
 {
-    if (s->camera.present)
+    if (s->camera.present || s->settings.infinite_viewer)
         return false;
     for (int i = 0; i < 3; ++i)
-        if (fabsf(s->bmin[i]) > 1e32f || fabsf(s->bmax[i]) > 1e32f)
+        if (fabsf(s->bmin[i]) > 1e33f || fabsf(s->bmax[i]) > 1e33f)
             return true;
     return false;
 }
@@ -90,9 +91,11 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     const uint32_t sizes[3][2] = {{64, 48}, {16384, 1}, {1, 16384}};
     for (int k = 0; k < 3; ++k) {
         glint_view_setup vs;
-        if (glint__view_setup(scene, sizes[k][0], sizes[k][1], &vs) != GLINT_OK)
-            abort();
-        if (!finite_view(&vs) && !known_camera_overflow(scene))
+        log.errors = 0;
+        r = glint__view_setup(scene, sizes[k][0], sizes[k][1], &vs);
+        if (r == GLINT_OK ? log.errors || !finite_view(&vs)
+                          : r != GLINT_ERROR_INVALID_SCENE || log.errors != 1 ||
+                                log.code != r || !eye_may_overflow(scene))
             abort();
     }
     glint_scene_destroy(scene);

@@ -121,8 +121,10 @@ TEST_WRAP := -Wl,--wrap=clBuildProgram -Wl,--wrap=clCreateBuffer -Wl,--wrap=clEn
 $(BUILD_DIR)/tests/%: $(BUILD_DIR)/tests/%.o $(TEST_COMMON) $(STATIC)
 	$(Q)$(CC) $(LDFLAGS) $(TEST_WRAP) -o $@ $^ $(CMOCKA_LIBS) $(LDLIBS)
 
-# The corpus replay links the fuzz target itself (without libFuzzer).
+# The corpus replay links the fuzz target itself (without libFuzzer); the eye
+# filter's test, the bench's metric (bench/eye.c).
 $(BUILD_DIR)/tests/test_fuzz_corpus: $(BUILD_DIR)/tests/fuzz/fuzz_gltf.o
+$(BUILD_DIR)/tests/test_eye: $(BUILD_DIR)/bench/eye.o
 
 tests: $(TEST_BIN)
 
@@ -192,7 +194,7 @@ fuzz-merge: fuzz-build
 BENCH_PACKAGES := gnuplot-nox
 BENCH := $(BUILD_DIR)/glint-bench
 BENCH_OBJ := $(BUILD_DIR)/bench/glint_bench.o $(BUILD_DIR)/bench/accuracy.o \
-             $(BUILD_DIR)/tests/reference.o
+             $(BUILD_DIR)/bench/eye.o $(BUILD_DIR)/tests/reference.o
 BENCH_OUT ?= $(BUILD_DIR)/bench
 BENCH_SUITE ?= default
 GLINT_PEER ?= $(wildcard $(or $(TMPDIR),/tmp)/gl-peer/gl-peer)
@@ -206,7 +208,7 @@ bench: deps
 	$(Q)GLINT_SHARED=$(GLINT_SHARED) GLINT_PEER=$(GLINT_PEER) $(BENCH) --suite $(BENCH_SUITE) \
 	    --out $(BENCH_OUT)
 	$(Q)gnuplot -e "dir='$(BENCH_OUT)'" bench/charts.gp
-	@echo "bench: wrote $(BENCH_OUT)/ (charts: accuracy.png, sweeps.png and their .svg)"
+	@echo "bench: wrote $(BENCH_OUT)/ (charts: accuracy.png, sweeps.png, dither.png and their .svg)"
 
 # The post stage's bench (bench/dither.c; never part of make test): the
 # device's Floyd-Steinberg wavefront against the serial C reference, the
@@ -214,7 +216,7 @@ bench: deps
 # per method and every float of the 8-bit tables. BENCH_DITHER_ARGS: e.g.
 # --rounds 11 --no-lut.
 BENCH_DITHER := $(BUILD_DIR)/bench-dither
-$(BENCH_DITHER): $(BUILD_DIR)/bench/dither.o $(STATIC)
+$(BENCH_DITHER): $(BUILD_DIR)/bench/dither.o $(BUILD_DIR)/bench/eye.o $(STATIC)
 	$(Q)$(CC) $(LDFLAGS) -o $@ $^ $(LDLIBS)
 
 bench-dither: deps

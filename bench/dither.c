@@ -26,7 +26,7 @@
 #include <sys/wait.h>
 #include <time.h>
 
-#include "../host/internal.h"
+#include "eye.h"
 
 static double now_ms(void)
 {
@@ -198,75 +198,19 @@ static void write_ppm16(const char *path, const float *planes, uint32_t w, uint3
 
 /* ------------------------------------------------------------ quality */
 
-/* Separable Gaussian blur (sigma, clamped edges) of an n-channel image. */
-static void blur(float *img, uint32_t w, uint32_t h, uint32_t nc, double sigma)
-{
-    int r = (int)ceil(3 * sigma);
-    double *k = malloc((2 * r + 1) * sizeof *k), sum = 0;
-    for (int i = -r; i <= r; ++i)
-        sum += k[i + r] = exp(-0.5 * i * i / (sigma * sigma));
-    for (int i = 0; i <= 2 * r; ++i)
-        k[i] /= sum;
-    uint32_t m = w > h ? w : h;
-    double *line = malloc(m * sizeof *line);
-    for (int pass = 0; pass < 2; ++pass) {
-        uint32_t len = pass ? h : w, count = pass ? w : h;
-        size_t step = pass ? (size_t)w * nc : nc;
-        for (uint32_t c = 0; c < nc; ++c)
-            for (uint32_t l = 0; l < count; ++l) {
-                float *base = img + (pass ? (size_t)l * nc : (size_t)l * w * nc) + c;
-                for (uint32_t i = 0; i < len; ++i) {
-                    double acc = 0;
-                    for (int t = -r; t <= r; ++t) {
-                        int j = (int)i + t;
-                        j = j < 0 ? 0 : j >= (int)len ? (int)len - 1 : j;
-                        acc += k[t + r] * base[(size_t)j * step];
-                    }
-                    line[i] = acc;
-                }
-                for (uint32_t i = 0; i < len; ++i)
-                    base[i * step] = (float)line[i];
-            }
-    }
-    free(line);
-    free(k);
-}
-
 typedef struct quality {
     double mean_err, eye_rms;
 } quality;
 
-/* out: RGB8 of the output size; planes: the input. The displayed value of a
- * stored byte q is D(q / 255); the target is sat(u) (grey: of the luminance),
- * each input pixel standing for its n x n output pixels. */
+/* out: RGB8 of the output size; planes: the input (eye.h: the shown light
+ * D(q / 255) of each stored byte against the value the transfer sees). */
 static quality measure(const glint_post_params *p, const uint8_t *out, uint32_t w, uint32_t h,
                        const float *planes)
 {
-    uint32_t ow, oh, n = 1, nc = p->grey ? 1 : 3;
-    glint__post_out_size(p, w, h, &ow, &oh);
-    n = ow / w;
-    size_t on = (size_t)ow * oh, plane = (size_t)w * h;
-    float *disp = malloc(on * nc * sizeof *disp), *want = malloc(on * nc * sizeof *want);
-    double dec[256], sum = 0;
-    for (int q = 0; q < 256; ++q)
-        dec[q] = glint__decode64(p->gamma, q / 255.0);
-    for (uint32_t y = 0; y < oh; ++y)
-        for (uint32_t x = 0; x < ow; ++x)
-            for (uint32_t c = 0; c < nc; ++c) {
-                size_t o = (size_t)y * ow + x, i = (size_t)(y / n) * w + x / n;
-                disp[o * nc + c] = (float)dec[out[3 * o + c]];
-                want[o * nc + c] =
-                    glint_post_sat(glint_post_u(planes, (uint32_t)plane, (uint32_t)i, c, p->grey));
-                sum += disp[o * nc + c] - want[o * nc + c];
-            }
-    blur(disp, ow, oh, nc, 1.5 * n);
-    blur(want, ow, oh, nc, 1.5 * n);
-    double sq = 0;
-    for (size_t i = 0; i < on * nc; ++i)
-        sq += (double)(disp[i] - want[i]) * (disp[i] - want[i]);
-    free(disp);
-    free(want);
-    quality qu = {sum / (on * nc), sqrt(sq / (on * nc))};
+    bench_eye_error e;
+    if (bench_eye_post(p, out, w, h, planes, BENCH_EYE_SIGMA_PX, &e))
+        die("quality", GLINT_ERROR_OUT_OF_MEMORY);
+    quality qu = {e.mean, e.eye_rms};
     return qu;
 }
 

@@ -3,10 +3,14 @@
 # DIR/accuracy.png|svg  speed against accuracy: PSNR of every series against its
 #                       best frame time; left all pixels, right away from silhouettes
 # DIR/sweeps.png|svg    best frame time of glint and gl-peer along each sweep
+# DIR/dither.png|svg    the output stage: each dither method's error in linear
+#                       light against its time, one colour per bit depth; left
+#                       after the eye's low-pass (bench/eye.h), right unfiltered
 # A data file that is missing (suite not run) leaves its chart out.
 if (!exists("dir")) dir = "build/bench"
 have(f) = system("test -s '".f."' && echo 1 || echo 0") eq "1"
 acc = dir."/accuracy.dat"
+dith = dir."/dither.dat"
 set datafile columnheaders
 set grid
 set key outside bottom center horizontal maxrows 3 font ",9"
@@ -40,6 +44,44 @@ do for [fmt in "png svg"] {
             title columnheader(1)
         unset multiplot
         unset title
+    }
+    if (have(dith)) {
+        stats dith nooutput
+        nbits = STATS_blocks
+        # the label of method m (its index in glint_bench.c's dither_methods)
+        # is raised by dy[m + 1] characters, so that methods of nearly the
+        # same time and error stay readable
+        nmethods = 12
+        array dy[nmethods] = [0, 0.9, 0, 0.9, 0.3, -0.3, 0.3, -0.9, 0, 0, 0.5, -0.5]
+        set output dir."/dither.".fmt
+        set multiplot layout 1,2 title "glint output stage: error of each dither method in " . \
+            "linear light against its time (demo render, 640x360; colour: bits per channel; " . \
+            "point: method)"
+        set xlabel "output stage time, ms (device, best of the timed renders)"
+        set key outside bottom center horizontal maxrows 1 font ",9"
+        set autoscale xfix
+        set offsets graph 0.03, graph 0.15, graph 0.04, graph 0.04
+        do for [col=2:3] {
+            if (col == 2) {
+                set ylabel "PSNR, dB, after the eye's Gaussian low-pass (sigma 1.5 px)"
+                set title "as seen: both images blurred by the eye first"
+            } else {
+                set ylabel "PSNR, dB, pixel by pixel (no filter)"
+                set title "pixel by pixel: the dither noise counts in full"
+            }
+            plot for [i=0:nbits-1] dith index i using 1:col:(column(8) + 1) with points \
+                     lt (i + 2) pt variable ps 1.3 notitle, \
+                 for [i=0:nbits-1] for [m=0:nmethods-1] dith index i \
+                     using 1:(column(8) == m ? column(col) : NaN):9 with labels left \
+                     offset 0.8,dy[m + 1] font ",7" tc lt (i + 2) notitle, \
+                 for [i=0:nbits-1] dith index i using 1:(NaN) with points lt (i + 2) pt 7 \
+                     ps 1.3 title columnheader(1)
+        }
+        unset multiplot
+        unset title
+        set autoscale x
+        set offsets 0, 0, 0, 0
+        set key outside bottom center horizontal maxrows 3 font ",9"
     }
     names = "triangles lights resolution"
     xlabels = "'triangles' 'lights' 'megapixels'"

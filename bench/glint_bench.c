@@ -5,17 +5,19 @@
  *   glint-bench [--suite NAME | --scene FILE [--accuracy]] [options]
  *
  * A suite is a list of sweeps (triangles, lights, resolution: generated
- * spheres scenes) and the accuracy series (tessellation levels of the quad
- * and of the spheres scene, against the float64 truth of accuracy.c). Each
+ * spheres scenes), the accuracy series (tessellation levels of the quad
+ * and of the spheres scene, against the float64 truth of accuracy.c) and
+ * the dither points (each method of the output stage at 1, 2 and 4 bits,
+ * its eye-filtered error (eye.c) against its time). Each
  * speed case renders one warm-up frame and N timed frames per round; when
  * gl-peer is given (GLINT_PEER or --peer) it runs the same scene file at the
  * same size right after glint in every round, so that both see the same
  * machine load, and the ratio of their best frame times is reported.
  *
  * Results: one JSON line and one CSV row per case (bench.jsonl, bench.csv,
- * accuracy.jsonl, accuracy.csv under --out), each with the glint version,
- * device and driver, gnuplot data for bench/charts.gp, and a summary table
- * on stdout. A progress line goes to stderr when it is a terminal.
+ * accuracy.jsonl, accuracy.csv, dither.jsonl, dither.csv under --out), each
+ * with the glint version, device and driver, gnuplot data for
+ * bench/charts.gp, and a summary table on stdout. A progress line goes to stderr when it is a terminal.
  * Exit status: 0 success, 1 some case failed, 2 usage error.
  */
 #include <errno.h>
@@ -32,6 +34,7 @@
 #include <unistd.h>
 
 #include "bench.h"
+#include "eye.h"
 
 extern char **environ;
 
@@ -142,6 +145,23 @@ typedef struct acc_result {
     uint32_t planes, spheres;
 } acc_result;
 
+/* One dither point: a method at a bit depth on the demo render. */
+typedef struct dither_method {
+    glint_dither dither;
+    glint_domain domain;
+    const char *name, *label; /* name: one word (the chart's point label) */
+} dither_method;
+
+typedef struct dither_result {
+    const dither_method *m;
+    uint32_t bits, width, height, out_width, out_height, frames;
+    double output_ms, output_med; /* post stage device time: best, median */
+    double frame_ms, encode_ms;   /* best render frame; best glint_encode_image (wall) */
+    int same;                     /* glint_encode_image gave the render's bytes */
+    bench_eye_error err;
+    double flip; /* mean FLIP against the 8-bit plain encode, NAN when not measured */
+} dither_result;
+
 typedef struct bench {
     /* options */
     const char *suite, *scene_file, *out_dir, *device, *peer, *shared, *python, *flip;
@@ -154,14 +174,16 @@ typedef struct bench {
     glint_shading shading;
     /* run */
     glint_context *ctx;
-    FILE *speed_jsonl, *speed_csv, *acc_jsonl, *acc_csv;
-    int speed_header, acc_header;
+    FILE *speed_jsonl, *speed_csv, *acc_jsonl, *acc_csv, *dith_jsonl, *dith_csv;
+    int speed_header, acc_header, dith_header;
     int tty;
     unsigned step, steps;
     speed_result *speed;
     size_t nspeed, cap_speed;
     acc_result *acc;
     size_t nacc, cap_acc;
+    dither_result *dith;
+    size_t ndith, cap_dith;
     unsigned failures;
     char skipped[8][160]; /* accuracy series that could not run, and why */
     unsigned nskipped;
@@ -679,20 +701,30 @@ static int peer_round(bench *b, const char *scene, uint32_t w, uint32_t h, uint3
     return rc;
 }
 
+/* A new zeroed element at the end of a growing array (*arr, *n of *cap
+ * elements of size bytes), or NULL when out of memory. */
+static void *push_zeroed(void **arr, size_t *n, size_t *cap, size_t size, size_t first)
+{
+    if (*n == *cap) {
+        size_t c = *cap ? 2 * *cap : first;
+        void *p = realloc(*arr, c * size);
+        if (!p)
+            return NULL;
+        *arr = p;
+        *cap = c;
+    }
+    void *r = (char *)*arr + (*n)++ * size;
+    memset(r, 0, size);
+    return r;
+}
+
 /* ------------------------------------------------------------------ speed cases */
 
 static speed_result *speed_push(bench *b)
 {
-    if (b->nspeed == b->cap_speed) {
-        size_t cap = b->cap_speed ? 2 * b->cap_speed : 16;
-        speed_result *p = realloc(b->speed, cap * sizeof *p);
-        if (!p)
-            return NULL;
-        b->speed = p;
-        b->cap_speed = cap;
-    }
-    speed_result *r = &b->speed[b->nspeed++];
-    memset(r, 0, sizeof *r);
+    void *arr = b->speed;
+    speed_result *r = push_zeroed(&arr, &b->nspeed, &b->cap_speed, sizeof *r, 16);
+    b->speed = arr;
     return r;
 }
 
@@ -891,8 +923,8 @@ static void run_sweep(bench *b, const sweep *sw)
 /* ------------------------------------------------------------------ accuracy */
 
 /* A series: one way of rendering, at every tessellation level of one
- * generated scene. Add new render options here as they land (dither
- * methods: see HOOK below). */
+ * generated scene. Add new render options here as they land (the output
+ * stage's dither methods have their own chart: run_dither). */
 typedef struct acc_series {
     const char *name, *label;
     const char *kind; /* gen_scene.py --kind */
@@ -914,11 +946,6 @@ static const acc_series series_list[] = {
      GLINT_SHADING_GOURAUD, GLINT_SPECULAR_BLINN},
     {"spheres-per-pixel", "spheres, per-pixel", "spheres", GLINT_INTERP_PERSPECTIVE,
      GLINT_SHADING_PHONG, GLINT_SPECULAR_BLINN},
-    /* HOOK (dither): when the output stage's dither methods land, add one
-     * series per method here (on the quad at its finest level), set the
-     * method in series_render_desc and measure the eye-filtered error
-     * (e.g. a Gaussian of the eye's point spread on both images before
-     * bench_error_measure) against its time. */
 };
 
 /* Tessellation levels: tess-quad's n x n cells (2 n^2 triangles, n = 1..1024);
@@ -984,27 +1011,33 @@ static ref_entry *reference_get(ref_cache *rc, glint_scene *s, uint32_t w, uint3
     return e;
 }
 
-/* Mean FLIP (LDR, default viewing conditions) of the image against the
- * reference, through the flip command of flip-evaluator; NAN without it. */
-static double flip_mean(bench *b, ref_entry *e, const uint8_t *rgb, uint32_t w, uint32_t h)
+/* FLIP's default observer: 0.7 m from a 0.7 m wide 3840-pixel display. */
+#define FLIP_PPD (3840 * M_PI / 180)
+
+/* A PNG of rgb in the scratch folder (its path into path), for FLIP. */
+static int scratch_png(bench *b, const char *what, const uint8_t *rgb, uint32_t w, uint32_t h,
+                       char *path, size_t size)
 {
-    if (!b->flip)
-        return NAN;
     static unsigned counter;
-    char test[PATH_MAX];
-    if (!e->png[0]) {
-        snprintf(e->png, sizeof e->png, "%s/reference-%u-%ld.png", b->scratch, counter++,
-                 (long)getpid());
-        if (glint_write_png(b->ctx, e->png, w, h, e->ref.rgb) != GLINT_OK) {
-            e->png[0] = '\0';
-            return NAN;
-        }
+    snprintf(path, size, "%s/%s-%u-%ld.png", b->scratch, what, counter++, (long)getpid());
+    if (glint_write_png(b->ctx, path, w, h, rgb) != GLINT_OK) {
+        path[0] = '\0';
+        return -1;
     }
-    snprintf(test, sizeof test, "%s/test-%ld.png", b->scratch, (long)getpid());
-    if (glint_write_png(b->ctx, test, w, h, rgb) != GLINT_OK)
+    return 0;
+}
+
+/* Mean LDR-FLIP of rgb against the PNG ref_png at ppd pixels per degree,
+ * through the flip command of flip-evaluator; NAN without it. */
+static double flip_run(bench *b, const char *ref_png, const uint8_t *rgb, uint32_t w, uint32_t h,
+                       double ppd)
+{
+    char test[PATH_MAX], sppd[32];
+    if (!b->flip || scratch_png(b, "test", rgb, w, h, test, sizeof test))
         return NAN;
-    char *argv[] = {(char *)b->flip, "-r", e->png, "-t", test, "-v", "1", "-nerm", "-d",
-                    b->scratch, NULL};
+    snprintf(sppd, sizeof sppd, "%.4f", ppd);
+    char *argv[] = {(char *)b->flip, "-r", (char *)ref_png, "-t", test, "-ppd", sppd, "-v", "1",
+                    "-nerm", "-d", b->scratch, NULL};
     char *text;
     int st = run_capture(argv, &text);
     double mean = NAN;
@@ -1018,18 +1051,21 @@ static double flip_mean(bench *b, ref_entry *e, const uint8_t *rgb, uint32_t w, 
     return mean;
 }
 
+/* Mean FLIP (LDR, default viewing conditions) of the image against the
+ * reference; NAN without flip. */
+static double flip_mean(bench *b, ref_entry *e, const uint8_t *rgb, uint32_t w, uint32_t h)
+{
+    if (!b->flip || (!e->png[0] && scratch_png(b, "reference", e->ref.rgb, w, h, e->png,
+                                               sizeof e->png)))
+        return NAN;
+    return flip_run(b, e->png, rgb, w, h, FLIP_PPD);
+}
+
 static acc_result *acc_push(bench *b)
 {
-    if (b->nacc == b->cap_acc) {
-        size_t cap = b->cap_acc ? 2 * b->cap_acc : 32;
-        acc_result *p = realloc(b->acc, cap * sizeof *p);
-        if (!p)
-            return NULL;
-        b->acc = p;
-        b->cap_acc = cap;
-    }
-    acc_result *r = &b->acc[b->nacc++];
-    memset(r, 0, sizeof *r);
+    void *arr = b->acc;
+    acc_result *r = push_zeroed(&arr, &b->nacc, &b->cap_acc, sizeof *r, 32);
+    b->acc = arr;
     return r;
 }
 
@@ -1263,6 +1299,236 @@ static void run_scene(bench *b)
     glint_scene_destroy(s);
 }
 
+/* ------------------------------------------------------------------ dither
+ * The output stage: each dither method at 1, 2 and 4 bits per channel on the
+ * demo scene's render (smooth shading, soft light pools, highlights above 1
+ * that clamp), its error after the eye's low-pass (eye.h) and unfiltered,
+ * in linear light, against its time. The continuous image is the render's
+ * linear radiance, clamped (sat(u)), the target of every method. */
+
+#define DITHER_SCENE "scenes/demo.gltf"
+
+static const dither_method dither_methods[] = {
+    {GLINT_DITHER_NONE, GLINT_DOMAIN_DISPLAY, "none", "none (nearest code)"},
+    {GLINT_DITHER_FS, GLINT_DOMAIN_DISPLAY, "fs", "Floyd-Steinberg"},
+    {GLINT_DITHER_FS, GLINT_DOMAIN_LINEAR, "fs-linear", "Floyd-Steinberg, linear light"},
+    {GLINT_DITHER_JJN, GLINT_DOMAIN_DISPLAY, "jjn", "Jarvis-Judice-Ninke"},
+    {GLINT_DITHER_STUCKI, GLINT_DOMAIN_DISPLAY, "stucki", "Stucki"},
+    {GLINT_DITHER_SIERRA, GLINT_DOMAIN_DISPLAY, "sierra", "Sierra"},
+    {GLINT_DITHER_ATKINSON, GLINT_DOMAIN_DISPLAY, "atkinson", "Atkinson"},
+    {GLINT_DITHER_BAYER, GLINT_DOMAIN_DISPLAY, "bayer", "Bayer 8x8"},
+    {GLINT_DITHER_RANDOM, GLINT_DOMAIN_DISPLAY, "random", "random (seed 1)"},
+    {GLINT_DITHER_HALFTONE2, GLINT_DOMAIN_DISPLAY, "halftone2", "halftone 2x2"},
+    {GLINT_DITHER_HALFTONE3, GLINT_DOMAIN_DISPLAY, "halftone3", "halftone 3x3"},
+    {GLINT_DITHER_HALFTONE4, GLINT_DOMAIN_DISPLAY, "halftone4", "halftone 4x4"},
+};
+static const uint32_t dither_bits[] = {1, 2, 4};
+
+static size_t dither_steps(const bench *b) { return COUNT(dither_methods) * COUNT(dither_bits); }
+
+static void dither_size(const bench *b, uint32_t *w, uint32_t *h)
+{
+    /* 640x360: FLIP of the 4x4 halftone (2560x1440) stays at a few seconds */
+    *w = b->quick ? 320 : 640;
+    *h = b->quick ? 180 : 360;
+}
+
+static dither_result *dither_push(bench *b)
+{
+    void *arr = b->dith;
+    dither_result *r = push_zeroed(&arr, &b->ndith, &b->cap_dith, sizeof *r, 64);
+    b->dith = arr;
+    return r;
+}
+
+static void dither_record(bench *b, const dither_result *d)
+{
+    record r;
+    rec_common(b, &r);
+    rec_str(&r, "scene", DITHER_SCENE);
+    rec_str(&r, "method", d->m->name);
+    rec_str(&r, "label", d->m->label);
+    rec_str(&r, "domain", d->m->domain == GLINT_DOMAIN_LINEAR ? "linear" : "display");
+    rec_uint(&r, "bits", d->bits);
+    rec_uint(&r, "seed", 1);
+    rec_uint(&r, "width", d->width);
+    rec_uint(&r, "height", d->height);
+    rec_uint(&r, "out_width", d->out_width);
+    rec_uint(&r, "out_height", d->out_height);
+    rec_uint(&r, "frames", d->frames);
+    rec_num(&r, "output_ms_min", d->output_ms);
+    rec_num(&r, "output_ms_median", d->output_med);
+    rec_num(&r, "frame_ms_min", d->frame_ms);
+    rec_num(&r, "encode_ms_min", d->encode_ms);
+    rec_uint(&r, "encode_same", (uint64_t)d->same);
+    rec_num(&r, "eye_sigma_px", BENCH_EYE_SIGMA_PX);
+    rec_num(&r, "mean_error", d->err.mean);
+    rec_num(&r, "rms", d->err.rms);
+    rec_num(&r, "psnr_db", d->err.psnr_db);
+    rec_num(&r, "eye_rms", d->err.eye_rms);
+    rec_num(&r, "eye_psnr_db", d->err.eye_psnr_db);
+    rec_num(&r, "flip_mean", d->flip);
+    rec_emit(b, &r, b->dith_jsonl, b->dith_csv, &b->dith_header);
+}
+
+/* One method at one bit depth: timed renders, then glint_encode_image of the
+ * same linear image (timed, bytes compared), the errors and FLIP. */
+static int dither_point(bench *b, glint_scene *s, glint_frame *f, const float *linear,
+                        const float *planes, char *ref_png, const uint8_t *ref8,
+                        const dither_method *m, uint32_t bits, uint32_t w, uint32_t h)
+{
+    dither_result *d = dither_push(b);
+    if (!d)
+        return bench_fail("out of memory");
+    d->m = m;
+    d->bits = bits;
+    d->width = w;
+    d->height = h;
+    d->flip = NAN;
+    glint_render_desc rd = {0};
+    rd.bits = bits;
+    rd.dither = m->dither;
+    rd.domain = m->domain;
+    rd.seed = 1;
+    glint_encode_desc ed;
+    glint__post_desc_of_render(&rd, &ed);
+    glint_post_params p;
+    uint8_t *enc = NULL;
+    int ret = -1;
+    if (glint__post_params(NULL, &ed, &p) != GLINT_OK) {
+        bench_fail("dither %s: bad parameters", m->name);
+        goto done;
+    }
+    progress(b, "dither %s %u bit%s: rendering", m->name, bits, bits > 1 ? "s" : "");
+    glint_render_stats st;
+    double out[100];
+    uint32_t frames = b->frames < COUNT(out) ? b->frames : (uint32_t)COUNT(out);
+    rd.stats = &st;
+    d->frame_ms = d->output_ms = INFINITY;
+    for (uint32_t i = 0; i <= frames; ++i) { /* the first one warms up (tables, buffers) */
+        glint_result r = glint_render(b->ctx, s, &rd, f);
+        if (r != GLINT_OK) {
+            bench_fail("dither %s: render failed: %s", m->name, glint_result_string(r));
+            goto done;
+        }
+        if (i == 0)
+            continue;
+        out[i - 1] = st.output_ms;
+        d->output_ms = fmin(d->output_ms, st.output_ms);
+        d->frame_ms = fmin(d->frame_ms, st.frame_ms);
+    }
+    d->frames = frames;
+    d->output_med = median(out, frames);
+    glint_image img;
+    glint_result r = glint_frame_image(f, GLINT_IMAGE_RGB8, &img);
+    if (r != GLINT_OK) {
+        bench_fail("dither %s: readback failed: %s", m->name, glint_result_string(r));
+        goto done;
+    }
+    d->out_width = img.width;
+    d->out_height = img.height;
+    progress(b, "dither %s %u bit%s: glint_encode_image", m->name, bits, bits > 1 ? "s" : "");
+    d->encode_ms = INFINITY;
+    for (uint32_t i = 0; i <= frames; ++i) {
+        glint_free(b->ctx, enc);
+        enc = NULL;
+        uint32_t ow, oh;
+        double t0 = glint__now_ms();
+        r = glint_encode_image(b->ctx, &ed, w, h, linear, &enc, &ow, &oh);
+        double t = glint__now_ms() - t0;
+        if (r != GLINT_OK) {
+            bench_fail("dither %s: glint_encode_image failed: %s", m->name,
+                       glint_result_string(r));
+            goto done;
+        }
+        if (i > 0)
+            d->encode_ms = fmin(d->encode_ms, t);
+    }
+    d->same = memcmp(enc, img.data, (size_t)img.width * img.height * 3) == 0;
+    if (!d->same)
+        bench_warn("dither %s %u bits: glint_encode_image and glint_render differ", m->name,
+                   bits);
+    progress(b, "dither %s %u bit%s: error", m->name, bits, bits > 1 ? "s" : "");
+    if (bench_eye_post(&p, img.data, w, h, planes, BENCH_EYE_SIGMA_PX, &d->err)) {
+        bench_fail("out of memory");
+        goto done;
+    }
+    /* FLIP of a halftone would be its n times larger image at n times the
+     * pixels per degree (the same picture): FLIP's filters grow with the ppd,
+     * 25 s for the 4x4 cells of 640x360 here, so the halftones go without */
+    if (b->flip && img.width == w && !ref_png[0])
+        scratch_png(b, "dither-reference", ref8, w, h, ref_png, PATH_MAX);
+    progress(b, "dither %s %u bit%s: FLIP", m->name, bits, bits > 1 ? "s" : "");
+    if (img.width == w && ref_png[0])
+        d->flip = flip_run(b, ref_png, img.data, w, h, FLIP_PPD);
+    if (b->images) {
+        char path[PATH_MAX];
+        snprintf(path, sizeof path, "%s/dither_%s_%ubit.png", b->images, m->name, bits);
+        glint_write_png(b->ctx, path, img.width, img.height, img.data);
+    }
+    dither_record(b, d);
+    ret = 0;
+done:
+    glint_free(b->ctx, enc);
+    if (ret)
+        b->ndith--;
+    return ret;
+}
+
+static void run_dither(bench *b)
+{
+    uint32_t w, h;
+    dither_size(b, &w, &h);
+    glint_scene *s = NULL;
+    glint_frame *f = NULL;
+    glint_scene_info info;
+    float *linear = NULL, *planes = NULL;
+    uint8_t *ref8 = NULL;
+    char ref_png[PATH_MAX] = ""; /* the 8-bit plain encode, for FLIP */
+    if (scene_load(b, DITHER_SCENE, &s, &info, NULL)) {
+        note_skipped(b, "dither", "cannot load " DITHER_SCENE " (run from the source tree)");
+        b->failures++;
+        return;
+    }
+    glint_frame_desc fd = {w, h};
+    glint_image img;
+    glint_result r = glint_frame_create(b->ctx, &fd, &f);
+    if (r == GLINT_OK)
+        r = glint_render(b->ctx, s, NULL, f);
+    size_t plane = (size_t)w * h;
+    if (r == GLINT_OK && (!(linear = malloc(plane * 3 * sizeof *linear)) ||
+                          !(planes = malloc(plane * 3 * sizeof *planes)) ||
+                          !(ref8 = malloc(plane * 3))))
+        r = GLINT_ERROR_OUT_OF_MEMORY;
+    if (r == GLINT_OK && (r = glint_frame_image(f, GLINT_IMAGE_RGB8, &img)) == GLINT_OK)
+        memcpy(ref8, img.data, plane * 3);
+    if (r == GLINT_OK && (r = glint_frame_image(f, GLINT_IMAGE_RGB_LINEAR, &img)) == GLINT_OK) {
+        memcpy(linear, img.data, plane * 3 * sizeof *linear);
+        for (size_t i = 0; i < plane; ++i) /* the post stage's R, G, B planes */
+            for (int c = 0; c < 3; ++c)
+                planes[c * plane + i] = linear[3 * i + (size_t)c];
+    }
+    if (r != GLINT_OK) {
+        bench_fail("dither: the continuous image: %s", glint_result_string(r));
+        b->failures++;
+    } else {
+        for (size_t k = 0; k < COUNT(dither_bits); ++k)
+            for (size_t i = 0; i < COUNT(dither_methods); ++i) {
+                b->step++;
+                if (dither_point(b, s, f, linear, planes, ref_png, ref8, &dither_methods[i],
+                                 dither_bits[k], w, h))
+                    b->failures++;
+            }
+    }
+    if (ref_png[0])
+        unlink(ref_png);
+    free(ref8);
+    free(planes);
+    free(linear);
+    glint_frame_destroy(f);
+    glint_scene_destroy(s);
+}
+
 /* ------------------------------------------------------------------ outputs */
 
 static FILE *open_out(const bench *b, const char *name)
@@ -1288,6 +1554,53 @@ static void dat_num(FILE *f, double v)
         fprintf(f, " %.6g", v);
     else
         fputs(" nan", f); /* gnuplot skips it */
+}
+
+/* dither.dat: one block per bit depth, one row per method (its index in
+ * dither_methods, for the point type, and its name, for the label). */
+static int write_dither_dat(bench *b)
+{
+    char path[PATH_MAX];
+    snprintf(path, sizeof path, "%s/dither.dat", b->out_dir);
+    if (b->ndith == 0) {
+        unlink(path);
+        return 0;
+    }
+    FILE *f = open_out(b, "dither.dat");
+    if (!f)
+        return -1;
+    fprintf(f, "# glint-bench dither (%s, %s, glint %s); %s at %u x %u; linear light, eye: "
+               "Gaussian sigma %.2g px\n",
+            glint_context_device_name(b->ctx), glint_context_driver_version(b->ctx),
+            glint_version_string(), DITHER_SCENE, b->dith[0].width, b->dith[0].height,
+            BENCH_EYE_SIGMA_PX);
+    fputs("# columns: output_ms_min eye_psnr_db psnr_db eye_rms rms flip_mean encode_ms_min "
+          "method_index method\n", f);
+    int blocks = 0;
+    for (size_t k = 0; k < COUNT(dither_bits); ++k) {
+        uint32_t bits = dither_bits[k];
+        int any = 0;
+        for (size_t i = 0; i < b->ndith; ++i)
+            any |= b->dith[i].bits == bits;
+        if (!any)
+            continue;
+        fprintf(f, "%s\"%u bit%s\" eye_psnr psnr eye_rms rms flip encode index method\n",
+                blocks++ ? "\n\n" : "", bits, bits > 1 ? "s" : "");
+        for (size_t i = 0; i < b->ndith; ++i) {
+            const dither_result *d = &b->dith[i];
+            if (d->bits != bits)
+                continue;
+            dat_num(f, d->output_ms);
+            dat_num(f, d->err.eye_psnr_db);
+            dat_num(f, d->err.psnr_db);
+            dat_num(f, d->err.eye_rms);
+            dat_num(f, d->err.rms);
+            dat_num(f, d->flip);
+            dat_num(f, d->encode_ms);
+            fprintf(f, " %d %s\n", (int)(d->m - dither_methods), d->m->name);
+        }
+    }
+    return close_out(b, f, "dither.dat");
 }
 
 /* Gnuplot data for bench/charts.gp: sweep-NAME.dat per sweep (x, glint min
@@ -1337,6 +1650,7 @@ static int write_dat(bench *b)
         }
         rc |= close_out(b, f, name);
     }
+    rc |= write_dither_dat(b);
     char path[PATH_MAX];
     snprintf(path, sizeof path, "%s/accuracy.dat", b->out_dir);
     if (b->nacc == 0) {
@@ -1437,6 +1751,27 @@ static void summary(bench *b, FILE *f)
         if (!b->flip)
             fprintf(f, "FLIP not measured: no flip command (pip install flip-evaluator)\n");
     }
+    if (b->ndith) {
+        fprintf(f, "\ndither (%s at %u x %u; error in linear light, peak 1; eye: Gaussian "
+                   "sigma %.2g px)\n",
+                DITHER_SCENE, b->dith[0].width, b->dith[0].height, BENCH_EYE_SIGMA_PX);
+        fprintf(f, "%-12s %4s | %8s %8s %8s %9s | %8s %8s | %8s %8s | %9s %7s\n", "method",
+                "bits", "post ms", "median", "frame", "encode ms", "eye PSNR", "PSNR",
+                "eye RMS", "RMS", "mean", "FLIP");
+        for (size_t i = 0; i < b->ndith; ++i) {
+            const dither_result *d = &b->dith[i];
+            fprintf(f, "%-12s %4u | %8.2f %8.2f %8.2f %9.2f | %8.2f %8.2f | %8.5f %8.5f | "
+                       "%+9.5f %7.4f\n",
+                    d->m->name, d->bits, d->output_ms, d->output_med, d->frame_ms, d->encode_ms,
+                    d->err.eye_psnr_db, d->err.psnr_db, d->err.eye_rms, d->err.rms, d->err.mean,
+                    d->flip);
+        }
+        fputs("post ms: the output stage's device time in glint_render (best, median); encode "
+              "ms: glint_encode_image\n(upload, post stage, readback); mean: shown - wanted "
+              "light; FLIP against the 8-bit plain encode (not of halftones)\n", f);
+        if (!b->flip)
+            fprintf(f, "FLIP not measured: no flip command (pip install flip-evaluator)\n");
+    }
     for (unsigned i = 0; i < b->nskipped; ++i)
         fprintf(f, "skipped %s\n", b->skipped[i]);
 }
@@ -1456,6 +1791,8 @@ static const char usage[] =
     "  lights       1..4096 lights, 100k triangles, 1920x1080\n"
     "  resolution   640x480..3840x2160, 100k triangles, 8 lights\n"
     "  accuracy     tessellation levels of the quad and of the spheres scene, 1280x720\n"
+    "  dither       every dither method at 1, 2 and 4 bits on the demo render, 640x360:\n"
+    "               eye-filtered error against the output stage's time\n"
     "\n"
     "options:\n"
     "  --scene FILE        time one scene file instead of a suite\n"
@@ -1467,10 +1804,12 @@ static const char usage[] =
     "  --rounds R          glint / gl-peer rounds per case, interleaved (default 2)\n"
     "  --budget S          seconds of timed frames per round and renderer before the\n"
     "                      frame count is cut (to at least 3; default 3)\n"
-    "  --out DIR           write bench.jsonl, bench.csv, accuracy.jsonl, accuracy.csv\n"
-    "                      and the gnuplot data (bench/charts.gp) into DIR\n"
+    "  --out DIR           write bench.jsonl, bench.csv, accuracy.jsonl, accuracy.csv,\n"
+    "                      dither.jsonl, dither.csv and the gnuplot data\n"
+    "                      (bench/charts.gp) into DIR\n"
     "  --json              also print the JSON lines on stdout (summary on stderr)\n"
-    "  --images DIR        write each accuracy image and its truth as PNG into DIR\n"
+    "  --images DIR        write each accuracy image and its truth, and each dither\n"
+    "                      image, as PNG into DIR\n"
     "  --peer PATH         gl-peer binary (default $GLINT_PEER); --no-peer: none\n"
     "  --device SEL        OpenCL device (default $GLINT_DEVICE, else the first CPU)\n"
     "  --quick             a fast smoke run (also BENCH_QUICK=1)\n"
@@ -1612,7 +1951,7 @@ static int parse_args(bench *b, int argc, char **argv)
     if (!b->scene_file && (b->width || b->height))
         return usage_error("--width and --height go with --scene (the suites set sizes)");
     static const char *const suites[] = {"default", "speed", "triangles", "lights",
-                                         "resolution", "accuracy"};
+                                         "resolution", "accuracy", "dither"};
     if (!b->suite)
         b->suite = "default";
     int known = 0;
@@ -1660,7 +1999,8 @@ static int parse_args(bench *b, int argc, char **argv)
 static int has(const char *suite, const char *part)
 {
     return strcmp(suite, part) == 0 || strcmp(suite, "default") == 0 ||
-           (strcmp(suite, "speed") == 0 && strcmp(part, "accuracy") != 0);
+           (strcmp(suite, "speed") == 0 && strcmp(part, "accuracy") != 0 &&
+            strcmp(part, "dither") != 0);
 }
 
 int main(int argc, char **argv)
@@ -1693,11 +2033,14 @@ int main(int argc, char **argv)
     int speed = b.scene_file || has(b.suite, "triangles") || has(b.suite, "lights") ||
                 has(b.suite, "resolution");
     int accuracy = b.scene_accuracy || (!b.scene_file && has(b.suite, "accuracy"));
+    int dither = !b.scene_file && has(b.suite, "dither");
     if (b.out_dir) {
         if ((speed && (!(b.speed_jsonl = open_out(&b, "bench.jsonl")) ||
                        !(b.speed_csv = open_out(&b, "bench.csv")))) ||
             (accuracy && (!(b.acc_jsonl = open_out(&b, "accuracy.jsonl")) ||
-                          !(b.acc_csv = open_out(&b, "accuracy.csv")))))
+                          !(b.acc_csv = open_out(&b, "accuracy.csv")))) ||
+            (dither && (!(b.dith_jsonl = open_out(&b, "dither.jsonl")) ||
+                        !(b.dith_csv = open_out(&b, "dither.csv")))))
             goto done;
     }
     if (b.scene_file) {
@@ -1709,11 +2052,15 @@ int main(int argc, char **argv)
                 b.steps += (unsigned)sweep_size(&b, &sweeps[i]);
         if (accuracy)
             b.steps += (unsigned)accuracy_steps(&b);
+        if (dither)
+            b.steps += (unsigned)dither_steps(&b);
         for (size_t i = 0; i < COUNT(sweeps); ++i)
             if (has(b.suite, sweeps[i].name))
                 run_sweep(&b, &sweeps[i]);
         if (accuracy)
             run_accuracy(&b);
+        if (dither)
+            run_dither(&b);
     }
     clear_progress();
     int out_failed = 0;
@@ -1722,7 +2069,9 @@ int main(int argc, char **argv)
         out_failed |= close_out(&b, b.speed_csv, "bench.csv");
         out_failed |= close_out(&b, b.acc_jsonl, "accuracy.jsonl");
         out_failed |= close_out(&b, b.acc_csv, "accuracy.csv");
-        b.speed_jsonl = b.speed_csv = b.acc_jsonl = b.acc_csv = NULL;
+        out_failed |= close_out(&b, b.dith_jsonl, "dither.jsonl");
+        out_failed |= close_out(&b, b.dith_csv, "dither.csv");
+        b.speed_jsonl = b.speed_csv = b.acc_jsonl = b.acc_csv = b.dith_jsonl = b.dith_csv = NULL;
         out_failed |= write_dat(&b);
     }
     summary(&b, b.json ? stderr : stdout);
@@ -1739,8 +2088,13 @@ done:
         fclose(b.acc_jsonl);
     if (b.acc_csv)
         fclose(b.acc_csv);
+    if (b.dith_jsonl)
+        fclose(b.dith_jsonl);
+    if (b.dith_csv)
+        fclose(b.dith_csv);
     free(b.speed);
     free(b.acc);
+    free(b.dith);
     glint_context_destroy(b.ctx);
     if (fflush(stdout) || ferror(stdout))
         status = EXIT_FAIL;

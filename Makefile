@@ -189,6 +189,7 @@ fuzz-merge: fuzz-build
 # (BENCH_PACKAGES, installed by this target alone). gl-peer runs beside glint
 # when GLINT_PEER names it (default: $TMPDIR/gl-peer/gl-peer when built there).
 # BENCH_QUICK=1: a smoke run. docs/bench/ is make bench BENCH_OUT=docs/bench.
+# BENCH_SUITE=scale: the largest frames and scenes (not in default).
 BENCH_PACKAGES := gnuplot-nox
 BENCH := $(BUILD_DIR)/glint-bench
 BENCH_OBJ := $(BUILD_DIR)/bench/glint_bench.o $(BUILD_DIR)/bench/accuracy.o \
@@ -206,7 +207,7 @@ bench: deps
 	$(Q)GLINT_SHARED=$(GLINT_SHARED) GLINT_PEER=$(GLINT_PEER) $(BENCH) --suite $(BENCH_SUITE) \
 	    --out $(BENCH_OUT)
 	$(Q)gnuplot -e "dir='$(BENCH_OUT)'" bench/charts.gp
-	@echo "bench: wrote $(BENCH_OUT)/ (charts: accuracy.png, sweeps.png and their .svg)"
+	@echo "bench: wrote $(BENCH_OUT)/ (charts: accuracy.png, sweeps.png, memory.png and their .svg)"
 
 # The post stage's bench (bench/dither.c; never part of make test): the
 # device's Floyd-Steinberg wavefront against the serial C reference, the

@@ -3,6 +3,9 @@
 # DIR/accuracy.png|svg  speed against accuracy: PSNR of every series against its
 #                       best frame time; left all pixels, right away from silhouettes
 # DIR/sweeps.png|svg    best frame time of glint and gl-peer along each sweep
+# DIR/memory.png|svg    device memory a render needs (glint_render_stats.device_bytes)
+#                       and the host's resident set, against triangles and pixels
+#                       (linear axes: both grow linearly, docs/pipeline.md "Limits")
 # A data file that is missing (suite not run) leaves its chart out.
 if (!exists("dir")) dir = "build/bench"
 have(f) = system("test -s '".f."' && echo 1 || echo 0") eq "1"
@@ -66,5 +69,40 @@ do for [fmt in "png svg"] {
         unset title
         set key outside bottom center horizontal maxrows 3
         set format x "%g"
+    }
+    # columns of sweep-*.dat: 13 device_mib, 14 host_rss_mib, 15 host_peak_rss_mib,
+    # 16 triangles, 17 megapixels
+    mt = dir."/sweep-triangles.dat"
+    mr = dir."/sweep-resolution.dat"
+    if (have(mt) || have(mr)) {
+        set output dir."/memory.".fmt
+        set multiplot layout 1,2 title "glint: memory against scene and frame size " . \
+            "(spheres scene; 100k triangles, 8 lights, 1920x1080 unless swept)"
+        unset logscale x
+        set xrange [0:*]
+        set yrange [0:*]
+        set ylabel "MiB"
+        set key inside top left vertical
+        if (have(mt)) {
+            set xlabel "triangles"
+            set format x "%.0s%c"
+            set title "sweep: triangles"
+            plot mt using 16:13 with linespoints lt 5 pt 7 title "device (stats.device\\_bytes)", \
+                 mt using 16:14 with linespoints lt 6 pt 5 title "host resident set"
+        }
+        if (have(mr)) {
+            set xlabel "megapixels"
+            set format x "%g"
+            set title "sweep: resolution"
+            plot mr using 17:13 with linespoints lt 5 pt 7 title "device (stats.device\\_bytes)", \
+                 mr using 17:14 with linespoints lt 6 pt 5 title "host resident set"
+        }
+        unset multiplot
+        unset title
+        set autoscale x
+        set autoscale y
+        set logscale x
+        set format x "%g"
+        set key outside bottom center horizontal maxrows 3
     }
 }

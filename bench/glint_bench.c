@@ -5,12 +5,16 @@
  *   glint-bench [--suite NAME | --scene FILE [--accuracy]] [options]
  *
  * A suite is a list of sweeps (triangles, lights, resolution: generated
- * spheres scenes) and the accuracy series (tessellation levels of the quad
+ * spheres scenes; scale: the largest frames and scenes, tess-quad, in no
+ * other suite) and the accuracy series (tessellation levels of the quad
  * and of the spheres scene, against the float64 truth of accuracy.c). Each
  * speed case renders one warm-up frame and N timed frames per round; when
  * gl-peer is given (GLINT_PEER or --peer) it runs the same scene file at the
  * same size right after glint in every round, so that both see the same
  * machine load, and the ratio of their best frame times is reported.
+ *
+ * Every speed case records the device memory its render needs
+ * (glint_render_stats.device_bytes) and the host's resident set after it.
  *
  * Results: one JSON line and one CSV row per case (bench.jsonl, bench.csv,
  * accuracy.jsonl, accuracy.csv under --out), each with the glint version,
@@ -104,6 +108,9 @@ typedef struct glint_timing {
     double first_ms, upload_ms, build_ms, readback_ms; /* first round's warm-up; best readback */
     double stage[STAGES];     /* medians */
     uint64_t evals;           /* vertex-light evaluations per frame */
+    uint64_t device_bytes;    /* device memory the render needs (stats.device_bytes) */
+    uint64_t rss_bytes;       /* host resident set after the first round's readback */
+    uint64_t peak_rss_bytes;  /* the process's peak resident set by then (VmHWM) */
 } glint_timing;
 
 typedef struct peer_timing {
@@ -113,7 +120,7 @@ typedef struct peer_timing {
 } peer_timing;
 
 typedef struct speed_result {
-    const char *sweep;   /* "triangles", "lights", "resolution", "scene" */
+    const char *sweep;   /* "triangles", "lights", "resolution", "scale", "scene" */
     char name[96];       /* case name */
     char scene[PATH_MAX];
     const char *kind;    /* generator kind, NULL for a given file */
@@ -501,6 +508,9 @@ static void rec_timing(record *r, const glint_timing *g)
         rec_num(r, stage_key[i], g->stage[i]);
     rec_num(r, "readback_ms", g->readback_ms);
     rec_uint(r, "vertex_light_evals", g->evals);
+    rec_uint(r, "device_bytes", g->device_bytes);
+    rec_uint(r, "host_rss_bytes", g->rss_bytes);
+    rec_uint(r, "host_peak_rss_bytes", g->peak_rss_bytes);
 }
 
 static const char *interp_name(glint_interp i)
@@ -581,6 +591,36 @@ static int scene_load(bench *b, const char *path, glint_scene **s, glint_scene_i
     return 0;
 }
 
+/* ------------------------------------------------------------------ memory */
+
+/* The resident set now (/proc/self/statm) and the peak so far (VmHWM of
+ * /proc/self/status), in bytes; 0 where /proc does not tell. */
+static uint64_t rss_now(void)
+{
+    unsigned long long size = 0, resident = 0;
+    FILE *f = fopen("/proc/self/statm", "r");
+    if (!f)
+        return 0;
+    int n = fscanf(f, "%llu %llu", &size, &resident);
+    fclose(f);
+    long page = sysconf(_SC_PAGESIZE);
+    return n == 2 && page > 0 ? resident * (uint64_t)page : 0;
+}
+
+static uint64_t rss_peak(void)
+{
+    char line[256];
+    unsigned long long kb = 0;
+    FILE *f = fopen("/proc/self/status", "r");
+    if (!f)
+        return 0;
+    while (fgets(line, sizeof line, f))
+        if (sscanf(line, "VmHWM: %llu kB", &kb) == 1)
+            break;
+    fclose(f);
+    return (uint64_t)kb * 1024;
+}
+
 /* ------------------------------------------------------------------ timing */
 
 /* One round of glint: a warm-up frame, then *frames timed frames. When
@@ -602,6 +642,7 @@ static int glint_round(bench *b, glint_scene *s, glint_frame *f, const glint_ren
         g->upload_ms = warm.upload_ms;
         g->build_ms = warm.build_ms;
         g->evals = warm.vertex_light_evals;
+        g->device_bytes = warm.device_bytes;
         g->readback_ms = INFINITY;
     }
     if (*frames == 0) {
@@ -623,6 +664,10 @@ static int glint_round(bench *b, glint_scene *s, glint_frame *f, const glint_ren
     if (r != GLINT_OK)
         return bench_fail("readback failed: %s", glint_result_string(r));
     g->readback_ms = fmin(g->readback_ms, rb);
+    if (first_round) { /* frame, scene and the image read back are all resident */
+        g->rss_bytes = rss_now();
+        g->peak_rss_bytes = rss_peak();
+    }
     return 0;
 }
 
@@ -864,28 +909,44 @@ static const sweep_point sweep_resolution[] = {
 static const sweep_point quick_triangles[] = {{10000, 8, 640, 360}, {100000, 8, 640, 360}};
 static const sweep_point quick_lights[] = {{10000, 1, 640, 360}, {10000, 64, 640, 360}};
 static const sweep_point quick_resolution[] = {{10000, 8, 320, 240}, {10000, 8, 640, 360}};
+/* The scale suite (docs/pipeline.md, "Limits"): the tess-quad (one light) at
+ * 8192^2 and 16384^2 (1.2 and 4.8 GiB of device memory), and with 10M
+ * triangles at 1920x1080 (about 1.5 GiB; generating it takes gen_scene.py
+ * about 20 s and 3 GB). Not in the default suite: minutes, and 6 GB of host
+ * memory on a CPU device. */
+static const sweep_point sweep_scale[] = {
+    {2, 1, 8192, 8192}, {2, 1, 16384, 16384}, {10000000, 1, 1920, 1080}};
+static const sweep_point quick_scale[] = {{2, 1, 4096, 4096}, {100000, 1, 640, 360}};
 
 typedef struct sweep {
     const char *name;
+    const char *kind; /* gen_scene.py --kind */
     const sweep_point *points, *quick;
     size_t n, nquick;
+    int peer; /* gl-peer beside glint (when given) */
 } sweep;
 
 #define COUNT(a) (sizeof(a) / sizeof((a)[0]))
 static const sweep sweeps[] = {
-    {"triangles", sweep_triangles, quick_triangles, COUNT(sweep_triangles),
-     COUNT(quick_triangles)},
-    {"lights", sweep_lights, quick_lights, COUNT(sweep_lights), COUNT(quick_lights)},
-    {"resolution", sweep_resolution, quick_resolution, COUNT(sweep_resolution),
-     COUNT(quick_resolution)}};
+    {"triangles", "spheres", sweep_triangles, quick_triangles, COUNT(sweep_triangles),
+     COUNT(quick_triangles), 1},
+    {"lights", "spheres", sweep_lights, quick_lights, COUNT(sweep_lights), COUNT(quick_lights),
+     1},
+    {"resolution", "spheres", sweep_resolution, quick_resolution, COUNT(sweep_resolution),
+     COUNT(quick_resolution), 1},
+    {"scale", "tess-quad", sweep_scale, quick_scale, COUNT(sweep_scale), COUNT(quick_scale), 0}};
 
 static size_t sweep_size(const bench *b, const sweep *sw) { return b->quick ? sw->nquick : sw->n; }
 
 static void run_sweep(bench *b, const sweep *sw)
 {
     const sweep_point *p = b->quick ? sw->quick : sw->points;
+    const char *peer = b->peer;
+    if (!sw->peer)
+        b->peer = NULL;
     for (size_t i = 0; i < sweep_size(b, sw); ++i)
-        speed_case(b, sw->name, "spheres", p[i].tris, p[i].lights, p[i].w, p[i].h);
+        speed_case(b, sw->name, sw->kind, p[i].tris, p[i].lights, p[i].w, p[i].h);
+    b->peer = peer;
 }
 
 /* ------------------------------------------------------------------ accuracy */
@@ -1291,7 +1352,8 @@ static void dat_num(FILE *f, double v)
 }
 
 /* Gnuplot data for bench/charts.gp: sweep-NAME.dat per sweep (x, glint min
- * and median, peer min and median, ratio, stage medians) and accuracy.dat
+ * and median, peer min and median, ratio, stage medians, then device memory,
+ * host resident set and its peak in MiB, triangles and megapixels) and accuracy.dat
  * (one block per series, its label as the column header). */
 static int write_dat(bench *b)
 {
@@ -1317,7 +1379,7 @@ static int write_dat(bench *b)
         fprintf(f, "x glint_min glint_median peer_min peer_median peer_ratio");
         for (int k = 0; k < STAGES; ++k)
             fprintf(f, " %s", stage_key[k]);
-        fputc('\n', f);
+        fprintf(f, " device_mib host_rss_mib host_peak_rss_mib triangles megapixels\n");
         for (size_t i = 0; i < b->nspeed; ++i) {
             const speed_result *c = &b->speed[i];
             if (!c->ok || strcmp(c->sweep, sweeps[s].name) != 0)
@@ -1333,6 +1395,11 @@ static int write_dat(bench *b)
             dat_num(f, c->p.ok ? c->p.min / c->g.min : NAN);
             for (int k = 0; k < STAGES; ++k)
                 dat_num(f, c->g.stage[k]);
+            dat_num(f, c->g.device_bytes / 1048576.0);
+            dat_num(f, c->g.rss_bytes ? c->g.rss_bytes / 1048576.0 : NAN);
+            dat_num(f, c->g.peak_rss_bytes ? c->g.peak_rss_bytes / 1048576.0 : NAN);
+            dat_num(f, c->info.triangles);
+            dat_num(f, c->width * (double)c->height / 1e6);
             fputc('\n', f);
         }
         rc |= close_out(b, f, name);
@@ -1391,10 +1458,10 @@ static void summary(bench *b, FILE *f)
                 glint_context_device_name(b->ctx), glint_context_driver_version(b->ctx),
                 glint_version_string(), b->rounds, b->rounds == 1 ? "" : "s");
         fprintf(f, "%-10s %-28s %9s %6s %15s | %6s %6s %5s %6s %6s %6s %6s | %7s %8s | %15s "
-                   "%6s\n",
+                   "%6s | %8s %8s\n",
                 "sweep", "case", "triangles", "lights", "glint ms", "vertex", "setup", "bin",
                 "raster", "shade", "output", "readbk", "Mtri/s", "Meval/s", "gl-peer ms",
-                "ratio");
+                "ratio", "dev MiB", "RSS MiB");
         for (size_t i = 0; i < b->nspeed; ++i) {
             const speed_result *c = &b->speed[i];
             if (!c->ok) {
@@ -1408,14 +1475,17 @@ static void summary(bench *b, FILE *f)
                 snprintf(ratio, sizeof ratio, "%.2f", c->p.min / c->g.min);
             }
             fprintf(f, "%-10s %-28s %9u %6u %15s | %6.1f %6.1f %5.1f %6.1f %6.1f %6.1f %6.1f | "
-                       "%7.1f %8.1f | %15s %6s\n",
+                       "%7.1f %8.1f | %15s %6s | %8.1f %8.1f\n",
                     c->sweep, c->name, c->info.triangles, c->info.lights, g, c->g.stage[0],
                     c->g.stage[1], c->g.stage[2], c->g.stage[3], c->g.stage[4], c->g.stage[5],
                     c->g.readback_ms, c->info.triangles / (c->g.med * 1e3),
-                    (double)c->g.evals / (c->g.med * 1e3), p, ratio);
+                    (double)c->g.evals / (c->g.med * 1e3), p, ratio,
+                    c->g.device_bytes / 1048576.0, c->g.rss_bytes / 1048576.0);
         }
         fprintf(f, "ratio = gl-peer best / glint best (> 1: glint faster)%s\n",
                 b->peer ? "" : "; gl-peer not run (set GLINT_PEER=path)");
+        fprintf(f, "dev MiB = device memory the render needs; RSS = host resident set after "
+                   "the case's first round\n");
     }
     if (b->nacc) {
         fprintf(f, "\naccuracy (%u x %u against the float64 truth; steps of 8-bit sRGB)\n",
@@ -1456,6 +1526,10 @@ static const char usage[] =
     "  lights       1..4096 lights, 100k triangles, 1920x1080\n"
     "  resolution   640x480..3840x2160, 100k triangles, 8 lights\n"
     "  accuracy     tessellation levels of the quad and of the spheres scene, 1280x720\n"
+    "  scale        not in default: the tess-quad at 8192x8192 and 16384x16384, and\n"
+    "               with 10M triangles at 1920x1080 (minutes, ~6 GB of host memory)\n"
+    "Every speed case records the device memory its render needs and the host's\n"
+    "resident set (bench.jsonl: device_bytes, host_rss_bytes, host_peak_rss_bytes).\n"
     "\n"
     "options:\n"
     "  --scene FILE        time one scene file instead of a suite\n"
@@ -1558,12 +1632,14 @@ static int parse_args(bench *b, int argc, char **argv)
         case OPT_SCENE: b->scene_file = optarg; break;
         case OPT_ACCURACY: b->scene_accuracy = 1; break;
         case OPT_WIDTH:
-            if (!parse_uint(optarg, 1, 16384, &b->width))
-                return usage_error("--width must be in 1..16384, not '%s'", optarg);
+            if (!parse_uint(optarg, 1, GLINT_FRAME_MAX_SIDE, &b->width))
+                return usage_error("--width must be in 1..%u, not '%s'", GLINT_FRAME_MAX_SIDE,
+                                   optarg);
             break;
         case OPT_HEIGHT:
-            if (!parse_uint(optarg, 1, 16384, &b->height))
-                return usage_error("--height must be in 1..16384, not '%s'", optarg);
+            if (!parse_uint(optarg, 1, GLINT_FRAME_MAX_SIDE, &b->height))
+                return usage_error("--height must be in 1..%u, not '%s'", GLINT_FRAME_MAX_SIDE,
+                                   optarg);
             break;
         case OPT_INTERP:
             if (strcmp(optarg, "perspective") && strcmp(optarg, "linear"))
@@ -1611,8 +1687,8 @@ static int parse_args(bench *b, int argc, char **argv)
         return usage_error("--accuracy goes with --scene (the suites have their own)");
     if (!b->scene_file && (b->width || b->height))
         return usage_error("--width and --height go with --scene (the suites set sizes)");
-    static const char *const suites[] = {"default", "speed", "triangles", "lights",
-                                         "resolution", "accuracy"};
+    static const char *const suites[] = {"default", "speed",    "triangles", "lights",
+                                         "resolution", "accuracy", "scale"};
     if (!b->suite)
         b->suite = "default";
     int known = 0;
@@ -1659,6 +1735,8 @@ static int parse_args(bench *b, int argc, char **argv)
 
 static int has(const char *suite, const char *part)
 {
+    if (strcmp(part, "scale") == 0) /* minutes and gigabytes: only when asked for */
+        return strcmp(suite, part) == 0;
     return strcmp(suite, part) == 0 || strcmp(suite, "default") == 0 ||
            (strcmp(suite, "speed") == 0 && strcmp(part, "accuracy") != 0);
 }
@@ -1691,7 +1769,7 @@ int main(int argc, char **argv)
         return EXIT_FAIL;
     }
     int speed = b.scene_file || has(b.suite, "triangles") || has(b.suite, "lights") ||
-                has(b.suite, "resolution");
+                has(b.suite, "resolution") || has(b.suite, "scale");
     int accuracy = b.scene_accuracy || (!b.scene_file && has(b.suite, "accuracy"));
     if (b.out_dir) {
         if ((speed && (!(b.speed_jsonl = open_out(&b, "bench.jsonl")) ||

@@ -20,4 +20,19 @@ _Static_assert(offsetof(glint_gpu_view, tri_stride) == 144, "glint_gpu_view.tri_
 _Static_assert(GLINT_LUT_SIZE == 256, "the encode search assumes 256 entries");
 _Static_assert(GLINT_T_C0 + 9 == GLINT_T_BB0, "setup record colour fields");
 _Static_assert(GLINT_T_BB1 + 1 == GLINT_T_FIELDS, "setup record size");
-_Static_assert(16384 < 0x7fff, "packed boxes hold pixel coordinates of frames up to 16384");
+/* the limits of docs/pipeline.md, "Limits" */
+_Static_assert(GLINT_FRAME_MAX_SIDE - 1 < 0x7fff,
+               "packed boxes: the largest pixel coordinate stays below the empty box's 0x7fff "
+               "and y << 16 stays positive");
+_Static_assert(GLINT_BB_EMPTY == (0x7fff | 0x7fff << 16), "the empty box");
+_Static_assert(3ull * GLINT_FRAME_MAX_SIDE * GLINT_FRAME_MAX_SIDE <= 0xffffffffull,
+               "pixel indices: colour planes and RGB8 bytes (3 W H) fit 32 bits");
+_Static_assert((1ull << 20) / GLINT_FRAME_MAX_SIDE >= 2,
+               "the guard band (g = 2^20 / max(W, H) - 1 >= 1) contains the screen");
+_Static_assert((unsigned long long)GLINT_T_FIELDS * GLINT_MAX_TRIANGLES <= 0xffffffffull &&
+                   GLINT_MAX_TRIANGLES % 16 == 0,
+               "setup record indices f * stride + t fit 32 bits");
+_Static_assert((unsigned long long)GLINT_VOUT_FIELDS * GLINT_MAX_VERTICES <= 0xffffffffull &&
+                   GLINT_MAX_VERTICES % 16 == 0 && GLINT_VOUT_FIELDS >= GLINT_VIN_FIELDS,
+               "vertex SoA indices f * stride + i fit 32 bits");
+_Static_assert(3ull * GLINT_MAX_TRIANGLES <= 0xffffffffull, "triangle index reads idx[3 t + k]");

@@ -5,8 +5,6 @@
 
 #include "internal.h"
 
-#define MAX_SIDE 16384u
-
 static void release_mem(cl_mem *m)
 {
     if (*m)
@@ -26,16 +24,18 @@ glint_result glint_frame_create(glint_context *ctx, const glint_frame_desc *desc
     *out = NULL;
     uint32_t w = desc && desc->width ? desc->width : 1920;
     uint32_t h = desc && desc->height ? desc->height : 1080;
-    if (w > MAX_SIDE || h > MAX_SIDE)
-        return glint__fail(ctx, GLINT_ERROR_TOO_LARGE, "frame %u x %u exceeds %u x %u", w, h,
-                           MAX_SIDE, MAX_SIDE);
-    size_t px = (size_t)w * h;
-    /* colour 12 + depth 4 + rgb8 3 bytes per pixel on the device */
-    unsigned long long need = (unsigned long long)px * 19;
-    if (need > ctx->global_mem)
+    /* memory first: an absurd size is told how much it would need */
+    glint_device_need need = {0};
+    glint__need_frame(&need, w, h, glint__mul_sat((uint64_t)w * h, 3));
+    char subject[64];
+    snprintf(subject, sizeof subject, "a %u x %u frame", w, h);
+    GLINT_TRY(glint__need_check(ctx, &need, subject));
+    if (w > GLINT_FRAME_MAX_SIDE || h > GLINT_FRAME_MAX_SIDE)
         return glint__fail(ctx, GLINT_ERROR_TOO_LARGE,
-                           "frame %u x %u needs %llu bytes of device memory; the device has %llu",
-                           w, h, need, (unsigned long long)ctx->global_mem);
+                           "a %u x %u frame exceeds the largest side, %u (triangle boxes pack "
+                           "pixel coordinates in 15 bits)",
+                           w, h, GLINT_FRAME_MAX_SIDE);
+    size_t px = (size_t)w * h;
     glint_frame *f = glint__calloc(ctx, 1, sizeof *f);
     if (!f)
         return glint__fail(ctx, GLINT_ERROR_OUT_OF_MEMORY, "out of host memory (frame)");
@@ -73,6 +73,30 @@ void glint_frame_destroy(glint_frame *f)
     glint__free(f->ctx, f);
 }
 
+void glint__need_frame(glint_device_need *n, uint32_t w, uint32_t h, uint64_t rgb8_bytes)
+{
+    const uint64_t px = (uint64_t)w * h;
+    glint__need_add(n, sizeof(glint_gpu_view), "view constants");
+    glint__need_add(n, glint__mul_sat(px, 3 * sizeof(float)), "the colour image");
+    glint__need_add(n, glint__mul_sat(px, sizeof(float)), "the depth image");
+    glint__need_add(n, rgb8_bytes, "the 8-bit image");
+    glint__need_add(n, sizeof(glint_gpu_light), "headlight");
+}
+
+static uint64_t chunk_bytes(uint32_t nchunks)
+{
+    return ((uint64_t)nchunks + (nchunks + GLINT_GROUP - 1) / GLINT_GROUP + 1) * 2 * 4;
+}
+
+void glint__need_frame_scene(glint_device_need *n, uint32_t vstride, uint32_t tstride,
+                             uint32_t nchunks)
+{
+    glint__need_add(n, (uint64_t)vstride * GLINT_VOUT_FIELDS * sizeof(float),
+                    "vertex stage output");
+    glint__need_add(n, (uint64_t)tstride * GLINT_T_FIELDS * 4, "triangle setup records");
+    glint__need_add(n, chunk_bytes(nchunks), "chunk bounds");
+}
+
 /* Grows a scene-size buffer to at least size bytes. */
 static glint_result grow(glint_frame *f, cl_mem *m, size_t *have, size_t size, const char *what)
 {
@@ -92,9 +116,7 @@ glint_result glint__frame_reserve(glint_frame *f, uint32_t vstride, uint32_t tst
                    (size_t)vstride * GLINT_VOUT_FIELDS * sizeof(float), "vertex stage output"));
     GLINT_TRY(grow(f, &f->d_tri, &f->tri_bytes, (size_t)tstride * GLINT_T_FIELDS * 4,
                    "triangle setup records"));
-    return grow(f, &f->d_chunks, &f->chunk_bytes,
-                ((size_t)nchunks + (nchunks + GLINT_GROUP - 1) / GLINT_GROUP + 1) * 2 * 4,
-                "chunk bounds");
+    return grow(f, &f->d_chunks, &f->chunk_bytes, chunk_bytes(nchunks), "chunk bounds");
 }
 
 static glint_result read(glint_frame *f, cl_mem m, size_t bytes, void *dst)

@@ -16,6 +16,7 @@
  *   post.c          stage 3 on the device: encode, dither, halftone launches;
  *                   glint_encode_image
  *   render.c        glint_render: the stages in order, timing
+ *   memory.c        device memory a frame or render needs, checked before allocating
  *   frame.c         render target, readback
  *   image_png.c, image_ppm.c, image_exr.c   file writers (I/O at the edges)
  */
@@ -85,6 +86,31 @@ void glint__free(const glint_context *ctx, void *ptr);
 glint_result glint__reserve(const glint_context *ctx, void **ptr, size_t *cap, size_t need,
                             size_t elem);
 double glint__now_ms(void);
+
+/* ------------------------------------------------------------ device memory (memory.c)
+ * The device buffers a frame or a render needs, added up before anything is
+ * allocated, with the sizes the allocations use (tests compare the sum with
+ * the buffers a render holds). Each file adds its own buffers:
+ * glint__need_frame (frame.c), glint__need_scene (upload.c), glint__post_need
+ * (post.c); glint__render_need (memory.c) puts them together. */
+typedef struct glint_device_need {
+    uint64_t total;           /* bytes in all (saturating) */
+    uint64_t largest;         /* the largest single buffer */
+    const char *largest_what; /* what it is for */
+} glint_device_need;
+
+/* Adds a buffer of bytes (0 counts as the 64 bytes glint__device_buffer
+ * allocates: OpenCL buffers cannot be empty). */
+void glint__need_add(glint_device_need *n, uint64_t bytes, const char *what);
+/* a * b, or UINT64_MAX when that overflows */
+uint64_t glint__mul_sat(uint64_t a, uint64_t b);
+/* GLINT_OK when n fits the device (global memory in all, max allocation per
+ * buffer); else GLINT_ERROR_TOO_LARGE: "SUBJECT needs N MiB of device memory,
+ * device has M MiB (max single allocation K MiB)". */
+glint_result glint__need_check(const glint_context *ctx, const glint_device_need *n,
+                               const char *subject);
+/* SoA stride of n elements: a multiple of 16, at least 16 (upload.c) */
+uint32_t glint__soa_stride(uint32_t n);
 
 /* ------------------------------------------------------------ context */
 
@@ -209,6 +235,8 @@ glint_result glint__view_setup(const glint_scene *s, uint32_t width, uint32_t he
 /* ------------------------------------------------------------ upload */
 
 glint_result glint__scene_upload(glint_scene *s, double *upload_ms);
+/* The scene's device copy, as glint__scene_upload allocates it. */
+void glint__need_scene(glint_device_need *n, const glint_scene *s);
 
 #include "post.h"
 
@@ -242,8 +270,23 @@ struct glint_frame {
 /* Makes sure the per-scene-size buffers of the frame are large enough. */
 glint_result glint__frame_reserve(glint_frame *f, uint32_t nv_fields_stride, uint32_t ntri_stride,
                                   uint32_t nchunks);
+/* The frame's own buffers at width x height with an RGB8 image of
+ * rgb8_bytes (3 W H, or the halftone output), as glint_frame_create and
+ * the post stage allocate them. */
+void glint__need_frame(glint_device_need *n, uint32_t width, uint32_t height, uint64_t rgb8_bytes);
+/* The frame's per-scene buffers for vertex and triangle SoA strides vstride,
+ * tstride and nchunks chunks, as glint__frame_reserve allocates them. */
+void glint__need_frame_scene(glint_device_need *n, uint32_t vstride, uint32_t tstride,
+                             uint32_t nchunks);
+/* Sum of the sizes of the device buffers f and s hold now (tests, bench). */
+uint64_t glint__held_bytes(const glint_frame *f, const glint_scene *s);
 
 /* ------------------------------------------------------------ render */
+
+/* Everything a render of s into f with post stage p needs on the device
+ * (the post stage's tables must be ready: glint__post_tables_ready). */
+void glint__render_need(glint_device_need *n, const glint_scene *s, const glint_frame *f,
+                        const glint_post_params *p);
 
 /* glint_render with the kernel features forced on top of the scene's
  * (tests: coverage counting). */

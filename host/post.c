@@ -104,13 +104,23 @@ static glint_result upload(glint_context *ctx, size_t size, const void *host, cl
     return glint__device_buffer(ctx, CL_MEM_READ_ONLY, size, host, out, what);
 }
 
-static glint_result load_tables(glint_context *ctx, glint_frame *f, const glint_post_params *p)
+glint_result glint__post_tables_ready(glint_context *ctx, glint_frame *f,
+                                      const glint_post_params *p)
 {
     glint_post_state *st = &f->post;
-    release_tables(f);
-    glint_post_tables *tb = &st->tables;
-    GLINT_TRY(glint__post_tables_build(ctx, p, tb));
+    if (st->have_tables && glint__post_tables_match(&st->tables.key, p))
+        return GLINT_OK;
+    release_tables(f); /* the device copies of other tables go with them */
+    GLINT_TRY(glint__post_tables_build(ctx, p, &st->tables));
     st->have_tables = true;
+    return GLINT_OK;
+}
+
+/* The device copies of the host tables (sizes: glint__post_need). */
+static glint_result load_tables(glint_context *ctx, glint_frame *f)
+{
+    glint_post_state *st = &f->post;
+    glint_post_tables *tb = &st->tables;
     glint_result r = GLINT_OK;
     const glint_encode_lut *luts[2] = {&tb->code, &tb->fine};
     cl_mem *ts[2] = {&st->d_code_t, &st->d_fine_t}, *is[2] = {&st->d_code_index, &st->d_fine_index};
@@ -165,8 +175,9 @@ glint_result glint__post_prepare(glint_context *ctx, glint_frame *f, const glint
                                        "the 8-bit image"));
         f->rgb8_bytes = bytes;
     }
-    if (!st->have_tables || !glint__post_tables_match(&st->tables.key, p))
-        GLINT_TRY(load_tables(ctx, f, p));
+    GLINT_TRY(glint__post_tables_ready(ctx, f, p));
+    if (!st->d_levels)
+        GLINT_TRY(load_tables(ctx, f));
     if (!st->d_post)
         GLINT_TRY(glint__device_buffer(ctx, CL_MEM_READ_ONLY, sizeof(glint_gpu_post), NULL,
                                        &st->d_post, "post stage constants"));
@@ -190,6 +201,31 @@ glint_result glint__post_prepare(glint_context *ctx, glint_frame *f, const glint
     st->prepared = true;
     f->lut_shift = st->tables.code.shift;
     return GLINT_OK;
+}
+
+void glint__post_need(glint_device_need *n, const glint_frame *f, const glint_post_params *p)
+{
+    const glint_post_state *st = &f->post;
+    const glint_post_tables *tb = &st->tables;
+    glint__need_add(n, sizeof(glint_gpu_post), "post stage constants");
+    const glint_encode_lut *luts[2] = {&tb->code, &tb->fine};
+    for (int i = 0; st->have_tables && i < 2; ++i)
+        if (luts[i]->t) {
+            glint__need_add(n, (luts[i]->levels + 3) * sizeof(float), "a post stage table");
+            glint__need_add(n, luts[i]->count * sizeof(uint16_t), "a post stage index");
+        }
+    glint__need_add(n, sizeof tb->levels, "dither levels");
+    glint__need_add(n, sizeof tb->qtab, "dither output values");
+    if (GLINT_PM_IS_DIFFUSION(p->method) && p->scan == GLINT_SCAN_RASTER) {
+        wave v;
+        wave_init(&v, f->width, f->height, p->method);
+        glint__need_add(n, ring_bytes(&v), "the error diffusion ring");
+    } else if (GLINT_PM_IS_DIFFUSION(p->method)) {
+        glint__need_add(n, 3 * 3 * ((size_t)f->width + 4) * sizeof(cl_int),
+                        "the error diffusion rows");
+    }
+    if (p->saturate == GLINT_SATURATE_MAX)
+        glint__need_add(n, PARTIALS * sizeof(float), "the saturation maxima");
 }
 
 /* ------------------------------------------------------------ stage */
@@ -403,6 +439,15 @@ glint_result glint_encode_image(glint_context *ctx, const glint_encode_desc *des
     glint_frame_desc fd = {width, height};
     glint_result r = GLINT_OK;
     GLINT_CHECK(r, glint_frame_create(ctx, &fd, &f));
+    /* the frame's check counted a frame-size RGB8 image: now the output's,
+     * and the post stage's tables and scratch */
+    GLINT_CHECK(r, glint__post_tables_ready(ctx, f, &p));
+    glint_device_need need = {0};
+    glint__need_frame(&need, width, height, glint__post_out_bytes(&p, width, height));
+    glint__post_need(&need, f, &p);
+    char subject[96];
+    snprintf(subject, sizeof subject, "the post stage of a %u x %u image", width, height);
+    GLINT_CHECK(r, glint__need_check(ctx, &need, subject));
     const size_t plane = (size_t)width * height;
     planes = glint__alloc(ctx, plane * 3 * sizeof *planes);
     if (!planes) {

@@ -141,6 +141,13 @@ typedef struct glint_post_state {
  * rows per band and steps per tile; 0 = the defaults. */
 extern uint32_t glint__post_band_rows, glint__post_tile_steps;
 
+/* Builds the host tables of p in the frame's state unless it has them
+ * (dropping the device copies of other tables); no device allocation. */
+glint_result glint__post_tables_ready(glint_context *ctx, glint_frame *f,
+                                      const glint_post_params *p);
+/* The post stage's own device buffers for p (tables: the ready ones;
+ * the RGB8 image is the frame's, see glint__need_frame). */
+void glint__post_need(glint_device_need *n, const glint_frame *f, const glint_post_params *p);
 /* Makes the frame's tables and buffers serve p (the RGB8 buffer included). */
 glint_result glint__post_prepare(glint_context *ctx, glint_frame *f, const glint_post_params *p);
 /* Enqueues the post stage of the prepared configuration on the frame's

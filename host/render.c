@@ -58,7 +58,17 @@ glint_result glint__render(glint_context *ctx, glint_scene *s, const glint_rende
         return glint__fail(ctx, GLINT_ERROR_INVALID_ARGUMENT,
                            "local_size must be 0 or a power of two up to 256, not %u",
                            desc->local_size);
+    /* Everything this render needs on the device, before any of it is
+     * allocated (the post stage's host tables first: their sizes count). */
+    GLINT_TRY(glint__post_tables_ready(ctx, f, &post));
+    glint_device_need need = {0};
+    glint__render_need(&need, s, f, &post);
+    char subject[160];
+    snprintf(subject, sizeof subject, "rendering %u triangles (%u vertices) into a %u x %u frame",
+             s->nt, s->nv, f->width, f->height);
+    GLINT_TRY(glint__need_check(ctx, &need, subject));
     glint_render_stats st = {0};
+    st.device_bytes = need.total;
     glint_result r = GLINT_OK;
     glint_stage_events ev = {0};
     f->rendered = false;
@@ -75,13 +85,12 @@ glint_result glint__render(glint_context *ctx, glint_scene *s, const glint_rende
 
     glint_view_setup vs;
     GLINT_CHECK(r, glint__view_setup(s, f->width, f->height, &vs));
-    uint32_t tstride = (s->nt + 15u) & ~15u;
-    uint32_t nchunks = (s->nt + GLINT_CHUNK - 1) / GLINT_CHUNK;
+    uint32_t nchunks = (s->nt + GLINT_CHUNK - 1) / GLINT_CHUNK; /* nt <= GLINT_MAX_TRIANGLES */
     vs.view.num_lights = vs.use_headlight ? 1 : s->nl;
     vs.view.num_vertices = s->nv;
     vs.view.num_triangles = s->nt;
     vs.view.vertex_stride = s->d_vstride;
-    vs.view.tri_stride = tstride ? tstride : 16;
+    vs.view.tri_stride = glint__soa_stride(s->nt);
     vs.view.num_chunks = nchunks;
     vs.view.interp_linear = desc->interp == GLINT_INTERP_LINEAR;
     GLINT_CHECK(r, glint__post_prepare(ctx, f, &post));

@@ -15,10 +15,12 @@
 
 #include "internal.h"
 
-/* Vertex fields are uploaded as one SoA buffer indexed field * stride + i in
- * 32-bit arithmetic, and triangles as 3 indices each: keep both in range. */
-#define MAX_VERTICES (UINT32_MAX / GLINT_VIN_FIELDS - 16)
-#define MAX_TRIANGLES (UINT32_MAX / 3 - 16)
+/* Per-vertex and per-triangle buffers are SoA indexed field * stride + i in
+ * 32-bit arithmetic on the device (the vertex stage's output has the most
+ * vertex fields, the setup records have 24 per triangle; glint_abi.h). The
+ * SoA stride rounds the count up to a multiple of 16, which the limits are. */
+#define MAX_VERTICES GLINT_MAX_VERTICES
+#define MAX_TRIANGLES GLINT_MAX_TRIANGLES
 /* Samples of one area light (each becomes a light evaluated at every vertex). */
 #define MAX_AREA_SAMPLES (1u << 20)
 

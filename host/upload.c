@@ -5,8 +5,19 @@
 
 #include "internal.h"
 
-/* SoA stride: a multiple of 16 elements, so every field starts aligned */
-static uint32_t soa_stride(uint32_t n) { return n ? (n + 15u) & ~15u : 16u; }
+/* SoA stride: a multiple of 16 elements, so every field starts aligned
+ * (n is at most GLINT_MAX_VERTICES or GLINT_MAX_TRIANGLES: no overflow) */
+uint32_t glint__soa_stride(uint32_t n) { return n ? (n + 15u) & ~15u : 16u; }
+
+void glint__need_scene(glint_device_need *n, const glint_scene *s)
+{
+    const uint64_t st = glint__soa_stride(s->nv);
+    glint__need_add(n, s->nv ? st * GLINT_VIN_FIELDS * sizeof(float) : 0, "vertex data");
+    glint__need_add(n, st * 4, "vertex materials");
+    glint__need_add(n, (uint64_t)s->nt * 12, "triangle indices");
+    glint__need_add(n, (uint64_t)(s->nm ? s->nm : 1) * sizeof(glint_gpu_material), "materials");
+    glint__need_add(n, (uint64_t)s->nl * sizeof(glint_gpu_light), "lights");
+}
 
 glint_result glint__scene_upload(glint_scene *s, double *upload_ms)
 {
@@ -17,7 +28,7 @@ glint_result glint__scene_upload(glint_scene *s, double *upload_ms)
     double t0 = glint__now_ms();
     glint__scene_release_device(s);
     glint_result r = GLINT_OK;
-    uint32_t st = soa_stride(s->nv);
+    uint32_t st = glint__soa_stride(s->nv);
     size_t vin_bytes = (size_t)st * GLINT_VIN_FIELDS * sizeof(float);
     float *vin = glint__calloc(ctx, (size_t)st * GLINT_VIN_FIELDS, sizeof(float));
     glint_gpu_material *mats = glint__calloc(ctx, s->nm ? s->nm : 1, sizeof *mats);

@@ -282,9 +282,21 @@ GLINT_API const char *glint_feature_name(uint32_t feature_bit);
 
 /* ------------------------------------------------------------------ frames */
 
+/* The largest frame side: triangle bounding boxes travel as packed 16-bit
+ * pixel coordinates (docs/pipeline.md, "Limits"). Device memory usually
+ * ends first: about 19 bytes per pixel (docs/pipeline.md gives the formula). */
+#define GLINT_FRAME_MAX_SIDE 32767u
+
 typedef struct glint_frame_desc {
-    uint32_t width, height; /* 0 = 1920 x 1080; each at most 16384 */
+    uint32_t width, height; /* 0 = 1920 x 1080; each at most GLINT_FRAME_MAX_SIDE */
 } glint_frame_desc;
+
+/* glint_frame_create and glint_render check, before allocating, that the
+ * device buffers they need fit the device (CL_DEVICE_GLOBAL_MEM_SIZE in all,
+ * CL_DEVICE_MAX_MEM_ALLOC_SIZE each): when not, they fail with
+ * GLINT_ERROR_TOO_LARGE and a message "needs N MiB of device memory, device
+ * has M MiB (max single allocation K MiB)". The check counts the frame and
+ * scene at hand, not other objects of the context or other processes. */
 
 GLINT_API glint_result glint_frame_create(glint_context *ctx, const glint_frame_desc *desc,
                                           glint_frame **out);
@@ -398,6 +410,10 @@ typedef struct glint_render_stats {
     double shade_ms;     /* per-pixel lighting (GLINT_SHADING_PHONG), else 0 */
     double build_ms;     /* program builds this render needed (0 when cached) */
     uint64_t vertex_light_evals; /* vertices x lights */
+    uint64_t device_bytes; /* device memory this render needs: the frame's images and
+                              per-scene buffers, the scene's copy and the post
+                              stage's tables and scratch (what the check compares
+                              with the device's memory) */
 } glint_render_stats;
 
 typedef struct glint_render_desc {

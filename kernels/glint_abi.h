@@ -34,8 +34,19 @@ typedef float glint_f32;
 #define GLINT_SUBPIXEL (1 << GLINT_SUBPIXEL_BITS)
 /* Screen coordinates are kept inside +-GLINT_GUARD_PIXELS by guard-band
  * clipping, so fixed-point coordinates fit 28 bits and 64-bit edge
- * functions are exact. */
+ * functions are exact. The guard band ends 2^19 pixels from the origin
+ * whatever the frame size (g = 2^20 / max(W, H) - 1 in clip space), so it
+ * contains the screen for every side up to 2^19; the frame's limit
+ * (GLINT_FRAME_MAX_SIDE, glint.h) comes from the packed boxes instead. */
 #define GLINT_GUARD_PIXELS (1 << 19)
+
+/* Kernels index buffers with 32-bit unsigned ints: field f of element i of
+ * a SoA buffer at f * stride + i, pixel p of colour plane c at c * W * H + p,
+ * byte 3 p + c of the RGB8 image. These keep every index below 2^32 (the
+ * host checks them; host/abi_check.c asserts the arithmetic): triangles
+ * (24 setup fields), vertices (10 vertex-stage output fields), pixels. */
+#define GLINT_MAX_TRIANGLES 178956960u /* (2^32 - 1) / 24, a multiple of 16 */
+#define GLINT_MAX_VERTICES 429496720u  /* (2^32 - 1) / 10, a multiple of 16 */
 
 /* Light kinds (glint_gpu_light.type). Area lights arrive as WARN samples. */
 #define GLINT_L_DIRECTIONAL 0u
@@ -115,8 +126,12 @@ typedef struct glint_gpu_view {
 /* Triangle setup records (32-bit SoA, stride glint_gpu_view.tri_stride).
  * X/Y: 24.8 fixed-point screen position (y down), Z: reversed depth,
  * IW: 1/w, C: intensities. BB0/BB1: the inclusive pixel bounding box,
- * packed x | y << 16 (min corner, max corner); an empty triangle has
- * BB0 = GLINT_BB_EMPTY, BB1 = 0, which overlaps no tile. */
+ * packed x | y << 16 (min corner, max corner) into an int, read back with
+ * & 0xffff and an arithmetic >> 16; an empty triangle has
+ * BB0 = GLINT_BB_EMPTY, BB1 = 0, which overlaps no tile. Pixel coordinates
+ * are clamped to the screen, so they stay below 2^15 - 1 = 0x7fff for
+ * frames up to GLINT_FRAME_MAX_SIDE = 32767 a side: y << 16 stays positive
+ * and no real box corner equals the empty one. */
 #define GLINT_T_FLAGS 0
 #define GLINT_T_X0 1
 #define GLINT_T_Y0 2

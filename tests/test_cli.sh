@@ -105,7 +105,7 @@ run 2 "render: unknown option -> 2" render "$quad" -o "$tmp/u.png" --bogus
 run 2 "render: option missing its argument -> 2" render "$quad" -o "$tmp/u.png" --width
 run 2 "render: flag given an argument -> 2" render "$quad" -o "$tmp/u.png" --json=1
 
-for w in 0 -1 16385 abc 64x "" 1e3 " 64" 99999999999999999999; do
+for w in 0 -1 32768 abc 64x "" 1e3 " 64" 99999999999999999999; do
   run 2 "bad --width '$w' -> 2" render "$quad" -o "$tmp/u.png" --width "$w"
 done
 expect_stderr "bad width names the option" "width"
@@ -197,6 +197,7 @@ for k in ("load_ms", "upload_ms", "first_frame_ms", "frame_ms_median", "frame_ms
           "readback_ms", "build_ms", "vertex_ms", "setup_ms", "bin_ms", "raster_ms", "output_ms"):
     assert num(d[k]) and d[k] >= 0, (k, d[k])
 assert d["frame_ms_min"] <= d["frame_ms_median"], d
+assert isinstance(d["device_bytes"], int) and d["device_bytes"] >= 64 * 48 * 19, d
 assert d["vertex_light_evals_per_s"] is None or num(d["vertex_light_evals_per_s"]), d
 '
   magic "--json output PNG written" "$tmp/j.png" 89504e470d0a1a0a

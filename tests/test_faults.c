@@ -140,11 +140,12 @@ static void test_absurd_sizes(void **state)
 {
     test_env *e = *state;
     glint_frame *f = NULL;
-    glint_frame_desc fd = {16385, 16};
+    glint_frame_desc fd = {GLINT_FRAME_MAX_SIDE + 1, 16};
     test_env_clear(e);
     assert_int_equal(glint_frame_create(e->ctx, &fd, &f), GLINT_ERROR_TOO_LARGE);
     assert_null(f);
-    assert_non_null(strstr(e->last_error, "16385"));
+    assert_non_null(strstr(e->last_error, "32768 x 16"));
+    assert_non_null(strstr(e->last_error, "largest side, 32767"));
     glint_render_desc rd = {0};
     glint_scene *s = small_scene(e);
     fd.width = fd.height = 16;

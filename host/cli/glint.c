@@ -194,8 +194,9 @@ static const char usage_render[] =
     "\n"
     "options:\n"
     "  -o, --output FILE         output file; the extension picks the format\n"
-    "      --width W             image width, 1..16384 (default 1920)\n"
-    "      --height H            image height, 1..16384 (default 1080)\n"
+    "      --width W             image width, 1..32767 (default 1920)\n"
+    "      --height H            image height, 1..32767 (default 1080); large frames\n"
+    "                            need about 19 bytes of device memory per pixel\n"
     "      --interp MODE         perspective (default) or linear Gouraud interpolation\n"
     "      --shading MODE        gouraud (default) or phong (per-pixel lighting)\n"
     "      --device SEL          OpenCL device: \"P:D\" or part of \"platform / device\"\n"
@@ -753,14 +754,14 @@ static int cmd_render(int argc, char **argv)
             break;
         case 'o': out_path = optarg; break;
         case OPT_WIDTH:
-            if (!parse_long(optarg, 1, 16384, &width))
-                return usage_error(cmd, "--width must be an integer in 1..16384, not '%s'",
-                                   optarg);
+            if (!parse_long(optarg, 1, GLINT_FRAME_MAX_SIDE, &width))
+                return usage_error(cmd, "--width must be an integer in 1..%u, not '%s'",
+                                   GLINT_FRAME_MAX_SIDE, optarg);
             break;
         case OPT_HEIGHT:
-            if (!parse_long(optarg, 1, 16384, &height))
-                return usage_error(cmd, "--height must be an integer in 1..16384, not '%s'",
-                                   optarg);
+            if (!parse_long(optarg, 1, GLINT_FRAME_MAX_SIDE, &height))
+                return usage_error(cmd, "--height must be an integer in 1..%u, not '%s'",
+                                   GLINT_FRAME_MAX_SIDE, optarg);
             break;
         case OPT_INTERP:
             if (strcmp(optarg, "perspective") == 0)
@@ -983,6 +984,7 @@ static int cmd_render(int argc, char **argv)
         jw_num(&w, "shade_ms", med_shade);
         jw_num(&w, "output_ms", med_output);
         jw_uint(&w, "vertex_light_evals", (unsigned long long)last->vertex_light_evals);
+        jw_uint(&w, "device_bytes", (unsigned long long)last->device_bytes);
         if (isfinite(evals_per_s))
             jw_num(&w, "vertex_light_evals_per_s", evals_per_s);
         else
@@ -999,9 +1001,10 @@ static int cmd_render(int argc, char **argv)
         fprintf(stderr,
                 "glint: info: load %.3f ms, upload %.3f ms, build %.3f ms, readback %.3f ms, "
                 "write %.3f ms; last frame: vertex %.3f, setup %.3f, bin %.3f, raster %.3f, "
-                "output %.3f ms\n",
+                "output %.3f ms; device memory %.1f MiB\n",
                 load_ms, st[0].upload_ms, build_ms, readback_ms, write_ms, last->vertex_ms,
-                last->setup_ms, last->bin_ms, last->raster_ms, last->output_ms);
+                last->setup_ms, last->bin_ms, last->raster_ms, last->output_ms,
+                last->device_bytes / 1048576.0);
     status = EXIT_OK;
 
 done:

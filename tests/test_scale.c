@@ -1,0 +1,556 @@
+/* test_scale.c: the limits of docs/pipeline.md ("Limits") on real renders.
+ * Large frames draw what small ones do: a set of triangles drawn into the
+ * corners of an 8192 x 8192 frame (and of 16384 x 64, 64 x 16384 and, with
+ * GLINT_TEST_LARGE=1, 16384 x 16384) gives, pixel for pixel, bit for bit,
+ * the colours and depths of the same triangles drawn into a 64 x 64 frame
+ * (the sizes are powers of two, so the orthographic snap is exact, and the
+ * corners sit on tile boundaries, so the raster's blocks line up); in the
+ * largest frames, 32767 wide or tall, coverage at the far corner is the fill
+ * rule's. The device memory a render needs is the documented formula and
+ * equals what the render holds; sizes beyond the device are refused before
+ * anything is allocated, with the memory message, and leave nothing behind;
+ * scene sizes beyond 32-bit indexing are refused. */
+#include <inttypes.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "reference.h"
+#include "util.h"
+
+#define S 64 /* the small frame, and the corner regions compared with it */
+#define NT 48
+
+static uint32_t rng_state = 4242;
+static uint32_t rnd(void)
+{
+    rng_state = rng_state * 1664525u + 1013904223u;
+    return rng_state >> 8;
+}
+
+/* NT triangles inside [0, S]^2 with vertices on the 1/256 pixel grid (the
+ * rasterizer's), and colours in [0.2, 1]. */
+static double tri_xy[NT * 6];
+static float tri_col[NT * 9];
+static void make_triangles(void)
+{
+    rng_state = 4242;
+    for (int i = 0; i < NT * 6; ++i)
+        tri_xy[i] = (rnd() % (S * 256 + 1)) / 256.0;
+    for (int i = 0; i < NT * 9; ++i)
+        tri_col[i] = 0.2f + (rnd() % 205) / 256.0f;
+}
+
+/* The triangles at offset (ox, oy) of each corner given, in a w x h scene. */
+static glint_scene *corner_scene(test_env *e, uint32_t w, uint32_t h, const uint32_t *offsets,
+                                 int ncorners)
+{
+    glint_scene *s;
+    assert_int_equal(glint_scene_create(e->ctx, &s), GLINT_OK);
+    test_ortho_pixels(s, w, h);
+    uint32_t mat = test_flat_material(s);
+    test_add_front_light(s);
+    double xy[NT * 6];
+    for (int c = 0; c < ncorners; ++c) {
+        for (int i = 0; i < NT * 3; ++i) {
+            xy[2 * i] = tri_xy[2 * i] + offsets[2 * c];
+            xy[2 * i + 1] = tri_xy[2 * i + 1] + offsets[2 * c + 1];
+        }
+        test_add_screen_tris(s, w, h, xy, NT, 0, mat, tri_col);
+    }
+    return s;
+}
+
+/* n x m floats of plane `plane` of a float image buffer of width w and
+ * height h, from pixel (x, y) (a rectangle read: big frames stay on the device). */
+static void read_region(test_env *e, cl_mem m, uint32_t w, uint32_t h, uint32_t plane, uint32_t x,
+                        uint32_t y, uint32_t n, uint32_t rows, float *out)
+{
+    size_t origin[3] = {(size_t)x * 4, (size_t)plane * h + y, 0};
+    size_t host[3] = {0, 0, 0};
+    size_t region[3] = {(size_t)n * 4, rows, 1};
+    assert_int_equal(clEnqueueReadBufferRect(e->ctx->queue, m, CL_TRUE, origin, host, region,
+                                             (size_t)w * 4, 0, (size_t)n * 4, 0, out, 0, NULL,
+                                             NULL),
+                     CL_SUCCESS);
+}
+
+/* The S x S frame of the triangles: colour planes, depth and RGB8 (malloc'd). */
+typedef struct small_ref {
+    float color[3][S * S], depth[S * S];
+    uint8_t rgb8[S * S * 3];
+    uint32_t covered;
+} small_ref;
+
+static small_ref *small_render(test_env *e)
+{
+    small_ref *r = calloc(1, sizeof *r);
+    assert_non_null(r);
+    const uint32_t zero[2] = {0, 0};
+    glint_scene *s = corner_scene(e, S, S, zero, 1);
+    glint_frame *f = test_render(e, s, S, S, NULL);
+    for (uint32_t c = 0; c < 3; ++c)
+        read_region(e, f->d_color, S, S, c, 0, 0, S, S, r->color[c]);
+    read_region(e, f->d_depth, S, S, 0, 0, 0, S, S, r->depth);
+    glint_image im;
+    assert_int_equal(glint_frame_image(f, GLINT_IMAGE_RGB8, &im), GLINT_OK);
+    memcpy(r->rgb8, im.data, sizeof r->rgb8);
+    for (int i = 0; i < S * S; ++i)
+        r->covered += r->depth[i] > 0;
+    assert_true(r->covered > S * S / 4); /* a real picture, not an empty one */
+    glint_frame_destroy(f);
+    glint_scene_destroy(s);
+    /* the small frame's coverage is the fill rule's (coordinates are exact) */
+    float *cov = malloc(sizeof(float) * S * S);
+    assert_non_null(cov);
+    s = corner_scene(e, S, S, zero, 1);
+    test_coverage(e, s, S, S, cov);
+    for (int y = 0; y < S; ++y)
+        for (int x = 0; x < S; ++x) {
+            int want = 0;
+            for (int t = 0; t < NT; ++t) {
+                const double X[3] = {tri_xy[6 * t], tri_xy[6 * t + 2], tri_xy[6 * t + 4]};
+                const double Y[3] = {tri_xy[6 * t + 1], tri_xy[6 * t + 3], tri_xy[6 * t + 5]};
+                want += ref_covers(X, Y, x, y);
+            }
+            if (cov[y * S + x] != want)
+                fail_msg("small frame: pixel (%d,%d) covered %g times, the fill rule says %d", x,
+                         y, cov[y * S + x], want);
+        }
+    free(cov);
+    glint_scene_destroy(s);
+    return r;
+}
+
+/* Renders the triangles into the corners of a w x h frame and compares
+ * each corner's S x S region with the small frame bit for bit (colour,
+ * depth, RGB8), and counts the covered pixels of the whole RGB8 image
+ * (nothing drawn elsewhere: the background is 0). */
+static void check_corners(test_env *e, const small_ref *ref, uint32_t w, uint32_t h)
+{
+    uint32_t offsets[8];
+    int n = 0;
+    const uint32_t xs[2] = {0, w - S}, ys[2] = {0, h - S};
+    for (int j = 0; j < (h > S ? 2 : 1); ++j)
+        for (int i = 0; i < (w > S ? 2 : 1); ++i) {
+            offsets[2 * n] = xs[i];
+            offsets[2 * n + 1] = ys[j];
+            assert_true(xs[i] % GLINT_TILE == 0 && ys[j] % GLINT_TILE == 0);
+            n++;
+        }
+    glint_scene *s = corner_scene(e, w, h, offsets, n);
+    glint_render_stats st;
+    glint_render_desc rd = {0};
+    rd.stats = &st;
+    double t0 = glint__now_ms();
+    glint_frame *f = test_render(e, s, w, h, &rd);
+    double ms = glint__now_ms() - t0;
+    float *region = malloc(sizeof(float) * S * S);
+    assert_non_null(region);
+    for (int k = 0; k < n; ++k) {
+        const uint32_t ox = offsets[2 * k], oy = offsets[2 * k + 1];
+        for (uint32_t c = 0; c < 4; ++c) {
+            const float *want = c < 3 ? ref->color[c] : ref->depth;
+            read_region(e, c < 3 ? f->d_color : f->d_depth, w, h, c < 3 ? c : 0, ox, oy, S, S,
+                        region);
+            for (int p = 0; p < S * S; ++p)
+                if (memcmp(&region[p], &want[p], sizeof(float)))
+                    fail_msg("%u x %u, corner (%u,%u): pixel (%d,%d) %s %.9g, the %d x %d frame "
+                             "has %.9g",
+                             w, h, ox, oy, p % S, p / S, c < 3 ? "colour" : "depth", region[p], S,
+                             S, want[p]);
+        }
+    }
+    free(region);
+    glint_image im;
+    assert_int_equal(glint_frame_image(f, GLINT_IMAGE_RGB8, &im), GLINT_OK);
+    assert_int_equal(im.width, w);
+    assert_int_equal(im.height, h);
+    const uint8_t *rgb = im.data;
+    uint64_t covered = 0;
+    for (size_t p = 0; p < (size_t)w * h; ++p)
+        covered += (rgb[3 * p] | rgb[3 * p + 1] | rgb[3 * p + 2]) != 0;
+    assert_int_equal(covered, (uint64_t)n * ref->covered);
+    for (int k = 0; k < n; ++k)
+        for (int y = 0; y < S; ++y)
+            assert_memory_equal(rgb + 3 * ((size_t)(offsets[2 * k + 1] + y) * w + offsets[2 * k]),
+                                ref->rgb8 + 3 * y * S, 3 * S);
+    printf("  %u x %u: %d corners equal the %d x %d frame; render %.0f ms, device %.1f MiB\n",
+           w, h, n, S, S, ms, st.device_bytes / 1048576.0);
+    glint_frame_destroy(f);
+    glint_scene_destroy(s);
+}
+
+static void test_corners_8192(void **state)
+{
+    test_env *e = *state;
+    make_triangles();
+    small_ref *ref = small_render(e);
+    check_corners(e, ref, 8192, 8192);
+    free(ref);
+}
+
+/* The longest sides a cheap frame can have: 16384 x 64 and 64 x 16384 (the
+ * coordinate range of a 16384 x 16384 frame, along one axis at a time). */
+static void test_corners_long_sides(void **state)
+{
+    test_env *e = *state;
+    make_triangles();
+    small_ref *ref = small_render(e);
+    check_corners(e, ref, 16384, S);
+    check_corners(e, ref, S, 16384);
+    free(ref);
+}
+
+/* 16384 x 16384: 4.9 GiB of device memory and about 15 s on two CPU cores,
+ * so only with GLINT_TEST_LARGE=1 (glint-bench --suite scale times it). */
+static void test_corners_16384(void **state)
+{
+    test_env *e = *state;
+    const char *on = getenv("GLINT_TEST_LARGE");
+    if (!on || !*on || !strcmp(on, "0")) {
+        printf("  skipped: set GLINT_TEST_LARGE=1 to render 16384 x 16384\n");
+        skip();
+    }
+    make_triangles();
+    small_ref *ref = small_render(e);
+    check_corners(e, ref, 16384, 16384);
+    free(ref);
+}
+
+/* The largest side, 32767 (not a power of two: the snap rounds, so the
+ * geometry keeps pixel centres a quarter pixel from every edge and the fill
+ * rule on the exact coordinates is the truth): right triangles with legs
+ * along the axes at quarter pixels and a 45-degree hypotenuse, near the far
+ * corner, one of them reaching 10^6 pixels past it (guard-band clipped). */
+static void check_far_corner_coverage(test_env *e, uint32_t w, uint32_t h)
+{
+    glint_scene *s;
+    assert_int_equal(glint_scene_create(e->ctx, &s), GLINT_OK);
+    test_ortho_pixels(s, w, h);
+    uint32_t mat = test_flat_material(s);
+    test_add_front_light(s);
+    enum { R = 32, NR = 4 }; /* the region checked: R x R pixels at the far corner */
+    const double x0 = w - R, y0 = h - R;
+    /* legs from (ax, ay): along +x and +y by l (or towards -x/-y when l < 0) */
+    const double tris[NR][3] = {{2.25, 3.25, 9}, {20.75, 14.75, -6}, {12.25, 24.25, 5},
+                                {25.25, 28.25, 1e6}};
+    double xy[NR * 6];
+    for (int t = 0; t < NR; ++t) {
+        const double ax = x0 + tris[t][0], ay = y0 + tris[t][1], l = tris[t][2];
+        const double v[6] = {ax, ay, ax + l, ay, ax, ay + l};
+        memcpy(&xy[6 * t], v, sizeof v);
+    }
+    test_add_screen_tris(s, w, h, xy, NR, 0, mat, NULL);
+    glint_frame *f;
+    glint_frame_desc fd = {w, h};
+    assert_int_equal(glint_frame_create(e->ctx, &fd, &f), GLINT_OK);
+    glint_kernel_features extra = {0};
+    extra.coverage = true;
+    assert_int_equal(glint__render(e->ctx, s, NULL, f, &extra), GLINT_OK);
+    float cov[R * R];
+    read_region(e, f->d_color, w, h, 0, w - R, h - R, R, R, cov);
+    int covered = 0;
+    for (int y = 0; y < R; ++y)
+        for (int x = 0; x < R; ++x) {
+            int want = 0;
+            for (int t = 0; t < NR; ++t) {
+                const double X[3] = {xy[6 * t] - x0, xy[6 * t + 2] - x0, xy[6 * t + 4] - x0};
+                const double Y[3] = {xy[6 * t + 1] - y0, xy[6 * t + 3] - y0, xy[6 * t + 5] - y0};
+                want += ref_covers(X, Y, x, y);
+            }
+            covered += want;
+            if (cov[y * R + x] != want)
+                fail_msg("%u x %u: pixel (%u,%u) covered %g times, the fill rule says %d", w, h,
+                         w - R + x, h - R + y, cov[y * R + x], want);
+        }
+    assert_true(covered > 60);
+    glint_frame_destroy(f);
+    glint_scene_destroy(s);
+}
+
+static void test_largest_side(void **state)
+{
+    test_env *e = *state;
+    check_far_corner_coverage(e, GLINT_FRAME_MAX_SIDE, 32);
+    check_far_corner_coverage(e, 32, GLINT_FRAME_MAX_SIDE);
+    check_far_corner_coverage(e, 8192, 8192); /* the same geometry where the snap is exact */
+}
+
+/* ------------------------------------------------------------ device memory */
+
+static glint_scene *grid_scene(test_env *e, uint32_t w, uint32_t h, uint32_t n)
+{
+    glint_scene *s;
+    assert_int_equal(glint_scene_create(e->ctx, &s), GLINT_OK);
+    test_ortho_pixels(s, w, h);
+    uint32_t mat = test_flat_material(s);
+    test_add_front_light(s);
+    double *xy = malloc(sizeof(double) * 6 * n);
+    assert_non_null(xy);
+    for (uint32_t t = 0; t < n; ++t) {
+        const double x = t % 61, y = (t / 61) % 41;
+        const double v[6] = {x, y, x + 3.5, y, x, y + 2.5};
+        memcpy(&xy[6 * t], v, sizeof v);
+    }
+    test_add_screen_tris(s, w, h, xy, n, 0, mat, NULL);
+    free(xy);
+    return s;
+}
+
+/* docs/pipeline.md's formula, for the default post stage (8-bit sRGB: a
+ * 258-entry threshold table and a 16,257-entry index). */
+static uint64_t formula(uint64_t w, uint64_t h, uint64_t nv, uint64_t nt, uint64_t nm, uint64_t nl)
+{
+    const uint64_t vs = nv ? (nv + 15) / 16 * 16 : 16, ts = nt ? (nt + 15) / 16 * 16 : 16;
+    const uint64_t nc = (nt + 127) / 128, ng = (nc + 31) / 32;
+    const uint64_t per_pixel = 19 * w * h;                       /* colour, depth, RGB8 */
+    const uint64_t per_vertex = vs * (40 + 36 + 4);              /* output, input, material */
+    const uint64_t per_triangle = ts * 96 + (nt ? nt * 12 : 64) + (nc + ng + 1) * 8;
+    const uint64_t scene = (nm ? nm : 1) * 48 + (nl ? nl * 80 : 64);
+    const uint64_t fixed = 160 + 80 + 96 + 258 * 4 + 16257 * 2 + 2048 + 256;
+    return per_pixel + per_vertex + per_triangle + scene + fixed;
+}
+
+/* The figure in the stats is the formula, and the buffers a fresh render
+ * holds add up to it, in every post stage configuration; it is linear in
+ * pixels and triangles. */
+static void test_device_bytes(void **state)
+{
+    test_env *e = *state;
+    const uint32_t w = 96, h = 64;
+    glint_render_stats st;
+    glint_render_desc rd = {0};
+    rd.stats = &st;
+    const uint32_t counts[] = {1, 300, 5000};
+    uint64_t prev = 0;
+    for (int k = 0; k < 3; ++k) {
+        glint_scene *s = grid_scene(e, w, h, counts[k]);
+        glint_frame *f = test_render(e, s, w, h, &rd);
+        assert_int_equal(st.device_bytes, formula(w, h, s->nv, s->nt, s->nm, s->nl));
+        assert_int_equal(st.device_bytes, glint__held_bytes(f, s));
+        assert_true(st.device_bytes > prev);
+        prev = st.device_bytes;
+        glint_frame_destroy(f);
+        /* pixels: 19 bytes each, nothing else changes */
+        f = test_render(e, s, 2 * w, h, &rd);
+        assert_int_equal(st.device_bytes, formula(2 * w, h, s->nv, s->nt, s->nm, s->nl));
+        assert_int_equal(st.device_bytes - prev, 19ull * w * h);
+        glint_frame_destroy(f);
+        glint_scene_destroy(s);
+    }
+    /* every post stage and shading configuration: what the render holds */
+    glint_scene *s = grid_scene(e, w, h, 300);
+    const glint_dither dithers[] = {GLINT_DITHER_NONE, GLINT_DITHER_FS,      GLINT_DITHER_FS,
+                                    GLINT_DITHER_BAYER, GLINT_DITHER_RANDOM, GLINT_DITHER_HALFTONE3};
+    for (size_t k = 0; k < sizeof dithers / sizeof dithers[0]; ++k) {
+        glint_render_desc d = {0};
+        d.stats = &st;
+        d.dither = dithers[k];
+        d.scan = k == 2 ? GLINT_SCAN_SERPENTINE : GLINT_SCAN_RASTER;
+        d.bits = k == 3 ? 3 : 0;
+        d.saturate = k == 4 ? GLINT_SATURATE_MAX : GLINT_SATURATE_CLAMP;
+        d.shading = k == 5 ? GLINT_SHADING_PHONG : GLINT_SHADING_GOURAUD;
+        glint_frame *f = test_render(e, s, w, h, &d);
+        assert_int_equal(st.device_bytes, glint__held_bytes(f, s));
+        glint_frame_destroy(f);
+    }
+    glint_scene_destroy(s);
+}
+
+/* The test context's device limits, lowered for a test and restored. */
+typedef struct saved_limits {
+    cl_ulong global_mem, max_alloc;
+} saved_limits;
+
+static saved_limits limit(test_env *e, cl_ulong global_mem, cl_ulong max_alloc)
+{
+    saved_limits old = {e->ctx->global_mem, e->ctx->max_alloc};
+    e->ctx->global_mem = global_mem;
+    e->ctx->max_alloc = max_alloc;
+    return old;
+}
+
+static void unlimit(test_env *e, saved_limits old)
+{
+    e->ctx->global_mem = old.global_mem;
+    e->ctx->max_alloc = old.max_alloc;
+}
+
+static void expect_memory_message(test_env *e, const char *subject, uint64_t need)
+{
+    char want[512];
+    snprintf(want, sizeof want,
+             "%s needs %" PRIu64 " MiB of device memory, device has %llu MiB (max single "
+             "allocation %llu MiB)",
+             subject, (need + (1u << 20) - 1) >> 20,
+             (unsigned long long)(e->ctx->global_mem >> 20),
+             (unsigned long long)(e->ctx->max_alloc >> 20));
+    assert_contains(e->last_error, want);
+}
+
+static void *count_alloc(void *user, size_t size)
+{
+    void *p = malloc(size);
+    *(long *)user += p != NULL;
+    return p;
+}
+
+static void count_free(void *user, void *p)
+{
+    *(long *)user -= p != NULL;
+    free(p);
+}
+
+/* A frame of 10^6 x 10^6 is refused with what it would need (19 bytes a
+ * pixel), before any allocation: nothing allocated through the context's
+ * allocator is left behind, and no device buffer exists to leak. */
+static void test_absurd_frame_refused(void **state)
+{
+    test_env *e = *state, *env = e; /* assert_error's name */
+    glint_frame *f = (glint_frame *)&f; /* overwritten with NULL */
+    glint_frame_desc fd = {1000000, 1000000};
+    test_env_clear(e);
+    assert_error(glint_frame_create(e->ctx, &fd, &f), GLINT_ERROR_TOO_LARGE,
+                 "of device memory, device has");
+    assert_null(f);
+    expect_memory_message(e, "a 1000000 x 1000000 frame", 19000000000000ull + 160 + 80);
+    assert_contains(e->last_error, "its largest buffer, the colour image, needs 11444092 MiB");
+    /* the same sizes that overflow 64 bits: still a clean refusal */
+    glint_frame_desc huge = {UINT32_MAX, UINT32_MAX};
+    assert_error(glint_frame_create(e->ctx, &huge, &f), GLINT_ERROR_TOO_LARGE,
+                 "needs more than");
+    assert_null(f);
+    /* a context with a counting allocator: a refusal allocates nothing */
+    long live = 0;
+    glint_context_desc d = {0};
+    d.log = e->ctx->log;
+    d.log_user = e;
+    d.allocator.alloc = count_alloc;
+    d.allocator.free = count_free;
+    d.allocator.user = &live;
+    glint_context *ctx;
+    assert_int_equal(glint_context_create(&d, &ctx), GLINT_OK);
+    const long after_create = live;
+    for (int k = 0; k < 3; ++k) {
+        assert_int_equal(glint_frame_create(ctx, &fd, &f), GLINT_ERROR_TOO_LARGE);
+        assert_null(f);
+        assert_int_equal(live, after_create);
+    }
+    glint_context_destroy(ctx);
+    assert_int_equal(live, 0);
+}
+
+/* Renders and images too large for the device (its limits lowered here)
+ * are refused before the scene is uploaded, with the message; frame and
+ * scene stay usable. */
+static void test_render_refused(void **state)
+{
+    test_env *e = *state, *env = e; /* assert_error's name */
+    glint_scene *s = grid_scene(e, 256, 256, 20000);
+    glint_frame *f;
+    /* one buffer too large for the single allocation limit */
+    saved_limits old = limit(e, e->ctx->global_mem, 1u << 20);
+    glint_frame_desc fd = {512, 512};
+    test_env_clear(e);
+    assert_error(glint_frame_create(e->ctx, &fd, &f), GLINT_ERROR_TOO_LARGE,
+                 "max single allocation 1 MiB");
+    assert_contains(e->last_error, "its largest buffer, the colour image, needs 3 MiB alone");
+    unlimit(e, old);
+    /* the frame fits, the render does not (the setup records: 96 bytes a triangle) */
+    fd.width = fd.height = 256;
+    assert_int_equal(glint_frame_create(e->ctx, &fd, &f), GLINT_OK);
+    old = limit(e, 2u << 20, e->ctx->max_alloc);
+    glint_render_stats st = {0};
+    glint_render_desc rd = {0};
+    rd.stats = &st;
+    test_env_clear(e);
+    assert_error(glint_render(e->ctx, s, &rd, f), GLINT_ERROR_TOO_LARGE,
+                 "rendering 20000 triangles (60000 vertices) into a 256 x 256 frame needs");
+    glint_device_need need = {0};
+    glint_post_params pp;
+    glint_encode_desc ed = {0};
+    assert_int_equal(glint__post_params(e->ctx, &ed, &pp), GLINT_OK);
+    glint__render_need(&need, s, f, &pp);
+    expect_memory_message(e, "rendering 20000 triangles (60000 vertices) into a 256 x 256 frame",
+                          need.total);
+    assert_null(s->d_vin); /* refused before the upload */
+    assert_null(f->d_tri);
+    assert_int_equal(st.device_bytes, 0);
+    /* halftone output counts: 9 times the RGB8 image */
+    glint_scene *small = grid_scene(e, 256, 256, 1);
+    rd.dither = GLINT_DITHER_HALFTONE3;
+    unlimit(e, old);
+    assert_int_equal(glint_render(e->ctx, small, &rd, f), GLINT_OK);
+    const uint64_t with_halftone = st.device_bytes;
+    rd.dither = GLINT_DITHER_NONE;
+    assert_int_equal(glint_render(e->ctx, small, &rd, f), GLINT_OK);
+    assert_true(with_halftone - st.device_bytes >= 8ull * 3 * 256 * 256);
+    old = limit(e, with_halftone - 1, e->ctx->max_alloc);
+    rd.dither = GLINT_DITHER_HALFTONE3;
+    test_env_clear(e);
+    assert_error(glint_render(e->ctx, small, &rd, f), GLINT_ERROR_TOO_LARGE,
+                 "rendering 1 triangles (3 vertices) into a 256 x 256 frame needs");
+    /* glint_encode_image checks its output too */
+    float *img = calloc(256 * 256 * 3, sizeof(float));
+    assert_non_null(img);
+    uint8_t *out = NULL;
+    uint32_t ow, oh;
+    glint_encode_desc hd = {0};
+    hd.dither = GLINT_DITHER_HALFTONE4;
+    assert_error(glint_encode_image(e->ctx, &hd, 256, 256, img, &out, &ow, &oh),
+                 GLINT_ERROR_TOO_LARGE, "the post stage of a 256 x 256 image needs");
+    assert_null(out);
+    unlimit(e, old);
+    /* recovers: the same frame and scene render once the device allows it */
+    rd.dither = GLINT_DITHER_NONE;
+    assert_int_equal(glint_render(e->ctx, s, &rd, f), GLINT_OK);
+    assert_int_equal(st.device_bytes, need.total);
+    free(img);
+    glint_frame_destroy(f);
+    glint_scene_destroy(small);
+    glint_scene_destroy(s);
+}
+
+/* Scene sizes beyond the kernels' 32-bit indexing are refused when the mesh
+ * is added, before its data is read or copied. */
+static void test_scene_limits(void **state)
+{
+    test_env *e = *state, *env = e; /* assert_error's name */
+    glint_scene *s;
+    assert_int_equal(glint_scene_create(e->ctx, &s), GLINT_OK);
+    uint32_t mat = test_flat_material(s);
+    float p[9] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+    glint_mesh_desc m = {0};
+    m.positions = p; /* refused on the count: never read past the 3 vertices */
+    m.material = mat;
+    m.vertex_count = GLINT_MAX_VERTICES + 3;
+    m.vertex_count -= m.vertex_count % 3;
+    test_env_clear(e);
+    assert_error(glint_scene_add_mesh(s, &m), GLINT_ERROR_TOO_LARGE, "at most 429496720");
+    /* triangles: the scene's count set just below the limit */
+    m.vertex_count = 3;
+    assert_int_equal(glint_scene_add_mesh(s, &m), GLINT_OK);
+    const uint32_t nt = s->nt;
+    s->nt = GLINT_MAX_TRIANGLES;
+    assert_error(glint_scene_add_mesh(s, &m), GLINT_ERROR_TOO_LARGE, "at most 178956960");
+    s->nt = nt;
+    glint_scene_destroy(s);
+}
+
+int main(int argc, char **argv)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_device_bytes),
+        cmocka_unit_test(test_absurd_frame_refused),
+        cmocka_unit_test(test_render_refused),
+        cmocka_unit_test(test_scene_limits),
+        cmocka_unit_test(test_largest_side),
+        cmocka_unit_test(test_corners_long_sides),
+        cmocka_unit_test(test_corners_8192),
+        cmocka_unit_test(test_corners_16384),
+    };
+    if (argc > 1)
+        cmocka_set_test_filter(argv[1]);
+    return cmocka_run_group_tests_name("scale", tests, test_env_setup, test_env_teardown);
+}

@@ -191,6 +191,7 @@ fuzz-merge: fuzz-build
 # (BENCH_PACKAGES, installed by this target alone). gl-peer runs beside glint
 # when GLINT_PEER names it (default: $TMPDIR/gl-peer/gl-peer when built there).
 # BENCH_QUICK=1: a smoke run. docs/bench/ is make bench BENCH_OUT=docs/bench.
+# BENCH_SUITE=scale: the largest frames and scenes (not in default).
 BENCH_PACKAGES := gnuplot-nox
 BENCH := $(BUILD_DIR)/glint-bench
 BENCH_OBJ := $(BUILD_DIR)/bench/glint_bench.o $(BUILD_DIR)/bench/accuracy.o \
@@ -208,7 +209,7 @@ bench: deps
 	$(Q)GLINT_SHARED=$(GLINT_SHARED) GLINT_PEER=$(GLINT_PEER) $(BENCH) --suite $(BENCH_SUITE) \
 	    --out $(BENCH_OUT)
 	$(Q)gnuplot -e "dir='$(BENCH_OUT)'" bench/charts.gp
-	@echo "bench: wrote $(BENCH_OUT)/ (charts: accuracy.png, sweeps.png, dither.png and their .svg)"
+	@echo "bench: wrote $(BENCH_OUT)/ (charts: accuracy.png, sweeps.png, dither.png, memory.png and their .svg)"
 
 # The post stage's bench (bench/dither.c; never part of make test): the
 # device's Floyd-Steinberg wavefront against the serial C reference, the
@@ -222,6 +223,11 @@ $(BENCH_DITHER): $(BUILD_DIR)/bench/dither.o $(BUILD_DIR)/bench/eye.o $(STATIC)
 bench-dither: deps
 	$(Q)$(MAKE) --no-print-directory $(BENCH_DITHER)
 	$(Q)$(BENCH_DITHER) $(BENCH_DITHER_ARGS)
+
+# What kernel specialization buys (bench/specialize.sh; never part of make test).
+bench-specialize: deps
+	$(Q)$(MAKE) --no-print-directory $(CLI)
+	$(Q)GLINT_SHARED=$(GLINT_SHARED) sh bench/specialize.sh $(CLI) $(or $(BENCH_ROUNDS),5)
 
 demo: deps
 	$(Q)$(MAKE) --no-print-directory $(CLI)
@@ -264,7 +270,7 @@ clean:
 	rm -rf $(BUILD_DIR)
 
 .PHONY: all tests test valgrind demo deps install uninstall clean fuzz fuzz-build fuzz-merge bench \
-        bench-dither
+        bench-dither bench-specialize
 .SECONDARY:
 
 -include $(shell find $(BUILD_DIR) -name '*.d' 2>/dev/null)

@@ -9,10 +9,10 @@
 #include "internal.h"
 #include "kernels_embed.h" /* glint_kernel_source: the kernels/ files, generated */
 
-static void options_for(const glint_kernel_features *f, char *buf, size_t n)
+int glint__program_options(const glint_kernel_features *f, char *buf, size_t n)
 {
     const bool g = f->general;
-    snprintf(buf, n,
+    return snprintf(buf, n,
              "-cl-std=CL1.2 -DGLINT_HAS_DIRECTIONAL=%d -DGLINT_HAS_POSITIONAL=%d "
              "-DGLINT_HAS_SPOT_SMOOTH=%d -DGLINT_HAS_SPOT_WARN=%d -DGLINT_HAS_RANGE=%d "
              "-DGLINT_HAS_EMPIRICAL=%d -DGLINT_HAS_DIFFUSE=%d -DGLINT_HAS_SPECULAR=%d "
@@ -87,7 +87,7 @@ glint_result glint__program_get(glint_context *ctx, const glint_kernel_features 
                                 glint_program **out, double *built_ms)
 {
     char options[512];
-    options_for(f, options, sizeof options);
+    glint__program_options(f, options, sizeof options);
     *built_ms = 0;
     for (uint32_t i = 0; i < ctx->num_programs; ++i)
         if (!strcmp(ctx->programs[i].options, options)) {

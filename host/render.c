@@ -33,6 +33,31 @@ glint_result glint_render(glint_context *ctx, glint_scene *s, const glint_render
     return glint__render(ctx, s, desc, f, NULL);
 }
 
+void glint__render_features(const glint_scene *s, const glint_render_desc *desc,
+                            const glint_kernel_features *extra, glint_kernel_features *kf)
+{
+    glint__scene_kernel_features(s, kf);
+    kf->per_pixel = desc->shading == GLINT_SHADING_PHONG;
+    kf->general = desc->kernel == GLINT_KERNEL_GENERAL;
+    if (extra) {
+        kf->coverage = extra->coverage;
+        kf->general |= extra->general;
+        kf->no_cull = extra->no_cull;
+    }
+}
+
+glint_result glint_render_kernel_options(const glint_scene *s, const glint_render_desc *desc,
+                                         char *buf, size_t size)
+{
+    glint_render_desc zero = {0};
+    if (!s || !buf)
+        return GLINT_ERROR_INVALID_ARGUMENT;
+    glint_kernel_features kf;
+    glint__render_features(s, desc ? desc : &zero, NULL, &kf);
+    int n = glint__program_options(&kf, buf, size);
+    return n >= 0 && (size_t)n < size ? GLINT_OK : GLINT_ERROR_INVALID_ARGUMENT;
+}
+
 glint_result glint__render(glint_context *ctx, glint_scene *s, const glint_render_desc *desc,
                            glint_frame *f, const glint_kernel_features *extra)
 {
@@ -50,6 +75,9 @@ glint_result glint__render(glint_context *ctx, glint_scene *s, const glint_rende
     if (desc->shading != GLINT_SHADING_GOURAUD && desc->shading != GLINT_SHADING_PHONG)
         return glint__fail(ctx, GLINT_ERROR_INVALID_ARGUMENT, "unknown shading %d",
                            (int)desc->shading);
+    if (desc->kernel != GLINT_KERNEL_SPECIALIZED && desc->kernel != GLINT_KERNEL_GENERAL)
+        return glint__fail(ctx, GLINT_ERROR_INVALID_ARGUMENT, "unknown kernel choice %d",
+                           (int)desc->kernel);
     glint_encode_desc post_desc;
     glint__post_desc_of_render(desc, &post_desc);
     glint_post_params post;
@@ -58,28 +86,31 @@ glint_result glint__render(glint_context *ctx, glint_scene *s, const glint_rende
         return glint__fail(ctx, GLINT_ERROR_INVALID_ARGUMENT,
                            "local_size must be 0 or a power of two up to 256, not %u",
                            desc->local_size);
+    /* Everything this render needs on the device, before any of it is
+     * allocated (the post stage's host tables first: their sizes count). */
+    GLINT_TRY(glint__post_tables_ready(ctx, f, &post));
+    glint_device_need need = {0};
+    glint__render_need(&need, s, f, &post);
+    char subject[160];
+    snprintf(subject, sizeof subject, "rendering %u triangles (%u vertices) into a %u x %u frame",
+             s->nt, s->nv, f->width, f->height);
+    GLINT_TRY(glint__need_check(ctx, &need, subject));
     glint_render_stats st = {0};
+    st.device_bytes = need.total;
     glint_result r = GLINT_OK;
     glint_stage_events ev = {0};
     f->rendered = false;
     f->have_rgb = f->have_linear = f->have_depth = false;
 
     GLINT_CHECK(r, glint__scene_upload(s, &st.upload_ms));
-    glint_kernel_features kf = {0};
-    glint__scene_kernel_features(s, &kf);
-    kf.per_pixel = desc->shading == GLINT_SHADING_PHONG;
-    if (extra) {
-        kf.coverage = extra->coverage;
-        kf.general = extra->general;
-        kf.no_cull = extra->no_cull;
-    }
+    glint_kernel_features kf;
+    glint__render_features(s, desc, extra, &kf);
     glint_program *prog;
     GLINT_CHECK(r, glint__program_get(ctx, &kf, &prog, &st.build_ms));
 
     glint_view_setup vs;
     GLINT_CHECK(r, glint__view_setup(s, f->width, f->height, &vs));
-    uint32_t tstride = (s->nt + 15u) & ~15u;
-    uint32_t nchunks = (s->nt + GLINT_CHUNK - 1) / GLINT_CHUNK;
+    uint32_t nchunks = (s->nt + GLINT_CHUNK - 1) / GLINT_CHUNK; /* nt <= GLINT_MAX_TRIANGLES */
     glint_gpu_light headlight[GLINT_LIGHTS_PADDED(1)]; /* with its pad (adds 0) */
     const uint32_t real_lights = vs.use_headlight ? 1 : s->nl;
     vs.view.num_lights = vs.use_headlight ? glint__lights_ordered(&vs.headlight, 1, headlight)
@@ -87,7 +118,7 @@ glint_result glint__render(glint_context *ctx, glint_scene *s, const glint_rende
     vs.view.num_vertices = s->nv;
     vs.view.num_triangles = s->nt;
     vs.view.vertex_stride = s->d_vstride;
-    vs.view.tri_stride = tstride ? tstride : 16;
+    vs.view.tri_stride = glint__soa_stride(s->nt);
     vs.view.num_chunks = nchunks;
     vs.view.interp_linear = desc->interp == GLINT_INTERP_LINEAR;
     GLINT_CHECK(r, glint__post_prepare(ctx, f, &post));

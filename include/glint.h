@@ -283,9 +283,21 @@ GLINT_API const char *glint_feature_name(uint32_t feature_bit);
 
 /* ------------------------------------------------------------------ frames */
 
+/* The largest frame side: triangle bounding boxes travel as packed 16-bit
+ * pixel coordinates (docs/pipeline.md, "Limits"). Device memory usually
+ * ends first: about 19 bytes per pixel (docs/pipeline.md gives the formula). */
+#define GLINT_FRAME_MAX_SIDE 32767u
+
 typedef struct glint_frame_desc {
-    uint32_t width, height; /* 0 = 1920 x 1080; each at most 16384 */
+    uint32_t width, height; /* 0 = 1920 x 1080; each at most GLINT_FRAME_MAX_SIDE */
 } glint_frame_desc;
+
+/* glint_frame_create and glint_render check, before allocating, that the
+ * device buffers they need fit the device (CL_DEVICE_GLOBAL_MEM_SIZE in all,
+ * CL_DEVICE_MAX_MEM_ALLOC_SIZE each): when not, they fail with
+ * GLINT_ERROR_TOO_LARGE and a message "needs N MiB of device memory, device
+ * has M MiB (max single allocation K MiB)". The check counts the frame and
+ * scene at hand, not other objects of the context or other processes. */
 
 GLINT_API glint_result glint_frame_create(glint_context *ctx, const glint_frame_desc *desc,
                                           glint_frame **out);
@@ -399,7 +411,22 @@ typedef struct glint_render_stats {
     double shade_ms;     /* per-pixel lighting (GLINT_SHADING_PHONG), else 0 */
     double build_ms;     /* program builds this render needed (0 when cached) */
     uint64_t vertex_light_evals; /* vertices x lights */
+    uint64_t device_bytes; /* device memory this render needs: the frame's images and
+                              per-scene buffers, the scene's copy and the post
+                              stage's tables and scratch (what the check compares
+                              with the device's memory) */
 } glint_render_stats;
+
+/* Which kernel program renders: by default one built for the features the
+ * scene uses (light kinds, attenuation rules, cones, specular model,
+ * Schlick, ks = 0, kd = 0, infinite viewer, two-sided; see
+ * glint_render_kernel_options), which gives the same image as the general
+ * program (every feature compiled in) within float rounding; GENERAL is
+ * for measuring what specialization buys. */
+typedef enum glint_kernel {
+    GLINT_KERNEL_SPECIALIZED = 0,
+    GLINT_KERNEL_GENERAL = 1
+} glint_kernel;
 
 typedef struct glint_render_desc {
     glint_interp interp; /* 0 = perspective-correct */
@@ -420,12 +447,21 @@ typedef struct glint_render_desc {
     glint_scan scan;         /* 0 = raster */
     glint_domain domain;     /* 0 = display code values */
     uint32_t seed;           /* random dither seed */
+    glint_kernel kernel;     /* 0 = specialized to the features the scene uses */
 } glint_render_desc;
 
 /* Renders scene into frame (uploading the scene first if needed). Device
  * work completes before it returns; images are read back on demand. */
 GLINT_API glint_result glint_render(glint_context *ctx, glint_scene *scene,
                                     const glint_render_desc *desc, glint_frame *frame);
+
+/* The build options (-D flags) of the kernel program glint_render would
+ * use for scene and desc (NULL = defaults): the specialization chosen.
+ * Writes a NUL-terminated string; GLINT_ERROR_INVALID_ARGUMENT when size
+ * is too small. */
+GLINT_API glint_result glint_render_kernel_options(const glint_scene *scene,
+                                                   const glint_render_desc *desc, char *buf,
+                                                   size_t size);
 
 /* ------------------------------------------------------------------ image files */
 

@@ -105,7 +105,7 @@ run 2 "render: unknown option -> 2" render "$quad" -o "$tmp/u.png" --bogus
 run 2 "render: option missing its argument -> 2" render "$quad" -o "$tmp/u.png" --width
 run 2 "render: flag given an argument -> 2" render "$quad" -o "$tmp/u.png" --json=1
 
-for w in 0 -1 16385 abc 64x "" 1e3 " 64" 99999999999999999999; do
+for w in 0 -1 32768 abc 64x "" 1e3 " 64" 99999999999999999999; do
   run 2 "bad --width '$w' -> 2" render "$quad" -o "$tmp/u.png" --width "$w"
 done
 expect_stderr "bad width names the option" "width"
@@ -197,6 +197,7 @@ for k in ("load_ms", "upload_ms", "first_frame_ms", "frame_ms_median", "frame_ms
           "readback_ms", "build_ms", "vertex_ms", "setup_ms", "bin_ms", "raster_ms", "output_ms"):
     assert num(d[k]) and d[k] >= 0, (k, d[k])
 assert d["frame_ms_min"] <= d["frame_ms_median"], d
+assert isinstance(d["device_bytes"], int) and d["device_bytes"] >= 64 * 48 * 19, d
 assert d["vertex_light_evals_per_s"] is None or num(d["vertex_light_evals_per_s"]), d
 '
   magic "--json output PNG written" "$tmp/j.png" 89504e470d0a1a0a
@@ -273,7 +274,16 @@ has("triangles", "vertices", "lights", "punctual_lights", "area_lights", "materi
 assert isinstance(d["features"], list) and all(isinstance(f, str) for f in d["features"]), d
 assert len(d["bounds_min"]) == 3 and len(d["bounds_max"]) == 3, d
 assert d["triangles"] >= 1, d
+assert "-DGLINT_HAS_POSITIONAL=1" in d["kernel_options"], d  # the quad has a point light
 '
+  run 0 "info lists the specialization" info "$quad"
+  if grep -q "^kernel: *compiled in:.* positional" "$tmp/out" && grep -q "left out:" "$tmp/out"; then
+    ok "info: kernel compiled in / left out"; else bad "info: kernel compiled in / left out"; fi
+  run 0 "render --kernel general exits 0" render "$quad" -o "$tmp/gen.png" --width 32 --height 24 \
+    --kernel general --json
+  json_check "render --kernel general: recorded" 'assert d["kernel"] == "general", d'
+  run 2 "render --kernel bogus -> 2" render "$quad" -o "$tmp/gen.png" --kernel bogus
+  expect_stderr "--kernel bogus: names the choices" "specialized' or 'general"
 
   if [ "${GLINT_TEST_VALGRIND:-0}" = 1 ] && command -v valgrind >/dev/null 2>&1; then
     for args in "render $quad -o $tmp/vg.png --width 16 --height 16 --frames 1 --json" \

@@ -3,9 +3,9 @@
  * shading's own failures (measured), rasterization of hostile geometry, and
  * the output of extreme images. Each test states what a naive
  * implementation does and checks what glint does against the float64
- * reference (tests/reference.c) or an exact property. Tests of a behaviour
- * glint gets wrong are kept, marked with skip() and the reason, until it
- * is fixed (GLINT_RUN_KNOWN_FAILURES=1 runs them).
+ * reference (tests/reference.c) or an exact property. (A behaviour glint
+ * gets wrong would be kept as a test marked with skip() and the reason
+ * until fixed; none is left.)
  *
  * Lighting tests read the vertex stage's intensities (Gouraud) of probe
  * vertices: one vertex (three copies: a degenerate triangle) per lighting
@@ -691,13 +691,12 @@ static void test_ten_thousand_lights(void **state)
 
 /* The float range of squared lengths. |d|^2 overflows float32 for |d| >
  * 1.8e19 and underflows for |d| < 1e-19 (2e-23 with denormals), though d
- * itself is representable. In range (1e-15 and 1e15 here) glint matches
- * the reference. Beyond it glint computes V and L from d / sqrt(|d|^2) and
- * gets 0 or inf: a vertex 1e20 from the eye has V = 0, so H = L and a full
- * highlight where there should be none; a light 1e-25 from a vertex counts
- * as "at the vertex" and gives nothing instead of the 1e-4 floor of the
- * inverse square; a light 2e19 away is dark instead of 1/d^2. Scaling d by
- * its largest component before the sum (or hypot) would fix it. */
+ * itself is representable. Computed as d / sqrt(|d|^2), a vertex 1e20 from
+ * the eye has V = 0, so H = L and a full highlight where there should be
+ * none; a light 1e-25 from a vertex counts as "at the vertex" and gives
+ * nothing instead of the 1e-4 floor of the inverse square; a light 2e19
+ * away is dark instead of 1/d^2. glint scales d by its largest component
+ * first where |d|^2 would leave the range (kernels/lighting.cl). */
 static glint_scene *range_probe(test_env *e, float eye_x, float light_z, float intensity)
 {
     const glint_material_desc md = grey(0, 0.5f, 1, 32);
@@ -722,17 +721,15 @@ static void test_float_range_in_range(void **state)
 static void test_float_range_beyond(void **state)
 {
     test_env *e = *state;
-    if (!getenv("GLINT_RUN_KNOWN_FAILURES"))
-        skip(); /* known failure: kernels/lighting.cl and vertex.cl, see the comment above */
-    /* eye 1e20 away: float64 0.5 + 0.707^32 = 0.500015; got 1.5 (V = 0: H = L) */
+    /* eye 1e20 away: float64 0.5 + 0.707^32 = 0.500015 (unscaled: 1.5, V = 0: H = L) */
     glint_scene *s = range_probe(e, 1e20f, 1, 1);
     probes_match(e, s, 1, 1e-5, "eye 1e20 away");
     glint_scene_destroy(s);
-    /* light 1e-25 away: float64 5000.15 (f = 1e4, the floor); got 0 */
+    /* light 1e-25 away: float64 5000.15 (f = 1e4, the floor; unscaled: 0) */
     s = range_probe(e, 1, 1e-25f, 1);
     probes_match(e, s, 1, 1e-5, "light 1e-25 away");
     glint_scene_destroy(s);
-    /* light 2e19 away, intensity 3e38: float64 0.375 (f I = 0.75); got 0 */
+    /* light 2e19 away, intensity 3e38: float64 0.375 (f I = 0.75; unscaled: 0) */
     s = range_probe(e, 1, 2e19f, 3e38f);
     probes_match(e, s, 1, 1e-5, "light 2e19 away");
     glint_scene_destroy(s);

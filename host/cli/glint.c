@@ -14,6 +14,7 @@
  */
 #define _POSIX_C_SOURCE 200809L
 
+#include <ctype.h>
 #include <errno.h>
 #include <float.h>
 #include <getopt.h>
@@ -194,10 +195,13 @@ static const char usage_render[] =
     "\n"
     "options:\n"
     "  -o, --output FILE         output file; the extension picks the format\n"
-    "      --width W             image width, 1..16384 (default 1920)\n"
-    "      --height H            image height, 1..16384 (default 1080)\n"
+    "      --width W             image width, 1..32767 (default 1920)\n"
+    "      --height H            image height, 1..32767 (default 1080); large frames\n"
+    "                            need about 19 bytes of device memory per pixel\n"
     "      --interp MODE         perspective (default) or linear Gouraud interpolation\n"
     "      --shading MODE        gouraud (default) or phong (per-pixel lighting)\n"
+    "      --kernel KIND         specialized (default: built for the scene's features,\n"
+    "                            see glint info) or general (every feature compiled in)\n"
     "      --device SEL          OpenCL device: \"P:D\" or part of \"platform / device\"\n"
     "                            (default: $GLINT_DEVICE, else the first CPU device)\n"
     "      --frames N            render one warm-up frame, then N timed frames,\n"
@@ -556,6 +560,7 @@ enum {
     OPT_HEIGHT,
     OPT_INTERP,
     OPT_SHADING,
+    OPT_KERNEL,
     OPT_GAMMA,
     OPT_DEVICE,
     OPT_FRAMES,
@@ -718,6 +723,7 @@ static int cmd_render(int argc, char **argv)
         {"height", required_argument, NULL, OPT_HEIGHT},
         {"interp", required_argument, NULL, OPT_INTERP},
         {"shading", required_argument, NULL, OPT_SHADING},
+        {"kernel", required_argument, NULL, OPT_KERNEL},
         POST_LONG_OPTIONS,
         {"device", required_argument, NULL, OPT_DEVICE},
         {"frames", required_argument, NULL, OPT_FRAMES},
@@ -731,6 +737,7 @@ static int cmd_render(int argc, char **argv)
     long width = 1920, height = 1080, frames = 0;
     glint_interp interp = GLINT_INTERP_PERSPECTIVE;
     glint_shading shading = GLINT_SHADING_GOURAUD;
+    glint_kernel kernel = GLINT_KERNEL_SPECIALIZED;
     cli_post post;
     memset(&post, 0, sizeof post);
     int json = 0, exr_float = 0;
@@ -753,14 +760,14 @@ static int cmd_render(int argc, char **argv)
             break;
         case 'o': out_path = optarg; break;
         case OPT_WIDTH:
-            if (!parse_long(optarg, 1, 16384, &width))
-                return usage_error(cmd, "--width must be an integer in 1..16384, not '%s'",
-                                   optarg);
+            if (!parse_long(optarg, 1, GLINT_FRAME_MAX_SIDE, &width))
+                return usage_error(cmd, "--width must be an integer in 1..%u, not '%s'",
+                                   GLINT_FRAME_MAX_SIDE, optarg);
             break;
         case OPT_HEIGHT:
-            if (!parse_long(optarg, 1, 16384, &height))
-                return usage_error(cmd, "--height must be an integer in 1..16384, not '%s'",
-                                   optarg);
+            if (!parse_long(optarg, 1, GLINT_FRAME_MAX_SIDE, &height))
+                return usage_error(cmd, "--height must be an integer in 1..%u, not '%s'",
+                                   GLINT_FRAME_MAX_SIDE, optarg);
             break;
         case OPT_INTERP:
             if (strcmp(optarg, "perspective") == 0)
@@ -778,6 +785,15 @@ static int cmd_render(int argc, char **argv)
                 shading = GLINT_SHADING_PHONG;
             else
                 return usage_error(cmd, "--shading must be 'gouraud' or 'phong', not '%s'",
+                                   optarg);
+            break;
+        case OPT_KERNEL:
+            if (strcmp(optarg, "specialized") == 0)
+                kernel = GLINT_KERNEL_SPECIALIZED;
+            else if (strcmp(optarg, "general") == 0)
+                kernel = GLINT_KERNEL_GENERAL;
+            else
+                return usage_error(cmd, "--kernel must be 'specialized' or 'general', not '%s'",
                                    optarg);
             break;
         case OPT_DEVICE: device_opt = optarg; break;
@@ -860,6 +876,7 @@ static int cmd_render(int argc, char **argv)
         memset(&rd, 0, sizeof rd);
         rd.interp = interp;
         rd.shading = shading;
+        rd.kernel = kernel;
         rd.gamma = post.d.gamma;
         rd.display_max = post.d.display_max;
         rd.exposure = post.d.exposure;
@@ -967,6 +984,7 @@ static int cmd_render(int argc, char **argv)
         jw_uint(&w, "frames", (unsigned long long)timed);
         jw_str(&w, "interp", interp == GLINT_INTERP_LINEAR ? "linear" : "perspective");
         jw_str(&w, "shading", shading == GLINT_SHADING_PHONG ? "phong" : "gouraud");
+        jw_str(&w, "kernel", kernel == GLINT_KERNEL_GENERAL ? "general" : "specialized");
         jw_post(&w, &post);
         jw_num(&w, "load_ms", load_ms);
         jw_num(&w, "upload_ms", st[0].upload_ms);
@@ -985,6 +1003,7 @@ static int cmd_render(int argc, char **argv)
         jw_num(&w, "shade_ms", med_shade);
         jw_num(&w, "output_ms", med_output);
         jw_uint(&w, "vertex_light_evals", (unsigned long long)last->vertex_light_evals);
+        jw_uint(&w, "device_bytes", (unsigned long long)last->device_bytes);
         if (isfinite(evals_per_s))
             jw_num(&w, "vertex_light_evals_per_s", evals_per_s);
         else
@@ -1001,9 +1020,10 @@ static int cmd_render(int argc, char **argv)
         fprintf(stderr,
                 "glint: info: load %.3f ms, upload %.3f ms, build %.3f ms, readback %.3f ms, "
                 "write %.3f ms; last frame: vertex %.3f, setup %.3f, bin %.3f, raster %.3f, "
-                "output %.3f ms\n",
+                "output %.3f ms; device memory %.1f MiB\n",
                 load_ms, st[0].upload_ms, build_ms, readback_ms, write_ms, last->vertex_ms,
-                last->setup_ms, last->bin_ms, last->raster_ms, last->output_ms);
+                last->setup_ms, last->bin_ms, last->raster_ms, last->output_ms,
+                last->device_bytes / 1048576.0);
     status = EXIT_OK;
 
 done:
@@ -1201,6 +1221,13 @@ static int cmd_info(int argc, char **argv)
         goto done;
     }
 
+    /* the specialization glint render would build (default options) */
+    char kopt[512];
+    rc = glint_render_kernel_options(scene, NULL, kopt, sizeof kopt);
+    if (rc != GLINT_OK) {
+        report_failure(&lg, mark, rc, "cannot list the kernel options of '%s'", scene_path);
+        goto done;
+    }
     char buf[32];
     if (json) {
         json_writer w;
@@ -1208,6 +1235,7 @@ static int cmd_info(int argc, char **argv)
         jw_str(&w, "glint_version", glint_version_string());
         jw_str(&w, "device", glint_context_device_name(ctx));
         jw_str(&w, "scene", scene_path);
+        jw_str(&w, "kernel_options", kopt);
         jw_num(&w, "load_ms", load_ms);
         jw_uint(&w, "triangles", info.triangles);
         jw_uint(&w, "vertices", info.vertices);
@@ -1253,6 +1281,26 @@ static int cmd_info(int argc, char **argv)
             }
         }
         printf("%s\n", n ? "" : " (none)");
+        /* "-DGLINT_HAS_SPOT_WARN=1" -> "spot-warn" in the compiled or the left-out list */
+        char on[512] = "", off[512] = "";
+        for (const char *t = strstr(kopt, "-DGLINT_"); t; t = strstr(t + 1, "-DGLINT_")) {
+            const char *name = t + 8, *eq = strchr(name, '=');
+            if (!eq)
+                break;
+            if (!strncmp(name, "HAS_", 4))
+                name += 4;
+            char label[40];
+            size_t len = (size_t)(eq - name) < sizeof label - 1 ? (size_t)(eq - name) : sizeof label - 1;
+            for (size_t i = 0; i < len; ++i)
+                label[i] = name[i] == '_' ? '-' : (char)tolower((unsigned char)name[i]);
+            label[len] = 0;
+            char *list = eq[1] == '1' ? on : off;
+            size_t used = strlen(list);
+            snprintf(list + used, sizeof on - used, " %s", label);
+        }
+        printf("kernel:       compiled in:%s\n", on[0] ? on : " (nothing)");
+        printf("              left out:%s\n", off[0] ? off : " (nothing)");
+        printf("              (%s)\n", kopt);
     }
     status = EXIT_OK;
 

@@ -796,6 +796,9 @@ static void speed_record(bench *b, const speed_result *c)
     rec_timing(&r, &c->g);
     rec_num(&r, "triangles_per_s", c->info.triangles / (c->g.med * 1e-3));
     rec_num(&r, "vertex_light_evals_per_s", (double)c->g.evals / (c->g.med * 1e-3));
+    /* the lighting stage's own rate: over the vertex stage's median time */
+    rec_num(&r, "vertex_stage_evals_per_s",
+            c->g.stage[0] > 0 ? (double)c->g.evals / (c->g.stage[0] * 1e-3) : 0);
     rec_str(&r, "peer", c->p.ok ? b->peer : NULL);
     rec_str(&r, "peer_renderer", c->p.ok ? c->p.renderer : NULL);
     rec_uint(&r, "peer_threads", b->threads);
@@ -1774,7 +1777,7 @@ static void summary(bench *b, FILE *f)
         fprintf(f, "%-10s %-28s %9s %6s %15s | %6s %6s %5s %6s %6s %6s %6s | %7s %8s | %15s "
                    "%6s | %8s %8s\n",
                 "sweep", "case", "triangles", "lights", "glint ms", "vertex", "setup", "bin",
-                "raster", "shade", "output", "readbk", "Mtri/s", "Meval/s", "gl-peer ms",
+                "raster", "shade", "output", "readbk", "Mtri/s", "Mev/s vx", "gl-peer ms",
                 "ratio", "dev MiB", "RSS MiB");
         for (size_t i = 0; i < b->nspeed; ++i) {
             const speed_result *c = &b->speed[i];
@@ -1793,7 +1796,7 @@ static void summary(bench *b, FILE *f)
                     c->sweep, c->name, c->info.triangles, c->info.lights, g, c->g.stage[0],
                     c->g.stage[1], c->g.stage[2], c->g.stage[3], c->g.stage[4], c->g.stage[5],
                     c->g.readback_ms, c->info.triangles / (c->g.med * 1e3),
-                    (double)c->g.evals / (c->g.med * 1e3), p, ratio,
+                    c->g.stage[0] > 0 ? (double)c->g.evals / (c->g.stage[0] * 1e3) : 0.0, p, ratio,
                     c->g.device_bytes / 1048576.0, c->g.rss_bytes / 1048576.0);
         }
         fprintf(f, "ratio = gl-peer best / glint best (> 1: glint faster)%s\n",

@@ -186,6 +186,15 @@ typedef struct glint_scene_camera {
     double yfov, ymag, znear, zfar;
 } glint_scene_camera;
 
+/* An area light as added (glint_area_light_desc, validated), and the range
+ * of its samples in glint_scene.lights. */
+typedef struct glint_area_rec {
+    double world[16], size[2], axis[3];
+    uint32_t samples[2]; /* its own grid */
+    float color[3], intensity;
+    uint32_t first, count;
+} glint_area_rec;
+
 struct glint_scene {
     glint_context *ctx;
     /* vertices, world space, SoA */
@@ -206,6 +215,10 @@ struct glint_scene {
     size_t cap_l;
     glint_gpu_light *lights;
     uint32_t punctual_lights, area_lights;
+    /* area lights as given, and where their samples are in lights */
+    uint32_t nareas, area_samples; /* area_samples: the knob, 0 = each light's own */
+    size_t cap_a;
+    glint_area_rec *areas;
     glint_scene_camera camera;
     glint_scene_settings settings;
     uint32_t used_features; /* GLINT_FEATURE_* accumulated while building */

@@ -158,7 +158,7 @@ void glint_scene_destroy(glint_scene *s)
     glint__scene_release_device(s);
     const glint_context *ctx = s->ctx;
     void *arrays[] = {s->px,  s->py,  s->pz,  s->nx,  s->ny,        s->nz,    s->kdr,
-                      s->kdg, s->kdb, s->mat, s->idx, s->materials, s->lights};
+                      s->kdg, s->kdb, s->mat, s->idx, s->materials, s->lights, s->areas};
     for (size_t i = 0; i < sizeof arrays / sizeof arrays[0]; ++i)
         glint__free(ctx, arrays[i]);
     glint__free(ctx, s);
@@ -537,49 +537,29 @@ glint_result glint_scene_add_light(glint_scene *s, const glint_light_desc *l)
     return GLINT_OK;
 }
 
-glint_result glint_scene_add_area_light(glint_scene *s, const glint_area_light_desc *a)
+/* Writes area light a's n[0] x n[1] samples to out: point lights at the
+ * cell centres, each a Warn spot with p = 1 over a 90 degree cone (the
+ * emitter's cosine), intensity / (n[0] n[1]) each. */
+static glint_result expand_area(glint_scene *s, const glint_area_rec *a, const uint32_t n[2],
+                                glint_gpu_light *out)
 {
-    if (!s || !a)
-        return GLINT_ERROR_INVALID_ARGUMENT;
-    double world[16];
-    if (!load_transform(a->transform, world))
-        return scene_fail(s, GLINT_ERROR_INVALID_SCENE,
-                          "area light transform has a non-finite element");
-    GLINT_TRY(check_nonneg(s, "area light size", a->size, 2));
-    GLINT_TRY(check_nonneg(s, "area light colour", a->color, 3));
-    GLINT_TRY(check_nonneg(s, "area light intensity", &a->intensity, 1));
-    /* zero (each component) = the default */
-    double size[2] = {a->size[0] ? a->size[0] : 1, a->size[1] ? a->size[1] : 1};
-    uint32_t n[2] = {a->samples[0] ? a->samples[0] : 1, a->samples[1] ? a->samples[1] : 1};
-    if ((uint64_t)n[0] * n[1] > MAX_AREA_SAMPLES)
-        return scene_fail(s, GLINT_ERROR_TOO_LARGE,
-                          "area light with %u x %u samples: at most %u samples per light", n[0],
-                          n[1], MAX_AREA_SAMPLES);
     const uint32_t count = n[0] * n[1];
-    double down[3] = {0, 0, -1}, axis[3];
-    xform_dir(world, down, axis);
-    if (!(normalize3(axis) > 0) || !finite3d(axis))
-        return scene_fail(s, GLINT_ERROR_INVALID_SCENE,
-                          "area light transform maps its -Z axis to zero");
-    GLINT_TRY(reserve_lights(s, count));
-
     glint_gpu_light g;
     memset(&g, 0, sizeof g);
-    g.type = GLINT_L_SPOT_WARN; /* p = 1 over a 90 degree cone: the emitter's cosine */
+    g.type = GLINT_L_SPOT_WARN;
     g.att = GLINT_A_INVSQ;
     g.cos_outer = 0;
     g.spot_scale = 1;
     g.warn_p = 1;
     for (int i = 0; i < 3; ++i)
-        g.axis[i] = (float)axis[i];
+        g.axis[i] = (float)a->axis[i];
     light_color(a->color, (double)a->intensity / count, g.color);
-    glint_gpu_light *out = s->lights + s->nl;
     for (uint32_t j = 0; j < n[1]; ++j)
         for (uint32_t i = 0; i < n[0]; ++i) {
-            double local[3] = {((i + 0.5) / n[0] - 0.5) * size[0],
-                               ((j + 0.5) / n[1] - 0.5) * size[1], 0},
+            double local[3] = {((i + 0.5) / n[0] - 0.5) * a->size[0],
+                               ((j + 0.5) / n[1] - 0.5) * a->size[1], 0},
                    p[3];
-            xform_point(world, local, p);
+            xform_point(a->world, local, p);
             for (int k = 0; k < 3; ++k)
                 g.p[k] = (float)p[k];
             if (!finite3f(g.p))
@@ -587,9 +567,120 @@ glint_result glint_scene_add_area_light(glint_scene *s, const glint_area_light_d
                                   "area light sample (%u, %u) is not finite in world space", i, j);
             *out++ = g;
         }
+    return GLINT_OK;
+}
+
+/* The sample grid of area light a under the scene's area_samples knob. */
+static void area_grid(const glint_scene *s, const glint_area_rec *a, uint32_t n[2])
+{
+    n[0] = s->area_samples ? s->area_samples : a->samples[0];
+    n[1] = s->area_samples ? s->area_samples : a->samples[1];
+}
+
+glint_result glint_scene_add_area_light(glint_scene *s, const glint_area_light_desc *a)
+{
+    if (!s || !a)
+        return GLINT_ERROR_INVALID_ARGUMENT;
+    glint_area_rec rec;
+    memset(&rec, 0, sizeof rec);
+    if (!load_transform(a->transform, rec.world))
+        return scene_fail(s, GLINT_ERROR_INVALID_SCENE,
+                          "area light transform has a non-finite element");
+    GLINT_TRY(check_nonneg(s, "area light size", a->size, 2));
+    GLINT_TRY(check_nonneg(s, "area light colour", a->color, 3));
+    GLINT_TRY(check_nonneg(s, "area light intensity", &a->intensity, 1));
+    /* zero (each component) = the default */
+    rec.size[0] = a->size[0] ? a->size[0] : 1, rec.size[1] = a->size[1] ? a->size[1] : 1;
+    rec.samples[0] = a->samples[0] ? a->samples[0] : 1;
+    rec.samples[1] = a->samples[1] ? a->samples[1] : 1;
+    uint32_t n[2];
+    area_grid(s, &rec, n);
+    if ((uint64_t)n[0] * n[1] > MAX_AREA_SAMPLES)
+        return scene_fail(s, GLINT_ERROR_TOO_LARGE,
+                          "area light with %u x %u samples: at most %u samples per light", n[0],
+                          n[1], MAX_AREA_SAMPLES);
+    double down[3] = {0, 0, -1};
+    xform_dir(rec.world, down, rec.axis);
+    if (!(normalize3(rec.axis) > 0) || !finite3d(rec.axis))
+        return scene_fail(s, GLINT_ERROR_INVALID_SCENE,
+                          "area light transform maps its -Z axis to zero");
+    memcpy(rec.color, a->color, sizeof rec.color);
+    rec.intensity = a->intensity;
+    GLINT_TRY(glint__reserve(s->ctx, (void **)&s->areas, &s->cap_a, (size_t)s->nareas + 1,
+                             sizeof *s->areas));
+    const uint32_t count = n[0] * n[1];
+    GLINT_TRY(reserve_lights(s, count));
+    GLINT_TRY(expand_area(s, &rec, n, s->lights + s->nl));
+    rec.first = s->nl;
+    rec.count = count;
+    s->areas[s->nareas++] = rec;
     s->nl += count;
     s->area_lights++;
     s->used_features |= GLINT_FEATURE_AREA | GLINT_FEATURE_ATT_INVSQ;
+    s->generation++;
+    return GLINT_OK;
+}
+
+glint_result glint_scene_set_area_samples(glint_scene *s, uint32_t n)
+{
+    if (!s)
+        return GLINT_ERROR_INVALID_ARGUMENT;
+    if ((uint64_t)n * n > MAX_AREA_SAMPLES)
+        return scene_fail(s, GLINT_ERROR_TOO_LARGE,
+                          "%u x %u area light samples: at most %u samples per light", n, n,
+                          MAX_AREA_SAMPLES);
+    if (n == s->area_samples)
+        return GLINT_OK;
+    /* the new light list: punctual lights as they are, each area light
+     * re-expanded in its place (the scene's order is kept) */
+    const uint32_t old = s->area_samples;
+    s->area_samples = n;
+    uint64_t total = s->nl;
+    for (uint32_t k = 0; k < s->nareas; ++k) {
+        uint32_t g[2];
+        area_grid(s, &s->areas[k], g);
+        total += (uint64_t)g[0] * g[1] - s->areas[k].count;
+        if ((uint64_t)g[0] * g[1] > MAX_AREA_SAMPLES) {
+            s->area_samples = old;
+            return scene_fail(s, GLINT_ERROR_TOO_LARGE,
+                              "area light %u with %u x %u samples: at most %u per light", k, g[0],
+                              g[1], MAX_AREA_SAMPLES);
+        }
+    }
+    if (total > UINT32_MAX) {
+        s->area_samples = old;
+        return scene_fail(s, GLINT_ERROR_TOO_LARGE, "too many lights (%llu)",
+                          (unsigned long long)total);
+    }
+    glint_gpu_light *lights = glint__calloc(s->ctx, total ? (size_t)total : 1, sizeof *lights);
+    if (!lights) {
+        s->area_samples = old;
+        return scene_fail(s, GLINT_ERROR_OUT_OF_MEMORY, "out of host memory (area light samples)");
+    }
+    uint32_t in = 0, at = 0;
+    glint_result r = GLINT_OK;
+    for (uint32_t k = 0; k < s->nareas && r == GLINT_OK; ++k) {
+        glint_area_rec *a = &s->areas[k];
+        memcpy(lights + at, s->lights + in, (size_t)(a->first - in) * sizeof *lights);
+        at += a->first - in;
+        in = a->first + a->count;
+        uint32_t g[2];
+        area_grid(s, a, g);
+        r = expand_area(s, a, g, lights + at);
+        a->first = at;
+        a->count = g[0] * g[1];
+        at += a->count;
+    }
+    if (r != GLINT_OK) { /* cannot happen for samples that expanded before; keep the old list */
+        glint__free(s->ctx, lights);
+        s->area_samples = old;
+        return r;
+    }
+    memcpy(lights + at, s->lights + in, (size_t)(s->nl - in) * sizeof *lights);
+    glint__free(s->ctx, s->lights);
+    s->lights = lights;
+    s->nl = (uint32_t)total;
+    s->cap_l = (size_t)total;
     s->generation++;
     return GLINT_OK;
 }

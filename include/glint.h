@@ -264,6 +264,10 @@ GLINT_API glint_result glint_scene_add_area_light(glint_scene *scene,
                                                   const glint_area_light_desc *a);
 /* Without a camera, the default camera of the conventions frames the scene. */
 GLINT_API glint_result glint_scene_set_camera(glint_scene *scene, const glint_camera_desc *c);
+/* The quality knob of area lights: n > 0 samples every area light of the
+ * scene (added before or after) on an n x n grid instead of its own
+ * samples[]; 0 restores each light's own. At most 2^20 samples per light. */
+GLINT_API glint_result glint_scene_set_area_samples(glint_scene *scene, uint32_t n);
 GLINT_API glint_result glint_scene_set_settings(glint_scene *scene,
                                                 const glint_scene_settings *s);
 

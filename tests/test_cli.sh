@@ -282,6 +282,10 @@ assert "-DGLINT_HAS_POSITIONAL=1" in d["kernel_options"], d  # the quad has a po
   run 0 "render --kernel general exits 0" render "$quad" -o "$tmp/gen.png" --width 32 --height 24 \
     --kernel general --json
   json_check "render --kernel general: recorded" 'assert d["kernel"] == "general", d'
+  run 0 "render --area-samples 4 exits 0" render "$scenes/area_light.gltf" -o "$tmp/area.png" \
+    --width 32 --height 24 --area-samples 4 --json
+  json_check "render --area-samples 4: 16 samples per area light" 'assert d["lights"] >= 16, d'
+  run 2 "render --area-samples 0 -> 2" render "$quad" -o "$tmp/gen.png" --area-samples 0
   run 2 "render --kernel bogus -> 2" render "$quad" -o "$tmp/gen.png" --kernel bogus
   expect_stderr "--kernel bogus: names the choices" "specialized' or 'general"
 

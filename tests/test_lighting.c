@@ -277,6 +277,92 @@ static void test_headlight(void **state)
     check_config(*state, &cf);
 }
 
+/* The area light quality knob (glint_scene_set_area_samples): one 2 x 2
+ * area light 0.6 above a 24 x 24 grid of vertices; the vertex stage at
+ * n x n samples against a dense float64 reference (64 x 64 samples). The
+ * midpoint rule's error falls about 4x per doubling of n once the samples
+ * resolve the light's size against its distance. */
+static void test_area_samples_converge(void **state)
+{
+    test_env *e = *state;
+    glint_scene *s;
+    assert_int_equal(glint_scene_create(e->ctx, &s), GLINT_OK);
+    float cam[16] = {1, 0, 0, 0, 0, 0, -1, 0, 0, 1, 0, 0, 0, 5, 0, 1}; /* looks down -Y */
+    glint_camera_desc c = {0};
+    c.transform = cam;
+    c.znear = 0.1f;
+    assert_int_equal(glint_scene_set_camera(s, &c), GLINT_OK);
+    glint_material_desc md = {0};
+    md.kd[0] = md.kd[1] = md.kd[2] = 0.7f;
+    md.ks[0] = md.ks[1] = md.ks[2] = 0.3f;
+    md.ns = 8;
+    uint32_t mat;
+    assert_int_equal(glint_scene_add_material(s, &md, &mat), GLINT_OK);
+    enum { G = 24, NV = 3 * G * G };
+    static float p[3 * NV], nn[3 * NV];
+    for (int k = 0; k < G * G; ++k)
+        for (int c3 = 0; c3 < 3; ++c3) { /* each vertex three times: a point triangle */
+            float *q = p + 9 * k + 3 * c3, *m = nn + 9 * k + 3 * c3;
+            q[0] = -2 + 4 * (k % G + 0.5f) / G, q[1] = 0, q[2] = -2 + 4 * (k / G + 0.5f) / G;
+            m[0] = 0, m[1] = 1, m[2] = 0;
+        }
+    glint_mesh_desc mesh = {0};
+    mesh.vertex_count = NV;
+    mesh.positions = p;
+    mesh.normals = nn;
+    mesh.material = mat;
+    assert_int_equal(glint_scene_add_mesh(s, &mesh), GLINT_OK);
+    float tr[16] = {1, 0, 0, 0, 0, 0, -1, 0, 0, 1, 0, 0, 0.3f, 0.6f, 0, 1}; /* faces -Y */
+    glint_area_light_desc a = {0};
+    a.transform = tr;
+    a.size[0] = a.size[1] = 2;
+    a.samples[0] = a.samples[1] = 1;
+    a.intensity = 4;
+    assert_int_equal(glint_scene_add_area_light(s, &a), GLINT_OK);
+    glint_view_setup vs;
+    assert_int_equal(glint__view_setup(s, 32, 32, &vs), GLINT_OK);
+    /* the dense reference */
+    assert_int_equal(glint_scene_set_area_samples(s, 64), GLINT_OK);
+    assert_int_equal(s->nl, 64 * 64);
+    static double ref[NV];
+    double ref2 = 0;
+    for (uint32_t i = 0; i < s->nv; ++i) {
+        double want[3];
+        ref_stats rs;
+        ref_vertex(s, &vs, i, 0, want, &rs);
+        ref[i] = want[0];
+        ref2 += want[0] * want[0];
+    }
+    const double ref_rms = sqrt(ref2 / s->nv);
+    const uint32_t ns[] = {1, 2, 4, 8, 16, 32};
+    double err[6];
+    printf("  area light samples: relative RMS error against 64 x 64 (float64)\n");
+    for (int k = 0; k < 6; ++k) {
+        assert_int_equal(glint_scene_set_area_samples(s, ns[k]), GLINT_OK);
+        assert_int_equal(s->nl, ns[k] * ns[k]);
+        assert_int_equal(s->area_lights, 1);
+        float *vout = vertex_out(e, s, NULL);
+        double e2 = 0;
+        for (uint32_t i = 0; i < s->nv; ++i) {
+            double d = vout[(size_t)GLINT_VOUT_R * s->d_vstride + i] - ref[i];
+            e2 += d * d;
+        }
+        free(vout);
+        err[k] = sqrt(e2 / s->nv) / ref_rms;
+        printf("    %2u x %-2u  %.3g\n", ns[k], ns[k], err[k]);
+        if (k)
+            assert_true(err[k] < err[k - 1]); /* more samples, less error */
+    }
+    assert_true(err[5] < err[2] / 20); /* 4 -> 32: about 64x by the midpoint rule */
+    assert_true(err[0] > 0.05);        /* one sample is visibly wrong this close */
+    /* 0 restores the light's own samples (1 x 1) */
+    assert_int_equal(glint_scene_set_area_samples(s, 0), GLINT_OK);
+    assert_int_equal(s->nl, 1);
+    assert_int_equal(glint_scene_set_area_samples(s, 2000), GLINT_ERROR_TOO_LARGE);
+    assert_int_equal(s->nl, 1);
+    glint_scene_destroy(s);
+}
+
 /* The light order the kernel sums in: classes, scene order within a
  * class, pads of colour 0 up to the group size; deterministic. */
 static void test_light_order(void **state)
@@ -320,7 +406,7 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_warn_spots_only),     cmocka_unit_test(test_area_lights_only),
         cmocka_unit_test(test_diffuse_only),        cmocka_unit_test(test_ambient_only),
         cmocka_unit_test(test_ten_thousand_lights), cmocka_unit_test(test_headlight),
-        cmocka_unit_test(test_light_order),
+        cmocka_unit_test(test_light_order),         cmocka_unit_test(test_area_samples_converge),
     };
     if (argc > 1)
         cmocka_set_test_filter(argv[1]);

@@ -200,6 +200,8 @@ static const char usage_render[] =
     "                            need about 19 bytes of device memory per pixel\n"
     "      --interp MODE         perspective (default) or linear Gouraud interpolation\n"
     "      --shading MODE        gouraud (default) or phong (per-pixel lighting)\n"
+    "      --area-samples N      sample every area light on an N x N grid, 1..1024\n"
+    "                            (default: each light's own samples from the file)\n"
     "      --kernel KIND         specialized (default: built for the scene's features,\n"
     "                            see glint info) or general (every feature compiled in)\n"
     "      --device SEL          OpenCL device: \"P:D\" or part of \"platform / device\"\n"
@@ -561,6 +563,7 @@ enum {
     OPT_INTERP,
     OPT_SHADING,
     OPT_KERNEL,
+    OPT_AREA_SAMPLES,
     OPT_GAMMA,
     OPT_DEVICE,
     OPT_FRAMES,
@@ -724,6 +727,7 @@ static int cmd_render(int argc, char **argv)
         {"interp", required_argument, NULL, OPT_INTERP},
         {"shading", required_argument, NULL, OPT_SHADING},
         {"kernel", required_argument, NULL, OPT_KERNEL},
+        {"area-samples", required_argument, NULL, OPT_AREA_SAMPLES},
         POST_LONG_OPTIONS,
         {"device", required_argument, NULL, OPT_DEVICE},
         {"frames", required_argument, NULL, OPT_FRAMES},
@@ -734,7 +738,7 @@ static int cmd_render(int argc, char **argv)
         {NULL, 0, NULL, 0}};
     const char *cmd = "render";
     const char *scene_path = NULL, *out_path = NULL, *device_opt = NULL;
-    long width = 1920, height = 1080, frames = 0;
+    long width = 1920, height = 1080, frames = 0, area_samples = 0;
     glint_interp interp = GLINT_INTERP_PERSPECTIVE;
     glint_shading shading = GLINT_SHADING_GOURAUD;
     glint_kernel kernel = GLINT_KERNEL_SPECIALIZED;
@@ -796,6 +800,11 @@ static int cmd_render(int argc, char **argv)
                 return usage_error(cmd, "--kernel must be 'specialized' or 'general', not '%s'",
                                    optarg);
             break;
+        case OPT_AREA_SAMPLES:
+            if (!parse_long(optarg, 1, 1024, &area_samples))
+                return usage_error(cmd, "--area-samples must be an integer in 1..1024, not '%s'",
+                                   optarg);
+            break;
         case OPT_DEVICE: device_opt = optarg; break;
         case OPT_FRAMES:
             if (!parse_long(optarg, 0, 100000, &frames))
@@ -841,6 +850,12 @@ static int cmd_render(int argc, char **argv)
 
     if (!open_scene(&lg, device, scene_path, &ctx, &scene, &load_ms))
         goto done;
+    mark = lg.errors;
+    if (area_samples && (rc = glint_scene_set_area_samples(scene, (uint32_t)area_samples)) != GLINT_OK) {
+        report_failure(&lg, mark, rc, "cannot set %ld x %ld area light samples", area_samples,
+                       area_samples);
+        goto done;
+    }
 
     glint_scene_info info;
     memset(&info, 0, sizeof info);

@@ -242,12 +242,9 @@ static void check_far_corner_coverage(test_env *e, uint32_t w, uint32_t h)
         memcpy(&xy[6 * t], v, sizeof v);
     }
     test_add_screen_tris(s, w, h, xy, NR, 0, mat, NULL);
-    glint_frame *f;
-    glint_frame_desc fd = {w, h};
-    assert_int_equal(glint_frame_create(e->ctx, &fd, &f), GLINT_OK);
     glint_kernel_features extra = {0};
     extra.coverage = true;
-    assert_int_equal(glint__render(e->ctx, s, NULL, f, &extra), GLINT_OK);
+    glint_frame *f = test_render_with(e, s, w, h, NULL, &extra);
     float cov[R * R];
     read_region(e, f->d_color, w, h, 0, w - R, h - R, R, R, cov);
     int covered = 0;

@@ -132,12 +132,9 @@ glint_frame *test_render_with(test_env *e, glint_scene *s, uint32_t w, uint32_t 
 
 void test_coverage(test_env *e, glint_scene *s, uint32_t w, uint32_t h, float *out)
 {
-    glint_frame *f;
-    glint_frame_desc fd = {w, h};
-    assert_int_equal(glint_frame_create(e->ctx, &fd, &f), GLINT_OK);
     glint_kernel_features extra = {0};
     extra.coverage = true;
-    assert_int_equal(glint__render(e->ctx, s, NULL, f, &extra), GLINT_OK);
+    glint_frame *f = test_render_with(e, s, w, h, NULL, &extra);
     glint_image im;
     assert_int_equal(glint_frame_image(f, GLINT_IMAGE_RGB_LINEAR, &im), GLINT_OK);
     const float *rgb = im.data;

@@ -41,12 +41,6 @@ typedef int8 glint_vi;
 
 /* clamp to [0, 1] by compares (PoCL's clamp/fmin/fmax builtins are calls
  * that stop vectorization); NaN gives 0 */
-GLINT_INLINE float glint_sat(float x)
-{
-    x = x > 0.0f ? x : 0.0f;
-    return x < 1.0f ? x : 1.0f;
-}
-
 GLINT_INLINE glint_vf glint_vsat(glint_vf x)
 {
     x = select((glint_vf)0.0f, x, x > 0.0f);
@@ -353,30 +347,16 @@ GLINT_INLINE void glint_add_spec8(const glint_vpoint *p, glint_vsum *a, glint_vf
 #endif
 }
 
-/* All lights at 8 points: *a gets the D and S sums. The host orders the
- * lights by class (kind, attenuation rule, Warn p = 1), so the per-light
- * branches come in long uniform runs the branch predictor gets right, and
- * pads each class to a multiple of GLINT_LIGHT_GROUP with lights of colour
- * 0 (they add exactly 0): the loop takes a group of lights of one class at
- * a time. Groups of 2 and 4 (independent dependency chains side by side)
- * measured the same as 1 on the CPU device, which is bound by instruction
- * count, not latency; the knob stays for devices where it is not. */
-GLINT_INLINE void glint_light8(__constant glint_gpu_view *view, const glint_vpoint *p,
-                               glint_vsum *a, __global const glint_gpu_light *restrict lights)
+/* Lights [begin, end) of the ordered list at 8 points: *a gets their D and
+ * S sums (from 0). */
+GLINT_INLINE void glint_light_run(const glint_vpoint *p, glint_vsum *a,
+                                  __global const glint_gpu_light *restrict lights, uint begin,
+                                  uint end)
 {
     enum { K = GLINT_LIGHT_GROUP };
     const glint_vf zero = 0.0f;
     glint_vsum_zero(a);
-#if GLINT_HAS_DIFFUSE || GLINT_HAS_SPECULAR
-    const uint nl = view->num_lights; /* a multiple of K */
-    glint_vsum total = *a;
-    for (uint c = 0; c < nl; c += GLINT_LIGHT_CHUNK) {
-    /* blocked summation: each chunk of lights sums from 0 and then into the
-     * totals, so float error grows with chunk + lights / chunk terms, not
-     * with the number of lights (10^4 lights: 50 times less) */
-    glint_vsum_zero(a);
-    const uint end = nl - c < GLINT_LIGHT_CHUNK ? nl : c + GLINT_LIGHT_CHUNK;
-    for (uint i = c; i < end; i += K) {
+    for (uint i = begin; i < end; i += K) {
         glint_gpu_light l[K];
         glint_vf lx[K], ly[K], lz[K], f[K], ndl[K], fl[K];
         glint_vi lit[K];
@@ -438,10 +418,31 @@ GLINT_INLINE void glint_light8(__constant glint_gpu_view *view, const glint_vpoi
         }
 #endif
     }
-    total.dr += a->dr, total.dg += a->dg, total.db += a->db;
-    total.sr += a->sr, total.sg += a->sg, total.sb += a->sb;
+}
+
+/* All lights at 8 points: *a gets the D and S sums. The host orders the
+ * lights by class (kind, attenuation rule, Warn p = 1), so the per-light
+ * branches come in long uniform runs the branch predictor gets right, and
+ * pads each class to a multiple of GLINT_LIGHT_GROUP with lights of colour
+ * 0 (they add exactly 0): the loop takes a group of lights of one class at
+ * a time. Groups of 2 and 4 (independent dependency chains side by side)
+ * measured the same as 1 on the CPU device, which is bound by instruction
+ * count, not latency; the knob stays for devices where it is not. */
+GLINT_INLINE void glint_light8(__constant glint_gpu_view *view, const glint_vpoint *p,
+                               glint_vsum *a, __global const glint_gpu_light *restrict lights)
+{
+    glint_vsum_zero(a);
+#if GLINT_HAS_DIFFUSE || GLINT_HAS_SPECULAR
+    /* blocked summation: each chunk of lights sums from 0 and then into the
+     * totals, so the float error grows with chunk + lights / chunk terms,
+     * not with the number of lights (10^4 random lights: 26 times less) */
+    const uint nl = view->num_lights; /* a multiple of GLINT_LIGHT_GROUP */
+    for (uint c = 0; c < nl; c += GLINT_LIGHT_CHUNK) {
+        glint_vsum part;
+        glint_light_run(p, &part, lights, c, nl - c < GLINT_LIGHT_CHUNK ? nl : c + GLINT_LIGHT_CHUNK);
+        a->dr += part.dr, a->dg += part.dg, a->db += part.db;
+        a->sr += part.sr, a->sg += part.sg, a->sb += part.sb;
     }
-    *a = total;
 #endif
 }
 

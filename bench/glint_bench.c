@@ -765,6 +765,27 @@ static void *push_zeroed(void **arr, size_t *n, size_t *cap, size_t size, size_t
 
 /* ------------------------------------------------------------------ speed cases */
 
+/* The rendered case: scene file, generator kind and nominal triangle count
+ * (NULL when the scene is a given file), counts, size and render modes. */
+static void rec_case(record *r, const char *scene, const char *kind, uint32_t nominal,
+                     const glint_scene_info *info, uint32_t width, uint32_t height,
+                     glint_interp interp, glint_shading shading)
+{
+    rec_str(r, "scene", scene);
+    rec_str(r, "kind", kind);
+    if (kind)
+        rec_uint(r, "nominal_triangles", nominal);
+    else
+        rec_str(r, "nominal_triangles", NULL);
+    rec_uint(r, "triangles", info->triangles);
+    rec_uint(r, "vertices", info->vertices);
+    rec_uint(r, "lights", info->lights);
+    rec_uint(r, "width", width);
+    rec_uint(r, "height", height);
+    rec_str(r, "interp", interp_name(interp));
+    rec_str(r, "shading", shading_name(shading));
+}
+
 static speed_result *speed_push(bench *b)
 {
     void *arr = b->speed;
@@ -779,19 +800,8 @@ static void speed_record(bench *b, const speed_result *c)
     rec_common(b, &r);
     rec_str(&r, "sweep", c->sweep);
     rec_str(&r, "case", c->name);
-    rec_str(&r, "scene", c->scene);
-    rec_str(&r, "kind", c->kind);
-    if (c->kind)
-        rec_uint(&r, "nominal_triangles", c->nominal);
-    else
-        rec_str(&r, "nominal_triangles", NULL);
-    rec_uint(&r, "triangles", c->info.triangles);
-    rec_uint(&r, "vertices", c->info.vertices);
-    rec_uint(&r, "lights", c->info.lights);
-    rec_uint(&r, "width", c->width);
-    rec_uint(&r, "height", c->height);
-    rec_str(&r, "interp", interp_name(b->interp));
-    rec_str(&r, "shading", shading_name(b->shading));
+    rec_case(&r, c->scene, c->kind, c->nominal, &c->info, c->width, c->height, b->interp,
+             b->shading);
     rec_num(&r, "load_ms", c->load_ms);
     rec_timing(&r, &c->g);
     rec_num(&r, "triangles_per_s", c->info.triangles / (c->g.med * 1e-3));
@@ -1139,19 +1149,8 @@ static void acc_record(bench *b, const acc_result *a)
     rec_common(b, &r);
     rec_str(&r, "series", a->series);
     rec_str(&r, "label", a->label);
-    rec_str(&r, "scene", a->scene);
-    rec_str(&r, "kind", a->kind);
-    if (a->kind)
-        rec_uint(&r, "nominal_triangles", a->nominal);
-    else
-        rec_str(&r, "nominal_triangles", NULL);
-    rec_uint(&r, "triangles", a->info.triangles);
-    rec_uint(&r, "vertices", a->info.vertices);
-    rec_uint(&r, "lights", a->info.lights);
-    rec_uint(&r, "width", a->width);
-    rec_uint(&r, "height", a->height);
-    rec_str(&r, "interp", interp_name(a->interp));
-    rec_str(&r, "shading", shading_name(a->shading));
+    rec_case(&r, a->scene, a->kind, a->nominal, &a->info, a->width, a->height, a->interp,
+             a->shading);
     rec_str(&r, "specular", a->specular == GLINT_SPECULAR_PHONG ? "phong" : "blinn");
     rec_timing(&r, &a->g);
     const bench_error_part *part[2] = {&a->err.all, &a->err.interior};

@@ -229,6 +229,12 @@ bench-specialize: deps
 	$(Q)$(MAKE) --no-print-directory $(CLI)
 	$(Q)GLINT_SHARED=$(GLINT_SHARED) sh bench/specialize.sh $(CLI) $(or $(BENCH_ROUNDS),5)
 
+# The vertex stage against the number of lights, global and local staging
+# (bench/lights.sh; never part of make test).
+bench-lights: deps
+	$(Q)$(MAKE) --no-print-directory $(CLI)
+	$(Q)GLINT_SHARED=$(GLINT_SHARED) sh bench/lights.sh $(CLI) $(or $(BENCH_ROUNDS),3)
+
 demo: deps
 	$(Q)$(MAKE) --no-print-directory $(CLI)
 	@mkdir -p out
@@ -270,7 +276,7 @@ clean:
 	rm -rf $(BUILD_DIR)
 
 .PHONY: all tests test valgrind demo deps install uninstall clean fuzz fuzz-build fuzz-merge bench \
-        bench-dither bench-specialize
+        bench-dither bench-specialize bench-lights
 .SECONDARY:
 
 -include $(shell find $(BUILD_DIR) -name '*.d' 2>/dev/null)

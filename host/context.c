@@ -156,6 +156,10 @@ glint_result glint_context_create(const glint_context_desc *desc, glint_context 
                     &ctx->max_alloc, NULL);
     clGetDeviceInfo(e.device, CL_DEVICE_GLOBAL_MEM_SIZE, sizeof ctx->global_mem,
                     &ctx->global_mem, NULL);
+    cl_device_local_mem_type lmt = CL_GLOBAL;
+    clGetDeviceInfo(e.device, CL_DEVICE_LOCAL_MEM_TYPE, sizeof lmt, &lmt, NULL);
+    ctx->local_mem_dedicated = lmt == CL_LOCAL;
+    ctx->is_gpu = (e.type & CL_DEVICE_TYPE_GPU) != 0;
     cl_context_properties props[] = {CL_CONTEXT_PLATFORM, (cl_context_properties)e.platform, 0};
     ctx->cl = clCreateContext(props, 1, &e.device, NULL, NULL, &err);
     GLINT_CL(ctx, r, err, "clCreateContext");

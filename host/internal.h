@@ -138,6 +138,8 @@ struct glint_context {
     cl_context cl;
     cl_command_queue queue;
     cl_ulong max_alloc, global_mem;
+    bool local_mem_dedicated; /* CL_DEVICE_LOCAL_MEM_TYPE is CL_LOCAL (GPUs) */
+    bool is_gpu;
     char device_name[512];
     char driver_version[128];
     glint_program programs[GLINT_MAX_PROGRAMS];
@@ -163,6 +165,7 @@ typedef struct glint_kernel_features {
     bool no_cull; /* tests: skip no work whose value is exactly 0 (GLINT_CULL=0) */
     bool per_pixel; /* GLINT_SHADING_PHONG: visibility buffer, then a shade pass */
     bool coverage; /* tests only: raster counts covering triangles per pixel in R */
+    bool light_tiles; /* the vertex stage stages the lights in local memory */
 } glint_kernel_features;
 
 /* The built program for these features (cached in the context). *built_ms

@@ -17,11 +17,12 @@ int glint__program_options(const glint_kernel_features *f, char *buf, size_t n)
              "-DGLINT_HAS_SPOT_SMOOTH=%d -DGLINT_HAS_SPOT_WARN=%d -DGLINT_HAS_RANGE=%d "
              "-DGLINT_HAS_EMPIRICAL=%d -DGLINT_HAS_DIFFUSE=%d -DGLINT_HAS_SPECULAR=%d "
              "-DGLINT_HAS_FRESNEL=%d -DGLINT_TWO_SIDED=%d -DGLINT_PHONG=%d "
-             "-DGLINT_INFINITE_VIEWER=%d -DGLINT_CULL=%d -DGLINT_PER_PIXEL=%d -DGLINT_COVERAGE=%d",
+             "-DGLINT_INFINITE_VIEWER=%d -DGLINT_CULL=%d -DGLINT_PER_PIXEL=%d -DGLINT_COVERAGE=%d "
+             "-DGLINT_LIGHT_TILES=%d",
              g || f->directional, g || f->positional, g || f->spot_smooth, g || f->spot_warn,
              g || f->range, g || f->empirical, g || f->diffuse, g || f->specular, g || f->fresnel,
              g || f->two_sided, f->phong, f->infinite_viewer, !f->no_cull, f->per_pixel,
-             f->coverage);
+             f->coverage, f->light_tiles);
 }
 
 /* The error diffusion kernels of the post stage, by GLINT_PM_* (dither.cl). */

@@ -39,6 +39,10 @@ void glint__render_features(const glint_scene *s, const glint_render_desc *desc,
     glint__scene_kernel_features(s, kf);
     kf->per_pixel = desc->shading == GLINT_SHADING_PHONG;
     kf->general = desc->kernel == GLINT_KERNEL_GENERAL;
+    /* per-pixel shading lights in the shade pass, from global memory */
+    kf->light_tiles = !kf->per_pixel &&
+                      (desc->light_staging == GLINT_LIGHTS_LOCAL ||
+                       (desc->light_staging == GLINT_LIGHTS_AUTO && s->ctx->local_mem_dedicated));
     if (extra) {
         kf->coverage = extra->coverage;
         kf->general |= extra->general;
@@ -78,6 +82,9 @@ glint_result glint__render(glint_context *ctx, glint_scene *s, const glint_rende
     if (desc->kernel != GLINT_KERNEL_SPECIALIZED && desc->kernel != GLINT_KERNEL_GENERAL)
         return glint__fail(ctx, GLINT_ERROR_INVALID_ARGUMENT, "unknown kernel choice %d",
                            (int)desc->kernel);
+    if ((unsigned)desc->light_staging > GLINT_LIGHTS_LOCAL)
+        return glint__fail(ctx, GLINT_ERROR_INVALID_ARGUMENT, "unknown light staging %d",
+                           (int)desc->light_staging);
     glint_encode_desc post_desc;
     glint__post_desc_of_render(desc, &post_desc);
     glint_post_params post;
@@ -149,6 +156,7 @@ glint_result glint__render(glint_context *ctx, glint_scene *s, const glint_rende
     st.shade_ms = event_ms(ev.shade);
     st.output_ms = span_ms(ev.encode, ev.encode_last); /* dithering: many launches */
     st.vertex_light_evals = kf.per_pixel ? 0 : (uint64_t)s->nv * real_lights;
+    st.light_tiles = kf.light_tiles;
     f->rendered = true;
     if (desc->stats)
         *desc->stats = st;

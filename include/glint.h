@@ -415,6 +415,7 @@ typedef struct glint_render_stats {
     double shade_ms;     /* per-pixel lighting (GLINT_SHADING_PHONG), else 0 */
     double build_ms;     /* program builds this render needed (0 when cached) */
     uint64_t vertex_light_evals; /* vertices x lights */
+    uint32_t light_tiles; /* 1: the vertex stage staged the lights in local memory */
     uint64_t device_bytes; /* device memory this render needs: the frame's images and
                               per-scene buffers, the scene's copy and the post
                               stage's tables and scratch (what the check compares
@@ -431,6 +432,18 @@ typedef enum glint_kernel {
     GLINT_KERNEL_SPECIALIZED = 0,
     GLINT_KERNEL_GENERAL = 1
 } glint_kernel;
+
+/* Where the vertex stage reads the lights: AUTO stages them through local
+ * memory in tiles of 64 (each light read from global memory once per
+ * work-group) on devices whose local memory is dedicated (GPUs), and reads
+ * them from global memory on the others (CPU devices, where local memory is
+ * the same cached memory and the copy only costs). The image is the same
+ * bit for bit either way. */
+typedef enum glint_light_staging {
+    GLINT_LIGHTS_AUTO = 0,
+    GLINT_LIGHTS_GLOBAL = 1,
+    GLINT_LIGHTS_LOCAL = 2
+} glint_light_staging;
 
 typedef struct glint_render_desc {
     glint_interp interp; /* 0 = perspective-correct */
@@ -452,6 +465,7 @@ typedef struct glint_render_desc {
     glint_domain domain;     /* 0 = display code values */
     uint32_t seed;           /* random dither seed */
     glint_kernel kernel;     /* 0 = specialized to the features the scene uses */
+    glint_light_staging light_staging; /* 0 = by the device */
 } glint_render_desc;
 
 /* Renders scene into frame (uploading the scene first if needed). Device

@@ -347,77 +347,92 @@ GLINT_INLINE void glint_add_spec8(const glint_vpoint *p, glint_vsum *a, glint_vf
 #endif
 }
 
-/* Lights [begin, end) of the ordered list at 8 points: *a gets their D and
- * S sums (from 0). */
-GLINT_INLINE void glint_light_run(const glint_vpoint *p, glint_vsum *a,
-                                  __global const glint_gpu_light *restrict lights, uint begin,
-                                  uint end)
+/* One group of GLINT_LIGHT_GROUP lights of one class (a private copy) at 8
+ * points: adds their terms to *a. */
+GLINT_INLINE void glint_light_group(const glint_vpoint *p, glint_vsum *a, const glint_gpu_light *l)
 {
     enum { K = GLINT_LIGHT_GROUP };
     const glint_vf zero = 0.0f;
-    glint_vsum_zero(a);
-    for (uint i = begin; i < end; i += K) {
-        glint_gpu_light l[K];
-        glint_vf lx[K], ly[K], lz[K], f[K], ndl[K], fl[K];
-        glint_vi lit[K];
-        _Pragma("unroll") for (int k = 0; k < K; ++k) l[k] = lights[i + k];
-        bool directional = false;
+    glint_vf lx[K], ly[K], lz[K], f[K], ndl[K], fl[K];
+    glint_vi lit[K];
+    bool directional = false;
 #if GLINT_HAS_DIRECTIONAL
 #if GLINT_HAS_POSITIONAL
-        directional = l[0].type == GLINT_L_DIRECTIONAL;
+    directional = l[0].type == GLINT_L_DIRECTIONAL;
 #else
-        directional = true;
+    directional = true;
 #endif
-        if (directional) {
-            _Pragma("unroll") for (int k = 0; k < K; ++k) {
-                lx[k] = l[k].p[0], ly[k] = l[k].p[1], lz[k] = l[k].p[2], f[k] = 1.0f;
-            }
+    if (directional) {
+        _Pragma("unroll") for (int k = 0; k < K; ++k) {
+            lx[k] = l[k].p[0], ly[k] = l[k].p[1], lz[k] = l[k].p[2], f[k] = 1.0f;
         }
+    }
 #endif
 #if GLINT_HAS_POSITIONAL
-        if (!directional) {
-            _Pragma("unroll") for (int k = 0; k < K; ++k)
-                glint_positional8(&l[k], p, &lx[k], &ly[k], &lz[k], &f[k]);
-        }
+    if (!directional) {
+        _Pragma("unroll") for (int k = 0; k < K; ++k)
+            glint_positional8(&l[k], p, &lx[k], &ly[k], &lz[k], &f[k]);
+    }
 #endif
-        glint_vi any_lit = 0;
-        _Pragma("unroll") for (int k = 0; k < K; ++k) {
-            ndl[k] = p->nx * lx[k] + p->ny * ly[k] + p->nz * lz[k];
-            lit[k] = ndl[k] > 0.0f;
-            any_lit |= lit[k] & (f[k] > 0.0f);
-        }
-        if (GLINT_CULL && !glint_any(any_lit))
-            continue; /* every term is exactly 0 in every lane */
-        _Pragma("unroll") for (int k = 0; k < K; ++k) {
-            fl[k] = select(zero, f[k], lit[k]);
+    glint_vi any_lit = 0;
+    _Pragma("unroll") for (int k = 0; k < K; ++k) {
+        ndl[k] = p->nx * lx[k] + p->ny * ly[k] + p->nz * lz[k];
+        lit[k] = ndl[k] > 0.0f;
+        any_lit |= lit[k] & (f[k] > 0.0f);
+    }
+    if (GLINT_CULL && !glint_any(any_lit))
+        return; /* every term is exactly 0 in every lane */
+    _Pragma("unroll") for (int k = 0; k < K; ++k) {
+        fl[k] = select(zero, f[k], lit[k]);
 #if GLINT_HAS_DIFFUSE
-            const glint_vf d = fl[k] * ndl[k];
-            a->dr += d * l[k].color[0], a->dg += d * l[k].color[1], a->db += d * l[k].color[2];
-#endif
-        }
-#if GLINT_HAS_SPECULAR
-        glint_vf cs[K], ldh[K];
-        glint_vi has_s[K], has_h[K], spec[K], any_spec = 0;
-        _Pragma("unroll") for (int k = 0; k < K; ++k) {
-#if GLINT_INFINITE_VIEWER && GLINT_HAS_DIRECTIONAL
-            if (directional)
-                glint_spec8_const(p, l[k].p[0], l[k].p[1], l[k].p[2], ndl[k], &cs[k], &has_s[k],
-                                  &ldh[k], &has_h[k]);
-            else
-#endif
-                glint_spec8(p, lx[k], ly[k], lz[k], ndl[k], &cs[k], &has_s[k], &ldh[k], &has_h[k]);
-            /* cs <= cut: the power underflows to exactly 0 (cut >= 0) */
-            spec[k] = lit[k] & has_s[k] & (cs[k] > p->m.cut) & (cs[k] > 0.0f);
-            any_spec |= spec[k];
-        }
-        if (GLINT_CULL && !glint_any(any_spec))
-            continue; /* no specular term in any lane */
-        _Pragma("unroll") for (int k = 0; k < K; ++k) {
-            const glint_vf sk = fl[k] * select(zero, glint_vpow(cs[k], p->m.ns), spec[k]);
-            glint_add_spec8(p, a, sk, ldh[k], has_h[k], l[k].color);
-        }
+        const glint_vf d = fl[k] * ndl[k];
+        a->dr += d * l[k].color[0], a->dg += d * l[k].color[1], a->db += d * l[k].color[2];
 #endif
     }
+#if GLINT_HAS_SPECULAR
+    glint_vf cs[K], ldh[K];
+    glint_vi has_s[K], has_h[K], spec[K], any_spec = 0;
+    _Pragma("unroll") for (int k = 0; k < K; ++k) {
+#if GLINT_INFINITE_VIEWER && GLINT_HAS_DIRECTIONAL
+        if (directional)
+            glint_spec8_const(p, l[k].p[0], l[k].p[1], l[k].p[2], ndl[k], &cs[k], &has_s[k],
+                              &ldh[k], &has_h[k]);
+        else
+#endif
+            glint_spec8(p, lx[k], ly[k], lz[k], ndl[k], &cs[k], &has_s[k], &ldh[k], &has_h[k]);
+        /* cs <= cut: the power underflows to exactly 0 (cut >= 0) */
+        spec[k] = lit[k] & has_s[k] & (cs[k] > p->m.cut) & (cs[k] > 0.0f);
+        any_spec |= spec[k];
+    }
+    if (GLINT_CULL && !glint_any(any_spec))
+        return; /* no specular term in any lane */
+    _Pragma("unroll") for (int k = 0; k < K; ++k) {
+        const glint_vf sk = fl[k] * select(zero, glint_vpow(cs[k], p->m.ns), spec[k]);
+        glint_add_spec8(p, a, sk, ldh[k], has_h[k], l[k].color);
+    }
+#endif
+}
+
+/* Lights [begin, end) of an ordered list in global or local memory at 8
+ * points: *a gets their D and S sums (from 0). */
+#define GLINT_DEFINE_LIGHT_RUN(NAME, SPACE)                                                       \
+    GLINT_INLINE void NAME(const glint_vpoint *p, glint_vsum *a,                                 \
+                           SPACE const glint_gpu_light *restrict lights, uint begin, uint end)   \
+    {                                                                                            \
+        glint_vsum_zero(a);                                                                      \
+        for (uint i = begin; i < end; i += GLINT_LIGHT_GROUP) {                                  \
+            glint_gpu_light l[GLINT_LIGHT_GROUP];                                                \
+            _Pragma("unroll") for (int k = 0; k < GLINT_LIGHT_GROUP; ++k) l[k] = lights[i + k];  \
+            glint_light_group(p, a, l);                                                          \
+        }                                                                                        \
+    }
+GLINT_DEFINE_LIGHT_RUN(glint_light_run, __global)
+GLINT_DEFINE_LIGHT_RUN(glint_light_run_local, __local)
+
+GLINT_INLINE void glint_vsum_add(glint_vsum *a, const glint_vsum *b)
+{
+    a->dr += b->dr, a->dg += b->dg, a->db += b->db;
+    a->sr += b->sr, a->sg += b->sg, a->sb += b->sb;
 }
 
 /* All lights at 8 points: *a gets the D and S sums. The host orders the
@@ -440,8 +455,7 @@ GLINT_INLINE void glint_light8(__constant glint_gpu_view *view, const glint_vpoi
     for (uint c = 0; c < nl; c += GLINT_LIGHT_CHUNK) {
         glint_vsum part;
         glint_light_run(p, &part, lights, c, nl - c < GLINT_LIGHT_CHUNK ? nl : c + GLINT_LIGHT_CHUNK);
-        a->dr += part.dr, a->dg += part.dg, a->db += part.db;
-        a->sr += part.sr, a->sg += part.sg, a->sb += part.sb;
+        glint_vsum_add(a, &part);
     }
 #endif
 }

@@ -2,7 +2,19 @@
  * (one per float8 lane) for all lights: clip position and the intensity of
  * the front side, and for two-sided materials the back side with the
  * flipped normal. The SoA stride is a multiple of 16, so the last block
- * reads and writes padding, never past the buffers. */
+ * reads and writes padding, never past the buffers.
+ *
+ * GLINT_LIGHT_TILES=1 (devices with dedicated local memory): the
+ * work-group copies the lights into local memory a chunk of
+ * GLINT_LIGHT_CHUNK at a time, and every work-item lights its block (front
+ * and back side) from the copy, so each light is read from global memory
+ * once per work-group instead of once per work-item. The sums are the
+ * chunked sums of glint_light8 in the same order: the same bits. Every
+ * work-item reaches the barriers, those past the last vertex too (they
+ * light block 0 and store nothing); the host launches whole work-groups. */
+#ifndef GLINT_LIGHT_TILES
+#define GLINT_LIGHT_TILES 0
+#endif
 
 GLINT_INLINE glint_vf glint_vload(__global const float *restrict v, uint field, uint st, uint i)
 {
@@ -27,17 +39,25 @@ __kernel void glint_vertex(__constant glint_gpu_view *view, __global const float
                            __global const glint_gpu_light *restrict lights,
                            __global float *restrict vout)
 {
-    const uint i = 8 * get_global_id(0);
     const uint st = view->vertex_stride;
+#if GLINT_LIGHT_TILES && !GLINT_PER_PIXEL
+    const bool active = 8 * get_global_id(0) < view->num_vertices;
+    const uint i = active ? 8 * get_global_id(0) : 0;
+#else
+    const uint i = 8 * get_global_id(0);
     if (i >= view->num_vertices)
         return;
+    const bool active = true;
+#endif
     const glint_vf px = glint_vload(vin, GLINT_VIN_PX, st, i), py = glint_vload(vin, GLINT_VIN_PY, st, i),
                    pz = glint_vload(vin, GLINT_VIN_PZ, st, i);
     __constant const float *M = view->view_proj;
-    vstore8(M[0] * px + M[4] * py + M[8] * pz + M[12], 0, vout + GLINT_VOUT_CX * st + i);
-    vstore8(M[1] * px + M[5] * py + M[9] * pz + M[13], 0, vout + GLINT_VOUT_CY * st + i);
-    vstore8(M[2] * px + M[6] * py + M[10] * pz + M[14], 0, vout + GLINT_VOUT_CZ * st + i);
-    vstore8(M[3] * px + M[7] * py + M[11] * pz + M[15], 0, vout + GLINT_VOUT_CW * st + i);
+    if (active) {
+        vstore8(M[0] * px + M[4] * py + M[8] * pz + M[12], 0, vout + GLINT_VOUT_CX * st + i);
+        vstore8(M[1] * px + M[5] * py + M[9] * pz + M[13], 0, vout + GLINT_VOUT_CY * st + i);
+        vstore8(M[2] * px + M[6] * py + M[10] * pz + M[14], 0, vout + GLINT_VOUT_CZ * st + i);
+        vstore8(M[3] * px + M[7] * py + M[11] * pz + M[15], 0, vout + GLINT_VOUT_CW * st + i);
+    }
 #if !GLINT_PER_PIXEL /* per-pixel shading: the vertex stage only transforms */
     glint_vmaterial vm;
     glint_vi two;
@@ -51,6 +71,43 @@ __kernel void glint_vertex(__constant glint_gpu_view *view, __global const float
                       glint_vload(vin, GLINT_VIN_KDR, st, i), glint_vload(vin, GLINT_VIN_KDG, st, i),
                       glint_vload(vin, GLINT_VIN_KDB, st, i), &vm, &p);
     glint_vsum sum;
+#if GLINT_LIGHT_TILES
+    glint_vsum back;
+    glint_vpoint q = p; /* the back side: the flipped normal */
+    q.nx = -q.nx, q.ny = -q.ny, q.nz = -q.nz, q.ndv = -q.ndv;
+    const bool any_two = GLINT_TWO_SIDED && glint_any(two);
+    glint_vsum_zero(&sum);
+    glint_vsum_zero(&back);
+#if GLINT_HAS_DIFFUSE || GLINT_HAS_SPECULAR
+    __local glint_gpu_light tile[GLINT_LIGHT_CHUNK];
+    const uint nl = view->num_lights;
+    for (uint c = 0; c < nl; c += GLINT_LIGHT_CHUNK) { /* the same trip count everywhere */
+        const uint n = nl - c < GLINT_LIGHT_CHUNK ? nl - c : GLINT_LIGHT_CHUNK;
+        event_t e = async_work_group_copy((__local uint *)tile, (__global const uint *)(lights + c),
+                                          n * (uint)(sizeof(glint_gpu_light) / 4), 0);
+        wait_group_events(1, &e);
+        if (active) {
+            glint_vsum part;
+            glint_light_run_local(&p, &part, tile, 0, n);
+            glint_vsum_add(&sum, &part);
+            if (any_two) {
+                glint_light_run_local(&q, &part, tile, 0, n);
+                glint_vsum_add(&back, &part);
+            }
+        }
+        barrier(CLK_LOCAL_MEM_FENCE); /* the tile is read: the next may overwrite it */
+    }
+#endif
+    if (!active)
+        return;
+    glint_vertex_store(view, &p, &sum, vout, GLINT_VOUT_R, i);
+#if GLINT_TWO_SIDED
+    sum.dr = select(sum.dr, back.dr, two), sum.dg = select(sum.dg, back.dg, two);
+    sum.db = select(sum.db, back.db, two), sum.sr = select(sum.sr, back.sr, two);
+    sum.sg = select(sum.sg, back.sg, two), sum.sb = select(sum.sb, back.sb, two);
+    glint_vertex_store(view, &q, &sum, vout, GLINT_VOUT_BR, i);
+#endif
+#else
     glint_light8(view, &p, &sum, lights);
     glint_vertex_store(view, &p, &sum, vout, GLINT_VOUT_R, i);
 #if GLINT_TWO_SIDED
@@ -64,6 +121,7 @@ __kernel void glint_vertex(__constant glint_gpu_view *view, __global const float
         sum.sg = select(sum.sg, back.sg, two), sum.sb = select(sum.sb, back.sb, two);
     }
     glint_vertex_store(view, &p, &sum, vout, GLINT_VOUT_BR, i);
+#endif
 #endif
 #endif
 }

@@ -130,13 +130,26 @@ static glint_scene *random_scene(test_env *e, const config *cf, uint32_t nv)
     return s;
 }
 
-/* The vertex stage's output of scene s rendered with kernel features extra. */
-static float *vertex_out(test_env *e, glint_scene *s, const glint_kernel_features *extra)
+/* The vertex stage's output of scene s rendered with kernel features extra
+ * and the lights read from global memory (local: staged in local memory,
+ * and the render must say it did). */
+static float *vertex_out_staged(test_env *e, glint_scene *s, const glint_kernel_features *extra,
+                                bool local)
 {
-    glint_frame *f = test_render_with(e, s, 32, 32, NULL, extra);
+    glint_render_stats st;
+    glint_render_desc d = {0};
+    d.light_staging = local ? GLINT_LIGHTS_LOCAL : GLINT_LIGHTS_GLOBAL;
+    d.stats = &st;
+    glint_frame *f = test_render_with(e, s, 32, 32, &d, extra);
+    assert_int_equal(st.light_tiles, local);
     float *vout = test_vertex_out(e, s, f);
     glint_frame_destroy(f);
     return vout;
+}
+
+static float *vertex_out(test_env *e, glint_scene *s, const glint_kernel_features *extra)
+{
+    return vertex_out_staged(e, s, extra, false);
 }
 
 /* Worst error of vout against the reference, in units of the term
@@ -182,7 +195,7 @@ static void check_config(test_env *e, const config *cf)
     general.general = true;
     no_cull.no_cull = true;
     float *spec = vertex_out(e, s, NULL), *gen = vertex_out(e, s, &general),
-          *all = vertex_out(e, s, &no_cull);
+          *all = vertex_out(e, s, &no_cull), *tiles = vertex_out_staged(e, s, NULL, true);
     int bad = 0;
     double lit, lit_gen;
     double worst = against_reference(e, cf, s, spec, "specialized", &bad, &lit);
@@ -191,13 +204,20 @@ static void check_config(test_env *e, const config *cf)
            cf->name, worst, worst_gen, lit);
     assert_int_equal(bad, 0);
     assert_true(lit > s->nv / 2); /* most vertices are really lit */
-    /* skipping work whose value is exactly 0 changes no bit */
+    /* skipping work whose value is exactly 0 changes no bit, and neither
+     * does staging the lights in local memory (the vertex count leaves the
+     * last work-group partly past the vertices) */
     glint_kernel_features kf;
     glint__scene_kernel_features(s, &kf);
+    assert_true(s->nv % 64 != 0);
     const int fields = kf.two_sided ? GLINT_VOUT_FIELDS : GLINT_VOUT_FIELDS_ONE_SIDED;
-    for (int fi = 0; fi < fields; ++fi) /* the vertices, not the stride's padding */
+    for (int fi = 0; fi < fields; ++fi) { /* the vertices, not the stride's padding */
         assert_memory_equal(spec + (size_t)fi * s->d_vstride, all + (size_t)fi * s->d_vstride,
                             s->nv * sizeof *spec);
+        assert_memory_equal(spec + (size_t)fi * s->d_vstride, tiles + (size_t)fi * s->d_vstride,
+                            s->nv * sizeof *spec);
+    }
+    free(tiles);
     free(spec);
     free(gen);
     free(all);

@@ -204,6 +204,9 @@ static const char usage_render[] =
     "                            (default: each light's own samples from the file)\n"
     "      --kernel KIND         specialized (default: built for the scene's features,\n"
     "                            see glint info) or general (every feature compiled in)\n"
+    "      --light-staging WHERE auto (default: local memory on GPUs, else global),\n"
+    "                            global or local: where the vertex stage reads the\n"
+    "                            lights (the same image either way)\n"
     "      --device SEL          OpenCL device: \"P:D\" or part of \"platform / device\"\n"
     "                            (default: $GLINT_DEVICE, else the first CPU device)\n"
     "      --frames N            render one warm-up frame, then N timed frames,\n"
@@ -563,6 +566,7 @@ enum {
     OPT_INTERP,
     OPT_SHADING,
     OPT_KERNEL,
+    OPT_LIGHT_STAGING,
     OPT_AREA_SAMPLES,
     OPT_GAMMA,
     OPT_DEVICE,
@@ -727,6 +731,7 @@ static int cmd_render(int argc, char **argv)
         {"interp", required_argument, NULL, OPT_INTERP},
         {"shading", required_argument, NULL, OPT_SHADING},
         {"kernel", required_argument, NULL, OPT_KERNEL},
+        {"light-staging", required_argument, NULL, OPT_LIGHT_STAGING},
         {"area-samples", required_argument, NULL, OPT_AREA_SAMPLES},
         POST_LONG_OPTIONS,
         {"device", required_argument, NULL, OPT_DEVICE},
@@ -742,6 +747,7 @@ static int cmd_render(int argc, char **argv)
     glint_interp interp = GLINT_INTERP_PERSPECTIVE;
     glint_shading shading = GLINT_SHADING_GOURAUD;
     glint_kernel kernel = GLINT_KERNEL_SPECIALIZED;
+    glint_light_staging staging = GLINT_LIGHTS_AUTO;
     cli_post post;
     memset(&post, 0, sizeof post);
     int json = 0, exr_float = 0;
@@ -798,6 +804,18 @@ static int cmd_render(int argc, char **argv)
                 kernel = GLINT_KERNEL_GENERAL;
             else
                 return usage_error(cmd, "--kernel must be 'specialized' or 'general', not '%s'",
+                                   optarg);
+            break;
+        case OPT_LIGHT_STAGING:
+            if (strcmp(optarg, "auto") == 0)
+                staging = GLINT_LIGHTS_AUTO;
+            else if (strcmp(optarg, "global") == 0)
+                staging = GLINT_LIGHTS_GLOBAL;
+            else if (strcmp(optarg, "local") == 0)
+                staging = GLINT_LIGHTS_LOCAL;
+            else
+                return usage_error(cmd,
+                                   "--light-staging must be 'auto', 'global' or 'local', not '%s'",
                                    optarg);
             break;
         case OPT_AREA_SAMPLES:
@@ -892,6 +910,7 @@ static int cmd_render(int argc, char **argv)
         rd.interp = interp;
         rd.shading = shading;
         rd.kernel = kernel;
+        rd.light_staging = staging;
         rd.gamma = post.d.gamma;
         rd.display_max = post.d.display_max;
         rd.exposure = post.d.exposure;
@@ -1000,6 +1019,7 @@ static int cmd_render(int argc, char **argv)
         jw_str(&w, "interp", interp == GLINT_INTERP_LINEAR ? "linear" : "perspective");
         jw_str(&w, "shading", shading == GLINT_SHADING_PHONG ? "phong" : "gouraud");
         jw_str(&w, "kernel", kernel == GLINT_KERNEL_GENERAL ? "general" : "specialized");
+        jw_str(&w, "light_staging", st[0].light_tiles ? "local" : "global");
         jw_post(&w, &post);
         jw_num(&w, "load_ms", load_ms);
         jw_num(&w, "upload_ms", st[0].upload_ms);

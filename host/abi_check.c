@@ -9,6 +9,8 @@ _Static_assert(offsetof(glint_gpu_light, p) == 8, "glint_gpu_light.p");
 _Static_assert(offsetof(glint_gpu_light, color) == 32, "glint_gpu_light.color");
 _Static_assert(offsetof(glint_gpu_light, inv_range2) == 56, "glint_gpu_light.inv_range2");
 _Static_assert(offsetof(glint_gpu_light, warn_p) == 68, "glint_gpu_light.warn_p");
+_Static_assert(sizeof(glint_gpu_light8) == 640, "glint_gpu_light8 layout");
+_Static_assert(offsetof(glint_gpu_light8, live) == 608, "glint_gpu_light8.live");
 _Static_assert(sizeof(glint_gpu_material) == 48, "glint_gpu_material layout");
 _Static_assert(offsetof(glint_gpu_material, ns) == 24, "glint_gpu_material.ns");
 _Static_assert(offsetof(glint_gpu_material, double_sided) == 32, "glint_gpu_material.double_sided");

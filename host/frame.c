@@ -50,7 +50,7 @@ glint_result glint_frame_create(glint_context *ctx, const glint_frame_desc *desc
     GLINT_CHECK(r, device_buffer(ctx, px * sizeof(float), &f->d_depth, "the depth image"));
     GLINT_CHECK(r, device_buffer(ctx, px * 3, &f->d_rgb8, "the 8-bit image"));
     f->rgb8_bytes = px * 3; /* the post stage grows it for halftone output */
-    GLINT_CHECK(r, device_buffer(ctx, GLINT_LIGHTS_PADDED(1) * sizeof(glint_gpu_light),
+    GLINT_CHECK(r, device_buffer(ctx, sizeof(glint_gpu_light8),
                                  &f->d_headlight, "headlight"));
     *out = f;
     return GLINT_OK;
@@ -81,7 +81,7 @@ void glint__need_frame(glint_device_need *n, uint32_t w, uint32_t h, uint64_t rg
     glint__need_add(n, glint__mul_sat(px, 3 * sizeof(float)), "the colour image");
     glint__need_add(n, glint__mul_sat(px, sizeof(float)), "the depth image");
     glint__need_add(n, rgb8_bytes, "the 8-bit image");
-    glint__need_add(n, GLINT_LIGHTS_PADDED(1) * sizeof(glint_gpu_light), "headlight");
+    glint__need_add(n, sizeof(glint_gpu_light8), "headlight");
 }
 
 static uint64_t chunk_bytes(uint32_t nchunks)

@@ -229,7 +229,7 @@ struct glint_scene {
     /* device copy (upload.c) */
     uint64_t generation, uploaded_generation;
     cl_mem d_vin, d_vmat, d_idx, d_mat, d_lights;
-    uint32_t d_vstride, d_nl; /* d_nl: lights on the device, ordered and padded */
+    uint32_t d_vstride, d_nl; /* d_nl: lights on the device (ordered, in groups of 8) */
     /* set by the glTF loader around each builder call: scene.c prefixes its
      * messages with it ("file.gltf: mesh 2 primitive 0 (node 5)") */
     const char *log_context;
@@ -267,14 +267,12 @@ glint_result glint__view_setup(const glint_scene *s, uint32_t width, uint32_t he
 
 glint_result glint__scene_upload(glint_scene *s, double *upload_ms);
 /* The lights in the kernel's order: grouped by class (kind, attenuation
- * rule, Warn p = 1), scene order within a class, each class padded to a
- * multiple of GLINT_LIGHT_GROUP with copies of colour 0 (they add exactly
- * 0). out holds GLINT_LIGHTS_PADDED(n); returns the count written. */
-#define GLINT_LIGHTS_PADDED(n) \
-    ((size_t)(n) + (GLINT_LIGHT_GROUP - 1) * ((n) < 32u ? (size_t)(n) : 32u))
+ * rule, Warn p = 1), scene order within a class. */
 /* glint_gpu_material.spec_cut for the exponent ns */
 float glint__spec_cut(float ns);
-uint32_t glint__lights_ordered(const glint_gpu_light *in, uint32_t n, glint_gpu_light *out);
+void glint__lights_ordered(const glint_gpu_light *in, uint32_t n, glint_gpu_light *out);
+/* The device layout of n ordered lights: GLINT_LIGHT_GROUPS(n) groups. */
+void glint__lights_pack(const glint_gpu_light *in, uint32_t n, glint_gpu_light8 *out);
 /* The scene's device copy, as glint__scene_upload allocates it. */
 void glint__need_scene(glint_device_need *n, const glint_scene *s);
 

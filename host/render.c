@@ -118,10 +118,10 @@ glint_result glint__render(glint_context *ctx, glint_scene *s, const glint_rende
     glint_view_setup vs;
     GLINT_CHECK(r, glint__view_setup(s, f->width, f->height, &vs));
     uint32_t nchunks = (s->nt + GLINT_CHUNK - 1) / GLINT_CHUNK; /* nt <= GLINT_MAX_TRIANGLES */
-    glint_gpu_light headlight[GLINT_LIGHTS_PADDED(1)]; /* with its pad (adds 0) */
+    glint_gpu_light8 headlight;
+    glint__lights_pack(&vs.headlight, 1, &headlight);
     const uint32_t real_lights = vs.use_headlight ? 1 : s->nl;
-    vs.view.num_lights = vs.use_headlight ? glint__lights_ordered(&vs.headlight, 1, headlight)
-                                          : s->d_nl;
+    vs.view.num_lights = vs.use_headlight ? 1 : s->d_nl;
     vs.view.num_vertices = s->nv;
     vs.view.num_triangles = s->nt;
     vs.view.vertex_stride = s->d_vstride;
@@ -140,7 +140,7 @@ glint_result glint__render(glint_context *ctx, glint_scene *s, const glint_rende
     if (vs.use_headlight)
         GLINT_CL(ctx, r,
                  clEnqueueWriteBuffer(ctx->queue, f->d_headlight, CL_FALSE, 0, sizeof headlight,
-                                      headlight, 0, NULL, NULL),
+                                      &headlight, 0, NULL, NULL),
                  "clEnqueueWriteBuffer (headlight)");
     GLINT_CHECK(r, glint__vertex_stage(ctx, prog, s, f, vs.use_headlight, &ev.vertex));
     GLINT_CHECK(r, glint__raster_stage(ctx, prog, s, f, desc->local_size, &ev));

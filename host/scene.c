@@ -525,6 +525,7 @@ glint_result glint_scene_add_light(glint_scene *s, const glint_light_desc *l)
             double co = cos(outer), ci = cos(l->inner_cone);
             g.type = l->warn ? GLINT_L_SPOT_WARN : GLINT_L_SPOT_SMOOTH;
             g.cos_outer = (float)co;
+            g.sin_outer = (float)sin(outer);
             g.spot_scale = (float)(1.0 / fmax(0.001, ci - co));
             g.warn_p = l->warn ? l->warn_exponent : 0;
             features |= l->warn ? GLINT_FEATURE_SPOT_WARN : GLINT_FEATURE_SPOT_SMOOTH;
@@ -549,6 +550,7 @@ static glint_result expand_area(glint_scene *s, const glint_area_rec *a, const u
     g.type = GLINT_L_SPOT_WARN;
     g.att = GLINT_A_INVSQ;
     g.cos_outer = 0;
+    g.sin_outer = 1;
     g.spot_scale = 1;
     g.warn_p = 1;
     for (int i = 0; i < 3; ++i)

@@ -17,37 +17,46 @@ void glint__need_scene(glint_device_need *n, const glint_scene *s)
     glint__need_add(n, st * 4, "vertex materials");
     glint__need_add(n, (uint64_t)s->nt * 12, "triangle indices");
     glint__need_add(n, (uint64_t)(s->nm ? s->nm : 1) * sizeof(glint_gpu_material), "materials");
-    glint__need_add(n, (uint64_t)GLINT_LIGHTS_PADDED(s->nl) * sizeof(glint_gpu_light), "lights");
+    glint__need_add(n, (uint64_t)GLINT_LIGHT_GROUPS(s->nl) * sizeof(glint_gpu_light8), "lights");
 }
 
-/* The kernel's light loop (kernels/lighting.cl: glint_light8) takes
- * GLINT_LIGHT_GROUP lights of one class at a time: kind, attenuation rule,
- * and Warn p = 1. */
+/* The kernel's light loop (kernels/lighting.cl: glint_light8) branches on
+ * each light's class: kind, attenuation rule, and Warn p = 1. In class
+ * order the branches come in long runs. */
 static uint32_t light_class(const glint_gpu_light *l)
 {
     return (l->type & 3u) * 8u + (l->att & 3u) * 2u + (l->warn_p == 1.0f);
 }
 #define LIGHT_CLASSES 32u
 
-uint32_t glint__lights_ordered(const glint_gpu_light *in, uint32_t n, glint_gpu_light *out)
+void glint__lights_ordered(const glint_gpu_light *in, uint32_t n, glint_gpu_light *out)
 {
-    const uint32_t g = GLINT_LIGHT_GROUP;
-    uint32_t count[LIGHT_CLASSES] = {0}, at[LIGHT_CLASSES];
+    uint32_t at[LIGHT_CLASSES + 1] = {0};
     for (uint32_t i = 0; i < n; ++i)
-        count[light_class(&in[i])]++;
-    uint32_t total = 0;
-    for (uint32_t c = 0; c < LIGHT_CLASSES; ++c) {
-        at[c] = total;
-        total += (count[c] + g - 1) / g * g;
-    }
+        at[light_class(&in[i]) + 1]++;
+    for (uint32_t c = 1; c <= LIGHT_CLASSES; ++c)
+        at[c] += at[c - 1];
     for (uint32_t i = 0; i < n; ++i) /* stable: scene order within a class */
         out[at[light_class(&in[i])]++] = in[i];
-    for (uint32_t c = 0; c < LIGHT_CLASSES; ++c)
-        for (uint32_t k = count[c]; k % g; ++k, ++at[c]) { /* pads: the last light, colour 0 */
-            out[at[c]] = out[at[c] - 1];
-            memset(out[at[c]].color, 0, sizeof out[at[c]].color);
-        }
-    return total;
+}
+
+void glint__lights_pack(const glint_gpu_light *in, uint32_t n, glint_gpu_light8 *out)
+{
+    memset(out, 0, GLINT_LIGHT_GROUPS(n) * sizeof *out);
+    for (uint32_t i = 0; i < n; ++i) {
+        const glint_gpu_light *l = &in[i];
+        glint_gpu_light8 *g = &out[i / 8];
+        const uint32_t k = i % 8;
+        g->type[k] = l->type, g->att[k] = l->att;
+        g->px[k] = l->p[0], g->py[k] = l->p[1], g->pz[k] = l->p[2];
+        g->ax[k] = l->axis[0], g->ay[k] = l->axis[1], g->az[k] = l->axis[2];
+        g->cr[k] = l->color[0], g->cg[k] = l->color[1], g->cb[k] = l->color[2];
+        g->a0[k] = l->a[0], g->a1[k] = l->a[1], g->a2[k] = l->a[2];
+        g->inv_range2[k] = l->inv_range2, g->cos_outer[k] = l->cos_outer;
+        g->sin_outer[k] = l->sin_outer, g->spot_scale[k] = l->spot_scale;
+        g->warn_p[k] = l->warn_p;
+        g->live[k] = ~0u;
+    }
 }
 
 float glint__spec_cut(float ns)
@@ -78,8 +87,9 @@ glint_result glint__scene_upload(glint_scene *s, double *upload_ms)
     float *vin = glint__calloc(ctx, (size_t)st * GLINT_VIN_FIELDS, sizeof(float));
     glint_gpu_material *mats = glint__calloc(ctx, s->nm ? s->nm : 1, sizeof *mats);
     uint32_t *vmat = glint__calloc(ctx, st, sizeof *vmat); /* padded: blocks of 8 read it */
-    glint_gpu_light *lights = glint__calloc(ctx, GLINT_LIGHTS_PADDED(s->nl), sizeof *lights);
-    if (!vin || !mats || !vmat || !lights) {
+    glint_gpu_light *ordered = glint__calloc(ctx, s->nl ? s->nl : 1, sizeof *ordered);
+    glint_gpu_light8 *lights = glint__calloc(ctx, GLINT_LIGHT_GROUPS(s->nl), sizeof *lights);
+    if (!vin || !mats || !vmat || !ordered || !lights) {
         r = glint__fail(ctx, GLINT_ERROR_OUT_OF_MEMORY, "out of host memory (scene upload)");
         goto cleanup;
     }
@@ -108,11 +118,12 @@ glint_result glint__scene_upload(glint_scene *s, double *upload_ms)
                                         "triangle indices"));
     GLINT_CHECK(r, glint__device_buffer(ctx, ro, (size_t)(s->nm ? s->nm : 1) * sizeof *mats, mats,
                                         &s->d_mat, "materials"));
-    const uint32_t nl = glint__lights_ordered(s->lights, s->nl, lights);
-    GLINT_CHECK(r, glint__device_buffer(ctx, ro, (size_t)nl * sizeof(glint_gpu_light), lights,
-                                        &s->d_lights, "lights"));
+    glint__lights_ordered(s->lights, s->nl, ordered);
+    glint__lights_pack(ordered, s->nl, lights);
+    GLINT_CHECK(r, glint__device_buffer(ctx, ro, GLINT_LIGHT_GROUPS(s->nl) * sizeof *lights,
+                                        lights, &s->d_lights, "lights"));
     s->d_vstride = st;
-    s->d_nl = nl;
+    s->d_nl = s->nl;
     s->uploaded_generation = s->generation;
     *upload_ms = glint__now_ms() - t0;
 cleanup:
@@ -121,6 +132,7 @@ cleanup:
     glint__free(ctx, vin);
     glint__free(ctx, mats);
     glint__free(ctx, vmat);
+    glint__free(ctx, ordered);
     glint__free(ctx, lights);
     return r;
 }

@@ -25,11 +25,9 @@ typedef int32_t glint_i32;
 typedef float glint_f32;
 #endif
 
-/* Lights the vertex stage's loop takes at a time (kernels/lighting.cl);
- * the host pads each light class to a multiple of it. */
-#define GLINT_LIGHT_GROUP 1
-/* Lights summed into partial sums before the totals (blocked summation);
- * a multiple of GLINT_LIGHT_GROUP. */
+/* Lights summed into partial sums before the totals (blocked summation),
+ * and staged in local memory at a time; a multiple of 8 (the lights of a
+ * glint_gpu_light8). */
 #define GLINT_LIGHT_CHUNK 64
 
 /* Screen tiles: one work-item owns one tile for the whole raster pass. */
@@ -76,8 +74,25 @@ typedef struct glint_gpu_light {
     glint_f32 cos_outer;
     glint_f32 spot_scale; /* smooth: 1 / max(0.001, cos_inner - cos_outer) */
     glint_f32 warn_p;     /* Warn exponent */
-    glint_u32 pad[2];
+    glint_f32 sin_outer;  /* sin of the outer cone angle */
+    glint_u32 pad;
 } glint_gpu_light; /* 80 bytes */
+
+/* The device's copy of the lights: 8 at a time, field by field (the
+ * kernel tests a block of points against 8 lights in one vector pass, and
+ * reads the fields of one light as scalars). Lane k of group g is light
+ * 8 g + k of the ordered list; live is ~0 for a light and 0 for the last
+ * group's padding (every other field 0 there). */
+typedef struct glint_gpu_light8 {
+    glint_u32 type[8], att[8];
+    glint_f32 px[8], py[8], pz[8];
+    glint_f32 ax[8], ay[8], az[8];
+    glint_f32 cr[8], cg[8], cb[8];
+    glint_f32 a0[8], a1[8], a2[8];
+    glint_f32 inv_range2[8], cos_outer[8], sin_outer[8], spot_scale[8], warn_p[8];
+    glint_u32 live[8];
+} glint_gpu_light8; /* 640 bytes */
+#define GLINT_LIGHT_GROUPS(n) ((n) ? ((n) + 7u) / 8u : 1u)
 
 typedef struct glint_gpu_material {
     glint_f32 ka[3];

@@ -130,11 +130,44 @@ GLINT_INLINE glint_vf glint_vpow(glint_vf x, glint_vf y)
     return select(v, (glint_vf)0.0f, t < -125.0f); /* underflow */
 }
 
+/* x^n for a whole n in 1..GLINT_POWI_MAX, the same in every lane, by
+ * squaring (at most 2 log2 n products instead of glint_vpow's ~37
+ * operations). Its rounding error grows with n (up to n ulp), glint_vpow's
+ * with |n log2 x| only, on top of the n ulp that the rounding of x becomes
+ * in x^n in any float pow: on a scene with ns up to 300 the float64
+ * comparison measured 1.3e-5 of the term with glint_vpow and 1.9e-5 with
+ * squaring up to 1024, so only exponents up to 64 square (2e-6 more at
+ * most). The result is 0 where it is below 2^-125, as glint_vpow's, so
+ * the callers' exact zeros stay the same. */
+#define GLINT_POWI_MAX 64
+GLINT_INLINE glint_vf glint_vpowi(glint_vf x, uint n)
+{
+    glint_vf r = x;
+    while (!(n & 1u)) { /* the low zero bits: squares of x */
+        r *= r;
+        n >>= 1;
+    }
+    glint_vf b = r;
+    for (n >>= 1; n; n >>= 1) {
+        b *= b;
+        if (n & 1u)
+            r *= b;
+    }
+    return select(r, (glint_vf)0.0f, r < 2.3509887e-38f); /* 2^-125 */
+}
+
+/* n for glint_vpowi where x is whole and in range, else 0 (glint_vpow) */
+GLINT_INLINE uint glint_powi_of(float x)
+{
+    return x >= 1.0f && x <= (float)GLINT_POWI_MAX && x == rint(x) ? (uint)x : 0u;
+}
+
 /* The material of 8 points, one per lane. */
 typedef struct glint_vmaterial {
     glint_vf kar, kag, kab, ksr, ksg, ksb, ns;
     glint_vf cut; /* specular cosines <= cut give exactly 0 (glint_gpu_material) */
     glint_vi fresnel; /* -1 where Schlick */
+    uint nsi; /* ns as glint_vpowi's n where all 8 lanes share a whole ns, else 0 */
 } glint_vmaterial;
 
 /* The materials of 8 points (mi: their material indices); *two_sided gets
@@ -159,6 +192,10 @@ GLINT_INLINE void glint_load_vmaterial(__global const glint_gpu_material *restri
     vm->cut = vload8(0, cut);
     vm->fresnel = vload8(0, fr);
     *two_sided = vload8(0, two);
+    bool same = true;
+    for (int k = 1; k < 8; ++k)
+        same = same && ns[k] == ns[0];
+    vm->nsi = same ? glint_powi_of(ns[0]) : 0u;
 }
 
 /* 8 points to light: position, unit normal, unit V towards the viewer,
@@ -261,7 +298,10 @@ GLINT_INLINE void glint_positional8(const glint_gpu_light *l, const glint_vpoint
                 f = zero; /* outside the cone everywhere */
             } else {
                 /* p = 1 (area light samples): the cosine itself */
-                const glint_vf w = l->warn_p == 1.0f ? cd : glint_vpow(cd, (glint_vf)l->warn_p);
+                const uint pi = glint_powi_of(l->warn_p);
+                const glint_vf w = pi == 1u ? cd
+                                   : pi      ? glint_vpowi(cd, pi)
+                                             : glint_vpow(cd, (glint_vf)l->warn_p);
                 f = select(zero, f * w, inside);
             }
         }
@@ -347,84 +387,199 @@ GLINT_INLINE void glint_add_spec8(const glint_vpoint *p, glint_vsum *a, glint_vf
 #endif
 }
 
-/* One group of GLINT_LIGHT_GROUP lights of one class (a private copy) at 8
- * points: adds their terms to *a. */
-GLINT_INLINE void glint_light_group(const glint_vpoint *p, glint_vsum *a, const glint_gpu_light *l)
+/* One light (a private copy) at 8 points: adds its terms to *a. */
+GLINT_INLINE void glint_light_one(const glint_vpoint *p, glint_vsum *a, const glint_gpu_light *l)
 {
-    enum { K = GLINT_LIGHT_GROUP };
     const glint_vf zero = 0.0f;
-    glint_vf lx[K], ly[K], lz[K], f[K], ndl[K], fl[K];
-    glint_vi lit[K];
+    glint_vf lx, ly, lz, f;
     bool directional = false;
 #if GLINT_HAS_DIRECTIONAL
 #if GLINT_HAS_POSITIONAL
-    directional = l[0].type == GLINT_L_DIRECTIONAL;
+    directional = l->type == GLINT_L_DIRECTIONAL;
 #else
     directional = true;
 #endif
-    if (directional) {
-        _Pragma("unroll") for (int k = 0; k < K; ++k) {
-            lx[k] = l[k].p[0], ly[k] = l[k].p[1], lz[k] = l[k].p[2], f[k] = 1.0f;
-        }
-    }
+    if (directional)
+        lx = l->p[0], ly = l->p[1], lz = l->p[2], f = 1.0f;
 #endif
 #if GLINT_HAS_POSITIONAL
-    if (!directional) {
-        _Pragma("unroll") for (int k = 0; k < K; ++k)
-            glint_positional8(&l[k], p, &lx[k], &ly[k], &lz[k], &f[k]);
-    }
+    if (!directional)
+        glint_positional8(l, p, &lx, &ly, &lz, &f);
 #endif
-    glint_vi any_lit = 0;
-    _Pragma("unroll") for (int k = 0; k < K; ++k) {
-        ndl[k] = p->nx * lx[k] + p->ny * ly[k] + p->nz * lz[k];
-        lit[k] = ndl[k] > 0.0f;
-        any_lit |= lit[k] & (f[k] > 0.0f);
-    }
-    if (GLINT_CULL && !glint_any(any_lit))
+    const glint_vf ndl = p->nx * lx + p->ny * ly + p->nz * lz;
+    const glint_vi lit = ndl > 0.0f;
+    if (GLINT_CULL && !glint_any(lit & (f > 0.0f)))
         return; /* every term is exactly 0 in every lane */
-    _Pragma("unroll") for (int k = 0; k < K; ++k) {
-        fl[k] = select(zero, f[k], lit[k]);
+    const glint_vf fl = select(zero, f, lit);
 #if GLINT_HAS_DIFFUSE
-        const glint_vf d = fl[k] * ndl[k];
-        a->dr += d * l[k].color[0], a->dg += d * l[k].color[1], a->db += d * l[k].color[2];
+    const glint_vf d = fl * ndl;
+    a->dr += d * l->color[0], a->dg += d * l->color[1], a->db += d * l->color[2];
 #endif
-    }
 #if GLINT_HAS_SPECULAR
-    glint_vf cs[K], ldh[K];
-    glint_vi has_s[K], has_h[K], spec[K], any_spec = 0;
-    _Pragma("unroll") for (int k = 0; k < K; ++k) {
+    glint_vf cs, ldh;
+    glint_vi has_s, has_h;
 #if GLINT_INFINITE_VIEWER && GLINT_HAS_DIRECTIONAL
-        if (directional)
-            glint_spec8_const(p, l[k].p[0], l[k].p[1], l[k].p[2], ndl[k], &cs[k], &has_s[k],
-                              &ldh[k], &has_h[k]);
-        else
+    if (directional)
+        glint_spec8_const(p, l->p[0], l->p[1], l->p[2], ndl, &cs, &has_s, &ldh, &has_h);
+    else
 #endif
-            glint_spec8(p, lx[k], ly[k], lz[k], ndl[k], &cs[k], &has_s[k], &ldh[k], &has_h[k]);
-        /* cs <= cut: the power underflows to exactly 0 (cut >= 0) */
-        spec[k] = lit[k] & has_s[k] & (cs[k] > p->m.cut) & (cs[k] > 0.0f);
-        any_spec |= spec[k];
-    }
-    if (GLINT_CULL && !glint_any(any_spec))
+        glint_spec8(p, lx, ly, lz, ndl, &cs, &has_s, &ldh, &has_h);
+    /* cs <= cut: the power underflows to exactly 0 (cut >= 0) */
+    const glint_vi spec = lit & has_s & (cs > p->m.cut) & (cs > 0.0f);
+    if (GLINT_CULL && !glint_any(spec))
         return; /* no specular term in any lane */
-    _Pragma("unroll") for (int k = 0; k < K; ++k) {
-        const glint_vf sk = fl[k] * select(zero, glint_vpow(cs[k], p->m.ns), spec[k]);
-        glint_add_spec8(p, a, sk, ldh[k], has_h[k], l[k].color);
-    }
+    const glint_vf sn = p->m.nsi ? glint_vpowi(cs, p->m.nsi) : glint_vpow(cs, p->m.ns);
+    const glint_vf sk = fl * select(zero, sn, spec);
+    glint_add_spec8(p, a, sk, ldh, has_h, l->color);
 #endif
 }
 
-/* Lights [begin, end) of an ordered list in global or local memory at 8
- * points: *a gets their D and S sums (from 0). */
-#define GLINT_DEFINE_LIGHT_RUN(NAME, SPACE)                                                       \
-    GLINT_INLINE void NAME(const glint_vpoint *p, glint_vsum *a,                                 \
-                           SPACE const glint_gpu_light *restrict lights, uint begin, uint end)   \
-    {                                                                                            \
-        glint_vsum_zero(a);                                                                      \
-        for (uint i = begin; i < end; i += GLINT_LIGHT_GROUP) {                                  \
-            glint_gpu_light l[GLINT_LIGHT_GROUP];                                                \
-            _Pragma("unroll") for (int k = 0; k < GLINT_LIGHT_GROUP; ++k) l[k] = lights[i + k];  \
-            glint_light_group(p, a, l);                                                          \
-        }                                                                                        \
+/* A bound on the 8 points of a block, for skipping the lights that are
+ * exactly dark at all of them: the sphere (c, r) around the positions and
+ * the cone of the normals (unit axis a, half angle with cosine ca and sine
+ * sa; cone = false where they spread past 90 degrees or are longer than
+ * 1). */
+typedef struct glint_vbound {
+    float cx, cy, cz, r, ax, ay, az, ca, sa;
+    bool cone;
+} glint_vbound;
+
+GLINT_INLINE float glint_hmax(glint_vf x)
+{
+    const float4 a = select(x.lo, x.hi, x.hi > x.lo);
+    const float2 b = select(a.lo, a.hi, a.hi > a.lo);
+    return b.y > b.x ? b.y : b.x;
+}
+
+GLINT_INLINE float glint_hsum(glint_vf x)
+{
+    const float4 a = x.lo + x.hi;
+    const float2 b = a.lo + a.hi;
+    return b.x + b.y;
+}
+
+/* The bound of the block p (its positions finite, as the loader makes
+ * them). The sphere is the box's, its radius rounded up; the cone's cosine
+ * is lowered by 1e-4, far above the rounding of the normals and of this
+ * arithmetic. */
+GLINT_INLINE void glint_vbound_init(const glint_vpoint *p, glint_vbound *b)
+{
+    const float cx = 0.5f * (glint_hmax(p->px) - glint_hmax(-p->px));
+    const float cy = 0.5f * (glint_hmax(p->py) - glint_hmax(-p->py));
+    const float cz = 0.5f * (glint_hmax(p->pz) - glint_hmax(-p->pz));
+    const glint_vf dx = p->px - cx, dy = p->py - cy, dz = p->pz - cz;
+    b->cx = cx, b->cy = cy, b->cz = cz;
+    b->r = sqrt(glint_hmax(dx * dx + dy * dy + dz * dz)) * 1.00001f + 1e-30f;
+    float ax = glint_hsum(p->nx), ay = glint_hsum(p->ny), az = glint_hsum(p->nz);
+    const float al = sqrt(ax * ax + ay * ay + az * az);
+    const float ia = al > 1e-3f ? 1.0f / al : 0.0f;
+    ax *= ia, ay *= ia, az *= ia;
+    b->ax = ax, b->ay = ay, b->az = az;
+    const float ca = -glint_hmax(-(p->nx * ax + p->ny * ay + p->nz * az)) - 1e-4f;
+    const float nn = glint_hmax(p->nx * p->nx + p->ny * p->ny + p->nz * p->nz);
+    b->cone = al > 1e-3f && ca > 0.0f && nn < 1.00001f;
+    b->ca = ca;
+    b->sa = sqrt(fmax(0.0f, 1.0f - ca * ca));
+}
+
+/* The lanes of a glint_gpu_light8 as vectors (the fields the test reads). */
+typedef struct glint_lbound8 {
+    glint_vf px, py, pz, ax, ay, az, cos_outer, sin_outer, inv_range2;
+    glint_vi type, att, live;
+} glint_lbound8;
+
+/* A bit per light of the group that may add something at the block: live,
+ * and not proven exactly dark at every point. Each test leaves a margin of
+ * 1e-3 of the distances (1e-3 in the cosines), about a thousand times the
+ * float32 rounding of the lanes' own arithmetic, so that no light a lane
+ * would see is ever dropped (GLINT_CULL=0, which tests nothing, gives the
+ * same bits). With V = q - c from the sphere's centre to the light q:
+ *  - behind: the largest N.V over the normal cone is (a.V) ca + |V x a| sa,
+ *    and N.(q - p) is at most that + r at every point p of the sphere (for
+ *    a directional light, V is its unit direction and r drops out); N.L
+ *    <= 0 leaves no term;
+ *  - range: every point is further than the range (|V| - r beyond it);
+ *  - cone: the sphere lies outside the spot cone, its centre further than
+ *    r from the cone's surface, cos_o |V x axis| - t sin_o with t =
+ *    -(V.axis) (an underestimate where the apex is nearest: it only skips
+ *    less). */
+GLINT_INLINE uint glint_live8(const glint_vbound *b, const glint_lbound8 *g)
+{
+    glint_vi live = g->live;
+#if GLINT_CULL
+    const float tol = 1e-3f;
+    const glint_vf zero = 0.0f;
+    const glint_vf vx = g->px - b->cx, vy = g->py - b->cy, vz = g->pz - b->cz;
+    const glint_vf vv = vx * vx + vy * vy + vz * vz;
+    const glint_vi finite = (vv < 1e30f) & (glint_vi)(b->r < 1e15f ? -1 : 0);
+#if GLINT_HAS_DIRECTIONAL
+    const glint_vi dir = g->type == (int)GLINT_L_DIRECTIONAL;
+    const glint_vf wx = select(vx, g->px, dir), wy = select(vy, g->py, dir),
+                   wz = select(vz, g->pz, dir), ww = select(vv, (glint_vf)1.0f, dir),
+                   rr = select((glint_vf)b->r, zero, dir);
+    const glint_vi ok = finite | dir;
+#else
+    const glint_vf wx = vx, wy = vy, wz = vz, ww = vv, rr = b->r;
+    const glint_vi ok = finite;
+#endif
+    const glint_vf wl = sqrt(ww), m = tol * (wl + rr);
+    glint_vi dark = 0;
+    if (b->cone) {
+        const glint_vf t = b->ax * wx + b->ay * wy + b->az * wz;
+        const glint_vf mx = t * b->ca + sqrt(glint_vmax(zero, ww - t * t)) * b->sa + rr;
+        dark = ok & (mx < -m);
+    }
+#if GLINT_HAS_RANGE
+    const glint_vf gap = wl - b->r; /* (1 + tol)^2 > 1.002 */
+    dark |= finite & (g->att == (int)GLINT_A_RANGE) & (gap > 0.0f) &
+            (gap * gap * g->inv_range2 > 1.002f);
+#endif
+#if GLINT_HAS_SPOT_SMOOTH || GLINT_HAS_SPOT_WARN
+    const glint_vf t = -(g->ax * vx + g->ay * vy + g->az * vz);
+    const glint_vf dcl = g->cos_outer * sqrt(glint_vmax(zero, vv - t * t)) - t * g->sin_outer;
+    dark |= finite & (g->type >= (int)GLINT_L_SPOT_SMOOTH) & (dcl > b->r + m);
+#endif
+    live &= ~dark;
+#endif
+    /* the lanes' sign bits as a mask */
+    const glint_vi bit = (glint_vi)(1, 2, 4, 8, 16, 32, 64, 128) & (live >> 31);
+    const int4 o4 = bit.lo | bit.hi;
+    const int2 o2 = o4.lo | o4.hi;
+    return (uint)(o2.x | o2.y);
+}
+
+/* Light groups [begin, end) of an ordered list in global or local memory
+ * at 8 points: *a gets their D and S sums (from 0), in light order. Each
+ * group is tested against the block's bound in one vector pass; the loop
+ * then visits its live lights only, lowest lane first. */
+#define GLINT_DEFINE_LIGHT_RUN(NAME, SPACE)                                                      \
+    GLINT_INLINE void NAME(const glint_vpoint *p, const glint_vbound *b, glint_vsum *a,         \
+                           SPACE const glint_gpu_light8 *restrict groups, uint begin, uint end) \
+    {                                                                                           \
+        glint_vsum_zero(a);                                                                     \
+        for (uint gi = begin; gi < end; ++gi) {                                                 \
+            SPACE const glint_gpu_light8 *g = &groups[gi];                                      \
+            glint_lbound8 lb;                                                                   \
+            lb.px = vload8(0, g->px), lb.py = vload8(0, g->py), lb.pz = vload8(0, g->pz);       \
+            lb.ax = vload8(0, g->ax), lb.ay = vload8(0, g->ay), lb.az = vload8(0, g->az);       \
+            lb.cos_outer = vload8(0, g->cos_outer), lb.sin_outer = vload8(0, g->sin_outer);     \
+            lb.inv_range2 = vload8(0, g->inv_range2);                                           \
+            lb.type = as_int8(vload8(0, g->type)), lb.att = as_int8(vload8(0, g->att));         \
+            lb.live = as_int8(vload8(0, g->live));                                              \
+            for (uint live = glint_live8(b, &lb); live; live &= live - 1) {                     \
+                const uint k = 31 - clz(live & (0u - live)); /* the lowest set bit */           \
+                glint_gpu_light l;                                                              \
+                l.type = g->type[k], l.att = g->att[k];                                         \
+                l.p[0] = g->px[k], l.p[1] = g->py[k], l.p[2] = g->pz[k];                        \
+                l.axis[0] = g->ax[k], l.axis[1] = g->ay[k], l.axis[2] = g->az[k];               \
+                l.color[0] = g->cr[k], l.color[1] = g->cg[k], l.color[2] = g->cb[k];            \
+                l.a[0] = g->a0[k], l.a[1] = g->a1[k], l.a[2] = g->a2[k];                        \
+                l.inv_range2 = g->inv_range2[k], l.cos_outer = g->cos_outer[k];                 \
+                l.sin_outer = g->sin_outer[k], l.spot_scale = g->spot_scale[k];                 \
+                l.warn_p = g->warn_p[k];                                                        \
+                glint_light_one(p, a, &l);                                                      \
+            }                                                                                   \
+        }                                                                                       \
     }
 GLINT_DEFINE_LIGHT_RUN(glint_light_run, __global)
 GLINT_DEFINE_LIGHT_RUN(glint_light_run_local, __local)
@@ -437,24 +592,21 @@ GLINT_INLINE void glint_vsum_add(glint_vsum *a, const glint_vsum *b)
 
 /* All lights at 8 points: *a gets the D and S sums. The host orders the
  * lights by class (kind, attenuation rule, Warn p = 1), so the per-light
- * branches come in long uniform runs the branch predictor gets right, and
- * pads each class to a multiple of GLINT_LIGHT_GROUP with lights of colour
- * 0 (they add exactly 0): the loop takes a group of lights of one class at
- * a time. Groups of 2 and 4 (independent dependency chains side by side)
- * measured the same as 1 on the CPU device, which is bound by instruction
- * count, not latency; the knob stays for devices where it is not. */
+ * branches come in long uniform runs the branch predictor gets right. */
 GLINT_INLINE void glint_light8(__constant glint_gpu_view *view, const glint_vpoint *p,
-                               glint_vsum *a, __global const glint_gpu_light *restrict lights)
+                               glint_vsum *a, __global const glint_gpu_light8 *restrict lights)
 {
     glint_vsum_zero(a);
 #if GLINT_HAS_DIFFUSE || GLINT_HAS_SPECULAR
     /* blocked summation: each chunk of lights sums from 0 and then into the
      * totals, so the float error grows with chunk + lights / chunk terms,
      * not with the number of lights (10^4 random lights: 26 times less) */
-    const uint nl = view->num_lights; /* a multiple of GLINT_LIGHT_GROUP */
-    for (uint c = 0; c < nl; c += GLINT_LIGHT_CHUNK) {
+    const uint ng = GLINT_LIGHT_GROUPS(view->num_lights), cg = GLINT_LIGHT_CHUNK / 8;
+    glint_vbound b;
+    glint_vbound_init(p, &b);
+    for (uint c = 0; c < ng; c += cg) {
         glint_vsum part;
-        glint_light_run(p, &part, lights, c, nl - c < GLINT_LIGHT_CHUNK ? nl : c + GLINT_LIGHT_CHUNK);
+        glint_light_run(p, &b, &part, lights, c, ng - c < cg ? ng : c + cg);
         glint_vsum_add(a, &part);
     }
 #endif

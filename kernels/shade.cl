@@ -10,7 +10,7 @@
 __kernel void glint_shade(__constant glint_gpu_view *view, __global const uint *restrict idx,
                           __global const float *restrict vin, __global const uint *restrict vmat,
                           __global const glint_gpu_material *restrict materials,
-                          __global const glint_gpu_light *restrict lights,
+                          __global const glint_gpu_light8 *restrict lights,
                           __global float *restrict color, __global const float *restrict depth)
 {
     const uint plane = view->width * view->height, p = 8 * get_global_id(0);

@@ -6,7 +6,7 @@
  *
  * GLINT_LIGHT_TILES=1 (devices with dedicated local memory): the
  * work-group copies the lights into local memory a chunk of
- * GLINT_LIGHT_CHUNK at a time, and every work-item lights its block (front
+ * GLINT_LIGHT_CHUNK (8 glint_gpu_light8) at a time, and every work-item lights its block (front
  * and back side) from the copy, so each light is read from global memory
  * once per work-group instead of once per work-item. The sums are the
  * chunked sums of glint_light8 in the same order: the same bits. Every
@@ -36,7 +36,7 @@ GLINT_INLINE void glint_vertex_store(__constant glint_gpu_view *view, const glin
 __kernel void glint_vertex(__constant glint_gpu_view *view, __global const float *restrict vin,
                            __global const uint *restrict vmat,
                            __global const glint_gpu_material *restrict materials,
-                           __global const glint_gpu_light *restrict lights,
+                           __global const glint_gpu_light8 *restrict lights,
                            __global float *restrict vout)
 {
     const uint st = view->vertex_stride;
@@ -79,19 +79,22 @@ __kernel void glint_vertex(__constant glint_gpu_view *view, __global const float
     glint_vsum_zero(&sum);
     glint_vsum_zero(&back);
 #if GLINT_HAS_DIFFUSE || GLINT_HAS_SPECULAR
-    __local glint_gpu_light tile[GLINT_LIGHT_CHUNK];
-    const uint nl = view->num_lights;
-    for (uint c = 0; c < nl; c += GLINT_LIGHT_CHUNK) { /* the same trip count everywhere */
-        const uint n = nl - c < GLINT_LIGHT_CHUNK ? nl - c : GLINT_LIGHT_CHUNK;
+    __local glint_gpu_light8 tile[GLINT_LIGHT_CHUNK / 8];
+    const uint ng = GLINT_LIGHT_GROUPS(view->num_lights), cg = GLINT_LIGHT_CHUNK / 8;
+    glint_vbound bf, bb;
+    glint_vbound_init(&p, &bf);
+    glint_vbound_init(&q, &bb);
+    for (uint c = 0; c < ng; c += cg) { /* the same trip count everywhere */
+        const uint n = ng - c < cg ? ng - c : cg;
         event_t e = async_work_group_copy((__local uint *)tile, (__global const uint *)(lights + c),
-                                          n * (uint)(sizeof(glint_gpu_light) / 4), 0);
+                                          n * (uint)(sizeof(glint_gpu_light8) / 4), 0);
         wait_group_events(1, &e);
         if (active) {
             glint_vsum part;
-            glint_light_run_local(&p, &part, tile, 0, n);
+            glint_light_run_local(&p, &bf, &part, tile, 0, n);
             glint_vsum_add(&sum, &part);
             if (any_two) {
-                glint_light_run_local(&q, &part, tile, 0, n);
+                glint_light_run_local(&q, &bb, &part, tile, 0, n);
                 glint_vsum_add(&back, &part);
             }
         }

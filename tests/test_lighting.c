@@ -33,6 +33,7 @@ typedef struct config {
     double max_ns;
     int materials; /* 0: random kd, ks; MAT_DIFFUSE: ks = 0; MAT_AMBIENT: kd = ks = 0 */
     uint32_t lights; /* how many to add (0: 30) */
+    int coherent; /* points on spheres, ring by ring (blocks of 8 neighbours), not random */
 } config;
 enum { MAT_DIFFUSE = 1, MAT_AMBIENT = 2 };
 
@@ -57,6 +58,8 @@ static glint_scene *random_scene(test_env *e, const config *cf, uint32_t nv)
             md.ks[k] = cf->materials ? 0 : (float)(0.5 * urand());
         }
         md.ns = (float)(1 + urand() * (cf->max_ns - 1));
+        if (m & 1) /* whole exponents: the kernel's squaring path */
+            md.ns = roundf(md.ns);
         md.fresnel = cf->fresnel && (m & 1);
         md.double_sided = cf->two_sided && (m & 2);
         assert_int_equal(glint_scene_add_material(s, &md, &mats[m]), GLINT_OK);
@@ -72,6 +75,18 @@ static glint_scene *random_scene(test_env *e, const config *cf, uint32_t nv)
             p[i] = (float)(2.5 * srand1());
             nn[i] = (float)srand1();
             col[i] = (float)(0.2 + 0.8 * urand());
+        }
+        if (cf->coherent) { /* a sphere, ring after ring: each block's normals in a narrow cone */
+            const double o[3] = {2 * srand1(), 1.5 * srand1(), 2 * srand1()}, r = 0.5 + 0.5 * urand();
+            const uint32_t rings = (uint32_t)sqrt(n / 2.0), seg = (n + rings - 1) / rings;
+            for (uint32_t i = 0; i < n; ++i) {
+                const double th = M_PI * (i / seg + 0.5) / rings, ph = 2 * M_PI * (i % seg) / seg;
+                const double d[3] = {sin(th) * cos(ph), cos(th), sin(th) * sin(ph)};
+                for (int k = 0; k < 3; ++k) {
+                    p[3 * i + k] = (float)(o[k] + r * d[k]);
+                    nn[3 * i + k] = (float)(1.3 * d[k]);
+                }
+            }
         }
         glint_mesh_desc md = {0};
         md.vertex_count = n;
@@ -124,6 +139,8 @@ static glint_scene *random_scene(test_env *e, const config *cf, uint32_t nv)
             l.inner_cone = (float)(l.outer_cone * urand());
             l.warn = kind == 3;
             l.warn_exponent = (float)(1 + 30 * urand());
+            if (i & 1) /* whole exponents: the kernel's squaring path */
+                l.warn_exponent = roundf(l.warn_exponent);
         }
         assert_int_equal(glint_scene_add_light(s, &l), GLINT_OK);
     }
@@ -188,6 +205,28 @@ static double against_reference(test_env *e, const config *cf, glint_scene *s, c
     return worst;
 }
 
+/* The fraction of (block of 8 vertices, light) pairs where the light adds
+ * exactly 0 at every vertex of the block in float64 (N.L <= 0, outside its
+ * range or cone): the work the kernel may skip. */
+static double dark_fraction(const glint_scene *s)
+{
+    const ref_material m = {{0, 0, 0}, {1, 1, 1}, {0, 0, 0}, 1, 0};
+    const double V[3] = {0, 0, 1}, Ia[3] = {0, 0, 0};
+    uint64_t dark = 0, pairs = 0;
+    for (uint32_t b = 0; b + 8 <= s->nv; b += 8)
+        for (uint32_t j = 0; j < s->nl; ++j, ++pairs) {
+            int lit = 0;
+            for (uint32_t i = b; i < b + 8 && !lit; ++i) {
+                const double P[3] = {s->px[i], s->py[i], s->pz[i]}, N[3] = {s->nx[i], s->ny[i], s->nz[i]};
+                double out[3];
+                ref_shade(P, N, V, &m, &s->lights[j], 1, Ia, 0, out, NULL);
+                lit = out[0] != 0 || out[1] != 0 || out[2] != 0;
+            }
+            dark += !lit;
+        }
+    return pairs ? (double)dark / pairs : 0;
+}
+
 static void check_config(test_env *e, const config *cf)
 {
     glint_scene *s = random_scene(e, cf, cf->lights > 1000 ? 1200 : 6000);
@@ -204,6 +243,11 @@ static void check_config(test_env *e, const config *cf)
            cf->name, worst, worst_gen, lit);
     assert_int_equal(bad, 0);
     assert_true(lit > s->nv / 2); /* most vertices are really lit */
+    if (cf->coherent) { /* the block test has work: culled must still equal unculled */
+        const double dark = dark_fraction(s);
+        printf("  %-30s %.0f%% of the (block, light) pairs are exactly dark\n", "", 100 * dark);
+        assert_true(dark > 0.3);
+    }
     /* skipping work whose value is exactly 0 changes no bit, and neither
      * does staging the lights in local memory (the vertex count leaves the
      * last work-group partly past the vertices) */
@@ -226,74 +270,87 @@ static void check_config(test_env *e, const config *cf)
 
 static void test_all_features_blinn(void **state)
 {
-    config cf = {"all lights, Blinn, local", GLINT_SPECULAR_BLINN, 0, 31, 1, 1, 32, 0, 0};
+    config cf = {"all lights, Blinn, local", GLINT_SPECULAR_BLINN, 0, 31, 1, 1, 32, 0, 0, 0};
+    check_config(*state, &cf);
+}
+/* Blocks of neighbouring points (as real meshes give): the kernel's block
+ * test skips most of the lights there; the result must be the same bits as
+ * the unculled kernel's, and match the reference. */
+static void test_coherent_blinn(void **state)
+{
+    config cf = {"coherent spheres, Blinn, local", GLINT_SPECULAR_BLINN, 0, 31, 1, 1, 64, 0, 64, 1};
+    check_config(*state, &cf);
+}
+static void test_coherent_phong_infinite(void **state)
+{
+    config cf = {"coherent spheres, Phong, inf.", GLINT_SPECULAR_PHONG, 1, 15, 0, 1, 64, 0, 64, 1};
     check_config(*state, &cf);
 }
 static void test_all_features_phong(void **state)
 {
-    config cf = {"all lights, Phong, local", GLINT_SPECULAR_PHONG, 0, 31, 1, 1, 32, 0, 0};
+    config cf = {"all lights, Phong, local", GLINT_SPECULAR_PHONG, 0, 31, 1, 1, 32, 0, 0, 0};
     check_config(*state, &cf);
 }
 static void test_infinite_viewer(void **state)
 {
-    config cf = {"all lights, Blinn, infinite", GLINT_SPECULAR_BLINN, 1, 31, 1, 0, 32, 0, 0};
+    config cf = {"all lights, Blinn, infinite", GLINT_SPECULAR_BLINN, 1, 31, 1, 0, 32, 0, 0, 0};
     check_config(*state, &cf);
 }
 static void test_phong_infinite_fresnel(void **state)
 {
-    config cf = {"all lights, Phong, infinite", GLINT_SPECULAR_PHONG, 1, 31, 1, 1, 32, 0, 0};
+    config cf = {"all lights, Phong, infinite", GLINT_SPECULAR_PHONG, 1, 31, 1, 1, 32, 0, 0, 0};
     check_config(*state, &cf);
 }
 static void test_directional_only(void **state)
 {
-    config cf = {"directional, constant ks", GLINT_SPECULAR_BLINN, 1, 1, 0, 0, 32, 0, 0};
+    config cf = {"directional, constant ks", GLINT_SPECULAR_BLINN, 1, 1, 0, 0, 32, 0, 0, 0};
     check_config(*state, &cf);
 }
 static void test_directional_local_fresnel(void **state)
 {
-    config cf = {"directional, local, fresnel", GLINT_SPECULAR_BLINN, 0, 1, 1, 1, 64, 0, 0};
+    config cf = {"directional, local, fresnel", GLINT_SPECULAR_BLINN, 0, 1, 1, 1, 64, 0, 0, 0};
     check_config(*state, &cf);
 }
 static void test_points_no_spot(void **state)
 {
-    config cf = {"point lights, fresnel", GLINT_SPECULAR_BLINN, 0, 2, 1, 0, 32, 0, 0};
+    config cf = {"point lights, fresnel", GLINT_SPECULAR_BLINN, 0, 2, 1, 0, 32, 0, 0, 0};
     check_config(*state, &cf);
 }
 static void test_smooth_spots_only(void **state)
 {
-    config cf = {"smooth spots only", GLINT_SPECULAR_BLINN, 0, 4, 0, 0, 32, 0, 0};
+    config cf = {"smooth spots only", GLINT_SPECULAR_BLINN, 0, 4, 0, 0, 32, 0, 0, 0};
     check_config(*state, &cf);
 }
 static void test_warn_spots_only(void **state)
 {
-    config cf = {"Warn spots only", GLINT_SPECULAR_BLINN, 0, 8, 0, 0, 32, 0, 0};
+    config cf = {"Warn spots only", GLINT_SPECULAR_BLINN, 0, 8, 0, 0, 32, 0, 0, 0};
     check_config(*state, &cf);
 }
 static void test_area_lights_only(void **state)
 {
-    config cf = {"area lights only", GLINT_SPECULAR_PHONG, 0, 16, 0, 1, 32, 0, 0};
+    config cf = {"area lights only", GLINT_SPECULAR_PHONG, 0, 16, 0, 1, 32, 0, 0, 0};
     check_config(*state, &cf);
 }
 static void test_diffuse_only(void **state) /* ks = 0 everywhere: no specular code */
 {
-    config cf = {"ks = 0, all lights", GLINT_SPECULAR_BLINN, 0, 31, 0, 1, 32, MAT_DIFFUSE, 0};
+    config cf = {"ks = 0, all lights", GLINT_SPECULAR_BLINN, 0, 31, 0, 1, 32, MAT_DIFFUSE, 0, 0};
     check_config(*state, &cf);
 }
 static void test_ambient_only(void **state) /* kd = ks = 0: no light loop */
 {
-    config cf = {"kd = ks = 0, all lights", GLINT_SPECULAR_BLINN, 0, 31, 0, 0, 32, MAT_AMBIENT, 0};
+    config cf = {"kd = ks = 0, all lights", GLINT_SPECULAR_BLINN, 0, 31, 0, 0, 32, MAT_AMBIENT, 0, 0};
     check_config(*state, &cf);
 }
 static void test_ten_thousand_lights(void **state)
 {
-    config cf = {"10^4 lights, all kinds", GLINT_SPECULAR_BLINN, 0, 31, 1, 0, 64, 0, 10000};
+    config cf = {"10^4 lights, all kinds", GLINT_SPECULAR_BLINN, 0, 31, 1, 0, 64, 0, 10000, 0};
     check_config(*state, &cf);
 }
 
 /* The headlight of a scene without lights: V.N lighting only from the eye. */
 static void test_headlight(void **state)
 {
-    config cf = {"no lights (headlight)", GLINT_SPECULAR_BLINN, 0, 0, 0, 1, 16, 0, 0};
+    config cf = {"no lights (headlight)", GLINT_SPECULAR_BLINN, 0, 0, 0, 1, 16, 0, 0, 0};
     check_config(*state, &cf);
 }
 
@@ -384,36 +441,44 @@ static void test_area_samples_converge(void **state)
 }
 
 /* The light order the kernel sums in: classes, scene order within a
- * class, pads of colour 0 up to the group size; deterministic. */
+ * class; deterministic. And the device layout: 8 lights a group, lane by
+ * lane, the last group's padding not live. */
 static void test_light_order(void **state)
 {
     (void)state;
-    glint_gpu_light in[7] = {{0}}, out[GLINT_LIGHTS_PADDED(7)];
+    glint_gpu_light in[11] = {{0}}, out[11];
     const uint32_t kinds[7] = {GLINT_L_SPOT_WARN, GLINT_L_POINT, GLINT_L_DIRECTIONAL, GLINT_L_POINT,
                                GLINT_L_SPOT_WARN, GLINT_L_POINT, GLINT_L_SPOT_SMOOTH};
-    for (int i = 0; i < 7; ++i) {
-        in[i].type = kinds[i];
-        in[i].att = kinds[i] == GLINT_L_DIRECTIONAL ? GLINT_A_NONE : GLINT_A_INVSQ;
+    for (int i = 0; i < 11; ++i) {
+        in[i].type = kinds[i % 7];
+        in[i].att = in[i].type == GLINT_L_DIRECTIONAL ? GLINT_A_NONE : GLINT_A_INVSQ;
         in[i].warn_p = i == 4 ? 1.0f : 8.0f; /* light 4: an area sample (p = 1) */
         in[i].color[0] = (float)(i + 1);
+        in[i].p[1] = (float)(100 + i);
     }
-    uint32_t n = glint__lights_ordered(in, 7, out), g = GLINT_LIGHT_GROUP;
-    assert_true(n >= 7 && n % g == 0 && n <= GLINT_LIGHTS_PADDED(7));
-    /* the real lights in order: directional, points (scene order), smooth, Warn p 8, Warn p 1 */
+    glint__lights_ordered(in, 7, out);
+    /* directional, points (scene order), smooth, Warn p 8, Warn p 1 */
     const int want[7] = {2, 1, 3, 5, 6, 0, 4};
-    int k = 0;
-    double total = 0;
-    for (uint32_t i = 0; i < n; ++i) {
-        total += out[i].color[0];
-        if (out[i].color[0] == 0) { /* a pad: same class as the light before it */
-            assert_true(i > 0 && out[i].type == out[i - 1].type && out[i].att == out[i - 1].att);
+    for (int i = 0; i < 7; ++i)
+        assert_int_equal((int)out[i].color[0], want[i] + 1);
+    glint__lights_ordered(in, 11, out);
+    glint_gpu_light8 g[2];
+    assert_int_equal(GLINT_LIGHT_GROUPS(11), 2);
+    assert_int_equal(GLINT_LIGHT_GROUPS(0), 1);
+    glint__lights_pack(out, 11, g);
+    for (int i = 0; i < 16; ++i) {
+        const glint_gpu_light8 *h = &g[i / 8];
+        const int k = i % 8;
+        if (i >= 11) { /* padding: not live, nothing in it */
+            assert_int_equal(h->live[k], 0);
+            assert_true(h->cr[k] == 0 && h->py[k] == 0);
             continue;
         }
-        assert_true(k < 7);
-        assert_int_equal((int)out[i].color[0], want[k++] + 1);
+        assert_int_equal(h->live[k], ~0u);
+        assert_int_equal(h->type[k], out[i].type);
+        assert_true(h->cr[k] == out[i].color[0] && h->py[k] == out[i].p[1]);
+        assert_true(h->warn_p[k] == out[i].warn_p);
     }
-    assert_int_equal(k, 7);
-    assert_true(total == 28);
 }
 
 int main(int argc, char **argv)
@@ -427,6 +492,7 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_diffuse_only),        cmocka_unit_test(test_ambient_only),
         cmocka_unit_test(test_ten_thousand_lights), cmocka_unit_test(test_headlight),
         cmocka_unit_test(test_light_order),         cmocka_unit_test(test_area_samples_converge),
+        cmocka_unit_test(test_coherent_blinn),      cmocka_unit_test(test_coherent_phong_infinite),
     };
     if (argc > 1)
         cmocka_set_test_filter(argv[1]);

@@ -138,22 +138,33 @@ GLINT_INLINE glint_vf glint_vpow(glint_vf x, glint_vf y)
  * comparison measured 1.3e-5 of the term with glint_vpow and 1.9e-5 with
  * squaring up to 1024, so only exponents up to 64 square (2e-6 more at
  * most). The result is 0 where it is below 2^-125, as glint_vpow's, so
- * the callers' exact zeros stay the same. */
+ * the callers' exact zeros stay the same. The products are the binary
+ * powers from the lowest bit up (1 b is exact), the same in
+ * glint_vpowi_lanes: a lane's value never depends on its neighbours. */
 #define GLINT_POWI_MAX 64
 GLINT_INLINE glint_vf glint_vpowi(glint_vf x, uint n)
 {
-    glint_vf r = x;
-    while (!(n & 1u)) { /* the low zero bits: squares of x */
-        r *= r;
-        n >>= 1;
-    }
-    glint_vf b = r;
-    for (n >>= 1; n; n >>= 1) {
-        b *= b;
+    glint_vf r = 1.0f, b = x;
+    for (;;) {
         if (n & 1u)
             r *= b;
+        n >>= 1;
+        if (!n)
+            break;
+        b *= b;
     }
     return select(r, (glint_vf)0.0f, r < 2.3509887e-38f); /* 2^-125 */
+}
+
+/* The same with n per lane (0..GLINT_POWI_MAX; lanes with 0 get 1). */
+GLINT_INLINE glint_vf glint_vpowi_lanes(glint_vf x, glint_vi n)
+{
+    glint_vf r = 1.0f, b = x;
+    for (int k = 1; k <= GLINT_POWI_MAX; k <<= 1) {
+        r = select(r, r * b, (n & k) != 0);
+        b *= b;
+    }
+    return select(r, (glint_vf)0.0f, r < 2.3509887e-38f);
 }
 
 /* n for glint_vpowi where x is whole and in range, else 0 (glint_vpow) */
@@ -167,8 +178,20 @@ typedef struct glint_vmaterial {
     glint_vf kar, kag, kab, ksr, ksg, ksb, ns;
     glint_vf cut; /* specular cosines <= cut give exactly 0 (glint_gpu_material) */
     glint_vi fresnel; /* -1 where Schlick */
-    uint nsi; /* ns as glint_vpowi's n where all 8 lanes share a whole ns, else 0 */
+    glint_vi nsv; /* ns as glint_vpowi's n where whole and in range, else 0 */
+    uint nsi;  /* nsv where all 8 lanes share it, else 0 */
+    bool mixed; /* some lanes square, not all with one n */
 } glint_vmaterial;
+
+/* x^ns for the block's materials: squaring in the lanes whose ns is whole
+ * and small (glint_vpowi), glint_vpow in the others */
+GLINT_INLINE glint_vf glint_vpow_ns(const glint_vmaterial *m, glint_vf x)
+{
+    if (m->nsi)
+        return glint_vpowi(x, m->nsi);
+    const glint_vf v = glint_vpow(x, m->ns);
+    return m->mixed ? select(v, glint_vpowi_lanes(x, m->nsv), m->nsv != 0) : v;
+}
 
 /* The materials of 8 points (mi: their material indices); *two_sided gets
  * -1 in the lanes whose material is two-sided. */
@@ -176,12 +199,13 @@ GLINT_INLINE void glint_load_vmaterial(__global const glint_gpu_material *restri
                                        const uint *mi, glint_vmaterial *vm, glint_vi *two_sided)
 {
     float ka[3][8], ks[3][8], ns[8], cut[8];
-    int fr[8], two[8];
+    int fr[8], two[8], ni[8];
     for (int k = 0; k < 8; ++k) {
         __global const glint_gpu_material *m = &materials[mi[k]];
         for (int c = 0; c < 3; ++c)
             ka[c][k] = m->ka[c], ks[c][k] = m->ks[c];
         ns[k] = m->ns;
+        ni[k] = (int)glint_powi_of(m->ns);
         cut[k] = GLINT_CULL ? m->spec_cut : 0.0f;
         fr[k] = m->fresnel ? -1 : 0;
         two[k] = m->double_sided ? -1 : 0;
@@ -192,10 +216,12 @@ GLINT_INLINE void glint_load_vmaterial(__global const glint_gpu_material *restri
     vm->cut = vload8(0, cut);
     vm->fresnel = vload8(0, fr);
     *two_sided = vload8(0, two);
-    bool same = true;
+    bool same = true, some = ni[0] != 0;
     for (int k = 1; k < 8; ++k)
-        same = same && ns[k] == ns[0];
-    vm->nsi = same ? glint_powi_of(ns[0]) : 0u;
+        same = same && ni[k] == ni[0], some = some || ni[k] != 0;
+    vm->nsv = vload8(0, ni);
+    vm->nsi = same ? (uint)ni[0] : 0u;
+    vm->mixed = some && !vm->nsi;
 }
 
 /* 8 points to light: position, unit normal, unit V towards the viewer,
@@ -428,8 +454,7 @@ GLINT_INLINE void glint_light_one(const glint_vpoint *p, glint_vsum *a, const gl
     const glint_vi spec = lit & has_s & (cs > p->m.cut) & (cs > 0.0f);
     if (GLINT_CULL && !glint_any(spec))
         return; /* no specular term in any lane */
-    const glint_vf sn = p->m.nsi ? glint_vpowi(cs, p->m.nsi) : glint_vpow(cs, p->m.ns);
-    const glint_vf sk = fl * select(zero, sn, spec);
+    const glint_vf sk = fl * select(zero, glint_vpow_ns(&p->m, cs), spec);
     glint_add_spec8(p, a, sk, ldh, has_h, l->color);
 #endif
 }
@@ -444,11 +469,12 @@ typedef struct glint_vbound {
     bool cone;
 } glint_vbound;
 
+/* the largest lane, NaN lanes left out (fmax; once per block) */
 GLINT_INLINE float glint_hmax(glint_vf x)
 {
-    const float4 a = select(x.lo, x.hi, x.hi > x.lo);
-    const float2 b = select(a.lo, a.hi, a.hi > a.lo);
-    return b.y > b.x ? b.y : b.x;
+    const float4 a = fmax(x.lo, x.hi);
+    const float2 b = fmax(a.lo, a.hi);
+    return fmax(b.x, b.y);
 }
 
 GLINT_INLINE float glint_hsum(glint_vf x)
@@ -458,10 +484,12 @@ GLINT_INLINE float glint_hsum(glint_vf x)
     return b.x + b.y;
 }
 
-/* The bound of the block p (its positions finite, as the loader makes
- * them). The sphere is the box's, its radius rounded up; the cone's cosine
- * is lowered by 1e-4, far above the rounding of the normals and of this
- * arithmetic. */
+/* The bound of the block p over its lanes with finite positions (the
+ * loader rejects others; per-pixel shading's uncovered lanes, whose results
+ * are dropped, may hold anything). The sphere is the box's, its radius
+ * rounded up; the cone's cosine is lowered by 1e-4, far above the rounding
+ * of the normals and of this arithmetic. A NaN in the normals' sum leaves
+ * no cone. */
 GLINT_INLINE void glint_vbound_init(const glint_vpoint *p, glint_vbound *b)
 {
     const float cx = 0.5f * (glint_hmax(p->px) - glint_hmax(-p->px));
@@ -588,6 +616,14 @@ GLINT_INLINE void glint_vsum_add(glint_vsum *a, const glint_vsum *b)
 {
     a->dr += b->dr, a->dg += b->dg, a->db += b->db;
     a->sr += b->sr, a->sg += b->sg, a->sb += b->sb;
+}
+
+/* *a = b in the lanes of m (-1), unchanged elsewhere */
+GLINT_INLINE void glint_vsum_select(glint_vsum *a, const glint_vsum *b, glint_vi m)
+{
+    a->dr = select(a->dr, b->dr, m), a->dg = select(a->dg, b->dg, m);
+    a->db = select(a->db, b->db, m), a->sr = select(a->sr, b->sr, m);
+    a->sg = select(a->sg, b->sg, m), a->sb = select(a->sb, b->sb, m);
 }
 
 /* All lights at 8 points: *a gets the D and S sums. The host orders the

@@ -105,9 +105,7 @@ __kernel void glint_vertex(__constant glint_gpu_view *view, __global const float
         return;
     glint_vertex_store(view, &p, &sum, vout, GLINT_VOUT_R, i);
 #if GLINT_TWO_SIDED
-    sum.dr = select(sum.dr, back.dr, two), sum.dg = select(sum.dg, back.dg, two);
-    sum.db = select(sum.db, back.db, two), sum.sr = select(sum.sr, back.sr, two);
-    sum.sg = select(sum.sg, back.sg, two), sum.sb = select(sum.sb, back.sb, two);
+    glint_vsum_select(&sum, &back, two);
     glint_vertex_store(view, &q, &sum, vout, GLINT_VOUT_BR, i);
 #endif
 #else
@@ -119,9 +117,7 @@ __kernel void glint_vertex(__constant glint_gpu_view *view, __global const float
         glint_vsum back;
         p.nx = -p.nx, p.ny = -p.ny, p.nz = -p.nz, p.ndv = -p.ndv;
         glint_light8(view, &p, &back, lights);
-        sum.dr = select(sum.dr, back.dr, two), sum.dg = select(sum.dg, back.dg, two);
-        sum.db = select(sum.db, back.db, two), sum.sr = select(sum.sr, back.sr, two);
-        sum.sg = select(sum.sg, back.sg, two), sum.sb = select(sum.sb, back.sb, two);
+        glint_vsum_select(&sum, &back, two);
     }
     glint_vertex_store(view, &p, &sum, vout, GLINT_VOUT_BR, i);
 #endif

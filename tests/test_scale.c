@@ -304,8 +304,8 @@ static uint64_t formula(uint64_t w, uint64_t h, uint64_t nv, uint64_t nt, uint64
     const uint64_t per_pixel = 19 * w * h;                       /* colour, depth, RGB8 */
     const uint64_t per_vertex = vs * (40 + 36 + 4);              /* output, input, material */
     const uint64_t per_triangle = ts * 96 + (nt ? nt * 12 : 64) + (nc + ng + 1) * 8;
-    const uint64_t scene = (nm ? nm : 1) * 48 + (nl ? nl * 80 : 64);
-    const uint64_t fixed = 160 + 80 + 96 + 258 * 4 + 16257 * 2 + 2048 + 256;
+    const uint64_t scene = (nm ? nm : 1) * 48 + (nl ? (nl + 7) / 8 : 1) * 640;
+    const uint64_t fixed = 160 + 640 + 96 + 258 * 4 + 16257 * 2 + 2048 + 256;
     return per_pixel + per_vertex + per_triangle + scene + fixed;
 }
 

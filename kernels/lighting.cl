@@ -18,9 +18,11 @@
  * Per-light choices (kind, attenuation rule) are branches: every lane sees
  * the same light. Per-point conditions are masks (select), taken after the
  * arithmetic so that no lane's NaN or inf can leak into another's result.
- * Work is skipped only where its value is exactly zero: a block none of
- * whose lanes faces the light (or is inside its cone or range window) skips
- * the specular part, which is then exactly 0.
+ * Work is skipped only where its value is exactly zero: a light the block's
+ * bound proves dark at all 8 points is never visited (glint_live8, 8
+ * lights per vector test); a visited light none of whose lanes faces it
+ * (or is inside its cone or range window) skips the rest; a block with no
+ * specular cosine above the material's cut skips the power.
  *
  * Specialization (-D, assembled in host/program.c from the scene's
  * features): GLINT_HAS_DIRECTIONAL, GLINT_HAS_POSITIONAL,

@@ -27,7 +27,7 @@ void ref_shade(const double P[3], const double N[3], const double V[3], const re
     }
     for (uint32_t i = 0; i < nl; ++i) {
         const glint_gpu_light *l = &lights[i];
-        double L[3], f = 1;
+        double L[3], f = 1, cond = 0; /* cond: relative sensitivity of the term to float32 rounding */
         if (l->type == GLINT_L_DIRECTIONAL) {
             for (int c = 0; c < 3; ++c)
                 L[c] = l->p[c];
@@ -57,6 +57,10 @@ void ref_shade(const double P[3], const double N[3], const double V[3], const re
                 double t = (cd - l->cos_outer) * (double)l->spot_scale;
                 t = t < 0 ? 0 : t > 1 ? 1 : t;
                 f *= t * t;
+                /* on the ramp, t^2 turns a rounding e of cd into 2 scale e / t
+                 * of the term (scale up to 1000): e = 2^-22, two float32 ulps */
+                if (t > 0 && t < 1)
+                    cond = fmin(1, 2 * (double)l->spot_scale * 0x1p-22 / t);
             }
         }
         double ndl = dot3(N, L);
@@ -86,6 +90,8 @@ void ref_shade(const double P[3], const double N[3], const double V[3], const re
             double term = f * l->color[c] * (m->kd[c] * fmax(ndl, 0) + W[c] * s);
             if (terminator)
                 st->ambiguous[c] += fabs(term);
+            else
+                st->ambiguous[c] += cond * fabs(term);
             if (ndl <= 0)
                 continue;
             out[c] += term;

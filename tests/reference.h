@@ -15,7 +15,9 @@ typedef struct ref_stats {
     double max_ns;       /* highest exponent met in an active specular term */
     /* terms of lights at the terminator (|N.L| < 1e-6, below the float32
      * rounding of N.L): float32 may count them or not, so a comparison
-     * allows their size (the specular term jumps there) */
+     * allows their size (the specular term jumps there); plus, on a smooth
+     * spot's ramp, the term times the ramp's amplification of two float32
+     * ulps of the cone cosine (2 scale 2^-22 / t) */
     double ambiguous[3];
 } ref_stats;
 

@@ -39,6 +39,10 @@ enum { MAT_DIFFUSE = 1, MAT_AMBIENT = 2 };
 
 static glint_scene *random_scene(test_env *e, const config *cf, uint32_t nv)
 {
+    /* each configuration its own scene, whichever tests run before it */
+    rng = 777;
+    for (const char *c = cf->name; *c; ++c)
+        rng = rng * 31u + (uint8_t)*c;
     glint_scene *s;
     assert_int_equal(glint_scene_create(e->ctx, &s), GLINT_OK);
     glint_scene_settings st = {{0.05f, 0.04f, 0.03f}, cf->specular, (uint32_t)cf->infinite_viewer};

@@ -266,10 +266,10 @@ glint_result glint__view_setup(const glint_scene *s, uint32_t width, uint32_t he
 /* ------------------------------------------------------------ upload */
 
 glint_result glint__scene_upload(glint_scene *s, double *upload_ms);
-/* The lights in the kernel's order: grouped by class (kind, attenuation
- * rule, Warn p = 1), scene order within a class. */
 /* glint_gpu_material.spec_cut for the exponent ns */
 float glint__spec_cut(float ns);
+/* The lights in the kernel's order: grouped by class (kind, attenuation
+ * rule, Warn p = 1), scene order within a class. */
 void glint__lights_ordered(const glint_gpu_light *in, uint32_t n, glint_gpu_light *out);
 /* The device layout of n ordered lights: GLINT_LIGHT_GROUPS(n) groups. */
 void glint__lights_pack(const glint_gpu_light *in, uint32_t n, glint_gpu_light8 *out);

@@ -119,7 +119,8 @@ glint_result glint__render(glint_context *ctx, glint_scene *s, const glint_rende
     GLINT_CHECK(r, glint__view_setup(s, f->width, f->height, &vs));
     uint32_t nchunks = (s->nt + GLINT_CHUNK - 1) / GLINT_CHUNK; /* nt <= GLINT_MAX_TRIANGLES */
     glint_gpu_light8 headlight;
-    glint__lights_pack(&vs.headlight, 1, &headlight);
+    if (vs.use_headlight)
+        glint__lights_pack(&vs.headlight, 1, &headlight);
     const uint32_t real_lights = vs.use_headlight ? 1 : s->nl;
     vs.view.num_lights = vs.use_headlight ? 1 : s->d_nl;
     vs.view.num_vertices = s->nv;

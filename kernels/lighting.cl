@@ -512,6 +512,19 @@ GLINT_INLINE void glint_vbound_init(const glint_vpoint *p, glint_vbound *b)
     b->sa = sqrt(fmax(0.0f, 1.0f - ca * ca));
 }
 
+/* The other side of the block (two-sided materials): the normals flipped,
+ * and the bound's cone with them (the same bits as glint_vbound_init of
+ * the flipped block: negation is exact). */
+GLINT_INLINE void glint_vpoint_flip(glint_vpoint *p)
+{
+    p->nx = -p->nx, p->ny = -p->ny, p->nz = -p->nz, p->ndv = -p->ndv;
+}
+
+GLINT_INLINE void glint_vbound_flip(glint_vbound *b)
+{
+    b->ax = -b->ax, b->ay = -b->ay, b->az = -b->az;
+}
+
 /* The lanes of a glint_gpu_light8 as vectors (the fields the test reads). */
 typedef struct glint_lbound8 {
     glint_vf px, py, pz, ax, ay, az, cos_outer, sin_outer, inv_range2;

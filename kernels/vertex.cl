@@ -6,9 +6,10 @@
  *
  * GLINT_LIGHT_TILES=1 (devices with dedicated local memory): the
  * work-group copies the lights into local memory a chunk of
- * GLINT_LIGHT_CHUNK (8 glint_gpu_light8) at a time, and every work-item lights its block (front
- * and back side) from the copy, so each light is read from global memory
- * once per work-group instead of once per work-item. The sums are the
+ * GLINT_LIGHT_CHUNK (8 glint_gpu_light8) at a time, and every work-item
+ * lights its block (front and back side) from the copy, so each light is
+ * read from global memory once per work-group instead of once per
+ * work-item. The sums are the
  * chunked sums of glint_light8 in the same order: the same bits. Every
  * work-item reaches the barriers, those past the last vertex too (they
  * light block 0 and store nothing); the host launches whole work-groups. */
@@ -74,7 +75,7 @@ __kernel void glint_vertex(__constant glint_gpu_view *view, __global const float
 #if GLINT_LIGHT_TILES
     glint_vsum back;
     glint_vpoint q = p; /* the back side: the flipped normal */
-    q.nx = -q.nx, q.ny = -q.ny, q.nz = -q.nz, q.ndv = -q.ndv;
+    glint_vpoint_flip(&q);
     const bool any_two = GLINT_TWO_SIDED && glint_any(two);
     glint_vsum_zero(&sum);
     glint_vsum_zero(&back);
@@ -83,7 +84,8 @@ __kernel void glint_vertex(__constant glint_gpu_view *view, __global const float
     const uint ng = GLINT_LIGHT_GROUPS(view->num_lights), cg = GLINT_LIGHT_CHUNK / 8;
     glint_vbound bf, bb;
     glint_vbound_init(&p, &bf);
-    glint_vbound_init(&q, &bb);
+    bb = bf;
+    glint_vbound_flip(&bb);
     for (uint c = 0; c < ng; c += cg) { /* the same trip count everywhere */
         const uint n = ng - c < cg ? ng - c : cg;
         event_t e = async_work_group_copy((__local uint *)tile, (__global const uint *)(lights + c),
@@ -115,7 +117,7 @@ __kernel void glint_vertex(__constant glint_gpu_view *view, __global const float
     /* the back side: the flipped normal, in the two-sided lanes only */
     if (glint_any(two)) {
         glint_vsum back;
-        p.nx = -p.nx, p.ny = -p.ny, p.nz = -p.nz, p.ndv = -p.ndv;
+        glint_vpoint_flip(&p);
         glint_light8(view, &p, &back, lights);
         glint_vsum_select(&sum, &back, two);
     }

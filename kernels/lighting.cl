@@ -78,6 +78,9 @@ GLINT_INLINE glint_vf glint_vrsqrt(glint_vf x)
  * vector ops (PoCL's any() tests the lanes one branch at a time) */
 GLINT_INLINE bool glint_any(glint_vi m)
 {
+#if defined(GLINT_X86_ESTIMATES) && __has_builtin(__builtin_ia32_movmskps256)
+    return __builtin_ia32_movmskps256(as_float8(m)) != 0; /* the sign bits */
+#endif
     const int4 a = m.lo | m.hi;
     const int2 b = a.lo | a.hi;
     return (b.x | b.y) < 0;
@@ -230,6 +233,7 @@ GLINT_INLINE void glint_load_vmaterial(__global const glint_gpu_material *restri
  * N.V, diffuse colour and material. */
 typedef struct glint_vpoint {
     glint_vf px, py, pz, nx, ny, nz, vx, vy, vz, ndv, kdr, kdg, kdb;
+    glint_vf vv1; /* 1 + |V|^2: 2, or 1 where V = 0 */
     glint_vmaterial m;
 } glint_vpoint;
 
@@ -262,6 +266,7 @@ GLINT_INLINE void glint_vpoint_init(__constant glint_gpu_view *view, glint_vf px
     p->vx = x * inv, p->vy = y * inv, p->vz = z * inv;
 #endif
     p->ndv = nx * p->vx + ny * p->vy + nz * p->vz;
+    p->vv1 = 1.0f + (p->vx * p->vx + p->vy * p->vy + p->vz * p->vz);
 }
 
 GLINT_INLINE void glint_vsum_zero(glint_vsum *a)
@@ -269,16 +274,17 @@ GLINT_INLINE void glint_vsum_zero(glint_vsum *a)
     a->dr = a->dg = a->db = a->sr = a->sg = a->sb = 0.0f;
 }
 
-/* Direction L (unit, or 0 where d = 0) and attenuation f (with the spot
- * factor) of one positional light at 8 points. */
-GLINT_INLINE void glint_positional8(const glint_gpu_light *l, const glint_vpoint *p, glint_vf *olx,
-                                    glint_vf *oly, glint_vf *olz, glint_vf *of)
+/* Direction and attenuation f (with the spot factor) of one positional
+ * light at 8 points: L = e il, unit (or 0 where d = 0). The callers take
+ * their cosines as (N.e) il, so that L itself is never formed. */
+GLINT_INLINE void glint_positional8(const glint_gpu_light *l, const glint_vpoint *p, glint_vf *oex,
+                                    glint_vf *oey, glint_vf *oez, glint_vf *oil, glint_vf *of)
 {
     const glint_vf zero = 0.0f;
     const glint_vf dx = l->p[0] - p->px, dy = l->p[1] - p->py, dz = l->p[2] - p->pz;
     glint_vf d2 = dx * dx + dy * dy + dz * dz;
     glint_vf inv = glint_vrsqrt(d2); /* 1 / |d| */
-    glint_vf lx = dx * inv, ly = dy * inv, lz = dz * inv;
+    glint_vf ex = dx, ey = dy, ez = dz, il = inv;
     glint_vf f = select((glint_vf)1e4f, inv * inv, d2 > 1e-4f); /* 1 / max(d2, 1e-4) */
     glint_vf dist = d2 * inv;
     const glint_vi odd = (d2 < 1e-30f) | (d2 > 1e30f);
@@ -294,7 +300,8 @@ GLINT_INLINE void glint_positional8(const glint_gpu_light *l, const glint_vpoint
         const glint_vf q = sx * sx + sy * sy + sz * sz; /* in [1, 3] */
         const glint_vf iq = select(zero, 1.0f / sqrt(q), some);
         const glint_vf id = iq * is, sd = s * (q * iq); /* 1 / |d|, |d| */
-        lx = select(lx, sx * iq, odd), ly = select(ly, sy * iq, odd), lz = select(lz, sz * iq, odd);
+        ex = select(ex, sx, odd), ey = select(ey, sy, odd), ez = select(ez, sz, odd);
+        il = select(il, iq, odd);
         inv = select(inv, id, odd);
         dist = select(dist, sd, odd);
         d2 = select(d2, sd * sd, odd); /* may be inf */
@@ -315,7 +322,7 @@ GLINT_INLINE void glint_positional8(const glint_gpu_light *l, const glint_vpoint
 #endif
 #if GLINT_HAS_SPOT_SMOOTH || GLINT_HAS_SPOT_WARN
     if (l->type != GLINT_L_POINT) {
-        const glint_vf cd = -(l->axis[0] * lx + l->axis[1] * ly + l->axis[2] * lz);
+        const glint_vf cd = -(l->axis[0] * ex + l->axis[1] * ey + l->axis[2] * ez) * il;
 #if GLINT_HAS_SPOT_WARN
 #if GLINT_HAS_SPOT_SMOOTH
         if (l->type == GLINT_L_SPOT_WARN)
@@ -345,32 +352,49 @@ GLINT_INLINE void glint_positional8(const glint_gpu_light *l, const glint_vpoint
 #endif
     }
 #endif
-    *olx = lx, *oly = ly, *olz = lz, *of = f;
+    *oex = ex, *oey = ey, *oez = ez, *oil = il, *of = f;
 }
 
 /* The specular cosine cs (Blinn's N.H, Phong's V.R) where *has_s, and L.H
- * (Schlick) where *has_h, of a light direction L (unit, or 0) with N.L = ndl
- * at 8 points. With an infinite viewer and a directional light, H is the
- * same for every point: the caller passes it (hc: unit H, hc_ok, ldv_c). */
-GLINT_INLINE void glint_spec8(const glint_vpoint *p, glint_vf lx, glint_vf ly, glint_vf lz,
-                              glint_vf ndl, glint_vf *cs, glint_vi *has_s, glint_vf *ldh,
-                              glint_vi *has_h)
+ * (Schlick) where *has_h, of a light direction L = e il (unit, or 0) with
+ * N.L = ndl at 8 points. With unit L and V, |L + V|^2 = |V|^2 + 1 + 2 L.V,
+ * N.(L + V) = N.L + N.V and L.(L + V) = 1 + L.V, so H is never formed:
+ * one dot product instead of three. Where L.V < -1/2 (H short, from
+ * nearly opposite L and V) the sum 1 + L.V would lose up to 1/|L + V| of
+ * its bits more than the vector sum does, so those lanes take the sum L + V
+ * itself. With an infinite viewer and a directional light, H is the same
+ * for every point: the caller passes it (glint_spec8_const). */
+GLINT_INLINE void glint_spec8(const glint_vpoint *p, glint_vf ex, glint_vf ey, glint_vf ez,
+                              glint_vf il, glint_vf ndl, glint_vf *cs, glint_vi *has_s,
+                              glint_vf *ldh, glint_vi *has_h)
 {
-    const glint_vf hx = lx + p->vx, hy = ly + p->vy, hz = lz + p->vz;
-    const glint_vf hh = hx * hx + hy * hy + hz * hz;
+    const glint_vf ldv = (p->vx * ex + p->vy * ey + p->vz * ez) * il;
+#if GLINT_PHONG
+    *cs = 2.0f * ndl * p->ndv - ldv; /* V.R */
+    *has_s = (glint_vi)-1;
+#endif
+#if !GLINT_PHONG || GLINT_HAS_FRESNEL
+    glint_vf hh = p->vv1 + 2.0f * ldv, ndh = ndl + p->ndv, ldhn = 1.0f + ldv;
+    const glint_vi opposite = ldv < -0.5f;
+    if (glint_any(opposite)) {
+        const glint_vf hx = ex * il + p->vx, hy = ey * il + p->vy, hz = ez * il + p->vz;
+        hh = select(hh, hx * hx + hy * hy + hz * hz, opposite);
+        ndh = select(ndh, p->nx * hx + p->ny * hy + p->nz * hz, opposite);
+        ldhn = select(ldhn, (ex * hx + ey * hy + ez * hz) * il, opposite);
+    }
     *has_h = hh > 1e-12f; /* |L + V| > 1e-6 */
     const glint_vf ihl = glint_vrsqrt(hh);
-#if GLINT_PHONG
-    *cs = 2.0f * ndl * p->ndv - (lx * p->vx + ly * p->vy + lz * p->vz); /* V.R */
-    *has_s = (glint_vi)-1;
-#else
-    *cs = (p->nx * hx + p->ny * hy + p->nz * hz) * ihl;
+#if !GLINT_PHONG
+    *cs = ndh * ihl;
     *has_s = *has_h;
 #endif
 #if GLINT_HAS_FRESNEL
-    *ldh = (lx * hx + ly * hy + lz * hz) * ihl;
+    *ldh = ldhn * ihl;
 #else
     *ldh = 0.0f;
+#endif
+#else
+    *has_h = (glint_vi)0, *ldh = 0.0f;
 #endif
 }
 
@@ -419,7 +443,7 @@ GLINT_INLINE void glint_add_spec8(const glint_vpoint *p, glint_vsum *a, glint_vf
 GLINT_INLINE void glint_light_one(const glint_vpoint *p, glint_vsum *a, const glint_gpu_light *l)
 {
     const glint_vf zero = 0.0f;
-    glint_vf lx, ly, lz, f;
+    glint_vf ex, ey, ez, il, f;
     bool directional = false;
 #if GLINT_HAS_DIRECTIONAL
 #if GLINT_HAS_POSITIONAL
@@ -428,13 +452,13 @@ GLINT_INLINE void glint_light_one(const glint_vpoint *p, glint_vsum *a, const gl
     directional = true;
 #endif
     if (directional)
-        lx = l->p[0], ly = l->p[1], lz = l->p[2], f = 1.0f;
+        ex = l->p[0], ey = l->p[1], ez = l->p[2], il = 1.0f, f = 1.0f;
 #endif
 #if GLINT_HAS_POSITIONAL
     if (!directional)
-        glint_positional8(l, p, &lx, &ly, &lz, &f);
+        glint_positional8(l, p, &ex, &ey, &ez, &il, &f);
 #endif
-    const glint_vf ndl = p->nx * lx + p->ny * ly + p->nz * lz;
+    const glint_vf ndl = (p->nx * ex + p->ny * ey + p->nz * ez) * il;
     const glint_vi lit = ndl > 0.0f;
     if (GLINT_CULL && !glint_any(lit & (f > 0.0f)))
         return; /* every term is exactly 0 in every lane */
@@ -451,7 +475,7 @@ GLINT_INLINE void glint_light_one(const glint_vpoint *p, glint_vsum *a, const gl
         glint_spec8_const(p, l->p[0], l->p[1], l->p[2], ndl, &cs, &has_s, &ldh, &has_h);
     else
 #endif
-        glint_spec8(p, lx, ly, lz, ndl, &cs, &has_s, &ldh, &has_h);
+        glint_spec8(p, ex, ey, ez, il, ndl, &cs, &has_s, &ldh, &has_h);
     /* cs <= cut: the power underflows to exactly 0 (cut >= 0) */
     const glint_vi spec = lit & has_s & (cs > p->m.cut) & (cs > 0.0f);
     if (GLINT_CULL && !glint_any(spec))

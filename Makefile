@@ -235,6 +235,22 @@ bench-lights: deps
 	$(Q)$(MAKE) --no-print-directory $(CLI)
 	$(Q)GLINT_SHARED=$(GLINT_SHARED) sh bench/lights.sh $(CLI) $(or $(BENCH_ROUNDS),3)
 
+# The FP32 ceiling this machine delivers, on the host and through the
+# OpenCL device (bench/peak.c), and the vertex kernel's instruction mix,
+# FLOP per frame and GFLOP/s against that ceiling under callgrind
+# (bench/mix.sh, valgrind); neither is part of make test.
+BENCH_PEAK := $(BUILD_DIR)/bench-peak
+$(BENCH_PEAK): $(BUILD_DIR)/bench/peak.o
+	$(Q)$(CC) $(LDFLAGS) -o $@ $^ $(LDLIBS)
+
+bench-peak: deps
+	$(Q)$(MAKE) --no-print-directory $(BENCH_PEAK)
+	$(Q)$(BENCH_PEAK) $(or $(BENCH_ROUNDS),3)
+
+bench-mix: deps
+	$(Q)$(MAKE) --no-print-directory $(CLI) $(BENCH_PEAK)
+	$(Q)GLINT_SHARED=$(GLINT_SHARED) sh bench/mix.sh $(CLI) $(or $(BENCH_ROUNDS),3)
+
 demo: deps
 	$(Q)$(MAKE) --no-print-directory $(CLI)
 	@mkdir -p out
@@ -276,7 +292,7 @@ clean:
 	rm -rf $(BUILD_DIR)
 
 .PHONY: all tests test valgrind demo deps install uninstall clean fuzz fuzz-build fuzz-merge bench \
-        bench-dither bench-specialize bench-lights
+        bench-dither bench-specialize bench-lights bench-peak bench-mix
 .SECONDARY:
 
 -include $(shell find $(BUILD_DIR) -name '*.d' 2>/dev/null)

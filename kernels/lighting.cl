@@ -74,6 +74,24 @@ GLINT_INLINE glint_vf glint_vrsqrt(glint_vf x)
     return y * (1.5f - 0.5f * x * y * y);
 }
 
+/* the lanes' sign bits as a mask, lane k in bit k */
+GLINT_INLINE uint glint_bits8(glint_vi m)
+{
+#if defined(GLINT_X86_ESTIMATES) && __has_builtin(__builtin_ia32_movmskps256)
+    return (uint)__builtin_ia32_movmskps256(as_float8(m));
+#endif
+    const glint_vi bit = (glint_vi)(1, 2, 4, 8, 16, 32, 64, 128) & (m >> 31);
+    const int4 o4 = bit.lo | bit.hi;
+    const int2 o2 = o4.lo | o4.hi;
+    return (uint)(o2.x | o2.y);
+}
+
+/* the lowest set bit's index (x != 0) */
+GLINT_INLINE uint glint_lowest(uint x)
+{
+    return 31 - clz(x & (0u - x));
+}
+
 /* any lane set (0 or -1 lanes): an OR tree the compiler lowers to a few
  * vector ops (PoCL's any() tests the lanes one branch at a time) */
 GLINT_INLINE bool glint_any(glint_vi m)
@@ -608,11 +626,7 @@ GLINT_INLINE uint glint_live8(const glint_vbound *b, const glint_lbound8 *g)
 #endif
     live &= ~dark;
 #endif
-    /* the lanes' sign bits as a mask */
-    const glint_vi bit = (glint_vi)(1, 2, 4, 8, 16, 32, 64, 128) & (live >> 31);
-    const int4 o4 = bit.lo | bit.hi;
-    const int2 o2 = o4.lo | o4.hi;
-    return (uint)(o2.x | o2.y);
+    return glint_bits8(live);
 }
 
 /* Light groups [begin, end) of an ordered list in global or local memory
@@ -634,7 +648,7 @@ GLINT_INLINE uint glint_live8(const glint_vbound *b, const glint_lbound8 *g)
             lb.type = as_int8(vload8(0, g->type)), lb.att = as_int8(vload8(0, g->att));         \
             lb.live = as_int8(vload8(0, g->live));                                              \
             for (uint live = glint_live8(b, &lb); live; live &= live - 1) {                     \
-                const uint k = 31 - clz(live & (0u - live)); /* the lowest set bit */           \
+                const uint k = glint_lowest(live);                                              \
                 glint_gpu_light l;                                                              \
                 l.type = g->type[k], l.att = g->att[k];                                         \
                 l.p[0] = g->px[k], l.p[1] = g->py[k], l.p[2] = g->pz[k];                        \

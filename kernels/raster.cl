@@ -485,6 +485,15 @@ GLINT_INLINE bool glint_overlaps(int b0, int b1, int x0, int y0, int x1, int y1)
     return (b0 & 0xffff) <= x1 && (b1 & 0xffff) >= x0 && (b0 >> 16) <= y1 && (b1 >> 16) >= y0;
 }
 
+/* The same for 8 boxes at once: bit k set where box k overlaps, for the
+ * lanes below n only (n <= 8). */
+GLINT_INLINE uint glint_overlaps8(int8 b0, int8 b1, int x0, int y0, int x1, int y1, uint n)
+{
+    const int8 m = ((b0 & 0xffff) <= x1) & ((b1 & 0xffff) >= x0) & ((b0 >> 16) <= y1) &
+                   ((b1 >> 16) >= y0) & ((int8)(0, 1, 2, 3, 4, 5, 6, 7) < (int)n);
+    return glint_bits8(m);
+}
+
 /* Stores v into the 8 pixels from p where mask is set (old holds their
  * current values). A block inside the image is one vector store; a block
  * reaching past the right edge (width not a multiple of 8) stores lane by
@@ -539,6 +548,7 @@ GLINT_INLINE void glint_draw(const glint_stri *t, int x0, int y0, int x1, int y1
     long ex[3], ey[3], e0[3];
     long8 exl[3];
     long bias[3];
+#pragma unroll
     for (int k = 0; k < 3; ++k) { /* edge k: from vertex k+1 to vertex k+2 */
         int i = (k + 1) % 3, j = (k + 2) % 3;
         long dx = t->x[j] - t->x[i], dy = t->y[j] - t->y[i];
@@ -554,6 +564,7 @@ GLINT_INLINE void glint_draw(const glint_stri *t, int x0, int y0, int x1, int y1
     for (int y = y0; y <= y1; ++y) {
         const uint row = (uint)y * width;
         long r[3];
+#pragma unroll
         for (int k = 0; k < 3; ++k)
             r[k] = e0[k] + (y - y0) * ey[k];
         for (int xb = xb0; xb <= x1; xb += 8) {
@@ -566,6 +577,7 @@ GLINT_INLINE void glint_draw(const glint_stri *t, int x0, int y0, int x1, int y1
             const int8 in = (hi >= 0) & (xs >= x0) & (xs <= x1);
             const float l0s = (float)r[0] * invA, l1s = (float)r[1] * invA,
                         l2s = (float)r[2] * invA; /* at the block start */
+#pragma unroll
             for (int k = 0; k < 3; ++k)
                 r[k] += 8 * ex[k];
             if (!any(in))
@@ -649,12 +661,14 @@ GLINT_INLINE void glint_draw_triangle(__constant glint_gpu_view *view,
     }
     const uint ts = view->tri_stride, width = view->width, plane = width * view->height;
     glint_stri s;
+#pragma unroll
     for (int k = 0; k < 3; ++k) {
         s.x[k] = tri[(GLINT_T_X0 + 2 * k) * ts + t];
         s.y[k] = tri[(GLINT_T_Y0 + 2 * k) * ts + t];
         s.z[k] = as_float(tri[(GLINT_T_Z0 + k) * ts + t]);
         s.iw[k] = as_float(tri[(GLINT_T_IW0 + k) * ts + t]);
     }
+#pragma unroll
     for (int k = 0; k < 9; ++k)
         s.c[k] = as_float(tri[(GLINT_T_C0 + k) * ts + t]);
     const int b0 = tri[GLINT_T_BB0 * ts + t], b1 = tri[GLINT_T_BB1 * ts + t];
@@ -691,16 +705,36 @@ __kernel void glint_raster(__constant glint_gpu_view *view, __global const uint 
     for (uint g = 0; g < ng; ++g) {
         if (!glint_overlaps(groups[2 * g], groups[2 * g + 1], tx, ty, tx, ty))
             continue;
+        /* 8 chunks and 8 triangles tested at a time, the hits drawn in
+         * order, lowest bit first. A chunk starts at a multiple of 8, and
+         * the records are written up to the next multiple of 8 past the
+         * last triangle (glint_setup), inside the SoA stride. */
         const uint c1 = min((g + 1) * GLINT_GROUP, nc);
-        for (uint c = g * GLINT_GROUP; c < c1; ++c) {
-            if (!glint_overlaps(bounds[2 * c], bounds[2 * c + 1], tx, ty, tx, ty))
-                continue;
-            const uint t1 = min((c + 1) * GLINT_CHUNK, nt);
-            for (uint t = c * GLINT_CHUNK; t < t1; ++t)
-                if (glint_overlaps(tri[GLINT_T_BB0 * ts + t], tri[GLINT_T_BB1 * ts + t], x0, y0,
-                                   x1, y1))
-                    glint_draw_triangle(view, idx, vout, tri, t, (uint)tri[GLINT_T_FLAGS * ts + t],
-                                        x0, y0, x1, y1, color, depth);
+        for (uint c8 = g * GLINT_GROUP; c8 < c1; c8 += 8) {
+            uint chunks = 0;
+            if (c8 + 8 <= c1) {
+                const int16 bb = vload16(0, bounds + 2 * c8);
+                chunks = glint_overlaps8(bb.even, bb.odd, tx, ty, tx, ty, 8);
+            } else {
+                for (uint c = c8; c < c1; ++c)
+                    if (glint_overlaps(bounds[2 * c], bounds[2 * c + 1], tx, ty, tx, ty))
+                        chunks |= 1u << (c - c8);
+            }
+            for (; chunks; chunks &= chunks - 1) {
+                const uint c = c8 + glint_lowest(chunks);
+                const uint t1 = min((c + 1) * GLINT_CHUNK, nt);
+                for (uint t8 = c * GLINT_CHUNK; t8 < t1; t8 += 8) {
+                    uint hits = glint_overlaps8(vload8(0, tri + GLINT_T_BB0 * ts + t8),
+                                                vload8(0, tri + GLINT_T_BB1 * ts + t8), x0, y0,
+                                                x1, y1, t1 - t8);
+                    for (; hits; hits &= hits - 1) {
+                        const uint t = t8 + glint_lowest(hits);
+                        glint_draw_triangle(view, idx, vout, tri, t,
+                                            (uint)tri[GLINT_T_FLAGS * ts + t], x0, y0, x1, y1,
+                                            color, depth);
+                    }
+                }
+            }
         }
     }
 }

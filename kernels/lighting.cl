@@ -167,14 +167,16 @@ GLINT_INLINE glint_vf glint_vpow(glint_vf x, glint_vf y)
 #define GLINT_POWI_MAX 64
 GLINT_INLINE glint_vf glint_vpowi(glint_vf x, uint n)
 {
-    glint_vf r = 1.0f, b = x;
-    for (;;) {
-        if (n & 1u)
-            r *= b;
-        n >>= 1;
-        if (!n)
+    /* unrolled (the loop kept its counter and exit test per bit); the
+     * first product 1 b is b itself */
+    glint_vf r = n & 1u ? x : (glint_vf)1.0f, b = x;
+#pragma unroll
+    for (uint k = 1; k < 7; ++k) { /* n <= GLINT_POWI_MAX = 64: bits 1..6 */
+        if (!(n >> k))
             break;
         b *= b;
+        if (n & (1u << k))
+            r *= b;
     }
     return select(r, (glint_vf)0.0f, r < 2.3509887e-38f); /* 2^-125 */
 }

@@ -91,7 +91,7 @@ $(BUILD_DIR)/embed: host/tools/embed.c
 	@mkdir -p $(@D)
 	$(Q)$(CC) -O1 -o $@ $<
 
-$(BUILD_DIR)/host/program.o: $(BUILD_DIR)/gen/kernels_embed.h
+$(BUILD_DIR)/host/program.o $(BUILD_DIR)/tests/test_kernels.o: $(BUILD_DIR)/gen/kernels_embed.h
 
 $(BUILD_DIR)/%.o: %.c
 	@mkdir -p $(@D)

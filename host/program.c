@@ -154,10 +154,14 @@ glint_result glint__program_get(glint_context *ctx, const glint_kernel_features 
     memcpy(p.options, options, n);
     *built_ms = glint__now_ms() - t0;
     glint__info(ctx, "kernel program built in %.1f ms", *built_ms);
-    char *log = build_log(ctx, p.program);
-    if (log && log[0] && log[1])
-        glint__log(ctx, GLINT_LOG_DEBUG, "kernel build log:\n%.1500s", log);
-    glint__free(ctx, log);
+    if (ctx->log && ctx->log_level >= GLINT_LOG_DEBUG) {
+        /* only when it is printed: a debug message, so a failed allocation
+         * leaves it out instead of failing the build */
+        char *log = build_log(ctx, p.program);
+        if (log && log[0] && log[1])
+            glint__log(ctx, GLINT_LOG_DEBUG, "kernel build log:\n%.1500s", log);
+        glint__free(ctx, log);
+    }
     ctx->programs[ctx->num_programs] = p;
     *out = &ctx->programs[ctx->num_programs++];
     return GLINT_OK;

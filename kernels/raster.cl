@@ -713,8 +713,10 @@ __kernel void glint_raster(__constant glint_gpu_view *view, __global const uint 
         for (uint c8 = g * GLINT_GROUP; c8 < c1; c8 += 8) {
             uint chunks = 0;
             if (c8 + 8 <= c1) {
-                const int16 bb = vload16(0, bounds + 2 * c8);
-                chunks = glint_overlaps8(bb.even, bb.odd, tx, ty, tx, ty, 8);
+                /* two int8 loads (an int16 is not a native vector here) */
+                const int8 lo = vload8(0, bounds + 2 * c8), hi = vload8(1, bounds + 2 * c8);
+                chunks = glint_overlaps8((int8)(lo.even, hi.even), (int8)(lo.odd, hi.odd), tx, ty,
+                                         tx, ty, 8);
             } else {
                 for (uint c = c8; c < c1; ++c)
                     if (glint_overlaps(bounds[2 * c], bounds[2 * c + 1], tx, ty, tx, ty))

@@ -1,0 +1,68 @@
+/* test_kernels.c: every kind of kernel program compiles on the device with
+ * an empty build log: no warning, no note. A warning is code the compiler
+ * had to guess about (an int16 returned without AVX-512 changes the ABI,
+ * a pragma it could not honour), and glint only shows build logs at debug
+ * level, so this is where one is caught. PoCL's kernel cache is off in
+ * this binary (set before OpenCL starts), so every build is a real
+ * compile: a cached binary would come back with an empty log. */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "kernels_embed.h" /* glint_kernel_source: the kernels/ files, generated */
+#include "util.h"
+
+/* Builds the embedded source with f's options on the context's device and
+ * fails with the log when the build fails or logs anything. */
+static void build_clean(test_env *e, const char *what, const glint_kernel_features *f)
+{
+    char options[1024];
+    assert_true(glint__program_options(f, options, sizeof options) < (int)sizeof options);
+    const char *src = glint_kernel_source; /* NUL-terminated, as host/program.c passes it */
+    cl_int err = CL_SUCCESS;
+    cl_program p = clCreateProgramWithSource(e->ctx->cl, 1, &src, NULL, &err);
+    assert_int_equal(err, CL_SUCCESS);
+    err = clBuildProgram(p, 1, &e->ctx->device, options, NULL, NULL);
+    size_t n = 0;
+    clGetProgramBuildInfo(p, e->ctx->device, CL_PROGRAM_BUILD_LOG, 0, NULL, &n);
+    char *log = calloc(n + 1, 1);
+    assert_non_null(log);
+    if (n)
+        clGetProgramBuildInfo(p, e->ctx->device, CL_PROGRAM_BUILD_LOG, n, log, NULL);
+    clReleaseProgram(p);
+    /* PoCL's log of a clean build is empty or whitespace */
+    bool clean = true;
+    for (size_t i = 0; log[i]; ++i)
+        clean = clean && (log[i] == ' ' || log[i] == '\n' || log[i] == '\r' || log[i] == '\t');
+    if (err != CL_SUCCESS || !clean)
+        fail_msg("%s (%s): build %d, log:\n%s", what, options, (int)err, log);
+    printf("  %-44s clean\n", what);
+    free(log);
+}
+
+static void test_programs_build_clean(void **state)
+{
+    test_env *e = *state;
+    const glint_kernel_features general = {.general = true};
+    glint_kernel_features f = general;
+    build_clean(e, "general, Gouraud", &f);
+    f = general, f.light_tiles = true;
+    build_clean(e, "general, lights in local memory", &f);
+    f = general, f.per_pixel = true, f.phong = true, f.infinite_viewer = true;
+    build_clean(e, "general, per-pixel, Phong, infinite viewer", &f);
+    f = general, f.no_cull = true, f.coverage = true;
+    build_clean(e, "general, no skipping, coverage (tests)", &f);
+    f = (glint_kernel_features){.diffuse = true}; /* the smallest program */
+    build_clean(e, "diffuse only, no light kinds", &f);
+}
+
+int main(int argc, char **argv)
+{
+    setenv("POCL_KERNEL_CACHE", "0", 1); /* before OpenCL starts: real compiles */
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_programs_build_clean),
+    };
+    if (argc > 1)
+        cmocka_set_test_filter(argv[1]);
+    return cmocka_run_group_tests_name("kernels", tests, test_env_setup, test_env_teardown);
+}

@@ -605,6 +605,7 @@ GLINT_INLINE void glint_draw(const glint_stri *t, int x0, int y0, int x1, int y1
                 const float8 s = 1.0f / (q0 + q1 + q2);
                 q0 *= s, q1 *= s, q2 *= s;
             }
+#pragma unroll
             for (int c = 0; c < 3; ++c) {
                 const uint pc = c * plane + p;
                 const float8 old = glint_load8(color, pc, whole, n);

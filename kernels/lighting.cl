@@ -97,7 +97,7 @@ GLINT_INLINE uint glint_lowest(uint x)
 GLINT_INLINE bool glint_any(glint_vi m)
 {
 #if defined(GLINT_X86_ESTIMATES) && __has_builtin(__builtin_ia32_movmskps256)
-    return __builtin_ia32_movmskps256(as_float8(m)) != 0; /* the sign bits */
+    return glint_bits8(m) != 0; /* one movmskps */
 #endif
     const int4 a = m.lo | m.hi;
     const int2 b = a.lo | a.hi;

@@ -486,7 +486,7 @@ GLINT_INLINE bool glint_overlaps(int b0, int b1, int x0, int y0, int x1, int y1)
 }
 
 /* The same for 8 boxes at once: bit k set where box k overlaps, for the
- * lanes below n only (n <= 8). */
+ * lanes k < n only (n >= 8: all of them). */
 GLINT_INLINE uint glint_overlaps8(int8 b0, int8 b1, int x0, int y0, int x1, int y1, uint n)
 {
     const int8 m = ((b0 & 0xffff) <= x1) & ((b1 & 0xffff) >= x0) & ((b0 >> 16) <= y1) &

@@ -133,8 +133,11 @@ static double host_peak(int threads, int wide, int mixed)
     return (double)threads * (double)HOST_ITERS * flop_per_iter / dt;
 }
 
-/* The device kernel: CHAINS float8 chains, ITERS steps each, per work-item. */
+/* The device kernel: CHAINS (12, written out) float8 chains, DEV_ITERS steps
+ * each, per work-item. */
 #define DEV_ITERS 4096
+#define PEAK_STR2(x) #x
+#define PEAK_STR(x) PEAK_STR2(x)
 static const char *dev_src =
     "__kernel void peak(__global float *out, float m, float c)\n"
     "{\n"
@@ -142,7 +145,7 @@ static const char *dev_src =
     "           a3 = a0 + 3e-3f, a4 = a0 + 4e-3f, a5 = a0 + 5e-3f, a6 = a0 + 6e-3f,\n"
     "           a7 = a0 + 7e-3f, a8 = a0 + 8e-3f, a9 = a0 + 9e-3f, a10 = a0 + 1e-2f,\n"
     "           a11 = a0 + 1.1e-2f;\n"
-    "    for (int n = 0; n < 4096; ++n) {\n"
+    "    for (int n = 0; n < " PEAK_STR(DEV_ITERS) "; ++n) {\n"
     "        a0 = fma(a0, m, c); a1 = fma(a1, m, c); a2 = fma(a2, m, c);\n"
     "        a3 = fma(a3, m, c); a4 = fma(a4, m, c); a5 = fma(a5, m, c);\n"
     "        a6 = fma(a6, m, c); a7 = fma(a7, m, c); a8 = fma(a8, m, c);\n"

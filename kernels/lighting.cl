@@ -60,6 +60,9 @@ GLINT_INLINE glint_vf glint_vmax(glint_vf a, glint_vf b)
 #if __has_builtin(__builtin_ia32_rsqrtps256) && __has_builtin(__builtin_ia32_rcpps256)
 #define GLINT_X86_ESTIMATES 1
 #endif
+#if __has_builtin(__builtin_ia32_movmskps256) /* the lanes' sign bits in one instruction */
+#define GLINT_X86_MOVMSK 1
+#endif
 #endif
 
 /* 1/sqrt(x) for normal, finite x > 0: the estimate and one Newton step
@@ -77,13 +80,14 @@ GLINT_INLINE glint_vf glint_vrsqrt(glint_vf x)
 /* the lanes' sign bits as a mask, lane k in bit k */
 GLINT_INLINE uint glint_bits8(glint_vi m)
 {
-#if defined(GLINT_X86_ESTIMATES) && __has_builtin(__builtin_ia32_movmskps256)
+#ifdef GLINT_X86_MOVMSK
     return (uint)__builtin_ia32_movmskps256(as_float8(m));
-#endif
+#else
     const glint_vi bit = (glint_vi)(1, 2, 4, 8, 16, 32, 64, 128) & (m >> 31);
     const int4 o4 = bit.lo | bit.hi;
     const int2 o2 = o4.lo | o4.hi;
     return (uint)(o2.x | o2.y);
+#endif
 }
 
 /* the lowest set bit's index (x != 0) */
@@ -96,12 +100,13 @@ GLINT_INLINE uint glint_lowest(uint x)
  * vector ops (PoCL's any() tests the lanes one branch at a time) */
 GLINT_INLINE bool glint_any(glint_vi m)
 {
-#if defined(GLINT_X86_ESTIMATES) && __has_builtin(__builtin_ia32_movmskps256)
-    return glint_bits8(m) != 0; /* one movmskps */
-#endif
+#ifdef GLINT_X86_MOVMSK
+    return glint_bits8(m) != 0;
+#else
     const int4 a = m.lo | m.hi;
     const int2 b = a.lo | a.hi;
     return (b.x | b.y) < 0;
+#endif
 }
 
 /* 1/x for normal, finite x > 0: the estimate and one Newton step. */

@@ -17,7 +17,8 @@ _Static_assert(offsetof(glint_gpu_material, double_sided) == 32, "glint_gpu_mate
 _Static_assert(sizeof(glint_gpu_view) == 160, "glint_gpu_view layout");
 _Static_assert(offsetof(glint_gpu_view, eye) == 64, "glint_gpu_view.eye");
 _Static_assert(offsetof(glint_gpu_view, ambient) == 96, "glint_gpu_view.ambient");
-_Static_assert(offsetof(glint_gpu_view, num_lights) == 112, "glint_gpu_view.num_lights");
+_Static_assert(offsetof(glint_gpu_view, num_light_groups) == 112,
+               "glint_gpu_view.num_light_groups");
 _Static_assert(offsetof(glint_gpu_view, tri_stride) == 144, "glint_gpu_view.tri_stride");
 _Static_assert(GLINT_LUT_SIZE == 256, "the encode search assumes 256 entries");
 _Static_assert(GLINT_T_C0 + 9 == GLINT_T_BB0, "setup record colour fields");

@@ -229,7 +229,7 @@ struct glint_scene {
     /* device copy (upload.c) */
     uint64_t generation, uploaded_generation;
     cl_mem d_vin, d_vmat, d_idx, d_mat, d_lights;
-    uint32_t d_vstride, d_nl; /* d_nl: lights on the device (ordered, in groups of 8) */
+    uint32_t d_vstride, d_ngroups; /* d_ngroups: light groups on the device (upload.c) */
     /* set by the glTF loader around each builder call: scene.c prefixes its
      * messages with it ("file.gltf: mesh 2 primitive 0 (node 5)") */
     const char *log_context;
@@ -271,7 +271,11 @@ float glint__spec_cut(float ns);
 /* The lights in the kernel's order: grouped by class (kind, attenuation
  * rule, Warn p = 1), scene order within a class. */
 void glint__lights_ordered(const glint_gpu_light *in, uint32_t n, glint_gpu_light *out);
-/* The device layout of n ordered lights: GLINT_LIGHT_GROUPS(n) groups. */
+/* The number of glint_gpu_light8 groups of n lights: each class's lights
+ * in groups of 8, the last one padded; at least 1 (no lights: one group of
+ * padding). */
+uint32_t glint__light_groups(const glint_gpu_light *in, uint32_t n);
+/* The device layout of n ordered lights: glint__light_groups(in, n) groups. */
 void glint__lights_pack(const glint_gpu_light *in, uint32_t n, glint_gpu_light8 *out);
 /* The scene's device copy, as glint__scene_upload allocates it. */
 void glint__need_scene(glint_device_need *n, const glint_scene *s);

@@ -122,7 +122,7 @@ glint_result glint__render(glint_context *ctx, glint_scene *s, const glint_rende
     if (vs.use_headlight)
         glint__lights_pack(&vs.headlight, 1, &headlight);
     const uint32_t real_lights = vs.use_headlight ? 1 : s->nl;
-    vs.view.num_lights = vs.use_headlight ? 1 : s->d_nl;
+    vs.view.num_light_groups = vs.use_headlight ? 1 : s->d_ngroups;
     vs.view.num_vertices = s->nv;
     vs.view.num_triangles = s->nt;
     vs.view.vertex_stride = s->d_vstride;

@@ -147,7 +147,7 @@ void glint__scene_release_device(glint_scene *s)
             clReleaseMemObject(*mems[i]);
             *mems[i] = NULL;
         }
-    s->d_vstride = s->d_nl = 0;
+    s->d_vstride = s->d_ngroups = 0;
     s->uploaded_generation = 0;
 }
 

@@ -17,12 +17,13 @@ void glint__need_scene(glint_device_need *n, const glint_scene *s)
     glint__need_add(n, st * 4, "vertex materials");
     glint__need_add(n, (uint64_t)s->nt * 12, "triangle indices");
     glint__need_add(n, (uint64_t)(s->nm ? s->nm : 1) * sizeof(glint_gpu_material), "materials");
-    glint__need_add(n, (uint64_t)GLINT_LIGHT_GROUPS(s->nl) * sizeof(glint_gpu_light8), "lights");
+    glint__need_add(n, (uint64_t)glint__light_groups(s->lights, s->nl) * sizeof(glint_gpu_light8),
+                    "lights");
 }
 
-/* The kernel's light loop (kernels/lighting.cl: glint_light8) branches on
- * each light's class: kind, attenuation rule, and Warn p = 1. In class
- * order the branches come in long runs. */
+/* The kernel's light loop (kernels/lighting.cl: glint_light_run) picks
+ * the code for each group of 8 lights by its class: kind, attenuation
+ * rule, and Warn p = 1 (where the spot factor is the cosine itself). */
 static uint32_t light_class(const glint_gpu_light *l)
 {
     return (l->type & 3u) * 8u + (l->att & 3u) * 2u + (l->warn_p == 1.0f);
@@ -40,13 +41,28 @@ void glint__lights_ordered(const glint_gpu_light *in, uint32_t n, glint_gpu_ligh
         out[at[light_class(&in[i])]++] = in[i];
 }
 
+uint32_t glint__light_groups(const glint_gpu_light *in, uint32_t n)
+{
+    uint32_t count[LIGHT_CLASSES] = {0}, groups = 0;
+    for (uint32_t i = 0; i < n; ++i)
+        count[light_class(&in[i])]++;
+    for (uint32_t c = 0; c < LIGHT_CLASSES; ++c)
+        groups += count[c] / 8 + (count[c] % 8 != 0);
+    return groups ? groups : 1;
+}
+
 void glint__lights_pack(const glint_gpu_light *in, uint32_t n, glint_gpu_light8 *out)
 {
-    memset(out, 0, GLINT_LIGHT_GROUPS(n) * sizeof *out);
+    memset(out, 0, glint__light_groups(in, n) * sizeof *out);
+    glint_gpu_light8 *g = out - 1;
+    uint32_t k = 8;
     for (uint32_t i = 0; i < n; ++i) {
         const glint_gpu_light *l = &in[i];
-        glint_gpu_light8 *g = &out[i / 8];
-        const uint32_t k = i % 8;
+        if (k == 8 || light_class(l) != light_class(&in[i - 1])) { /* a new group */
+            ++g, k = 0;
+            for (uint32_t j = 0; j < 8; ++j) /* the padding's class: the group's */
+                g->type[j] = l->type, g->att[j] = l->att, g->warn_p[j] = l->warn_p;
+        }
         g->type[k] = l->type, g->att[k] = l->att;
         g->px[k] = l->p[0], g->py[k] = l->p[1], g->pz[k] = l->p[2];
         g->ax[k] = l->axis[0], g->ay[k] = l->axis[1], g->az[k] = l->axis[2];
@@ -56,6 +72,7 @@ void glint__lights_pack(const glint_gpu_light *in, uint32_t n, glint_gpu_light8 
         g->sin_outer[k] = l->sin_outer, g->spot_scale[k] = l->spot_scale;
         g->warn_p[k] = l->warn_p;
         g->live[k] = ~0u;
+        ++k;
     }
 }
 
@@ -88,7 +105,8 @@ glint_result glint__scene_upload(glint_scene *s, double *upload_ms)
     glint_gpu_material *mats = glint__calloc(ctx, s->nm ? s->nm : 1, sizeof *mats);
     uint32_t *vmat = glint__calloc(ctx, st, sizeof *vmat); /* padded: blocks of 8 read it */
     glint_gpu_light *ordered = glint__calloc(ctx, s->nl ? s->nl : 1, sizeof *ordered);
-    glint_gpu_light8 *lights = glint__calloc(ctx, GLINT_LIGHT_GROUPS(s->nl), sizeof *lights);
+    const uint32_t ngroups = glint__light_groups(s->lights, s->nl);
+    glint_gpu_light8 *lights = glint__calloc(ctx, ngroups, sizeof *lights);
     if (!vin || !mats || !vmat || !ordered || !lights) {
         r = glint__fail(ctx, GLINT_ERROR_OUT_OF_MEMORY, "out of host memory (scene upload)");
         goto cleanup;
@@ -120,10 +138,10 @@ glint_result glint__scene_upload(glint_scene *s, double *upload_ms)
                                         &s->d_mat, "materials"));
     glint__lights_ordered(s->lights, s->nl, ordered);
     glint__lights_pack(ordered, s->nl, lights);
-    GLINT_CHECK(r, glint__device_buffer(ctx, ro, GLINT_LIGHT_GROUPS(s->nl) * sizeof *lights,
+    GLINT_CHECK(r, glint__device_buffer(ctx, ro, ngroups * sizeof *lights,
                                         lights, &s->d_lights, "lights"));
     s->d_vstride = st;
-    s->d_nl = s->nl;
+    s->d_ngroups = ngroups;
     s->uploaded_generation = s->generation;
     *upload_ms = glint__now_ms() - t0;
 cleanup:

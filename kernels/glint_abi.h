@@ -80,9 +80,12 @@ typedef struct glint_gpu_light {
 
 /* The device's copy of the lights: 8 at a time, field by field (the
  * kernel tests a block of points against 8 lights in one vector pass, and
- * reads the fields of one light as scalars). Lane k of group g is light
- * 8 g + k of the ordered list; live is ~0 for a light and 0 for the last
- * group's padding (every other field 0 there). */
+ * reads the fields of one light as scalars). The lights are ordered by
+ * class (kind, attenuation rule, Warn p = 1; host/upload.c) and each group
+ * holds lights of one class only, in order: a class's last group is
+ * padded, so the kernel picks the code for a group once, from lane 0
+ * (always a light). live is ~0 for a light and 0 for padding (every other
+ * field 0 there but type, att and warn_p, the group's). */
 typedef struct glint_gpu_light8 {
     glint_u32 type[8], att[8];
     glint_f32 px[8], py[8], pz[8];
@@ -92,7 +95,6 @@ typedef struct glint_gpu_light8 {
     glint_f32 inv_range2[8], cos_outer[8], sin_outer[8], spot_scale[8], warn_p[8];
     glint_u32 live[8];
 } glint_gpu_light8; /* 640 bytes */
-#define GLINT_LIGHT_GROUPS(n) ((n) ? ((n) + 7u) / 8u : 1u)
 
 typedef struct glint_gpu_material {
     glint_f32 ka[3];
@@ -116,7 +118,8 @@ typedef struct glint_gpu_view {
     glint_f32 pad1;
     glint_f32 ambient[3];
     glint_f32 guard;         /* guard band: |x|,|y| <= guard * w in clip space */
-    glint_u32 num_lights, num_vertices, num_triangles, vertex_stride;
+    glint_u32 num_light_groups; /* glint_gpu_light8 groups of the lights, at least 1 */
+    glint_u32 num_vertices, num_triangles, vertex_stride;
     glint_u32 width, height, tiles_x, tiles_y;
     glint_u32 tri_stride, num_chunks, interp_linear, encode_shift;
 } glint_gpu_view; /* 160 bytes */

@@ -302,8 +302,9 @@ GLINT_INLINE void glint_vsum_zero(glint_vsum *a)
 /* Direction and attenuation f (with the spot factor) of one positional
  * light at 8 points: L = e il, unit (or 0 where d = 0). The callers take
  * their cosines as (N.e) il, so that L itself is never formed. */
-GLINT_INLINE void glint_positional8(const glint_gpu_light *l, const glint_vpoint *p, glint_vf *oex,
-                                    glint_vf *oey, glint_vf *oez, glint_vf *oil, glint_vf *of)
+GLINT_INLINE void glint_positional8(const glint_gpu_light *l, uint type, uint att,
+                                    const glint_vpoint *p, glint_vf *oex, glint_vf *oey,
+                                    glint_vf *oez, glint_vf *oil, glint_vf *of)
 {
     const glint_vf zero = 0.0f;
     const glint_vf dx = l->p[0] - p->px, dy = l->p[1] - p->py, dz = l->p[2] - p->pz;
@@ -334,23 +335,23 @@ GLINT_INLINE void glint_positional8(const glint_gpu_light *l, const glint_vpoint
         f = select(f, select(zero, fo, some), odd);
     }
 #if GLINT_HAS_RANGE
-    if (l->att == GLINT_A_RANGE) {
+    if (att == GLINT_A_RANGE) {
         const glint_vf r = d2 * l->inv_range2, w = glint_vsat(1.0f - r * r);
         f *= w * w;
     }
 #endif
 #if GLINT_HAS_EMPIRICAL
-    if (l->att == GLINT_A_EMPIRICAL) { /* Horner: no inf * 0 for huge d */
+    if (att == GLINT_A_EMPIRICAL) { /* Horner: no inf * 0 for huge d */
         const glint_vf e = 1.0f / (l->a[0] + dist * (l->a[1] + l->a[2] * dist));
         f = select(zero, select((glint_vf)1.0f, e, e < 1.0f), inv > 0.0f);
     }
 #endif
 #if GLINT_HAS_SPOT_SMOOTH || GLINT_HAS_SPOT_WARN
-    if (l->type != GLINT_L_POINT) {
+    if (type != GLINT_L_POINT) {
         const glint_vf cd = -(l->axis[0] * ex + l->axis[1] * ey + l->axis[2] * ez) * il;
 #if GLINT_HAS_SPOT_WARN
 #if GLINT_HAS_SPOT_SMOOTH
-        if (l->type == GLINT_L_SPOT_WARN)
+        if (type == GLINT_L_SPOT_WARN)
 #endif
         {
             const glint_vi inside = (cd >= l->cos_outer) & (cd > 0.0f);
@@ -464,15 +465,17 @@ GLINT_INLINE void glint_add_spec8(const glint_vpoint *p, glint_vsum *a, glint_vf
 #endif
 }
 
-/* One light (a private copy) at 8 points: adds its terms to *a. */
-GLINT_INLINE void glint_light_one(const glint_vpoint *p, glint_vsum *a, const glint_gpu_light *l)
+/* One light (a private copy) of kind type and attenuation rule att at 8
+ * points: adds its terms to *a. */
+GLINT_INLINE void glint_light_one(const glint_vpoint *p, glint_vsum *a, const glint_gpu_light *l,
+                                  uint type, uint att)
 {
     const glint_vf zero = 0.0f;
     glint_vf ex, ey, ez, il, f;
     bool directional = false;
 #if GLINT_HAS_DIRECTIONAL
 #if GLINT_HAS_POSITIONAL
-    directional = l->type == GLINT_L_DIRECTIONAL;
+    directional = type == GLINT_L_DIRECTIONAL;
 #else
     directional = true;
 #endif
@@ -481,7 +484,7 @@ GLINT_INLINE void glint_light_one(const glint_vpoint *p, glint_vsum *a, const gl
 #endif
 #if GLINT_HAS_POSITIONAL
     if (!directional)
-        glint_positional8(l, p, &ex, &ey, &ez, &il, &f);
+        glint_positional8(l, type, att, p, &ex, &ey, &ez, &il, &f);
 #endif
     const glint_vf ndl = (p->nx * ex + p->ny * ey + p->nz * ez) * il;
     const glint_vi lit = ndl > 0.0f;
@@ -639,7 +642,69 @@ GLINT_INLINE uint glint_live8(const glint_vbound *b, const glint_lbound8 *g)
 /* Light groups [begin, end) of an ordered list in global or local memory
  * at 8 points: *a gets their D and S sums (from 0), in light order. Each
  * group is tested against the block's bound in one vector pass; the loop
- * then visits its live lights only, lowest lane first. */
+ * then visits its live lights only, lowest lane first. A group's lights
+ * share one class (glint_gpu_light8), so the group picks its code once: a
+ * copy of the light loop for each class the scene may have, with the kind
+ * and attenuation rule constants (their branches gone) and only the
+ * fields that class reads loaded; any other class takes the general loop.
+ * Classes come in runs (the lights are in class order), so the choice is
+ * predicted. */
+#define GLINT_LIGHT_FETCH(l, g, k)                                                               \
+    l.type = g->type[k], l.att = g->att[k];                                                      \
+    l.p[0] = g->px[k], l.p[1] = g->py[k], l.p[2] = g->pz[k];                                     \
+    l.axis[0] = g->ax[k], l.axis[1] = g->ay[k], l.axis[2] = g->az[k];                            \
+    l.color[0] = g->cr[k], l.color[1] = g->cg[k], l.color[2] = g->cb[k];                         \
+    l.a[0] = g->a0[k], l.a[1] = g->a1[k], l.a[2] = g->a2[k];                                     \
+    l.inv_range2 = g->inv_range2[k], l.cos_outer = g->cos_outer[k];                              \
+    l.sin_outer = g->sin_outer[k], l.spot_scale = g->spot_scale[k];                              \
+    l.warn_p = g->warn_p[k];
+#define GLINT_LIGHT_LOOP(T, A)                                                                   \
+    for (; live; live &= live - 1) {                                                            \
+        const uint k = glint_lowest(live);                                                      \
+        glint_gpu_light l;                                                                      \
+        GLINT_LIGHT_FETCH(l, g, k)                                                              \
+        glint_light_one(p, a, &l, T, A);                                                        \
+    }
+#define GLINT_LIGHT_CASE(T, A)                                                                   \
+    case (T) << 2 | (A):                                                                         \
+        GLINT_LIGHT_LOOP(T, A)                                                                   \
+        break;
+#if GLINT_HAS_RANGE
+#define GLINT_LIGHT_CASE_RANGE(T) GLINT_LIGHT_CASE(T, GLINT_A_RANGE)
+#else
+#define GLINT_LIGHT_CASE_RANGE(T)
+#endif
+#if GLINT_HAS_EMPIRICAL
+#define GLINT_LIGHT_CASE_EMPIRICAL(T) GLINT_LIGHT_CASE(T, GLINT_A_EMPIRICAL)
+#else
+#define GLINT_LIGHT_CASE_EMPIRICAL(T)
+#endif
+/* a positional kind: inverse square, and the range and empirical rules
+ * where the scene has them */
+#define GLINT_LIGHT_CASES(T)                                                                     \
+    GLINT_LIGHT_CASE(T, GLINT_A_INVSQ)                                                           \
+    GLINT_LIGHT_CASE_RANGE(T)                                                                    \
+    GLINT_LIGHT_CASE_EMPIRICAL(T)
+#if GLINT_HAS_DIRECTIONAL
+#define GLINT_LIGHT_CASES_DIRECTIONAL GLINT_LIGHT_CASE(GLINT_L_DIRECTIONAL, GLINT_A_NONE)
+#else
+#define GLINT_LIGHT_CASES_DIRECTIONAL
+#endif
+#if GLINT_HAS_POSITIONAL
+#define GLINT_LIGHT_CASES_POINT GLINT_LIGHT_CASES(GLINT_L_POINT)
+#else
+#define GLINT_LIGHT_CASES_POINT
+#endif
+#if GLINT_HAS_SPOT_SMOOTH
+#define GLINT_LIGHT_CASES_SMOOTH GLINT_LIGHT_CASES(GLINT_L_SPOT_SMOOTH)
+#else
+#define GLINT_LIGHT_CASES_SMOOTH
+#endif
+#if GLINT_HAS_SPOT_WARN
+#define GLINT_LIGHT_CASES_WARN GLINT_LIGHT_CASES(GLINT_L_SPOT_WARN)
+#else
+#define GLINT_LIGHT_CASES_WARN
+#endif
 #define GLINT_DEFINE_LIGHT_RUN(NAME, SPACE)                                                      \
     GLINT_INLINE void NAME(const glint_vpoint *p, const glint_vbound *b, glint_vsum *a,         \
                            SPACE const glint_gpu_light8 *restrict groups, uint begin, uint end) \
@@ -654,18 +719,16 @@ GLINT_INLINE uint glint_live8(const glint_vbound *b, const glint_lbound8 *g)
             lb.inv_range2 = vload8(0, g->inv_range2);                                           \
             lb.type = as_int8(vload8(0, g->type)), lb.att = as_int8(vload8(0, g->att));         \
             lb.live = as_int8(vload8(0, g->live));                                              \
-            for (uint live = glint_live8(b, &lb); live; live &= live - 1) {                     \
-                const uint k = glint_lowest(live);                                              \
-                glint_gpu_light l;                                                              \
-                l.type = g->type[k], l.att = g->att[k];                                         \
-                l.p[0] = g->px[k], l.p[1] = g->py[k], l.p[2] = g->pz[k];                        \
-                l.axis[0] = g->ax[k], l.axis[1] = g->ay[k], l.axis[2] = g->az[k];               \
-                l.color[0] = g->cr[k], l.color[1] = g->cg[k], l.color[2] = g->cb[k];            \
-                l.a[0] = g->a0[k], l.a[1] = g->a1[k], l.a[2] = g->a2[k];                        \
-                l.inv_range2 = g->inv_range2[k], l.cos_outer = g->cos_outer[k];                 \
-                l.sin_outer = g->sin_outer[k], l.spot_scale = g->spot_scale[k];                 \
-                l.warn_p = g->warn_p[k];                                                        \
-                glint_light_one(p, a, &l);                                                      \
+            uint live = glint_live8(b, &lb);                                                    \
+            if (!live)                                                                          \
+                continue;                                                                       \
+            switch (g->type[0] << 2 | g->att[0]) {                                              \
+                GLINT_LIGHT_CASES_DIRECTIONAL                                                   \
+                GLINT_LIGHT_CASES_POINT                                                         \
+                GLINT_LIGHT_CASES_SMOOTH                                                        \
+                GLINT_LIGHT_CASES_WARN                                                          \
+            default:                                                                            \
+                GLINT_LIGHT_LOOP(l.type, l.att) /* the general code */                          \
             }                                                                                   \
         }                                                                                       \
     }
@@ -686,9 +749,7 @@ GLINT_INLINE void glint_vsum_select(glint_vsum *a, const glint_vsum *b, glint_vi
     a->sg = select(a->sg, b->sg, m), a->sb = select(a->sb, b->sb, m);
 }
 
-/* All lights at 8 points: *a gets the D and S sums. The host orders the
- * lights by class (kind, attenuation rule, Warn p = 1), so the per-light
- * branches come in long uniform runs the branch predictor gets right. */
+/* All lights at 8 points: *a gets the D and S sums. */
 GLINT_INLINE void glint_light8(__constant glint_gpu_view *view, const glint_vpoint *p,
                                glint_vsum *a, __global const glint_gpu_light8 *restrict lights)
 {
@@ -697,7 +758,7 @@ GLINT_INLINE void glint_light8(__constant glint_gpu_view *view, const glint_vpoi
     /* blocked summation: each chunk of lights sums from 0 and then into the
      * totals, so the float error grows with chunk + lights / chunk terms,
      * not with the number of lights (10^4 random lights: 26 times less) */
-    const uint ng = GLINT_LIGHT_GROUPS(view->num_lights), cg = GLINT_LIGHT_CHUNK / 8;
+    const uint ng = view->num_light_groups, cg = GLINT_LIGHT_CHUNK / 8;
     glint_vbound b;
     glint_vbound_init(p, &b);
     for (uint c = 0; c < ng; c += cg) {

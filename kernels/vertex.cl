@@ -81,7 +81,7 @@ __kernel void glint_vertex(__constant glint_gpu_view *view, __global const float
     glint_vsum_zero(&back);
 #if GLINT_HAS_DIFFUSE || GLINT_HAS_SPECULAR
     __local glint_gpu_light8 tile[GLINT_LIGHT_CHUNK / 8];
-    const uint ng = GLINT_LIGHT_GROUPS(view->num_lights), cg = GLINT_LIGHT_CHUNK / 8;
+    const uint ng = view->num_light_groups, cg = GLINT_LIGHT_CHUNK / 8;
     glint_vbound bf, bb;
     glint_vbound_init(&p, &bf);
     bb = bf;

@@ -446,14 +446,16 @@ static void test_area_samples_converge(void **state)
 
 /* The light order the kernel sums in: classes, scene order within a
  * class; deterministic. And the device layout: 8 lights a group, lane by
- * lane, the last group's padding not live. */
+ * lane, each group of one class (a class's last group padded, the padding
+ * not live and of the group's class), the groups in light order. */
 static void test_light_order(void **state)
 {
     (void)state;
-    glint_gpu_light in[11] = {{0}}, out[11];
+    enum { N = 20 };
+    glint_gpu_light in[N] = {{0}}, out[N];
     const uint32_t kinds[7] = {GLINT_L_SPOT_WARN, GLINT_L_POINT, GLINT_L_DIRECTIONAL, GLINT_L_POINT,
                                GLINT_L_SPOT_WARN, GLINT_L_POINT, GLINT_L_SPOT_SMOOTH};
-    for (int i = 0; i < 11; ++i) {
+    for (int i = 0; i < N; ++i) {
         in[i].type = kinds[i % 7];
         in[i].att = in[i].type == GLINT_L_DIRECTIONAL ? GLINT_A_NONE : GLINT_A_INVSQ;
         in[i].warn_p = i == 4 ? 1.0f : 8.0f; /* light 4: an area sample (p = 1) */
@@ -465,24 +467,37 @@ static void test_light_order(void **state)
     const int want[7] = {2, 1, 3, 5, 6, 0, 4};
     for (int i = 0; i < 7; ++i)
         assert_int_equal((int)out[i].color[0], want[i] + 1);
-    glint__lights_ordered(in, 11, out);
-    glint_gpu_light8 g[2];
-    assert_int_equal(GLINT_LIGHT_GROUPS(11), 2);
-    assert_int_equal(GLINT_LIGHT_GROUPS(0), 1);
-    glint__lights_pack(out, 11, g);
-    for (int i = 0; i < 16; ++i) {
-        const glint_gpu_light8 *h = &g[i / 8];
-        const int k = i % 8;
-        if (i >= 11) { /* padding: not live, nothing in it */
-            assert_int_equal(h->live[k], 0);
-            assert_true(h->cr[k] == 0 && h->py[k] == 0);
-            continue;
+    glint__lights_ordered(in, N, out);
+    /* classes of 3 directional, 9 point (a full group and one more), 2
+     * smooth, 5 Warn p 8, 1 Warn p 1: 6 groups */
+    assert_int_equal(glint__light_groups(out, N), 6);
+    assert_int_equal(glint__light_groups(out, 0), 1);
+    glint_gpu_light8 g[6];
+    glint__lights_pack(out, N, g);
+    int next = 0; /* the next light of out, in order */
+    for (int gi = 0; gi < 6; ++gi) {
+        const glint_gpu_light8 *h = &g[gi];
+        assert_int_equal(h->live[0], ~0u); /* lane 0 is a light */
+        for (int k = 0; k < 8; ++k) {
+            /* one class per group */
+            assert_int_equal(h->type[k], h->type[0]);
+            assert_int_equal(h->att[k], h->att[0]);
+            assert_true((h->warn_p[k] == 1.0f) == (h->warn_p[0] == 1.0f));
+            if (!h->live[k]) { /* padding: nothing in it, to the group's end */
+                assert_true(h->cr[k] == 0 && h->py[k] == 0);
+                assert_true(k == 7 || !h->live[k + 1]);
+                continue;
+            }
+            assert_int_equal(h->live[k], ~0u);
+            assert_int_equal(h->type[k], out[next].type);
+            assert_true(h->cr[k] == out[next].color[0] && h->py[k] == out[next].p[1]);
+            assert_true(h->warn_p[k] == out[next].warn_p);
+            ++next;
         }
-        assert_int_equal(h->live[k], ~0u);
-        assert_int_equal(h->type[k], out[i].type);
-        assert_true(h->cr[k] == out[i].color[0] && h->py[k] == out[i].p[1]);
-        assert_true(h->warn_p[k] == out[i].warn_p);
     }
+    assert_int_equal(next, N); /* every light, once */
+    assert_true(g[1].live[7] && g[1].type[0] == GLINT_L_POINT && !g[2].live[1] &&
+                g[2].type[0] == GLINT_L_POINT); /* 9 points: 8 + 1 */
 }
 
 int main(int argc, char **argv)

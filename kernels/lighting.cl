@@ -598,7 +598,13 @@ typedef struct glint_lbound8 {
  *    r from the cone's surface, cos_o |V x axis| - t sin_o with t =
  *    -(V.axis) (an underestimate where the apex is nearest: it only skips
  *    less). */
-GLINT_INLINE uint glint_live8(const glint_vbound *b, const glint_lbound8 *g)
+#define GLINT_CLASS_ANY 0xffffffffu /* glint_live8: the kind and rule of each lane */
+/* a lane mask: the lanes' test where the class is GLINT_CLASS_ANY, else
+ * the class's own answer for all 8 (a constant the compiler folds) */
+#define GLINT_CLASS_MASK(C, LANES, WHOLE)                                                        \
+    ((C) == GLINT_CLASS_ANY ? (LANES) : (glint_vi)((WHOLE) ? -1 : 0))
+
+GLINT_INLINE uint glint_live8(const glint_vbound *b, const glint_lbound8 *g, uint type, uint att)
 {
     glint_vi live = g->live;
 #if GLINT_CULL
@@ -608,7 +614,8 @@ GLINT_INLINE uint glint_live8(const glint_vbound *b, const glint_lbound8 *g)
     const glint_vf vv = vx * vx + vy * vy + vz * vz;
     const glint_vi finite = (vv < 1e30f) & (glint_vi)(b->r < 1e15f ? -1 : 0);
 #if GLINT_HAS_DIRECTIONAL
-    const glint_vi dir = g->type == (int)GLINT_L_DIRECTIONAL;
+    const glint_vi dir = GLINT_CLASS_MASK(type, g->type == (int)GLINT_L_DIRECTIONAL,
+                                          type == GLINT_L_DIRECTIONAL);
     const glint_vf wx = select(vx, g->px, dir), wy = select(vy, g->py, dir),
                    wz = select(vz, g->pz, dir), ww = select(vv, (glint_vf)1.0f, dir),
                    rr = select((glint_vf)b->r, zero, dir);
@@ -626,13 +633,16 @@ GLINT_INLINE uint glint_live8(const glint_vbound *b, const glint_lbound8 *g)
     }
 #if GLINT_HAS_RANGE
     const glint_vf gap = wl - b->r; /* (1 + tol)^2 > 1.002 */
-    dark |= finite & (g->att == (int)GLINT_A_RANGE) & (gap > 0.0f) &
-            (gap * gap * g->inv_range2 > 1.002f);
+    dark |= finite & GLINT_CLASS_MASK(att, g->att == (int)GLINT_A_RANGE, att == GLINT_A_RANGE) &
+            (gap > 0.0f) & (gap * gap * g->inv_range2 > 1.002f);
 #endif
 #if GLINT_HAS_SPOT_SMOOTH || GLINT_HAS_SPOT_WARN
     const glint_vf t = -(g->ax * vx + g->ay * vy + g->az * vz);
     const glint_vf dcl = g->cos_outer * sqrt(glint_vmax(zero, vv - t * t)) - t * g->sin_outer;
-    dark |= finite & (g->type >= (int)GLINT_L_SPOT_SMOOTH) & (dcl > b->r + m);
+    dark |= finite &
+            GLINT_CLASS_MASK(type, g->type >= (int)GLINT_L_SPOT_SMOOTH,
+                             type == GLINT_L_SPOT_SMOOTH || type == GLINT_L_SPOT_WARN) &
+            (dcl > b->r + m);
 #endif
     live &= ~dark;
 #endif
@@ -644,9 +654,10 @@ GLINT_INLINE uint glint_live8(const glint_vbound *b, const glint_lbound8 *g)
  * group is tested against the block's bound in one vector pass; the loop
  * then visits its live lights only, lowest lane first. A group's lights
  * share one class (glint_gpu_light8), so the group picks its code once: a
- * copy of the light loop for each class the scene may have, with the kind
- * and attenuation rule constants (their branches gone) and only the
- * fields that class reads loaded; any other class takes the general loop.
+ * copy of the bound test and the light loop for each class the scene may
+ * have, with the kind and attenuation rule constants (their branches and
+ * the other classes' tests gone) and only the fields that class reads
+ * loaded; any other class takes the general code.
  * Classes come in runs (the lights are in class order), so the choice is
  * predicted. */
 #define GLINT_LIGHT_FETCH(l, g, k)                                                               \
@@ -658,12 +669,24 @@ GLINT_INLINE uint glint_live8(const glint_vbound *b, const glint_lbound8 *g)
     l.inv_range2 = g->inv_range2[k], l.cos_outer = g->cos_outer[k];                              \
     l.sin_outer = g->sin_outer[k], l.spot_scale = g->spot_scale[k];                              \
     l.warn_p = g->warn_p[k];
+/* The live lights of group g at the block, then each of them, for class
+ * (T, A): constants, or GLINT_CLASS_ANY for both (each lane's own). */
 #define GLINT_LIGHT_LOOP(T, A)                                                                   \
-    for (; live; live &= live - 1) {                                                            \
-        const uint k = glint_lowest(live);                                                      \
-        glint_gpu_light l;                                                                      \
-        GLINT_LIGHT_FETCH(l, g, k)                                                              \
-        glint_light_one(p, a, &l, T, A);                                                        \
+    {                                                                                           \
+        glint_lbound8 lb;                                                                       \
+        lb.px = vload8(0, g->px), lb.py = vload8(0, g->py), lb.pz = vload8(0, g->pz);           \
+        lb.ax = vload8(0, g->ax), lb.ay = vload8(0, g->ay), lb.az = vload8(0, g->az);           \
+        lb.cos_outer = vload8(0, g->cos_outer), lb.sin_outer = vload8(0, g->sin_outer);         \
+        lb.inv_range2 = vload8(0, g->inv_range2);                                               \
+        lb.type = as_int8(vload8(0, g->type)), lb.att = as_int8(vload8(0, g->att));             \
+        lb.live = as_int8(vload8(0, g->live));                                                  \
+        for (uint live = glint_live8(b, &lb, T, A); live; live &= live - 1) {                   \
+            const uint k = glint_lowest(live);                                                  \
+            glint_gpu_light l;                                                                  \
+            GLINT_LIGHT_FETCH(l, g, k)                                                          \
+            glint_light_one(p, a, &l, (T) == GLINT_CLASS_ANY ? l.type : (T),                    \
+                            (A) == GLINT_CLASS_ANY ? l.att : (A));                              \
+        }                                                                                       \
     }
 #define GLINT_LIGHT_CASE(T, A)                                                                   \
     case (T) << 2 | (A):                                                                         \
@@ -712,23 +735,13 @@ GLINT_INLINE uint glint_live8(const glint_vbound *b, const glint_lbound8 *g)
         glint_vsum_zero(a);                                                                     \
         for (uint gi = begin; gi < end; ++gi) {                                                 \
             SPACE const glint_gpu_light8 *g = &groups[gi];                                      \
-            glint_lbound8 lb;                                                                   \
-            lb.px = vload8(0, g->px), lb.py = vload8(0, g->py), lb.pz = vload8(0, g->pz);       \
-            lb.ax = vload8(0, g->ax), lb.ay = vload8(0, g->ay), lb.az = vload8(0, g->az);       \
-            lb.cos_outer = vload8(0, g->cos_outer), lb.sin_outer = vload8(0, g->sin_outer);     \
-            lb.inv_range2 = vload8(0, g->inv_range2);                                           \
-            lb.type = as_int8(vload8(0, g->type)), lb.att = as_int8(vload8(0, g->att));         \
-            lb.live = as_int8(vload8(0, g->live));                                              \
-            uint live = glint_live8(b, &lb);                                                    \
-            if (!live)                                                                          \
-                continue;                                                                       \
             switch (g->type[0] << 2 | g->att[0]) {                                              \
                 GLINT_LIGHT_CASES_DIRECTIONAL                                                   \
                 GLINT_LIGHT_CASES_POINT                                                         \
                 GLINT_LIGHT_CASES_SMOOTH                                                        \
                 GLINT_LIGHT_CASES_WARN                                                          \
             default:                                                                            \
-                GLINT_LIGHT_LOOP(l.type, l.att) /* the general code */                          \
+                GLINT_LIGHT_LOOP(GLINT_CLASS_ANY, GLINT_CLASS_ANY) /* the general code */       \
             }                                                                                   \
         }                                                                                       \
     }

@@ -487,10 +487,11 @@ GLINT_INLINE void glint_light_one(const glint_vpoint *p, glint_vsum *a, const gl
         glint_positional8(l, type, att, p, &ex, &ey, &ez, &il, &f);
 #endif
     const glint_vf ndl = (p->nx * ex + p->ny * ey + p->nz * ez) * il;
-    const glint_vi lit = ndl > 0.0f;
-    if (GLINT_CULL && !glint_any(lit & (f > 0.0f)))
+    /* f (finite, >= 0) where N.L > 0: a lane has terms where fl > 0 */
+    const glint_vf fl = select(zero, f, ndl > 0.0f);
+    const glint_vi lit = fl > 0.0f;
+    if (GLINT_CULL && !glint_any(lit))
         return; /* every term is exactly 0 in every lane */
-    const glint_vf fl = select(zero, f, lit);
 #if GLINT_HAS_DIFFUSE
     const glint_vf d = fl * ndl;
     a->dr += d * l->color[0], a->dg += d * l->color[1], a->db += d * l->color[2];
@@ -504,8 +505,11 @@ GLINT_INLINE void glint_light_one(const glint_vpoint *p, glint_vsum *a, const gl
     else
 #endif
         glint_spec8(p, ex, ey, ez, il, ndl, &cs, &has_s, &ldh, &has_h);
-    /* cs <= cut: the power underflows to exactly 0 (cut >= 0) */
-    const glint_vi spec = lit & has_s & (cs > p->m.cut) & (cs > 0.0f);
+    /* cs <= cut: the power underflows to exactly 0 (cut >= 0, so cs > 0).
+     * The lanes without a term compare 0 instead: one float compare gives
+     * the mask (an AND of integer masks here became pack and byte-mask
+     * instructions) */
+    const glint_vi spec = select(zero, cs, lit & has_s) > p->m.cut;
     if (GLINT_CULL && !glint_any(spec))
         return; /* no specular term in any lane */
     const glint_vf sk = fl * select(zero, glint_vpow_ns(&p->m, cs), spec);

@@ -6,7 +6,7 @@
  *
  *   bench-peak [ROUNDS]
  *
- * Two measurements, best of ROUNDS each:
+ * Three measurements, best of ROUNDS each:
  *  - host: one thread per online core, each running 12 independent chains
  *    of 8-wide fused multiply-adds (AVX2 + FMA when the CPU has them,
  *    else 4-wide SSE multiply + add), enough chains to hide the latency;
@@ -14,7 +14,16 @@
  *    of their own issue both at once);
  *  - device: the same chains as float8 fma() in an OpenCL kernel on the
  *    default device (the one glint uses), many work-groups, timed by the
- *    kernel's profiling events: what PoCL's code generation reaches.
+ *    kernel's profiling events: what PoCL's code generation reaches;
+ *  - width (x86 with AVX): one thread's clock, from a chain of dependent
+ *    integer adds (one per cycle on every x86 core), and its rate of
+ *    8-wide and 4-wide float adds in 12 independent chains, per cycle. A
+ *    core whose FP datapath is 128 bits wide (AMD Zen 1, as this VM's
+ *    family 23 model 1) splits every 8-wide operation in two, so 8-wide
+ *    code does no more FLOP per cycle than 4-wide: the figure that says
+ *    what a data sheet's AVX2 peak is worth here. The CPU's family and
+ *    model come from cpuid (the first values it reports, the same family
+ *    and model arithmetic as the kernel's /proc/cpuinfo).
  * An FMA counts as 2 FLOP. One JSON line per measurement on stdout.
  * Exit status: 0 success, 1 a measurement failed, 2 usage error.
  */
@@ -28,6 +37,7 @@
 #include <unistd.h>
 
 #if defined(__x86_64__)
+#include <cpuid.h>
 #include <immintrin.h>
 #endif
 
@@ -93,6 +103,42 @@ static float sum128(__m128 v)
     float b[4];
     _mm_storeu_ps(b, v);
     return b[0] + b[3];
+}
+
+/* 12 chains of adds, 8 and 4 wide (the width measurement) */
+__attribute__((target("avx2,fma"))) static float chains_add256(void)
+{
+    const __m256 c = _mm256_set1_ps(1e-7f);
+#define ADD_OP(k, x) _mm256_add_ps(x, c)
+    GLINT_CHAINS(__m256, _mm256_set1_ps, ADD_OP, sum256);
+#undef ADD_OP
+}
+
+__attribute__((target("avx"))) static float chains_add128(void)
+{
+    const __m128 c = _mm_set1_ps(1e-7f);
+#define ADD_OP(k, x) _mm_add_ps(x, c)
+    GLINT_CHAINS(__m128, _mm_set1_ps, ADD_OP, sum128);
+#undef ADD_OP
+}
+
+/* cycles per second of one thread: HOST_ITERS steps of 4 dependent adds */
+static double clock_hz(void)
+{
+    unsigned long x = 0;
+    const double t0 = now_s();
+    for (long n = 0; n < HOST_ITERS; ++n)
+        __asm__ volatile("add $1, %0\n\tadd $1, %0\n\tadd $1, %0\n\tadd $1, %0" : "+r"(x));
+    return 4.0 * (double)HOST_ITERS / (now_s() - t0);
+}
+
+/* adds per second of one thread (each 8 or 4 lanes wide) */
+static double add_rate(int wide)
+{
+    const double t0 = now_s();
+    volatile float sink = wide ? chains_add256() : chains_add128();
+    (void)sink;
+    return (double)CHAINS * (double)HOST_ITERS / (now_s() - t0);
 }
 
 static float chains_sse(void)
@@ -252,6 +298,25 @@ int main(int argc, char **argv)
     printf("{\"what\": \"host\", \"isa\": \"%s\", \"cores\": %ld, \"gflops_one_core\": %.1f, "
            "\"gflops_all_cores\": %.1f, \"gflops_all_cores_fma_add\": %.1f}\n",
            wide ? "avx2-fma" : "sse", cores, 1e-9 * one, 1e-9 * all, 1e-9 * mix);
+#if defined(__x86_64__)
+    if (__builtin_cpu_supports("avx")) {
+        unsigned a = 0, b = 0, c = 0, d = 0;
+        __get_cpuid(1, &a, &b, &c, &d);
+        const unsigned fam = ((a >> 8) & 15) + ((a >> 8 & 15) == 15 ? (a >> 20) & 255 : 0);
+        const unsigned model = ((a >> 4) & 15) | ((a >> 8 & 15) >= 6 ? (a >> 12) & 0xf0 : 0);
+        double hz = 0, y = 0, x = 0;
+        for (int r = 0; r < rounds; ++r) {
+            const double h = clock_hz(), yr = wide ? add_rate(1) : 0.0, xr = add_rate(0);
+            hz = h > hz ? h : hz, y = yr > y ? yr : y, x = xr > x ? xr : x;
+        }
+        /* 8-wide FLOP rate over 4-wide: 2 on a 256-bit datapath, 1 on 128 */
+        const double ratio = x > 0 ? 2.0 * y / x : 0.0;
+        printf("{\"what\": \"width\", \"cpu_family\": %u, \"cpu_model\": %u, "
+               "\"clock_ghz\": %.2f, \"add8_per_cycle\": %.2f, \"add4_per_cycle\": %.2f, "
+               "\"fp_datapath_bits\": %d}\n",
+               fam, model, 1e-9 * hz, y / hz, x / hz, ratio > 1.5 ? 256 : 128);
+    }
+#endif
     char name[256];
     const double dev = device_peak(rounds, name, sizeof name);
     printf("{\"what\": \"device\", \"device\": \"%s\", \"gflops\": %.1f}\n", name, 1e-9 * dev);

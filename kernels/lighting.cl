@@ -172,16 +172,25 @@ GLINT_INLINE glint_vf glint_vpow(glint_vf x, glint_vf y)
 #define GLINT_POWI_MAX 64
 GLINT_INLINE glint_vf glint_vpowi(glint_vf x, uint n)
 {
-    /* unrolled (the loop kept its counter and exit test per bit); the
-     * first product 1 b is b itself */
-    glint_vf r = n & 1u ? x : (glint_vf)1.0f, b = x;
+    glint_vf r = x;
+    if (!(n & (n - 1))) {
+        /* a power of two: its one product is 1 b = b, so the squarings
+         * alone (the compiler makes each skipped product a multiply by 1) */
+        for (uint m = n; m > 1; m >>= 1)
+            r *= r;
+    } else {
+        /* unrolled (the loop kept its counter and exit test per bit); the
+         * first product 1 b is b itself */
+        glint_vf b = x;
+        r = n & 1u ? x : (glint_vf)1.0f;
 #pragma unroll
-    for (uint k = 1; k < 7; ++k) { /* n <= GLINT_POWI_MAX = 64: bits 1..6 */
-        if (!(n >> k))
-            break;
-        b *= b;
-        if (n & (1u << k))
-            r *= b;
+        for (uint k = 1; k < 7; ++k) { /* n <= GLINT_POWI_MAX = 64: bits 1..6 */
+            if (!(n >> k))
+                break;
+            b *= b;
+            if (n & (1u << k))
+                r *= b;
+        }
     }
     return select(r, (glint_vf)0.0f, r < 2.3509887e-38f); /* 2^-125 */
 }

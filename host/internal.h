@@ -176,6 +176,9 @@ int glint__program_options(const glint_kernel_features *f, char *buf, size_t n);
  * forced ones (tests) on top. */
 void glint__render_features(const glint_scene *s, const glint_render_desc *desc,
                             const glint_kernel_features *extra, glint_kernel_features *kf);
+/* prog's build log on the context's device (glint__free it), NULL where it
+ * is empty or cannot be allocated */
+char *glint__build_log(glint_context *ctx, cl_program prog);
 glint_result glint__program_get(glint_context *ctx, const glint_kernel_features *f,
                                 glint_program **out, double *built_ms);
 void glint__programs_release(glint_context *ctx);

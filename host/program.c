@@ -59,7 +59,7 @@ void glint__programs_release(glint_context *ctx)
 }
 
 /* The build log (compiler messages), or NULL; free with glint__free. */
-static char *build_log(glint_context *ctx, cl_program prog)
+char *glint__build_log(glint_context *ctx, cl_program prog)
 {
     size_t len = 0;
     clGetProgramBuildInfo(prog, ctx->device, CL_PROGRAM_BUILD_LOG, 0, NULL, &len);
@@ -75,7 +75,7 @@ static char *build_log(glint_context *ctx, cl_program prog)
 static glint_result build_log_fail(glint_context *ctx, cl_program prog, cl_int err,
                                    const char *options)
 {
-    char *log = build_log(ctx, prog);
+    char *log = glint__build_log(ctx, prog);
     glint_result r = glint__fail(ctx, GLINT_ERROR_BUILD,
                                  "kernel program build failed (%s, %d) with options \"%s\"%s%.700s",
                                  glint_result_string(err), (int)err, options,
@@ -157,7 +157,7 @@ glint_result glint__program_get(glint_context *ctx, const glint_kernel_features 
     if (ctx->log && ctx->log_level >= GLINT_LOG_DEBUG) {
         /* only when it is printed: a debug message, so a failed allocation
          * leaves it out instead of failing the build */
-        char *log = build_log(ctx, p.program);
+        char *log = glint__build_log(ctx, p.program);
         if (log && log[0] && log[1])
             glint__log(ctx, GLINT_LOG_DEBUG, "kernel build log:\n%.1500s", log);
         glint__free(ctx, log);

@@ -23,21 +23,16 @@ static void build_clean(test_env *e, const char *what, const glint_kernel_featur
     cl_program p = clCreateProgramWithSource(e->ctx->cl, 1, &src, NULL, &err);
     assert_int_equal(err, CL_SUCCESS);
     err = clBuildProgram(p, 1, &e->ctx->device, options, NULL, NULL);
-    size_t n = 0;
-    clGetProgramBuildInfo(p, e->ctx->device, CL_PROGRAM_BUILD_LOG, 0, NULL, &n);
-    char *log = calloc(n + 1, 1);
-    assert_non_null(log);
-    if (n)
-        clGetProgramBuildInfo(p, e->ctx->device, CL_PROGRAM_BUILD_LOG, n, log, NULL);
+    char *log = glint__build_log(e->ctx, p); /* NULL: empty */
     clReleaseProgram(p);
     /* PoCL's log of a clean build is empty or whitespace */
     bool clean = true;
-    for (size_t i = 0; log[i]; ++i)
+    for (size_t i = 0; log && log[i]; ++i)
         clean = clean && (log[i] == ' ' || log[i] == '\n' || log[i] == '\r' || log[i] == '\t');
     if (err != CL_SUCCESS || !clean)
-        fail_msg("%s (%s): build %d, log:\n%s", what, options, (int)err, log);
+        fail_msg("%s (%s): build %d, log:\n%s", what, options, (int)err, log ? log : "");
     printf("  %-44s clean\n", what);
-    free(log);
+    glint__free(e->ctx, log);
 }
 
 static void test_programs_build_clean(void **state)

@@ -30,11 +30,18 @@ static uint32_t light_class(const glint_gpu_light *l)
 }
 #define LIGHT_CLASSES 32u
 
+/* count[c]: the lights of class c */
+static void class_counts(const glint_gpu_light *in, uint32_t n, uint32_t count[LIGHT_CLASSES])
+{
+    memset(count, 0, LIGHT_CLASSES * sizeof *count);
+    for (uint32_t i = 0; i < n; ++i)
+        count[light_class(&in[i])]++;
+}
+
 void glint__lights_ordered(const glint_gpu_light *in, uint32_t n, glint_gpu_light *out)
 {
     uint32_t at[LIGHT_CLASSES + 1] = {0};
-    for (uint32_t i = 0; i < n; ++i)
-        at[light_class(&in[i]) + 1]++;
+    class_counts(in, n, at + 1);
     for (uint32_t c = 1; c <= LIGHT_CLASSES; ++c)
         at[c] += at[c - 1];
     for (uint32_t i = 0; i < n; ++i) /* stable: scene order within a class */
@@ -43,9 +50,8 @@ void glint__lights_ordered(const glint_gpu_light *in, uint32_t n, glint_gpu_ligh
 
 uint32_t glint__light_groups(const glint_gpu_light *in, uint32_t n)
 {
-    uint32_t count[LIGHT_CLASSES] = {0}, groups = 0;
-    for (uint32_t i = 0; i < n; ++i)
-        count[light_class(&in[i])]++;
+    uint32_t count[LIGHT_CLASSES], groups = 0;
+    class_counts(in, n, count);
     for (uint32_t c = 0; c < LIGHT_CLASSES; ++c)
         groups += count[c] / 8 + (count[c] % 8 != 0);
     return groups ? groups : 1;

@@ -16,7 +16,7 @@ PKG_CONFIG ?= pkg-config
 
 # Everything a fresh Debian 12 (make, gcc, g++, git) lacks for build, demo and tests.
 DEB_PACKAGES := pkg-config pocl-opencl-icd ocl-icd-opencl-dev opencl-c-headers \
-                libtinygltf-dev nlohmann-json3-dev libopenexr-dev libpng-dev libcmocka-dev \
+                libtinygltf-dev nlohmann-json3-dev libopenexr-dev libpng-dev zlib1g-dev libcmocka-dev \
                 python3 valgrind
 
 # Version from the header (one source of truth): soname libglint.so.MAJOR
@@ -69,8 +69,9 @@ LDLIBS := $(PKG_LIBS) -lstdc++ -lm -lpthread
 LIB_C := $(wildcard host/*.c)
 LIB_CXX := $(wildcard host/*.cpp)
 LIB_OBJ := $(LIB_C:%.c=$(BUILD_DIR)/%.o) $(LIB_CXX:%.cpp=$(BUILD_DIR)/%.o)
-KERNEL_SRC := kernels/glint_abi.h kernels/lighting.cl kernels/vertex.cl kernels/raster.cl \
-              kernels/shade.cl kernels/glint_post.h kernels/output.cl kernels/dither.cl
+KERNEL_SRC := kernels/glint_abi.h kernels/glint_target.h kernels/lighting.cl kernels/vertex.cl \
+              kernels/raster.cl kernels/shade.cl kernels/glint_post.h kernels/output.cl \
+              kernels/dither.cl
 CLI_OBJ := $(BUILD_DIR)/host/cli/glint.o
 TEST_SRC := $(wildcard tests/test_*.c)
 TEST_BIN := $(TEST_SRC:tests/%.c=$(BUILD_DIR)/tests/%)
@@ -82,10 +83,11 @@ CLI := $(BUILD_DIR)/glint
 
 all: $(STATIC) $(SHARED) $(CLI)
 
-# Kernels embedded as a byte array: the library reads no files at run time.
+# Kernels embedded as byte arrays, one per file: the library reads no files
+# at run time; host/program.c lists the files of each stage's program.
 $(BUILD_DIR)/gen/kernels_embed.h: $(KERNEL_SRC) $(BUILD_DIR)/embed
 	@mkdir -p $(@D)
-	$(Q)$(BUILD_DIR)/embed glint_kernel_source $(KERNEL_SRC) > $@.tmp && mv $@.tmp $@
+	$(Q)$(BUILD_DIR)/embed $(KERNEL_SRC) > $@.tmp && mv $@.tmp $@
 
 $(BUILD_DIR)/embed: host/tools/embed.c
 	@mkdir -p $(@D)
@@ -229,6 +231,12 @@ bench-specialize: deps
 	$(Q)$(MAKE) --no-print-directory $(CLI)
 	$(Q)GLINT_SHARED=$(GLINT_SHARED) sh bench/specialize.sh $(CLI) $(or $(BENCH_ROUNDS),5)
 
+# What a first run costs: every scene of scenes/ rendered with an empty PoCL
+# kernel cache, best of BENCH_ROUNDS (bench/buildtime.sh; never part of make test).
+bench-build: deps
+	$(Q)$(MAKE) --no-print-directory $(CLI)
+	$(Q)sh bench/buildtime.sh $(CLI) $(or $(BENCH_ROUNDS),3)
+
 # The vertex stage against the number of lights, global and local staging
 # (bench/lights.sh; never part of make test).
 bench-lights: deps
@@ -292,7 +300,7 @@ clean:
 	rm -rf $(BUILD_DIR)
 
 .PHONY: all tests test valgrind demo deps install uninstall clean fuzz fuzz-build fuzz-merge bench \
-        bench-dither bench-specialize bench-lights bench-peak bench-mix
+        bench-dither bench-specialize bench-lights bench-peak bench-mix bench-build
 .SECONDARY:
 
 -include $(shell find $(BUILD_DIR) -name '*.d' 2>/dev/null)

@@ -58,7 +58,7 @@ static void log_fn(void *user, glint_log_level level, glint_result code, const c
 typedef struct bench_frame {
     glint_context *ctx;
     glint_frame *f;
-    glint_program *prog;
+    double build_ms; /* the post stage's programs, built at the first run */
     uint32_t w, h;
     const float *planes;
 } bench_frame;
@@ -75,9 +75,7 @@ static void bench_frame_init(bench_frame *b, glint_context *ctx, uint32_t w, uin
     if (clEnqueueWriteBuffer(ctx->queue, b->f->d_color, CL_TRUE, 0, (size_t)w * h * 12, planes, 0,
                              NULL, NULL) != CL_SUCCESS)
         die("upload", GLINT_ERROR_INTERNAL);
-    glint_kernel_features kf = {0};
-    double ms;
-    CHECK("program", glint__program_get(ctx, &kf, &b->prog, &ms));
+    b->build_ms = 0;
 }
 
 /* One device run of d: wall time of enqueue + finish, and the device span
@@ -88,7 +86,7 @@ static void device_once(bench_frame *b, const glint_post_params *p, double *wall
     clFinish(b->ctx->queue);
     cl_event e0, e1;
     double t0 = now_ms();
-    CHECK("post stage", glint__post_stage(b->ctx, b->prog, b->f, &e0, &e1));
+    CHECK("post stage", glint__post_stage(b->ctx, NULL, b->f, &e0, &e1, &b->build_ms));
     clFinish(b->ctx->queue);
     *wall = now_ms() - t0;
     cl_ulong s = 0, e = 0;
@@ -273,7 +271,7 @@ static void check_all_floats(glint_context *ctx, float gamma)
                              NULL);
         CHECK("prepare", glint__post_prepare(ctx, b.f, &p));
         cl_event e0;
-        CHECK("encode", glint__post_stage(ctx, b.prog, b.f, &e0, NULL));
+        CHECK("encode", glint__post_stage(ctx, NULL, b.f, &e0, NULL, &b.build_ms));
         clReleaseEvent(e0);
         clEnqueueReadBuffer(ctx->queue, b.f->d_rgb8, CL_TRUE, 0, per, rgb, 0, NULL, NULL);
         for (uint32_t i = 0; i < per && start + i < end; ++i) {

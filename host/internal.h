@@ -114,11 +114,23 @@ uint32_t glint__soa_stride(uint32_t n);
 
 /* ------------------------------------------------------------ context */
 
-#define GLINT_MAX_PROGRAMS 16
+#define GLINT_MAX_PROGRAMS 24
+
+/* The kernel programs, one per stage (program.c lists their files). */
+typedef enum glint_program_kind {
+    GLINT_PROGRAM_VERTEX, /* glint_vertex: the lighting features */
+    GLINT_PROGRAM_RASTER, /* glint_setup, glint_chunks, glint_raster; glint_encode(_grey) */
+    GLINT_PROGRAM_SHADE,  /* glint_shade (per-pixel lighting) */
+    GLINT_PROGRAM_DITHER, /* the post stage's maximum, ordered, halftone, diffusion */
+    GLINT_PROGRAM_KINDS
+} glint_program_kind;
+#define GLINT_PROGRAM_MAX_KERNELS 16
 
 typedef struct glint_program {
-    char *options; /* key together with the device: the embedded source is fixed */
+    glint_program_kind kind;
+    char *options; /* key together with the kind and device: the sources are fixed */
     cl_program program;
+    /* the kernels of its kind; the others stay NULL */
     cl_kernel k_vertex, k_setup, k_chunks, k_raster, k_shade, k_encode;
     /* post stage (post.c): maximum, ordered/random, halftone, and per error
      * diffusion kernel (GLINT_PM_FS..ATKINSON) the raster wavefront and the
@@ -142,7 +154,10 @@ struct glint_context {
     bool is_gpu;
     char device_name[512];
     char driver_version[128];
-    glint_program programs[GLINT_MAX_PROGRAMS];
+    /* built programs, least recently used first; each allocated on its own,
+     * so that a program a render holds stays put while it gets the next
+     * (a render uses at most 4: vertex, raster, shade, dither) */
+    glint_program *programs[GLINT_MAX_PROGRAMS];
     uint32_t num_programs;
 };
 
@@ -166,12 +181,21 @@ typedef struct glint_kernel_features {
     bool per_pixel; /* GLINT_SHADING_PHONG: visibility buffer, then a shade pass */
     bool coverage; /* tests only: raster counts covering triangles per pixel in R */
     bool light_tiles; /* the vertex stage stages the lights in local memory */
+    /* the light classes (kind << 2 | rule) with a copy of the light loop of
+     * their own (-1: none), and whether any other class may occur */
+    int class0, class1;
+    bool class_other;
 } glint_kernel_features;
 
-/* The built program for these features (cached in the context). *built_ms
- * gets the build time, 0 when it came from the cache. */
-/* The -D options of the program for f (snprintf's return value). */
+/* The -D options of the lighting specialization for f (every flag; what
+ * glint_render_kernel_options reports; snprintf's return value). */
 int glint__program_options(const glint_kernel_features *f, char *buf, size_t n);
+/* The options of kind's program for f: only the flags its files read. */
+int glint__program_kind_options(glint_program_kind kind, const glint_kernel_features *f,
+                                char *buf, size_t n);
+const char *glint__program_kind_name(glint_program_kind kind);
+/* The embedded sources of kind's program, in order (*count of them). */
+glint_result glint__program_source(glint_program_kind kind, const char **src, cl_uint *count);
 /* The features glint_render uses for s and desc (validated), with extra's
  * forced ones (tests) on top. */
 void glint__render_features(const glint_scene *s, const glint_render_desc *desc,
@@ -179,8 +203,11 @@ void glint__render_features(const glint_scene *s, const glint_render_desc *desc,
 /* prog's build log on the context's device (glint__free it), NULL where it
  * is empty or cannot be allocated */
 char *glint__build_log(glint_context *ctx, cl_program prog);
-glint_result glint__program_get(glint_context *ctx, const glint_kernel_features *f,
-                                glint_program **out, double *built_ms);
+/* The built program of kind for f (NULL: no features; cached in the
+ * context). Adds its build time to *built_ms (nothing when cached). */
+glint_result glint__program_get(glint_context *ctx, glint_program_kind kind,
+                                const glint_kernel_features *f, glint_program **out,
+                                double *built_ms);
 void glint__programs_release(glint_context *ctx);
 
 /* ------------------------------------------------------------ scene */

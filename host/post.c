@@ -328,8 +328,8 @@ static glint_result diffuse_raster(glint_context *ctx, glint_program *prog, glin
     return GLINT_OK;
 }
 
-glint_result glint__post_stage(glint_context *ctx, glint_program *prog, glint_frame *f,
-                               cl_event *first, cl_event *last)
+glint_result glint__post_stage(glint_context *ctx, glint_program *raster, glint_frame *f,
+                               cl_event *first, cl_event *last, double *build_ms)
 {
     glint_post_state *st = &f->post;
     *first = NULL;
@@ -341,8 +341,19 @@ glint_result glint__post_stage(glint_context *ctx, glint_program *prog, glint_fr
     glint_result r = GLINT_OK;
     run_events ev = {NULL, NULL};
     float max = 0;
+    /* the dither program holds everything but the plain encode, which is
+     * in the raster's (a render has built it already) */
+    glint_program *prog = NULL;
+    const bool dither = p->saturate == GLINT_SATURATE_MAX || p->method != GLINT_PM_NONE;
+    if (dither)
+        GLINT_CHECK(r, glint__program_get(ctx, GLINT_PROGRAM_DITHER, NULL, &prog, build_ms));
     if (p->saturate == GLINT_SATURATE_MAX)
         GLINT_CHECK(r, saturation_max(ctx, prog, f, &ev, &max));
+    if (p->method == GLINT_PM_NONE) {
+        prog = raster;
+        if (!prog)
+            GLINT_CHECK(r, glint__program_get(ctx, GLINT_PROGRAM_RASTER, NULL, &prog, build_ms));
+    }
     glint_gpu_post *g = &st->gpu; /* lives on: the write below does not block */
     glint__post_gpu_fill(p, &st->tables, f->width, f->height, glint__post_scale(p, max), g);
     if (GLINT_PM_IS_DIFFUSION(p->method) && p->scan == GLINT_SCAN_RASTER) {
@@ -413,9 +424,10 @@ glint_result glint__output_prepare(glint_context *ctx, glint_frame *f, float gam
     return glint__post_prepare(ctx, f, &p);
 }
 
-glint_result glint__output_stage(glint_context *ctx, glint_program *p, glint_frame *f, cl_event *ev)
+glint_result glint__output_stage(glint_context *ctx, glint_frame *f, cl_event *ev)
 {
-    return glint__post_stage(ctx, p, f, ev, NULL);
+    double build_ms = 0;
+    return glint__post_stage(ctx, NULL, f, ev, NULL, &build_ms);
 }
 
 /* ------------------------------------------------------------ glint_encode_image */
@@ -462,12 +474,9 @@ glint_result glint_encode_image(glint_context *ctx, const glint_encode_desc *des
              clEnqueueWriteBuffer(ctx->queue, f->d_color, CL_TRUE, 0, plane * 3 * sizeof *planes,
                                   planes, 0, NULL, NULL),
              "clEnqueueWriteBuffer (image)");
-    glint_kernel_features kf = {0};
-    glint_program *prog;
-    double build_ms;
-    GLINT_CHECK(r, glint__program_get(ctx, &kf, &prog, &build_ms));
+    double build_ms = 0;
     GLINT_CHECK(r, glint__post_prepare(ctx, f, &p));
-    GLINT_CHECK(r, glint__post_stage(ctx, prog, f, &e0, &e1));
+    GLINT_CHECK(r, glint__post_stage(ctx, NULL, f, &e0, &e1, &build_ms));
     GLINT_CL(ctx, r, clFinish(ctx->queue), "clFinish");
     f->rendered = true;
     glint_image im;

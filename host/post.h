@@ -153,14 +153,16 @@ glint_result glint__post_prepare(glint_context *ctx, glint_frame *f, const glint
 /* Enqueues the post stage of the prepared configuration on the frame's
  * colour planes; *first and *last (last may be NULL) get the events of its
  * first and last launch, for the stage's device time. Saturation "max" reads
- * the maximum back (one blocking read) before the quantization launches. */
-glint_result glint__post_stage(glint_context *ctx, glint_program *p, glint_frame *f,
-                               cl_event *first, cl_event *last);
+ * the maximum back (one blocking read) before the quantization launches.
+ * The plain encode runs from raster (the raster program, which holds it;
+ * NULL: the context's default one), the rest from the dither program; a
+ * program it builds adds its build time to *build_ms. */
+glint_result glint__post_stage(glint_context *ctx, glint_program *raster, glint_frame *f,
+                               cl_event *first, cl_event *last, double *build_ms);
 void glint__post_release(glint_frame *f);
 
 /* The stage as it was before dithering: 8-bit codes of gamma (tests). */
 glint_result glint__output_prepare(glint_context *ctx, glint_frame *f, float gamma);
-glint_result glint__output_stage(glint_context *ctx, glint_program *p, glint_frame *f,
-                                 cl_event *ev);
+glint_result glint__output_stage(glint_context *ctx, glint_frame *f, cl_event *ev);
 
 #endif /* GLINT_POST_INTERNAL_H */

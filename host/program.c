@@ -1,13 +1,17 @@
-/* program.c: the kernel program. The embedded source is specialized to the
- * features a scene uses by -D options assembled here, in one place; built
- * programs are cached in the context by their options (the source and the
- * device are fixed per context), and PoCL persists binaries in its own
- * kernel cache across processes. Every build logs its options. */
+/* program.c: the kernel programs, one per pipeline stage, so that a program
+ * holds only the kernels one stage launches and its options name only the
+ * features those kernels read: the raster and post programs do not depend
+ * on the lighting, so a new scene rebuilds only the lighting stages, and
+ * PoCL's kernel cache (keyed by source and options) finds the rest. Each
+ * kind lists the kernels/ files it compiles, in order: glint_abi.h, then
+ * glint_target.h, then what its stage uses. The lighting options are -D
+ * flags assembled here, in one place; built programs are cached in the
+ * context by kind and options, and every build logs its options. */
 #include <stdio.h>
 #include <string.h>
 
 #include "internal.h"
-#include "kernels_embed.h" /* glint_kernel_source: the kernels/ files, generated */
+#include "kernels_embed.h" /* glint_kernel_files: the kernels/ files, generated */
 
 int glint__program_options(const glint_kernel_features *f, char *buf, size_t n)
 {
@@ -18,43 +22,114 @@ int glint__program_options(const glint_kernel_features *f, char *buf, size_t n)
              "-DGLINT_HAS_EMPIRICAL=%d -DGLINT_HAS_DIFFUSE=%d -DGLINT_HAS_SPECULAR=%d "
              "-DGLINT_HAS_FRESNEL=%d -DGLINT_TWO_SIDED=%d -DGLINT_PHONG=%d "
              "-DGLINT_INFINITE_VIEWER=%d -DGLINT_CULL=%d -DGLINT_PER_PIXEL=%d -DGLINT_COVERAGE=%d "
-             "-DGLINT_LIGHT_TILES=%d",
+             "-DGLINT_LIGHT_TILES=%d -DGLINT_CLASS0=%d -DGLINT_CLASS1=%d -DGLINT_CLASS_OTHER=%d",
              g || f->directional, g || f->positional, g || f->spot_smooth, g || f->spot_warn,
              g || f->range, g || f->empirical, g || f->diffuse, g || f->specular, g || f->fresnel,
              g || f->two_sided, f->phong, f->infinite_viewer, !f->no_cull, f->per_pixel,
-             f->coverage, f->light_tiles);
+             f->coverage, f->light_tiles, g ? -1 : f->class0, g ? -1 : f->class1,
+             g || f->class_other || (f->class0 < 0 && f->class1 < 0));
 }
 
-/* The error diffusion kernels of the post stage, by GLINT_PM_* (dither.cl). */
-static const char *const diffuse_names[GLINT_PM_ATKINSON + 1] = {
-    NULL, "fs", "jjn", "stucki", "sierra", "atkinson"};
+/* What each kind compiles and creates. */
+typedef struct kind_info {
+    const char *name;
+    const char *files[6];
+    struct {
+        size_t offset; /* of the cl_kernel in glint_program */
+        const char *name;
+    } kernels[GLINT_PROGRAM_MAX_KERNELS];
+} kind_info;
+
+#define K(field, name) {offsetof(glint_program, field), name}
+static const kind_info kinds[GLINT_PROGRAM_KINDS] = {
+    [GLINT_PROGRAM_VERTEX] = {"vertex",
+                              {"glint_abi.h", "glint_target.h", "lighting.cl", "vertex.cl"},
+                              {K(k_vertex, "glint_vertex")}},
+    /* the encode kernels ride with the raster's: neither depends on the
+     * lighting, and a program of its own costs PoCL ~0.4 s more to build */
+    [GLINT_PROGRAM_RASTER] = {"raster",
+                              {"glint_abi.h", "glint_target.h", "raster.cl", "glint_post.h",
+                               "output.cl"},
+                              {K(k_setup, "glint_setup"), K(k_chunks, "glint_chunks"),
+                               K(k_raster, "glint_raster"), K(k_encode, "glint_encode"),
+                               K(k_encode_grey, "glint_encode_grey")}},
+    [GLINT_PROGRAM_SHADE] = {"shade",
+                             {"glint_abi.h", "glint_target.h", "lighting.cl", "shade.cl"},
+                             {K(k_shade, "glint_shade")}},
+    [GLINT_PROGRAM_DITHER] = {"dither",
+                              {"glint_abi.h", "glint_post.h", "dither.cl"},
+                              {K(k_post_max, "glint_post_max"), K(k_ordered[0], "glint_ordered"),
+                               K(k_ordered[1], "glint_ordered_linear"),
+                               K(k_ordered[2], "glint_ordered_grey"),
+                               K(k_ordered[3], "glint_ordered_grey_linear"),
+                               K(k_halftone, "glint_halftone"),
+                               K(k_diffuse[GLINT_PM_FS], "glint_diffuse_fs"),
+                               K(k_diffuse[GLINT_PM_JJN], "glint_diffuse_jjn"),
+                               K(k_diffuse[GLINT_PM_STUCKI], "glint_diffuse_stucki"),
+                               K(k_diffuse[GLINT_PM_SIERRA], "glint_diffuse_sierra"),
+                               K(k_diffuse[GLINT_PM_ATKINSON], "glint_diffuse_atkinson"),
+                               K(k_serpentine[GLINT_PM_FS], "glint_serpentine_fs"),
+                               K(k_serpentine[GLINT_PM_JJN], "glint_serpentine_jjn"),
+                               K(k_serpentine[GLINT_PM_STUCKI], "glint_serpentine_stucki"),
+                               K(k_serpentine[GLINT_PM_SIERRA], "glint_serpentine_sierra"),
+                               K(k_serpentine[GLINT_PM_ATKINSON], "glint_serpentine_atkinson")}},
+};
+#undef K
+
+const char *glint__program_kind_name(glint_program_kind kind)
+{
+    return (unsigned)kind < GLINT_PROGRAM_KINDS ? kinds[kind].name : "?";
+}
+
+/* The options of kind's program: the -D flags its files read, nothing else
+ * (so its cache key does not change with features it does not use). */
+int glint__program_kind_options(glint_program_kind kind, const glint_kernel_features *f,
+                                char *buf, size_t n)
+{
+    switch (kind) {
+    case GLINT_PROGRAM_VERTEX:
+        if (f->per_pixel) /* it only transforms: no lighting code */
+            return snprintf(buf, n, "-cl-std=CL1.2 -DGLINT_PER_PIXEL=1");
+        return glint__program_options(f, buf, n);
+    case GLINT_PROGRAM_SHADE: {
+        glint_kernel_features s = *f;
+        s.two_sided = s.coverage = s.light_tiles = false; /* read per lane / not used there */
+        s.per_pixel = true;
+        return glint__program_options(&s, buf, n);
+    }
+    case GLINT_PROGRAM_RASTER: /* and the encode kernels */
+        return snprintf(buf, n, "-cl-std=CL1.2 -DGLINT_TWO_SIDED=%d -DGLINT_PER_PIXEL=%d "
+                        "-DGLINT_COVERAGE=%d",
+                        (f->general || f->two_sided) && !f->per_pixel, f->per_pixel, f->coverage);
+    default:
+        return snprintf(buf, n, "-cl-std=CL1.2");
+    }
+}
 
 static void release(glint_program *p)
 {
-    cl_kernel *ks[] = {&p->k_vertex,     &p->k_setup,      &p->k_chunks,     &p->k_raster,
-                       &p->k_shade,      &p->k_encode,     &p->k_encode_grey, &p->k_post_max,
-                       &p->k_ordered[0], &p->k_ordered[1], &p->k_ordered[2], &p->k_ordered[3],
-                       &p->k_halftone};
-    for (size_t i = 0; i < sizeof ks / sizeof ks[0]; ++i)
-        if (*ks[i])
-            clReleaseKernel(*ks[i]);
-    for (int m = 0; m <= GLINT_PM_ATKINSON; ++m) {
-        if (p->k_diffuse[m])
-            clReleaseKernel(p->k_diffuse[m]);
-        if (p->k_serpentine[m])
-            clReleaseKernel(p->k_serpentine[m]);
+    const kind_info *ki = &kinds[p->kind];
+    for (size_t i = 0; i < GLINT_PROGRAM_MAX_KERNELS && ki->kernels[i].name; ++i) {
+        cl_kernel *k = (cl_kernel *)((char *)p + ki->kernels[i].offset);
+        if (*k)
+            clReleaseKernel(*k);
     }
     if (p->program)
         clReleaseProgram(p->program);
     memset(p, 0, sizeof *p);
 }
 
+static void destroy(glint_context *ctx, glint_program *p)
+{
+    glint__free(ctx, p->options);
+    release(p);
+    glint__free(ctx, p);
+}
+
 void glint__programs_release(glint_context *ctx)
 {
-    for (uint32_t i = 0; i < ctx->num_programs; ++i) {
-        glint__free(ctx, ctx->programs[i].options);
-        release(&ctx->programs[i]);
-    }
+    for (uint32_t i = 0; i < ctx->num_programs; ++i)
+        destroy(ctx, ctx->programs[i]);
     ctx->num_programs = 0;
 }
 
@@ -73,77 +148,81 @@ char *glint__build_log(glint_context *ctx, cl_program prog)
 }
 
 static glint_result build_log_fail(glint_context *ctx, cl_program prog, cl_int err,
-                                   const char *options)
+                                   const char *what, const char *options)
 {
     char *log = glint__build_log(ctx, prog);
     glint_result r = glint__fail(ctx, GLINT_ERROR_BUILD,
-                                 "kernel program build failed (%s, %d) with options \"%s\"%s%.700s",
-                                 glint_result_string(err), (int)err, options,
+                                 "%s kernel program build failed (%s, %d) with options \"%s\"%s%.700s",
+                                 what, glint_result_string(err), (int)err, options,
                                  log && log[0] ? ":\n" : "", log ? log : "");
     glint__free(ctx, log);
     return r;
 }
 
-glint_result glint__program_get(glint_context *ctx, const glint_kernel_features *f,
-                                glint_program **out, double *built_ms)
+glint_result glint__program_source(glint_program_kind kind, const char **src, cl_uint *count)
+{
+    cl_uint n = 0;
+    for (const char *const *f = kinds[kind].files; *f && n < 6; ++f) {
+        size_t i = 0;
+        while (i < sizeof glint_kernel_files / sizeof glint_kernel_files[0] &&
+               strcmp(glint_kernel_files[i].name, *f))
+            ++i;
+        if (i == sizeof glint_kernel_files / sizeof glint_kernel_files[0])
+            return GLINT_ERROR_INTERNAL; /* a kernels/ file the Makefile did not embed */
+        src[n++] = glint_kernel_files[i].text;
+    }
+    *count = n;
+    return GLINT_OK;
+}
+
+glint_result glint__program_get(glint_context *ctx, glint_program_kind kind,
+                                const glint_kernel_features *f, glint_program **out,
+                                double *built_ms)
 {
     char options[512];
-    glint__program_options(f, options, sizeof options);
-    *built_ms = 0;
-    for (uint32_t i = 0; i < ctx->num_programs; ++i)
-        if (!strcmp(ctx->programs[i].options, options)) {
-            *out = &ctx->programs[i];
+    const glint_kernel_features none = {0};
+    glint__program_kind_options(kind, f ? f : &none, options, sizeof options);
+    for (uint32_t i = 0; i < ctx->num_programs; ++i) {
+        glint_program *p = ctx->programs[i];
+        if (p->kind == kind && !strcmp(p->options, options)) { /* now the most recent */
+            memmove(&ctx->programs[i], &ctx->programs[i + 1],
+                    (ctx->num_programs - i - 1) * sizeof ctx->programs[0]);
+            ctx->programs[ctx->num_programs - 1] = p;
+            *out = p;
             return GLINT_OK;
         }
-    if (ctx->num_programs == GLINT_MAX_PROGRAMS) { /* full: drop the oldest */
-        glint__free(ctx, ctx->programs[0].options);
-        release(&ctx->programs[0]);
+    }
+    if (ctx->num_programs == GLINT_MAX_PROGRAMS) { /* full: drop the least recently used */
+        destroy(ctx, ctx->programs[0]);
         memmove(&ctx->programs[0], &ctx->programs[1],
                 sizeof ctx->programs[0] * (GLINT_MAX_PROGRAMS - 1));
-        memset(&ctx->programs[GLINT_MAX_PROGRAMS - 1], 0, sizeof ctx->programs[0]);
         ctx->num_programs--;
     }
+    const kind_info *ki = &kinds[kind];
     glint_program p = {0};
+    p.kind = kind;
     glint_result r = GLINT_OK;
     cl_int err = CL_SUCCESS;
     double t0 = glint__now_ms();
-    glint__info(ctx, "building kernel program: %s", options);
-    const char *src = glint_kernel_source;
-    p.program = clCreateProgramWithSource(ctx->cl, 1, &src, NULL, &err);
+    glint__info(ctx, "building the %s kernel program: %s", ki->name, options);
+    const char *src[6];
+    cl_uint nsrc;
+    if (glint__program_source(kind, src, &nsrc) != GLINT_OK) {
+        r = glint__fail(ctx, GLINT_ERROR_INTERNAL, "%s kernel program: a source file is missing",
+                        ki->name);
+        goto cleanup;
+    }
+    p.program = clCreateProgramWithSource(ctx->cl, nsrc, src, NULL, &err);
     GLINT_CL(ctx, r, err, "clCreateProgramWithSource");
     err = clBuildProgram(p.program, 1, &ctx->device, options, NULL, NULL);
     if (err != CL_SUCCESS) {
-        r = build_log_fail(ctx, p.program, err, options);
+        r = build_log_fail(ctx, p.program, err, ki->name, options);
         goto cleanup;
     }
-    struct {
-        cl_kernel *k;
-        const char *name;
-    } ks[] = {{&p.k_vertex, "glint_vertex"},
-              {&p.k_setup, "glint_setup"},
-              {&p.k_chunks, "glint_chunks"},
-              {&p.k_raster, "glint_raster"},
-              {&p.k_shade, "glint_shade"},
-              {&p.k_encode, "glint_encode"},
-              {&p.k_encode_grey, "glint_encode_grey"},
-              {&p.k_post_max, "glint_post_max"},
-              {&p.k_ordered[0], "glint_ordered"},
-              {&p.k_ordered[1], "glint_ordered_linear"},
-              {&p.k_ordered[2], "glint_ordered_grey"},
-              {&p.k_ordered[3], "glint_ordered_grey_linear"},
-              {&p.k_halftone, "glint_halftone"}};
-    for (size_t i = 0; i < sizeof ks / sizeof ks[0]; ++i) {
-        *ks[i].k = clCreateKernel(p.program, ks[i].name, &err);
-        GLINT_CL(ctx, r, err, ks[i].name);
-    }
-    for (int m = GLINT_PM_FS; m <= GLINT_PM_ATKINSON; ++m) {
-        char name[48];
-        snprintf(name, sizeof name, "glint_diffuse_%s", diffuse_names[m]);
-        p.k_diffuse[m] = clCreateKernel(p.program, name, &err);
-        GLINT_CL(ctx, r, err, name);
-        snprintf(name, sizeof name, "glint_serpentine_%s", diffuse_names[m]);
-        p.k_serpentine[m] = clCreateKernel(p.program, name, &err);
-        GLINT_CL(ctx, r, err, name);
+    for (size_t i = 0; i < GLINT_PROGRAM_MAX_KERNELS && ki->kernels[i].name; ++i) {
+        cl_kernel *k = (cl_kernel *)((char *)&p + ki->kernels[i].offset);
+        *k = clCreateKernel(p.program, ki->kernels[i].name, &err);
+        GLINT_CL(ctx, r, err, ki->kernels[i].name);
     }
     size_t n = strlen(options) + 1;
     p.options = glint__alloc(ctx, n);
@@ -152,8 +231,8 @@ glint_result glint__program_get(glint_context *ctx, const glint_kernel_features 
         goto cleanup;
     }
     memcpy(p.options, options, n);
-    *built_ms = glint__now_ms() - t0;
-    glint__info(ctx, "kernel program built in %.1f ms", *built_ms);
+    *built_ms += glint__now_ms() - t0;
+    glint__info(ctx, "%s kernel program built in %.1f ms", ki->name, glint__now_ms() - t0);
     if (ctx->log && ctx->log_level >= GLINT_LOG_DEBUG) {
         /* only when it is printed: a debug message, so a failed allocation
          * leaves it out instead of failing the build */
@@ -162,10 +241,19 @@ glint_result glint__program_get(glint_context *ctx, const glint_kernel_features 
             glint__log(ctx, GLINT_LOG_DEBUG, "kernel build log:\n%.1500s", log);
         glint__free(ctx, log);
     }
-    ctx->programs[ctx->num_programs] = p;
-    *out = &ctx->programs[ctx->num_programs++];
+    glint_program *kept = glint__alloc(ctx, sizeof *kept);
+    if (!kept) {
+        glint__free(ctx, p.options);
+        p.options = NULL;
+        r = glint__fail(ctx, GLINT_ERROR_OUT_OF_MEMORY, "out of host memory (program)");
+        goto cleanup;
+    }
+    *kept = p;
+    ctx->programs[ctx->num_programs++] = kept;
+    *out = kept;
     return GLINT_OK;
 cleanup:
+    glint__free(ctx, p.options);
     release(&p);
     return r;
 }

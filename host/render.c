@@ -112,8 +112,11 @@ glint_result glint__render(glint_context *ctx, glint_scene *s, const glint_rende
     GLINT_CHECK(r, glint__scene_upload(s, &st.upload_ms));
     glint_kernel_features kf;
     glint__render_features(s, desc, extra, &kf);
-    glint_program *prog;
-    GLINT_CHECK(r, glint__program_get(ctx, &kf, &prog, &st.build_ms));
+    glint_program *vprog, *rprog, *sprog = NULL;
+    GLINT_CHECK(r, glint__program_get(ctx, GLINT_PROGRAM_VERTEX, &kf, &vprog, &st.build_ms));
+    GLINT_CHECK(r, glint__program_get(ctx, GLINT_PROGRAM_RASTER, &kf, &rprog, &st.build_ms));
+    if (kf.per_pixel && !kf.coverage)
+        GLINT_CHECK(r, glint__program_get(ctx, GLINT_PROGRAM_SHADE, &kf, &sprog, &st.build_ms));
 
     glint_view_setup vs;
     GLINT_CHECK(r, glint__view_setup(s, f->width, f->height, &vs));
@@ -143,11 +146,11 @@ glint_result glint__render(glint_context *ctx, glint_scene *s, const glint_rende
                  clEnqueueWriteBuffer(ctx->queue, f->d_headlight, CL_FALSE, 0, sizeof headlight,
                                       &headlight, 0, NULL, NULL),
                  "clEnqueueWriteBuffer (headlight)");
-    GLINT_CHECK(r, glint__vertex_stage(ctx, prog, s, f, vs.use_headlight, &ev.vertex));
-    GLINT_CHECK(r, glint__raster_stage(ctx, prog, s, f, desc->local_size, &ev));
-    if (kf.per_pixel && !kf.coverage)
-        GLINT_CHECK(r, glint__shade_stage(ctx, prog, s, f, vs.use_headlight, &ev.shade));
-    GLINT_CHECK(r, glint__post_stage(ctx, prog, f, &ev.encode, &ev.encode_last));
+    GLINT_CHECK(r, glint__vertex_stage(ctx, vprog, s, f, vs.use_headlight, &ev.vertex));
+    GLINT_CHECK(r, glint__raster_stage(ctx, rprog, s, f, desc->local_size, &ev));
+    if (sprog)
+        GLINT_CHECK(r, glint__shade_stage(ctx, sprog, s, f, vs.use_headlight, &ev.shade));
+    GLINT_CHECK(r, glint__post_stage(ctx, rprog, f, &ev.encode, &ev.encode_last, &st.build_ms));
     GLINT_CL(ctx, r, clFinish(ctx->queue), "clFinish");
     st.frame_ms = glint__now_ms() - t0;
     st.vertex_ms = event_ms(ev.vertex);

@@ -793,6 +793,21 @@ void glint__scene_kernel_features(const glint_scene *s, glint_kernel_features *k
     k->phong = (f & GLINT_FEATURE_PHONG) != 0;
     k->infinite_viewer = (f & GLINT_FEATURE_INFINITE_VIEWER) != 0;
     k->two_sided = (f & GLINT_FEATURE_TWO_SIDED) != 0;
+    /* the light loop's classes: a copy for each of up to two classes (the
+     * headlight's where there are no lights), else the general loop alone */
+    uint32_t keys = s->nl ? 0 : 1u << (GLINT_L_DIRECTIONAL << 2 | GLINT_A_NONE);
+    for (uint32_t i = 0; i < s->nl; ++i)
+        keys |= 1u << ((s->lights[i].type & 3u) << 2 | (s->lights[i].att & 3u));
+    k->class0 = k->class1 = -1;
+    k->class_other = __builtin_popcount(keys) > 2;
+    if (!k->class_other)
+        for (int c = 0; c < 16; ++c)
+            if (keys >> c & 1u) {
+                if (k->class0 < 0)
+                    k->class0 = c;
+                else
+                    k->class1 = c;
+            }
 }
 
 glint_result glint_scene_info_get(const glint_scene *s, glint_scene_info *info)

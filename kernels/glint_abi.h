@@ -13,8 +13,11 @@
 
 #ifdef __OPENCL_VERSION__
 /* Kernel helpers must inline: a call inside PoCL's work-item loop stops
- * its vectorization across work-items. */
-#define GLINT_INLINE inline __attribute__((always_inline))
+ * its vectorization across work-items. Static, because PoCL compiles with
+ * -Dinline= : an external helper is also kept and optimized on its own,
+ * once more in every helper it is inlined into (the lighting loop five
+ * times over), and unused helpers would be compiled too. */
+#define GLINT_INLINE static inline __attribute__((always_inline))
 typedef uint glint_u32;
 typedef int glint_i32;
 typedef float glint_f32;

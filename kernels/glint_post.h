@@ -17,7 +17,7 @@
 
 #ifdef __OPENCL_VERSION__
 #pragma OPENCL FP_CONTRACT OFF
-#define GLINT_PI inline __attribute__((always_inline))
+#define GLINT_PI static inline __attribute__((always_inline)) /* static: see GLINT_INLINE */
 #define GLINT_UNROLL _Pragma("unroll")
 #define GLINT_UNROLL_HOST /* a loop whose bounds are constants on the host only */
 #define GLINT_PG __global

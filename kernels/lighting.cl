@@ -38,9 +38,6 @@
 #define GLINT_CULL 1
 #endif
 
-typedef float8 glint_vf;
-typedef int8 glint_vi;
-
 /* clamp to [0, 1] by compares (PoCL's clamp/fmin/fmax builtins are calls
  * that stop vectorization); NaN gives 0 */
 GLINT_INLINE glint_vf glint_vsat(glint_vf x)
@@ -52,72 +49,6 @@ GLINT_INLINE glint_vf glint_vsat(glint_vf x)
 GLINT_INLINE glint_vf glint_vmax(glint_vf a, glint_vf b)
 {
     return select(b, a, a > b);
-}
-
-/* PoCL lowers native_rsqrt and native_recip to a square root and a
- * divide, so on x86 with AVX the estimate instructions are called by name. */
-#if defined(__AVX__) && defined(__has_builtin)
-#if __has_builtin(__builtin_ia32_rsqrtps256) && __has_builtin(__builtin_ia32_rcpps256)
-#define GLINT_X86_ESTIMATES 1
-#endif
-#if __has_builtin(__builtin_ia32_movmskps256) /* the lanes' sign bits in one instruction */
-#define GLINT_X86_MOVMSK 1
-#endif
-#endif
-
-/* 1/sqrt(x) for normal, finite x > 0: the estimate and one Newton step
- * (a few ulp; 0 and inf give NaN: callers mask them). */
-GLINT_INLINE glint_vf glint_vrsqrt(glint_vf x)
-{
-#ifdef GLINT_X86_ESTIMATES
-    const glint_vf y = __builtin_ia32_rsqrtps256(x);
-#else
-    const glint_vf y = native_rsqrt(x);
-#endif
-    return y * (1.5f - 0.5f * x * y * y);
-}
-
-/* the lanes' sign bits as a mask, lane k in bit k */
-GLINT_INLINE uint glint_bits8(glint_vi m)
-{
-#ifdef GLINT_X86_MOVMSK
-    return (uint)__builtin_ia32_movmskps256(as_float8(m));
-#else
-    const glint_vi bit = (glint_vi)(1, 2, 4, 8, 16, 32, 64, 128) & (m >> 31);
-    const int4 o4 = bit.lo | bit.hi;
-    const int2 o2 = o4.lo | o4.hi;
-    return (uint)(o2.x | o2.y);
-#endif
-}
-
-/* the lowest set bit's index (x != 0) */
-GLINT_INLINE uint glint_lowest(uint x)
-{
-    return 31 - clz(x & (0u - x));
-}
-
-/* any lane set (0 or -1 lanes): an OR tree the compiler lowers to a few
- * vector ops (PoCL's any() tests the lanes one branch at a time) */
-GLINT_INLINE bool glint_any(glint_vi m)
-{
-#ifdef GLINT_X86_MOVMSK
-    return glint_bits8(m) != 0;
-#else
-    const int4 a = m.lo | m.hi;
-    const int2 b = a.lo | a.hi;
-    return (b.x | b.y) < 0;
-#endif
-}
-
-/* 1/x for normal, finite x > 0: the estimate and one Newton step. */
-GLINT_INLINE glint_vf glint_vrcp(glint_vf x)
-{
-#ifdef GLINT_X86_ESTIMATES
-    const glint_vf y = __builtin_ia32_rcpps256(x);
-    return y * (2.0f - x * y);
-#else
-    return 1.0f / x;
-#endif
 }
 
 /* x^y for x > 0 as 2^(y log2 x), arithmetic and bit moves only (PoCL's
@@ -662,104 +593,95 @@ GLINT_INLINE uint glint_live8(const glint_vbound *b, const glint_lbound8 *g, uin
     return glint_bits8(live);
 }
 
-/* Light groups [begin, end) of an ordered list in global or local memory
- * at 8 points: *a gets their D and S sums (from 0), in light order. Each
- * group is tested against the block's bound in one vector pass; the loop
- * then visits its live lights only, lowest lane first. A group's lights
- * share one class (glint_gpu_light8), so the group picks its code once: a
- * copy of the bound test and the light loop for each class the scene may
- * have, with the kind and attenuation rule constants (their branches and
- * the other classes' tests gone) and only the fields that class reads
- * loaded; any other class takes the general code.
- * Classes come in runs (the lights are in class order), so the choice is
+/* Where the light groups are read from: local memory where the vertex
+ * stage stages them (GLINT_LIGHT_TILES), else global memory. A program
+ * reads them from one space only. */
+#if GLINT_LIGHT_TILES
+#define GLINT_LIGHT_SPACE __local
+#else
+#define GLINT_LIGHT_SPACE __global
+#endif
+
+/* The classes (kind << 2 | rule) that get a copy of the light loop of their
+ * own, with the kind and rule as constants (their branches and the other
+ * classes' tests gone, only the fields the class reads loaded): at most two
+ * (host/program.c picks the scene's, when it has no more than two), -1 for
+ * none. GLINT_CLASS_OTHER: some group may be of another class, so the
+ * general loop (each light's kind and rule as values) is compiled too. One
+ * copy of the loop per class a scene has, not per class glint knows, keeps
+ * the program small enough to build in well under a second. */
+#ifndef GLINT_CLASS0
+#define GLINT_CLASS0 -1
+#endif
+#ifndef GLINT_CLASS1
+#define GLINT_CLASS1 -1
+#endif
+#ifndef GLINT_CLASS_OTHER
+#define GLINT_CLASS_OTHER 1
+#endif
+
+/* The live lights of group g at the block, each added to *a, for class
+ * (type, att): constants, or GLINT_CLASS_ANY for both (each light's own).
+ * The group is tested against the block's bound in one vector pass; its
+ * live lights are then visited lowest lane first. */
+GLINT_INLINE void glint_light_group(const glint_vpoint *p, const glint_vbound *b, glint_vsum *a,
+                                    GLINT_LIGHT_SPACE const glint_gpu_light8 *restrict g,
+                                    uint type, uint att)
+{
+    glint_lbound8 lb;
+    lb.px = vload8(0, g->px), lb.py = vload8(0, g->py), lb.pz = vload8(0, g->pz);
+    lb.ax = vload8(0, g->ax), lb.ay = vload8(0, g->ay), lb.az = vload8(0, g->az);
+    lb.cos_outer = vload8(0, g->cos_outer), lb.sin_outer = vload8(0, g->sin_outer);
+    lb.inv_range2 = vload8(0, g->inv_range2);
+    lb.type = as_int8(vload8(0, g->type)), lb.att = as_int8(vload8(0, g->att));
+    lb.live = as_int8(vload8(0, g->live));
+    for (uint live = glint_live8(b, &lb, type, att); live; live &= live - 1) {
+        const uint k = glint_lowest(live);
+        glint_gpu_light l;
+        l.type = g->type[k], l.att = g->att[k];
+        l.p[0] = g->px[k], l.p[1] = g->py[k], l.p[2] = g->pz[k];
+        l.axis[0] = g->ax[k], l.axis[1] = g->ay[k], l.axis[2] = g->az[k];
+        l.color[0] = g->cr[k], l.color[1] = g->cg[k], l.color[2] = g->cb[k];
+        l.a[0] = g->a0[k], l.a[1] = g->a1[k], l.a[2] = g->a2[k];
+        l.inv_range2 = g->inv_range2[k], l.cos_outer = g->cos_outer[k];
+        l.sin_outer = g->sin_outer[k], l.spot_scale = g->spot_scale[k];
+        l.warn_p = g->warn_p[k];
+        glint_light_one(p, a, &l, type == GLINT_CLASS_ANY ? l.type : type,
+                        att == GLINT_CLASS_ANY ? l.att : att);
+    }
+}
+
+/* Light groups [begin, end) of an ordered list at 8 points: *a gets their
+ * D and S sums (from 0), in light order. A group's lights share one class
+ * (glint_gpu_light8, lane 0 names it), so the group picks its code once;
+ * classes come in runs (the lights are in class order), so the choice is
  * predicted. */
-#define GLINT_LIGHT_FETCH(l, g, k)                                                               \
-    l.type = g->type[k], l.att = g->att[k];                                                      \
-    l.p[0] = g->px[k], l.p[1] = g->py[k], l.p[2] = g->pz[k];                                     \
-    l.axis[0] = g->ax[k], l.axis[1] = g->ay[k], l.axis[2] = g->az[k];                            \
-    l.color[0] = g->cr[k], l.color[1] = g->cg[k], l.color[2] = g->cb[k];                         \
-    l.a[0] = g->a0[k], l.a[1] = g->a1[k], l.a[2] = g->a2[k];                                     \
-    l.inv_range2 = g->inv_range2[k], l.cos_outer = g->cos_outer[k];                              \
-    l.sin_outer = g->sin_outer[k], l.spot_scale = g->spot_scale[k];                              \
-    l.warn_p = g->warn_p[k];
-/* The live lights of group g at the block, then each of them, for class
- * (T, A): constants, or GLINT_CLASS_ANY for both (each lane's own). */
-#define GLINT_LIGHT_LOOP(T, A)                                                                   \
-    {                                                                                           \
-        glint_lbound8 lb;                                                                       \
-        lb.px = vload8(0, g->px), lb.py = vload8(0, g->py), lb.pz = vload8(0, g->pz);           \
-        lb.ax = vload8(0, g->ax), lb.ay = vload8(0, g->ay), lb.az = vload8(0, g->az);           \
-        lb.cos_outer = vload8(0, g->cos_outer), lb.sin_outer = vload8(0, g->sin_outer);         \
-        lb.inv_range2 = vload8(0, g->inv_range2);                                               \
-        lb.type = as_int8(vload8(0, g->type)), lb.att = as_int8(vload8(0, g->att));             \
-        lb.live = as_int8(vload8(0, g->live));                                                  \
-        for (uint live = glint_live8(b, &lb, T, A); live; live &= live - 1) {                   \
-            const uint k = glint_lowest(live);                                                  \
-            glint_gpu_light l;                                                                  \
-            GLINT_LIGHT_FETCH(l, g, k)                                                          \
-            glint_light_one(p, a, &l, (T) == GLINT_CLASS_ANY ? l.type : (T),                    \
-                            (A) == GLINT_CLASS_ANY ? l.att : (A));                              \
-        }                                                                                       \
+GLINT_INLINE void glint_light_run(const glint_vpoint *p, const glint_vbound *b, glint_vsum *a,
+                                  GLINT_LIGHT_SPACE const glint_gpu_light8 *restrict groups,
+                                  uint begin, uint end)
+{
+    glint_vsum_zero(a);
+    for (uint gi = begin; gi < end; ++gi) {
+        GLINT_LIGHT_SPACE const glint_gpu_light8 *g = &groups[gi];
+        const int key = (int)(g->type[0] << 2 | g->att[0]);
+#if GLINT_CLASS0 >= 0
+        if (key == GLINT_CLASS0) {
+            glint_light_group(p, b, a, g, (uint)GLINT_CLASS0 >> 2, (uint)GLINT_CLASS0 & 3u);
+            continue;
+        }
+#endif
+#if GLINT_CLASS1 >= 0
+        if (key == GLINT_CLASS1) {
+            glint_light_group(p, b, a, g, (uint)GLINT_CLASS1 >> 2, (uint)GLINT_CLASS1 & 3u);
+            continue;
+        }
+#endif
+#if GLINT_CLASS_OTHER
+        glint_light_group(p, b, a, g, GLINT_CLASS_ANY, GLINT_CLASS_ANY);
+#endif
+        (void)key;
     }
-#define GLINT_LIGHT_CASE(T, A)                                                                   \
-    case (T) << 2 | (A):                                                                         \
-        GLINT_LIGHT_LOOP(T, A)                                                                   \
-        break;
-#if GLINT_HAS_RANGE
-#define GLINT_LIGHT_CASE_RANGE(T) GLINT_LIGHT_CASE(T, GLINT_A_RANGE)
-#else
-#define GLINT_LIGHT_CASE_RANGE(T)
-#endif
-#if GLINT_HAS_EMPIRICAL
-#define GLINT_LIGHT_CASE_EMPIRICAL(T) GLINT_LIGHT_CASE(T, GLINT_A_EMPIRICAL)
-#else
-#define GLINT_LIGHT_CASE_EMPIRICAL(T)
-#endif
-/* a positional kind: inverse square, and the range and empirical rules
- * where the scene has them */
-#define GLINT_LIGHT_CASES(T)                                                                     \
-    GLINT_LIGHT_CASE(T, GLINT_A_INVSQ)                                                           \
-    GLINT_LIGHT_CASE_RANGE(T)                                                                    \
-    GLINT_LIGHT_CASE_EMPIRICAL(T)
-#if GLINT_HAS_DIRECTIONAL
-#define GLINT_LIGHT_CASES_DIRECTIONAL GLINT_LIGHT_CASE(GLINT_L_DIRECTIONAL, GLINT_A_NONE)
-#else
-#define GLINT_LIGHT_CASES_DIRECTIONAL
-#endif
-#if GLINT_HAS_POSITIONAL
-#define GLINT_LIGHT_CASES_POINT GLINT_LIGHT_CASES(GLINT_L_POINT)
-#else
-#define GLINT_LIGHT_CASES_POINT
-#endif
-#if GLINT_HAS_SPOT_SMOOTH
-#define GLINT_LIGHT_CASES_SMOOTH GLINT_LIGHT_CASES(GLINT_L_SPOT_SMOOTH)
-#else
-#define GLINT_LIGHT_CASES_SMOOTH
-#endif
-#if GLINT_HAS_SPOT_WARN
-#define GLINT_LIGHT_CASES_WARN GLINT_LIGHT_CASES(GLINT_L_SPOT_WARN)
-#else
-#define GLINT_LIGHT_CASES_WARN
-#endif
-#define GLINT_DEFINE_LIGHT_RUN(NAME, SPACE)                                                      \
-    GLINT_INLINE void NAME(const glint_vpoint *p, const glint_vbound *b, glint_vsum *a,         \
-                           SPACE const glint_gpu_light8 *restrict groups, uint begin, uint end) \
-    {                                                                                           \
-        glint_vsum_zero(a);                                                                     \
-        for (uint gi = begin; gi < end; ++gi) {                                                 \
-            SPACE const glint_gpu_light8 *g = &groups[gi];                                      \
-            switch (g->type[0] << 2 | g->att[0]) {                                              \
-                GLINT_LIGHT_CASES_DIRECTIONAL                                                   \
-                GLINT_LIGHT_CASES_POINT                                                         \
-                GLINT_LIGHT_CASES_SMOOTH                                                        \
-                GLINT_LIGHT_CASES_WARN                                                          \
-            default:                                                                            \
-                GLINT_LIGHT_LOOP(GLINT_CLASS_ANY, GLINT_CLASS_ANY) /* the general code */       \
-            }                                                                                   \
-        }                                                                                       \
-    }
-GLINT_DEFINE_LIGHT_RUN(glint_light_run, __global)
-GLINT_DEFINE_LIGHT_RUN(glint_light_run_local, __local)
+}
 
 GLINT_INLINE void glint_vsum_add(glint_vsum *a, const glint_vsum *b)
 {
@@ -775,6 +697,7 @@ GLINT_INLINE void glint_vsum_select(glint_vsum *a, const glint_vsum *b, glint_vi
     a->sg = select(a->sg, b->sg, m), a->sb = select(a->sb, b->sb, m);
 }
 
+#if !GLINT_LIGHT_TILES
 /* All lights at 8 points: *a gets the D and S sums. */
 GLINT_INLINE void glint_light8(__constant glint_gpu_view *view, const glint_vpoint *p,
                                glint_vsum *a, __global const glint_gpu_light8 *restrict lights)
@@ -794,6 +717,7 @@ GLINT_INLINE void glint_light8(__constant glint_gpu_view *view, const glint_vpoi
     }
 #endif
 }
+#endif
 
 /* The colour of a block from its sums: ka Ia + kd D + ks S. */
 GLINT_INLINE void glint_vfinish(__constant glint_gpu_view *view, const glint_vpoint *p,

@@ -278,14 +278,6 @@ GLINT_INLINE void glint_setup_one(__constant glint_gpu_view *view,
     glint_put_box(tri, ts, t, s.bx0, s.by0, s.bx1, s.by1);
 }
 
-/* Lane k of the 8 values of field f at the vertices vi (one per lane). */
-GLINT_INLINE float8 glint_gather(__global const float *restrict v, uint f, uint st, const uint *vi)
-{
-    const uint b = f * st;
-    return (float8)(v[b + vi[0]], v[b + vi[1]], v[b + vi[2]], v[b + vi[3]], v[b + vi[4]],
-                    v[b + vi[5]], v[b + vi[6]], v[b + vi[7]]);
-}
-
 /* finite, by the exponent bits (isfinite is an out-of-line call) */
 GLINT_INLINE int8 glint_finite8(float8 x) { return (as_int8(x) & 0x7fffffff) < 0x7f800000; }
 
@@ -350,10 +342,10 @@ GLINT_INLINE int8 glint_needs_clip8(const glint_corner8 *c, float g)
  * records with contiguous vector stores (the SoA stride is a multiple of
  * 16, so lanes past the last triangle write padding). Triangles that need
  * clipping go through glint_setup_one afterwards. */
-__kernel void glint_setup(__constant glint_gpu_view *view, __global const uint *restrict idx,
-                          __global const float *restrict vout, __global int *restrict tri)
+GLINT_BODY void glint_setup_body(__constant glint_gpu_view *view, __global const uint *restrict idx,
+                          __global const float *restrict vout, __global int *restrict tri, uint gid)
 {
-    const uint t0 = 8 * get_global_id(0), nt = view->num_triangles;
+    const uint t0 = 8 * gid, nt = view->num_triangles;
     if (t0 >= nt)
         return;
     const uint ts = view->tri_stride, st = view->vertex_stride;
@@ -447,12 +439,18 @@ __kernel void glint_setup(__constant glint_gpu_view *view, __global const uint *
     }
 }
 
+__kernel void glint_setup(__constant glint_gpu_view *view, __global const uint *restrict idx,
+                          __global const float *restrict vout, __global int *restrict tri)
+{
+    glint_setup_body(view, idx, vout, tri, get_global_id(0));
+}
+
 /* Tile bounds of chunks and chunk groups: one work-item per group, in
  * triangle order. Packed like the boxes, in tiles; empty: BB_EMPTY, 0. */
-__kernel void glint_chunks(__constant glint_gpu_view *view, __global const int *restrict tri,
-                           __global int *restrict bounds)
+GLINT_BODY void glint_chunks_body(__constant glint_gpu_view *view, __global const int *restrict tri,
+                           __global int *restrict bounds, uint gid)
 {
-    const uint grp = get_global_id(0), nc = view->num_chunks;
+    const uint grp = gid, nc = view->num_chunks;
     const uint c0 = grp * GLINT_GROUP, c1 = min(c0 + GLINT_GROUP, nc);
     if (c0 >= nc)
         return;
@@ -479,6 +477,12 @@ __kernel void glint_chunks(__constant glint_gpu_view *view, __global const int *
     bounds[2 * nc + 2 * grp + 1] = empty ? 0 : (gx1 / GLINT_TILE) | (gy1 / GLINT_TILE) << 16;
 }
 
+__kernel void glint_chunks(__constant glint_gpu_view *view, __global const int *restrict tri,
+                           __global int *restrict bounds)
+{
+    glint_chunks_body(view, tri, bounds, get_global_id(0));
+}
+
 /* Does the packed box (b0, b1) overlap the packed point range [x0,x1]x[y0,y1]? */
 GLINT_INLINE bool glint_overlaps(int b0, int b1, int x0, int y0, int x1, int y1)
 {
@@ -492,35 +496,6 @@ GLINT_INLINE uint glint_overlaps8(int8 b0, int8 b1, int x0, int y0, int x1, int 
     const int8 m = ((b0 & 0xffff) <= x1) & ((b1 & 0xffff) >= x0) & ((b0 >> 16) <= y1) &
                    ((b1 >> 16) >= y0) & ((int8)(0, 1, 2, 3, 4, 5, 6, 7) < (int)n);
     return glint_bits8(m);
-}
-
-/* Stores v into the 8 pixels from p where mask is set (old holds their
- * current values). A block inside the image is one vector store; a block
- * reaching past the right edge (width not a multiple of 8) stores lane by
- * lane, since the pixels past the edge belong to another tile's row. */
-GLINT_INLINE void glint_store8(__global float *restrict dst, uint p, float8 old, float8 v,
-                               int8 mask, bool whole)
-{
-    const float8 out = select(old, v, mask);
-    if (whole) {
-        vstore8(out, 0, dst + p);
-        return;
-    }
-    const float o[8] = {out.s0, out.s1, out.s2, out.s3, out.s4, out.s5, out.s6, out.s7};
-    const int m[8] = {mask.s0, mask.s1, mask.s2, mask.s3, mask.s4, mask.s5, mask.s6, mask.s7};
-    for (int k = 0; k < 8; ++k)
-        if (m[k])
-            dst[p + k] = o[k];
-}
-
-GLINT_INLINE float8 glint_load8(__global const float *restrict src, uint p, bool whole, int n)
-{
-    if (whole)
-        return vload8(0, src + p);
-    float v[8] = {0, 0, 0, 0, 0, 0, 0, 0};
-    for (int k = 0; k < n; ++k)
-        v[k] = src[p + k];
-    return (float8)(v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7]);
 }
 
 /* Draws one snapped triangle into the pixel rectangle [x0,x1] x [y0,y1] of
@@ -624,26 +599,25 @@ GLINT_INLINE void glint_draw(const glint_stri *t, int x0, int y0, int x1, int y1
  * index and its facing (bit 31) as float bits. */
 GLINT_INLINE float glint_vis_id(uint t, bool back) { return as_float(t | (back ? 0x80000000u : 0u)); }
 
-/* A clipped triangle (rare): the same clip the setup did, then a fan. Kept
- * out of line: inlined, its code made LLVM compile the hot per-tile loop
- * about 8x slower (measured). */
-__attribute__((noinline)) void glint_draw_clipped(__constant glint_gpu_view *view,
-                                                  __global const uint *restrict idx,
-                                                  __global const float *restrict vout, uint t,
-                                                  bool back, int x0, int y0, int x1, int y1,
-                                                  __global float *restrict color,
-                                                  __global float *restrict depth)
+/* A clipped triangle (rare): the same clip the setup did, then a fan; the
+ * fan's triangles that cover a pixel centre go to out (at most
+ * GLINT_CLIP_MAX - 2), and their count is returned. Kept out of line, and
+ * the drawing left to the caller's one glint_draw: inlined, this path made
+ * LLVM compile the hot per-tile loop about 8x slower (measured), and a copy
+ * of glint_draw of its own doubled the raster program's build time. */
+static __attribute__((noinline)) int glint_clip_fan(__constant glint_gpu_view *view,
+                                                    __global const uint *restrict idx,
+                                                    __global const float *restrict vout, uint t,
+                                                    bool back, glint_stri *out)
 {
-    const uint width = view->width, plane = width * view->height;
-    const bool linear = view->interp_linear != 0;
     glint_cvert poly[GLINT_CLIP_MAX];
     const int n = glint_load_clipped(view, idx, vout, t, back, poly);
-    const float fw = (float)width, fh = (float)view->height;
-    glint_stri s;
+    const float fw = (float)view->width, fh = (float)view->height;
+    int m = 0;
     for (int k = 1; k + 1 < n; ++k)
-        if (glint_snap_tri(&poly[0], &poly[k], &poly[k + 1], fw, fh, &s))
-            glint_draw(&s, x0, y0, x1, y1, width, plane, linear, glint_vis_id(t, back), color,
-                       depth);
+        if (glint_snap_tri(&poly[0], &poly[k], &poly[k + 1], fw, fh, &out[m]))
+            ++m;
+    return m;
 }
 
 /* Draws triangle t (its setup record, or clipped again from the vertex
@@ -655,35 +629,37 @@ GLINT_INLINE void glint_draw_triangle(__constant glint_gpu_view *view,
                                       int y0, int x1, int y1, __global float *restrict color,
                                       __global float *restrict depth)
 {
-    if (!(flags & GLINT_TF_DIRECT)) {
-        glint_draw_clipped(view, idx, vout, t, (flags & GLINT_TF_BACK) != 0, x0, y0, x1, y1, color,
-                           depth);
-        return;
-    }
     const uint ts = view->tri_stride, width = view->width, plane = width * view->height;
-    glint_stri s;
+    const bool back = (flags & GLINT_TF_BACK) != 0;
+    glint_stri s[GLINT_CLIP_MAX - 2];
+    int n = 1;
+    if (flags & GLINT_TF_DIRECT) {
 #pragma unroll
-    for (int k = 0; k < 3; ++k) {
-        s.x[k] = tri[(GLINT_T_X0 + 2 * k) * ts + t];
-        s.y[k] = tri[(GLINT_T_Y0 + 2 * k) * ts + t];
-        s.z[k] = as_float(tri[(GLINT_T_Z0 + k) * ts + t]);
-        s.iw[k] = as_float(tri[(GLINT_T_IW0 + k) * ts + t]);
+        for (int k = 0; k < 3; ++k) {
+            s[0].x[k] = tri[(GLINT_T_X0 + 2 * k) * ts + t];
+            s[0].y[k] = tri[(GLINT_T_Y0 + 2 * k) * ts + t];
+            s[0].z[k] = as_float(tri[(GLINT_T_Z0 + k) * ts + t]);
+            s[0].iw[k] = as_float(tri[(GLINT_T_IW0 + k) * ts + t]);
+        }
+#pragma unroll
+        for (int k = 0; k < 9; ++k)
+            s[0].c[k] = as_float(tri[(GLINT_T_C0 + k) * ts + t]);
+        const int b0 = tri[GLINT_T_BB0 * ts + t], b1 = tri[GLINT_T_BB1 * ts + t];
+        s[0].bx0 = b0 & 0xffff, s[0].by0 = b0 >> 16, s[0].bx1 = b1 & 0xffff, s[0].by1 = b1 >> 16;
+    } else {
+        n = glint_clip_fan(view, idx, vout, t, back, s);
     }
-#pragma unroll
-    for (int k = 0; k < 9; ++k)
-        s.c[k] = as_float(tri[(GLINT_T_C0 + k) * ts + t]);
-    const int b0 = tri[GLINT_T_BB0 * ts + t], b1 = tri[GLINT_T_BB1 * ts + t];
-    s.bx0 = b0 & 0xffff, s.by0 = b0 >> 16, s.bx1 = b1 & 0xffff, s.by1 = b1 >> 16;
-    glint_draw(&s, x0, y0, x1, y1, width, plane, view->interp_linear != 0,
-               glint_vis_id(t, (flags & GLINT_TF_BACK) != 0), color, depth);
+    for (int k = 0; k < n; ++k)
+        glint_draw(&s[k], x0, y0, x1, y1, width, plane, view->interp_linear != 0,
+                   glint_vis_id(t, back), color, depth);
 }
 
-__kernel void glint_raster(__constant glint_gpu_view *view, __global const uint *restrict idx,
+GLINT_BODY void glint_raster_body(__constant glint_gpu_view *view, __global const uint *restrict idx,
                            __global const float *restrict vout, __global const int *restrict tri,
                            __global const int *restrict bounds, __global float *restrict color,
-                           __global float *restrict depth)
+                           __global float *restrict depth, uint gid)
 {
-    const uint tile = get_global_id(0);
+    const uint tile = gid;
     const uint tx_n = view->tiles_x;
     if (tile >= tx_n * view->tiles_y)
         return;
@@ -740,4 +716,12 @@ __kernel void glint_raster(__constant glint_gpu_view *view, __global const uint 
             }
         }
     }
+}
+
+__kernel void glint_raster(__constant glint_gpu_view *view, __global const uint *restrict idx,
+                           __global const float *restrict vout, __global const int *restrict tri,
+                           __global const int *restrict bounds, __global float *restrict color,
+                           __global float *restrict depth)
+{
+    glint_raster_body(view, idx, vout, tri, bounds, color, depth, get_global_id(0));
 }

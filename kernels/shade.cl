@@ -7,13 +7,18 @@
  * from the triangle's world-space vertices, and the model is the same
  * glint_light8 the vertex stage uses. The result replaces the buffer. */
 
-__kernel void glint_shade(__constant glint_gpu_view *view, __global const uint *restrict idx,
+/* This file's own arithmetic (the interpolation) is not contracted to FMA,
+ * as the raster's is not; the model (lighting.cl, above) is the vertex
+ * stage's, contracted alike in both. */
+#pragma OPENCL FP_CONTRACT OFF
+
+GLINT_BODY void glint_shade_body(__constant glint_gpu_view *view, __global const uint *restrict idx,
                           __global const float *restrict vin, __global const uint *restrict vmat,
                           __global const glint_gpu_material *restrict materials,
                           __global const glint_gpu_light8 *restrict lights,
-                          __global float *restrict color, __global const float *restrict depth)
+                          __global float *restrict color, __global const float *restrict depth, uint gid)
 {
-    const uint plane = view->width * view->height, p = 8 * get_global_id(0);
+    const uint plane = view->width * view->height, p = 8 * gid;
     if (p >= plane)
         return;
     const bool whole = p + 8 <= plane;
@@ -73,4 +78,13 @@ __kernel void glint_shade(__constant glint_gpu_view *view, __global const uint *
     glint_store8(color, p, zero, r, covered, whole);
     glint_store8(color, plane + p, zero, g, covered, whole);
     glint_store8(color, 2 * plane + p, zero, b, covered, whole);
+}
+
+__kernel void glint_shade(__constant glint_gpu_view *view, __global const uint *restrict idx,
+                          __global const float *restrict vin, __global const uint *restrict vmat,
+                          __global const glint_gpu_material *restrict materials,
+                          __global const glint_gpu_light8 *restrict lights,
+                          __global float *restrict color, __global const float *restrict depth)
+{
+    glint_shade_body(view, idx, vin, vmat, materials, lights, color, depth, get_global_id(0));
 }

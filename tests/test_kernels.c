@@ -9,18 +9,22 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "kernels_embed.h" /* glint_kernel_source: the kernels/ files, generated */
 #include "util.h"
 
-/* Builds the embedded source with f's options on the context's device and
- * fails with the log when the build fails or logs anything. */
-static void build_clean(test_env *e, const char *what, const glint_kernel_features *f)
+/* Builds kind's program with f's options on the context's device, from the
+ * sources host/program.c passes, and fails with the log when the build
+ * fails or logs anything. */
+static void build_clean(test_env *e, const char *what, glint_program_kind kind,
+                        const glint_kernel_features *f)
 {
     char options[1024];
-    assert_true(glint__program_options(f, options, sizeof options) < (int)sizeof options);
-    const char *src = glint_kernel_source; /* NUL-terminated, as host/program.c passes it */
+    assert_true(glint__program_kind_options(kind, f, options, sizeof options) <
+                (int)sizeof options);
+    const char *src[8];
+    cl_uint n = 0;
+    assert_int_equal(glint__program_source(kind, src, &n), GLINT_OK);
     cl_int err = CL_SUCCESS;
-    cl_program p = clCreateProgramWithSource(e->ctx->cl, 1, &src, NULL, &err);
+    cl_program p = clCreateProgramWithSource(e->ctx->cl, n, src, NULL, &err);
     assert_int_equal(err, CL_SUCCESS);
     err = clBuildProgram(p, 1, &e->ctx->device, options, NULL, NULL);
     char *log = glint__build_log(e->ctx, p); /* NULL: empty */
@@ -30,8 +34,9 @@ static void build_clean(test_env *e, const char *what, const glint_kernel_featur
     for (size_t i = 0; log && log[i]; ++i)
         clean = clean && (log[i] == ' ' || log[i] == '\n' || log[i] == '\r' || log[i] == '\t');
     if (err != CL_SUCCESS || !clean)
-        fail_msg("%s (%s): build %d, log:\n%s", what, options, (int)err, log ? log : "");
-    printf("  %-44s clean\n", what);
+        fail_msg("%s %s (%s): build %d, log:\n%s", glint__program_kind_name(kind), what, options,
+                 (int)err, log ? log : "");
+    printf("  %-8s %-44s clean\n", glint__program_kind_name(kind), what);
     glint__free(e->ctx, log);
 }
 
@@ -40,15 +45,21 @@ static void test_programs_build_clean(void **state)
     test_env *e = *state;
     const glint_kernel_features general = {.general = true};
     glint_kernel_features f = general;
-    build_clean(e, "general, Gouraud", &f);
+    build_clean(e, "general, Gouraud", GLINT_PROGRAM_VERTEX, &f);
+    build_clean(e, "general, two-sided", GLINT_PROGRAM_RASTER, &f);
     f = general, f.light_tiles = true;
-    build_clean(e, "general, lights in local memory", &f);
+    build_clean(e, "general, lights in local memory", GLINT_PROGRAM_VERTEX, &f);
     f = general, f.per_pixel = true, f.phong = true, f.infinite_viewer = true;
-    build_clean(e, "general, per-pixel, Phong, infinite viewer", &f);
+    build_clean(e, "per-pixel: transform only", GLINT_PROGRAM_VERTEX, &f);
+    build_clean(e, "per-pixel: visibility buffer", GLINT_PROGRAM_RASTER, &f);
+    build_clean(e, "general, Phong, infinite viewer", GLINT_PROGRAM_SHADE, &f);
     f = general, f.no_cull = true, f.coverage = true;
-    build_clean(e, "general, no skipping, coverage (tests)", &f);
-    f = (glint_kernel_features){.diffuse = true}; /* the smallest program */
-    build_clean(e, "diffuse only, no light kinds", &f);
+    build_clean(e, "general, no skipping (tests)", GLINT_PROGRAM_VERTEX, &f);
+    build_clean(e, "coverage (tests)", GLINT_PROGRAM_RASTER, &f);
+    f = (glint_kernel_features){.diffuse = true}; /* the smallest programs */
+    build_clean(e, "diffuse only, no light kinds", GLINT_PROGRAM_VERTEX, &f);
+    build_clean(e, "one-sided", GLINT_PROGRAM_RASTER, &f);
+    build_clean(e, "", GLINT_PROGRAM_DITHER, &f);
 }
 
 int main(int argc, char **argv)

@@ -174,12 +174,8 @@ uint8_t *test_encode_planes(glint_context *ctx, uint32_t w, uint32_t h, const fl
                                           NULL, NULL), CL_SUCCESS);
     assert_int_equal(clEnqueueWriteBuffer(ctx->queue, f->d_color, CL_TRUE, 0, n * sizeof(float),
                                           planes, 0, NULL, NULL), CL_SUCCESS);
-    glint_kernel_features kf = {0};
-    glint_program *p;
-    double ms;
-    assert_int_equal(glint__program_get(ctx, &kf, &p, &ms), GLINT_OK);
     cl_event ev;
-    assert_int_equal(glint__output_stage(ctx, p, f, &ev), GLINT_OK);
+    assert_int_equal(glint__output_stage(ctx, f, &ev), GLINT_OK);
     clReleaseEvent(ev);
     uint8_t *rgb = malloc(n);
     assert_non_null(rgb);

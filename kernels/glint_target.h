@@ -1,0 +1,115 @@
+/* glint_target.h: the one home of target quirks and of the 8-lane helpers
+ * every stage shares, so the model code (lighting.cl, raster.cl) reads the
+ * same on every device. Included by each kernel program after glint_abi.h
+ * (host/program.c lists every program's files in order).
+ *
+ * What is here and why:
+ *  - explicit float8/int8 lanes (glint_vf, glint_vi): PoCL keeps explicit
+ *    vectors as SIMD, but does not vectorize its work-item loop around a
+ *    loop over lights or triangles;
+ *  - movmskps by name on x86 with AVX (GLINT_X86_MOVMSK): LLVM lowers the
+ *    portable OR tree of glint_any to a chain of extracts there;
+ *  - no estimate instructions: 1/sqrt(x) and 1/x are the IEEE square root
+ *    and division, correctly rounded on every device. The x86 estimates
+ *    (rsqrtps, rcpps) differ between Intel and AMD, and one Newton step
+ *    does not hide the difference (it left N.H at the mirror point 1 ulp
+ *    below 1 on Skylake-SP: a huge exponent turned that into 6e-4), so
+ *    they would make the image depend on the CPU. */
+#ifndef GLINT_TARGET_H
+#define GLINT_TARGET_H
+
+/* A kernel's body, kept out of line: PoCL inlines a kernel into each of
+ * the two launchers it makes for it (the work-group function and its
+ * "fast" twin), so a body inlined into the kernel is optimized and compiled
+ * three times over; out of line, once (the vertex kernel built in a third
+ * of the time). The kernel itself only passes its arguments and global id
+ * on. A body must hold no barrier, and kernels that PoCL vectorizes across
+ * work-items (output.cl's) keep their code inline. */
+#define GLINT_BODY static __attribute__((noinline))
+
+typedef float8 glint_vf;
+typedef int8 glint_vi;
+
+#if defined(__AVX__) && defined(__has_builtin)
+#if __has_builtin(__builtin_ia32_movmskps256) /* the lanes' sign bits in one instruction */
+#define GLINT_X86_MOVMSK 1
+#endif
+#endif
+
+/* 1/sqrt(x) and 1/x, correctly rounded (0 gives inf, as the callers
+ * expect: they mask those lanes) */
+GLINT_INLINE glint_vf glint_vrsqrt(glint_vf x) { return 1.0f / sqrt(x); }
+GLINT_INLINE glint_vf glint_vrcp(glint_vf x) { return 1.0f / x; }
+
+/* the lanes' sign bits as a mask, lane k in bit k */
+GLINT_INLINE uint glint_bits8(glint_vi m)
+{
+#ifdef GLINT_X86_MOVMSK
+    return (uint)__builtin_ia32_movmskps256(as_float8(m));
+#else
+    const glint_vi bit = (glint_vi)(1, 2, 4, 8, 16, 32, 64, 128) & (m >> 31);
+    const int4 o4 = bit.lo | bit.hi;
+    const int2 o2 = o4.lo | o4.hi;
+    return (uint)(o2.x | o2.y);
+#endif
+}
+
+/* the lowest set bit's index (x != 0) */
+GLINT_INLINE uint glint_lowest(uint x) { return 31 - clz(x & (0u - x)); }
+
+/* any lane set (0 or -1 lanes): PoCL's any() tests the lanes one branch
+ * at a time, so an OR tree the compiler lowers to a few vector ops, or
+ * movmskps */
+GLINT_INLINE bool glint_any(glint_vi m)
+{
+#ifdef GLINT_X86_MOVMSK
+    return glint_bits8(m) != 0;
+#else
+    const int4 a = m.lo | m.hi;
+    const int2 b = a.lo | a.hi;
+    return (b.x | b.y) < 0;
+#endif
+}
+
+/* Lane k of the 8 values of field f at the elements vi (one per lane) of a
+ * SoA buffer with stride st. */
+GLINT_INLINE glint_vf glint_gather(__global const float *restrict v, uint f, uint st,
+                                   const uint *vi)
+{
+    const uint b = f * st;
+    return (glint_vf)(v[b + vi[0]], v[b + vi[1]], v[b + vi[2]], v[b + vi[3]], v[b + vi[4]],
+                      v[b + vi[5]], v[b + vi[6]], v[b + vi[7]]);
+}
+
+/* Stores v into the 8 pixels from p where mask is set (old holds their
+ * current values). A block inside the image is one vector store; a block
+ * reaching past the right edge (width not a multiple of 8) stores lane by
+ * lane, since the pixels past the edge belong to another tile's row. */
+GLINT_INLINE void glint_store8(__global float *restrict dst, uint p, glint_vf old, glint_vf v,
+                               glint_vi mask, bool whole)
+{
+    const glint_vf out = select(old, v, mask);
+    if (whole) {
+        vstore8(out, 0, dst + p);
+        return;
+    }
+    const float o[8] = {out.s0, out.s1, out.s2, out.s3, out.s4, out.s5, out.s6, out.s7};
+    const int m[8] = {mask.s0, mask.s1, mask.s2, mask.s3, mask.s4, mask.s5, mask.s6, mask.s7};
+    for (int k = 0; k < 8; ++k)
+        if (m[k])
+            dst[p + k] = o[k];
+}
+
+/* The 8 floats from p, or the first n of them (the rest 0) where the block
+ * is not whole. */
+GLINT_INLINE glint_vf glint_load8(__global const float *restrict src, uint p, bool whole, int n)
+{
+    if (whole)
+        return vload8(0, src + p);
+    float v[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+    for (int k = 0; k < n; ++k)
+        v[k] = src[p + k];
+    return (glint_vf)(v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7]);
+}
+
+#endif

@@ -2,6 +2,7 @@
 #include <errno.h>
 #include <png.h>
 #include <stdio.h>
+#include <zlib.h>
 #include <string.h>
 
 #include "internal.h"
@@ -54,7 +55,7 @@ static void on_png_flush(png_structp png)
 }
 
 static glint_result encode_png(writer_state *st, uint32_t width, uint32_t height,
-                               const uint8_t *rgb)
+                               const uint8_t *rgb, glint_png_compression compression)
 {
     png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, st, on_png_error,
                                               on_png_warning);
@@ -80,6 +81,17 @@ static glint_result encode_png(writer_state *st, uint32_t width, uint32_t height
     png_set_user_limits(png, PNG_UINT_31_MAX, PNG_UINT_31_MAX);
     png_set_IHDR(png, info, width, height, 8, PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
                  PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+    if (compression == GLINT_PNG_FAST) {
+        /* rendered images are smooth along rows: "sub" leaves runs of small
+         * differences that run-length matching finds (1080p demo: 44 ms,
+         * 0.51 MB, against 380 ms, 0.41 MB for libpng's defaults) */
+        png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_SUB);
+        png_set_compression_strategy(png, Z_RLE);
+        png_set_compression_level(png, 1);
+    } else if (compression == GLINT_PNG_SMALL) {
+        png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_ALL_FILTERS);
+        png_set_compression_level(png, 9);
+    }
     /* No tIME or text chunks: the same pixels always give the same bytes. */
     png_write_info(png, info);
     for (uint32_t y = 0; y < height; y++)
@@ -92,13 +104,23 @@ static glint_result encode_png(writer_state *st, uint32_t width, uint32_t height
 glint_result glint_write_png(glint_context *ctx, const char *path, uint32_t width,
                              uint32_t height, const uint8_t *rgb)
 {
+    return glint_write_png_compressed(ctx, path, width, height, rgb, GLINT_PNG_FAST);
+}
+
+glint_result glint_write_png_compressed(glint_context *ctx, const char *path, uint32_t width,
+                                        uint32_t height, const uint8_t *rgb,
+                                        glint_png_compression compression)
+{
     GLINT_TRY(glint__image_args(ctx, "PNG", path, width, height, rgb));
+    if ((unsigned)compression > GLINT_PNG_SMALL)
+        return glint__fail(ctx, GLINT_ERROR_INVALID_ARGUMENT,
+                           "PNG writer: unknown compression %d", (int)compression);
     if (width > PNG_UINT_31_MAX || height > PNG_UINT_31_MAX)
         return glint__fail(ctx, GLINT_ERROR_TOO_LARGE,
                            "PNG writer: image size %ux%u exceeds the format's limit", width,
                            height);
     writer_state st = {.ctx = ctx, .path = path};
     GLINT_TRY(glint__image_open(ctx, "PNG", path, &st.file));
-    glint_result r = encode_png(&st, width, height, rgb);
+    glint_result r = encode_png(&st, width, height, rgb, compression);
     return glint__image_close(ctx, "PNG", path, st.file, r);
 }

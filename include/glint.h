@@ -483,9 +483,25 @@ GLINT_API glint_result glint_render_kernel_options(const glint_scene *scene,
 
 /* ------------------------------------------------------------------ image files */
 
-/* 8-bit RGB as PNG (libpng) or binary PPM (P6), rows top to bottom. */
+/* How hard the PNG writer compresses (the pixels are the same). FAST, the
+ * default, suits a renderer: the "sub" row filter and zlib's run-length
+ * strategy, about 10x faster than libpng's defaults for 1.3x their size;
+ * BALANCED: libpng's defaults (level 6, adaptive filters); SMALL: level 9,
+ * adaptive filters (seconds for a 1080p frame). */
+typedef enum glint_png_compression {
+    GLINT_PNG_FAST = 0,
+    GLINT_PNG_BALANCED = 1,
+    GLINT_PNG_SMALL = 2
+} glint_png_compression;
+
+/* 8-bit RGB as PNG (libpng) or binary PPM (P6), rows top to bottom.
+ * glint_write_png compresses GLINT_PNG_FAST. */
 GLINT_API glint_result glint_write_png(glint_context *ctx, const char *path, uint32_t width,
                                        uint32_t height, const uint8_t *rgb);
+GLINT_API glint_result glint_write_png_compressed(glint_context *ctx, const char *path,
+                                                  uint32_t width, uint32_t height,
+                                                  const uint8_t *rgb,
+                                                  glint_png_compression compression);
 GLINT_API glint_result glint_write_ppm(glint_context *ctx, const char *path, uint32_t width,
                                        uint32_t height, const uint8_t *rgb);
 

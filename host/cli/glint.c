@@ -19,6 +19,7 @@
 #include <float.h>
 #include <getopt.h>
 #include <math.h>
+#include <pthread.h>
 #include <stdarg.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -43,9 +44,65 @@ typedef struct cli_log {
     unsigned errors;
 } cli_log;
 
+/* The first-run notice: a kernel program build that has not finished
+ * after NOTICE_MS is a real compile (PoCL's cache answers in well under
+ * that), so the user hears once why the first run waits. Armed by the
+ * library's "building the ... kernel program" message, disarmed by its
+ * "... built in" one. */
+#define NOTICE_MS 300
+static struct {
+    pthread_mutex_t m;
+    pthread_cond_t c;
+    int building, printed;
+    unsigned generation;
+} g_notice = {PTHREAD_MUTEX_INITIALIZER, PTHREAD_COND_INITIALIZER, 0, 0, 0};
+
+static void *notice_thread(void *arg)
+{
+    unsigned gen = (unsigned)(uintptr_t)arg;
+    struct timespec until;
+    clock_gettime(CLOCK_REALTIME, &until);
+    until.tv_nsec += NOTICE_MS * 1000000L;
+    until.tv_sec += until.tv_nsec / 1000000000L;
+    until.tv_nsec %= 1000000000L;
+    pthread_mutex_lock(&g_notice.m);
+    int rc = 0;
+    while (g_notice.building && g_notice.generation == gen && rc == 0)
+        rc = pthread_cond_timedwait(&g_notice.c, &g_notice.m, &until);
+    if (g_notice.building && g_notice.generation == gen && !g_notice.printed) {
+        g_notice.printed = 1;
+        fputs("glint: building kernels for this scene's features (first run only)...\n", stderr);
+    }
+    pthread_mutex_unlock(&g_notice.m);
+    return NULL;
+}
+
+static void notice_observe(const char *message)
+{
+    const int start = !strncmp(message, "building the ", 13) && strstr(message, "kernel program");
+    const int end = strstr(message, "kernel program built in") != NULL;
+    if (!start && !end)
+        return;
+    pthread_mutex_lock(&g_notice.m);
+    g_notice.generation++;
+    g_notice.building = start;
+    pthread_cond_broadcast(&g_notice.c);
+    const int arm = start && !g_notice.printed;
+    const unsigned gen = g_notice.generation;
+    pthread_mutex_unlock(&g_notice.m);
+    pthread_t t;
+    if (arm && pthread_create(&t, NULL, notice_thread, (void *)(uintptr_t)gen) == 0)
+        pthread_detach(t);
+}
+
 static void cli_log_fn(void *user, glint_log_level level, glint_result code, const char *message)
 {
     cli_log *lg = user;
+    if (level == GLINT_LOG_INFO && message)
+        notice_observe(message);
+    if ((int)level > (g_verbose >= 2 ? GLINT_LOG_DEBUG : g_verbose == 1 ? GLINT_LOG_INFO
+                                                                         : GLINT_LOG_WARNING))
+        return; /* asked for at INFO for the notice only */
     const char *tag;
     switch (level) {
     case GLINT_LOG_ERROR: tag = "error"; break;
@@ -71,9 +128,7 @@ static void cli_context_desc(glint_context_desc *cd, cli_log *lg, const char *de
     cd->device = device;
     cd->log = cli_log_fn;
     cd->log_user = lg;
-    cd->log_level = g_verbose >= 2 ? GLINT_LOG_DEBUG
-                    : g_verbose == 1 ? GLINT_LOG_INFO
-                                     : GLINT_LOG_WARNING;
+    cd->log_level = g_verbose >= 2 ? GLINT_LOG_DEBUG : GLINT_LOG_INFO; /* INFO: the notice */
 }
 
 /* After a failing call: explain it unless the logger already did (errors
@@ -185,7 +240,10 @@ static const char usage_main[] =
     "      --scan ORDER          raster (default) or serpentine (error diffusion)\n"           \
     "      --domain DOMAIN       display (default): dither code values; linear: dither\n"      \
     "                            linear light (keeps the displayed mean)\n"                    \
-    "      --seed N              seed of --dither random, 0..4294967295 (default 0)\n"
+    "      --seed N              seed of --dither random, 0..4294967295 (default 0)\n"     \
+    "      --png HOW             PNG compression: fast (default; ~10x libpng's default\n"  \
+    "                            speed for ~1.3x its size), balanced (libpng's default)\n"  \
+    "                            or small (zlib level 9: seconds for 1080p)\n"
 
 static const char usage_render[] =
     "usage: glint render SCENE -o OUT.png|OUT.ppm|OUT.exr [options]\n"
@@ -581,7 +639,8 @@ enum {
     OPT_DITHER,
     OPT_SCAN,
     OPT_DOMAIN,
-    OPT_SEED
+    OPT_SEED,
+    OPT_PNG
 };
 
 /* ------------------------------------------------------------------ post stage options */
@@ -596,7 +655,8 @@ enum {
     {"dither", required_argument, NULL, OPT_DITHER},              \
     {"scan", required_argument, NULL, OPT_SCAN},                  \
     {"domain", required_argument, NULL, OPT_DOMAIN},              \
-    {"seed", required_argument, NULL, OPT_SEED}
+    {"seed", required_argument, NULL, OPT_SEED},                  \
+    {"png", required_argument, NULL, OPT_PNG}
 
 /* Names by enum value (glint_dither, glint_scan, glint_domain, glint_saturate). */
 static const char *const dither_names[] = {"none",     "fs",     "jjn",       "stucki",
@@ -605,10 +665,12 @@ static const char *const dither_names[] = {"none",     "fs",     "jjn",       "s
 static const char *const scan_names[] = {"raster", "serpentine"};
 static const char *const domain_names[] = {"display", "linear"};
 static const char *const saturate_names[] = {"clamp", "max"};
+static const char *const png_names[] = {"fast", "balanced", "small"}; /* glint_png_compression */
 
 typedef struct cli_post {
     glint_encode_desc d;
     double gamma_exact; /* as given, for the JSON */
+    glint_png_compression png;
     int given;          /* some post option was given (EXR output ignores them) */
 } cli_post;
 
@@ -691,6 +753,11 @@ static int post_option(const char *cmd, int c, const char *arg, cli_post *p)
             return usage_error(cmd, "--seed must be an integer in 0..4294967295, not '%s'", arg);
         p->d.seed = (uint32_t)n;
         break;
+    case OPT_PNG:
+        if ((i = name_index(arg, png_names, 3)) < 0)
+            return usage_error(cmd, "--png must be fast, balanced or small, not '%s'", arg);
+        p->png = (glint_png_compression)i;
+        break;
     default: return 0;
     }
     p->given = 1;
@@ -720,6 +787,7 @@ static void jw_post(json_writer *w, const cli_post *p)
     jw_str(w, "scan", scan_names[p->d.scan]);
     jw_str(w, "domain", domain_names[p->d.domain]);
     jw_uint(w, "seed", p->d.seed);
+    jw_str(w, "png", png_names[p->png]);
 }
 
 static int cmd_render(int argc, char **argv)
@@ -960,7 +1028,9 @@ static int cmd_render(int argc, char **argv)
     mark = lg.errors;
     t0 = now_ms();
     switch (fmt) {
-    case OUT_PNG: rc = glint_write_png(ctx, out_path, img.width, img.height, img.data); break;
+    case OUT_PNG:
+        rc = glint_write_png_compressed(ctx, out_path, img.width, img.height, img.data, post.png);
+        break;
     case OUT_PPM: rc = glint_write_ppm(ctx, out_path, img.width, img.height, img.data); break;
     case OUT_EXR:
         rc = glint_write_exr(ctx, out_path, img.width, img.height, img.data,
@@ -1159,7 +1229,7 @@ static int cmd_encode(int argc, char **argv)
     }
     mark = lg.errors;
     t0 = now_ms();
-    rc = fmt == OUT_PNG ? glint_write_png(ctx, out_path, ow, oh, out)
+    rc = fmt == OUT_PNG ? glint_write_png_compressed(ctx, out_path, ow, oh, out, post.png)
                         : glint_write_ppm(ctx, out_path, ow, oh, out);
     double write_ms = now_ms() - t0;
     if (rc != GLINT_OK) {
@@ -1316,12 +1386,26 @@ static int cmd_info(int argc, char **argv)
             }
         }
         printf("%s\n", n ? "" : " (none)");
-        /* "-DGLINT_HAS_SPOT_WARN=1" -> "spot-warn" in the compiled or the left-out list */
-        char on[512] = "", off[512] = "";
+        /* "-DGLINT_HAS_SPOT_WARN=1" -> "spot-warn" in the compiled or the left-out list;
+         * the light loop's classes (GLINT_CLASS0/1, kind << 2 | rule) on a line of
+         * their own */
+        static const char *const kinds[] = {"directional", "point", "smooth-spot", "warn-spot"};
+        static const char *const rules[] = {"", "/inverse-square", "/range", "/empirical"};
+        char on[512] = "", off[512] = "", loops[160] = "";
         for (const char *t = strstr(kopt, "-DGLINT_"); t; t = strstr(t + 1, "-DGLINT_")) {
             const char *name = t + 8, *eq = strchr(name, '=');
             if (!eq)
                 break;
+            if (!strncmp(name, "CLASS", 5)) {
+                int c = atoi(eq + 1);
+                size_t used = strlen(loops);
+                if (!strncmp(name, "CLASS_OTHER", 11) && c)
+                    snprintf(loops + used, sizeof loops - used, " general (each light's kind)");
+                else if (strncmp(name, "CLASS_OTHER", 11) && c >= 0)
+                    snprintf(loops + used, sizeof loops - used, " %s%s", kinds[(c >> 2) & 3],
+                             rules[c & 3]);
+                continue;
+            }
             if (!strncmp(name, "HAS_", 4))
                 name += 4;
             char label[40];
@@ -1335,6 +1419,7 @@ static int cmd_info(int argc, char **argv)
         }
         printf("kernel:       compiled in:%s\n", on[0] ? on : " (nothing)");
         printf("              left out:%s\n", off[0] ? off : " (nothing)");
+        printf("              light loops:%s\n", loops);
         printf("              (%s)\n", kopt);
     }
     status = EXIT_OK;

@@ -1,0 +1,47 @@
+#!/bin/sh
+# buildtime.sh: what a first run costs, kernel variant by kernel variant.
+# Each scene of scenes/ (and the demo with --kernel general and with
+# --shading phong) is rendered ROUNDS times, every time with an empty PoCL
+# kernel cache (POCL_CACHE_DIR of its own), and the best wall time of the
+# whole command, glint's build_ms (clBuildProgram of every program the
+# render needs) and first_frame_ms (PoCL compiles the work-group functions
+# at the first enqueue) are printed, with each program's build time from
+# the -v log. A warm run (the cache kept) is printed beside them. Never part
+# of make test; make bench-build; the figures are in docs/bench.md.
+#   usage: bench/buildtime.sh [GLINT [ROUNDS]]
+set -eu
+glint=${1:-build/glint} rounds=${2:-3}
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+"$glint" devices | sed 's/^/# /'
+printf '%-34s %8s %8s %8s %8s  %s\n' case wall_s build_ms first_ms warm_s programs
+run() { # name scene args...
+    name=$1; shift
+    best=""; line=""
+    for r in $(seq "$rounds"); do
+        cache=$tmp/cache-$r; rm -rf "$cache"; mkdir -p "$cache"
+        t0=$(date +%s.%N)
+        POCL_CACHE_DIR=$cache "$glint" render "$@" -o "$tmp/out.png" --width 1920 --height 1080 \
+            --json -v > "$tmp/json" 2> "$tmp/log"
+        t1=$(date +%s.%N)
+        wall=$(awk "BEGIN { print $t1 - $t0 }")
+        if [ -z "$best" ] || awk "BEGIN { exit !($wall < $best) }"; then
+            best=$wall
+            b=$(sed -n 's/.*"build_ms":\([0-9.]*\).*/\1/p' "$tmp/json")
+            f=$(sed -n 's/.*"first_frame_ms":\([0-9.]*\).*/\1/p' "$tmp/json")
+            progs=$(sed -n 's/^glint: info: \([a-z]*\) kernel program built in \([0-9.]*\) ms/\1 \2/p' \
+                "$tmp/log" | awk '{printf "%s%s %.0f", (NR>1?", ":""), $1, $2}')
+            t2=$(date +%s.%N)
+            POCL_CACHE_DIR=$cache "$glint" render "$@" -o "$tmp/out.png" > /dev/null 2>&1
+            warm=$(awk "BEGIN { print $(date +%s.%N) - $t2 }")
+            line=$(printf '%-34s %8.2f %8.0f %8.0f %8.2f  %s' "$name" "$wall" "$b" "$f" "$warm" "$progs")
+        fi
+    done
+    echo "$line"
+}
+for s in scenes/*.gltf; do
+    run "$(basename "$s" .gltf)" "$s"
+done
+run "demo --kernel general" scenes/demo.gltf --kernel general
+run "demo --shading phong" scenes/demo.gltf --shading phong
+run "demo --dither fs" scenes/demo.gltf --dither fs

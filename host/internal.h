@@ -4,7 +4,8 @@
  * Host files, in pipeline order:
  *   result.c        result names, version, logging, allocation (the error idiom)
  *   context.c       OpenCL platform/device choice, queue
- *   program.c       kernel program: -D options assembled in one place, cache
+ *   program.c       kernel programs per stage: -D options assembled in one place
+ *   program_cache.c built programs kept on disk as device binaries
  *   scene.c         scene building, validation, features      (scene_gltf.cpp loads glTF into it)
  *   camera.c        camera, default camera, headlight, view constants
  *   upload.c        scene -> device buffers (SoA)
@@ -130,6 +131,7 @@ typedef struct glint_program {
     glint_program_kind kind;
     char *options; /* key together with the kind and device: the sources are fixed */
     cl_program program;
+    bool stored; /* in the binary cache (loaded from it, or written after its first use) */
     /* the kernels of its kind; the others stay NULL */
     cl_kernel k_vertex, k_setup, k_chunks, k_raster, k_shade, k_encode;
     /* post stage (post.c): maximum, ordered/random, halftone, and per error
@@ -181,9 +183,9 @@ typedef struct glint_kernel_features {
     bool per_pixel; /* GLINT_SHADING_PHONG: visibility buffer, then a shade pass */
     bool coverage; /* tests only: raster counts covering triangles per pixel in R */
     bool light_tiles; /* the vertex stage stages the lights in local memory */
-    /* the light classes (kind << 2 | rule) with a copy of the light loop of
-     * their own (-1: none), and whether any other class may occur */
-    int class0, class1;
+    /* a bit per light class (kind << 2 | rule) with a copy of the light loop
+     * of its own, and whether any other class may occur */
+    uint32_t classes;
     bool class_other;
 } glint_kernel_features;
 
@@ -209,6 +211,16 @@ glint_result glint__program_get(glint_context *ctx, glint_program_kind kind,
                                 const glint_kernel_features *f, glint_program **out,
                                 double *built_ms);
 void glint__programs_release(glint_context *ctx);
+/* Writes the programs built from source since the last call to the binary
+ * cache (after a frame: the binary then holds the work-group functions its
+ * kernels were launched with). */
+void glint__programs_store(glint_context *ctx);
+/* The binary cache (program_cache.c): a program kept by an earlier process
+ * for kind and options on this device (to be built), or NULL; and keeping
+ * one. Failures are misses, never errors. */
+cl_program glint__program_cache_load(glint_context *ctx, glint_program_kind kind,
+                                     const char *options);
+void glint__program_cache_store(glint_context *ctx, const glint_program *p);
 
 /* ------------------------------------------------------------ scene */
 
@@ -267,6 +279,13 @@ struct glint_scene {
 
 /* Computes the scene's features (glint_scene_info.features) */
 uint32_t glint__scene_features(const glint_scene *s);
+/* The light classes of a scene that get a copy of the light loop of their
+ * own (those with the most lights; lighting.cl, GLINT_CLASSES): each copy
+ * costs the program build about as much as the rest of the vertex kernel. */
+#define GLINT_CLASS_COPIES 2
+/* Where a scene has more classes, it gets copies beside the general loop
+ * from this many lights on (the loop is then most of the frame). */
+#define GLINT_CLASS_COPIES_LIGHTS 64
 /* Kernel features of a scene (program specialization). */
 void glint__scene_kernel_features(const glint_scene *s, glint_kernel_features *f);
 void glint__scene_release_device(glint_scene *s);

@@ -479,6 +479,7 @@ glint_result glint_encode_image(glint_context *ctx, const glint_encode_desc *des
     GLINT_CHECK(r, glint__post_stage(ctx, NULL, f, &e0, &e1, &build_ms));
     GLINT_CL(ctx, r, clFinish(ctx->queue), "clFinish");
     f->rendered = true;
+    glint__programs_store(ctx);
     glint_image im;
     GLINT_CHECK(r, glint_frame_image(f, GLINT_IMAGE_RGB8, &im));
     *out = f->h_rgb8; /* handed over: allocated with the context's allocator */

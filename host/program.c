@@ -22,12 +22,11 @@ int glint__program_options(const glint_kernel_features *f, char *buf, size_t n)
              "-DGLINT_HAS_EMPIRICAL=%d -DGLINT_HAS_DIFFUSE=%d -DGLINT_HAS_SPECULAR=%d "
              "-DGLINT_HAS_FRESNEL=%d -DGLINT_TWO_SIDED=%d -DGLINT_PHONG=%d "
              "-DGLINT_INFINITE_VIEWER=%d -DGLINT_CULL=%d -DGLINT_PER_PIXEL=%d -DGLINT_COVERAGE=%d "
-             "-DGLINT_LIGHT_TILES=%d -DGLINT_CLASS0=%d -DGLINT_CLASS1=%d -DGLINT_CLASS_OTHER=%d",
+             "-DGLINT_LIGHT_TILES=%d -DGLINT_CLASSES=0x%x -DGLINT_CLASS_OTHER=%d",
              g || f->directional, g || f->positional, g || f->spot_smooth, g || f->spot_warn,
              g || f->range, g || f->empirical, g || f->diffuse, g || f->specular, g || f->fresnel,
              g || f->two_sided, f->phong, f->infinite_viewer, !f->no_cull, f->per_pixel,
-             f->coverage, f->light_tiles, g ? -1 : f->class0, g ? -1 : f->class1,
-             g || f->class_other || (f->class0 < 0 && f->class1 < 0));
+             f->coverage, f->light_tiles, g ? 0u : f->classes, g || f->class_other || !f->classes);
 }
 
 /* What each kind compiles and creates. */
@@ -126,6 +125,15 @@ static void destroy(glint_context *ctx, glint_program *p)
     glint__free(ctx, p);
 }
 
+void glint__programs_store(glint_context *ctx)
+{
+    for (uint32_t i = 0; i < ctx->num_programs; ++i)
+        if (!ctx->programs[i]->stored) {
+            glint__program_cache_store(ctx, ctx->programs[i]);
+            ctx->programs[i]->stored = true; /* tried: once is enough */
+        }
+}
+
 void glint__programs_release(glint_context *ctx)
 {
     for (uint32_t i = 0; i < ctx->num_programs; ++i)
@@ -212,12 +220,20 @@ glint_result glint__program_get(glint_context *ctx, glint_program_kind kind,
                         ki->name);
         goto cleanup;
     }
-    p.program = clCreateProgramWithSource(ctx->cl, nsrc, src, NULL, &err);
-    GLINT_CL(ctx, r, err, "clCreateProgramWithSource");
-    err = clBuildProgram(p.program, 1, &ctx->device, options, NULL, NULL);
-    if (err != CL_SUCCESS) {
-        r = build_log_fail(ctx, p.program, err, ki->name, options);
-        goto cleanup;
+    /* a binary a previous process kept (program_cache.c), else the source */
+    p.program = glint__program_cache_load(ctx, kind, options);
+    if (p.program && clBuildProgram(p.program, 1, &ctx->device, options, NULL, NULL) == CL_SUCCESS) {
+        p.stored = true;
+    } else {
+        if (p.program)
+            clReleaseProgram(p.program);
+        p.program = clCreateProgramWithSource(ctx->cl, nsrc, src, NULL, &err);
+        GLINT_CL(ctx, r, err, "clCreateProgramWithSource");
+        err = clBuildProgram(p.program, 1, &ctx->device, options, NULL, NULL);
+        if (err != CL_SUCCESS) {
+            r = build_log_fail(ctx, p.program, err, ki->name, options);
+            goto cleanup;
+        }
     }
     for (size_t i = 0; i < GLINT_PROGRAM_MAX_KERNELS && ki->kernels[i].name; ++i) {
         cl_kernel *k = (cl_kernel *)((char *)&p + ki->kernels[i].offset);
@@ -232,7 +248,8 @@ glint_result glint__program_get(glint_context *ctx, glint_program_kind kind,
     }
     memcpy(p.options, options, n);
     *built_ms += glint__now_ms() - t0;
-    glint__info(ctx, "%s kernel program built in %.1f ms", ki->name, glint__now_ms() - t0);
+    glint__info(ctx, "%s kernel program built in %.1f ms%s", ki->name, glint__now_ms() - t0,
+                p.stored ? " (from the binary cache)" : "");
     if (ctx->log && ctx->log_level >= GLINT_LOG_DEBUG) {
         /* only when it is printed: a debug message, so a failed allocation
          * leaves it out instead of failing the build */

@@ -162,6 +162,7 @@ glint_result glint__render(glint_context *ctx, glint_scene *s, const glint_rende
     st.vertex_light_evals = kf.per_pixel ? 0 : (uint64_t)s->nv * real_lights;
     st.light_tiles = kf.light_tiles;
     f->rendered = true;
+    glint__programs_store(ctx); /* the first frame's programs, for the next process */
     if (desc->stats)
         *desc->stats = st;
 cleanup:

@@ -793,21 +793,29 @@ void glint__scene_kernel_features(const glint_scene *s, glint_kernel_features *k
     k->phong = (f & GLINT_FEATURE_PHONG) != 0;
     k->infinite_viewer = (f & GLINT_FEATURE_INFINITE_VIEWER) != 0;
     k->two_sided = (f & GLINT_FEATURE_TWO_SIDED) != 0;
-    /* the light loop's classes: a copy for each of up to two classes (the
-     * headlight's where there are no lights), else the general loop alone */
-    uint32_t keys = s->nl ? 0 : 1u << (GLINT_L_DIRECTIONAL << 2 | GLINT_A_NONE);
+    /* the light loop's classes: where the scene has at most two classes (the
+     * headlight's where it has no lights), a copy for each and no general
+     * loop; where it has more and many lights, copies for the two with the
+     * most lights and the general loop; else the general loop alone */
+    uint32_t count[16] = {0};
+    if (!s->nl)
+        count[GLINT_L_DIRECTIONAL << 2 | GLINT_A_NONE] = 1;
     for (uint32_t i = 0; i < s->nl; ++i)
-        keys |= 1u << ((s->lights[i].type & 3u) << 2 | (s->lights[i].att & 3u));
-    k->class0 = k->class1 = -1;
-    k->class_other = __builtin_popcount(keys) > 2;
-    if (!k->class_other)
+        count[(s->lights[i].type & 3u) << 2 | (s->lights[i].att & 3u)]++;
+    k->classes = 0;
+    for (int pick = 0; pick < GLINT_CLASS_COPIES; ++pick) {
+        int best = -1;
         for (int c = 0; c < 16; ++c)
-            if (keys >> c & 1u) {
-                if (k->class0 < 0)
-                    k->class0 = c;
-                else
-                    k->class1 = c;
-            }
+            if (count[c] && !(k->classes >> c & 1u) && (best < 0 || count[c] > count[best]))
+                best = c;
+        if (best >= 0)
+            k->classes |= 1u << best;
+    }
+    k->class_other = false;
+    for (int c = 0; c < 16; ++c)
+        k->class_other |= count[c] && !(k->classes >> c & 1u);
+    if (k->class_other && s->nl < GLINT_CLASS_COPIES_LIGHTS)
+        k->classes = 0;
 }
 
 glint_result glint_scene_info_get(const glint_scene *s, glint_scene_info *info)

@@ -602,19 +602,19 @@ GLINT_INLINE uint glint_live8(const glint_vbound *b, const glint_lbound8 *g, uin
 #define GLINT_LIGHT_SPACE __global
 #endif
 
-/* The classes (kind << 2 | rule) that get a copy of the light loop of their
- * own, with the kind and rule as constants (their branches and the other
- * classes' tests gone, only the fields the class reads loaded): at most two
- * (host/program.c picks the scene's, when it has no more than two), -1 for
- * none. GLINT_CLASS_OTHER: some group may be of another class, so the
- * general loop (each light's kind and rule as values) is compiled too. One
- * copy of the loop per class a scene has, not per class glint knows, keeps
- * the program small enough to build in well under a second. */
-#ifndef GLINT_CLASS0
-#define GLINT_CLASS0 -1
-#endif
-#ifndef GLINT_CLASS1
-#define GLINT_CLASS1 -1
+/* GLINT_CLASSES: a bit per class (kind << 2 | rule) that gets a copy of
+ * the light loop of its own, with the kind and rule as constants (their
+ * branches and the other classes' tests gone, only the fields the class
+ * reads loaded). GLINT_CLASS_OTHER: some group may be of another class, so
+ * the general loop (each light's kind and rule as values) is compiled too.
+ * A scene gets copies for its classes where it has at most two, for the
+ * two with the most lights (and the general loop) where it has more and
+ * at least 64 lights, else the general loop alone
+ * (glint__scene_kernel_features):
+ * the copies buy 3-6% of the vertex stage at 256 lights, and each costs
+ * the build about as much as the rest of the vertex kernel. */
+#ifndef GLINT_CLASSES
+#define GLINT_CLASSES 0
 #endif
 #ifndef GLINT_CLASS_OTHER
 #define GLINT_CLASS_OTHER 1
@@ -664,18 +664,17 @@ GLINT_INLINE void glint_light_run(const glint_vpoint *p, const glint_vbound *b, 
     for (uint gi = begin; gi < end; ++gi) {
         GLINT_LIGHT_SPACE const glint_gpu_light8 *g = &groups[gi];
         const int key = (int)(g->type[0] << 2 | g->att[0]);
-#if GLINT_CLASS0 >= 0
-        if (key == GLINT_CLASS0) {
-            glint_light_group(p, b, a, g, (uint)GLINT_CLASS0 >> 2, (uint)GLINT_CLASS0 & 3u);
-            continue;
-        }
-#endif
-#if GLINT_CLASS1 >= 0
-        if (key == GLINT_CLASS1) {
-            glint_light_group(p, b, a, g, (uint)GLINT_CLASS1 >> 2, (uint)GLINT_CLASS1 & 3u);
-            continue;
-        }
-#endif
+        /* one test per class the program has a copy for; the others fold away */
+#define GLINT_CLASS_COPY(K)                                                                      \
+    if ((GLINT_CLASSES >> (K) & 1) && key == (K)) {                                              \
+        glint_light_group(p, b, a, g, (uint)(K) >> 2, (uint)(K) & 3u);                           \
+        continue;                                                                                \
+    }
+        GLINT_CLASS_COPY(0) GLINT_CLASS_COPY(1) GLINT_CLASS_COPY(2) GLINT_CLASS_COPY(3)
+        GLINT_CLASS_COPY(4) GLINT_CLASS_COPY(5) GLINT_CLASS_COPY(6) GLINT_CLASS_COPY(7)
+        GLINT_CLASS_COPY(8) GLINT_CLASS_COPY(9) GLINT_CLASS_COPY(10) GLINT_CLASS_COPY(11)
+        GLINT_CLASS_COPY(12) GLINT_CLASS_COPY(13) GLINT_CLASS_COPY(14) GLINT_CLASS_COPY(15)
+#undef GLINT_CLASS_COPY
 #if GLINT_CLASS_OTHER
         glint_light_group(p, b, a, g, GLINT_CLASS_ANY, GLINT_CLASS_ANY);
 #endif

@@ -217,8 +217,11 @@ GLINT_INLINE void glint_put_box(__global int *restrict tri, uint ts, uint t, int
 /* Setup of one triangle, scalar: the reference form of what glint_setup
  * does 8 triangles at a time, and its path for triangles that need
  * clipping (the same float operations in the same order, so a vertex snaps
- * to the same point either way). */
-GLINT_INLINE void glint_setup_one(__constant glint_gpu_view *view,
+ * to the same point either way). Out of line (rare): inlined into the
+ * kernel, PoCL optimized and compiled it three times over (GLINT_BODY).
+ * The vector path stays in the kernel: as a GLINT_BODY of its own it ran
+ * 35% slower (1M triangles, Skylake-SP). */
+static __attribute__((noinline)) void glint_setup_one(__constant glint_gpu_view *view,
                                   __global const uint *restrict idx,
                                   __global const float *restrict vout, __global int *restrict tri,
                                   uint t)
@@ -342,7 +345,7 @@ GLINT_INLINE int8 glint_needs_clip8(const glint_corner8 *c, float g)
  * records with contiguous vector stores (the SoA stride is a multiple of
  * 16, so lanes past the last triangle write padding). Triangles that need
  * clipping go through glint_setup_one afterwards. */
-GLINT_BODY void glint_setup_body(__constant glint_gpu_view *view, __global const uint *restrict idx,
+GLINT_INLINE void glint_setup_body(__constant glint_gpu_view *view, __global const uint *restrict idx,
                           __global const float *restrict vout, __global int *restrict tri, uint gid)
 {
     const uint t0 = 8 * gid, nt = view->num_triangles;
@@ -668,12 +671,25 @@ GLINT_BODY void glint_raster_body(__constant glint_gpu_view *view, __global cons
     const int x0 = tx * GLINT_TILE, y0 = ty * GLINT_TILE;
     const int x1 = min(x0 + GLINT_TILE, (int)width) - 1;
     const int y1 = min(y0 + GLINT_TILE, (int)view->height) - 1;
-    for (int y = y0; y <= y1; ++y)
-        for (int x = x0; x <= x1; ++x) {
-            const uint p = (uint)y * width + (uint)x;
+    /* clear: 8 pixels a store where the row has them (a tile's rows start
+     * at a multiple of 8; the scalar tail only at the image's right edge) */
+    const glint_vf zero = 0.0f;
+    for (int y = y0; y <= y1; ++y) {
+        const uint row = (uint)y * width;
+        int x = x0;
+        for (; x + 7 <= x1; x += 8) {
+            const uint p = row + (uint)x;
+            vstore8(zero, 0, depth + p);
+            vstore8(zero, 0, color + p);
+            vstore8(zero, 0, color + plane + p);
+            vstore8(zero, 0, color + 2 * plane + p);
+        }
+        for (; x <= x1; ++x) {
+            const uint p = row + (uint)x;
             depth[p] = 0.0f;
             color[p] = color[plane + p] = color[2 * plane + p] = 0.0f;
         }
+    }
     /* groups of chunks, chunks, triangles: each level skipped when its tile
      * box misses this tile; triangles in primitive order */
     const uint ts = view->tri_stride, nc = view->num_chunks, nt = view->num_triangles;

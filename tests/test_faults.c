@@ -237,6 +237,10 @@ static void test_allocation_failure_every_n(void **state)
 
 int main(int argc, char **argv)
 {
+    /* every build a real one, so that an injected build failure is the
+     * render's, and every host allocation one a render needs (the binary
+     * cache treats its own failures as misses: tests/test_program_cache.c) */
+    setenv("GLINT_CACHE_DIR", "off", 1);
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_build_failure),
         cmocka_unit_test(test_buffer_failure_every_call),

@@ -65,6 +65,7 @@ static void test_programs_build_clean(void **state)
 int main(int argc, char **argv)
 {
     setenv("POCL_KERNEL_CACHE", "0", 1); /* before OpenCL starts: real compiles */
+    setenv("GLINT_CACHE_DIR", "off", 1);
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_programs_build_clean),
     };

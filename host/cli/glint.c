@@ -1391,19 +1391,23 @@ static int cmd_info(int argc, char **argv)
          * their own */
         static const char *const kinds[] = {"directional", "point", "smooth-spot", "warn-spot"};
         static const char *const rules[] = {"", "/inverse-square", "/range", "/empirical"};
-        char on[512] = "", off[512] = "", loops[160] = "";
+        char on[512] = "", off[512] = "", loops[400] = "";
         for (const char *t = strstr(kopt, "-DGLINT_"); t; t = strstr(t + 1, "-DGLINT_")) {
             const char *name = t + 8, *eq = strchr(name, '=');
             if (!eq)
                 break;
             if (!strncmp(name, "CLASS", 5)) {
-                int c = atoi(eq + 1);
-                size_t used = strlen(loops);
-                if (!strncmp(name, "CLASS_OTHER", 11) && c)
+                unsigned long c = strtoul(eq + 1, NULL, 0);
+                for (int k = 0; k < 16 && strncmp(name, "CLASS_OTHER", 11); ++k)
+                    if (c >> k & 1) {
+                        size_t used = strlen(loops);
+                        snprintf(loops + used, sizeof loops - used, " %s%s", kinds[(k >> 2) & 3],
+                                 rules[k & 3]);
+                    }
+                if (!strncmp(name, "CLASS_OTHER", 11) && c) {
+                    size_t used = strlen(loops);
                     snprintf(loops + used, sizeof loops - used, " general (each light's kind)");
-                else if (strncmp(name, "CLASS_OTHER", 11) && c >= 0)
-                    snprintf(loops + used, sizeof loops - used, " %s%s", kinds[(c >> 2) & 3],
-                             rules[c & 3]);
+                }
                 continue;
             }
             if (!strncmp(name, "HAS_", 4))

@@ -1,0 +1,168 @@
+/* test_program_cache.c: the binary cache of built kernel programs
+ * (host/program_cache.c). A second context loads what the first kept and
+ * renders the same bytes without compiling; a damaged or foreign file is
+ * a miss (the program is compiled and the file replaced), never an error
+ * or another image; GLINT_CACHE_DIR=off writes nothing. Each test gets a
+ * cache directory of its own. */
+#include <dirent.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "util.h"
+
+typedef struct cache_log {
+    int from_cache, built;
+} cache_log;
+
+static void count(void *user, glint_log_level level, glint_result code, const char *msg)
+{
+    cache_log *c = user;
+    if (level == GLINT_LOG_INFO && strstr(msg, "kernel program built in"))
+        ++*(strstr(msg, "from the binary cache") ? &c->from_cache : &c->built);
+}
+
+/* A fresh context renders a small lit scene; *log counts its program builds
+ * by where they came from. Returns the RGB8 bytes (free them). */
+static uint8_t *render_once(cache_log *log)
+{
+    memset(log, 0, sizeof *log);
+    glint_context_desc d = {0};
+    d.log = count;
+    d.log_user = log;
+    d.log_level = GLINT_LOG_INFO;
+    d.device = getenv("GLINT_DEVICE");
+    glint_context *ctx;
+    assert_int_equal(glint_context_create(&d, &ctx), GLINT_OK);
+    glint_scene *s;
+    assert_int_equal(glint_scene_create(ctx, &s), GLINT_OK);
+    uint32_t mat = test_flat_material(s);
+    test_add_front_light(s);
+    const double xy[] = {4, 4, 60, 8, 10, 56};
+    test_ortho_pixels(s, 64, 64);
+    test_add_screen_tris(s, 64, 64, xy, 1, 0, mat, NULL);
+    glint_frame *f;
+    glint_frame_desc fd = {64, 64};
+    assert_int_equal(glint_frame_create(ctx, &fd, &f), GLINT_OK);
+    assert_int_equal(glint_render(ctx, s, NULL, f), GLINT_OK);
+    glint_image im;
+    assert_int_equal(glint_frame_image(f, GLINT_IMAGE_RGB8, &im), GLINT_OK);
+    uint8_t *out = malloc(64 * 64 * 3);
+    assert_non_null(out);
+    memcpy(out, im.data, 64 * 64 * 3);
+    glint_frame_destroy(f);
+    glint_scene_destroy(s);
+    glint_context_destroy(ctx);
+    return out;
+}
+
+/* The cache files in dir (names into names[], up to 8). */
+static int list(const char *dir, char names[][512])
+{
+    int n = 0;
+    DIR *d = opendir(dir);
+    if (!d)
+        return 0;
+    for (struct dirent *e; (e = readdir(d));)
+        if (strstr(e->d_name, ".bin") && n < 8)
+            snprintf(names[n++], 512, "%s/%s", dir, e->d_name);
+    closedir(d);
+    return n;
+}
+
+static void fresh_dir(char *dir, size_t n)
+{
+    snprintf(dir, n, "%s/glint-cache-test-XXXXXX", getenv("TMPDIR") ? getenv("TMPDIR") : "/tmp");
+    assert_non_null(mkdtemp(dir));
+    setenv("GLINT_CACHE_DIR", dir, 1);
+}
+
+static void remove_dir(const char *dir)
+{
+    char names[8][512];
+    for (int i = 0, n = list(dir, names); i < n; ++i)
+        remove(names[i]);
+    rmdir(dir);
+}
+
+static void test_second_process_loads(void **state)
+{
+    (void)state;
+    char dir[256], names[8][512];
+    fresh_dir(dir, sizeof dir);
+    cache_log a, b;
+    uint8_t *first = render_once(&a);
+    assert_int_equal(a.from_cache, 0);
+    assert_true(a.built >= 2); /* vertex and raster */
+    assert_int_equal(list(dir, names), a.built); /* one file each */
+    uint8_t *second = render_once(&b);
+    assert_int_equal(b.built, 0);
+    assert_int_equal(b.from_cache, a.built);
+    assert_memory_equal(first, second, 64 * 64 * 3);
+    free(first);
+    free(second);
+    remove_dir(dir);
+}
+
+static void test_damaged_files_are_misses(void **state)
+{
+    (void)state;
+    char dir[256], names[8][512];
+    fresh_dir(dir, sizeof dir);
+    cache_log a, b, c;
+    uint8_t *want = render_once(&a);
+    int n = list(dir, names);
+    assert_true(n >= 2);
+    /* the first: cut in half; the second: its key changed (another device) */
+    size_t size;
+    uint8_t *bytes = test_read_file(names[0], &size);
+    FILE *f = fopen(names[0], "wb");
+    assert_non_null(f);
+    fwrite(bytes, 1, size / 2, f);
+    fclose(f);
+    free(bytes);
+    bytes = test_read_file(names[1], &size);
+    char *dev = strstr((char *)bytes, "\n") + 1; /* the key's first line */
+    dev[0] ^= 1;
+    f = fopen(names[1], "wb");
+    fwrite(bytes, 1, size, f);
+    fclose(f);
+    free(bytes);
+    uint8_t *got = render_once(&b);
+    assert_int_equal(b.built, 2); /* both compiled again */
+    assert_memory_equal(want, got, 64 * 64 * 3);
+    free(got);
+    got = render_once(&c); /* and both files replaced */
+    assert_int_equal(c.built, 0);
+    assert_int_equal(c.from_cache, a.built);
+    assert_memory_equal(want, got, 64 * 64 * 3);
+    free(got);
+    free(want);
+    remove_dir(dir);
+}
+
+static void test_off_writes_nothing(void **state)
+{
+    (void)state;
+    char dir[256], names[8][512];
+    fresh_dir(dir, sizeof dir);
+    setenv("GLINT_CACHE_DIR", "off", 1);
+    cache_log a;
+    free(render_once(&a));
+    assert_int_equal(a.from_cache, 0);
+    assert_int_equal(list(dir, names), 0);
+    remove_dir(dir);
+}
+
+int main(int argc, char **argv)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_second_process_loads),
+        cmocka_unit_test(test_damaged_files_are_misses),
+        cmocka_unit_test(test_off_writes_nothing),
+    };
+    if (argc > 1)
+        cmocka_set_test_filter(argv[1]);
+    return cmocka_run_group_tests_name("program cache", tests, NULL, NULL);
+}

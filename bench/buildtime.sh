@@ -6,13 +6,14 @@
 # whole command, glint's build_ms (clBuildProgram of every program the
 # render needs) and first_frame_ms (PoCL compiles the work-group functions
 # at the first enqueue) are printed, with each program's build time from
-# the -v log. Both caches start empty (PoCL's, and glint's binary cache,
-# GLINT_CACHE_DIR), as on a fresh machine; a warm run (both kept: glint
-# loads its binaries) is printed beside them. Never part
+# the -v log. PoCL's cache starts empty, as on a fresh machine (glint's
+# binary cache is off, its default: GLINT_CACHE_DIR unset); a warm run (the
+# cache kept) is printed beside them. Never part
 # of make test; make bench-build; the figures are in docs/bench.md.
 #   usage: bench/buildtime.sh [GLINT [ROUNDS]]
 set -eu
 glint=${1:-build/glint} rounds=${2:-3}
+unset GLINT_CACHE_DIR
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 "$glint" devices | sed 's/^/# /'
@@ -21,8 +22,7 @@ run() { # name scene args...
     name=$1; shift
     best=""; line=""
     for r in $(seq "$rounds"); do
-        cache=$tmp/cache-$r; rm -rf "$cache" "$cache-glint"; mkdir -p "$cache" "$cache-glint"
-        export GLINT_CACHE_DIR=$cache-glint
+        cache=$tmp/cache-$r; rm -rf "$cache"; mkdir -p "$cache"
         t0=$(date +%s.%N)
         POCL_CACHE_DIR=$cache "$glint" render "$@" -o "$tmp/out.png" --width 1920 --height 1080 \
             --json -v > "$tmp/json" 2> "$tmp/log"

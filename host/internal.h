@@ -132,6 +132,7 @@ typedef struct glint_program {
     char *options; /* key together with the kind and device: the sources are fixed */
     cl_program program;
     bool stored; /* in the binary cache (loaded from it, or written after its first use) */
+    bool cached; /* loaded from the binary cache */
     /* the kernels of its kind; the others stay NULL */
     cl_kernel k_vertex, k_setup, k_chunks, k_raster, k_shade, k_encode;
     /* post stage (post.c): maximum, ordered/random, halftone, and per error

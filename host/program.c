@@ -220,10 +220,13 @@ glint_result glint__program_get(glint_context *ctx, glint_program_kind kind,
                         ki->name);
         goto cleanup;
     }
-    /* a binary a previous process kept (program_cache.c), else the source */
-    p.program = glint__program_cache_load(ctx, kind, options);
+    /* a binary a previous process kept (program_cache.c), else the source;
+     * not the dither program: its binary would compile all 16 of its
+     * kernels, where a render launches one or two */
+    p.stored = kind == GLINT_PROGRAM_DITHER;
+    p.program = p.stored ? NULL : glint__program_cache_load(ctx, kind, options);
     if (p.program && clBuildProgram(p.program, 1, &ctx->device, options, NULL, NULL) == CL_SUCCESS) {
-        p.stored = true;
+        p.stored = p.cached = true;
     } else {
         if (p.program)
             clReleaseProgram(p.program);
@@ -249,7 +252,7 @@ glint_result glint__program_get(glint_context *ctx, glint_program_kind kind,
     memcpy(p.options, options, n);
     *built_ms += glint__now_ms() - t0;
     glint__info(ctx, "%s kernel program built in %.1f ms%s", ki->name, glint__now_ms() - t0,
-                p.stored ? " (from the binary cache)" : "");
+                p.cached ? " (from the binary cache)" : "");
     if (ctx->log && ctx->log_level >= GLINT_LOG_DEBUG) {
         /* only when it is printed: a debug message, so a failed allocation
          * leaves it out instead of failing the build */

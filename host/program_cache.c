@@ -6,9 +6,14 @@
  * program and the work-group functions its kernels were launched with, and
  * loads in about 15 ms with no compile at the first launch.
  *
- * Where: $GLINT_CACHE_DIR, else $XDG_CACHE_HOME/glint, else
- * $HOME/.cache/glint; GLINT_CACHE_DIR=off (or empty) disables it. A file
- * is named by a 64-bit FNV-1a hash of its key and starts with the key
+ * It is off unless $GLINT_CACHE_DIR names a directory (created if
+ * missing): PoCL makes a binary by compiling a generic work-group function
+ * for every kernel of the program, on top of the ones the first frame
+ * compiled, which adds about 3 s to a first run (Skylake-SP: the demo
+ * 5.9 -> 8.6 s) to save about 0.2 s on every later one (0.45 -> 0.23 s).
+ * That pays for benchmarks, services and test suites that render the same
+ * features many times, not for a first picture. A file is named by a
+ * 64-bit FNV-1a hash of its key and starts with the key
  * itself (glint's version, the device, its driver, the options and a hash
  * of the sources), which a load compares in full, so a collision, another
  * device or another glint never loads; then the binary's size and hash,
@@ -39,18 +44,12 @@ static uint64_t fnv1a(uint64_t h, const void *data, size_t n)
 static bool cache_dir(char *buf, size_t n)
 {
     const char *d = getenv("GLINT_CACHE_DIR");
-    int len;
-    if (d)
-        len = !*d || !strcmp(d, "off") ? -1 : snprintf(buf, n, "%s", d);
-    else if ((d = getenv("XDG_CACHE_HOME")) && *d)
-        len = snprintf(buf, n, "%s/glint", d);
-    else if ((d = getenv("HOME")) && *d)
-        len = snprintf(buf, n, "%s/.cache/glint", d);
-    else
-        len = -1;
+    if (!d || !*d || !strcmp(d, "off"))
+        return false;
+    const int len = snprintf(buf, n, "%s", d);
     if (len < 0 || (size_t)len >= n)
         return false;
-    /* the parents of XDG's default may be missing too: make each level */
+    /* each missing level */
     for (char *s = buf + 1; *s; ++s)
         if (*s == '/') {
             *s = 0;

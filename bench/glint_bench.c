@@ -24,6 +24,7 @@
  * bench/charts.gp, and a summary table on stdout. A progress line goes to stderr when it is a terminal.
  * Exit status: 0 success, 1 some case failed, 2 usage error.
  */
+#include <dirent.h>
 #include <errno.h>
 #include <getopt.h>
 #include <limits.h>
@@ -1362,6 +1363,102 @@ static void run_scene(bench *b)
     glint_scene_destroy(s);
 }
 
+/* ------------------------------------------------------------------ models
+ * Every model of $GLINT_SHARED/models with at least MODEL_MIN_TRIANGLES
+ * triangles (the real files people have: small scenes, where the fixed
+ * per-pixel costs of a 1080p frame are most of it), at 1920x1080, with
+ * gl-peer side by side when given. A folder's first .gltf or .glb, in name
+ * order. */
+
+#define MODEL_MIN_TRIANGLES 1000
+#define MODELS_MAX 64
+
+static int name_cmp(const void *a, const void *b)
+{
+    return strcmp(*(char *const *)a, *(char *const *)b);
+}
+
+/* The model files (malloc'd paths, sorted), at most MODELS_MAX. */
+static size_t model_files(const bench *b, char **out)
+{
+    char dir[PATH_MAX];
+    snprintf(dir, sizeof dir, "%s/models", b->shared);
+    DIR *d = opendir(dir);
+    size_t n = 0;
+    for (struct dirent *e; d && n < MODELS_MAX && (e = readdir(d));) {
+        if (e->d_name[0] == '.')
+            continue;
+        char sub[PATH_MAX];
+        if ((size_t)snprintf(sub, sizeof sub, "%s/%s", dir, e->d_name) >= sizeof sub)
+            continue;
+        DIR *m = opendir(sub);
+        char *best = NULL;
+        for (struct dirent *f; m && (f = readdir(m));) {
+            const char *dot = strrchr(f->d_name, '.');
+            if (!dot || (strcmp(dot, ".gltf") && strcmp(dot, ".glb")))
+                continue;
+            if (!best || strcmp(f->d_name, best) < 0) {
+                free(best);
+                best = strdup(f->d_name);
+            }
+        }
+        if (m)
+            closedir(m);
+        if (best) {
+            char path[PATH_MAX];
+            if ((size_t)snprintf(path, sizeof path, "%s/%s", sub, best) < sizeof path) {
+                out[n] = strdup(path);
+                n += out[n] != NULL;
+            }
+            free(best);
+        }
+    }
+    if (d)
+        closedir(d);
+    qsort(out, n, sizeof *out, name_cmp);
+    return n;
+}
+
+static void run_models(bench *b)
+{
+    char *files[MODELS_MAX];
+    const size_t n = model_files(b, files);
+    if (!n)
+        fprintf(stderr, "glint-bench: no models in %s/models: the models suite is empty\n",
+                b->shared);
+    for (size_t i = 0; i < n; ++i) {
+        b->step++;
+        glint_scene *s = NULL;
+        glint_scene_info info;
+        if (scene_load(b, files[i], &s, &info, NULL)) {
+            b->failures++;
+            free(files[i]);
+            continue;
+        }
+        glint_scene_destroy(s);
+        if (info.triangles >= MODEL_MIN_TRIANGLES) {
+            speed_result *c = speed_push(b);
+            if (!c) {
+                bench_fail("out of memory");
+                b->failures++;
+                free(files[i]);
+                continue;
+            }
+            c->sweep = "models";
+            c->width = 1920;
+            c->height = 1080;
+            snprintf(c->scene, sizeof c->scene, "%s", files[i]);
+            const char *base = strrchr(files[i], '/');
+            snprintf(c->name, sizeof c->name, "%s", base ? base + 1 : files[i]);
+            if (speed_measure(b, c))
+                b->failures++;
+            else
+                speed_record(b, c);
+        }
+        free(files[i]);
+    }
+}
+
 /* ------------------------------------------------------------------ dither
  * The output stage: each dither method at 1, 2 and 4 bits per channel on the
  * demo scene's render (smooth shading, soft light pools, highlights above 1
@@ -1865,6 +1962,8 @@ static const char usage[] =
     "  accuracy     tessellation levels of the quad and of the spheres scene, 1280x720\n"
     "  dither       every dither method at 1, 2 and 4 bits on the demo render, 640x360:\n"
     "               eye-filtered error against the output stage's time\n"
+    "  models       every model of $GLINT_SHARED/models with at least 1000 triangles,\n"
+    "               1920x1080, gl-peer side by side (in default)\n"
     "  scale        not in default: the tess-quad at 8192x8192 and 16384x16384, and\n"
     "               with 10M triangles at 1920x1080 (minutes, ~6 GB of host memory)\n"
     "Every speed case records the device memory its render needs and the host's\n"
@@ -2029,7 +2128,8 @@ static int parse_args(bench *b, int argc, char **argv)
     if (!b->scene_file && (b->width || b->height))
         return usage_error("--width and --height go with --scene (the suites set sizes)");
     static const char *const suites[] = {"default",    "speed",    "triangles", "lights",
-                                         "resolution", "accuracy", "dither",    "scale"};
+                                         "resolution", "accuracy", "dither",    "scale",
+                                         "models"};
     if (!b->suite)
         b->suite = "default";
     int known = 0;
@@ -2110,8 +2210,9 @@ int main(int argc, char **argv)
                    b.device ? b.device : "", glint_result_string(r));
         return EXIT_FAIL;
     }
+    int models = !b.scene_file && has(b.suite, "models");
     int speed = b.scene_file || has(b.suite, "triangles") || has(b.suite, "lights") ||
-                has(b.suite, "resolution") || has(b.suite, "scale");
+                has(b.suite, "resolution") || has(b.suite, "scale") || models;
     int accuracy = b.scene_accuracy || (!b.scene_file && has(b.suite, "accuracy"));
     int dither = !b.scene_file && has(b.suite, "dither");
     if (b.out_dir) {
@@ -2134,9 +2235,18 @@ int main(int argc, char **argv)
             b.steps += (unsigned)accuracy_steps(&b);
         if (dither)
             b.steps += (unsigned)dither_steps(&b);
+        if (models) {
+            char *files[MODELS_MAX];
+            const size_t n = model_files(&b, files);
+            b.steps += (unsigned)n;
+            for (size_t i = 0; i < n; ++i)
+                free(files[i]);
+        }
         for (size_t i = 0; i < COUNT(sweeps); ++i)
             if (has(b.suite, sweeps[i].name))
                 run_sweep(&b, &sweeps[i]);
+        if (models)
+            run_models(&b);
         if (accuracy)
             run_accuracy(&b);
         if (dither)

@@ -34,108 +34,24 @@ GLINT_INLINE void glint_vertex_store(__constant glint_gpu_view *view, const glin
     vstore8(b, 0, vout + (field + 2) * st + i);
 }
 
-#if GLINT_LIGHT_TILES && !GLINT_PER_PIXEL /* barriers: in the kernel itself */
-__kernel void glint_vertex(__constant glint_gpu_view *view, __global const float *restrict vin,
-                           __global const uint *restrict vmat,
-                           __global const glint_gpu_material *restrict materials,
-                           __global const glint_gpu_light8 *restrict lights,
-                           __global float *restrict vout)
-{
-    const uint st = view->vertex_stride;
+/* The body out of line (GLINT_BODY), but where the lights are staged in
+ * local memory: its barriers must stay in the kernel itself. */
 #if GLINT_LIGHT_TILES && !GLINT_PER_PIXEL
-    const bool active = 8 * get_global_id(0) < view->num_vertices;
-    const uint i = active ? 8 * get_global_id(0) : 0;
+#define GLINT_VERTEX_BODY GLINT_INLINE
+/* OpenCL 1.2 declares __local variables in kernels only: the kernel's tile */
+#define GLINT_VERTEX_TILE , __local glint_gpu_light8 *restrict tile
+#define GLINT_VERTEX_TILE_ARG , tile
 #else
-    const uint i = 8 * get_global_id(0);
-    if (i >= view->num_vertices)
-        return;
-    const bool active = true;
+#define GLINT_VERTEX_BODY GLINT_BODY
+#define GLINT_VERTEX_TILE
+#define GLINT_VERTEX_TILE_ARG
 #endif
-    const glint_vf px = glint_vload(vin, GLINT_VIN_PX, st, i), py = glint_vload(vin, GLINT_VIN_PY, st, i),
-                   pz = glint_vload(vin, GLINT_VIN_PZ, st, i);
-    __constant const float *M = view->view_proj;
-    if (active) {
-        vstore8(M[0] * px + M[4] * py + M[8] * pz + M[12], 0, vout + GLINT_VOUT_CX * st + i);
-        vstore8(M[1] * px + M[5] * py + M[9] * pz + M[13], 0, vout + GLINT_VOUT_CY * st + i);
-        vstore8(M[2] * px + M[6] * py + M[10] * pz + M[14], 0, vout + GLINT_VOUT_CZ * st + i);
-        vstore8(M[3] * px + M[7] * py + M[11] * pz + M[15], 0, vout + GLINT_VOUT_CW * st + i);
-    }
-#if !GLINT_PER_PIXEL /* per-pixel shading: the vertex stage only transforms */
-    glint_vmaterial vm;
-    glint_vi two;
-    uint mi[8];
-    for (int k = 0; k < 8; ++k)
-        mi[k] = vmat[i + k];
-    glint_load_vmaterial(materials, mi, &vm, &two);
-    glint_vpoint p;
-    glint_vpoint_init(view, px, py, pz, glint_vload(vin, GLINT_VIN_NX, st, i),
-                      glint_vload(vin, GLINT_VIN_NY, st, i), glint_vload(vin, GLINT_VIN_NZ, st, i),
-                      glint_vload(vin, GLINT_VIN_KDR, st, i), glint_vload(vin, GLINT_VIN_KDG, st, i),
-                      glint_vload(vin, GLINT_VIN_KDB, st, i), &vm, &p);
-    glint_vsum sum;
-#if GLINT_LIGHT_TILES
-    glint_vsum back;
-    glint_vpoint q = p; /* the back side: the flipped normal */
-    glint_vpoint_flip(&q);
-    const bool any_two = GLINT_TWO_SIDED && glint_any(two);
-    glint_vsum_zero(&sum);
-    glint_vsum_zero(&back);
-#if GLINT_HAS_DIFFUSE || GLINT_HAS_SPECULAR
-    __local glint_gpu_light8 tile[GLINT_LIGHT_CHUNK / 8];
-    const uint ng = view->num_light_groups, cg = GLINT_LIGHT_CHUNK / 8;
-    glint_vbound bf, bb;
-    glint_vbound_init(&p, &bf);
-    bb = bf;
-    glint_vbound_flip(&bb);
-    for (uint c = 0; c < ng; c += cg) { /* the same trip count everywhere */
-        const uint n = ng - c < cg ? ng - c : cg;
-        event_t e = async_work_group_copy((__local uint *)tile, (__global const uint *)(lights + c),
-                                          n * (uint)(sizeof(glint_gpu_light8) / 4), 0);
-        wait_group_events(1, &e);
-        for (int side = 0; active && side < (any_two ? 2 : 1); ++side) {
-            /* one call for both sides: one copy of the light loop */
-            glint_vsum part;
-            glint_light_run(side ? &q : &p, side ? &bb : &bf, &part, tile, 0, n);
-            glint_vsum_add(side ? &back : &sum, &part);
-        }
-        barrier(CLK_LOCAL_MEM_FENCE); /* the tile is read: the next may overwrite it */
-    }
-#endif
-    if (!active)
-        return;
-    glint_vertex_store(view, &p, &sum, vout, GLINT_VOUT_R, i);
-#if GLINT_TWO_SIDED
-    glint_vsum_select(&sum, &back, two);
-    glint_vertex_store(view, &q, &sum, vout, GLINT_VOUT_BR, i);
-#endif
-#else
-    /* the front side, then for two-sided materials the back side (the
-     * flipped normal, in the two-sided lanes only): a loop, so that the
-     * program holds one copy of the light loop for both */
-    const int sides = GLINT_TWO_SIDED && glint_any(two) ? 2 : 1;
-    for (int side = 0; side < sides; ++side) {
-        glint_vsum part;
-        glint_light8(view, &p, &part, lights);
-        if (side == 0) {
-            sum = part;
-            glint_vertex_store(view, &p, &sum, vout, GLINT_VOUT_R, i);
-        } else {
-            glint_vsum_select(&sum, &part, two);
-        }
-        glint_vpoint_flip(&p);
-    }
-#if GLINT_TWO_SIDED
-    glint_vertex_store(view, &p, &sum, vout, GLINT_VOUT_BR, i);
-#endif
-#endif
-#endif
-}
-#else
-GLINT_BODY void glint_vertex_body(__constant glint_gpu_view *view, __global const float *restrict vin,
+
+GLINT_VERTEX_BODY void glint_vertex_body(__constant glint_gpu_view *view, __global const float *restrict vin,
                            __global const uint *restrict vmat,
                            __global const glint_gpu_material *restrict materials,
                            __global const glint_gpu_light8 *restrict lights,
-                           __global float *restrict vout, uint gid)
+                           __global float *restrict vout, uint gid GLINT_VERTEX_TILE)
 {
     const uint st = view->vertex_stride;
 #if GLINT_LIGHT_TILES && !GLINT_PER_PIXEL
@@ -177,7 +93,6 @@ GLINT_BODY void glint_vertex_body(__constant glint_gpu_view *view, __global cons
     glint_vsum_zero(&sum);
     glint_vsum_zero(&back);
 #if GLINT_HAS_DIFFUSE || GLINT_HAS_SPECULAR
-    __local glint_gpu_light8 tile[GLINT_LIGHT_CHUNK / 8];
     const uint ng = view->num_light_groups, cg = GLINT_LIGHT_CHUNK / 8;
     glint_vbound bf, bb;
     glint_vbound_init(&p, &bf);
@@ -233,6 +148,9 @@ __kernel void glint_vertex(__constant glint_gpu_view *view, __global const float
                            __global const glint_gpu_light8 *restrict lights,
                            __global float *restrict vout)
 {
-    glint_vertex_body(view, vin, vmat, materials, lights, vout, get_global_id(0));
-}
+#if GLINT_LIGHT_TILES && !GLINT_PER_PIXEL
+    __local glint_gpu_light8 tile[GLINT_LIGHT_CHUNK / 8];
 #endif
+    glint_vertex_body(view, vin, vmat, materials, lights, vout,
+                      get_global_id(0) GLINT_VERTEX_TILE_ARG);
+}

@@ -234,8 +234,12 @@ bench-specialize: deps
 # What a first run costs: every scene of scenes/ rendered with an empty PoCL
 # kernel cache, best of BENCH_ROUNDS (bench/buildtime.sh; never part of make test).
 bench-build: deps
-	$(Q)$(MAKE) --no-print-directory $(CLI)
+	$(Q)$(MAKE) --no-print-directory $(CLI) $(BUILD_DIR)/bench-buildprog
 	$(Q)sh bench/buildtime.sh $(CLI) $(or $(BENCH_ROUNDS),3)
+
+# One program's build and first launches alone (bench/buildprog.c).
+$(BUILD_DIR)/bench-buildprog: $(BUILD_DIR)/bench/buildprog.o
+	$(Q)$(CC) $(LDFLAGS) -o $@ $^ $(LDLIBS)
 
 # The vertex stage against the number of lights, global and local staging
 # (bench/lights.sh; never part of make test).

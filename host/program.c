@@ -189,7 +189,9 @@ glint_result glint__program_get(glint_context *ctx, glint_program_kind kind,
 {
     char options[512];
     const glint_kernel_features none = {0};
-    glint__program_kind_options(kind, f ? f : &none, options, sizeof options);
+    const int olen = glint__program_kind_options(kind, f ? f : &none, options, sizeof options);
+    if (olen < 0 || (size_t)olen >= sizeof options)
+        return glint__fail(ctx, GLINT_ERROR_INTERNAL, "kernel program options too long (%d)", olen);
     for (uint32_t i = 0; i < ctx->num_programs; ++i) {
         glint_program *p = ctx->programs[i];
         if (p->kind == kind && !strcmp(p->options, options)) { /* now the most recent */

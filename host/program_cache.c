@@ -141,7 +141,8 @@ void glint__program_cache_store(glint_context *ctx, const glint_program *p)
     unsigned char *bins[1] = {data};
     bool ok = clGetProgramInfo(p->program, CL_PROGRAM_BINARIES, sizeof bins, bins, NULL) ==
               CL_SUCCESS;
-    snprintf(tmp, sizeof tmp, "%s.%ld.tmp", path, (long)getpid());
+    static _Atomic unsigned seq; /* contexts in other threads of this process */
+    snprintf(tmp, sizeof tmp, "%s.%ld.%u.tmp", path, (long)getpid(), seq++);
     FILE *f = ok ? fopen(tmp, "wb") : NULL;
     if (f) {
         ok = fwrite(MAGIC, 1, strlen(MAGIC), f) == strlen(MAGIC) &&

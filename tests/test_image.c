@@ -165,6 +165,44 @@ static void test_png_round_trip(void **state)
     unlink(path2);
 }
 
+/* Every compression level gives the same pixels back; the smaller levels
+ * give smaller files on a smooth image (a gradient, as renders are);
+ * an unknown level is refused. */
+static void test_png_compression_levels(void **state)
+{
+    const uint32_t w = 320, h = 200;
+    uint8_t *rgb = malloc((size_t)w * h * 3);
+    assert_non_null(rgb);
+    for (uint32_t y = 0; y < h; ++y)
+        for (uint32_t x = 0; x < w; ++x)
+            for (int c = 0; c < 3; ++c)
+                rgb[3 * ((size_t)y * w + x) + c] = (uint8_t)((x * (c + 1) + y * 3) / 5);
+    size_t sizes[3];
+    for (int level = GLINT_PNG_FAST; level <= GLINT_PNG_SMALL; ++level) {
+        char path[256];
+        assert_int_equal(glint_write_png_compressed(NULL, tmp_path(path, "level.png"), w, h, rgb,
+                                                    (glint_png_compression)level),
+                         GLINT_OK);
+        uint32_t rw, rh;
+        uint8_t *back = test_read_png(path, &rw, &rh);
+        assert_non_null(back);
+        assert_int_equal(rw, w);
+        assert_int_equal(rh, h);
+        assert_memory_equal(back, rgb, (size_t)w * h * 3);
+        free(back);
+        free(test_read_file(path, &sizes[level]));
+        unlink(path);
+    }
+    /* the levels are taken: small is strictly smaller than fast */
+    assert_true(sizes[GLINT_PNG_SMALL] <= sizes[GLINT_PNG_BALANCED]);
+    assert_true(sizes[GLINT_PNG_SMALL] < sizes[GLINT_PNG_FAST]);
+    char path[256];
+    assert_int_equal(glint_write_png_compressed(NULL, tmp_path(path, "bad.png"), w, h, rgb,
+                                                (glint_png_compression)3),
+                     GLINT_ERROR_INVALID_ARGUMENT);
+    free(rgb);
+}
+
 static void test_png_one_pixel(void **state)
 {
     char path[256];
@@ -702,6 +740,7 @@ int main(int argc, char **argv)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_png_round_trip),
         cmocka_unit_test(test_png_one_pixel),
+        cmocka_unit_test(test_png_compression_levels),
         cmocka_unit_test(test_ppm_round_trip),
         cmocka_unit_test(test_half_reference),
         cmocka_unit_test(test_exr_float_round_trip),

@@ -39,7 +39,7 @@ WARN := -Wall -Wextra -Wshadow -Wno-unused-parameter
 DEPFLAGS = -MMD -MP
 PKGS := OpenCL libpng OpenEXR
 PKG_CFLAGS := $(shell $(PKG_CONFIG) --cflags $(PKGS) 2>/dev/null)
-PKG_LIBS := $(shell $(PKG_CONFIG) --libs OpenCL libpng 2>/dev/null) -lOpenEXRCore-3_1
+PKG_LIBS := $(shell $(PKG_CONFIG) --libs OpenCL libpng zlib 2>/dev/null) -lOpenEXRCore-3_1
 CMOCKA_LIBS := $(shell $(PKG_CONFIG) --libs cmocka 2>/dev/null)
 
 ifeq ($(SANITIZER),)

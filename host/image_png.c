@@ -1,7 +1,9 @@
 /* image_png.c: 8-bit RGB PNG writer (libpng). */
 #include <errno.h>
 #include <png.h>
+#include <pthread.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <zlib.h>
 #include <string.h>
 
@@ -101,6 +103,165 @@ static glint_result encode_png(writer_state *st, uint32_t width, uint32_t height
     return GLINT_OK;
 }
 
+/* ------------------------------------------------------------ the fast path
+ * GLINT_PNG_FAST on two cores: the rows "sub"-filtered into one buffer,
+ * its two halves deflated at once (raw deflate, zlib's run-length strategy
+ * at level 1; the first half closed with a sync flush, so the two streams
+ * concatenate into one), one zlib stream (adler32_combine) in one IDAT
+ * chunk. The same bytes on every run: the split is by rows. Images whose
+ * buffers do not fit the host (or a thread that cannot start) go through
+ * libpng's streaming writer, as the other levels do. */
+
+typedef struct deflate_part {
+    const uint8_t *rgb; /* the part's first row */
+    uint32_t width, rows;
+    int last; /* the final part: Z_FINISH, else a sync flush */
+    unsigned char *out;
+    size_t out_n, cap;
+    uLong adler; /* of the part's filtered bytes */
+    int ok;
+} deflate_part;
+
+/* Filters the part's rows (type 1, sub, 3 bytes a pixel) a few at a time
+ * into a small buffer, and deflates and checksums them as it goes: each
+ * core reads its half of the image once. */
+static void *deflate_part_run(void *arg)
+{
+    deflate_part *d = arg;
+    enum { CHUNK = 1 << 16 };
+    unsigned char buf[CHUNK];
+    z_stream z;
+    memset(&z, 0, sizeof z);
+    d->ok = 0;
+    d->adler = adler32(0, NULL, 0);
+    if (deflateInit2(&z, 1, Z_DEFLATED, -15, 8, Z_RLE) != Z_OK)
+        return NULL;
+    z.next_out = d->out;
+    z.avail_out = (uInt)d->cap;
+    const size_t stride = (size_t)d->width * 3, row = 1 + stride;
+    const uint32_t per = row <= CHUNK ? (uint32_t)(CHUNK / row) : 0;
+    int rc = Z_OK;
+    for (uint32_t y = 0; y < d->rows && rc == Z_OK;) {
+        /* rows y .. y + k - 1, or one row in pieces when it exceeds the buffer */
+        const uint32_t k = per ? (d->rows - y < per ? d->rows - y : per) : 1;
+        for (size_t at = 0; at < (per ? 1 : row) && rc == Z_OK;) {
+            size_t n = 0;
+            if (per) {
+                for (uint32_t j = 0; j < k; ++j) {
+                    const uint8_t *restrict in = d->rgb + (size_t)(y + j) * stride;
+                    unsigned char *restrict o = buf + (size_t)j * row;
+                    o[0] = 1;
+                    for (size_t i = 0; i < stride; ++i)
+                        o[1 + i] = (unsigned char)(in[i] - (i >= 3 ? in[i - 3] : 0));
+                }
+                n = (size_t)k * row;
+                at = 1;
+            } else { /* a row wider than the buffer: its bytes from at on */
+                const uint8_t *in = d->rgb + (size_t)y * stride;
+                for (; n < CHUNK && at < row; ++n, ++at)
+                    buf[n] = at == 0 ? 1
+                                     : (unsigned char)(in[at - 1] - (at - 1 >= 3 ? in[at - 4] : 0));
+            }
+            d->adler = adler32(d->adler, buf, (uInt)n);
+            z.next_in = buf;
+            z.avail_in = (uInt)n;
+            const bool end = y + k == d->rows && (per || at == row);
+            rc = deflate(&z, end ? (d->last ? Z_FINISH : Z_SYNC_FLUSH) : Z_NO_FLUSH);
+            if (end)
+                rc = (d->last ? rc == Z_STREAM_END : rc == Z_OK && z.avail_in == 0) ? Z_STREAM_END
+                                                                                    : Z_BUF_ERROR;
+            else if (rc == Z_OK && z.avail_in != 0)
+                rc = Z_BUF_ERROR; /* the output buffer was too small */
+        }
+        y += k;
+    }
+    d->out_n = d->cap - z.avail_out;
+    d->ok = rc == Z_STREAM_END || (d->rows == 0 && rc == Z_OK);
+    deflateEnd(&z);
+    return NULL;
+}
+
+static void put32(unsigned char *p, uint32_t v)
+{
+    p[0] = (unsigned char)(v >> 24), p[1] = (unsigned char)(v >> 16);
+    p[2] = (unsigned char)(v >> 8), p[3] = (unsigned char)v;
+}
+
+/* One PNG chunk: length, type, data, CRC of type and data. */
+static bool write_chunk(FILE *f, const char *type, const unsigned char *data, size_t n)
+{
+    unsigned char head[8], tail[4];
+    put32(head, (uint32_t)n);
+    memcpy(head + 4, type, 4);
+    uLong crc = crc32(0, head + 4, 4);
+    for (size_t at = 0; at < n;) { /* crc32's length is 32-bit */
+        const size_t piece = n - at < (1u << 30) ? n - at : (1u << 30);
+        crc = crc32(crc, data + at, (uInt)piece);
+        at += piece;
+    }
+    put32(tail, (uint32_t)crc);
+    return fwrite(head, 1, 8, f) == 8 && (n == 0 || fwrite(data, 1, n, f) == n) &&
+           fwrite(tail, 1, 4, f) == 4;
+}
+
+/* GLINT_OK, GLINT_ERROR_IO (written in part), or GLINT_ERROR_OUT_OF_MEMORY
+ * before a byte is written (the caller then streams through libpng). */
+static glint_result encode_png_fast(writer_state *st, uint32_t width, uint32_t height,
+                                    const uint8_t *rgb)
+{
+    const size_t row = 1 + (size_t)width * 3, n = row * height;
+    if (n / row != height || n > ((size_t)1 << 31) - 65536)
+        return GLINT_ERROR_OUT_OF_MEMORY; /* one IDAT: below 2^31 bytes */
+    const uint32_t half = height / 2;
+    deflate_part parts[2] = {{rgb, width, half, 0, NULL, 0, 0, 0, 0},
+                             {rgb + (size_t)half * width * 3, width, height - half, 1, NULL, 0,
+                              0, 0, 0}};
+    glint_result r = GLINT_ERROR_OUT_OF_MEMORY;
+    for (int i = 0; i < 2; ++i) {
+        const size_t in = (size_t)parts[i].rows * row;
+        parts[i].cap = in + in / 100 + 4096; /* > deflateBound's worst case */
+        parts[i].out = malloc(parts[i].cap);
+        if (!parts[i].out)
+            goto done;
+    }
+    pthread_t t;
+    const bool threaded = half > 0 && pthread_create(&t, NULL, deflate_part_run, &parts[0]) == 0;
+    if (!threaded)
+        deflate_part_run(&parts[0]);
+    deflate_part_run(&parts[1]);
+    if (threaded)
+        pthread_join(t, NULL);
+    if (!parts[0].ok || !parts[1].ok)
+        goto done;
+    const uLong adler =
+        adler32_combine(parts[0].adler, parts[1].adler, (z_off_t)((size_t)parts[1].rows * row));
+    /* the zlib stream: its header (deflate, 32K window, level "fastest"),
+     * the two parts, the check */
+    const size_t zn = 2 + parts[0].out_n + parts[1].out_n + 4;
+    unsigned char *z = malloc(zn);
+    if (!z)
+        goto done;
+    z[0] = 0x78, z[1] = 0x01;
+    memcpy(z + 2, parts[0].out, parts[0].out_n);
+    memcpy(z + 2 + parts[0].out_n, parts[1].out, parts[1].out_n);
+    put32(z + zn - 4, (uint32_t)adler);
+    static const unsigned char sig[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+    unsigned char ihdr[13];
+    put32(ihdr, width);
+    put32(ihdr + 4, height);
+    ihdr[8] = 8, ihdr[9] = 2, ihdr[10] = ihdr[11] = ihdr[12] = 0; /* 8-bit RGB */
+    const bool ok = fwrite(sig, 1, 8, st->file) == 8 && write_chunk(st->file, "IHDR", ihdr, 13) &&
+                    write_chunk(st->file, "IDAT", z, zn) && write_chunk(st->file, "IEND", NULL, 0);
+    free(z);
+    r = ok ? GLINT_OK
+           : glint__fail(st->ctx, GLINT_ERROR_IO, "cannot write PNG file '%s': short write (%s)",
+                         st->path, strerror(errno));
+done:
+    free(parts[0].out);
+    free(parts[1].out);
+    return r;
+}
+
 glint_result glint_write_png(glint_context *ctx, const char *path, uint32_t width,
                              uint32_t height, const uint8_t *rgb)
 {
@@ -121,6 +282,10 @@ glint_result glint_write_png_compressed(glint_context *ctx, const char *path, ui
                            height);
     writer_state st = {.ctx = ctx, .path = path};
     GLINT_TRY(glint__image_open(ctx, "PNG", path, &st.file));
-    glint_result r = encode_png(&st, width, height, rgb, compression);
+    glint_result r = GLINT_ERROR_OUT_OF_MEMORY;
+    if (compression == GLINT_PNG_FAST)
+        r = encode_png_fast(&st, width, height, rgb);
+    if (r == GLINT_ERROR_OUT_OF_MEMORY) /* nothing written yet: stream through libpng */
+        r = encode_png(&st, width, height, rgb, compression);
     return glint__image_close(ctx, "PNG", path, st.file, r);
 }

@@ -201,6 +201,20 @@ static void test_png_compression_levels(void **state)
                                                 (glint_png_compression)3),
                      GLINT_ERROR_INVALID_ARGUMENT);
     free(rgb);
+    /* rows longer than the fast writer's 64 KB buffer (it takes them in
+     * pieces), an odd number of them (the halves differ) */
+    const uint32_t ww = 25000, wh = 3;
+    uint8_t *wide = random_rgb8(ww, wh);
+    assert_int_equal(glint_write_png(NULL, tmp_path(path, "wide.png"), ww, wh, wide), GLINT_OK);
+    uint32_t rw, rh;
+    uint8_t *back = test_read_png(path, &rw, &rh);
+    assert_non_null(back);
+    assert_int_equal(rw, ww);
+    assert_int_equal(rh, wh);
+    assert_memory_equal(back, wide, (size_t)ww * wh * 3);
+    free(back);
+    free(wide);
+    unlink(path);
 }
 
 static void test_png_one_pixel(void **state)

@@ -485,7 +485,8 @@ GLINT_API glint_result glint_render_kernel_options(const glint_scene *scene,
 
 /* How hard the PNG writer compresses (the pixels are the same). FAST, the
  * default, suits a renderer: the "sub" row filter and zlib's run-length
- * strategy, about 10x faster than libpng's defaults for 1.3x their size;
+ * strategy on two threads, about 8x faster than libpng's defaults for
+ * 1.25x their size;
  * BALANCED: libpng's defaults (level 6, adaptive filters); SMALL: level 9,
  * adaptive filters (seconds for a 1080p frame). */
 typedef enum glint_png_compression {

@@ -241,7 +241,7 @@ static const char usage_main[] =
     "      --domain DOMAIN       display (default): dither code values; linear: dither\n"      \
     "                            linear light (keeps the displayed mean)\n"                    \
     "      --seed N              seed of --dither random, 0..4294967295 (default 0)\n"     \
-    "      --png HOW             PNG compression: fast (default; ~10x libpng's default\n"  \
+    "      --png HOW             PNG compression: fast (default; ~8x libpng's default\n"  \
     "                            speed for ~1.3x its size), balanced (libpng's default)\n"  \
     "                            or small (zlib level 9: seconds for 1080p)\n"
 

@@ -136,19 +136,25 @@ static glint_context *fake_context(capture *c)
 
 /* ------------------------------------------------------------ PNG */
 
-static void test_png_round_trip(void **state)
+/* The PNG at path reads back (libpng) as w x h pixels rgb. */
+static void assert_png_is(const char *path, uint32_t w, uint32_t h, const uint8_t *rgb)
 {
-    char path[256], path2[256];
-    const uint32_t w = 37, h = 23; /* odd width: rows are not 4-byte multiples */
-    uint8_t *rgb = random_rgb8(w, h);
-    assert_int_equal(glint_write_png(NULL, tmp_path(path, "a.png"), w, h, rgb), GLINT_OK);
-
     uint32_t rw, rh;
     uint8_t *back = test_read_png(path, &rw, &rh);
     assert_non_null(back);
     assert_int_equal(rw, w);
     assert_int_equal(rh, h);
     assert_memory_equal(back, rgb, (size_t)w * h * 3);
+    free(back);
+}
+
+static void test_png_round_trip(void **state)
+{
+    char path[256], path2[256];
+    const uint32_t w = 37, h = 23; /* odd width: rows are not 4-byte multiples */
+    uint8_t *rgb = random_rgb8(w, h);
+    assert_int_equal(glint_write_png(NULL, tmp_path(path, "a.png"), w, h, rgb), GLINT_OK);
+    assert_png_is(path, w, h, rgb);
 
     /* Deterministic: the same pixels give the same bytes. */
     assert_int_equal(glint_write_png(NULL, tmp_path(path2, "b.png"), w, h, rgb), GLINT_OK);
@@ -159,7 +165,6 @@ static void test_png_round_trip(void **state)
 
     free(f1);
     free(f2);
-    free(back);
     free(rgb);
     unlink(path);
     unlink(path2);
@@ -183,13 +188,7 @@ static void test_png_compression_levels(void **state)
         assert_int_equal(glint_write_png_compressed(NULL, tmp_path(path, "level.png"), w, h, rgb,
                                                     (glint_png_compression)level),
                          GLINT_OK);
-        uint32_t rw, rh;
-        uint8_t *back = test_read_png(path, &rw, &rh);
-        assert_non_null(back);
-        assert_int_equal(rw, w);
-        assert_int_equal(rh, h);
-        assert_memory_equal(back, rgb, (size_t)w * h * 3);
-        free(back);
+        assert_png_is(path, w, h, rgb);
         free(test_read_file(path, &sizes[level]));
         unlink(path);
     }
@@ -206,13 +205,7 @@ static void test_png_compression_levels(void **state)
     const uint32_t ww = 25000, wh = 3;
     uint8_t *wide = random_rgb8(ww, wh);
     assert_int_equal(glint_write_png(NULL, tmp_path(path, "wide.png"), ww, wh, wide), GLINT_OK);
-    uint32_t rw, rh;
-    uint8_t *back = test_read_png(path, &rw, &rh);
-    assert_non_null(back);
-    assert_int_equal(rw, ww);
-    assert_int_equal(rh, wh);
-    assert_memory_equal(back, wide, (size_t)ww * wh * 3);
-    free(back);
+    assert_png_is(path, ww, wh, wide);
     free(wide);
     unlink(path);
 }
@@ -222,13 +215,7 @@ static void test_png_one_pixel(void **state)
     char path[256];
     const uint8_t px[3] = {255, 0, 128};
     assert_int_equal(glint_write_png(NULL, tmp_path(path, "one.png"), 1, 1, px), GLINT_OK);
-    uint32_t w, h;
-    uint8_t *back = test_read_png(path, &w, &h);
-    assert_non_null(back);
-    assert_int_equal(w, 1);
-    assert_int_equal(h, 1);
-    assert_memory_equal(back, px, 3);
-    free(back);
+    assert_png_is(path, 1, 1, px);
     unlink(path);
 }
 

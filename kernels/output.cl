@@ -2,8 +2,11 @@
  * and clamp, then the output code through the tables of host/output.c,
  * which make it equal a correctly rounded float64 evaluation of the sRGB or
  * pure-power curve for every float (NaN and negatives give 0), stored as 8
- * bits through qtab. No branch and no loop: PoCL vectorizes them across
- * work-items (a select between grey and RGB stopped it, hence two kernels). */
+ * bits through qtab. No branch and no loop, so that PoCL may vectorize them
+ * across work-items (a select between grey and RGB stopped it, hence two
+ * kernels); on pthread-skylake-avx512 (PoCL 3.1) it does not: the RGB
+ * kernel runs as scalar code, about 40 instructions a pixel, 10-18 ms at
+ * 1080p (docs/bench.md). An explicit 8-pixel form was 4x slower. */
 
 __kernel void glint_encode(__constant glint_gpu_post *pp, __global const float *restrict color,
                            __global const float *restrict t, __global const ushort *restrict index,

@@ -184,7 +184,7 @@ typedef struct glint_kernel_features {
     bool per_pixel; /* GLINT_SHADING_PHONG: visibility buffer, then a shade pass */
     bool coverage; /* tests only: raster counts covering triangles per pixel in R */
     bool light_tiles; /* the vertex stage stages the lights in local memory */
-    /* a bit per light class (kind << 2 | rule) with a copy of the light loop
+    /* a bit per light class (GLINT_LIGHT_CLASS_KEY) with a copy of the light loop
      * of its own, and whether any other class may occur */
     uint32_t classes;
     bool class_other;

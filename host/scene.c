@@ -799,9 +799,9 @@ void glint__scene_kernel_features(const glint_scene *s, glint_kernel_features *k
      * most lights and the general loop; else the general loop alone */
     uint32_t count[16] = {0};
     if (!s->nl)
-        count[GLINT_L_DIRECTIONAL << 2 | GLINT_A_NONE] = 1;
+        count[GLINT_LIGHT_CLASS_KEY(GLINT_L_DIRECTIONAL, GLINT_A_NONE)] = 1;
     for (uint32_t i = 0; i < s->nl; ++i)
-        count[(s->lights[i].type & 3u) << 2 | (s->lights[i].att & 3u)]++;
+        count[GLINT_LIGHT_CLASS_KEY(s->lights[i].type, s->lights[i].att)]++;
     k->classes = 0;
     for (int pick = 0; pick < GLINT_CLASS_COPIES; ++pick) {
         int best = -1;

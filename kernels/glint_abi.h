@@ -66,6 +66,10 @@ typedef float glint_f32;
 #define GLINT_A_INVSQ 1u
 #define GLINT_A_RANGE 2u
 #define GLINT_A_EMPIRICAL 3u
+/* The class of a light for the vertex stage's light-loop copies (0..15):
+ * its kind and attenuation rule (lighting.cl, GLINT_CLASSES; the host
+ * picks the copies in glint__scene_kernel_features). */
+#define GLINT_LIGHT_CLASS_KEY(type, att) (((type) & 3u) << 2 | ((att) & 3u))
 
 typedef struct glint_gpu_light {
     glint_u32 type, att;

@@ -602,7 +602,7 @@ GLINT_INLINE uint glint_live8(const glint_vbound *b, const glint_lbound8 *g, uin
 #define GLINT_LIGHT_SPACE __global
 #endif
 
-/* GLINT_CLASSES: a bit per class (kind << 2 | rule) that gets a copy of
+/* GLINT_CLASSES: a bit per class (GLINT_LIGHT_CLASS_KEY) that gets a copy of
  * the light loop of its own, with the kind and rule as constants (their
  * branches and the other classes' tests gone, only the fields the class
  * reads loaded). GLINT_CLASS_OTHER: some group may be of another class, so
@@ -663,7 +663,7 @@ GLINT_INLINE void glint_light_run(const glint_vpoint *p, const glint_vbound *b, 
     glint_vsum_zero(a);
     for (uint gi = begin; gi < end; ++gi) {
         GLINT_LIGHT_SPACE const glint_gpu_light8 *g = &groups[gi];
-        const int key = (int)(g->type[0] << 2 | g->att[0]);
+        const int key = (int)GLINT_LIGHT_CLASS_KEY(g->type[0], g->att[0]);
         /* one test per class the program has a copy for; the others fold away */
 #define GLINT_CLASS_COPY(K)                                                                      \
     if ((GLINT_CLASSES >> (K) & 1) && key == (K)) {                                              \
@@ -678,7 +678,6 @@ GLINT_INLINE void glint_light_run(const glint_vpoint *p, const glint_vbound *b, 
 #if GLINT_CLASS_OTHER
         glint_light_group(p, b, a, g, GLINT_CLASS_ANY, GLINT_CLASS_ANY);
 #endif
-        (void)key;
     }
 }
 

@@ -222,9 +222,9 @@ GLINT_INLINE void glint_put_box(__global int *restrict tri, uint ts, uint t, int
  * The vector path stays in the kernel: as a GLINT_BODY of its own it ran
  * 35% slower (1M triangles, Skylake-SP). */
 static __attribute__((noinline)) void glint_setup_one(__constant glint_gpu_view *view,
-                                  __global const uint *restrict idx,
-                                  __global const float *restrict vout, __global int *restrict tri,
-                                  uint t)
+                                                      __global const uint *restrict idx,
+                                                      __global const float *restrict vout,
+                                                      __global int *restrict tri, uint t)
 {
     const uint ts = view->tri_stride, st = view->vertex_stride;
     const float width = (float)view->width, height = (float)view->height, g = view->guard;
@@ -345,10 +345,10 @@ GLINT_INLINE int8 glint_needs_clip8(const glint_corner8 *c, float g)
  * records with contiguous vector stores (the SoA stride is a multiple of
  * 16, so lanes past the last triangle write padding). Triangles that need
  * clipping go through glint_setup_one afterwards. */
-GLINT_INLINE void glint_setup_body(__constant glint_gpu_view *view, __global const uint *restrict idx,
-                          __global const float *restrict vout, __global int *restrict tri, uint gid)
+__kernel void glint_setup(__constant glint_gpu_view *view, __global const uint *restrict idx,
+                          __global const float *restrict vout, __global int *restrict tri)
 {
-    const uint t0 = 8 * gid, nt = view->num_triangles;
+    const uint t0 = 8 * get_global_id(0), nt = view->num_triangles;
     if (t0 >= nt)
         return;
     const uint ts = view->tri_stride, st = view->vertex_stride;
@@ -442,16 +442,11 @@ GLINT_INLINE void glint_setup_body(__constant glint_gpu_view *view, __global con
     }
 }
 
-__kernel void glint_setup(__constant glint_gpu_view *view, __global const uint *restrict idx,
-                          __global const float *restrict vout, __global int *restrict tri)
-{
-    glint_setup_body(view, idx, vout, tri, get_global_id(0));
-}
-
 /* Tile bounds of chunks and chunk groups: one work-item per group, in
  * triangle order. Packed like the boxes, in tiles; empty: BB_EMPTY, 0. */
-GLINT_BODY void glint_chunks_body(__constant glint_gpu_view *view, __global const int *restrict tri,
-                           __global int *restrict bounds, uint gid)
+GLINT_BODY void glint_chunks_body(__constant glint_gpu_view *view,
+                                  __global const int *restrict tri, __global int *restrict bounds,
+                                  uint gid)
 {
     const uint grp = gid, nc = view->num_chunks;
     const uint c0 = grp * GLINT_GROUP, c1 = min(c0 + GLINT_GROUP, nc);
@@ -657,10 +652,13 @@ GLINT_INLINE void glint_draw_triangle(__constant glint_gpu_view *view,
                    glint_vis_id(t, back), color, depth);
 }
 
-GLINT_BODY void glint_raster_body(__constant glint_gpu_view *view, __global const uint *restrict idx,
-                           __global const float *restrict vout, __global const int *restrict tri,
-                           __global const int *restrict bounds, __global float *restrict color,
-                           __global float *restrict depth, uint gid)
+GLINT_BODY void glint_raster_body(__constant glint_gpu_view *view,
+                                  __global const uint *restrict idx,
+                                  __global const float *restrict vout,
+                                  __global const int *restrict tri,
+                                  __global const int *restrict bounds,
+                                  __global float *restrict color, __global float *restrict depth,
+                                  uint gid)
 {
     const uint tile = gid;
     const uint tx_n = view->tiles_x;
@@ -671,25 +669,12 @@ GLINT_BODY void glint_raster_body(__constant glint_gpu_view *view, __global cons
     const int x0 = tx * GLINT_TILE, y0 = ty * GLINT_TILE;
     const int x1 = min(x0 + GLINT_TILE, (int)width) - 1;
     const int y1 = min(y0 + GLINT_TILE, (int)view->height) - 1;
-    /* clear: 8 pixels a store where the row has them (a tile's rows start
-     * at a multiple of 8; the scalar tail only at the image's right edge) */
-    const glint_vf zero = 0.0f;
-    for (int y = y0; y <= y1; ++y) {
-        const uint row = (uint)y * width;
-        int x = x0;
-        for (; x + 7 <= x1; x += 8) {
-            const uint p = row + (uint)x;
-            vstore8(zero, 0, depth + p);
-            vstore8(zero, 0, color + p);
-            vstore8(zero, 0, color + plane + p);
-            vstore8(zero, 0, color + 2 * plane + p);
-        }
-        for (; x <= x1; ++x) {
-            const uint p = row + (uint)x;
+    for (int y = y0; y <= y1; ++y)
+        for (int x = x0; x <= x1; ++x) {
+            const uint p = (uint)y * width + (uint)x;
             depth[p] = 0.0f;
             color[p] = color[plane + p] = color[2 * plane + p] = 0.0f;
         }
-    }
     /* groups of chunks, chunks, triangles: each level skipped when its tile
      * box misses this tile; triangles in primitive order */
     const uint ts = view->tri_stride, nc = view->num_chunks, nt = view->num_triangles;

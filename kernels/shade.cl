@@ -12,11 +12,14 @@
  * stage's, contracted alike in both. */
 #pragma OPENCL FP_CONTRACT OFF
 
-GLINT_BODY void glint_shade_body(__constant glint_gpu_view *view, __global const uint *restrict idx,
-                          __global const float *restrict vin, __global const uint *restrict vmat,
-                          __global const glint_gpu_material *restrict materials,
-                          __global const glint_gpu_light8 *restrict lights,
-                          __global float *restrict color, __global const float *restrict depth, uint gid)
+GLINT_BODY void glint_shade_body(__constant glint_gpu_view *view,
+                                 __global const uint *restrict idx,
+                                 __global const float *restrict vin,
+                                 __global const uint *restrict vmat,
+                                 __global const glint_gpu_material *restrict materials,
+                                 __global const glint_gpu_light8 *restrict lights,
+                                 __global float *restrict color,
+                                 __global const float *restrict depth, uint gid)
 {
     const uint plane = view->width * view->height, p = 8 * gid;
     if (p >= plane)

@@ -34,9 +34,11 @@ GLINT_INLINE void glint_vertex_store(__constant glint_gpu_view *view, const glin
     vstore8(b, 0, vout + (field + 2) * st + i);
 }
 
-/* The body out of line (GLINT_BODY), but where the lights are staged in
- * local memory: its barriers must stay in the kernel itself. */
-#if GLINT_LIGHT_TILES && !GLINT_PER_PIXEL
+/* The lights staged in local memory (the per-pixel vertex stage lights
+ * nothing). The body is out of line (GLINT_BODY) except there: its barriers
+ * must stay in the kernel itself. */
+#define GLINT_VERTEX_STAGED (GLINT_LIGHT_TILES && !GLINT_PER_PIXEL)
+#if GLINT_VERTEX_STAGED
 #define GLINT_VERTEX_BODY GLINT_INLINE
 /* OpenCL 1.2 declares __local variables in kernels only: the kernel's tile */
 #define GLINT_VERTEX_TILE , __local glint_gpu_light8 *restrict tile
@@ -47,14 +49,16 @@ GLINT_INLINE void glint_vertex_store(__constant glint_gpu_view *view, const glin
 #define GLINT_VERTEX_TILE_ARG
 #endif
 
-GLINT_VERTEX_BODY void glint_vertex_body(__constant glint_gpu_view *view, __global const float *restrict vin,
-                           __global const uint *restrict vmat,
-                           __global const glint_gpu_material *restrict materials,
-                           __global const glint_gpu_light8 *restrict lights,
-                           __global float *restrict vout, uint gid GLINT_VERTEX_TILE)
+GLINT_VERTEX_BODY void glint_vertex_body(__constant glint_gpu_view *view,
+                                         __global const float *restrict vin,
+                                         __global const uint *restrict vmat,
+                                         __global const glint_gpu_material *restrict materials,
+                                         __global const glint_gpu_light8 *restrict lights,
+                                         __global float *restrict vout,
+                                         uint gid GLINT_VERTEX_TILE)
 {
     const uint st = view->vertex_stride;
-#if GLINT_LIGHT_TILES && !GLINT_PER_PIXEL
+#if GLINT_VERTEX_STAGED
     const bool active = 8 * gid < view->num_vertices;
     const uint i = active ? 8 * gid : 0;
 #else
@@ -148,7 +152,7 @@ __kernel void glint_vertex(__constant glint_gpu_view *view, __global const float
                            __global const glint_gpu_light8 *restrict lights,
                            __global float *restrict vout)
 {
-#if GLINT_LIGHT_TILES && !GLINT_PER_PIXEL
+#if GLINT_VERTEX_STAGED
     __local glint_gpu_light8 tile[GLINT_LIGHT_CHUNK / 8];
 #endif
     glint_vertex_body(view, vin, vmat, materials, lights, vout,

@@ -1387,8 +1387,8 @@ static int cmd_info(int argc, char **argv)
         }
         printf("%s\n", n ? "" : " (none)");
         /* "-DGLINT_HAS_SPOT_WARN=1" -> "spot-warn" in the compiled or the left-out list;
-         * the light loop's classes (GLINT_CLASS0/1, kind << 2 | rule) on a line of
-         * their own */
+         * the light loops (GLINT_CLASSES, a bit per GLINT_LIGHT_CLASS_KEY, and
+         * GLINT_CLASS_OTHER) on a line of their own */
         static const char *const kinds[] = {"directional", "point", "smooth-spot", "warn-spot"};
         static const char *const rules[] = {"", "/inverse-square", "/range", "/empirical"};
         char on[512] = "", off[512] = "", loops[400] = "";
@@ -1397,16 +1397,18 @@ static int cmd_info(int argc, char **argv)
             if (!eq)
                 break;
             if (!strncmp(name, "CLASS", 5)) {
-                unsigned long c = strtoul(eq + 1, NULL, 0);
-                for (int k = 0; k < 16 && strncmp(name, "CLASS_OTHER", 11); ++k)
-                    if (c >> k & 1) {
-                        size_t used = strlen(loops);
-                        snprintf(loops + used, sizeof loops - used, " %s%s", kinds[(k >> 2) & 3],
-                                 rules[k & 3]);
-                    }
-                if (!strncmp(name, "CLASS_OTHER", 11) && c) {
-                    size_t used = strlen(loops);
-                    snprintf(loops + used, sizeof loops - used, " general (each light's kind)");
+                const unsigned long c = strtoul(eq + 1, NULL, 0);
+                size_t used = strlen(loops);
+                if (!strncmp(name, "CLASS_OTHER", 11)) {
+                    if (c)
+                        snprintf(loops + used, sizeof loops - used, " general (each light's kind)");
+                } else {
+                    for (int k = 0; k < 16; ++k)
+                        if (c >> k & 1) {
+                            snprintf(loops + used, sizeof loops - used, " %s%s",
+                                     kinds[(k >> 2) & 3], rules[k & 3]);
+                            used = strlen(loops);
+                        }
                 }
                 continue;
             }

@@ -126,6 +126,7 @@ typedef enum glint_program_kind {
     GLINT_PROGRAM_KINDS
 } glint_program_kind;
 #define GLINT_PROGRAM_MAX_KERNELS 16
+#define GLINT_PROGRAM_MAX_FILES 6 /* kernels/ files a program compiles */
 
 typedef struct glint_program {
     glint_program_kind kind;
@@ -197,7 +198,8 @@ int glint__program_options(const glint_kernel_features *f, char *buf, size_t n);
 int glint__program_kind_options(glint_program_kind kind, const glint_kernel_features *f,
                                 char *buf, size_t n);
 const char *glint__program_kind_name(glint_program_kind kind);
-/* The embedded sources of kind's program, in order (*count of them). */
+/* The embedded sources of kind's program, in order (*count of them, at
+ * most GLINT_PROGRAM_MAX_FILES). */
 glint_result glint__program_source(glint_program_kind kind, const char **src, cl_uint *count);
 /* The features glint_render uses for s and desc (validated), with extra's
  * forced ones (tests) on top. */

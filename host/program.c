@@ -32,7 +32,7 @@ int glint__program_options(const glint_kernel_features *f, char *buf, size_t n)
 /* What each kind compiles and creates. */
 typedef struct kind_info {
     const char *name;
-    const char *files[6];
+    const char *files[GLINT_PROGRAM_MAX_FILES + 1]; /* NULL-terminated */
     struct {
         size_t offset; /* of the cl_kernel in glint_program */
         const char *name;
@@ -170,7 +170,7 @@ static glint_result build_log_fail(glint_context *ctx, cl_program prog, cl_int e
 glint_result glint__program_source(glint_program_kind kind, const char **src, cl_uint *count)
 {
     cl_uint n = 0;
-    for (const char *const *f = kinds[kind].files; *f && n < 6; ++f) {
+    for (const char *const *f = kinds[kind].files; *f; ++f) {
         size_t i = 0;
         while (i < sizeof glint_kernel_files / sizeof glint_kernel_files[0] &&
                strcmp(glint_kernel_files[i].name, *f))
@@ -215,7 +215,7 @@ glint_result glint__program_get(glint_context *ctx, glint_program_kind kind,
     cl_int err = CL_SUCCESS;
     double t0 = glint__now_ms();
     glint__info(ctx, "building the %s kernel program: %s", ki->name, options);
-    const char *src[6];
+    const char *src[GLINT_PROGRAM_MAX_FILES];
     cl_uint nsrc;
     if (glint__program_source(kind, src, &nsrc) != GLINT_OK) {
         r = glint__fail(ctx, GLINT_ERROR_INTERNAL, "%s kernel program: a source file is missing",

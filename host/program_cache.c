@@ -67,7 +67,7 @@ static bool cache_key(const glint_context *ctx, glint_program_kind kind, const c
     char dir[900];
     if (!cache_dir(dir, sizeof dir))
         return false;
-    const char *src[8];
+    const char *src[GLINT_PROGRAM_MAX_FILES];
     cl_uint nsrc = 0;
     if (glint__program_source(kind, src, &nsrc) != GLINT_OK)
         return false;

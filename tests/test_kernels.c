@@ -20,7 +20,7 @@ static void build_clean(test_env *e, const char *what, glint_program_kind kind,
     char options[1024];
     assert_true(glint__program_kind_options(kind, f, options, sizeof options) <
                 (int)sizeof options);
-    const char *src[8];
+    const char *src[GLINT_PROGRAM_MAX_FILES];
     cl_uint n = 0;
     assert_int_equal(glint__program_source(kind, src, &n), GLINT_OK);
     cl_int err = CL_SUCCESS;

@@ -104,13 +104,14 @@ static glint_result encode_png(writer_state *st, uint32_t width, uint32_t height
 }
 
 /* ------------------------------------------------------------ the fast path
- * GLINT_PNG_FAST on two cores: the rows "sub"-filtered into one buffer,
- * its two halves deflated at once (raw deflate, zlib's run-length strategy
- * at level 1; the first half closed with a sync flush, so the two streams
- * concatenate into one), one zlib stream (adler32_combine) in one IDAT
- * chunk. The same bytes on every run: the split is by rows. Images whose
- * buffers do not fit the host (or a thread that cannot start) go through
- * libpng's streaming writer, as the other levels do. */
+ * GLINT_PNG_FAST on two cores: each half of the rows "sub"-filtered,
+ * checksummed and deflated by its own thread in one pass (raw deflate,
+ * zlib's run-length strategy at level 1; the first half's stream ends in
+ * a sync flush, so the two concatenate into one), one zlib stream
+ * (adler32_combine) in one IDAT chunk. The same bytes on every run: the
+ * split is by rows. Where a buffer cannot be had (or a thread cannot
+ * start, it runs on this one), libpng's streaming writer takes over, as it
+ * does for the other levels. */
 
 typedef struct deflate_part {
     const uint8_t *rgb; /* the part's first row */
@@ -122,62 +123,54 @@ typedef struct deflate_part {
     int ok;
 } deflate_part;
 
-/* Filters the part's rows (type 1, sub, 3 bytes a pixel) a few at a time
- * into a small buffer, and deflates and checksums them as it goes: each
- * core reads its half of the image once. */
+/* Filters the part's rows (type 1, sub, 3 bytes a pixel) into a buffer of
+ * 64 KB or one row, whichever is larger, a buffer at a time, and deflates
+ * and checksums each as it goes: each core reads its half of the image
+ * once. */
 static void *deflate_part_run(void *arg)
 {
     deflate_part *d = arg;
-    enum { CHUNK = 1 << 16 };
-    unsigned char buf[CHUNK];
-    z_stream z;
-    memset(&z, 0, sizeof z);
+    const size_t stride = (size_t)d->width * 3, row = 1 + stride;
+    const size_t size = row > ((size_t)1 << 16) ? row : (size_t)1 << 16;
+    const uint32_t per = (uint32_t)(size / row);
     d->ok = 0;
     d->adler = adler32(0, NULL, 0);
-    if (deflateInit2(&z, 1, Z_DEFLATED, -15, 8, Z_RLE) != Z_OK)
+    unsigned char *buf = malloc(size);
+    z_stream z;
+    memset(&z, 0, sizeof z);
+    if (!buf || deflateInit2(&z, 1, Z_DEFLATED, -15, 8, Z_RLE) != Z_OK) {
+        free(buf);
         return NULL;
+    }
     z.next_out = d->out;
     z.avail_out = (uInt)d->cap;
-    const size_t stride = (size_t)d->width * 3, row = 1 + stride;
-    const uint32_t per = row <= CHUNK ? (uint32_t)(CHUNK / row) : 0;
     int rc = Z_OK;
     for (uint32_t y = 0; y < d->rows && rc == Z_OK;) {
-        /* rows y .. y + k - 1, or one row in pieces when it exceeds the buffer */
-        const uint32_t k = per ? (d->rows - y < per ? d->rows - y : per) : 1;
-        for (size_t at = 0; at < (per ? 1 : row) && rc == Z_OK;) {
-            size_t n = 0;
-            if (per) {
-                for (uint32_t j = 0; j < k; ++j) {
-                    const uint8_t *restrict in = d->rgb + (size_t)(y + j) * stride;
-                    unsigned char *restrict o = buf + (size_t)j * row;
-                    o[0] = 1;
-                    for (size_t i = 0; i < stride; ++i)
-                        o[1 + i] = (unsigned char)(in[i] - (i >= 3 ? in[i - 3] : 0));
-                }
-                n = (size_t)k * row;
-                at = 1;
-            } else { /* a row wider than the buffer: its bytes from at on */
-                const uint8_t *in = d->rgb + (size_t)y * stride;
-                for (; n < CHUNK && at < row; ++n, ++at)
-                    buf[n] = at == 0 ? 1
-                                     : (unsigned char)(in[at - 1] - (at - 1 >= 3 ? in[at - 4] : 0));
-            }
-            d->adler = adler32(d->adler, buf, (uInt)n);
-            z.next_in = buf;
-            z.avail_in = (uInt)n;
-            const bool end = y + k == d->rows && (per || at == row);
-            rc = deflate(&z, end ? (d->last ? Z_FINISH : Z_SYNC_FLUSH) : Z_NO_FLUSH);
-            if (end)
-                rc = (d->last ? rc == Z_STREAM_END : rc == Z_OK && z.avail_in == 0) ? Z_STREAM_END
-                                                                                    : Z_BUF_ERROR;
-            else if (rc == Z_OK && z.avail_in != 0)
-                rc = Z_BUF_ERROR; /* the output buffer was too small */
+        const uint32_t k = d->rows - y < per ? d->rows - y : per; /* rows y .. y + k - 1 */
+        for (uint32_t j = 0; j < k; ++j) {
+            const uint8_t *restrict in = d->rgb + (size_t)(y + j) * stride;
+            unsigned char *restrict o = buf + (size_t)j * row;
+            o[0] = 1;
+            for (size_t i = 0; i < stride; ++i)
+                o[1 + i] = (unsigned char)(in[i] - (i >= 3 ? in[i - 3] : 0));
         }
+        const size_t n = (size_t)k * row;
+        d->adler = adler32(d->adler, buf, (uInt)n);
+        z.next_in = buf;
+        z.avail_in = (uInt)n;
         y += k;
+        const bool end = y == d->rows;
+        rc = deflate(&z, end ? (d->last ? Z_FINISH : Z_SYNC_FLUSH) : Z_NO_FLUSH);
+        if (end)
+            rc = (d->last ? rc == Z_STREAM_END : rc == Z_OK && z.avail_in == 0) ? Z_STREAM_END
+                                                                                : Z_BUF_ERROR;
+        else if (rc == Z_OK && z.avail_in != 0)
+            rc = Z_BUF_ERROR; /* the output buffer was too small */
     }
     d->out_n = d->cap - z.avail_out;
     d->ok = rc == Z_STREAM_END || (d->rows == 0 && rc == Z_OK);
     deflateEnd(&z);
+    free(buf);
     return NULL;
 }
 
@@ -187,21 +180,33 @@ static void put32(unsigned char *p, uint32_t v)
     p[2] = (unsigned char)(v >> 8), p[3] = (unsigned char)v;
 }
 
-/* One PNG chunk: length, type, data, CRC of type and data. */
-static bool write_chunk(FILE *f, const char *type, const unsigned char *data, size_t n)
+/* One PNG chunk: length, type, its data from np pieces, and the CRC of
+ * type and data. */
+typedef struct chunk_piece {
+    const unsigned char *data;
+    size_t n;
+} chunk_piece;
+
+static bool write_chunk(FILE *f, const char *type, const chunk_piece *pieces, int np)
 {
+    size_t n = 0;
+    for (int i = 0; i < np; ++i)
+        n += pieces[i].n;
     unsigned char head[8], tail[4];
     put32(head, (uint32_t)n);
     memcpy(head + 4, type, 4);
+    bool ok = fwrite(head, 1, 8, f) == 8;
     uLong crc = crc32(0, head + 4, 4);
-    for (size_t at = 0; at < n;) { /* crc32's length is 32-bit */
-        const size_t piece = n - at < (1u << 30) ? n - at : (1u << 30);
-        crc = crc32(crc, data + at, (uInt)piece);
-        at += piece;
+    for (int i = 0; i < np && ok; ++i) {
+        for (size_t at = 0; at < pieces[i].n;) { /* crc32's length is 32-bit */
+            const size_t left = pieces[i].n - at, piece = left < (1u << 30) ? left : (1u << 30);
+            crc = crc32(crc, pieces[i].data + at, (uInt)piece);
+            at += piece;
+        }
+        ok = pieces[i].n == 0 || fwrite(pieces[i].data, 1, pieces[i].n, f) == pieces[i].n;
     }
     put32(tail, (uint32_t)crc);
-    return fwrite(head, 1, 8, f) == 8 && (n == 0 || fwrite(data, 1, n, f) == n) &&
-           fwrite(tail, 1, 4, f) == 4;
+    return ok && fwrite(tail, 1, 4, f) == 4;
 }
 
 /* GLINT_OK, GLINT_ERROR_IO (written in part), or GLINT_ERROR_OUT_OF_MEMORY
@@ -233,26 +238,24 @@ static glint_result encode_png_fast(writer_state *st, uint32_t width, uint32_t h
         pthread_join(t, NULL);
     if (!parts[0].ok || !parts[1].ok)
         goto done;
-    const uLong adler =
-        adler32_combine(parts[0].adler, parts[1].adler, (z_off_t)((size_t)parts[1].rows * row));
     /* the zlib stream: its header (deflate, 32K window, level "fastest"),
      * the two parts, the check */
-    const size_t zn = 2 + parts[0].out_n + parts[1].out_n + 4;
-    unsigned char *z = malloc(zn);
-    if (!z)
-        goto done;
-    z[0] = 0x78, z[1] = 0x01;
-    memcpy(z + 2, parts[0].out, parts[0].out_n);
-    memcpy(z + 2 + parts[0].out_n, parts[1].out, parts[1].out_n);
-    put32(z + zn - 4, (uint32_t)adler);
+    unsigned char zhead[2] = {0x78, 0x01}, check[4];
+    put32(check, (uint32_t)adler32_combine(parts[0].adler, parts[1].adler,
+                                           (z_off_t)((size_t)parts[1].rows * row)));
+    const chunk_piece idat[4] = {{zhead, 2},
+                                 {parts[0].out, parts[0].out_n},
+                                 {parts[1].out, parts[1].out_n},
+                                 {check, 4}};
     static const unsigned char sig[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
     unsigned char ihdr[13];
     put32(ihdr, width);
     put32(ihdr + 4, height);
     ihdr[8] = 8, ihdr[9] = 2, ihdr[10] = ihdr[11] = ihdr[12] = 0; /* 8-bit RGB */
-    const bool ok = fwrite(sig, 1, 8, st->file) == 8 && write_chunk(st->file, "IHDR", ihdr, 13) &&
-                    write_chunk(st->file, "IDAT", z, zn) && write_chunk(st->file, "IEND", NULL, 0);
-    free(z);
+    const chunk_piece head = {ihdr, 13};
+    const bool ok = fwrite(sig, 1, 8, st->file) == 8 && write_chunk(st->file, "IHDR", &head, 1) &&
+                    write_chunk(st->file, "IDAT", idat, 4) &&
+                    write_chunk(st->file, "IEND", NULL, 0);
     r = ok ? GLINT_OK
            : glint__fail(st->ctx, GLINT_ERROR_IO, "cannot write PNG file '%s': short write (%s)",
                          st->path, strerror(errno));

@@ -1419,10 +1419,9 @@ static size_t model_files(const bench *b, char **out)
     return n;
 }
 
-static void run_models(bench *b)
+/* The models of files[0..n) (model_files), each freed here. */
+static void run_models(bench *b, char **files, size_t n)
 {
-    char *files[MODELS_MAX];
-    const size_t n = model_files(b, files);
     if (!n)
         fprintf(stderr, "glint-bench: no models in %s/models: the models suite is empty\n",
                 b->shared);
@@ -1430,23 +1429,21 @@ static void run_models(bench *b)
         b->step++;
         glint_scene *s = NULL;
         glint_scene_info info;
-        if (scene_load(b, files[i], &s, &info, NULL)) {
+        speed_result *c = NULL;
+        const bool loaded = scene_load(b, files[i], &s, &info, NULL) == 0;
+        if (loaded)
+            glint_scene_destroy(s); /* the count was all it was loaded for */
+        if (!loaded) {
             /* the shared models include hostile ones on purpose
              * (BoxWithInfinites): refused with an error is right, not a
              * failure of the bench */
             fprintf(stderr, "glint-bench: models: %s does not load: left out\n", files[i]);
-            free(files[i]);
-            continue;
-        }
-        glint_scene_destroy(s);
-        if (info.triangles >= MODEL_MIN_TRIANGLES) {
-            speed_result *c = speed_push(b);
-            if (!c) {
-                bench_fail("out of memory");
-                b->failures++;
-                free(files[i]);
-                continue;
-            }
+        } else if (info.triangles < MODEL_MIN_TRIANGLES) {
+            /* too small to say anything but the fixed costs */
+        } else if (!(c = speed_push(b))) {
+            bench_fail("out of memory");
+            b->failures++;
+        } else {
             c->sweep = "models";
             c->width = 1920;
             c->height = 1080;
@@ -2242,18 +2239,14 @@ int main(int argc, char **argv)
             b.steps += (unsigned)accuracy_steps(&b);
         if (dither)
             b.steps += (unsigned)dither_steps(&b);
-        if (models) {
-            char *files[MODELS_MAX];
-            const size_t n = model_files(&b, files);
-            b.steps += (unsigned)n;
-            for (size_t i = 0; i < n; ++i)
-                free(files[i]);
-        }
+        char *model_paths[MODELS_MAX];
+        const size_t nmodels = models ? model_files(&b, model_paths) : 0;
+        b.steps += (unsigned)nmodels;
         for (size_t i = 0; i < COUNT(sweeps); ++i)
             if (has(b.suite, sweeps[i].name))
                 run_sweep(&b, &sweeps[i]);
         if (models)
-            run_models(&b);
+            run_models(&b, model_paths, nmodels);
         if (accuracy)
             run_accuracy(&b);
         if (dither)

@@ -86,22 +86,39 @@ static void remove_dir(const char *dir)
     rmdir(dir);
 }
 
+/* A fresh context renders want's bytes again, building `built` programs
+ * from source and loading `from_cache` from the cache. */
+static void renders_again(const uint8_t *want, int built, int from_cache)
+{
+    cache_log log;
+    uint8_t *got = render_once(&log);
+    assert_int_equal(log.built, built);
+    assert_int_equal(log.from_cache, from_cache);
+    assert_memory_equal(want, got, 64 * 64 * 3);
+    free(got);
+}
+
+/* Writes n bytes as the whole of path. */
+static void rewrite(const char *path, const uint8_t *bytes, size_t n)
+{
+    FILE *f = fopen(path, "wb");
+    assert_non_null(f);
+    assert_int_equal(fwrite(bytes, 1, n, f), n);
+    assert_int_equal(fclose(f), 0);
+}
+
 static void test_second_process_loads(void **state)
 {
     (void)state;
     char dir[256], names[8][512];
     fresh_dir(dir, sizeof dir);
-    cache_log a, b;
+    cache_log a;
     uint8_t *first = render_once(&a);
     assert_int_equal(a.from_cache, 0);
     assert_true(a.built >= 2); /* vertex and raster */
     assert_int_equal(list(dir, names), a.built); /* one file each */
-    uint8_t *second = render_once(&b);
-    assert_int_equal(b.built, 0);
-    assert_int_equal(b.from_cache, a.built);
-    assert_memory_equal(first, second, 64 * 64 * 3);
+    renders_again(first, 0, a.built);
     free(first);
-    free(second);
     remove_dir(dir);
 }
 
@@ -110,34 +127,23 @@ static void test_damaged_files_are_misses(void **state)
     (void)state;
     char dir[256], names[8][512];
     fresh_dir(dir, sizeof dir);
-    cache_log a, b, c;
+    cache_log a;
     uint8_t *want = render_once(&a);
     int n = list(dir, names);
     assert_true(n >= 2);
-    /* the first: cut in half; the second: its key changed (another device) */
+    /* the first: cut in half; the second: its key changed (its first line,
+     * glint's version, as another glint would have it) */
     size_t size;
     uint8_t *bytes = test_read_file(names[0], &size);
-    FILE *f = fopen(names[0], "wb");
-    assert_non_null(f);
-    fwrite(bytes, 1, size / 2, f);
-    fclose(f);
+    rewrite(names[0], bytes, size / 2);
     free(bytes);
     bytes = test_read_file(names[1], &size);
-    char *dev = strstr((char *)bytes, "\n") + 1; /* the key's first line */
-    dev[0] ^= 1;
-    f = fopen(names[1], "wb");
-    fwrite(bytes, 1, size, f);
-    fclose(f);
+    char *key = strstr((char *)bytes, "\n") + 1; /* past the magic line */
+    key[0] ^= 1;
+    rewrite(names[1], bytes, size);
     free(bytes);
-    uint8_t *got = render_once(&b);
-    assert_int_equal(b.built, 2); /* both compiled again */
-    assert_memory_equal(want, got, 64 * 64 * 3);
-    free(got);
-    got = render_once(&c); /* and both files replaced */
-    assert_int_equal(c.built, 0);
-    assert_int_equal(c.from_cache, a.built);
-    assert_memory_equal(want, got, 64 * 64 * 3);
-    free(got);
+    renders_again(want, 2, a.built - 2); /* both compiled again */
+    renders_again(want, 0, a.built);     /* and both files replaced */
     free(want);
     remove_dir(dir);
 }

@@ -300,9 +300,10 @@ static float *render_planes(glint_context *ctx, const char *scene, uint32_t w, u
     glint_frame_desc fd = {w, h};
     CHECK("frame", glint_frame_create(ctx, &fd, &f));
     CHECK("render", glint_render(ctx, s, NULL, f));
-    size_t n = (size_t)w * h * 3;
-    float *planes = malloc(n * sizeof *planes);
-    clEnqueueReadBuffer(ctx->queue, f->d_color, CL_TRUE, 0, n * 4, planes, 0, NULL, NULL);
+    size_t plane = (size_t)w * h;
+    float *planes = malloc(plane * 3 * sizeof *planes);
+    for (uint32_t c = 0; planes && c < 3; ++c)
+        CHECK("readback", glint__frame_region(f, c, 0, 0, w, h, planes + c * plane));
     glint_frame_destroy(f);
     glint_scene_destroy(s);
     return planes;

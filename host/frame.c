@@ -52,6 +52,8 @@ glint_result glint_frame_create(glint_context *ctx, const glint_frame_desc *desc
     f->rgb8_bytes = px * 3; /* the post stage grows it for halftone output */
     GLINT_CHECK(r, device_buffer(ctx, sizeof(glint_gpu_light8),
                                  &f->d_headlight, "headlight"));
+    GLINT_CHECK(r, device_buffer(ctx, (size_t)f->tiles_x * f->tiles_y, &f->d_tiles,
+                                 "the tile flags"));
     *out = f;
     return GLINT_OK;
 cleanup:
@@ -63,8 +65,8 @@ void glint_frame_destroy(glint_frame *f)
 {
     if (!f)
         return;
-    cl_mem *ms[] = {&f->d_view, &f->d_vout, &f->d_tri, &f->d_chunks, &f->d_color,
-                    &f->d_depth, &f->d_rgb8, &f->d_headlight};
+    cl_mem *ms[] = {&f->d_view,  &f->d_vout, &f->d_tri,       &f->d_chunks, &f->d_color,
+                    &f->d_depth, &f->d_rgb8, &f->d_headlight, &f->d_tiles};
     for (size_t i = 0; i < sizeof ms / sizeof ms[0]; ++i)
         release_mem(ms[i]);
     glint__free(f->ctx, f->h_linear);
@@ -82,6 +84,9 @@ void glint__need_frame(glint_device_need *n, uint32_t w, uint32_t h, uint64_t rg
     glint__need_add(n, glint__mul_sat(px, sizeof(float)), "the depth image");
     glint__need_add(n, rgb8_bytes, "the 8-bit image");
     glint__need_add(n, sizeof(glint_gpu_light8), "headlight");
+    const uint64_t tiles = (uint64_t)((w + GLINT_TILE - 1) / GLINT_TILE) *
+                           ((h + GLINT_TILE - 1) / GLINT_TILE);
+    glint__need_add(n, tiles, "the tile flags");
 }
 
 static uint64_t chunk_bytes(uint32_t nchunks)
@@ -126,6 +131,60 @@ static glint_result read(glint_frame *f, cl_mem m, size_t bytes, void *dst)
     return err == CL_SUCCESS ? GLINT_OK : glint__fail_cl(f->ctx, err, "clEnqueueReadBuffer");
 }
 
+/* Rows y0.. of plane c (0..2: colour R, G, B; 3: depth) of the device
+ * images, columns x0..x0 + w - 1, into out (w x h floats). */
+static glint_result read_rect(glint_frame *f, uint32_t c, uint32_t x0, uint32_t y0, uint32_t w,
+                              uint32_t h, float *out)
+{
+    const size_t origin[3] = {(size_t)x0 * 4, (size_t)(c < 3 ? c : 0) * f->height + y0, 0};
+    const size_t host[3] = {0, 0, 0}, region[3] = {(size_t)w * 4, h, 1};
+    cl_int err = clEnqueueReadBufferRect(f->ctx->queue, c < 3 ? f->d_color : f->d_depth, CL_TRUE,
+                                         origin, host, region, (size_t)f->width * 4, 0,
+                                         (size_t)w * 4, 0, out, 0, NULL, NULL);
+    return err == CL_SUCCESS ? GLINT_OK : glint__fail_cl(f->ctx, err, "clEnqueueReadBufferRect");
+}
+
+glint_result glint__frame_region(glint_frame *f, uint32_t c, uint32_t x0, uint32_t y0, uint32_t w,
+                                 uint32_t h, float *out)
+{
+    glint_context *ctx = f->ctx;
+    if (c > 3 || x0 > f->width || w > f->width - x0 || y0 > f->height || h > f->height - y0)
+        return glint__fail(ctx, GLINT_ERROR_INVALID_ARGUMENT, "frame region out of range");
+    if (w == 0 || h == 0)
+        return GLINT_OK;
+    GLINT_TRY(read_rect(f, c, x0, y0, w, h, out));
+    if (!f->fused)
+        return GLINT_OK;
+    /* a fused render: the background is where the tile was not drawn, or
+     * the depth is 0 (host/render.c, kernels/raster.cl) */
+    const size_t nt = (size_t)f->tiles_x * f->tiles_y;
+    const size_t px = (size_t)w * h;
+    glint_result r = GLINT_OK;
+    uint8_t *drawn = glint__alloc(ctx, nt);
+    float *depth = c < 3 ? glint__alloc(ctx, px * sizeof(float)) : out;
+    if (!drawn || !depth) {
+        r = glint__fail(ctx, GLINT_ERROR_OUT_OF_MEMORY, "out of host memory (image)");
+        goto cleanup;
+    }
+    GLINT_CL(ctx, r,
+             clEnqueueReadBuffer(ctx->queue, f->d_tiles, CL_TRUE, 0, nt, drawn, 0, NULL, NULL),
+             "clEnqueueReadBuffer (tile flags)");
+    if (c < 3)
+        GLINT_CHECK(r, read_rect(f, 3, x0, y0, w, h, depth));
+    for (uint32_t y = 0; y < h; ++y)
+        for (uint32_t x = 0; x < w; ++x) {
+            const size_t i = (size_t)y * w + x;
+            const size_t t = (size_t)((y0 + y) / GLINT_TILE) * f->tiles_x + (x0 + x) / GLINT_TILE;
+            if (!drawn[t] || depth[i] == 0.0f)
+                out[i] = 0.0f;
+        }
+cleanup:
+    glint__free(ctx, drawn);
+    if (depth != out)
+        glint__free(ctx, depth);
+    return r;
+}
+
 glint_result glint_frame_image(glint_frame *f, glint_image_kind kind, glint_image *out)
 {
     if (!f || !out)
@@ -162,15 +221,16 @@ glint_result glint_frame_image(glint_frame *f, glint_image_kind kind, glint_imag
         if (!f->h_linear && !(f->h_linear = glint__alloc(ctx, px * 3 * sizeof(float))))
             return glint__fail(ctx, GLINT_ERROR_OUT_OF_MEMORY, "out of host memory (image)");
         if (!f->have_linear) {
-            float *planes = glint__alloc(ctx, px * 3 * sizeof(float));
-            if (!planes)
+            float *plane = glint__alloc(ctx, px * sizeof(float));
+            if (!plane)
                 return glint__fail(ctx, GLINT_ERROR_OUT_OF_MEMORY, "out of host memory (image)");
-            glint_result r = read(f, f->d_color, px * 3 * sizeof(float), planes);
-            if (r == GLINT_OK)
-                for (size_t i = 0; i < px; ++i)
-                    for (int c = 0; c < 3; ++c)
-                        f->h_linear[3 * i + c] = planes[c * px + i];
-            glint__free(ctx, planes);
+            glint_result r = GLINT_OK;
+            for (uint32_t c = 0; c < 3 && r == GLINT_OK; ++c) {
+                r = glint__frame_region(f, c, 0, 0, f->width, f->height, plane);
+                for (size_t i = 0; r == GLINT_OK && i < px; ++i)
+                    f->h_linear[3 * i + c] = plane[i];
+            }
+            glint__free(ctx, plane);
             GLINT_TRY(r);
         }
         f->have_linear = true;
@@ -182,7 +242,7 @@ glint_result glint_frame_image(glint_frame *f, glint_image_kind kind, glint_imag
         if (!f->h_depth && !(f->h_depth = glint__alloc(ctx, px * sizeof(float))))
             return glint__fail(ctx, GLINT_ERROR_OUT_OF_MEMORY, "out of host memory (image)");
         if (!f->have_depth)
-            GLINT_TRY(read(f, f->d_depth, px * sizeof(float), f->h_depth));
+            GLINT_TRY(glint__frame_region(f, 3, 0, 0, f->width, f->height, f->h_depth));
         f->have_depth = true;
         out->channels = 1;
         out->bytes_per_channel = 4;

@@ -352,6 +352,9 @@ struct glint_frame {
     cl_mem d_rgb8;    /* uint8 RGB interleaved, the post stage's output */
     size_t rgb8_bytes; /* its size (halftone output is larger than the frame) */
     cl_mem d_headlight; /* one glint_gpu_light */
+    cl_mem d_tiles;     /* uint8 per tile: drawn, written by a fused raster */
+    bool fused; /* the last render encoded in the raster: the colour and
+                 * depth images hold only the drawn tiles' covered pixels */
     glint_post_state post; /* post.c */
     uint32_t lut_shift; /* the code table's bucket shift (as the view had it) */
     bool rendered;
@@ -372,6 +375,12 @@ void glint__need_frame(glint_device_need *n, uint32_t width, uint32_t height, ui
  * tstride and nchunks chunks, as glint__frame_reserve allocates them. */
 void glint__need_frame_scene(glint_device_need *n, uint32_t vstride, uint32_t tstride,
                              uint32_t nchunks);
+/* Plane c (0..2: colour R, G, B; 3: depth) of the rectangle x0, y0, w x h
+ * of the last render into out (w h floats), as a cleared image would hold
+ * it: after a fused render (the raster encoded) the device holds only the
+ * drawn tiles' covered pixels, and the rest reads as 0. */
+glint_result glint__frame_region(glint_frame *f, uint32_t c, uint32_t x0, uint32_t y0, uint32_t w,
+                                 uint32_t h, float *out);
 /* Sum of the sizes of the device buffers f and s hold now (tests, bench). */
 uint64_t glint__held_bytes(const glint_frame *f, const glint_scene *s);
 

@@ -72,7 +72,7 @@ uint64_t glint__held_bytes(const glint_frame *f, const glint_scene *s)
                              f->d_color,      f->d_depth,        f->d_rgb8,       f->d_headlight,
                              st->d_post,      st->d_code_t,      st->d_code_index, st->d_fine_t,
                              st->d_fine_index, st->d_levels,     st->d_qtab,      st->d_ring,
-                             st->d_acc,       st->d_partial};
+                             st->d_acc,       st->d_partial,     f->d_tiles};
         for (size_t i = 0; i < sizeof ms / sizeof ms[0]; ++i)
             sum += mem_size(ms[i]);
     }

@@ -328,6 +328,31 @@ static glint_result diffuse_raster(glint_context *ctx, glint_program *prog, glin
     return GLINT_OK;
 }
 
+bool glint__post_fusable(const glint_post_params *p)
+{
+    return p->method == GLINT_PM_NONE && p->saturate != GLINT_SATURATE_MAX;
+}
+
+glint_result glint__post_constants(glint_context *ctx, glint_frame *f, float max)
+{
+    glint_post_state *st = &f->post;
+    const glint_post_params *p = &st->params;
+    glint_gpu_post *g = &st->gpu; /* lives on: the write below does not block */
+    glint__post_gpu_fill(p, &st->tables, f->width, f->height, glint__post_scale(p, max), g);
+    if (GLINT_PM_IS_DIFFUSION(p->method) && p->scan == GLINT_SCAN_RASTER) {
+        wave v;
+        wave_init(&v, f->width, f->height, p->method);
+        g->rows = v.rows;
+        g->steps = v.steps;
+        g->ring_mask = RING_BANDS - 1;
+        g->ring_width = f->width + 4;
+    }
+    cl_int err = clEnqueueWriteBuffer(ctx->queue, st->d_post, CL_FALSE, 0, sizeof *g, g, 0, NULL,
+                                      NULL);
+    return err == CL_SUCCESS ? GLINT_OK
+                             : glint__fail_cl(ctx, err, "clEnqueueWriteBuffer (post constants)");
+}
+
 glint_result glint__post_stage(glint_context *ctx, glint_program *raster, glint_frame *f,
                                cl_event *first, cl_event *last, double *build_ms)
 {
@@ -354,19 +379,7 @@ glint_result glint__post_stage(glint_context *ctx, glint_program *raster, glint_
         if (!prog)
             GLINT_CHECK(r, glint__program_get(ctx, GLINT_PROGRAM_RASTER, NULL, &prog, build_ms));
     }
-    glint_gpu_post *g = &st->gpu; /* lives on: the write below does not block */
-    glint__post_gpu_fill(p, &st->tables, f->width, f->height, glint__post_scale(p, max), g);
-    if (GLINT_PM_IS_DIFFUSION(p->method) && p->scan == GLINT_SCAN_RASTER) {
-        wave v;
-        wave_init(&v, f->width, f->height, p->method);
-        g->rows = v.rows;
-        g->steps = v.steps;
-        g->ring_mask = RING_BANDS - 1;
-        g->ring_width = f->width + 4;
-    }
-    GLINT_CL(ctx, r,
-             clEnqueueWriteBuffer(ctx->queue, st->d_post, CL_FALSE, 0, sizeof *g, g, 0, NULL, NULL),
-             "clEnqueueWriteBuffer (post constants)");
+    GLINT_CHECK(r, glint__post_constants(ctx, f, max));
     const size_t plane = (size_t)f->width * f->height;
     size_t gs2[2] = {f->width, f->height};
     if (p->method == GLINT_PM_NONE) {

@@ -159,6 +159,12 @@ glint_result glint__post_prepare(glint_context *ctx, glint_frame *f, const glint
  * program it builds adds its build time to *build_ms. */
 glint_result glint__post_stage(glint_context *ctx, glint_program *raster, glint_frame *f,
                                cl_event *first, cl_event *last, double *build_ms);
+/* True when the raster can encode its tiles itself for p (the plain encode:
+ * no dithering, no saturation maximum; glint_gpu_view.encode_fused). */
+bool glint__post_fusable(const glint_post_params *p);
+/* Writes the prepared configuration's constants (saturation maximum max,
+ * 0 unless "max") to the device, for a stage enqueued after it. */
+glint_result glint__post_constants(glint_context *ctx, glint_frame *f, float max);
 void glint__post_release(glint_frame *f);
 
 /* The stage as it was before dithering: 8-bit codes of gamma (tests). */

@@ -45,10 +45,11 @@ static const kind_info kinds[GLINT_PROGRAM_KINDS] = {
                               {"glint_abi.h", "glint_target.h", "lighting.cl", "vertex.cl"},
                               {K(k_vertex, "glint_vertex")}},
     /* the encode kernels ride with the raster's: neither depends on the
-     * lighting, and a program of its own costs PoCL ~0.4 s more to build */
+     * lighting, a program of its own costs PoCL ~0.4 s more to build, and
+     * the raster calls output.cl's tile encode (so output.cl comes first) */
     [GLINT_PROGRAM_RASTER] = {"raster",
-                              {"glint_abi.h", "glint_target.h", "raster.cl", "glint_post.h",
-                               "output.cl"},
+                              {"glint_abi.h", "glint_target.h", "glint_post.h", "output.cl",
+                               "raster.cl"},
                               {K(k_setup, "glint_setup"), K(k_chunks, "glint_chunks"),
                                K(k_raster, "glint_raster"), K(k_encode, "glint_encode"),
                                K(k_encode_grey, "glint_encode_grey")}},

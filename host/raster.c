@@ -34,9 +34,12 @@ glint_result glint__raster_stage(glint_context *ctx, glint_program *p, glint_sce
     size_t ngroups = (nchunks + GLINT_GROUP - 1) / GLINT_GROUP;
     GLINT_TRY(launch(ctx, p->k_chunks, ngroups, 4, &ev->chunks,
                      "clEnqueueNDRangeKernel (glint_chunks)"));
-    cl_mem raster_args[] = {f->d_view, s->d_idx, f->d_vout, f->d_tri,
-                            f->d_chunks, f->d_color, f->d_depth};
-    GLINT_TRY(set_args(ctx, p->k_raster, raster_args, 7));
+    const glint_post_state *ps = &f->post; /* read where the view says encode_fused */
+    cl_mem raster_args[] = {f->d_view,    s->d_idx,          f->d_vout,  f->d_tri,
+                            f->d_chunks,  f->d_color,        f->d_depth, ps->d_post,
+                            ps->d_code_t, ps->d_code_index, ps->d_qtab, f->d_rgb8,
+                            f->d_tiles};
+    GLINT_TRY(set_args(ctx, p->k_raster, raster_args, 13));
     /* one work-item per tile: any local size gives the same bytes */
     size_t ls = local_size ? local_size : 4;
     return launch(ctx, p->k_raster, (size_t)f->tiles_x * f->tiles_y, ls, &ev->raster,

@@ -1,7 +1,8 @@
 /* render.c: glint_render, the stages in order:
  *   upload (when the scene changed) -> program for the scene's features ->
  *   view constants -> vertex lighting -> setup -> chunk bounds -> tile
- *   raster -> (per-pixel shading) -> encode. frame_ms is the wall time from the first enqueue of
+ *   raster (which encodes its tiles itself in a Gouraud frame with the
+ *   plain encode) -> (per-pixel shading) -> encode or dither. frame_ms is the wall time from the first enqueue of
  *   the frame to its completion on the device; stage times come from the
  *   queue's profiling events. */
 #include <string.h>
@@ -134,6 +135,12 @@ glint_result glint__render(glint_context *ctx, glint_scene *s, const glint_rende
     vs.view.interp_linear = desc->interp == GLINT_INTERP_LINEAR;
     GLINT_CHECK(r, glint__post_prepare(ctx, f, &post));
     vs.view.encode_shift = f->lut_shift;
+    /* the plain encode of a Gouraud frame runs in the raster, tile by tile */
+    const bool fused = glint__post_fusable(&post) && !kf.per_pixel && !kf.coverage;
+    vs.view.encode_fused = fused;
+    f->fused = fused;
+    if (fused)
+        GLINT_CHECK(r, glint__post_constants(ctx, f, 0));
     GLINT_CHECK(r, glint__frame_reserve(f, s->d_vstride, vs.view.tri_stride, nchunks));
 
     double t0 = glint__now_ms();
@@ -150,7 +157,9 @@ glint_result glint__render(glint_context *ctx, glint_scene *s, const glint_rende
     GLINT_CHECK(r, glint__raster_stage(ctx, rprog, s, f, desc->local_size, &ev));
     if (sprog)
         GLINT_CHECK(r, glint__shade_stage(ctx, sprog, s, f, vs.use_headlight, &ev.shade));
-    GLINT_CHECK(r, glint__post_stage(ctx, rprog, f, &ev.encode, &ev.encode_last, &st.build_ms));
+    if (!fused)
+        GLINT_CHECK(r,
+                    glint__post_stage(ctx, rprog, f, &ev.encode, &ev.encode_last, &st.build_ms));
     GLINT_CL(ctx, r, clFinish(ctx->queue), "clFinish");
     st.frame_ms = glint__now_ms() - t0;
     st.vertex_ms = event_ms(ev.vertex);

@@ -129,7 +129,9 @@ typedef struct glint_gpu_view {
     glint_u32 num_vertices, num_triangles, vertex_stride;
     glint_u32 width, height, tiles_x, tiles_y;
     glint_u32 tri_stride, num_chunks, interp_linear, encode_shift;
-} glint_gpu_view; /* 160 bytes */
+    glint_u32 encode_fused; /* 1: the raster encodes its tiles (glint_raster) */
+    glint_u32 pad2[3];
+} glint_gpu_view; /* 176 bytes */
 
 /* Vertex-stage input fields (float SoA, stride glint_gpu_view.vertex_stride). */
 #define GLINT_VIN_PX 0

@@ -6,7 +6,10 @@
  * across work-items (a select between grey and RGB stopped it, hence two
  * kernels); on pthread-skylake-avx512 (PoCL 3.1) it does not: the RGB
  * kernel runs as scalar code, about 40 instructions a pixel, 10-18 ms at
- * 1080p (docs/bench.md). An explicit 8-pixel form was 4x slower. */
+ * 1080p (docs/bench.md). An explicit 8-pixel form was 4x slower, and one
+ * with the AVX2 gathers by name (__builtin_ia32_gatherd_ps256) 2x slower
+ * on this Skylake-SP (gathers take tens of cycles there). A Gouraud frame
+ * skips this pass: the raster encodes each tile (glint_encode_tile). */
 
 __kernel void glint_encode(__constant glint_gpu_post *pp, __global const float *restrict color,
                            __global const float *restrict t, __global const ushort *restrict index,
@@ -35,4 +38,47 @@ __kernel void glint_encode_grey(__constant glint_gpu_post *pp, __global const fl
     rgb8[3 * p] = v;
     rgb8[3 * p + 1] = v;
     rgb8[3 * p + 2] = v;
+}
+
+/* The same encode for one raster tile, from the raster kernel while the
+ * tile is in cache (glint_gpu_view.encode_fused): pixel rectangle
+ * [x0,x1] x [y0,y1] of a width-wide image. A pixel no triangle covered
+ * (depth 0: the raster clears only the depth of a tile it draws into, and
+ * nothing of a tile it does not) gets the background's code, the code of
+ * 0, which is what the separate encode gives the cleared colour. */
+GLINT_INLINE void glint_encode_tile(__constant glint_gpu_post *pp, __global const float *restrict t,
+                                    __global const ushort *restrict index,
+                                    __global const uchar *restrict qtab,
+                                    __global const float *restrict color,
+                                    __global const float *restrict depth,
+                                    __global uchar *restrict rgb8, int x0, int y0, int x1, int y1,
+                                    uint width, bool drawn)
+{
+    const uint plane = pp->plane;
+    const bool grey = pp->grey != 0;
+    const uchar bg = qtab[glint_post_code(pp, t, index, 0.0f)];
+    for (int y = y0; y <= y1; ++y) {
+        const uint row = (uint)y * width;
+        __global uchar *restrict o = rgb8 + 3 * (row + (uint)x0);
+        if (!drawn) {
+            for (int i = 0; i < 3 * (x1 - x0 + 1); ++i)
+                o[i] = bg;
+            continue;
+        }
+        for (int x = x0; x <= x1; ++x, o += 3) {
+            const uint p = row + (uint)x;
+            uchar r = bg, g = bg, b = bg;
+            if (depth[p] != 0.0f) {
+                const float cr = color[p], cg = color[plane + p], cb = color[2 * plane + p];
+                if (grey) {
+                    r = g = b = qtab[glint_post_code(pp, t, index, glint_post_luma(cr, cg, cb))];
+                } else {
+                    r = qtab[glint_post_code(pp, t, index, cr)];
+                    g = qtab[glint_post_code(pp, t, index, cg)];
+                    b = qtab[glint_post_code(pp, t, index, cb)];
+                }
+            }
+            o[0] = r, o[1] = g, o[2] = b;
+        }
+    }
 }

@@ -652,12 +652,38 @@ GLINT_INLINE void glint_draw_triangle(__constant glint_gpu_view *view,
                    glint_vis_id(t, back), color, depth);
 }
 
+/* Clears the tile's depth (and its colour where all = true). */
+GLINT_INLINE void glint_clear_tile(int x0, int y0, int x1, int y1, uint width, uint plane,
+                                   bool all, __global float *restrict color,
+                                   __global float *restrict depth)
+{
+    for (int y = y0; y <= y1; ++y)
+        for (int x = x0; x <= x1; ++x) {
+            const uint p = (uint)y * width + (uint)x;
+            depth[p] = 0.0f;
+            if (all)
+                color[p] = color[plane + p] = color[2 * plane + p] = 0.0f;
+        }
+}
+
+/* One tile. With view->encode_fused (plain encode, Gouraud: host/render.c)
+ * the tile is cleared only when a triangle's box reaches it, and then its
+ * depth only (depth 0 marks the background); the tile is encoded at the
+ * end, while it is in cache, and flags[tile] says whether it was drawn
+ * (the host masks what it reads back of the colour and depth images with
+ * both: host/frame.c). A tile no triangle reaches costs its 8-bit rows of
+ * the background code and nothing else. Otherwise every tile is cleared
+ * whole first, for the stages that read the colour image. */
 GLINT_BODY void glint_raster_body(__constant glint_gpu_view *view,
                                   __global const uint *restrict idx,
                                   __global const float *restrict vout,
                                   __global const int *restrict tri,
                                   __global const int *restrict bounds,
                                   __global float *restrict color, __global float *restrict depth,
+                                  __constant glint_gpu_post *pp, __global const float *restrict ct,
+                                  __global const ushort *restrict ci,
+                                  __global const uchar *restrict qtab,
+                                  __global uchar *restrict rgb8, __global uchar *restrict flags,
                                   uint gid)
 {
     const uint tile = gid;
@@ -669,12 +695,14 @@ GLINT_BODY void glint_raster_body(__constant glint_gpu_view *view,
     const int x0 = tx * GLINT_TILE, y0 = ty * GLINT_TILE;
     const int x1 = min(x0 + GLINT_TILE, (int)width) - 1;
     const int y1 = min(y0 + GLINT_TILE, (int)view->height) - 1;
-    for (int y = y0; y <= y1; ++y)
-        for (int x = x0; x <= x1; ++x) {
-            const uint p = (uint)y * width + (uint)x;
-            depth[p] = 0.0f;
-            color[p] = color[plane + p] = color[2 * plane + p] = 0.0f;
-        }
+#if GLINT_PER_PIXEL || GLINT_COVERAGE
+    const bool fused = false;
+#else
+    const bool fused = view->encode_fused != 0;
+#endif
+    if (!fused)
+        glint_clear_tile(x0, y0, x1, y1, width, plane, true, color, depth);
+    bool drawn = false;
     /* groups of chunks, chunks, triangles: each level skipped when its tile
      * box misses this tile; triangles in primitive order */
     const uint ts = view->tri_stride, nc = view->num_chunks, nt = view->num_triangles;
@@ -709,6 +737,9 @@ GLINT_BODY void glint_raster_body(__constant glint_gpu_view *view,
                                                 x1, y1, t1 - t8);
                     for (; hits; hits &= hits - 1) {
                         const uint t = t8 + glint_lowest(hits);
+                        if (fused && !drawn)
+                            glint_clear_tile(x0, y0, x1, y1, width, plane, false, color, depth);
+                        drawn = true;
                         glint_draw_triangle(view, idx, vout, tri, t,
                                             (uint)tri[GLINT_T_FLAGS * ts + t], x0, y0, x1, y1,
                                             color, depth);
@@ -717,12 +748,24 @@ GLINT_BODY void glint_raster_body(__constant glint_gpu_view *view,
             }
         }
     }
+#if !(GLINT_PER_PIXEL || GLINT_COVERAGE)
+    if (fused) {
+        flags[tile] = drawn ? 1 : 0;
+        glint_encode_tile(pp, ct, ci, qtab, color, depth, rgb8, x0, y0, x1, y1, width, drawn);
+    }
+#endif
 }
 
+/* pp .. flags: the plain encode's constants and tables, the 8-bit image
+ * and the tile flags, read only where view->encode_fused is set */
 __kernel void glint_raster(__constant glint_gpu_view *view, __global const uint *restrict idx,
                            __global const float *restrict vout, __global const int *restrict tri,
                            __global const int *restrict bounds, __global float *restrict color,
-                           __global float *restrict depth)
+                           __global float *restrict depth, __constant glint_gpu_post *pp,
+                           __global const float *restrict ct, __global const ushort *restrict ci,
+                           __global const uchar *restrict qtab, __global uchar *restrict rgb8,
+                           __global uchar *restrict flags)
 {
-    glint_raster_body(view, idx, vout, tri, bounds, color, depth, get_global_id(0));
+    glint_raster_body(view, idx, vout, tri, bounds, color, depth, pp, ct, ci, qtab, rgb8, flags,
+                      get_global_id(0));
 }

@@ -90,7 +90,7 @@ static void test_enqueue_failure(void **state)
     glint_frame *f;
     glint_frame_desc fd = {64, 64};
     assert_int_equal(glint_frame_create(e->ctx, &fd, &f), GLINT_OK);
-    for (long n = 1; n <= 5; ++n) { /* vertex, setup, chunks, raster, encode */
+    for (long n = 1; n <= 4; ++n) { /* vertex, setup, chunks, raster (which encodes) */
         test_env_clear(e);
         cl_wrap.fail_enqueue = n;
         assert_int_equal(glint_render(e->ctx, s, NULL, f), CL_OUT_OF_RESOURCES);

@@ -632,6 +632,88 @@ static void test_odd_width(void **state)
     free(col);
 }
 
+/* The raster's own encode (glint_gpu_view.encode_fused, every Gouraud
+ * render with the plain encode): a frame first filled by a full-screen
+ * render, then given a scene that reaches only some of its tiles. The 8-bit
+ * image equals the separate encode kernel's of the linear image read back
+ * (RGB and grey, exposure and gamma applied), and the linear and depth
+ * images read back are 0 wherever the second scene drew nothing, in the
+ * tiles it did not reach too (the device keeps the first scene there), and
+ * the same as from a fresh frame. */
+static void test_fused_encode(void **state)
+{
+    test_env *e = *state;
+    enum { FW = 200, FH = 100, NT = 12 }; /* 7 x 4 tiles, the last column 8 wide */
+    glint_scene *full = new_scene(e), *part = new_scene(e);
+    const double cover[12] = {-1, -1, 2 * FW, -1, -1, 2 * FH, 2 * FW, -1, 2 * FW, 2 * FH, -1, 2 * FH};
+    const float white[18] = {4, 4, 4, 4, 4, 4, 4, 4, 4, 4, 4, 4, 4, 4, 4, 4, 4, 4};
+    test_ortho_pixels(full, FW, FH);
+    test_add_front_light(full);
+    uint32_t m = test_flat_material(full);
+    test_add_screen_tris(full, FW, FH, cover, 2, 0, m, white);
+    double xy[NT * 6];
+    float col[NT * 9];
+    for (int i = 0; i < NT * 3; ++i) { /* small triangles in the left half's upper rows */
+        xy[2 * i] = 5 + (i / 3) * 8 + (rnd() % 80) / 8.0;
+        xy[2 * i + 1] = 3 + (rnd() % 300) / 8.0;
+        for (int c = 0; c < 3; ++c)
+            col[3 * i + c] = (rnd() % 1000) / 400.0f; /* some above 1: clamped */
+    }
+    test_ortho_pixels(part, FW, FH);
+    test_add_front_light(part);
+    m = test_flat_material(part);
+    test_add_screen_tris(part, FW, FH, xy, NT, 0, m, col);
+    const size_t px = (size_t)FW * FH;
+    for (int grey = 0; grey < 2; ++grey) {
+        glint_render_desc rd = {0};
+        rd.grey = (uint32_t)grey;
+        rd.exposure = -0.5f;
+        rd.gamma = grey ? 2.2f : 0;
+        glint_frame *f = test_render(e, full, FW, FH, &rd), *g = test_render(e, part, FW, FH, &rd);
+        assert_int_equal(glint_render(e->ctx, part, &rd, f), GLINT_OK);
+        assert_true(f->fused && g->fused);
+        glint_image a[3], b[3];
+        const glint_image_kind kinds[3] = {GLINT_IMAGE_RGB8, GLINT_IMAGE_RGB_LINEAR,
+                                           GLINT_IMAGE_DEPTH};
+        const size_t bytes[3] = {px * 3, px * 3 * sizeof(float), px * sizeof(float)};
+        for (int k = 0; k < 3; ++k) {
+            assert_int_equal(glint_frame_image(f, kinds[k], &a[k]), GLINT_OK);
+            assert_int_equal(glint_frame_image(g, kinds[k], &b[k]), GLINT_OK);
+            assert_memory_equal(a[k].data, b[k].data, bytes[k]);
+        }
+        const float *lin = a[1].data, *depth = a[2].data;
+        size_t drawn = 0, blank_tiles = 0;
+        for (size_t i = 0; i < px; ++i) {
+            drawn += depth[i] != 0;
+            if (depth[i] == 0)
+                assert_true(lin[3 * i] == 0 && lin[3 * i + 1] == 0 && lin[3 * i + 2] == 0);
+        }
+        for (uint32_t ty = 0; ty < f->tiles_y; ++ty)
+            for (uint32_t tx = 0; tx < f->tiles_x; ++tx) {
+                bool any = false;
+                for (uint32_t y = ty * GLINT_TILE; y < FH && y < (ty + 1) * GLINT_TILE; ++y)
+                    for (uint32_t x = tx * GLINT_TILE; x < FW && x < (tx + 1) * GLINT_TILE; ++x)
+                        any |= depth[y * FW + x] != 0;
+                blank_tiles += !any;
+            }
+        assert_true(drawn > 200 && drawn < px / 4);
+        assert_true(blank_tiles >= 14); /* the right half and the lower rows */
+        glint_encode_desc ed = {0};
+        ed.grey = rd.grey;
+        ed.exposure = rd.exposure;
+        ed.gamma = rd.gamma;
+        uint8_t *ref;
+        uint32_t ow, oh;
+        assert_int_equal(glint_encode_image(e->ctx, &ed, FW, FH, lin, &ref, &ow, &oh), GLINT_OK);
+        assert_memory_equal(ref, a[0].data, px * 3);
+        glint_free(e->ctx, ref);
+        glint_frame_destroy(f);
+        glint_frame_destroy(g);
+    }
+    glint_scene_destroy(full);
+    glint_scene_destroy(part);
+}
+
 int main(int argc, char **argv)
 {
     const struct CMUnitTest tests[] = {
@@ -646,6 +728,7 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_perspective_vs_linear),
         cmocka_unit_test(test_deterministic_local_sizes),
         cmocka_unit_test(test_odd_width),
+        cmocka_unit_test(test_fused_encode),
     };
     if (argc > 1)
         cmocka_set_test_filter(argv[1]);

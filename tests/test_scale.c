@@ -63,18 +63,6 @@ static glint_scene *corner_scene(test_env *e, uint32_t w, uint32_t h, const uint
 
 /* n x m floats of plane `plane` of a float image buffer of width w and
  * height h, from pixel (x, y) (a rectangle read: big frames stay on the device). */
-static void read_region(test_env *e, cl_mem m, uint32_t w, uint32_t h, uint32_t plane, uint32_t x,
-                        uint32_t y, uint32_t n, uint32_t rows, float *out)
-{
-    size_t origin[3] = {(size_t)x * 4, (size_t)plane * h + y, 0};
-    size_t host[3] = {0, 0, 0};
-    size_t region[3] = {(size_t)n * 4, rows, 1};
-    assert_int_equal(clEnqueueReadBufferRect(e->ctx->queue, m, CL_TRUE, origin, host, region,
-                                             (size_t)w * 4, 0, (size_t)n * 4, 0, out, 0, NULL,
-                                             NULL),
-                     CL_SUCCESS);
-}
-
 /* The S x S frame of the triangles: colour planes, depth and RGB8 (malloc'd). */
 typedef struct small_ref {
     float color[3][S * S], depth[S * S];
@@ -90,8 +78,8 @@ static small_ref *small_render(test_env *e)
     glint_scene *s = corner_scene(e, S, S, zero, 1);
     glint_frame *f = test_render(e, s, S, S, NULL);
     for (uint32_t c = 0; c < 3; ++c)
-        read_region(e, f->d_color, S, S, c, 0, 0, S, S, r->color[c]);
-    read_region(e, f->d_depth, S, S, 0, 0, 0, S, S, r->depth);
+        assert_int_equal(glint__frame_region(f, c, 0, 0, S, S, r->color[c]), GLINT_OK);
+    assert_int_equal(glint__frame_region(f, 3, 0, 0, S, S, r->depth), GLINT_OK);
     glint_image im;
     assert_int_equal(glint_frame_image(f, GLINT_IMAGE_RGB8, &im), GLINT_OK);
     memcpy(r->rgb8, im.data, sizeof r->rgb8);
@@ -151,8 +139,7 @@ static void check_corners(test_env *e, const small_ref *ref, uint32_t w, uint32_
         const uint32_t ox = offsets[2 * k], oy = offsets[2 * k + 1];
         for (uint32_t c = 0; c < 4; ++c) {
             const float *want = c < 3 ? ref->color[c] : ref->depth;
-            read_region(e, c < 3 ? f->d_color : f->d_depth, w, h, c < 3 ? c : 0, ox, oy, S, S,
-                        region);
+            assert_int_equal(glint__frame_region(f, c, ox, oy, S, S, region), GLINT_OK);
             for (int p = 0; p < S * S; ++p)
                 if (memcmp(&region[p], &want[p], sizeof(float)))
                     fail_msg("%u x %u, corner (%u,%u): pixel (%d,%d) %s %.9g, the %d x %d frame "
@@ -246,7 +233,7 @@ static void check_far_corner_coverage(test_env *e, uint32_t w, uint32_t h)
     extra.coverage = true;
     glint_frame *f = test_render_with(e, s, w, h, NULL, &extra);
     float cov[R * R];
-    read_region(e, f->d_color, w, h, 0, w - R, h - R, R, R, cov);
+    assert_int_equal(glint__frame_region(f, 0, w - R, h - R, R, R, cov), GLINT_OK);
     int covered = 0;
     for (int y = 0; y < R; ++y)
         for (int x = 0; x < R; ++x) {
@@ -302,11 +289,12 @@ static uint64_t formula(uint64_t w, uint64_t h, uint64_t nv, uint64_t nt, uint64
     const uint64_t vs = nv ? (nv + 15) / 16 * 16 : 16, ts = nt ? (nt + 15) / 16 * 16 : 16;
     const uint64_t nc = (nt + 127) / 128, ng = (nc + 31) / 32;
     const uint64_t per_pixel = 19 * w * h;                       /* colour, depth, RGB8 */
+    const uint64_t per_tile = ((w + 31) / 32) * ((h + 31) / 32); /* drawn flags */
     const uint64_t per_vertex = vs * (40 + 36 + 4);              /* output, input, material */
     const uint64_t per_triangle = ts * 96 + (nt ? nt * 12 : 64) + (nc + ng + 1) * 8;
     const uint64_t scene = (nm ? nm : 1) * 48 + (nl ? (nl + 7) / 8 : 1) * 640;
-    const uint64_t fixed = 160 + 640 + 96 + 258 * 4 + 16257 * 2 + 2048 + 256;
-    return per_pixel + per_vertex + per_triangle + scene + fixed;
+    const uint64_t fixed = 176 + 640 + 96 + 258 * 4 + 16257 * 2 + 2048 + 256;
+    return per_pixel + per_tile + per_vertex + per_triangle + scene + fixed;
 }
 
 /* The figure in the stats is the formula, and the buffers a fresh render
@@ -329,10 +317,10 @@ static void test_device_bytes(void **state)
         assert_true(st.device_bytes > prev);
         prev = st.device_bytes;
         glint_frame_destroy(f);
-        /* pixels: 19 bytes each, nothing else changes */
+        /* pixels: 19 bytes each, tiles 1 (96 x 64: 6 tiles), nothing else changes */
         f = test_render(e, s, 2 * w, h, &rd);
         assert_int_equal(st.device_bytes, formula(2 * w, h, s->nv, s->nt, s->nm, s->nl));
-        assert_int_equal(st.device_bytes - prev, 19ull * w * h);
+        assert_int_equal(st.device_bytes - prev, 19ull * w * h + 6);
         glint_frame_destroy(f);
         glint_scene_destroy(s);
     }
@@ -411,7 +399,8 @@ static void test_absurd_frame_refused(void **state)
     assert_error(glint_frame_create(e->ctx, &fd, &f), GLINT_ERROR_TOO_LARGE,
                  "of device memory, device has");
     assert_null(f);
-    expect_memory_message(e, "a 1000000 x 1000000 frame", 19000000000000ull + 160 + 80);
+    expect_memory_message(e, "a 1000000 x 1000000 frame",
+                          19000000000000ull + 31250ull * 31250 + 176 + 80); /* tiles */
     assert_contains(e->last_error, "its largest buffer, the colour image, needs 11444092 MiB");
     /* the same sizes that overflow 64 bits: still a clean refusal */
     glint_frame_desc huge = {UINT32_MAX, UINT32_MAX};

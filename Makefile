@@ -127,6 +127,8 @@ $(BUILD_DIR)/tests/%: $(BUILD_DIR)/tests/%.o $(TEST_COMMON) $(STATIC)
 # filter's test, the bench's metric (bench/eye.c).
 $(BUILD_DIR)/tests/test_fuzz_corpus: $(BUILD_DIR)/tests/fuzz/fuzz_gltf.o
 $(BUILD_DIR)/tests/test_eye: $(BUILD_DIR)/bench/eye.o
+# the stability suite's topics (tests/stability/)
+$(BUILD_DIR)/tests/test_stability: $(patsubst %.c,$(BUILD_DIR)/%.o,$(wildcard tests/stability/*.c))
 
 tests: $(TEST_BIN)
 

@@ -15,19 +15,11 @@
 
 /* ------------------------------------------------------------ helpers */
 
-static uint64_t rng_state = 0x9e3779b97f4a7c15ull;
-
-static uint32_t rnd(void)
-{
-    rng_state ^= rng_state << 13;
-    rng_state ^= rng_state >> 7;
-    rng_state ^= rng_state << 17;
-    return (uint32_t)(rng_state >> 32);
-}
+static test_rng rng = {0x9e3779b9u};
 
 static float rnd01(void)
 {
-    return (rnd() >> 8) * (1.0f / 16777216.0f);
+    return (float)test_rng_unit(&rng);
 }
 
 static float bits_float(uint32_t u)
@@ -46,7 +38,7 @@ static float *random_planes(uint32_t w, uint32_t h, bool specials)
     assert_non_null(p);
     const float odd[] = {-1.0f, -0.0f, 1.5f, 1e30f, INFINITY, -INFINITY, NAN, 1e-40f, 2.0f};
     for (size_t i = 0; i < n; ++i) {
-        uint32_t r = rnd();
+        uint32_t r = test_rng_u32(&rng);
         p[i] = specials && r % 13 == 0 ? odd[(r >> 8) % 9] : rnd01();
     }
     return p;
@@ -212,7 +204,7 @@ static void test_device_codes_every_depth(void **state)
                     planes[n++] = bits_float(u + d);
             }
             for (; n < cap; ++n)
-                planes[n] = bits_float(rnd() % 0x3f800001u);
+                planes[n] = bits_float(test_rng_u32(&rng) % 0x3f800001u);
             glint_encode_desc d = {0};
             d.gamma = gammas[g];
             d.bits = bits;
@@ -889,7 +881,5 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_encode_api_errors),
         cmocka_unit_test(test_render_and_encode_agree),
     };
-    if (argc > 1)
-        cmocka_set_test_filter(argv[1]);
-    return cmocka_run_group_tests_name("dither", tests, test_env_setup, test_env_teardown);
+    return test_main(argc, argv, "dither", tests, test_env_setup, test_env_teardown);
 }

@@ -127,7 +127,7 @@ static void test_post_halftone_cell(void **state)
     assert_true(e.eye_rms < e.rms);
 }
 
-int main(void)
+int main(int argc, char **argv)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_blur_impulse),
@@ -136,5 +136,5 @@ int main(void)
         cmocka_unit_test(test_post_decode),
         cmocka_unit_test(test_post_halftone_cell),
     };
-    return cmocka_run_group_tests(tests, NULL, NULL);
+    return test_main(argc, argv, "eye", tests, NULL, NULL);
 }

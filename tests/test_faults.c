@@ -165,29 +165,6 @@ static void test_absurd_sizes(void **state)
 
 /* ------------------------------------------------------------ allocator */
 
-typedef struct counting_alloc {
-    long n, fail_at, live;
-} counting_alloc;
-
-static void *ca_alloc(void *user, size_t size)
-{
-    counting_alloc *a = user;
-    if (++a->n == a->fail_at)
-        return NULL;
-    void *p = malloc(size);
-    if (p)
-        a->live++;
-    return p;
-}
-
-static void ca_free(void *user, void *p)
-{
-    counting_alloc *a = user;
-    if (p)
-        a->live--;
-    free(p);
-}
-
 /* Fail the n-th host allocation for every n along context creation, a glTF
  * load, a render, readback and a PNG write: every failure is a clean error
  * and nothing allocated through the hook is left behind. */
@@ -199,11 +176,10 @@ static void test_allocation_failure_every_n(void **state)
     snprintf(png, sizeof png, "%s/x.png", dir);
     long total = -1;
     for (long n = 1;; ++n) {
-        counting_alloc a = {0, n, 0};
+        test_alloc a = {0};
+        a.fail_at = n;
         glint_context_desc d = {0};
-        d.allocator.alloc = ca_alloc;
-        d.allocator.free = ca_free;
-        d.allocator.user = &a;
+        d.allocator = test_alloc_hooks(&a);
         glint_context *ctx = NULL;
         glint_scene *s = NULL;
         glint_frame *f = NULL;
@@ -221,9 +197,9 @@ static void test_allocation_failure_every_n(void **state)
         glint_scene_destroy(s);
         glint_context_destroy(ctx);
         assert_int_equal(a.live, 0); /* no leak through the hook */
-        if (a.n < n) { /* the whole sequence ran without reaching n */
+        if (a.allocs < n) { /* the whole sequence ran without reaching n */
             assert_int_equal(r, GLINT_OK);
-            total = a.n;
+            total = a.allocs;
             break;
         }
         if (r != GLINT_ERROR_OUT_OF_MEMORY)
@@ -249,7 +225,5 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_absurd_sizes),
         cmocka_unit_test(test_allocation_failure_every_n),
     };
-    if (argc > 1)
-        cmocka_set_test_filter(argv[1]);
-    return cmocka_run_group_tests_name("faults", tests, test_env_setup, test_env_teardown);
+    return test_main(argc, argv, "faults", tests, test_env_setup, test_env_teardown);
 }

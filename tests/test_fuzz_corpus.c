@@ -65,7 +65,5 @@ int main(int argc, char **argv)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_replay_corpus),
     };
-    if (argc > 1)
-        cmocka_set_test_filter(argv[1]);
-    return cmocka_run_group_tests_name("fuzz corpus", tests, NULL, NULL);
+    return test_main(argc, argv, "fuzz corpus", tests, NULL, NULL);
 }

@@ -805,8 +805,6 @@ static void test_conventions_extras(void **state)
 
 int main(int argc, char **argv)
 {
-    if (argc > 1)
-        cmocka_set_test_filter(argv[1]);
 #define T(f) cmocka_unit_test_setup_teardown(f, setup, teardown)
     const struct CMUnitTest tests[] = {
         T(test_all_models),
@@ -831,5 +829,5 @@ int main(int argc, char **argv)
         T(test_conventions_extras),
     };
 #undef T
-    return cmocka_run_group_tests(tests, test_env_setup, test_env_teardown);
+    return test_main(argc, argv, "gltf", tests, test_env_setup, test_env_teardown);
 }

@@ -84,7 +84,5 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_area_light), cmocka_unit_test(test_primitives),
         cmocka_unit_test(test_spot_warn),
     };
-    if (argc > 1)
-        cmocka_set_test_filter(argv[1]);
-    return cmocka_run_group_tests_name("golden", tests, test_env_setup, test_env_teardown);
+    return test_main(argc, argv, "golden", tests, test_env_setup, test_env_teardown);
 }

@@ -57,19 +57,14 @@ static bool file_exists(const char *path)
     return stat(path, &st) == 0;
 }
 
-static uint32_t rng_state = 12345;
-static uint32_t rng(void)
-{
-    rng_state = rng_state * 1664525u + 1013904223u;
-    return rng_state ^ (rng_state >> 16);
-}
+static test_rng rng = {12345};
 
 static uint8_t *random_rgb8(uint32_t w, uint32_t h)
 {
     uint8_t *p = malloc((size_t)w * h * 3);
     assert_non_null(p);
     for (size_t i = 0; i < (size_t)w * h * 3; i++)
-        p[i] = (uint8_t)(rng() >> 7);
+        p[i] = (uint8_t)(test_rng_u32(&rng) >> 7);
     return p;
 }
 
@@ -93,7 +88,7 @@ typedef struct capture {
     int errors;
     glint_result code;
     char message[1024];
-    long allocs, frees;
+    test_alloc alloc;
 } capture;
 
 static void capture_log(void *user, glint_log_level level, glint_result code, const char *msg)
@@ -106,19 +101,6 @@ static void capture_log(void *user, glint_log_level level, glint_result code, co
     }
 }
 
-static void *capture_alloc(void *user, size_t size)
-{
-    ((capture *)user)->allocs++;
-    return malloc(size);
-}
-
-static void capture_free(void *user, void *ptr)
-{
-    if (ptr)
-        ((capture *)user)->frees++;
-    free(ptr);
-}
-
 static glint_context fake_ctx;
 
 static glint_context *fake_context(capture *c)
@@ -128,9 +110,7 @@ static glint_context *fake_context(capture *c)
     fake_ctx.log = capture_log;
     fake_ctx.log_user = c;
     fake_ctx.log_level = GLINT_LOG_WARNING;
-    fake_ctx.allocator.alloc = capture_alloc;
-    fake_ctx.allocator.free = capture_free;
-    fake_ctx.allocator.user = c;
+    fake_ctx.allocator = test_alloc_hooks(&c->alloc);
     return &fake_ctx;
 }
 
@@ -310,11 +290,11 @@ static float *exr_test_image(bool any_bits)
         if (i < ns) {
             v[i] = special_values[i];
         } else if (any_bits) {
-            v[i] = bits_float(rng()); /* every pattern: NaN payloads, denormals */
+            v[i] = bits_float(test_rng_u32(&rng)); /* every pattern: NaN payloads, denormals */
         } else {
             /* magnitudes 2^-27 .. 2^17: half subnormals, normals, overflow */
-            uint32_t e = (uint32_t)(127 - 27 + (int)(rng() % 45));
-            v[i] = bits_float((rng() & 0x80000000u) | (e << 23) | (rng() & 0x7fffffu));
+            uint32_t e = (uint32_t)(127 - 27 + (int)(test_rng_u32(&rng) % 45));
+            v[i] = bits_float((test_rng_u32(&rng) & 0x80000000u) | (e << 23) | (test_rng_u32(&rng) & 0x7fffffu));
         }
     }
     v[n - 1] = NAN;
@@ -487,9 +467,9 @@ static void test_exr_read_foreign(void **state)
         for (int x = 0; x < w; x++)
             for (int k = 0; k < 3; k++)
                 assert_true(rgb[(y * w + x) * 3 + k] == test_value(&ch[k], x, y));
-    assert_int_equal(cap.allocs, 1);
+    assert_int_equal(cap.alloc.allocs, 1);
     glint_free(ctx, rgb);
-    assert_int_equal(cap.frees, 1);
+    assert_int_equal(cap.alloc.frees, 1);
     unlink(path);
 }
 
@@ -509,7 +489,7 @@ static void expect_read_unsupported(const char *name, bool tiled, const test_cha
     assert_int_equal(cap.code, GLINT_ERROR_UNSUPPORTED);
     assert_non_null(strstr(cap.message, path));
     assert_non_null(strstr(cap.message, words));
-    assert_int_equal(cap.allocs, cap.frees);
+    assert_int_equal(cap.alloc.allocs, cap.alloc.frees);
     unlink(path);
 }
 
@@ -657,7 +637,7 @@ static void test_write_short_removes_file(void **state)
     float *pixels = malloc((size_t)w * h * 3 * sizeof(float));
     assert_non_null(pixels);
     for (size_t i = 0; i < (size_t)w * h * 3; i++)
-        pixels[i] = bits_float((rng() & 0x3fffffffu) | 0x30000000u); /* incompressible */
+        pixels[i] = bits_float((test_rng_u32(&rng) & 0x3fffffffu) | 0x30000000u); /* incompressible */
 
     struct rlimit small = old;
     small.rlim_cur = 4096;
@@ -714,7 +694,7 @@ static void test_read_exr_errors(void **state)
     assert_int_equal(cap.errors, 1);
     assert_int_equal(cap.code, GLINT_ERROR_IO);
     assert_non_null(strstr(cap.message, path));
-    assert_int_equal(cap.allocs, 0);
+    assert_int_equal(cap.alloc.allocs, 0);
     FILE *f = fopen(path, "wb");
     assert_non_null(f);
     fclose(f);
@@ -732,7 +712,7 @@ static void test_read_exr_errors(void **state)
     ctx = fake_context(&cap);
     assert_int_equal(glint_read_exr(ctx, path, &w, &h, &rgb), GLINT_ERROR_IO);
     assert_null(rgb);
-    assert_int_equal(cap.allocs, cap.frees);
+    assert_int_equal(cap.alloc.allocs, cap.alloc.frees);
     unlink(path);
 }
 
@@ -754,7 +734,5 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_write_short_removes_file),
         cmocka_unit_test(test_read_exr_errors),
     };
-    if (argc > 1)
-        cmocka_set_test_filter(argv[1]);
-    return cmocka_run_group_tests(tests, group_setup, group_teardown);
+    return test_main(argc, argv, "image", tests, group_setup, group_teardown);
 }

@@ -69,7 +69,5 @@ int main(int argc, char **argv)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_programs_build_clean),
     };
-    if (argc > 1)
-        cmocka_set_test_filter(argv[1]);
-    return cmocka_run_group_tests_name("kernels", tests, test_env_setup, test_env_teardown);
+    return test_main(argc, argv, "kernels", tests, test_env_setup, test_env_teardown);
 }

@@ -16,13 +16,8 @@
 #include "reference.h"
 #include "util.h"
 
-static uint32_t rng = 777;
-static double urand(void) /* [0, 1) */
-{
-    rng = rng * 1664525u + 1013904223u;
-    return (rng >> 8) / 16777216.0;
-}
-static double srand1(void) { return 2 * urand() - 1; }
+static test_rng rng = {777};
+static double srand1(void) { return 2 * test_rng_unit(&rng) - 1; }
 
 typedef struct config {
     const char *name;
@@ -40,9 +35,9 @@ enum { MAT_DIFFUSE = 1, MAT_AMBIENT = 2 };
 static glint_scene *random_scene(test_env *e, const config *cf, uint32_t nv)
 {
     /* each configuration its own scene, whichever tests run before it */
-    rng = 777;
+    rng.state = 777;
     for (const char *c = cf->name; *c; ++c)
-        rng = rng * 31u + (uint8_t)*c;
+        rng.state = rng.state * 31u + (uint8_t)*c;
     glint_scene *s;
     assert_int_equal(glint_scene_create(e->ctx, &s), GLINT_OK);
     glint_scene_settings st = {{0.05f, 0.04f, 0.03f}, cf->specular, (uint32_t)cf->infinite_viewer};
@@ -57,11 +52,11 @@ static glint_scene *random_scene(test_env *e, const config *cf, uint32_t nv)
     for (int m = 0; m < NM; ++m) {
         glint_material_desc md = {0};
         for (int k = 0; k < 3; ++k) {
-            md.ka[k] = (float)urand();
-            md.kd[k] = cf->materials == MAT_AMBIENT ? 0 : (float)urand();
-            md.ks[k] = cf->materials ? 0 : (float)(0.5 * urand());
+            md.ka[k] = (float)test_rng_unit(&rng);
+            md.kd[k] = cf->materials == MAT_AMBIENT ? 0 : (float)test_rng_unit(&rng);
+            md.ks[k] = cf->materials ? 0 : (float)(0.5 * test_rng_unit(&rng));
         }
-        md.ns = (float)(1 + urand() * (cf->max_ns - 1));
+        md.ns = (float)(1 + test_rng_unit(&rng) * (cf->max_ns - 1));
         if (m & 1) /* whole exponents: the kernel's squaring path */
             md.ns = roundf(md.ns);
         md.fresnel = cf->fresnel && (m & 1);
@@ -78,10 +73,10 @@ static glint_scene *random_scene(test_env *e, const config *cf, uint32_t nv)
         for (uint32_t i = 0; i < n * 3; ++i) {
             p[i] = (float)(2.5 * srand1());
             nn[i] = (float)srand1();
-            col[i] = (float)(0.2 + 0.8 * urand());
+            col[i] = (float)(0.2 + 0.8 * test_rng_unit(&rng));
         }
         if (cf->coherent) { /* a sphere, ring after ring: each block's normals in a narrow cone */
-            const double o[3] = {2 * srand1(), 1.5 * srand1(), 2 * srand1()}, r = 0.5 + 0.5 * urand();
+            const double o[3] = {2 * srand1(), 1.5 * srand1(), 2 * srand1()}, r = 0.5 + 0.5 * test_rng_unit(&rng);
             const uint32_t rings = (uint32_t)sqrt(n / 2.0), seg = (n + rings - 1) / rings;
             for (uint32_t i = 0; i < n; ++i) {
                 const double th = M_PI * (i / seg + 0.5) / rings, ph = 2 * M_PI * (i % seg) / seg;
@@ -118,7 +113,7 @@ static glint_scene *random_scene(test_env *e, const config *cf, uint32_t nv)
             a.samples[0] = 3;
             a.samples[1] = 2;
             a.color[0] = 1, a.color[1] = 0.9f, a.color[2] = 0.8f;
-            a.intensity = (float)(5 * urand());
+            a.intensity = (float)(5 * test_rng_unit(&rng));
             assert_int_equal(glint_scene_add_area_light(s, &a), GLINT_OK);
             continue;
         }
@@ -127,22 +122,22 @@ static glint_scene *random_scene(test_env *e, const config *cf, uint32_t nv)
         for (int k = 0; k < 3; ++k) {
             l.position[k] = (float)(4 * srand1());
             l.direction[k] = (float)srand1();
-            l.color[k] = (float)(0.3 + urand());
+            l.color[k] = (float)(0.3 + test_rng_unit(&rng));
         }
-        l.intensity = (float)(3 * urand());
+        l.intensity = (float)(3 * test_rng_unit(&rng));
         int att = i / 5 % 3;
         if (kind != 0) {
             l.attenuation = att == 0 ? GLINT_ATT_INVSQ : att == 1 ? GLINT_ATT_RANGE : GLINT_ATT_EMPIRICAL;
-            l.range = (float)(2 + 4 * urand());
-            l.a[0] = (float)(0.5 + urand());
-            l.a[1] = (float)urand();
-            l.a[2] = (float)urand();
+            l.range = (float)(2 + 4 * test_rng_unit(&rng));
+            l.a[0] = (float)(0.5 + test_rng_unit(&rng));
+            l.a[1] = (float)test_rng_unit(&rng);
+            l.a[2] = (float)test_rng_unit(&rng);
         }
         if (kind >= 2) {
-            l.outer_cone = (float)(0.3 + urand());
-            l.inner_cone = (float)(l.outer_cone * urand());
+            l.outer_cone = (float)(0.3 + test_rng_unit(&rng));
+            l.inner_cone = (float)(l.outer_cone * test_rng_unit(&rng));
             l.warn = kind == 3;
-            l.warn_exponent = (float)(1 + 30 * urand());
+            l.warn_exponent = (float)(1 + 30 * test_rng_unit(&rng));
             if (i & 1) /* whole exponents: the kernel's squaring path */
                 l.warn_exponent = roundf(l.warn_exponent);
         }
@@ -513,7 +508,5 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_light_order),         cmocka_unit_test(test_area_samples_converge),
         cmocka_unit_test(test_coherent_blinn),      cmocka_unit_test(test_coherent_phong_infinite),
     };
-    if (argc > 1)
-        cmocka_set_test_filter(argv[1]);
-    return cmocka_run_group_tests_name("lighting", tests, test_env_setup, test_env_teardown);
+    return test_main(argc, argv, "lighting", tests, test_env_setup, test_env_teardown);
 }

@@ -161,7 +161,5 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_srgb_device_exact),
         cmocka_unit_test(test_gamma_device_exact),
     };
-    if (argc > 1)
-        cmocka_set_test_filter(argv[1]);
-    return cmocka_run_group_tests_name("output", tests, setup, teardown);
+    return test_main(argc, argv, "output", tests, setup, teardown);
 }

@@ -168,7 +168,5 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_damaged_files_are_misses),
         cmocka_unit_test(test_off_writes_nothing),
     };
-    if (argc > 1)
-        cmocka_set_test_filter(argv[1]);
-    return cmocka_run_group_tests_name("program cache", tests, NULL, NULL);
+    return test_main(argc, argv, "program cache", tests, NULL, NULL);
 }

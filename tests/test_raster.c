@@ -21,13 +21,7 @@ static glint_scene *new_scene(test_env *e)
     return s;
 }
 
-/* deterministic LCG */
-static uint32_t rng_state = 12345;
-static uint32_t rnd(void)
-{
-    rng_state = rng_state * 1664525u + 1013904223u;
-    return rng_state >> 8;
-}
+static test_rng rng = {12345};
 
 /* A 16x16 grid of quads over [8, 56]^2 pixels; interior vertices jittered
  * by multiples of 1/8 pixel in [-1/2, 1/2] (so many land exactly on pixel
@@ -46,8 +40,8 @@ static void test_watertight_grid(void **state)
             vx[j][i] = 8 + i * 3.0;
             vy[j][i] = 8 + j * 3.0;
             if (i > 0 && i < G && j > 0 && j < G) {
-                vx[j][i] += ((int)(rnd() % 9) - 4) / 8.0;
-                vy[j][i] += ((int)(rnd() % 9) - 4) / 8.0;
+                vx[j][i] += ((int)(test_rng_u24(&rng) % 9) - 4) / 8.0;
+                vy[j][i] += ((int)(test_rng_u24(&rng) % 9) - 4) / 8.0;
             }
         }
     double *xy = malloc(sizeof(double) * G * G * 12);
@@ -56,14 +50,14 @@ static void test_watertight_grid(void **state)
     for (int j = 0; j < G; ++j)
         for (int i = 0; i < G; ++i) {
             int q[4][2] = {{i, j}, {i + 1, j}, {i + 1, j + 1}, {i, j + 1}};
-            int diag = rnd() & 1; /* split along either diagonal */
+            int diag = test_rng_u24(&rng) & 1; /* split along either diagonal */
             int t[2][3] = {{0, 1, 2}, {0, 2, 3}};
             if (diag) {
                 int t2[2][3] = {{0, 1, 3}, {1, 2, 3}};
                 memcpy(t, t2, sizeof t);
             }
             for (int k = 0; k < 2; ++k) {
-                int flip = rnd() & 1; /* winding */
+                int flip = test_rng_u24(&rng) & 1; /* winding */
                 for (int v = 0; v < 3; ++v) {
                     int c = t[k][flip ? 2 - v : v];
                     xy[(nt * 3 + v) * 2] = vx[q[c][1]][q[c][0]];
@@ -109,8 +103,8 @@ static void test_watertight_perspective(void **state)
         for (int i = 0; i <= G; ++i) {
             float u = -1 + 2.0f * i / G, v = -1 + 2.0f * j / G;
             if (i > 0 && i < G && j > 0 && j < G) {
-                u += ((int)(rnd() % 7) - 3) * 0.003f; /* < 1/4 of the spacing: no folds */
-                v += ((int)(rnd() % 7) - 3) * 0.003f;
+                u += ((int)(test_rng_u24(&rng) % 7) - 3) * 0.003f; /* < 1/4 of the spacing: no folds */
+                v += ((int)(test_rng_u24(&rng) % 7) - 3) * 0.003f;
             }
             float *q = &p[(j * (G + 1) + i) * 3];
             q[0] = u;
@@ -545,10 +539,10 @@ static void test_deterministic_local_sizes(void **state)
     assert_non_null(xy);
     assert_non_null(col);
     for (int i = 0; i < NT * 3; ++i) {
-        xy[2 * i] = (rnd() % 2200) / 10.0 - 10;
-        xy[2 * i + 1] = (rnd() % 1700) / 10.0 - 10;
+        xy[2 * i] = (test_rng_u24(&rng) % 2200) / 10.0 - 10;
+        xy[2 * i + 1] = (test_rng_u24(&rng) % 1700) / 10.0 - 10;
         for (int ch = 0; ch < 3; ++ch)
-            col[3 * i + ch] = (rnd() % 1000) / 999.0f;
+            col[3 * i + ch] = (test_rng_u24(&rng) % 1000) / 999.0f;
     }
     /* several depth layers, with exact ties inside each layer */
     for (int layer = 0; layer < 3; ++layer)
@@ -594,10 +588,10 @@ static void test_odd_width(void **state)
     assert_non_null(xy);
     assert_non_null(col);
     for (int i = 0; i < NT * 3; ++i) { /* on a 1/8-pixel grid: exact in both */
-        xy[2 * i] = (rnd() % (61 * 8)) / 8.0;
-        xy[2 * i + 1] = (rnd() % (OH * 8)) / 8.0;
+        xy[2 * i] = (test_rng_u24(&rng) % (61 * 8)) / 8.0;
+        xy[2 * i + 1] = (test_rng_u24(&rng) % (OH * 8)) / 8.0;
         for (int c = 0; c < 3; ++c)
-            col[3 * i + c] = (rnd() % 256) / 255.0f;
+            col[3 * i + c] = (test_rng_u24(&rng) % 256) / 255.0f;
     }
     float *img[2];
     const uint32_t widths[2] = {61, 64};
@@ -654,10 +648,10 @@ static void test_fused_encode(void **state)
     double xy[NT * 6];
     float col[NT * 9];
     for (int i = 0; i < NT * 3; ++i) { /* small triangles in the left half's upper rows */
-        xy[2 * i] = 5 + (i / 3) * 8 + (rnd() % 80) / 8.0;
-        xy[2 * i + 1] = 3 + (rnd() % 300) / 8.0;
+        xy[2 * i] = 5 + (i / 3) * 8 + (test_rng_u24(&rng) % 80) / 8.0;
+        xy[2 * i + 1] = 3 + (test_rng_u24(&rng) % 300) / 8.0;
         for (int c = 0; c < 3; ++c)
-            col[3 * i + c] = (rnd() % 1000) / 400.0f; /* some above 1: clamped */
+            col[3 * i + c] = (test_rng_u24(&rng) % 1000) / 400.0f; /* some above 1: clamped */
     }
     test_ortho_pixels(part, FW, FH);
     test_add_front_light(part);
@@ -730,7 +724,5 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_odd_width),
         cmocka_unit_test(test_fused_encode),
     };
-    if (argc > 1)
-        cmocka_set_test_filter(argv[1]);
-    return cmocka_run_group_tests_name("raster", tests, test_env_setup, test_env_teardown);
+    return test_main(argc, argv, "raster", tests, test_env_setup, test_env_teardown);
 }

@@ -21,12 +21,7 @@
 #define S 64 /* the small frame, and the corner regions compared with it */
 #define NT 48
 
-static uint32_t rng_state = 4242;
-static uint32_t rnd(void)
-{
-    rng_state = rng_state * 1664525u + 1013904223u;
-    return rng_state >> 8;
-}
+static test_rng rng;
 
 /* NT triangles inside [0, S]^2 with vertices on the 1/256 pixel grid (the
  * rasterizer's), and colours in [0.2, 1]. */
@@ -34,11 +29,11 @@ static double tri_xy[NT * 6];
 static float tri_col[NT * 9];
 static void make_triangles(void)
 {
-    rng_state = 4242;
+    rng.state = 4242;
     for (int i = 0; i < NT * 6; ++i)
-        tri_xy[i] = (rnd() % (S * 256 + 1)) / 256.0;
+        tri_xy[i] = (test_rng_u24(&rng) % (S * 256 + 1)) / 256.0;
     for (int i = 0; i < NT * 9; ++i)
-        tri_col[i] = 0.2f + (rnd() % 205) / 256.0f;
+        tri_col[i] = 0.2f + (test_rng_u24(&rng) % 205) / 256.0f;
 }
 
 /* The triangles at offset (ox, oy) of each corner given, in a w x h scene. */
@@ -374,19 +369,6 @@ static void expect_memory_message(test_env *e, const char *subject, uint64_t nee
     assert_contains(e->last_error, want);
 }
 
-static void *count_alloc(void *user, size_t size)
-{
-    void *p = malloc(size);
-    *(long *)user += p != NULL;
-    return p;
-}
-
-static void count_free(void *user, void *p)
-{
-    *(long *)user -= p != NULL;
-    free(p);
-}
-
 /* A frame of 10^6 x 10^6 is refused with what it would need (19 bytes a
  * pixel), before any allocation: nothing allocated through the context's
  * allocator is left behind, and no device buffer exists to leak. */
@@ -408,23 +390,21 @@ static void test_absurd_frame_refused(void **state)
                  "needs more than");
     assert_null(f);
     /* a context with a counting allocator: a refusal allocates nothing */
-    long live = 0;
+    test_alloc a = {0};
     glint_context_desc d = {0};
     d.log = e->ctx->log;
     d.log_user = e;
-    d.allocator.alloc = count_alloc;
-    d.allocator.free = count_free;
-    d.allocator.user = &live;
+    d.allocator = test_alloc_hooks(&a);
     glint_context *ctx;
     assert_int_equal(glint_context_create(&d, &ctx), GLINT_OK);
-    const long after_create = live;
+    const long after_create = a.live;
     for (int k = 0; k < 3; ++k) {
         assert_int_equal(glint_frame_create(ctx, &fd, &f), GLINT_ERROR_TOO_LARGE);
         assert_null(f);
-        assert_int_equal(live, after_create);
+        assert_int_equal(a.live, after_create);
     }
     glint_context_destroy(ctx);
-    assert_int_equal(live, 0);
+    assert_int_equal(a.live, 0);
 }
 
 /* Renders and images too large for the device (its limits lowered here)
@@ -536,7 +516,5 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_corners_8192),
         cmocka_unit_test(test_corners_16384),
     };
-    if (argc > 1)
-        cmocka_set_test_filter(argv[1]);
-    return cmocka_run_group_tests_name("scale", tests, test_env_setup, test_env_teardown);
+    return test_main(argc, argv, "scale", tests, test_env_setup, test_env_teardown);
 }

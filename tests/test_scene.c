@@ -11,21 +11,8 @@
 
 /* ------------------------------------------------------------ fixtures */
 
-/* Allocator that can be told to fail: fail_in = n > 0 makes the n-th next
- * allocation return NULL. Used by a second, silent context. */
-static long fail_in;
-static void *flaky_alloc(void *user, size_t size)
-{
-    (void)user;
-    if (fail_in > 0 && --fail_in == 0)
-        return NULL;
-    return malloc(size);
-}
-static void flaky_free(void *user, void *p)
-{
-    (void)user;
-    free(p);
-}
+/* The allocator of a second, silent context, told to fail an allocation. */
+static test_alloc flaky_counts;
 
 static test_env *env; /* the group's context and its captured log */
 
@@ -36,7 +23,7 @@ static int setup(void **state)
 {
     env = *state;
     test_env_clear(env);
-    fail_in = 0;
+    flaky_counts.fail_at = 0;
     if (glint_scene_create(env->ctx, &scene) != GLINT_OK)
         return -1;
     glint_material_desc m = {{0.1f, 0.1f, 0.1f}, {0.5f, 0.25f, 1}, {0}, 16, 0, 0, 0};
@@ -366,8 +353,7 @@ static void test_failed_add_leaves_scene_unchanged(void **state)
     glint_mesh_desc big = {600, many, NULL, NULL, 0, NULL, 0, NULL};
     glint_context_desc cd = {0};
     cd.device = getenv("GLINT_DEVICE");
-    cd.allocator.alloc = flaky_alloc;
-    cd.allocator.free = flaky_free;
+    cd.allocator = test_alloc_hooks(&flaky_counts);
     glint_context *flaky;
     assert_int_equal(glint_context_create(&cd, &flaky), GLINT_OK);
     long n = 1;
@@ -380,9 +366,9 @@ static void test_failed_add_leaves_scene_unchanged(void **state)
         assert_int_equal(glint_scene_add_mesh(s2, &m), GLINT_OK);
         glint_scene_info i0, i1;
         assert_int_equal(glint_scene_info_get(s2, &i0), GLINT_OK);
-        fail_in = n;
+        flaky_counts.fail_at = flaky_counts.allocs + n; /* the n-th allocation from here */
         glint_result r = glint_scene_add_mesh(s2, &big); /* 600 vertices: the arrays grow */
-        fail_in = 0;
+        flaky_counts.fail_at = 0;
         assert_int_equal(glint_scene_info_get(s2, &i1), GLINT_OK);
         glint_scene_destroy(s2);
         if (r == GLINT_OK) { /* the n-th allocation is beyond this add's */
@@ -728,8 +714,6 @@ static void test_feature_names(void **state)
 
 int main(int argc, char **argv)
 {
-    if (argc > 1)
-        cmocka_set_test_filter(argv[1]);
 #define T(f) cmocka_unit_test_setup_teardown(f, setup, teardown)
     const struct CMUnitTest tests[] = {
         T(test_empty_scene),
@@ -751,5 +735,5 @@ int main(int argc, char **argv)
         T(test_feature_names),
     };
 #undef T
-    return cmocka_run_group_tests(tests, test_env_setup, test_env_teardown);
+    return test_main(argc, argv, "scene", tests, test_env_setup, test_env_teardown);
 }

@@ -114,7 +114,5 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_curved_area_light), cmocka_unit_test(test_two_sided),
         cmocka_unit_test(test_demo_many_lights),  cmocka_unit_test(test_primitives),
     };
-    if (argc > 1)
-        cmocka_set_test_filter(argv[1]);
-    return cmocka_run_group_tests_name("shading", tests, test_env_setup, test_env_teardown);
+    return test_main(argc, argv, "shading", tests, test_env_setup, test_env_teardown);
 }

@@ -154,7 +154,5 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_concurrent_equals_sequential),
         cmocka_unit_test(test_same_scene_twice_at_once),
     };
-    if (argc > 1)
-        cmocka_set_test_filter(argv[1]);
-    return cmocka_run_group_tests_name("threads", tests, NULL, NULL);
+    return test_main(argc, argv, "threads", tests, NULL, NULL);
 }

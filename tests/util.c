@@ -302,3 +302,48 @@ char *test_with_buffer(const char *json, const void *buf, size_t n)
     free(b64);
     return out;
 }
+
+/* ------------------------------------------------------------ random numbers, allocation */
+
+uint32_t test_rng_u24(test_rng *r)
+{
+    r->state = r->state * 1664525u + 1013904223u;
+    return r->state >> 8;
+}
+
+uint32_t test_rng_u32(test_rng *r)
+{
+    const uint32_t hi = test_rng_u24(r);
+    return hi << 8 | test_rng_u24(r) >> 16;
+}
+
+double test_rng_unit(test_rng *r)
+{
+    return test_rng_u24(r) / 16777216.0;
+}
+
+static void *test_alloc_fn(void *user, size_t size)
+{
+    test_alloc *a = user;
+    if (++a->allocs == a->fail_at)
+        return NULL;
+    void *p = malloc(size);
+    a->live += p != NULL;
+    return p;
+}
+
+static void test_free_fn(void *user, void *p)
+{
+    test_alloc *a = user;
+    if (p) {
+        a->frees++;
+        a->live--;
+    }
+    free(p);
+}
+
+glint_allocator test_alloc_hooks(test_alloc *a)
+{
+    glint_allocator h = {test_alloc_fn, test_free_fn, a};
+    return h;
+}

@@ -37,6 +37,12 @@ typedef struct test_env {
         assert_contains(env->last_error, (part));         \
     } while (0)
 
+/* The one shape of a suite's main: argv[1], when given, filters the tests
+ * by name (cmocka's pattern), then the group runs. */
+#define test_main(argc, argv, name, tests, setup, teardown)                  \
+    ((argc) > 1 ? cmocka_set_test_filter((argv)[1]) : (void)0,               \
+     cmocka_run_group_tests_name(name, tests, setup, teardown))
+
 /* cmocka group setup/teardown: *state = test_env * */
 int test_env_setup(void **state);
 int test_env_teardown(void **state);
@@ -79,6 +85,28 @@ uint8_t *test_encode_planes(glint_context *ctx, uint32_t w, uint32_t h, const fl
  * when it does not (at or above the horizon). */
 bool test_ground_hit(double yfov, uint32_t w, uint32_t h, uint32_t x, uint32_t y, double *hx,
                      double *hz);
+
+/* ------------------------------------------------------------ random numbers, allocation */
+
+/* The tests' one random-number generator: the 32-bit LCG of Numerical
+ * Recipes (x = 1664525 x + 1013904223), deterministic per seed; its
+ * outputs are the high 24 bits of the state, the well-mixed ones. */
+typedef struct test_rng {
+    uint32_t state;
+} test_rng;
+uint32_t test_rng_u24(test_rng *r);  /* in [0, 2^24) */
+double test_rng_unit(test_rng *r);   /* in [0, 1), steps of 2^-24 */
+uint32_t test_rng_u32(test_rng *r);  /* every 32-bit pattern: two steps' high bits */
+
+/* The tests' one counting allocator, for glint_allocator: counts the
+ * allocations and frees through it and the blocks still live, and makes
+ * allocation number fail_at (counted from 1; 0 = none) return NULL. */
+typedef struct test_alloc {
+    long allocs, frees, live;
+    long fail_at;
+} test_alloc;
+/* The hooks (a glint_allocator with user = a). */
+glint_allocator test_alloc_hooks(test_alloc *a);
 
 /* ------------------------------------------------------------ files */
 

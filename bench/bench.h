@@ -8,7 +8,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
-#include "../host/internal.h"
+#include "../host/render.h"
 
 /* Messages: "glint-bench: error: ..." on stderr. bench_fail returns -1. */
 int bench_fail(const char *fmt, ...) __attribute__((format(printf, 1, 2)));

@@ -26,6 +26,7 @@
 #include <sys/wait.h>
 #include <time.h>
 
+#include "../host/frame.h"
 #include "eye.h"
 
 static double now_ms(void)
@@ -54,10 +55,12 @@ static void log_fn(void *user, glint_log_level level, glint_result code, const c
         fprintf(stderr, "bench-dither: %s\n", msg);
 }
 
-/* A frame whose colour planes hold `planes`, ready for the post stage. */
+/* Planes holding `planes` and a post stage for them (the post stage's
+ * objects alone, no frame). */
 typedef struct bench_frame {
     glint_context *ctx;
-    glint_frame *f;
+    glint_planes pl;
+    glint_post post;
     double build_ms; /* the post stage's programs, built at the first run */
     uint32_t w, h;
     const float *planes;
@@ -70,9 +73,9 @@ static void bench_frame_init(bench_frame *b, glint_context *ctx, uint32_t w, uin
     b->w = w;
     b->h = h;
     b->planes = planes;
-    glint_frame_desc fd = {w, h};
-    CHECK("frame", glint_frame_create(ctx, &fd, &b->f));
-    if (clEnqueueWriteBuffer(ctx->queue, b->f->d_color, CL_TRUE, 0, (size_t)w * h * 12, planes, 0,
+    CHECK("planes", glint__planes_create(ctx, w, h, &b->pl));
+    CHECK("post stage", glint__post_create(ctx, w, h, &b->post));
+    if (clEnqueueWriteBuffer(ctx->queue, b->pl.d_color, CL_TRUE, 0, (size_t)w * h * 12, planes, 0,
                              NULL, NULL) != CL_SUCCESS)
         die("upload", GLINT_ERROR_INTERNAL);
     b->build_ms = 0;
@@ -80,13 +83,19 @@ static void bench_frame_init(bench_frame *b, glint_context *ctx, uint32_t w, uin
 
 /* One device run of d: wall time of enqueue + finish, and the device span
  * of its launches (profiling events). */
+static void bench_frame_release(bench_frame *b)
+{
+    glint__planes_release(&b->pl);
+    glint__post_release(b->ctx, &b->post);
+}
+
 static void device_once(bench_frame *b, const glint_post_params *p, double *wall, double *span)
 {
-    CHECK("prepare", glint__post_prepare(b->ctx, b->f, p));
+    CHECK("prepare", glint__post_prepare(b->ctx, &b->post, b->w, b->h, p));
     clFinish(b->ctx->queue);
     cl_event e0, e1;
     double t0 = now_ms();
-    CHECK("post stage", glint__post_stage(b->ctx, NULL, b->f, &e0, &e1, &b->build_ms));
+    CHECK("post stage", glint__post_stage(b->ctx, NULL, &b->post, &b->pl, &e0, &e1, &b->build_ms));
     clFinish(b->ctx->queue);
     *wall = now_ms() - t0;
     cl_ulong s = 0, e = 0;
@@ -112,13 +121,11 @@ static uint8_t *device_image(bench_frame *b, const glint_post_params *p)
 {
     double w, s;
     device_once(b, p, &w, &s);
-    b->f->rendered = true;
-    b->f->have_rgb = false;
-    glint_image im;
-    CHECK("readback", glint_frame_image(b->f, GLINT_IMAGE_RGB8, &im));
-    size_t n = (size_t)im.width * im.height * 3;
+    size_t n = (size_t)b->post.out_width * b->post.out_height * 3;
     uint8_t *out = malloc(n);
-    memcpy(out, im.data, n);
+    if (!out || clEnqueueReadBuffer(b->ctx->queue, b->post.d_rgb8, CL_TRUE, 0, n, out, 0, NULL,
+                                    NULL) != CL_SUCCESS)
+        die("readback", GLINT_ERROR_INTERNAL);
     return out;
 }
 
@@ -267,13 +274,13 @@ static void check_all_floats(glint_context *ctx, float gamma)
             /* planes: channel c of pixel i at c * plane + i */
             memcpy(&batch[(i % 3) * plane + i / 3], &bits, 4);
         }
-        clEnqueueWriteBuffer(ctx->queue, b.f->d_color, CL_TRUE, 0, (size_t)per * 4, batch, 0, NULL,
+        clEnqueueWriteBuffer(ctx->queue, b.pl.d_color, CL_TRUE, 0, (size_t)per * 4, batch, 0, NULL,
                              NULL);
-        CHECK("prepare", glint__post_prepare(ctx, b.f, &p));
+        CHECK("prepare", glint__post_prepare(ctx, &b.post, W, H, &p));
         cl_event e0;
-        CHECK("encode", glint__post_stage(ctx, NULL, b.f, &e0, NULL, &b.build_ms));
+        CHECK("encode", glint__post_stage(ctx, NULL, &b.post, &b.pl, &e0, NULL, &b.build_ms));
         clReleaseEvent(e0);
-        clEnqueueReadBuffer(ctx->queue, b.f->d_rgb8, CL_TRUE, 0, per, rgb, 0, NULL, NULL);
+        clEnqueueReadBuffer(ctx->queue, b.post.d_rgb8, CL_TRUE, 0, per, rgb, 0, NULL, NULL);
         for (uint32_t i = 0; i < per && start + i < end; ++i) {
             float x = batch[(i % 3) * plane + i / 3];
             dev_bad += rgb[3 * (i / 3) + i % 3] != glint__code_reference(gamma, 255, x);
@@ -285,7 +292,7 @@ static void check_all_floats(glint_context *ctx, float gamma)
            (unsigned long long)dev_bad, dev_ms / 1e3);
     free(rgb);
     free(batch);
-    glint_frame_destroy(b.f);
+    bench_frame_release(&b);
     glint__encode_lut_free(NULL, &lut);
 }
 
@@ -303,7 +310,7 @@ static float *render_planes(glint_context *ctx, const char *scene, uint32_t w, u
     size_t plane = (size_t)w * h;
     float *planes = malloc(plane * 3 * sizeof *planes);
     for (uint32_t c = 0; planes && c < 3; ++c)
-        CHECK("readback", glint__frame_region(f, c, 0, 0, w, h, planes + c * plane));
+        CHECK("readback", glint__planes_region(ctx, &f->planes, c, 0, 0, w, h, planes + c * plane));
     glint_frame_destroy(f);
     glint_scene_destroy(s);
     return planes;
@@ -429,7 +436,7 @@ int main(int argc, char **argv)
     } else {
         printf("  ImageMagick: not installed (apt-get install imagemagick)\n");
     }
-    glint_frame_destroy(b.f);
+    bench_frame_release(&b);
     free(planes);
 
     /* 2. quality */
@@ -476,7 +483,8 @@ int main(int argc, char **argv)
                    qu[0].eye_rms, qu[1].mean_err, qu[1].eye_rms, t);
         }
     }
-    glint_frame_destroy(q.f);
+    if (do_quality)
+        bench_frame_release(&q);
     free(ramp);
 
     /* 3. exactness */

@@ -17,7 +17,7 @@
 #define GLINT_BENCH_EYE_H
 #include <stdint.h>
 
-#include "../host/internal.h"
+#include "../host/post.h"
 
 #define BENCH_EYE_SIGMA_PX 1.5
 

@@ -2,7 +2,7 @@
  * compiles: sizes and offsets of every struct crossing the boundary. */
 #include <stddef.h>
 
-#include "internal.h"
+#include "result.h"
 
 _Static_assert(sizeof(glint_gpu_light) == 80, "glint_gpu_light layout");
 _Static_assert(offsetof(glint_gpu_light, p) == 8, "glint_gpu_light.p");

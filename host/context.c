@@ -4,7 +4,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "internal.h"
+#include "context.h"
 
 #define MAX_PLATFORMS 16
 #define MAX_DEVICES 64
@@ -134,10 +134,10 @@ glint_result glint_context_create(const glint_context_desc *desc, glint_context 
     if (!desc->allocator.alloc != !desc->allocator.free)
         return GLINT_ERROR_INVALID_ARGUMENT; /* both or neither */
     glint_context tmp = {0};
-    tmp.allocator = desc->allocator;
-    tmp.log = desc->log;
-    tmp.log_user = desc->log_user;
-    tmp.log_level = desc->log_level;
+    tmp.host.allocator = desc->allocator;
+    tmp.host.log = desc->log;
+    tmp.host.log_user = desc->log_user;
+    tmp.host.log_level = desc->log_level;
     glint_context *ctx = glint__calloc(&tmp, 1, sizeof *ctx);
     if (!ctx)
         return glint__fail(&tmp, GLINT_ERROR_OUT_OF_MEMORY, "out of host memory (context)");
@@ -178,7 +178,8 @@ void glint_context_destroy(glint_context *ctx)
 {
     if (!ctx)
         return;
-    glint__programs_release(ctx);
+    if (ctx->release_programs)
+        ctx->release_programs(ctx);
     if (ctx->queue)
         clReleaseCommandQueue(ctx->queue);
     if (ctx->cl)

@@ -7,7 +7,7 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "internal.h"
+#include "image.h"
 
 
 /* ------------------------------------------------------------ errors

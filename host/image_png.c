@@ -7,7 +7,7 @@
 #include <zlib.h>
 #include <string.h>
 
-#include "internal.h"
+#include "image.h"
 
 
 /* libpng reports errors by calling on_png_error, which must not return: it

@@ -5,7 +5,7 @@
 #include <string.h>
 #include <sys/stat.h>
 
-#include "internal.h"
+#include "image.h"
 
 
 glint_result glint__image_args(const glint_context *ctx, const char *format, const char *path,

@@ -3,7 +3,7 @@
  * frame or scene too large for the device is refused with one clear message
  * instead of failing halfway through its allocations (or later, on a device
  * that allocates lazily). docs/pipeline.md ("Limits") gives the formula. */
-#include "internal.h"
+#include "memory.h"
 
 uint64_t glint__mul_sat(uint64_t a, uint64_t b)
 {
@@ -44,42 +44,26 @@ glint_result glint__need_check(const glint_context *ctx, const glint_device_need
                        mib_down(ctx->global_mem), mib_down(ctx->max_alloc), single);
 }
 
-void glint__render_need(glint_device_need *n, const glint_scene *s, const glint_frame *f,
-                        const glint_post_params *p)
+uint32_t glint__soa_stride(uint32_t n) { return n ? (n + 15u) & ~15u : 16u; }
+
+glint_result glint__buffer_grow(glint_context *ctx, cl_mem *m, size_t *have, size_t size,
+                                const char *what)
 {
-    const uint32_t vstride = glint__soa_stride(s->nv), tstride = glint__soa_stride(s->nt);
-    const uint32_t nchunks = (uint32_t)(((uint64_t)s->nt + GLINT_CHUNK - 1) / GLINT_CHUNK);
-    glint__need_frame(n, f->width, f->height, glint__post_out_bytes(p, f->width, f->height));
-    glint__need_frame_scene(n, vstride, tstride, nchunks);
-    glint__need_scene(n, s);
-    glint__post_need(n, f, p);
+    if (*m && *have >= size)
+        return GLINT_OK;
+    if (*m)
+        clReleaseMemObject(*m);
+    *m = NULL;
+    *have = 0;
+    GLINT_TRY(glint__device_buffer(ctx, CL_MEM_READ_WRITE, size, NULL, m, what));
+    *have = size;
+    return GLINT_OK;
 }
 
-static uint64_t mem_size(cl_mem m)
+uint64_t glint__mem_size(cl_mem m)
 {
     size_t size = 0;
     if (m && clGetMemObjectInfo(m, CL_MEM_SIZE, sizeof size, &size, NULL) != CL_SUCCESS)
         size = 0;
     return m ? size : 0;
-}
-
-uint64_t glint__held_bytes(const glint_frame *f, const glint_scene *s)
-{
-    uint64_t sum = 0;
-    if (f) {
-        const glint_post_state *st = &f->post;
-        const cl_mem ms[] = {f->d_view,       f->d_vout,         f->d_tri,        f->d_chunks,
-                             f->d_color,      f->d_depth,        f->d_rgb8,       f->d_headlight,
-                             st->d_post,      st->d_code_t,      st->d_code_index, st->d_fine_t,
-                             st->d_fine_index, st->d_levels,     st->d_qtab,      st->d_ring,
-                             st->d_acc,       st->d_partial,     f->d_tiles};
-        for (size_t i = 0; i < sizeof ms / sizeof ms[0]; ++i)
-            sum += mem_size(ms[i]);
-    }
-    if (s) {
-        const cl_mem ms[] = {s->d_vin, s->d_vmat, s->d_idx, s->d_mat, s->d_lights};
-        for (size_t i = 0; i < sizeof ms / sizeof ms[0]; ++i)
-            sum += mem_size(ms[i]);
-    }
-    return sum;
 }

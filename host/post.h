@@ -1,20 +1,23 @@
 /*
- * post.h: the post stage's internals (included by internal.h, after the
- * error idiom). Files:
- *   output.c   exact lookup tables (transfer codes, dithering fixed point,
- *              halftone cells)
- *   dither.c   parameters, per-configuration tables, and the serial C
- *              reference of every method (tests, bench)
- *   post.c     the device post stage (launch schedule of the wavefront),
- *              glint_encode_image
- * kernels/glint_post.h holds the arithmetic both sides evaluate.
+ * post.h: the post stage on the host, by role:
+ *   post_lut.c     its exact lookup tables (transfer codes, dithering
+ *                  fixed point, halftone cells)
+ *   post_serial.c  its parameters, per-configuration tables, and the serial
+ *                  C reference of every method (tests, bench)
+ * The device path is post_device.h (post_device.c); kernels/glint_post.h
+ * holds the arithmetic both sides evaluate.
  */
 #ifndef GLINT_POST_INTERNAL_H
 #define GLINT_POST_INTERNAL_H
 
+#include "result.h"
 #include "../kernels/glint_post.h"
 
-/* ------------------------------------------------------------ tables (output.c)
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* ------------------------------------------------------------ tables (post_lut.c)
  * A step function of w in [0, 1] with `levels` steps: t[k] (k = 1..levels)
  * is the smallest float whose code is >= k (t[0] = 0, t[levels + 1] = t[levels + 2] = +inf);
  * index[i] is the code of the first float of bucket i = bits(w) >> shift,
@@ -55,7 +58,7 @@ uint32_t glint__code_reference(float gamma, uint32_t levels, double x);
 uint8_t glint__encode_reference(float gamma, double x);
 double glint__decode64(float gamma, double v);
 
-/* ------------------------------------------------------------ parameters (dither.c) */
+/* ------------------------------------------------------------ parameters (post_serial.c) */
 
 /* A validated post stage configuration, defaults applied. */
 typedef struct glint_post_params {
@@ -86,7 +89,7 @@ float glint__post_scale(const glint_post_params *p, float max);
  * reduction implements): the largest finite u, or 1 when none is > 0. */
 float glint__post_max(const float *planes, size_t plane, uint32_t grey);
 
-/* The tables of a configuration (host copies; post.c uploads them). */
+/* The tables of a configuration (host copies; post_device.c uploads them). */
 typedef struct glint_post_tables {
     glint_post_params key; /* the params they were built for (scale-free fields) */
     glint_encode_lut code; /* output codes: method none */
@@ -103,7 +106,7 @@ glint_result glint__post_tables_build(const glint_context *ctx, const glint_post
                                       glint_post_tables *out);
 void glint__post_tables_free(const glint_context *ctx, glint_post_tables *tb);
 
-/* The constants of a run, as the kernels get them (ring fields: post.c). */
+/* The constants of a run, as the kernels get them (ring fields: post_device.c). */
 void glint__post_gpu_fill(const glint_post_params *p, const glint_post_tables *tb, uint32_t width,
                           uint32_t height, float scale, glint_gpu_post *out);
 
@@ -114,61 +117,7 @@ glint_result glint__post_serial(const glint_context *ctx, const glint_post_param
                                 const glint_post_tables *tb, uint32_t width, uint32_t height,
                                 const float *planes, uint8_t *out, int32_t *max_err);
 
-/* ------------------------------------------------------------ device (post.c) */
-
-/* The frame's post stage state: the configuration of the last prepare, its
- * tables on the device, the wavefront's error ring. */
-typedef struct glint_post_state {
-    glint_post_params params;
-    bool prepared;
-    glint_post_tables tables;
-    bool have_tables;
-    cl_mem d_post;                 /* glint_gpu_post */
-    cl_mem d_code_t, d_code_index; /* output code table */
-    cl_mem d_fine_t, d_fine_index; /* fine / cell table (a 1-entry dummy when unused) */
-    cl_mem d_levels, d_qtab;
-    cl_mem d_ring; /* int4 error ring of the raster wavefront */
-    size_t ring_bytes;
-    uint32_t ring_rows; /* its layout: band slots of this many rows */
-    cl_mem d_acc;       /* error rows of the serpentine scan */
-    size_t acc_bytes;
-    cl_mem d_partial;               /* saturation maxima per work-item */
-    glint_gpu_post gpu;             /* the constants of the last stage */
-    uint32_t out_width, out_height; /* of the RGB8 image the last stage wrote */
-} glint_post_state;
-
-/* Wavefront tuning (tests shrink it to cross many tiles on small images):
- * rows per band and steps per tile; 0 = the defaults. */
-extern uint32_t glint__post_band_rows, glint__post_tile_steps;
-
-/* Builds the host tables of p in the frame's state unless it has them
- * (dropping the device copies of other tables); no device allocation. */
-glint_result glint__post_tables_ready(glint_context *ctx, glint_frame *f,
-                                      const glint_post_params *p);
-/* The post stage's own device buffers for p (tables: the ready ones;
- * the RGB8 image is the frame's, see glint__need_frame). */
-void glint__post_need(glint_device_need *n, const glint_frame *f, const glint_post_params *p);
-/* Makes the frame's tables and buffers serve p (the RGB8 buffer included). */
-glint_result glint__post_prepare(glint_context *ctx, glint_frame *f, const glint_post_params *p);
-/* Enqueues the post stage of the prepared configuration on the frame's
- * colour planes; *first and *last (last may be NULL) get the events of its
- * first and last launch, for the stage's device time. Saturation "max" reads
- * the maximum back (one blocking read) before the quantization launches.
- * The plain encode runs from raster (the raster program, which holds it;
- * NULL: the context's default one), the rest from the dither program; a
- * program it builds adds its build time to *build_ms. */
-glint_result glint__post_stage(glint_context *ctx, glint_program *raster, glint_frame *f,
-                               cl_event *first, cl_event *last, double *build_ms);
-/* True when the raster can encode its tiles itself for p (the plain encode:
- * no dithering, no saturation maximum; glint_gpu_view.encode_fused). */
-bool glint__post_fusable(const glint_post_params *p);
-/* Writes the prepared configuration's constants (saturation maximum max,
- * 0 unless "max") to the device, for a stage enqueued after it. */
-glint_result glint__post_constants(glint_context *ctx, glint_frame *f, float max);
-void glint__post_release(glint_frame *f);
-
-/* The stage as it was before dithering: 8-bit codes of gamma (tests). */
-glint_result glint__output_prepare(glint_context *ctx, glint_frame *f, float gamma);
-glint_result glint__output_stage(glint_context *ctx, glint_frame *f, cl_event *ev);
-
+#ifdef __cplusplus
+}
+#endif
 #endif /* GLINT_POST_INTERNAL_H */

@@ -10,7 +10,7 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "internal.h"
+#include "program.h"
 #include "kernels_embed.h" /* glint_kernel_files: the kernels/ files, generated */
 
 int glint__program_options(const glint_kernel_features *f, char *buf, size_t n)
@@ -256,7 +256,7 @@ glint_result glint__program_get(glint_context *ctx, glint_program_kind kind,
     *built_ms += glint__now_ms() - t0;
     glint__info(ctx, "%s kernel program built in %.1f ms%s", ki->name, glint__now_ms() - t0,
                 p.cached ? " (from the binary cache)" : "");
-    if (ctx->log && ctx->log_level >= GLINT_LOG_DEBUG) {
+    if (ctx->host.log && ctx->host.log_level >= GLINT_LOG_DEBUG) {
         /* only when it is printed: a debug message, so a failed allocation
          * leaves it out instead of failing the build */
         char *log = glint__build_log(ctx, p.program);
@@ -273,10 +273,69 @@ glint_result glint__program_get(glint_context *ctx, glint_program_kind kind,
     }
     *kept = p;
     ctx->programs[ctx->num_programs++] = kept;
+    ctx->release_programs = glint__programs_release;
     *out = kept;
     return GLINT_OK;
 cleanup:
     glint__free(ctx, p.options);
     release(&p);
     return r;
+}
+
+/* ------------------------------------------------------------ launches */
+
+/* The kernel's function name, for messages. */
+static const char *kernel_name(cl_kernel k, char *buf, size_t n)
+{
+    if (clGetKernelInfo(k, CL_KERNEL_FUNCTION_NAME, n, buf, NULL) != CL_SUCCESS)
+        snprintf(buf, n, "?");
+    return buf;
+}
+
+static glint_result arg_fail(glint_context *ctx, cl_kernel k, cl_uint i, cl_int err)
+{
+    char name[64], what[96];
+    snprintf(what, sizeof what, "clSetKernelArg (%s, argument %u)",
+             kernel_name(k, name, sizeof name), i);
+    return glint__fail_cl(ctx, err, what);
+}
+
+glint_result glint__kernel_mems(glint_context *ctx, cl_kernel k, cl_uint first, const cl_mem *mems,
+                                cl_uint n)
+{
+    for (cl_uint i = 0; i < n; ++i) {
+        cl_int err = clSetKernelArg(k, first + i, sizeof(cl_mem), &mems[i]);
+        if (err != CL_SUCCESS)
+            return arg_fail(ctx, k, first + i, err);
+    }
+    return GLINT_OK;
+}
+
+glint_result glint__kernel_uints(glint_context *ctx, cl_kernel k, cl_uint first,
+                                 const cl_uint *vals, cl_uint n)
+{
+    for (cl_uint i = 0; i < n; ++i) {
+        cl_int err = clSetKernelArg(k, first + i, sizeof(cl_uint), &vals[i]);
+        if (err != CL_SUCCESS)
+            return arg_fail(ctx, k, first + i, err);
+    }
+    return GLINT_OK;
+}
+
+glint_result glint__launch(glint_context *ctx, cl_kernel k, cl_uint dims, const size_t *global,
+                           const size_t *local, cl_event *ev)
+{
+    size_t gs[2];
+    for (cl_uint d = 0; d < dims && d < 2; ++d) {
+        const size_t ls = local ? local[d] : 1;
+        gs[d] = (global[d] + ls - 1) / ls * ls;
+        if (gs[d] == 0)
+            gs[d] = ls;
+    }
+    cl_int err = clEnqueueNDRangeKernel(ctx->queue, k, dims, NULL, gs, local, 0, NULL, ev);
+    if (err == CL_SUCCESS)
+        return GLINT_OK;
+    char name[64], what[96];
+    snprintf(what, sizeof what, "clEnqueueNDRangeKernel (%s)", kernel_name(k, name, sizeof name));
+    return glint__fail_cl(ctx, err, what);
 }

@@ -28,7 +28,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include "internal.h"
+#include "program.h"
 
 #define MAGIC "glint program binary 1\n"
 

@@ -1,47 +1,168 @@
-/* raster.c: stage 2 launches: triangle setup, chunk bounds, tile raster. */
-#include "internal.h"
+/* raster.c: stage 2 launches: triangle setup, chunk bounds, tile raster;
+ * and its hand-offs: the bins (setup -> raster) and the planes (raster ->
+ * shading, post stage, readback). */
+#include <string.h>
 
-static glint_result launch(glint_context *ctx, cl_kernel k, size_t n, size_t ls, cl_event *ev,
-                           const char *what)
+#include "raster.h"
+
+static void release_mem(cl_mem *m)
 {
-    size_t gs = (n + ls - 1) / ls * ls;
-    if (gs == 0)
-        gs = ls;
-    cl_int err = clEnqueueNDRangeKernel(ctx->queue, k, 1, NULL, &gs, &ls, 0, NULL, ev);
-    return err == CL_SUCCESS ? GLINT_OK : glint__fail_cl(ctx, err, what);
+    if (*m)
+        clReleaseMemObject(*m);
+    *m = NULL;
 }
 
-static glint_result set_args(glint_context *ctx, cl_kernel k, const cl_mem *args, cl_uint n)
+/* ------------------------------------------------------------ bins */
+
+static uint64_t chunk_bytes(uint32_t nchunks)
 {
-    for (cl_uint i = 0; i < n; ++i) {
-        cl_int err = clSetKernelArg(k, i, sizeof(cl_mem), &args[i]);
-        if (err != CL_SUCCESS)
-            return glint__fail_cl(ctx, err, "clSetKernelArg (raster)");
-    }
+    return ((uint64_t)nchunks + (nchunks + GLINT_GROUP - 1) / GLINT_GROUP + 1) * 2 * 4;
+}
+
+glint_result glint__bins_reserve(glint_context *ctx, glint_bins *b, uint32_t tstride,
+                                 uint32_t nchunks)
+{
+    GLINT_TRY(glint__buffer_grow(ctx, &b->d_tri, &b->tri_bytes, (size_t)tstride * GLINT_T_FIELDS * 4,
+                                 "triangle setup records"));
+    return glint__buffer_grow(ctx, &b->d_chunks, &b->chunk_bytes, chunk_bytes(nchunks),
+                              "chunk bounds");
+}
+
+void glint__bins_release(glint_bins *b)
+{
+    release_mem(&b->d_tri);
+    release_mem(&b->d_chunks);
+    b->tri_bytes = b->chunk_bytes = 0;
+}
+
+void glint__need_bins(glint_device_need *n, uint32_t tstride, uint32_t nchunks)
+{
+    glint__need_add(n, (uint64_t)tstride * GLINT_T_FIELDS * 4, "triangle setup records");
+    glint__need_add(n, chunk_bytes(nchunks), "chunk bounds");
+}
+
+/* ------------------------------------------------------------ planes */
+
+glint_result glint__planes_create(glint_context *ctx, uint32_t width, uint32_t height,
+                                  glint_planes *out)
+{
+    memset(out, 0, sizeof *out);
+    out->width = width;
+    out->height = height;
+    out->tiles_x = (width + GLINT_TILE - 1) / GLINT_TILE;
+    out->tiles_y = (height + GLINT_TILE - 1) / GLINT_TILE;
+    const size_t px = (size_t)width * height;
+    glint_result r = GLINT_OK;
+    GLINT_CHECK(r, glint__device_buffer(ctx, CL_MEM_READ_WRITE, px * 3 * sizeof(float), NULL,
+                                        &out->d_color, "the colour image"));
+    GLINT_CHECK(r, glint__device_buffer(ctx, CL_MEM_READ_WRITE, px * sizeof(float), NULL,
+                                        &out->d_depth, "the depth image"));
+    GLINT_CHECK(r, glint__device_buffer(ctx, CL_MEM_READ_WRITE,
+                                        (size_t)out->tiles_x * out->tiles_y, NULL, &out->d_tiles,
+                                        "the tile flags"));
     return GLINT_OK;
+cleanup:
+    glint__planes_release(out);
+    return r;
 }
 
-glint_result glint__raster_stage(glint_context *ctx, glint_program *p, glint_scene *s,
-                                 glint_frame *f, uint32_t local_size, glint_stage_events *ev)
+void glint__planes_release(glint_planes *pl)
 {
-    cl_mem setup_args[] = {f->d_view, s->d_idx, f->d_vout, f->d_tri};
-    GLINT_TRY(set_args(ctx, p->k_setup, setup_args, 4));
-    GLINT_TRY(launch(ctx, p->k_setup, ((size_t)s->nt + 7) / 8, 8, &ev->setup,
-                     "clEnqueueNDRangeKernel (glint_setup)")); /* 8 triangles per work-item */
-    cl_mem chunk_args[] = {f->d_view, f->d_tri, f->d_chunks};
-    GLINT_TRY(set_args(ctx, p->k_chunks, chunk_args, 3));
+    release_mem(&pl->d_color);
+    release_mem(&pl->d_depth);
+    release_mem(&pl->d_tiles);
+}
+
+void glint__need_planes(glint_device_need *n, uint32_t w, uint32_t h)
+{
+    const uint64_t px = (uint64_t)w * h;
+    glint__need_add(n, glint__mul_sat(px, 3 * sizeof(float)), "the colour image");
+    glint__need_add(n, glint__mul_sat(px, sizeof(float)), "the depth image");
+    const uint64_t tiles = (uint64_t)((w + GLINT_TILE - 1) / GLINT_TILE) *
+                           ((h + GLINT_TILE - 1) / GLINT_TILE);
+    glint__need_add(n, tiles, "the tile flags");
+}
+
+/* Rows y0.. of plane c (0..2: colour R, G, B; 3: depth), columns x0..x0 + w
+ * - 1, into out (w x h floats). */
+static glint_result read_rect(glint_context *ctx, const glint_planes *pl, uint32_t c, uint32_t x0,
+                              uint32_t y0, uint32_t w, uint32_t h, float *out)
+{
+    const size_t origin[3] = {(size_t)x0 * 4, (size_t)(c < 3 ? c : 0) * pl->height + y0, 0};
+    const size_t host[3] = {0, 0, 0}, region[3] = {(size_t)w * 4, h, 1};
+    cl_int err = clEnqueueReadBufferRect(ctx->queue, c < 3 ? pl->d_color : pl->d_depth, CL_TRUE,
+                                         origin, host, region, (size_t)pl->width * 4, 0,
+                                         (size_t)w * 4, 0, out, 0, NULL, NULL);
+    return err == CL_SUCCESS ? GLINT_OK : glint__fail_cl(ctx, err, "clEnqueueReadBufferRect");
+}
+
+glint_result glint__planes_region(glint_context *ctx, const glint_planes *pl, uint32_t c,
+                                  uint32_t x0, uint32_t y0, uint32_t w, uint32_t h, float *out)
+{
+    if (c > 3 || x0 > pl->width || w > pl->width - x0 || y0 > pl->height || h > pl->height - y0)
+        return glint__fail(ctx, GLINT_ERROR_INVALID_ARGUMENT, "image region out of range");
+    if (w == 0 || h == 0)
+        return GLINT_OK;
+    GLINT_TRY(read_rect(ctx, pl, c, x0, y0, w, h, out));
+    if (!pl->fused)
+        return GLINT_OK;
+    /* a fused raster: the background is where the tile was not drawn, or
+     * the depth is 0 (kernels/raster.cl) */
+    const size_t nt = (size_t)pl->tiles_x * pl->tiles_y;
+    const size_t px = (size_t)w * h;
+    glint_result r = GLINT_OK;
+    uint8_t *drawn = glint__alloc(ctx, nt);
+    float *depth = c < 3 ? glint__alloc(ctx, px * sizeof(float)) : out;
+    if (!drawn || !depth) {
+        r = glint__fail(ctx, GLINT_ERROR_OUT_OF_MEMORY, "out of host memory (image)");
+        goto cleanup;
+    }
+    GLINT_CL(ctx, r,
+             clEnqueueReadBuffer(ctx->queue, pl->d_tiles, CL_TRUE, 0, nt, drawn, 0, NULL, NULL),
+             "clEnqueueReadBuffer (tile flags)");
+    if (c < 3)
+        GLINT_CHECK(r, read_rect(ctx, pl, 3, x0, y0, w, h, depth));
+    for (uint32_t y = 0; y < h; ++y)
+        for (uint32_t x = 0; x < w; ++x) {
+            const size_t i = (size_t)y * w + x;
+            const size_t t = (size_t)((y0 + y) / GLINT_TILE) * pl->tiles_x + (x0 + x) / GLINT_TILE;
+            if (!drawn[t] || depth[i] == 0.0f)
+                out[i] = 0.0f;
+        }
+cleanup:
+    glint__free(ctx, drawn);
+    if (depth != out)
+        glint__free(ctx, depth);
+    return r;
+}
+
+/* ------------------------------------------------------------ stage */
+
+glint_result glint__raster_stage(glint_context *ctx, glint_program *p, const glint_scene *s,
+                                 const glint_view_device *v, const glint_vertex_out *vo,
+                                 const glint_bins *b, glint_planes *pl,
+                                 const glint_raster_encode *enc, uint32_t local_size,
+                                 glint_raster_events *ev)
+{
+    cl_mem setup_args[] = {v->d_view, s->d_idx, vo->d_vout, b->d_tri};
+    GLINT_TRY(glint__kernel_mems(ctx, p->k_setup, 0, setup_args, 4));
+    size_t n = ((size_t)s->nt + 7) / 8, ls = 8; /* 8 triangles per work-item */
+    GLINT_TRY(glint__launch(ctx, p->k_setup, 1, &n, &ls, &ev->setup));
+    cl_mem chunk_args[] = {v->d_view, b->d_tri, b->d_chunks};
+    GLINT_TRY(glint__kernel_mems(ctx, p->k_chunks, 0, chunk_args, 3));
     size_t nchunks = ((size_t)s->nt + GLINT_CHUNK - 1) / GLINT_CHUNK;
-    size_t ngroups = (nchunks + GLINT_GROUP - 1) / GLINT_GROUP;
-    GLINT_TRY(launch(ctx, p->k_chunks, ngroups, 4, &ev->chunks,
-                     "clEnqueueNDRangeKernel (glint_chunks)"));
-    const glint_post_state *ps = &f->post; /* read where the view says encode_fused */
-    cl_mem raster_args[] = {f->d_view,    s->d_idx,          f->d_vout,  f->d_tri,
-                            f->d_chunks,  f->d_color,        f->d_depth, ps->d_post,
-                            ps->d_code_t, ps->d_code_index, ps->d_qtab, f->d_rgb8,
-                            f->d_tiles};
-    GLINT_TRY(set_args(ctx, p->k_raster, raster_args, 13));
+    n = (nchunks + GLINT_GROUP - 1) / GLINT_GROUP, ls = 4;
+    GLINT_TRY(glint__launch(ctx, p->k_chunks, 1, &n, &ls, &ev->chunks));
+    const glint_raster_encode none = {NULL, NULL, NULL, NULL, NULL};
+    if (!enc)
+        enc = &none;
+    pl->fused = enc->rgb8 != NULL;
+    cl_mem raster_args[] = {v->d_view,     s->d_idx,        vo->d_vout,      b->d_tri,
+                            b->d_chunks,   pl->d_color,     pl->d_depth,     enc->constants,
+                            enc->code_t,   enc->code_index, enc->qtab,       enc->rgb8,
+                            pl->d_tiles};
+    GLINT_TRY(glint__kernel_mems(ctx, p->k_raster, 0, raster_args, 13));
     /* one work-item per tile: any local size gives the same bytes */
-    size_t ls = local_size ? local_size : 4;
-    return launch(ctx, p->k_raster, (size_t)f->tiles_x * f->tiles_y, ls, &ev->raster,
-                  "clEnqueueNDRangeKernel (glint_raster)");
+    n = (size_t)pl->tiles_x * pl->tiles_y, ls = local_size ? local_size : 4;
+    return glint__launch(ctx, p->k_raster, 1, &n, &ls, &ev->raster);
 }

@@ -7,7 +7,7 @@
  *   queue's profiling events. */
 #include <string.h>
 
-#include "internal.h"
+#include "render.h"
 
 static double event_ms(cl_event e)
 {
@@ -96,7 +96,7 @@ glint_result glint__render(glint_context *ctx, glint_scene *s, const glint_rende
                            desc->local_size);
     /* Everything this render needs on the device, before any of it is
      * allocated (the post stage's host tables first: their sizes count). */
-    GLINT_TRY(glint__post_tables_ready(ctx, f, &post));
+    GLINT_TRY(glint__post_tables_ready(ctx, &f->post, &post));
     glint_device_need need = {0};
     glint__render_need(&need, s, f, &post);
     char subject[160];
@@ -122,7 +122,7 @@ glint_result glint__render(glint_context *ctx, glint_scene *s, const glint_rende
     glint_view_setup vs;
     GLINT_CHECK(r, glint__view_setup(s, f->width, f->height, &vs));
     uint32_t nchunks = (s->nt + GLINT_CHUNK - 1) / GLINT_CHUNK; /* nt <= GLINT_MAX_TRIANGLES */
-    glint_gpu_light8 headlight;
+    glint_gpu_light8 headlight; /* lives on: the write does not block */
     if (vs.use_headlight)
         glint__lights_pack(&vs.headlight, 1, &headlight);
     const uint32_t real_lights = vs.use_headlight ? 1 : s->nl;
@@ -133,39 +133,38 @@ glint_result glint__render(glint_context *ctx, glint_scene *s, const glint_rende
     vs.view.tri_stride = glint__soa_stride(s->nt);
     vs.view.num_chunks = nchunks;
     vs.view.interp_linear = desc->interp == GLINT_INTERP_LINEAR;
-    GLINT_CHECK(r, glint__post_prepare(ctx, f, &post));
-    vs.view.encode_shift = f->lut_shift;
+    GLINT_CHECK(r, glint__post_prepare(ctx, &f->post, f->width, f->height, &post));
+    vs.view.encode_shift = f->post.tables.code.shift;
     /* the plain encode of a Gouraud frame runs in the raster, tile by tile */
     const bool fused = glint__post_fusable(&post) && !kf.per_pixel && !kf.coverage;
     vs.view.encode_fused = fused;
-    f->fused = fused;
-    if (fused)
-        GLINT_CHECK(r, glint__post_constants(ctx, f, 0));
-    GLINT_CHECK(r, glint__frame_reserve(f, s->d_vstride, vs.view.tri_stride, nchunks));
+    glint_raster_encode enc;
+    if (fused) {
+        GLINT_CHECK(r, glint__post_constants(ctx, &f->post, 0));
+        glint__post_raster_encode(&f->post, &enc);
+    }
+    GLINT_CHECK(r, glint__vertex_out_reserve(ctx, &f->vout, s->d_vstride));
+    GLINT_CHECK(r, glint__bins_reserve(ctx, &f->bins, vs.view.tri_stride, nchunks));
 
     double t0 = glint__now_ms();
-    GLINT_CL(ctx, r,
-             clEnqueueWriteBuffer(ctx->queue, f->d_view, CL_FALSE, 0, sizeof vs.view, &vs.view, 0,
-                                  NULL, NULL),
-             "clEnqueueWriteBuffer (view)");
-    if (vs.use_headlight)
-        GLINT_CL(ctx, r,
-                 clEnqueueWriteBuffer(ctx->queue, f->d_headlight, CL_FALSE, 0, sizeof headlight,
-                                      &headlight, 0, NULL, NULL),
-                 "clEnqueueWriteBuffer (headlight)");
-    GLINT_CHECK(r, glint__vertex_stage(ctx, vprog, s, f, vs.use_headlight, &ev.vertex));
-    GLINT_CHECK(r, glint__raster_stage(ctx, rprog, s, f, desc->local_size, &ev));
+    GLINT_CHECK(r, glint__view_device_write(ctx, &f->view, &vs.view,
+                                            vs.use_headlight ? &headlight : NULL));
+    GLINT_CHECK(r, glint__vertex_stage(ctx, vprog, s, &f->view, vs.use_headlight, &f->vout,
+                                       &ev.vertex));
+    GLINT_CHECK(r, glint__raster_stage(ctx, rprog, s, &f->view, &f->vout, &f->bins, &f->planes,
+                                       fused ? &enc : NULL, desc->local_size, &ev.raster));
     if (sprog)
-        GLINT_CHECK(r, glint__shade_stage(ctx, sprog, s, f, vs.use_headlight, &ev.shade));
+        GLINT_CHECK(r, glint__shade_stage(ctx, sprog, s, &f->view, &f->planes, vs.use_headlight,
+                                          &ev.shade));
     if (!fused)
-        GLINT_CHECK(r,
-                    glint__post_stage(ctx, rprog, f, &ev.encode, &ev.encode_last, &st.build_ms));
+        GLINT_CHECK(r, glint__post_stage(ctx, rprog, &f->post, &f->planes, &ev.encode,
+                                         &ev.encode_last, &st.build_ms));
     GLINT_CL(ctx, r, clFinish(ctx->queue), "clFinish");
     st.frame_ms = glint__now_ms() - t0;
     st.vertex_ms = event_ms(ev.vertex);
-    st.setup_ms = event_ms(ev.setup);
-    st.bin_ms = event_ms(ev.chunks);
-    st.raster_ms = event_ms(ev.raster);
+    st.setup_ms = event_ms(ev.raster.setup);
+    st.bin_ms = event_ms(ev.raster.chunks);
+    st.raster_ms = event_ms(ev.raster.raster);
     st.shade_ms = event_ms(ev.shade);
     st.output_ms = span_ms(ev.encode, ev.encode_last); /* dithering: many launches */
     st.vertex_light_evals = kf.per_pixel ? 0 : (uint64_t)s->nv * real_lights;
@@ -177,10 +176,48 @@ glint_result glint__render(glint_context *ctx, glint_scene *s, const glint_rende
 cleanup:
     if (r != GLINT_OK)
         clFinish(ctx->queue); /* nothing of this frame may still run on failure */
-    cl_event *es[] = {&ev.vertex, &ev.setup,  &ev.chunks,     &ev.raster,
-                      &ev.shade,  &ev.encode, &ev.encode_last};
+    cl_event *es[] = {&ev.vertex,        &ev.raster.setup, &ev.raster.chunks,
+                      &ev.raster.raster, &ev.shade,        &ev.encode,
+                      &ev.encode_last};
     for (size_t i = 0; i < sizeof es / sizeof es[0]; ++i)
         if (*es[i])
             clReleaseEvent(*es[i]);
     return r;
+}
+
+/* ------------------------------------------------------------ what a render holds */
+
+void glint__render_need(glint_device_need *n, const glint_scene *s, const glint_frame *f,
+                        const glint_post_params *p)
+{
+    const uint32_t vstride = glint__soa_stride(s->nv), tstride = glint__soa_stride(s->nt);
+    const uint32_t nchunks = (uint32_t)(((uint64_t)s->nt + GLINT_CHUNK - 1) / GLINT_CHUNK);
+    glint__need_frame(n, f->width, f->height, glint__post_out_bytes(p, f->width, f->height));
+    glint__need_vertex_out(n, vstride);
+    glint__need_bins(n, tstride, nchunks);
+    glint__need_scene(n, s);
+    glint__post_need(n, &f->post, f->width, f->height, p);
+}
+
+uint64_t glint__held_bytes(const glint_frame *f, const glint_scene *s)
+{
+    uint64_t sum = 0;
+    if (f) {
+        const glint_post *st = &f->post;
+        const cl_mem ms[] = {f->view.d_view,   f->view.d_headlight, f->vout.d_vout,
+                             f->bins.d_tri,    f->bins.d_chunks,    f->planes.d_color,
+                             f->planes.d_depth, f->planes.d_tiles,  st->d_rgb8,
+                             st->d_post,       st->d_code_t,        st->d_code_index,
+                             st->d_fine_t,     st->d_fine_index,    st->d_levels,
+                             st->d_qtab,       st->d_ring,          st->d_acc,
+                             st->d_partial};
+        for (size_t i = 0; i < sizeof ms / sizeof ms[0]; ++i)
+            sum += glint__mem_size(ms[i]);
+    }
+    if (s) {
+        const cl_mem ms[] = {s->d_vin, s->d_vmat, s->d_idx, s->d_mat, s->d_lights};
+        for (size_t i = 0; i < sizeof ms / sizeof ms[0]; ++i)
+            sum += glint__mem_size(ms[i]);
+    }
+    return sum;
 }

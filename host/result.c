@@ -4,7 +4,7 @@
 #include <string.h>
 #include <time.h>
 
-#include "internal.h"
+#include "result.h"
 
 #define STR2(x) #x
 #define STR(x) STR2(x)
@@ -104,14 +104,26 @@ const char *glint_result_string(glint_result r)
     }
 }
 
+/* The host services of a context: its first member (context.h). */
+static glint_host *host_of(const glint_context *ctx) { return (glint_host *)ctx; }
+
 static void vlog(const glint_context *ctx, glint_log_level level, glint_result code,
                  const char *fmt, va_list ap)
 {
-    if (!ctx || !ctx->log || level > ctx->log_level)
+    if (!ctx)
         return;
-    char msg[1024];
+    glint_host *h = host_of(ctx);
+    const bool keep = level == GLINT_LOG_ERROR; /* glint_context_last_error */
+    if (!keep && (!h->log || level > h->log_level))
+        return;
+    char msg[sizeof h->last_error];
     vsnprintf(msg, sizeof msg, fmt, ap);
-    ctx->log(ctx->log_user, level, code, msg);
+    if (keep) {
+        h->last_code = code;
+        memcpy(h->last_error, msg, sizeof msg);
+    }
+    if (h->log && level <= h->log_level)
+        h->log(h->log_user, level, code, msg);
 }
 
 glint_result glint__fail(const glint_context *ctx, glint_result code, const char *fmt, ...)
@@ -145,8 +157,9 @@ void *glint__alloc(const glint_context *ctx, size_t size)
 {
     if (size == 0)
         size = 1;
-    if (ctx && ctx->allocator.alloc)
-        return ctx->allocator.alloc(ctx->allocator.user, size);
+    const glint_host *h = ctx ? host_of(ctx) : NULL;
+    if (h && h->allocator.alloc)
+        return h->allocator.alloc(h->allocator.user, size);
     return malloc(size);
 }
 
@@ -165,8 +178,9 @@ void glint__free(const glint_context *ctx, void *ptr)
 {
     if (!ptr)
         return;
-    if (ctx && ctx->allocator.free)
-        ctx->allocator.free(ctx->allocator.user, ptr);
+    const glint_host *h = ctx ? host_of(ctx) : NULL;
+    if (h && h->allocator.free)
+        h->allocator.free(h->allocator.user, ptr);
     else
         free(ptr);
 }

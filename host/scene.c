@@ -13,7 +13,8 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "internal.h"
+#include "linalg.h"
+#include "scene.h"
 
 /* Per-vertex and per-triangle buffers are SoA indexed field * stride + i in
  * 32-bit arithmetic on the device (the vertex stage's output has the most

@@ -28,7 +28,8 @@
 #include <string>
 #include <vector>
 
-#include "internal.h"
+#include "linalg.h"
+#include "scene.h"
 
 namespace {
 

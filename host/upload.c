@@ -4,11 +4,10 @@
 #include <math.h>
 #include <string.h>
 
-#include "internal.h"
+#include "upload.h"
 
 /* SoA stride: a multiple of 16 elements, so every field starts aligned
  * (n is at most GLINT_MAX_VERTICES or GLINT_MAX_TRIANGLES: no overflow) */
-uint32_t glint__soa_stride(uint32_t n) { return n ? (n + 15u) & ~15u : 16u; }
 
 void glint__need_scene(glint_device_need *n, const glint_scene *s)
 {

@@ -1,25 +1,40 @@
 /* vertex.c: stage 1 launch: every unique vertex is lit once, for all
- * lights, 8 vertices per work-item. */
-#include "internal.h"
+ * lights, 8 vertices per work-item; and its output buffer. */
+#include "vertex.h"
 
-glint_result glint__vertex_stage(glint_context *ctx, glint_program *p, glint_scene *s,
-                                 glint_frame *f, bool headlight, cl_event *ev)
+glint_result glint__vertex_out_reserve(glint_context *ctx, glint_vertex_out *vo, uint32_t vstride)
 {
-    glint_result r = GLINT_OK;
+    return glint__buffer_grow(ctx, &vo->d_vout, &vo->bytes,
+                              (size_t)vstride * GLINT_VOUT_FIELDS * sizeof(float),
+                              "vertex stage output");
+}
+
+void glint__vertex_out_release(glint_vertex_out *vo)
+{
+    if (vo->d_vout)
+        clReleaseMemObject(vo->d_vout);
+    vo->d_vout = NULL;
+    vo->bytes = 0;
+}
+
+void glint__need_vertex_out(glint_device_need *n, uint32_t vstride)
+{
+    glint__need_add(n, (uint64_t)vstride * GLINT_VOUT_FIELDS * sizeof(float),
+                    "vertex stage output");
+}
+
+glint_result glint__vertex_stage(glint_context *ctx, glint_program *p, const glint_scene *s,
+                                 const glint_view_device *v, bool headlight,
+                                 const glint_vertex_out *vo, cl_event *ev)
+{
     cl_kernel k = p->k_vertex;
-    cl_mem lights = headlight ? f->d_headlight : s->d_lights;
-    cl_mem args[] = {f->d_view, s->d_vin, s->d_vmat, s->d_mat, lights, f->d_vout};
-    for (cl_uint i = 0; i < sizeof args / sizeof args[0]; ++i)
-        GLINT_CL(ctx, r, clSetKernelArg(k, i, sizeof(cl_mem), &args[i]), "clSetKernelArg (vertex)");
+    cl_mem lights = headlight ? v->d_headlight : s->d_lights;
+    cl_mem args[] = {v->d_view, s->d_vin, s->d_vmat, s->d_mat, lights, vo->d_vout};
+    GLINT_TRY(glint__kernel_mems(ctx, k, 0, args, sizeof args / sizeof args[0]));
     size_t items = ((size_t)s->nv + 7) / 8; /* 8 vertices per work-item */
     /* whole work-groups only (the light tiles' barriers need them); a
      * GPU's group spans 64 work-items, so that a staged light serves 512
      * vertices */
-    size_t ls = ctx->is_gpu ? 64 : 8, gs = (items + ls - 1) / ls * ls;
-    if (gs == 0)
-        gs = ls;
-    GLINT_CL(ctx, r, clEnqueueNDRangeKernel(ctx->queue, k, 1, NULL, &gs, &ls, 0, NULL, ev),
-             "clEnqueueNDRangeKernel (glint_vertex)");
-cleanup:
-    return r;
+    size_t ls = ctx->is_gpu ? 64 : 8;
+    return glint__launch(ctx, k, 1, &items, &ls, ev);
 }

@@ -202,7 +202,7 @@ typedef struct glint_gpu_view {
  * [2 num_chunks + 2g], [2 num_chunks + 2g + 1]. */
 #define GLINT_GROUP 32
 
-/* Output encode tables (host/output.c): thresholds t[0..GLINT_LUT_SIZE]
+/* Output encode tables (host/post_lut.c): thresholds t[0..GLINT_LUT_SIZE]
  * (float) and a bucket index by float bits (uint8); the shift travels in
  * glint_gpu_view.encode_shift. */
 #define GLINT_LUT_SIZE 256

@@ -1,7 +1,7 @@
 /*
  * glint_post.h: the exact arithmetic of the post stage (transfer tables,
  * dithering, halftoning), shared by the host and the kernels. The host
- * (host/output.c, host/dither.c, host/post.c) includes it as C11; the kernel
+ * (host/post_lut.c, host/post_serial.c, host/post_device.c) includes it as C11; the kernel
  * program gets it as part of its concatenated source (after glint_abi.h and
  * the raster stage), so the serial C reference and the device evaluate the
  * same text and agree bit for bit. docs/dithering.md is the specification;
@@ -52,7 +52,7 @@ GLINT_PI glint_u32 glint_post_bits(float x)
 }
 #endif
 
-/* Methods; the values equal the public glint_dither enum (host/post.c checks). */
+/* Methods; the values equal the public glint_dither enum (host/post_device.c checks). */
 #define GLINT_PM_NONE 0
 #define GLINT_PM_FS 1
 #define GLINT_PM_JJN 2
@@ -81,7 +81,7 @@ GLINT_PI glint_u32 glint_post_bits(float x)
 #define GLINT_POST_RANDOM_BITS 16
 
 /* Per-run constants of the post stage, one instance in a constant buffer
- * (host/post.c fills it; sizes checked there). */
+ * (host/post_device.c fills it; sizes checked there). */
 typedef struct glint_gpu_post {
     glint_u32 width, height, plane, grey;  /* input size, plane = width * height */
     glint_u32 out_width, bits, top, log2s; /* top = 2^bits - 1, S = 2^log2s */
@@ -165,7 +165,7 @@ GLINT_PI float glint_post_value(float u, float scale)
     return glint_post_sat(u * scale);
 }
 
-/* Step function through a threshold table (host/output.c builds it): the
+/* Step function through a threshold table (host/post_lut.c builds it): the
  * bucket of w's bits gives the count at the bucket's start; the bucket holds
  * at most `probes` (1 or 3) more thresholds, counted by a binary search of 1
  * or 2 compares (t is padded with +inf). w in [0, 1]. */
@@ -390,7 +390,7 @@ GLINT_PI void glint_post_halftone_pixel(GLINT_PC const glint_gpu_post *pp,
  * padded by two columns each side so that sends past the left and right
  * edges land in the padding and are dropped; sends below the last row are
  * never read. Returns the largest |e| carried. This is the serial C reference
- * (host/dither.c) and, per channel, the device's serpentine scan, which has no
+ * (host/post_serial.c) and, per channel, the device's serpentine scan, which has no
  * parallel schedule (docs/dithering.md). method must be a constant. */
 GLINT_PI glint_i32 glint_post_diffuse_serial(
     const int method, const glint_u32 grey, const glint_i32 linear,

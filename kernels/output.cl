@@ -1,5 +1,5 @@
 /* output.cl: stage 3 without dithering, one work-item per pixel: exposure
- * and clamp, then the output code through the tables of host/output.c,
+ * and clamp, then the output code through the tables of host/post_lut.c,
  * which make it equal a correctly rounded float64 evaluation of the sRGB or
  * pure-power curve for every float (NaN and negatives give 0), stored as 8
  * bits through qtab. No branch and no loop, so that PoCL may vectorize them

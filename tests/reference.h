@@ -3,7 +3,7 @@
  * kernels, for the tests and the bench (bench/accuracy.c). */
 #ifndef GLINT_TEST_REFERENCE_H
 #define GLINT_TEST_REFERENCE_H
-#include "../host/internal.h"
+#include "../host/camera.h"
 
 typedef struct ref_material {
     double ka[3], kd[3], ks[3], ns;

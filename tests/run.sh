@@ -17,6 +17,7 @@ run() { # name command...
 }
 for t in "$@"; do run "$(basename "$t")" ${TEST_WRAPPER:-} "$t"; done
 run test_cli.sh sh tests/test_cli.sh "$cli" scenes
+run include_graph python3 tests/include_graph.py host
 [ -z "$broken" ] || echo "failing:$broken"
 echo "tests: $passed passed, $failed failed"
 [ -z "$broken" ]

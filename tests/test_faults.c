@@ -28,7 +28,7 @@ static void test_build_failure(void **state)
     test_env *e = *state;
     /* a fresh context: the programs of the group's context are cached */
     glint_context_desc d = {0};
-    d.log = e->ctx->log;
+    d.log = e->ctx->host.log;
     d.log_user = e;
     glint_context *ctx;
     assert_int_equal(glint_context_create(&d, &ctx), GLINT_OK);

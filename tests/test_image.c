@@ -107,10 +107,10 @@ static glint_context *fake_context(capture *c)
 {
     memset(c, 0, sizeof *c);
     memset(&fake_ctx, 0, sizeof fake_ctx);
-    fake_ctx.log = capture_log;
-    fake_ctx.log_user = c;
-    fake_ctx.log_level = GLINT_LOG_WARNING;
-    fake_ctx.allocator = test_alloc_hooks(&c->alloc);
+    fake_ctx.host.log = capture_log;
+    fake_ctx.host.log_user = c;
+    fake_ctx.host.log_level = GLINT_LOG_WARNING;
+    fake_ctx.host.allocator = test_alloc_hooks(&c->alloc);
     return &fake_ctx;
 }
 

@@ -665,7 +665,7 @@ static void test_fused_encode(void **state)
         rd.gamma = grey ? 2.2f : 0;
         glint_frame *f = test_render(e, full, FW, FH, &rd), *g = test_render(e, part, FW, FH, &rd);
         assert_int_equal(glint_render(e->ctx, part, &rd, f), GLINT_OK);
-        assert_true(f->fused && g->fused);
+        assert_true(f->planes.fused && g->planes.fused);
         glint_image a[3], b[3];
         const glint_image_kind kinds[3] = {GLINT_IMAGE_RGB8, GLINT_IMAGE_RGB_LINEAR,
                                            GLINT_IMAGE_DEPTH};
@@ -682,8 +682,8 @@ static void test_fused_encode(void **state)
             if (depth[i] == 0)
                 assert_true(lin[3 * i] == 0 && lin[3 * i + 1] == 0 && lin[3 * i + 2] == 0);
         }
-        for (uint32_t ty = 0; ty < f->tiles_y; ++ty)
-            for (uint32_t tx = 0; tx < f->tiles_x; ++tx) {
+        for (uint32_t ty = 0; ty < f->planes.tiles_y; ++ty)
+            for (uint32_t tx = 0; tx < f->planes.tiles_x; ++tx) {
                 bool any = false;
                 for (uint32_t y = ty * GLINT_TILE; y < FH && y < (ty + 1) * GLINT_TILE; ++y)
                     for (uint32_t x = tx * GLINT_TILE; x < FW && x < (tx + 1) * GLINT_TILE; ++x)

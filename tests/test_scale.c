@@ -73,8 +73,8 @@ static small_ref *small_render(test_env *e)
     glint_scene *s = corner_scene(e, S, S, zero, 1);
     glint_frame *f = test_render(e, s, S, S, NULL);
     for (uint32_t c = 0; c < 3; ++c)
-        assert_int_equal(glint__frame_region(f, c, 0, 0, S, S, r->color[c]), GLINT_OK);
-    assert_int_equal(glint__frame_region(f, 3, 0, 0, S, S, r->depth), GLINT_OK);
+        assert_int_equal(glint__planes_region(e->ctx, &f->planes, c, 0, 0, S, S, r->color[c]), GLINT_OK);
+    assert_int_equal(glint__planes_region(e->ctx, &f->planes, 3, 0, 0, S, S, r->depth), GLINT_OK);
     glint_image im;
     assert_int_equal(glint_frame_image(f, GLINT_IMAGE_RGB8, &im), GLINT_OK);
     memcpy(r->rgb8, im.data, sizeof r->rgb8);
@@ -134,7 +134,7 @@ static void check_corners(test_env *e, const small_ref *ref, uint32_t w, uint32_
         const uint32_t ox = offsets[2 * k], oy = offsets[2 * k + 1];
         for (uint32_t c = 0; c < 4; ++c) {
             const float *want = c < 3 ? ref->color[c] : ref->depth;
-            assert_int_equal(glint__frame_region(f, c, ox, oy, S, S, region), GLINT_OK);
+            assert_int_equal(glint__planes_region(e->ctx, &f->planes, c, ox, oy, S, S, region), GLINT_OK);
             for (int p = 0; p < S * S; ++p)
                 if (memcmp(&region[p], &want[p], sizeof(float)))
                     fail_msg("%u x %u, corner (%u,%u): pixel (%d,%d) %s %.9g, the %d x %d frame "
@@ -228,7 +228,7 @@ static void check_far_corner_coverage(test_env *e, uint32_t w, uint32_t h)
     extra.coverage = true;
     glint_frame *f = test_render_with(e, s, w, h, NULL, &extra);
     float cov[R * R];
-    assert_int_equal(glint__frame_region(f, 0, w - R, h - R, R, R, cov), GLINT_OK);
+    assert_int_equal(glint__planes_region(e->ctx, &f->planes, 0, w - R, h - R, R, R, cov), GLINT_OK);
     int covered = 0;
     for (int y = 0; y < R; ++y)
         for (int x = 0; x < R; ++x) {
@@ -392,7 +392,7 @@ static void test_absurd_frame_refused(void **state)
     /* a context with a counting allocator: a refusal allocates nothing */
     test_alloc a = {0};
     glint_context_desc d = {0};
-    d.log = e->ctx->log;
+    d.log = e->ctx->host.log;
     d.log_user = e;
     d.allocator = test_alloc_hooks(&a);
     glint_context *ctx;
@@ -441,7 +441,7 @@ static void test_render_refused(void **state)
     expect_memory_message(e, "rendering 20000 triangles (60000 vertices) into a 256 x 256 frame",
                           need.total);
     assert_null(s->d_vin); /* refused before the upload */
-    assert_null(f->d_tri);
+    assert_null(f->bins.d_tri);
     assert_int_equal(st.device_bytes, 0);
     /* halftone output counts: 9 times the RGB8 image */
     glint_scene *small = grid_scene(e, 256, 256, 1);

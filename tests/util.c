@@ -152,7 +152,7 @@ float *test_vertex_out(test_env *e, const glint_scene *s, const glint_frame *f)
     glint__scene_kernel_features(s, &kf);
     /* one-sided programs write only the front fields: the rest stays zero */
     size_t fields = kf.two_sided ? GLINT_VOUT_FIELDS : GLINT_VOUT_FIELDS_ONE_SIDED;
-    assert_int_equal(clEnqueueReadBuffer(e->ctx->queue, f->d_vout, CL_TRUE, 0,
+    assert_int_equal(clEnqueueReadBuffer(e->ctx->queue, f->vout.d_vout, CL_TRUE, 0,
                                          st * fields * sizeof *vout, vout, 0, NULL, NULL),
                      CL_SUCCESS);
     return vout;
@@ -161,28 +161,23 @@ float *test_vertex_out(test_env *e, const glint_scene *s, const glint_frame *f)
 uint8_t *test_encode_planes(glint_context *ctx, uint32_t w, uint32_t h, const float *planes,
                             float gamma)
 {
-    const size_t n = (size_t)w * h * 3;
-    glint_frame *f;
-    glint_frame_desc fd = {w, h};
-    assert_int_equal(glint_frame_create(ctx, &fd, &f), GLINT_OK);
-    assert_int_equal(glint__output_prepare(ctx, f, gamma), GLINT_OK);
-    glint_gpu_view v = {0};
-    v.width = w;
-    v.height = h;
-    v.encode_shift = f->lut_shift;
-    assert_int_equal(clEnqueueWriteBuffer(ctx->queue, f->d_view, CL_TRUE, 0, sizeof v, &v, 0,
-                                          NULL, NULL), CL_SUCCESS);
-    assert_int_equal(clEnqueueWriteBuffer(ctx->queue, f->d_color, CL_TRUE, 0, n * sizeof(float),
-                                          planes, 0, NULL, NULL), CL_SUCCESS);
-    cl_event ev;
-    assert_int_equal(glint__output_stage(ctx, f, &ev), GLINT_OK);
-    clReleaseEvent(ev);
-    uint8_t *rgb = malloc(n);
+    const size_t px = (size_t)w * h;
+    float *rgb = malloc(px * 3 * sizeof *rgb);
     assert_non_null(rgb);
-    assert_int_equal(clEnqueueReadBuffer(ctx->queue, f->d_rgb8, CL_TRUE, 0, n, rgb, 0, NULL,
-                                         NULL), CL_SUCCESS);
-    glint_frame_destroy(f);
-    return rgb;
+    for (size_t i = 0; i < px; ++i)
+        for (int c = 0; c < 3; ++c)
+            rgb[3 * i + c] = planes[c * px + i];
+    glint_encode_desc d = {0};
+    d.gamma = gamma;
+    uint8_t *out, *copy = malloc(px * 3);
+    uint32_t ow, oh;
+    assert_non_null(copy);
+    assert_int_equal(glint_encode_image(ctx, &d, w, h, rgb, &out, &ow, &oh), GLINT_OK);
+    assert_true(ow == w && oh == h);
+    memcpy(copy, out, px * 3);
+    glint_free(ctx, out);
+    free(rgb);
+    return copy;
 }
 
 bool test_ground_hit(double yfov, uint32_t w, uint32_t h, uint32_t x, uint32_t y, double *hx,

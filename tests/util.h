@@ -11,7 +11,7 @@
 
 #include <cmocka.h>
 
-#include "../host/internal.h"
+#include "../host/render.h"
 
 typedef struct test_env {
     glint_context *ctx;
@@ -74,7 +74,7 @@ glint_frame *test_render(test_env *e, glint_scene *s, uint32_t w, uint32_t h,
 glint_frame *test_render_with(test_env *e, glint_scene *s, uint32_t w, uint32_t h,
                               const glint_render_desc *desc, const glint_kernel_features *extra);
 float *test_vertex_out(test_env *e, const glint_scene *s, const glint_frame *f);
-/* The device encode (the frame's output stage) of w x h linear RGB given as
+/* The device encode (glint_encode_image, gamma as given) of w x h linear RGB given as
  * three planes (R, G, B, each w * h floats); returns RGB8 interleaved (malloc'd). */
 uint8_t *test_encode_planes(glint_context *ctx, uint32_t w, uint32_t h, const float *planes,
                             float gamma);

@@ -22,7 +22,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "../../host/internal.h"
+#include "../../host/camera.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 
@@ -70,9 +70,9 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     fuzz_log log = {0, GLINT_OK};
     glint_context ctx;
     memset(&ctx, 0, sizeof ctx);
-    ctx.log = count;
-    ctx.log_user = &log;
-    ctx.log_level = GLINT_LOG_DEBUG; /* every message is formatted */
+    ctx.host.log = count;
+    ctx.host.log_user = &log;
+    ctx.host.log_level = GLINT_LOG_DEBUG; /* every message is formatted */
 
     glint_scene *scene = (glint_scene *)&ctx; /* must come back NULL on failure */
     glint_result r = glint_scene_load_memory(&ctx, data, size, NULL, &scene);

@@ -1,4 +1,4 @@
-/* output.c: the exact lookup tables of the post stage (host/post.c launches
+/* post_lut.c: the exact lookup tables of the post stage (post_device.c launches
  * them, kernels/glint_post.h evaluates them on either side).
  *
  * Table design: a table holds a monotone step function of a float w in
@@ -19,7 +19,7 @@
 #include <math.h>
 #include <string.h>
 
-#include "internal.h"
+#include "post.h"
 
 static double encode64(float gamma, double x)
 {

@@ -1,4 +1,4 @@
-/* dither.c: the post stage's parameters and tables, and its serial C
+/* post_serial.c: the post stage's parameters and tables, and its serial C
  * reference: every method written the plain way (one pixel after the other,
  * error diffusion scattering into row buffers), evaluating the same
  * arithmetic as the device (kernels/glint_post.h). The device version must
@@ -6,7 +6,7 @@
 #include <math.h>
 #include <string.h>
 
-#include "internal.h"
+#include "post.h"
 
 _Static_assert(GLINT_DITHER_NONE == GLINT_PM_NONE && GLINT_DITHER_FS == GLINT_PM_FS &&
                    GLINT_DITHER_JJN == GLINT_PM_JJN && GLINT_DITHER_STUCKI == GLINT_PM_STUCKI &&

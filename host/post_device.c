@@ -1,15 +1,15 @@
-/* post.c: stage 3 on the device. Prepare builds (or keeps) the tables of a
+/* post_device.c: stage 3 on the device. Prepare builds (or keeps) the tables of a
  * configuration and the buffers it needs; the stage enqueues, on the frame's
  * colour planes: the saturation maximum (one small blocking read), then the
  * encode (no dither), the ordered or halftone launch, or error diffusion:
  * the raster wavefront over launches (dither.cl explains the schedule) or
  * the serpentine scan. glint_encode_image runs the same on an image given in
- * memory, through a frame. */
+ * memory, in planes of its own. */
 #include <math.h>
 #include <stddef.h>
 #include <string.h>
 
-#include "internal.h"
+#include "post_device.h"
 
 _Static_assert(sizeof(glint_gpu_post) == 96, "glint_gpu_post layout");
 _Static_assert(offsetof(glint_gpu_post, hmax) == 32, "glint_gpu_post.hmax");
@@ -75,27 +75,38 @@ static void release_mem(cl_mem *m)
     *m = NULL;
 }
 
-static void release_tables(glint_frame *f)
+static void release_tables(glint_context *ctx, glint_post *st)
 {
-    glint_post_state *st = &f->post;
     cl_mem *ms[] = {&st->d_code_t,     &st->d_code_index, &st->d_fine_t,
                     &st->d_fine_index, &st->d_levels,     &st->d_qtab};
     for (size_t i = 0; i < sizeof ms / sizeof ms[0]; ++i)
         release_mem(ms[i]);
     if (st->have_tables)
-        glint__post_tables_free(f->ctx, &st->tables);
+        glint__post_tables_free(ctx, &st->tables);
     st->have_tables = false;
 }
 
-void glint__post_release(glint_frame *f)
+void glint__post_release(glint_context *ctx, glint_post *st)
 {
-    glint_post_state *st = &f->post;
-    release_tables(f);
-    cl_mem *ms[] = {&st->d_post, &st->d_ring, &st->d_acc, &st->d_partial};
+    release_tables(ctx, st);
+    cl_mem *ms[] = {&st->d_post, &st->d_ring, &st->d_acc, &st->d_partial, &st->d_rgb8};
     for (size_t i = 0; i < sizeof ms / sizeof ms[0]; ++i)
         release_mem(ms[i]);
-    st->ring_bytes = st->acc_bytes = 0;
+    st->ring_bytes = st->acc_bytes = st->rgb8_bytes = 0;
     st->prepared = false;
+}
+
+glint_result glint__post_create(glint_context *ctx, uint32_t width, uint32_t height,
+                                glint_post *out)
+{
+    memset(out, 0, sizeof *out);
+    out->width = width;
+    out->height = height;
+    out->out_width = width;
+    out->out_height = height;
+    out->rgb8_bytes = (size_t)width * height * 3; /* the post stage grows it for halftone output */
+    return glint__device_buffer(ctx, CL_MEM_READ_WRITE, out->rgb8_bytes, NULL, &out->d_rgb8,
+                                "the 8-bit image");
 }
 
 static glint_result upload(glint_context *ctx, size_t size, const void *host, cl_mem *out,
@@ -104,22 +115,20 @@ static glint_result upload(glint_context *ctx, size_t size, const void *host, cl
     return glint__device_buffer(ctx, CL_MEM_READ_ONLY, size, host, out, what);
 }
 
-glint_result glint__post_tables_ready(glint_context *ctx, glint_frame *f,
+glint_result glint__post_tables_ready(glint_context *ctx, glint_post *st,
                                       const glint_post_params *p)
 {
-    glint_post_state *st = &f->post;
     if (st->have_tables && glint__post_tables_match(&st->tables.key, p))
         return GLINT_OK;
-    release_tables(f); /* the device copies of other tables go with them */
+    release_tables(ctx, st); /* the device copies of other tables go with them */
     GLINT_TRY(glint__post_tables_build(ctx, p, &st->tables));
     st->have_tables = true;
     return GLINT_OK;
 }
 
 /* The device copies of the host tables (sizes: glint__post_need). */
-static glint_result load_tables(glint_context *ctx, glint_frame *f)
+static glint_result load_tables(glint_context *ctx, glint_post *st)
 {
-    glint_post_state *st = &f->post;
     glint_post_tables *tb = &st->tables;
     glint_result r = GLINT_OK;
     const glint_encode_lut *luts[2] = {&tb->code, &tb->fine};
@@ -135,7 +144,7 @@ static glint_result load_tables(glint_context *ctx, glint_frame *f)
     GLINT_CHECK(r, upload(ctx, sizeof tb->qtab, tb->qtab, &st->d_qtab, "dither output values"));
     return GLINT_OK;
 cleanup:
-    release_tables(f);
+    release_tables(ctx, st);
     return r;
 }
 
@@ -157,39 +166,35 @@ static glint_result scratch(glint_context *ctx, cl_mem *m, size_t *have, size_t 
     return err == CL_SUCCESS ? GLINT_OK : glint__fail_cl(ctx, err, "clEnqueueFillBuffer");
 }
 
-glint_result glint__post_prepare(glint_context *ctx, glint_frame *f, const glint_post_params *p)
+glint_result glint__post_prepare(glint_context *ctx, glint_post *st, uint32_t width,
+                                 uint32_t height, const glint_post_params *p)
 {
-    glint_post_state *st = &f->post;
     st->prepared = false;
+    st->width = width;
+    st->height = height;
     uint32_t ow, oh;
-    glint__post_out_size(p, f->width, f->height, &ow, &oh);
+    glint__post_out_size(p, width, height, &ow, &oh);
     if ((uint64_t)ow * oh * 3 > UINT32_MAX)
         return glint__fail(ctx, GLINT_ERROR_TOO_LARGE,
                            "the halftone output of a %u x %u frame (%u x %u) is too large",
-                           f->width, f->height, ow, oh);
-    size_t bytes = (size_t)ow * oh * 3;
-    if (bytes > f->rgb8_bytes) {
-        release_mem(&f->d_rgb8);
-        f->rgb8_bytes = 0;
-        GLINT_TRY(glint__device_buffer(ctx, CL_MEM_READ_WRITE, bytes, NULL, &f->d_rgb8,
-                                       "the 8-bit image"));
-        f->rgb8_bytes = bytes;
-    }
-    GLINT_TRY(glint__post_tables_ready(ctx, f, p));
+                           width, height, ow, oh);
+    GLINT_TRY(glint__buffer_grow(ctx, &st->d_rgb8, &st->rgb8_bytes, (size_t)ow * oh * 3,
+                                 "the 8-bit image"));
+    GLINT_TRY(glint__post_tables_ready(ctx, st, p));
     if (!st->d_levels)
-        GLINT_TRY(load_tables(ctx, f));
+        GLINT_TRY(load_tables(ctx, st));
     if (!st->d_post)
         GLINT_TRY(glint__device_buffer(ctx, CL_MEM_READ_ONLY, sizeof(glint_gpu_post), NULL,
                                        &st->d_post, "post stage constants"));
     if (GLINT_PM_IS_DIFFUSION(p->method) && p->scan == GLINT_SCAN_RASTER) {
         wave v;
-        wave_init(&v, f->width, f->height, p->method);
+        wave_init(&v, width, height, p->method);
         GLINT_TRY(scratch(ctx, &st->d_ring, &st->ring_bytes, ring_bytes(&v),
                           v.rows != st->ring_rows, "the error diffusion ring"));
         st->ring_rows = v.rows;
     } else if (GLINT_PM_IS_DIFFUSION(p->method)) {
         GLINT_TRY(scratch(ctx, &st->d_acc, &st->acc_bytes,
-                          3 * 3 * ((size_t)f->width + 4) * sizeof(cl_int), false,
+                          3 * 3 * ((size_t)width + 4) * sizeof(cl_int), false,
                           "the error diffusion rows"));
     }
     if (p->saturate == GLINT_SATURATE_MAX && !st->d_partial)
@@ -199,13 +204,12 @@ glint_result glint__post_prepare(glint_context *ctx, glint_frame *f, const glint
     st->out_width = ow;
     st->out_height = oh;
     st->prepared = true;
-    f->lut_shift = st->tables.code.shift;
     return GLINT_OK;
 }
 
-void glint__post_need(glint_device_need *n, const glint_frame *f, const glint_post_params *p)
+void glint__post_need(glint_device_need *n, const glint_post *st, uint32_t width, uint32_t height,
+                      const glint_post_params *p)
 {
-    const glint_post_state *st = &f->post;
     const glint_post_tables *tb = &st->tables;
     glint__need_add(n, sizeof(glint_gpu_post), "post stage constants");
     const glint_encode_lut *luts[2] = {&tb->code, &tb->fine};
@@ -218,10 +222,10 @@ void glint__post_need(glint_device_need *n, const glint_frame *f, const glint_po
     glint__need_add(n, sizeof tb->qtab, "dither output values");
     if (GLINT_PM_IS_DIFFUSION(p->method) && p->scan == GLINT_SCAN_RASTER) {
         wave v;
-        wave_init(&v, f->width, f->height, p->method);
+        wave_init(&v, width, height, p->method);
         glint__need_add(n, ring_bytes(&v), "the error diffusion ring");
     } else if (GLINT_PM_IS_DIFFUSION(p->method)) {
-        glint__need_add(n, 3 * 3 * ((size_t)f->width + 4) * sizeof(cl_int),
+        glint__need_add(n, 3 * 3 * ((size_t)width + 4) * sizeof(cl_int),
                         "the error diffusion rows");
     }
     if (p->saturate == GLINT_SATURATE_MAX)
@@ -230,43 +234,16 @@ void glint__post_need(glint_device_need *n, const glint_frame *f, const glint_po
 
 /* ------------------------------------------------------------ stage */
 
-/* Kernel arguments from index first on: buffers (NULL allowed: a table the
- * method does not read), or uints. */
-static glint_result set_mems(glint_context *ctx, cl_kernel k, cl_uint first, const cl_mem *mems,
-                             cl_uint n)
-{
-    glint_result r = GLINT_OK;
-    for (cl_uint i = 0; i < n; ++i)
-        GLINT_CL(ctx, r, clSetKernelArg(k, first + i, sizeof(cl_mem), &mems[i]), "clSetKernelArg");
-cleanup:
-    return r;
-}
-
-static glint_result set_uints(glint_context *ctx, cl_kernel k, cl_uint first, const cl_uint *vals,
-                              cl_uint n)
-{
-    glint_result r = GLINT_OK;
-    for (cl_uint i = 0; i < n; ++i)
-        GLINT_CL(ctx, r, clSetKernelArg(k, first + i, sizeof(cl_uint), &vals[i]), "clSetKernelArg");
-cleanup:
-    return r;
-}
-
 /* The events of a run: the first launch's and the latest one's. */
 typedef struct run_events {
     cl_event first, last;
 } run_events;
 
 static glint_result enqueue(glint_context *ctx, cl_kernel k, cl_uint dim, const size_t *gs,
-                            const size_t *ls, run_events *ev, const char *what)
+                            const size_t *ls, run_events *ev)
 {
     cl_event e = NULL;
-    cl_int err = clEnqueueNDRangeKernel(ctx->queue, k, dim, NULL, gs, ls, 0, NULL, &e);
-    if (err != CL_SUCCESS) {
-        char msg[96];
-        snprintf(msg, sizeof msg, "clEnqueueNDRangeKernel (%s)", what);
-        return glint__fail_cl(ctx, err, msg);
-    }
+    GLINT_TRY(glint__launch(ctx, k, dim, gs, ls, &e));
     if (!ev->first) {
         ev->first = e;
         clRetainEvent(e);
@@ -277,21 +254,21 @@ static glint_result enqueue(glint_context *ctx, cl_kernel k, cl_uint dim, const 
     return GLINT_OK;
 }
 
-static glint_result saturation_max(glint_context *ctx, glint_program *prog, glint_frame *f,
-                                   run_events *ev, float *out)
+static glint_result saturation_max(glint_context *ctx, glint_program *prog, glint_post *st,
+                                   const glint_planes *pl, run_events *ev, float *out)
 {
-    const glint_post_params *p = &f->post.params;
-    cl_uint plane = f->width * f->height, chunk = (plane + PARTIALS - 1) / PARTIALS;
-    cl_mem mems[2] = {f->d_color, f->post.d_partial};
+    const glint_post_params *p = &st->params;
+    cl_uint plane = pl->width * pl->height, chunk = (plane + PARTIALS - 1) / PARTIALS;
+    cl_mem mems[2] = {pl->d_color, st->d_partial};
     cl_uint vals[3] = {plane, p->grey, chunk};
-    GLINT_TRY(set_mems(ctx, prog->k_post_max, 0, mems, 2));
-    GLINT_TRY(set_uints(ctx, prog->k_post_max, 2, vals, 3));
+    GLINT_TRY(glint__kernel_mems(ctx, prog->k_post_max, 0, mems, 2));
+    GLINT_TRY(glint__kernel_uints(ctx, prog->k_post_max, 2, vals, 3));
     glint_result r = GLINT_OK;
     size_t gs = PARTIALS;
-    GLINT_TRY(enqueue(ctx, prog->k_post_max, 1, &gs, NULL, ev, "glint_post_max"));
+    GLINT_TRY(enqueue(ctx, prog->k_post_max, 1, &gs, NULL, ev));
     float part[PARTIALS];
     GLINT_CL(ctx, r,
-             clEnqueueReadBuffer(ctx->queue, f->post.d_partial, CL_TRUE, 0, sizeof part, part, 0,
+             clEnqueueReadBuffer(ctx->queue, st->d_partial, CL_TRUE, 0, sizeof part, part, 0,
                                  NULL, NULL),
              "clEnqueueReadBuffer (saturation maximum)");
     float m = -INFINITY;
@@ -302,14 +279,13 @@ cleanup:
     return r;
 }
 
-static glint_result diffuse_raster(glint_context *ctx, glint_program *prog, glint_frame *f,
+static glint_result diffuse_raster(glint_context *ctx, glint_program *prog, glint_post *st,
                                    const cl_mem *mems, run_events *ev)
 {
-    glint_post_state *st = &f->post;
     cl_kernel k = prog->k_diffuse[st->params.method];
     wave v;
-    wave_init(&v, f->width, f->height, st->params.method);
-    GLINT_TRY(set_mems(ctx, k, 0, mems, 8));
+    wave_init(&v, st->width, st->height, st->params.method);
+    GLINT_TRY(glint__kernel_mems(ctx, k, 0, mems, 8));
     uint32_t nl = wave_end(&v, v.bands - 1) + 1, lo = 0, hi = 0;
     for (uint32_t L = 0; L < nl; ++L) {
         /* the bands with a tile in launch L: a contiguous range, both ends
@@ -321,9 +297,9 @@ static glint_result diffuse_raster(glint_context *ctx, glint_program *prog, glin
         if (lo >= hi)
             continue; /* tiny images can skip a launch */
         cl_uint vals[2] = {lo, L};
-        GLINT_TRY(set_uints(ctx, k, 8, vals, 2));
+        GLINT_TRY(glint__kernel_uints(ctx, k, 8, vals, 2));
         size_t gs = hi - lo, ls = 1; /* one tile per work-group: any core takes any tile */
-        GLINT_TRY(enqueue(ctx, k, 1, &gs, &ls, ev, "glint_diffuse"));
+        GLINT_TRY(enqueue(ctx, k, 1, &gs, &ls, ev));
     }
     return GLINT_OK;
 }
@@ -333,19 +309,18 @@ bool glint__post_fusable(const glint_post_params *p)
     return p->method == GLINT_PM_NONE && p->saturate != GLINT_SATURATE_MAX;
 }
 
-glint_result glint__post_constants(glint_context *ctx, glint_frame *f, float max)
+glint_result glint__post_constants(glint_context *ctx, glint_post *st, float max)
 {
-    glint_post_state *st = &f->post;
     const glint_post_params *p = &st->params;
     glint_gpu_post *g = &st->gpu; /* lives on: the write below does not block */
-    glint__post_gpu_fill(p, &st->tables, f->width, f->height, glint__post_scale(p, max), g);
+    glint__post_gpu_fill(p, &st->tables, st->width, st->height, glint__post_scale(p, max), g);
     if (GLINT_PM_IS_DIFFUSION(p->method) && p->scan == GLINT_SCAN_RASTER) {
         wave v;
-        wave_init(&v, f->width, f->height, p->method);
+        wave_init(&v, st->width, st->height, p->method);
         g->rows = v.rows;
         g->steps = v.steps;
         g->ring_mask = RING_BANDS - 1;
-        g->ring_width = f->width + 4;
+        g->ring_width = st->width + 4;
     }
     cl_int err = clEnqueueWriteBuffer(ctx->queue, st->d_post, CL_FALSE, 0, sizeof *g, g, 0, NULL,
                                       NULL);
@@ -353,10 +328,19 @@ glint_result glint__post_constants(glint_context *ctx, glint_frame *f, float max
                              : glint__fail_cl(ctx, err, "clEnqueueWriteBuffer (post constants)");
 }
 
-glint_result glint__post_stage(glint_context *ctx, glint_program *raster, glint_frame *f,
-                               cl_event *first, cl_event *last, double *build_ms)
+void glint__post_raster_encode(const glint_post *st, glint_raster_encode *out)
 {
-    glint_post_state *st = &f->post;
+    out->constants = st->d_post;
+    out->code_t = st->d_code_t;
+    out->code_index = st->d_code_index;
+    out->qtab = st->d_qtab;
+    out->rgb8 = st->d_rgb8;
+}
+
+glint_result glint__post_stage(glint_context *ctx, glint_program *raster, glint_post *st,
+                               const glint_planes *pl, cl_event *first, cl_event *last,
+                               double *build_ms)
+{
     *first = NULL;
     if (last)
         *last = NULL;
@@ -373,44 +357,44 @@ glint_result glint__post_stage(glint_context *ctx, glint_program *raster, glint_
     if (dither)
         GLINT_CHECK(r, glint__program_get(ctx, GLINT_PROGRAM_DITHER, NULL, &prog, build_ms));
     if (p->saturate == GLINT_SATURATE_MAX)
-        GLINT_CHECK(r, saturation_max(ctx, prog, f, &ev, &max));
+        GLINT_CHECK(r, saturation_max(ctx, prog, st, pl, &ev, &max));
     if (p->method == GLINT_PM_NONE) {
         prog = raster;
         if (!prog)
             GLINT_CHECK(r, glint__program_get(ctx, GLINT_PROGRAM_RASTER, NULL, &prog, build_ms));
     }
-    GLINT_CHECK(r, glint__post_constants(ctx, f, max));
-    const size_t plane = (size_t)f->width * f->height;
-    size_t gs2[2] = {f->width, f->height};
+    GLINT_CHECK(r, glint__post_constants(ctx, st, max));
+    const size_t plane = (size_t)pl->width * pl->height;
+    size_t gs2[2] = {pl->width, pl->height};
     if (p->method == GLINT_PM_NONE) {
-        cl_mem mems[] = {st->d_post,       f->d_color, st->d_code_t,
-                         st->d_code_index, st->d_qtab, f->d_rgb8};
+        cl_mem mems[] = {st->d_post,       pl->d_color, st->d_code_t,
+                         st->d_code_index, st->d_qtab, st->d_rgb8};
         cl_kernel k = p->grey ? prog->k_encode_grey : prog->k_encode;
-        GLINT_CHECK(r, set_mems(ctx, k, 0, mems, 6));
+        GLINT_CHECK(r, glint__kernel_mems(ctx, k, 0, mems, 6));
         size_t ls = 64, gs = (plane + ls - 1) / ls * ls;
-        GLINT_CHECK(r, enqueue(ctx, k, 1, &gs, &ls, &ev, "glint_encode"));
+        GLINT_CHECK(r, enqueue(ctx, k, 1, &gs, &ls, &ev));
     } else if (p->method == GLINT_PM_BAYER || p->method == GLINT_PM_RANDOM) {
-        cl_mem mems[] = {st->d_post,   f->d_color, st->d_fine_t, st->d_fine_index,
-                         st->d_levels, st->d_qtab, f->d_rgb8};
+        cl_mem mems[] = {st->d_post,   pl->d_color, st->d_fine_t, st->d_fine_index,
+                         st->d_levels, st->d_qtab, st->d_rgb8};
         cl_kernel k = prog->k_ordered[2 * p->grey + p->domain];
-        GLINT_CHECK(r, set_mems(ctx, k, 0, mems, 7));
-        GLINT_CHECK(r, enqueue(ctx, k, 2, gs2, NULL, &ev, "glint_ordered"));
+        GLINT_CHECK(r, glint__kernel_mems(ctx, k, 0, mems, 7));
+        GLINT_CHECK(r, enqueue(ctx, k, 2, gs2, NULL, &ev));
     } else if (p->method >= GLINT_PM_HALFTONE2) {
-        cl_mem mems[] = {st->d_post,       f->d_color, st->d_fine_t,
-                         st->d_fine_index, st->d_qtab, f->d_rgb8};
-        GLINT_CHECK(r, set_mems(ctx, prog->k_halftone, 0, mems, 6));
-        GLINT_CHECK(r, enqueue(ctx, prog->k_halftone, 2, gs2, NULL, &ev, "glint_halftone"));
+        cl_mem mems[] = {st->d_post,       pl->d_color, st->d_fine_t,
+                         st->d_fine_index, st->d_qtab, st->d_rgb8};
+        GLINT_CHECK(r, glint__kernel_mems(ctx, prog->k_halftone, 0, mems, 6));
+        GLINT_CHECK(r, enqueue(ctx, prog->k_halftone, 2, gs2, NULL, &ev));
     } else if (p->scan == GLINT_SCAN_RASTER) {
-        cl_mem mems[] = {st->d_post,   f->d_color, st->d_fine_t, st->d_fine_index,
-                         st->d_levels, st->d_qtab, st->d_ring,   f->d_rgb8};
-        GLINT_CHECK(r, diffuse_raster(ctx, prog, f, mems, &ev));
+        cl_mem mems[] = {st->d_post,   pl->d_color, st->d_fine_t, st->d_fine_index,
+                         st->d_levels, st->d_qtab, st->d_ring,   st->d_rgb8};
+        GLINT_CHECK(r, diffuse_raster(ctx, prog, st, mems, &ev));
     } else {
         cl_kernel k = prog->k_serpentine[p->method];
-        cl_mem mems[] = {st->d_post,   f->d_color, st->d_fine_t, st->d_fine_index,
-                         st->d_levels, st->d_qtab, st->d_acc,    f->d_rgb8};
-        GLINT_CHECK(r, set_mems(ctx, k, 0, mems, 8));
+        cl_mem mems[] = {st->d_post,   pl->d_color, st->d_fine_t, st->d_fine_index,
+                         st->d_levels, st->d_qtab, st->d_acc,    st->d_rgb8};
+        GLINT_CHECK(r, glint__kernel_mems(ctx, k, 0, mems, 8));
         size_t gs = 3, ls = 1; /* one channel each */
-        GLINT_CHECK(r, enqueue(ctx, k, 1, &gs, &ls, &ev, "glint_serpentine"));
+        GLINT_CHECK(r, enqueue(ctx, k, 1, &gs, &ls, &ev));
     }
     *first = ev.first;
     if (last)
@@ -426,23 +410,6 @@ cleanup:
     return r;
 }
 
-/* ------------------------------------------------------------ the stage before dithering */
-
-glint_result glint__output_prepare(glint_context *ctx, glint_frame *f, float gamma)
-{
-    glint_encode_desc d = {0};
-    d.gamma = gamma;
-    glint_post_params p;
-    GLINT_TRY(glint__post_params(ctx, &d, &p));
-    return glint__post_prepare(ctx, f, &p);
-}
-
-glint_result glint__output_stage(glint_context *ctx, glint_frame *f, cl_event *ev)
-{
-    double build_ms = 0;
-    return glint__post_stage(ctx, NULL, f, ev, NULL, &build_ms);
-}
-
 /* ------------------------------------------------------------ glint_encode_image */
 
 glint_result glint_encode_image(glint_context *ctx, const glint_encode_desc *desc, uint32_t width,
@@ -456,20 +423,25 @@ glint_result glint_encode_image(glint_context *ctx, const glint_encode_desc *des
     if (width == 0 || height == 0)
         return glint__fail(ctx, GLINT_ERROR_INVALID_ARGUMENT,
                            "glint_encode_image: empty image (%u x %u)", width, height);
+    if (width > GLINT_FRAME_MAX_SIDE || height > GLINT_FRAME_MAX_SIDE)
+        return glint__fail(ctx, GLINT_ERROR_TOO_LARGE,
+                           "glint_encode_image: a %u x %u image exceeds the largest side, %u",
+                           width, height, GLINT_FRAME_MAX_SIDE);
     glint_post_params p;
     GLINT_TRY(glint__post_params(ctx, desc, &p));
-    glint_frame *f = NULL;
+    glint_planes pl = {0};
+    glint_post st = {0};
     float *planes = NULL;
+    uint8_t *image = NULL;
     cl_event e0 = NULL, e1 = NULL;
-    glint_frame_desc fd = {width, height};
     glint_result r = GLINT_OK;
-    GLINT_CHECK(r, glint_frame_create(ctx, &fd, &f));
-    /* the frame's check counted a frame-size RGB8 image: now the output's,
-     * and the post stage's tables and scratch */
-    GLINT_CHECK(r, glint__post_tables_ready(ctx, f, &p));
+    /* everything it needs, before any of it is allocated: the planes, the
+     * output, the post stage's tables and scratch */
+    GLINT_CHECK(r, glint__post_tables_ready(ctx, &st, &p));
     glint_device_need need = {0};
-    glint__need_frame(&need, width, height, glint__post_out_bytes(&p, width, height));
-    glint__post_need(&need, f, &p);
+    glint__need_planes(&need, width, height);
+    glint__need_add(&need, glint__post_out_bytes(&p, width, height), "the 8-bit image");
+    glint__post_need(&need, &st, width, height, &p);
     char subject[96];
     snprintf(subject, sizeof subject, "the post stage of a %u x %u image", width, height);
     GLINT_CHECK(r, glint__need_check(ctx, &need, subject));
@@ -480,33 +452,41 @@ glint_result glint_encode_image(glint_context *ctx, const glint_encode_desc *des
                         plane * 3 * sizeof *planes);
         goto cleanup;
     }
-    for (size_t i = 0; i < plane; ++i) /* the frame's layout: one plane per channel */
+    for (size_t i = 0; i < plane; ++i) /* the planes' layout: one plane per channel */
         for (int c = 0; c < 3; ++c)
             planes[c * plane + i] = rgb[3 * i + c];
+    GLINT_CHECK(r, glint__planes_create(ctx, width, height, &pl));
     GLINT_CL(ctx, r,
-             clEnqueueWriteBuffer(ctx->queue, f->d_color, CL_TRUE, 0, plane * 3 * sizeof *planes,
+             clEnqueueWriteBuffer(ctx->queue, pl.d_color, CL_TRUE, 0, plane * 3 * sizeof *planes,
                                   planes, 0, NULL, NULL),
              "clEnqueueWriteBuffer (image)");
     double build_ms = 0;
-    GLINT_CHECK(r, glint__post_prepare(ctx, f, &p));
-    GLINT_CHECK(r, glint__post_stage(ctx, NULL, f, &e0, &e1, &build_ms));
-    GLINT_CL(ctx, r, clFinish(ctx->queue), "clFinish");
-    f->rendered = true;
+    GLINT_CHECK(r, glint__post_prepare(ctx, &st, width, height, &p));
+    GLINT_CHECK(r, glint__post_stage(ctx, NULL, &st, &pl, &e0, &e1, &build_ms));
+    const size_t bytes = (size_t)st.out_width * st.out_height * 3;
+    image = glint__alloc(ctx, bytes);
+    if (!image) {
+        r = glint__fail(ctx, GLINT_ERROR_OUT_OF_MEMORY, "out of host memory (image)");
+        goto cleanup;
+    }
+    GLINT_CL(ctx, r,
+             clEnqueueReadBuffer(ctx->queue, st.d_rgb8, CL_TRUE, 0, bytes, image, 0, NULL, NULL),
+             "clEnqueueReadBuffer (8-bit image)");
     glint__programs_store(ctx);
-    glint_image im;
-    GLINT_CHECK(r, glint_frame_image(f, GLINT_IMAGE_RGB8, &im));
-    *out = f->h_rgb8; /* handed over: allocated with the context's allocator */
-    f->h_rgb8 = NULL;
-    *out_width = im.width;
-    *out_height = im.height;
+    *out = image; /* handed over: allocated with the context's allocator */
+    image = NULL;
+    *out_width = st.out_width;
+    *out_height = st.out_height;
 cleanup:
-    if (r != GLINT_OK && ctx)
+    if (r != GLINT_OK)
         clFinish(ctx->queue);
     if (e0)
         clReleaseEvent(e0);
     if (e1)
         clReleaseEvent(e1);
+    glint__free(ctx, image);
     glint__free(ctx, planes);
-    glint_frame_destroy(f);
+    glint__planes_release(&pl);
+    glint__post_release(ctx, &st);
     return r;
 }

@@ -1,0 +1,47 @@
+/* context.h: the context: OpenCL platform, device, queue and the programs
+ * built on it (context.c). */
+#ifndef GLINT_CONTEXT_H
+#define GLINT_CONTEXT_H
+#include "result.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* ------------------------------------------------------------ context */
+
+#define GLINT_MAX_PROGRAMS 24
+
+/* The programs it holds (program.h). */
+typedef struct glint_program glint_program;
+
+struct glint_context {
+    glint_host host; /* first: result.c reaches it from the context pointer */
+    cl_platform_id platform;
+    cl_device_id device;
+    cl_context cl;
+    cl_command_queue queue;
+    cl_ulong max_alloc, global_mem;
+    bool local_mem_dedicated; /* CL_DEVICE_LOCAL_MEM_TYPE is CL_LOCAL (GPUs) */
+    bool is_gpu;
+    char device_name[512];
+    char driver_version[128];
+    /* built programs, least recently used first; each allocated on its own,
+     * so that a program a render holds stays put while it gets the next
+     * (a render uses at most 4: vertex, raster, shade, dither) */
+    glint_program *programs[GLINT_MAX_PROGRAMS];
+    uint32_t num_programs;
+    /* set by the program module with the first program it adds, so that
+     * glint_context_destroy releases them (this module sits below it) */
+    void (*release_programs)(glint_context *ctx);
+};
+
+/* A device buffer of size bytes (initialized from host when not NULL);
+ * failures name what it was for and how many bytes it needed. */
+glint_result glint__device_buffer(const glint_context *ctx, cl_mem_flags flags, size_t size,
+                                  const void *host, cl_mem *out, const char *what);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

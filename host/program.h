@@ -1,0 +1,109 @@
+/* program.h: the kernel programs, one per pipeline stage, their options,
+ * the binary cache, and the one way the stages launch their kernels
+ * (program.c, program_cache.c). */
+#ifndef GLINT_PROGRAM_H
+#define GLINT_PROGRAM_H
+#include "context.h"
+#include "../kernels/glint_post.h" /* GLINT_PM_*: the dither program's kernels */
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* The kernel programs, one per stage (program.c lists their files). */
+typedef enum glint_program_kind {
+    GLINT_PROGRAM_VERTEX, /* glint_vertex: the lighting features */
+    GLINT_PROGRAM_RASTER, /* glint_setup, glint_chunks, glint_raster; glint_encode(_grey) */
+    GLINT_PROGRAM_SHADE,  /* glint_shade (per-pixel lighting) */
+    GLINT_PROGRAM_DITHER, /* the post stage's maximum, ordered, halftone, diffusion */
+    GLINT_PROGRAM_KINDS
+} glint_program_kind;
+#define GLINT_PROGRAM_MAX_KERNELS 16
+#define GLINT_PROGRAM_MAX_FILES 6 /* kernels/ files a program compiles */
+
+struct glint_program {
+    glint_program_kind kind;
+    char *options; /* key together with the kind and device: the sources are fixed */
+    cl_program program;
+    bool stored; /* in the binary cache (loaded from it, or written after its first use) */
+    bool cached; /* loaded from the binary cache */
+    /* the kernels of its kind; the others stay NULL */
+    cl_kernel k_vertex, k_setup, k_chunks, k_raster, k_shade, k_encode;
+    /* post stage (post_device.c): maximum, ordered/random, halftone, and per error
+     * diffusion kernel (GLINT_PM_FS..ATKINSON) the raster wavefront and the
+     * serpentine scan */
+    cl_kernel k_encode_grey, k_post_max, k_halftone;
+    cl_kernel k_ordered[4]; /* by 2 grey + linear */
+    cl_kernel k_diffuse[GLINT_PM_ATKINSON + 1], k_serpentine[GLINT_PM_ATKINSON + 1];
+};
+
+
+/* Kernel features a render needs; program.c turns them into -D options. */
+typedef struct glint_kernel_features {
+    /* what the lights and materials need (each false removes code whose
+     * value would be zero for the scene) */
+    bool directional, positional, spot_smooth, spot_warn, range, empirical;
+    bool diffuse, specular, fresnel, two_sided;
+    /* model choices */
+    bool phong, infinite_viewer;
+    bool general; /* tests and bench: every "needs" flag on (the unspecialized kernel) */
+    bool no_cull; /* tests: skip no work whose value is exactly 0 (GLINT_CULL=0) */
+    bool per_pixel; /* GLINT_SHADING_PHONG: visibility buffer, then a shade pass */
+    bool coverage; /* tests only: raster counts covering triangles per pixel in R */
+    bool light_tiles; /* the vertex stage stages the lights in local memory */
+    /* a bit per light class (GLINT_LIGHT_CLASS_KEY) with a copy of the light loop
+     * of its own, and whether any other class may occur */
+    uint32_t classes;
+    bool class_other;
+} glint_kernel_features;
+
+/* The -D options of the lighting specialization for f (every flag; what
+ * glint_render_kernel_options reports; snprintf's return value). */
+int glint__program_options(const glint_kernel_features *f, char *buf, size_t n);
+/* The options of kind's program for f: only the flags its files read. */
+int glint__program_kind_options(glint_program_kind kind, const glint_kernel_features *f,
+                                char *buf, size_t n);
+const char *glint__program_kind_name(glint_program_kind kind);
+/* The embedded sources of kind's program, in order (*count of them, at
+ * most GLINT_PROGRAM_MAX_FILES). */
+glint_result glint__program_source(glint_program_kind kind, const char **src, cl_uint *count);
+/* prog's build log on the context's device (glint__free it), NULL where it
+ * is empty or cannot be allocated */
+char *glint__build_log(glint_context *ctx, cl_program prog);
+/* The built program of kind for f (NULL: no features; cached in the
+ * context). Adds its build time to *built_ms (nothing when cached). */
+glint_result glint__program_get(glint_context *ctx, glint_program_kind kind,
+                                const glint_kernel_features *f, glint_program **out,
+                                double *built_ms);
+void glint__programs_release(glint_context *ctx);
+/* Writes the programs built from source since the last call to the binary
+ * cache (after a frame: the binary then holds the work-group functions its
+ * kernels were launched with). */
+void glint__programs_store(glint_context *ctx);
+/* The binary cache (program_cache.c): a program kept by an earlier process
+ * for kind and options on this device (to be built), or NULL; and keeping
+ * one. Failures are misses, never errors. */
+cl_program glint__program_cache_load(glint_context *ctx, glint_program_kind kind,
+                                     const char *options);
+void glint__program_cache_store(glint_context *ctx, const glint_program *p);
+
+/* ------------------------------------------------------------ launches
+ * Every stage sets arguments and enqueues through these; failures name the
+ * kernel (its function name, asked of OpenCL). */
+
+/* Sets n buffer arguments of k from index first on. */
+glint_result glint__kernel_mems(glint_context *ctx, cl_kernel k, cl_uint first, const cl_mem *mems,
+                                cl_uint n);
+/* Sets n uint arguments of k from index first on. */
+glint_result glint__kernel_uints(glint_context *ctx, cl_kernel k, cl_uint first,
+                                 const cl_uint *vals, cl_uint n);
+/* Enqueues k over dims (1 or 2) dimensions of global work-items, each
+ * rounded up to a multiple of local[d] (local NULL: the implementation
+ * chooses), at least one work-group; *ev (ev may be NULL) gets its event. */
+glint_result glint__launch(glint_context *ctx, cl_kernel k, cl_uint dims, const size_t *global,
+                           const size_t *local, cl_event *ev);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

@@ -1,0 +1,73 @@
+/* raster.h: stage 2 (raster.c): triangle setup, chunk bounds and the tile
+ * raster, with its two hand-offs: the bins (setup records and chunk bounds,
+ * setup -> raster) and the planes (the colour and depth images, raster ->
+ * shading and the post stage, and what the frame reads back). */
+#ifndef GLINT_RASTER_H
+#define GLINT_RASTER_H
+#include "vertex.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Setup records (GLINT_T_* fields, SoA, stride glint_gpu_view.tri_stride)
+ * and chunk and group bounds, grown to the largest scene rendered. */
+typedef struct glint_bins {
+    cl_mem d_tri;
+    size_t tri_bytes;
+    cl_mem d_chunks;
+    size_t chunk_bytes;
+} glint_bins;
+
+glint_result glint__bins_reserve(glint_context *ctx, glint_bins *b, uint32_t tstride,
+                                 uint32_t nchunks);
+void glint__bins_release(glint_bins *b);
+void glint__need_bins(glint_device_need *n, uint32_t tstride, uint32_t nchunks);
+
+/* The raster's images: float R, G, B planes and a depth plane of width x
+ * height, and a byte per 32x32 tile. After a raster that encoded its
+ * tiles (fused), the device holds only the covered pixels of the drawn
+ * tiles (d_tiles says which): glint__planes_region reads them as a
+ * cleared image would hold them. */
+typedef struct glint_planes {
+    uint32_t width, height, tiles_x, tiles_y;
+    cl_mem d_color; /* float R, G, B planes */
+    cl_mem d_depth; /* float plane */
+    cl_mem d_tiles; /* uint8 per tile: drawn, written by a fused raster */
+    bool fused;
+} glint_planes;
+
+glint_result glint__planes_create(glint_context *ctx, uint32_t width, uint32_t height,
+                                  glint_planes *out);
+void glint__planes_release(glint_planes *pl);
+void glint__need_planes(glint_device_need *n, uint32_t width, uint32_t height);
+/* Plane c (0..2: colour R, G, B; 3: depth) of the rectangle x0, y0, w x h
+ * into out (w h floats), as a cleared image would hold it (see above). */
+glint_result glint__planes_region(glint_context *ctx, const glint_planes *pl, uint32_t c,
+                                  uint32_t x0, uint32_t y0, uint32_t w, uint32_t h, float *out);
+
+/* What a raster that encodes its tiles reads and writes
+ * (glint_gpu_view.encode_fused): the post stage's constants, code tables
+ * and stored values, and the 8-bit image (post_device.h fills it). */
+typedef struct glint_raster_encode {
+    cl_mem constants, code_t, code_index, qtab, rgb8;
+} glint_raster_encode;
+
+typedef struct glint_raster_events {
+    cl_event setup, chunks, raster;
+} glint_raster_events;
+
+/* Setup, chunk bounds and the tile raster of s from vo into pl (the bins
+ * in between); enc NULL: the raster leaves the encode to the post stage
+ * (the view's encode_fused must say the same). local_size: the raster's
+ * work-group size, 0 = automatic (the bytes are the same for every one). */
+glint_result glint__raster_stage(glint_context *ctx, glint_program *p, const glint_scene *s,
+                                 const glint_view_device *v, const glint_vertex_out *vo,
+                                 const glint_bins *b, glint_planes *pl,
+                                 const glint_raster_encode *enc, uint32_t local_size,
+                                 glint_raster_events *ev);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

@@ -1,0 +1,34 @@
+/* render.h: glint_render, the stages in order (render.c), and what the
+ * tests and the bench ask of a render. */
+#ifndef GLINT_RENDER_H
+#define GLINT_RENDER_H
+#include "frame.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef struct glint_stage_events {
+    cl_event vertex, shade, encode, encode_last;
+    glint_raster_events raster;
+} glint_stage_events;
+
+/* The features glint_render uses for s and desc (validated), with extra's
+ * forced ones (tests) on top. */
+void glint__render_features(const glint_scene *s, const glint_render_desc *desc,
+                            const glint_kernel_features *extra, glint_kernel_features *kf);
+/* Everything a render of s into f with post stage p needs on the device
+ * (the post stage's tables must be ready: glint__post_tables_ready). */
+void glint__render_need(glint_device_need *n, const glint_scene *s, const glint_frame *f,
+                        const glint_post_params *p);
+/* glint_render with the kernel features forced on top of the scene's
+ * (tests: coverage counting). */
+glint_result glint__render(glint_context *ctx, glint_scene *s, const glint_render_desc *desc,
+                           glint_frame *f, const glint_kernel_features *extra);
+/* Sum of the sizes of the device buffers f and s hold now (tests, bench). */
+uint64_t glint__held_bytes(const glint_frame *f, const glint_scene *s);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

@@ -19,12 +19,14 @@ DEB_PACKAGES := pkg-config pocl-opencl-icd ocl-icd-opencl-dev opencl-c-headers \
                 libtinygltf-dev nlohmann-json3-dev libopenexr-dev libpng-dev zlib1g-dev libcmocka-dev \
                 python3 valgrind
 
-# Version from the header (one source of truth): soname libglint.so.MAJOR
+# Version from the header (one source of truth): soname libglint.so.MAJOR,
+# or libglint.so.0.MINOR while the major version is 0 (every 0.x may break
+# the ABI: 0.2 gave every struct a leading size field)
 VERSION_MAJOR := $(shell sed -n 's/^\#define GLINT_VERSION_MAJOR \([0-9]*\).*/\1/p' include/glint.h)
 VERSION_MINOR := $(shell sed -n 's/^\#define GLINT_VERSION_MINOR \([0-9]*\).*/\1/p' include/glint.h)
 VERSION_PATCH := $(shell sed -n 's/^\#define GLINT_VERSION_PATCH \([0-9]*\).*/\1/p' include/glint.h)
 VERSION := $(VERSION_MAJOR).$(VERSION_MINOR).$(VERSION_PATCH)
-SONAME := libglint.so.$(VERSION_MAJOR)
+SONAME := libglint.so.$(if $(filter 0,$(VERSION_MAJOR)),0.$(VERSION_MINOR),$(VERSION_MAJOR))
 
 ifeq ($(V),1)
 Q :=

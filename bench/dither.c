@@ -38,7 +38,7 @@ static double now_ms(void)
 
 static void die(const char *what, glint_result r)
 {
-    fprintf(stderr, "bench-dither: %s: %s\n", what, glint_result_string(r));
+    fprintf(stderr, "bench-dither: %s: %s\n", what, glint_result_name(r));
     exit(1);
 }
 
@@ -51,7 +51,7 @@ static void die(const char *what, glint_result r)
 
 static void log_fn(void *user, glint_log_level level, glint_result code, const char *msg)
 {
-    if (level <= GLINT_LOG_WARNING)
+    if (level <= GLINT_LOG_LEVEL_WARNING)
         fprintf(stderr, "bench-dither: %s\n", msg);
 }
 
@@ -149,7 +149,7 @@ static double serial_best(const glint_post_params *p, uint32_t w, uint32_t h, co
 
 static glint_post_params params(glint_dither m, uint32_t bits, uint32_t grey, glint_domain dom)
 {
-    glint_encode_desc d = {0};
+    glint_encode_desc d = GLINT_ENCODE_DESC_INIT;
     d.dither = m;
     d.bits = bits;
     d.grey = grey;
@@ -259,7 +259,7 @@ static void check_all_floats(glint_context *ctx, float gamma)
     float *batch = malloc((size_t)per * sizeof *batch);
     bench_frame b;
     bench_frame_init(&b, ctx, W, H, batch);
-    glint_encode_desc d = {0};
+    glint_encode_desc d = GLINT_ENCODE_DESC_INIT;
     d.gamma = gamma;
     glint_post_params p;
     CHECK("params", glint__post_params(NULL, &d, &p));
@@ -304,7 +304,7 @@ static float *render_planes(glint_context *ctx, const char *scene, uint32_t w, u
     if (glint_scene_load_file(ctx, scene, &s) != GLINT_OK)
         return NULL;
     glint_frame *f;
-    glint_frame_desc fd = {w, h};
+    glint_frame_desc fd = {sizeof(glint_frame_desc), w, h};
     CHECK("frame", glint_frame_create(ctx, &fd, &f));
     CHECK("render", glint_render(ctx, s, NULL, f));
     size_t plane = (size_t)w * h;
@@ -362,12 +362,12 @@ int main(int argc, char **argv)
             return 2;
         }
     }
-    glint_context_desc cd = {0};
+    glint_context_desc cd = GLINT_CONTEXT_DESC_INIT;
     cd.device = getenv("GLINT_DEVICE");
     cd.log = log_fn;
     glint_context *ctx;
     CHECK("context", glint_context_create(&cd, &ctx));
-    printf("bench-dither: %s, %u x %u, best of %d\n", glint_context_device_name(ctx), w, h, rounds);
+    printf("bench-dither: %s, %u x %u, best of %d\n", glint_context_get_device_name(ctx), w, h, rounds);
 
     /* 1. speed */
     float *planes = render_planes(ctx, scene, w, h);

@@ -90,7 +90,7 @@ static void glint_log(void *user, glint_log_level level, glint_result code, cons
     while (n > 0 && message[n - 1] == '\n')
         --n;
     clear_progress();
-    fprintf(stderr, "glint-bench: glint %s: %.*s\n", level == GLINT_LOG_ERROR ? "error" : "warning",
+    fprintf(stderr, "glint-bench: glint %s: %.*s\n", level == GLINT_LOG_LEVEL_ERROR ? "error" : "warning",
             (int)n, message);
 }
 
@@ -164,8 +164,8 @@ typedef struct dither_result {
     const dither_method *m;
     uint32_t bits, width, height, out_width, out_height, frames;
     double output_ms, output_med; /* post stage device time: best, median */
-    double frame_ms, encode_ms;   /* best render frame; best glint_encode_image (wall) */
-    int same;                     /* glint_encode_image gave the render's bytes */
+    double frame_ms, encode_ms;   /* best render frame; best glint_image_encode (wall) */
+    int same;                     /* glint_image_encode gave the render's bytes */
     bench_eye_error err;
     double flip; /* mean FLIP against the 8-bit plain encode, NAN when not measured */
 } dither_result;
@@ -513,8 +513,8 @@ static void rec_common(bench *b, record *r)
 {
     r->n = 0;
     rec_str(r, "glint_version", glint_version_string());
-    rec_str(r, "device", glint_context_device_name(b->ctx));
-    rec_str(r, "driver", glint_context_driver_version(b->ctx));
+    rec_str(r, "device", glint_context_get_device_name(b->ctx));
+    rec_str(r, "driver", glint_context_get_driver_version(b->ctx));
 }
 
 static void rec_timing(record *r, const glint_timing *g)
@@ -605,11 +605,11 @@ static int scene_load(bench *b, const char *path, glint_scene **s, glint_scene_i
     if (load_ms)
         *load_ms = glint__now_ms() - t0;
     if (r == GLINT_OK)
-        r = glint_scene_info_get(*s, info);
+        r = glint_scene_get_info(*s, info);
     if (r != GLINT_OK) {
         glint_scene_destroy(*s);
         *s = NULL;
-        return bench_fail("cannot load '%s': %s", path, glint_result_string(r));
+        return bench_fail("cannot load '%s': %s", path, glint_result_name(r));
     }
     return 0;
 }
@@ -655,11 +655,12 @@ static int glint_round(bench *b, glint_scene *s, glint_frame *f, const glint_ren
                        glint_render_stats *st, size_t *n, glint_timing *g, int first_round)
 {
     glint_render_desc rd = *base;
-    glint_render_stats warm;
-    rd.stats = &warm;
+    glint_render_stats warm = GLINT_RENDER_STATS_INIT;
     glint_result r = glint_render(b->ctx, s, &rd, f);
+    if (r == GLINT_OK)
+        r = glint_frame_get_stats(f, &warm);
     if (r != GLINT_OK)
-        return bench_fail("render failed: %s", glint_result_string(r));
+        return bench_fail("render failed: %s", glint_result_name(r));
     if (first_round) {
         g->first_ms = warm.frame_ms;
         g->upload_ms = warm.upload_ms;
@@ -675,17 +676,20 @@ static int glint_round(bench *b, glint_scene *s, glint_frame *f, const glint_ren
             *frames = max_frames;
     }
     for (uint32_t i = 0; i < *frames; ++i) {
-        rd.stats = &st[(*n)++];
+        glint_render_stats *si = &st[(*n)++];
+        si->size = sizeof *si;
         r = glint_render(b->ctx, s, &rd, f);
+        if (r == GLINT_OK)
+            r = glint_frame_get_stats(f, si);
         if (r != GLINT_OK)
-            return bench_fail("render failed: %s", glint_result_string(r));
+            return bench_fail("render failed: %s", glint_result_name(r));
     }
-    glint_image img;
+    glint_image img = GLINT_IMAGE_INIT;
     double t0 = glint__now_ms();
-    r = glint_frame_image(f, GLINT_IMAGE_RGB8, &img);
+    r = glint_frame_get_image(f, GLINT_IMAGE_KIND_RGB8, &img);
     double rb = glint__now_ms() - t0;
     if (r != GLINT_OK)
-        return bench_fail("readback failed: %s", glint_result_string(r));
+        return bench_fail("readback failed: %s", glint_result_name(r));
     g->readback_ms = fmin(g->readback_ms, rb);
     if (first_round) { /* frame, scene and the image read back are all resident */
         g->rss_bytes = rss_now();
@@ -833,11 +837,11 @@ static int speed_measure(bench *b, speed_result *c)
     progress(b, "%s %s: loading", c->sweep, c->name);
     if (scene_load(b, c->scene, &s, &c->info, &c->load_ms))
         goto done;
-    glint_frame_desc fd = {c->width, c->height};
+    glint_frame_desc fd = {sizeof(glint_frame_desc), c->width, c->height};
     glint_result r = glint_frame_create(b->ctx, &fd, &f);
     if (r != GLINT_OK) {
         bench_fail("cannot create a %u x %u frame: %s", c->width, c->height,
-                   glint_result_string(r));
+                   glint_result_name(r));
         goto done;
     }
     st = calloc((size_t)b->frames * b->rounds, sizeof *st);
@@ -846,7 +850,7 @@ static int speed_measure(bench *b, speed_result *c)
         bench_fail("out of memory");
         goto done;
     }
-    glint_render_desc rd = {0};
+    glint_render_desc rd = GLINT_RENDER_DESC_INIT;
     rd.interp = b->interp;
     rd.shading = b->shading;
     uint32_t frames = 0;
@@ -1010,17 +1014,17 @@ typedef struct acc_series {
 
 static const acc_series series_list[] = {
     {"quad-gouraud", "quad, Gouraud", "tess-quad", GLINT_INTERP_PERSPECTIVE,
-     GLINT_SHADING_GOURAUD, GLINT_SPECULAR_BLINN},
+     GLINT_SHADING_GOURAUD, GLINT_SPECULAR_MODEL_BLINN},
     {"quad-linear", "quad, Gouraud, screen-linear", "tess-quad", GLINT_INTERP_LINEAR,
-     GLINT_SHADING_GOURAUD, GLINT_SPECULAR_BLINN},
+     GLINT_SHADING_GOURAUD, GLINT_SPECULAR_MODEL_BLINN},
     {"quad-phong-specular", "quad, Gouraud, Phong specular", "tess-quad",
-     GLINT_INTERP_PERSPECTIVE, GLINT_SHADING_GOURAUD, GLINT_SPECULAR_PHONG},
+     GLINT_INTERP_PERSPECTIVE, GLINT_SHADING_GOURAUD, GLINT_SPECULAR_MODEL_PHONG},
     {"quad-per-pixel", "quad, per-pixel", "tess-quad", GLINT_INTERP_PERSPECTIVE,
-     GLINT_SHADING_PHONG, GLINT_SPECULAR_BLINN},
+     GLINT_SHADING_PHONG, GLINT_SPECULAR_MODEL_BLINN},
     {"spheres-gouraud", "spheres, Gouraud", "spheres", GLINT_INTERP_PERSPECTIVE,
-     GLINT_SHADING_GOURAUD, GLINT_SPECULAR_BLINN},
+     GLINT_SHADING_GOURAUD, GLINT_SPECULAR_MODEL_BLINN},
     {"spheres-per-pixel", "spheres, per-pixel", "spheres", GLINT_INTERP_PERSPECTIVE,
-     GLINT_SHADING_PHONG, GLINT_SPECULAR_BLINN},
+     GLINT_SHADING_PHONG, GLINT_SPECULAR_MODEL_BLINN},
 };
 
 /* Tessellation levels: tess-quad's n x n cells (2 n^2 triangles, n = 1..1024);
@@ -1095,7 +1099,7 @@ static int scratch_png(bench *b, const char *what, const uint8_t *rgb, uint32_t 
 {
     static unsigned counter;
     snprintf(path, size, "%s/%s-%u-%ld.png", b->scratch, what, counter++, (long)getpid());
-    if (glint_write_png(b->ctx, path, w, h, rgb) != GLINT_OK) {
+    if (glint_png_write(b->ctx, path, w, h, rgb) != GLINT_OK) {
         path[0] = '\0';
         return -1;
     }
@@ -1152,7 +1156,7 @@ static void acc_record(bench *b, const acc_result *a)
     rec_str(&r, "label", a->label);
     rec_case(&r, a->scene, a->kind, a->nominal, &a->info, a->width, a->height, a->interp,
              a->shading);
-    rec_str(&r, "specular", a->specular == GLINT_SPECULAR_PHONG ? "phong" : "blinn");
+    rec_str(&r, "specular", a->specular == GLINT_SPECULAR_MODEL_PHONG ? "phong" : "blinn");
     rec_timing(&r, &a->g);
     const bench_error_part *part[2] = {&a->err.all, &a->err.interior};
     static const char *const keys[2][5] = {
@@ -1212,12 +1216,12 @@ static int acc_point(bench *b, ref_cache *rc, glint_scene *s, const glint_scene_
     set.specular = se->specular;
     glint_result r = glint_scene_set_settings(s, &set);
     if (r != GLINT_OK) {
-        bench_fail("cannot set the specular model: %s", glint_result_string(r));
+        bench_fail("cannot set the specular model: %s", glint_result_name(r));
         goto done;
     }
-    glint_frame_desc fd = {w, h};
+    glint_frame_desc fd = {sizeof(glint_frame_desc), w, h};
     if ((r = glint_frame_create(b->ctx, &fd, &f)) != GLINT_OK) {
-        bench_fail("cannot create a %u x %u frame: %s", w, h, glint_result_string(r));
+        bench_fail("cannot create a %u x %u frame: %s", w, h, glint_result_name(r));
         goto done;
     }
     /* one round, no peer: more frames for the fast points (their best is the
@@ -1228,7 +1232,7 @@ static int acc_point(bench *b, ref_cache *rc, glint_scene *s, const glint_scene_
         bench_fail("out of memory");
         goto done;
     }
-    glint_render_desc rd = {0};
+    glint_render_desc rd = GLINT_RENDER_DESC_INIT;
     rd.interp = se->interp;
     rd.shading = se->shading;
     uint32_t frames = 0;
@@ -1241,9 +1245,9 @@ static int acc_point(bench *b, ref_cache *rc, glint_scene *s, const glint_scene_
     a->g.frames = frames;
     a->g.rounds = 1;
     timing_finish(&a->g, st, n);
-    glint_image img;
-    if ((r = glint_frame_image(f, GLINT_IMAGE_RGB8, &img)) != GLINT_OK) {
-        bench_fail("readback failed: %s", glint_result_string(r));
+    glint_image img = GLINT_IMAGE_INIT;
+    if ((r = glint_frame_get_image(f, GLINT_IMAGE_KIND_RGB8, &img)) != GLINT_OK) {
+        bench_fail("readback failed: %s", glint_result_name(r));
         goto done;
     }
     progress(b, "accuracy %s %u triangles: reference", se->name, info->triangles);
@@ -1260,9 +1264,9 @@ static int acc_point(bench *b, ref_cache *rc, glint_scene *s, const glint_scene_
     if (b->images) { /* to look at: the image and its truth side by side */
         char path[PATH_MAX];
         snprintf(path, sizeof path, "%s/%s_%u.png", b->images, se->name, info->triangles);
-        glint_write_png(b->ctx, path, w, h, img.data);
+        glint_png_write(b->ctx, path, w, h, img.data);
         snprintf(path, sizeof path, "%s/%s_%u_truth.png", b->images, se->name, info->triangles);
-        glint_write_png(b->ctx, path, w, h, e->ref.rgb);
+        glint_png_write(b->ctx, path, w, h, e->ref.rgb);
     }
     acc_record(b, a);
     ret = 0;
@@ -1306,7 +1310,7 @@ static void run_accuracy(bench *b)
             b->step++;
             char path[PATH_MAX];
             glint_scene *s = NULL;
-            glint_scene_info info;
+            glint_scene_info info = GLINT_SCENE_INFO_INIT;
             progress(b, "accuracy %s %u: generating the scene", kinds[k], lv[l]);
             if (scene_generate(b, kinds[k], lv[l], 8, path, sizeof path) ||
                 scene_load(b, path, &s, &info, NULL)) {
@@ -1349,7 +1353,7 @@ static void run_scene(bench *b)
         return;
     b->step++;
     glint_scene *s = NULL;
-    glint_scene_info info;
+    glint_scene_info info = GLINT_SCENE_INFO_INIT;
     if (scene_load(b, b->scene_file, &s, &info, NULL)) {
         b->failures++;
         return;
@@ -1428,7 +1432,7 @@ static void run_models(bench *b, char **files, size_t n)
     for (size_t i = 0; i < n; ++i) {
         b->step++;
         glint_scene *s = NULL;
-        glint_scene_info info;
+        glint_scene_info info = GLINT_SCENE_INFO_INIT;
         speed_result *c = NULL;
         const bool loaded = scene_load(b, files[i], &s, &info, NULL) == 0;
         if (loaded)
@@ -1535,7 +1539,7 @@ static void dither_record(bench *b, const dither_result *d)
     rec_emit(b, &r, b->dith_jsonl, b->dith_csv, &b->dith_header);
 }
 
-/* One method at one bit depth: timed renders, then glint_encode_image of the
+/* One method at one bit depth: timed renders, then glint_image_encode of the
  * same linear image (timed, bytes compared), the errors and FLIP. */
 static int dither_point(bench *b, glint_scene *s, glint_frame *f, const float *linear,
                         const float *planes, char *ref_png, const uint8_t *ref8,
@@ -1549,13 +1553,13 @@ static int dither_point(bench *b, glint_scene *s, glint_frame *f, const float *l
     d->width = w;
     d->height = h;
     d->flip = NAN;
-    glint_render_desc rd = {0};
-    rd.bits = bits;
-    rd.dither = m->dither;
-    rd.domain = m->domain;
-    rd.seed = 1;
-    glint_encode_desc ed;
-    glint__post_desc_of_render(&rd, &ed);
+    glint_encode_desc ed = GLINT_ENCODE_DESC_INIT;
+    ed.bits = bits;
+    ed.dither = m->dither;
+    ed.domain = m->domain;
+    ed.seed = 1;
+    glint_render_desc rd = GLINT_RENDER_DESC_INIT;
+    rd.encode = &ed;
     glint_post_params p;
     uint8_t *enc = NULL;
     int ret = -1;
@@ -1564,15 +1568,16 @@ static int dither_point(bench *b, glint_scene *s, glint_frame *f, const float *l
         goto done;
     }
     progress(b, "dither %s %u bit%s: rendering", m->name, bits, bits > 1 ? "s" : "");
-    glint_render_stats st;
+    glint_render_stats st = GLINT_RENDER_STATS_INIT;
     double out[100];
     uint32_t frames = b->frames < COUNT(out) ? b->frames : (uint32_t)COUNT(out);
-    rd.stats = &st;
     d->frame_ms = d->output_ms = INFINITY;
     for (uint32_t i = 0; i <= frames; ++i) { /* the first one warms up (tables, buffers) */
         glint_result r = glint_render(b->ctx, s, &rd, f);
+        if (r == GLINT_OK)
+            r = glint_frame_get_stats(f, &st);
         if (r != GLINT_OK) {
-            bench_fail("dither %s: render failed: %s", m->name, glint_result_string(r));
+            bench_fail("dither %s: render failed: %s", m->name, glint_result_name(r));
             goto done;
         }
         if (i == 0)
@@ -1583,26 +1588,26 @@ static int dither_point(bench *b, glint_scene *s, glint_frame *f, const float *l
     }
     d->frames = frames;
     d->output_med = median(out, frames);
-    glint_image img;
-    glint_result r = glint_frame_image(f, GLINT_IMAGE_RGB8, &img);
+    glint_image img = GLINT_IMAGE_INIT;
+    glint_result r = glint_frame_get_image(f, GLINT_IMAGE_KIND_RGB8, &img);
     if (r != GLINT_OK) {
-        bench_fail("dither %s: readback failed: %s", m->name, glint_result_string(r));
+        bench_fail("dither %s: readback failed: %s", m->name, glint_result_name(r));
         goto done;
     }
     d->out_width = img.width;
     d->out_height = img.height;
-    progress(b, "dither %s %u bit%s: glint_encode_image", m->name, bits, bits > 1 ? "s" : "");
+    progress(b, "dither %s %u bit%s: glint_image_encode", m->name, bits, bits > 1 ? "s" : "");
     d->encode_ms = INFINITY;
     for (uint32_t i = 0; i <= frames; ++i) {
         glint_free(b->ctx, enc);
         enc = NULL;
         uint32_t ow, oh;
         double t0 = glint__now_ms();
-        r = glint_encode_image(b->ctx, &ed, w, h, linear, &enc, &ow, &oh);
+        r = glint_image_encode(b->ctx, &ed, w, h, linear, &enc, &ow, &oh);
         double t = glint__now_ms() - t0;
         if (r != GLINT_OK) {
-            bench_fail("dither %s: glint_encode_image failed: %s", m->name,
-                       glint_result_string(r));
+            bench_fail("dither %s: glint_image_encode failed: %s", m->name,
+                       glint_result_name(r));
             goto done;
         }
         if (i > 0)
@@ -1610,7 +1615,7 @@ static int dither_point(bench *b, glint_scene *s, glint_frame *f, const float *l
     }
     d->same = memcmp(enc, img.data, (size_t)img.width * img.height * 3) == 0;
     if (!d->same)
-        bench_warn("dither %s %u bits: glint_encode_image and glint_render differ", m->name,
+        bench_warn("dither %s %u bits: glint_image_encode and glint_render differ", m->name,
                    bits);
     progress(b, "dither %s %u bit%s: error", m->name, bits, bits > 1 ? "s" : "");
     if (bench_eye_post(&p, img.data, w, h, planes, BENCH_EYE_SIGMA_PX, &d->err)) {
@@ -1628,7 +1633,7 @@ static int dither_point(bench *b, glint_scene *s, glint_frame *f, const float *l
     if (b->images) {
         char path[PATH_MAX];
         snprintf(path, sizeof path, "%s/dither_%s_%ubit.png", b->images, m->name, bits);
-        glint_write_png(b->ctx, path, img.width, img.height, img.data);
+        glint_png_write(b->ctx, path, img.width, img.height, img.data);
     }
     dither_record(b, d);
     ret = 0;
@@ -1645,7 +1650,7 @@ static void run_dither(bench *b)
     dither_size(b, &w, &h);
     glint_scene *s = NULL;
     glint_frame *f = NULL;
-    glint_scene_info info;
+    glint_scene_info info = GLINT_SCENE_INFO_INIT;
     float *linear = NULL, *planes = NULL;
     uint8_t *ref8 = NULL;
     char ref_png[PATH_MAX] = ""; /* the 8-bit plain encode, for FLIP */
@@ -1654,8 +1659,8 @@ static void run_dither(bench *b)
         b->failures++;
         return;
     }
-    glint_frame_desc fd = {w, h};
-    glint_image img;
+    glint_frame_desc fd = {sizeof(glint_frame_desc), w, h};
+    glint_image img = GLINT_IMAGE_INIT;
     glint_result r = glint_frame_create(b->ctx, &fd, &f);
     if (r == GLINT_OK)
         r = glint_render(b->ctx, s, NULL, f);
@@ -1664,16 +1669,16 @@ static void run_dither(bench *b)
                           !(planes = malloc(plane * 3 * sizeof *planes)) ||
                           !(ref8 = malloc(plane * 3))))
         r = GLINT_ERROR_OUT_OF_MEMORY;
-    if (r == GLINT_OK && (r = glint_frame_image(f, GLINT_IMAGE_RGB8, &img)) == GLINT_OK)
+    if (r == GLINT_OK && (r = glint_frame_get_image(f, GLINT_IMAGE_KIND_RGB8, &img)) == GLINT_OK)
         memcpy(ref8, img.data, plane * 3);
-    if (r == GLINT_OK && (r = glint_frame_image(f, GLINT_IMAGE_RGB_LINEAR, &img)) == GLINT_OK) {
+    if (r == GLINT_OK && (r = glint_frame_get_image(f, GLINT_IMAGE_KIND_RGB_LINEAR, &img)) == GLINT_OK) {
         memcpy(linear, img.data, plane * 3 * sizeof *linear);
         for (size_t i = 0; i < plane; ++i) /* the post stage's R, G, B planes */
             for (int c = 0; c < 3; ++c)
                 planes[c * plane + i] = linear[3 * i + (size_t)c];
     }
     if (r != GLINT_OK) {
-        bench_fail("dither: the continuous image: %s", glint_result_string(r));
+        bench_fail("dither: the continuous image: %s", glint_result_name(r));
         b->failures++;
     } else {
         for (size_t k = 0; k < COUNT(dither_bits); ++k)
@@ -1735,7 +1740,7 @@ static int write_dither_dat(bench *b)
         return -1;
     fprintf(f, "# glint-bench dither (%s, %s, glint %s); %s at %u x %u; linear light, eye: "
                "Gaussian sigma %.2g px\n",
-            glint_context_device_name(b->ctx), glint_context_driver_version(b->ctx),
+            glint_context_get_device_name(b->ctx), glint_context_get_driver_version(b->ctx),
             glint_version_string(), DITHER_SCENE, b->dith[0].width, b->dith[0].height,
             BENCH_EYE_SIGMA_PX);
     fputs("# columns: output_ms_min eye_psnr_db psnr_db eye_rms rms flip_mean encode_ms_min "
@@ -1790,7 +1795,7 @@ static int write_dat(bench *b)
         if (!f)
             return -1;
         fprintf(f, "# glint-bench sweep '%s' (%s, %s, glint %s)\n", sweeps[s].name,
-                glint_context_device_name(b->ctx), glint_context_driver_version(b->ctx),
+                glint_context_get_device_name(b->ctx), glint_context_get_driver_version(b->ctx),
                 glint_version_string());
         fprintf(f, "x glint_min glint_median peer_min peer_median peer_ratio");
         for (int k = 0; k < STAGES; ++k)
@@ -1831,7 +1836,7 @@ static int write_dat(bench *b)
     if (!f)
         return -1;
     fprintf(f, "# glint-bench accuracy (%s, %s, glint %s); %u x %u against the float64 truth\n",
-            glint_context_device_name(b->ctx), glint_context_driver_version(b->ctx),
+            glint_context_get_device_name(b->ctx), glint_context_get_driver_version(b->ctx),
             glint_version_string(), b->acc[0].width, b->acc[0].height);
     fputs("# columns (_in: away from silhouettes): frame_ms_min psnr_db psnr_in_db max_steps "
           "max_in_steps over1 over1_in over8 over8_in flip_mean triangles frame_ms_median\n", f);
@@ -1872,7 +1877,7 @@ static void summary(bench *b, FILE *f)
 {
     if (b->nspeed) {
         fprintf(f, "\nspeed (%s, %s, glint %s; ms: best / median of %u round%s)\n",
-                glint_context_device_name(b->ctx), glint_context_driver_version(b->ctx),
+                glint_context_get_device_name(b->ctx), glint_context_get_driver_version(b->ctx),
                 glint_version_string(), b->rounds, b->rounds == 1 ? "" : "s");
         fprintf(f, "%-10s %-28s %9s %6s %15s | %6s %6s %5s %6s %6s %6s %6s | %7s %8s | %15s "
                    "%6s | %8s %8s\n",
@@ -1940,7 +1945,7 @@ static void summary(bench *b, FILE *f)
                     d->flip);
         }
         fputs("post ms: the output stage's device time in glint_render (best, median); encode "
-              "ms: glint_encode_image\n(upload, post stage, readback); mean: shown - wanted "
+              "ms: glint_image_encode\n(upload, post stage, readback); mean: shown - wanted "
               "light; FLIP against the 8-bit plain encode (not of halftones)\n", f);
         if (!b->flip)
             fprintf(f, "FLIP not measured: no flip command (pip install flip-evaluator)\n");
@@ -2204,14 +2209,14 @@ int main(int argc, char **argv)
         (b.images && mkdir_p(b.images)))
         return EXIT_FAIL;
 
-    glint_context_desc cd = {0};
+    glint_context_desc cd = GLINT_CONTEXT_DESC_INIT;
     cd.device = b.device;
     cd.log = glint_log;
-    cd.log_level = GLINT_LOG_WARNING;
+    cd.log_level = GLINT_LOG_LEVEL_WARNING;
     glint_result r = glint_context_create(&cd, &b.ctx);
     if (r != GLINT_OK) {
         bench_fail("cannot open an OpenCL device%s%s: %s", b.device ? " " : "",
-                   b.device ? b.device : "", glint_result_string(r));
+                   b.device ? b.device : "", glint_result_name(r));
         return EXIT_FAIL;
     }
     int models = !b.scene_file && has(b.suite, "models");

@@ -39,3 +39,8 @@ _Static_assert((unsigned long long)GLINT_VOUT_FIELDS * GLINT_MAX_VERTICES <= 0xf
                    GLINT_MAX_VERTICES % 16 == 0 && GLINT_VOUT_FIELDS >= GLINT_VIN_FIELDS,
                "vertex SoA indices f * stride + i fit 32 bits");
 _Static_assert(3ull * GLINT_MAX_TRIANGLES <= 0xffffffffull, "triangle index reads idx[3 t + k]");
+
+/* one numbering of the light kinds, the API's and the kernels' */
+_Static_assert(GLINT_L_POINT == GLINT_LIGHT_TYPE_POINT, "light kinds: point");
+_Static_assert(GLINT_L_DIRECTIONAL == GLINT_LIGHT_TYPE_DIRECTIONAL, "light kinds: directional");
+_Static_assert(GLINT_L_SPOT_SMOOTH == GLINT_LIGHT_TYPE_SPOT, "light kinds: spot");

@@ -66,7 +66,7 @@ glint_result glint__view_setup(const glint_scene *s, uint32_t width, uint32_t he
             r2 += (hi[i] - lo[i]) * (hi[i] - lo[i]) / 4;
         }
         double r = fmax(sqrt(r2), 1e-6);
-        cam.type = GLINT_CAMERA_PERSPECTIVE;
+        cam.type = GLINT_CAMERA_TYPE_PERSPECTIVE;
         cam.yfov = M_PI / 4;
         double half = fmin(cam.yfov / 2, atan(tan(cam.yfov / 2) * aspect));
         double d = r / sin(half);
@@ -82,7 +82,7 @@ glint_result glint__view_setup(const glint_scene *s, uint32_t width, uint32_t he
     if (!glint__mat4_invert(cam.world, view))
         return glint__fail(s->ctx, GLINT_ERROR_INVALID_SCENE, "camera transform is singular");
     double n = cam.znear, f = cam.zfar;
-    if (cam.type == GLINT_CAMERA_ORTHOGRAPHIC) {
+    if (cam.type == GLINT_CAMERA_TYPE_ORTHOGRAPHIC) {
         double ym = cam.ymag, xm = cam.ymag * aspect;
         proj[0] = 1 / xm;
         proj[5] = 1 / ym;

@@ -53,15 +53,20 @@ static uint32_t enumerate(device_entry *out, uint32_t cap)
 glint_result glint_device_list(glint_device_info *out, uint32_t cap, uint32_t *count)
 {
     if (!count || (cap && !out))
-        return GLINT_ERROR_INVALID_ARGUMENT;
+        return glint__fail(NULL, GLINT_ERROR_INVALID_ARGUMENT, "glint_device_list: NULL argument");
+    const size_t stride = cap ? out[0].size : 0; /* the caller's struct size */
     device_entry all[MAX_DEVICES];
     uint32_t n = enumerate(all, MAX_DEVICES);
     for (uint32_t i = 0; i < n && i < cap; ++i) {
-        out[i].platform_index = all[i].p;
-        out[i].device_index = all[i].d;
-        out[i].is_cpu = (all[i].type & CL_DEVICE_TYPE_CPU) != 0;
-        out[i].is_gpu = (all[i].type & CL_DEVICE_TYPE_GPU) != 0;
-        snprintf(out[i].name, sizeof out[i].name, "%s", all[i].name);
+        glint_device_info d = GLINT_DEVICE_INFO_INIT;
+        d.platform_index = all[i].p;
+        d.device_index = all[i].d;
+        d.is_cpu = (all[i].type & CL_DEVICE_TYPE_CPU) != 0;
+        d.is_gpu = (all[i].type & CL_DEVICE_TYPE_GPU) != 0;
+        snprintf(d.name, sizeof d.name, "%s", all[i].name);
+        glint_device_info *o = (glint_device_info *)((char *)out + i * stride);
+        o->size = stride; /* out[0].size says it for every entry */
+        GLINT_TRY(GLINT_STRUCT_OUT(NULL, &d, o));
     }
     *count = n;
     return GLINT_OK;
@@ -126,21 +131,26 @@ static glint_result choose(const glint_context *ctx, const char *sel, device_ent
 glint_result glint_context_create(const glint_context_desc *desc, glint_context **out)
 {
     if (!out)
-        return GLINT_ERROR_INVALID_ARGUMENT;
+        return glint__fail(NULL, GLINT_ERROR_INVALID_ARGUMENT, "glint_context_create: NULL out");
     *out = NULL;
-    glint_context_desc zero = {0};
-    if (!desc)
-        desc = &zero;
+    glint_context_desc d = GLINT_CONTEXT_DESC_INIT;
+    if (desc)
+        GLINT_TRY(GLINT_STRUCT_IN(NULL, desc, &d));
+    desc = &d;
     if (!desc->allocator.alloc != !desc->allocator.free)
-        return GLINT_ERROR_INVALID_ARGUMENT; /* both or neither */
+        return glint__fail(NULL, GLINT_ERROR_INVALID_ARGUMENT,
+                           "glint_context_desc.allocator: set both alloc and free, or neither");
     glint_context tmp = {0};
     tmp.host.allocator = desc->allocator;
     tmp.host.log = desc->log;
     tmp.host.log_user = desc->log_user;
     tmp.host.log_level = desc->log_level;
     glint_context *ctx = glint__calloc(&tmp, 1, sizeof *ctx);
-    if (!ctx)
-        return glint__fail(&tmp, GLINT_ERROR_OUT_OF_MEMORY, "out of host memory (context)");
+    if (!ctx) {
+        glint__fail(&tmp, GLINT_ERROR_OUT_OF_MEMORY, "out of host memory (context)");
+        glint__keep_thread_error(&tmp);
+        return GLINT_ERROR_OUT_OF_MEMORY;
+    }
     *ctx = tmp;
 
     glint_result r = GLINT_OK;
@@ -170,6 +180,7 @@ glint_result glint_context_create(const glint_context_desc *desc, glint_context 
     *out = ctx;
     return GLINT_OK;
 cleanup:
+    glint__keep_thread_error(ctx); /* for glint_context_get_last_error(NULL) */
     glint_context_destroy(ctx);
     return r;
 }
@@ -187,12 +198,12 @@ void glint_context_destroy(glint_context *ctx)
     glint__free(ctx, ctx);
 }
 
-const char *glint_context_device_name(const glint_context *ctx)
+const char *glint_context_get_device_name(const glint_context *ctx)
 {
     return ctx ? ctx->device_name : "";
 }
 
-const char *glint_context_driver_version(const glint_context *ctx)
+const char *glint_context_get_driver_version(const glint_context *ctx)
 {
     return ctx ? ctx->driver_version : "";
 }
@@ -213,7 +224,7 @@ glint_result glint__device_buffer(const glint_context *ctx, cl_mem_flags flags, 
     if (err != CL_SUCCESS || !m)
         return glint__fail(ctx, err ? err : CL_MEM_OBJECT_ALLOCATION_FAILURE,
                            "cannot allocate %zu bytes of device memory for %s: %s", n, what,
-                           glint_result_string(err));
+                           glint_result_name(err));
     *out = m;
     return GLINT_OK;
 }

@@ -10,8 +10,11 @@ glint_result glint_frame_create(glint_context *ctx, const glint_frame_desc *desc
     if (!ctx || !out)
         return glint__fail(ctx, GLINT_ERROR_INVALID_ARGUMENT, "glint_frame_create: NULL argument");
     *out = NULL;
-    uint32_t w = desc && desc->width ? desc->width : 1920;
-    uint32_t h = desc && desc->height ? desc->height : 1080;
+    glint_frame_desc d = GLINT_FRAME_DESC_INIT;
+    if (desc)
+        GLINT_TRY(GLINT_STRUCT_IN(ctx, desc, &d));
+    uint32_t w = d.width ? d.width : 1920;
+    uint32_t h = d.height ? d.height : 1080;
     /* memory first: an absurd size is told how much it would need */
     glint_device_need need = {0};
     glint__need_frame(&need, w, h, glint__mul_sat((uint64_t)w * h, 3));
@@ -68,20 +71,28 @@ static glint_result read(glint_frame *f, cl_mem m, size_t bytes, void *dst)
     return err == CL_SUCCESS ? GLINT_OK : glint__fail_cl(f->ctx, err, "clEnqueueReadBuffer");
 }
 
-glint_result glint_frame_image(glint_frame *f, glint_image_kind kind, glint_image *out)
+static glint_result frame_image(glint_frame *f, glint_image_kind kind, glint_image *out);
+
+glint_result glint_frame_get_image(glint_frame *f, glint_image_kind kind, glint_image *caller)
 {
-    if (!f || !out)
+    if (!f || !caller)
         return glint__fail(f ? f->ctx : NULL, GLINT_ERROR_INVALID_ARGUMENT,
-                           "glint_frame_image: NULL argument");
+                           "glint_frame_get_image: NULL argument");
+    glint_image im = GLINT_IMAGE_INIT;
+    GLINT_TRY(frame_image(f, kind, &im));
+    return GLINT_STRUCT_OUT(f->ctx, &im, caller);
+}
+
+static glint_result frame_image(glint_frame *f, glint_image_kind kind, glint_image *out)
+{
     if (!f->rendered)
         return glint__fail(f->ctx, GLINT_ERROR_NOT_READY, "frame read before any render");
     glint_context *ctx = f->ctx;
     size_t px = (size_t)f->width * f->height;
-    memset(out, 0, sizeof *out);
     out->width = f->width;
     out->height = f->height;
     switch (kind) {
-    case GLINT_IMAGE_RGB8: { /* the post stage's size: halftone output is larger */
+    case GLINT_IMAGE_KIND_RGB8: { /* the post stage's size: halftone output is larger */
         size_t bytes = (size_t)f->post.out_width * f->post.out_height * 3;
         out->width = f->post.out_width;
         out->height = f->post.out_height;
@@ -100,7 +111,7 @@ glint_result glint_frame_image(glint_frame *f, glint_image_kind kind, glint_imag
         out->data = f->h_rgb8;
         break;
     }
-    case GLINT_IMAGE_RGB_LINEAR:
+    case GLINT_IMAGE_KIND_RGB_LINEAR:
         if (!f->h_linear && !(f->h_linear = glint__alloc(ctx, px * 3 * sizeof(float))))
             return glint__fail(ctx, GLINT_ERROR_OUT_OF_MEMORY, "out of host memory (image)");
         if (!f->have_linear) {
@@ -121,7 +132,7 @@ glint_result glint_frame_image(glint_frame *f, glint_image_kind kind, glint_imag
         out->bytes_per_channel = 4;
         out->data = f->h_linear;
         break;
-    case GLINT_IMAGE_DEPTH:
+    case GLINT_IMAGE_KIND_DEPTH:
         if (!f->h_depth && !(f->h_depth = glint__alloc(ctx, px * sizeof(float))))
             return glint__fail(ctx, GLINT_ERROR_OUT_OF_MEMORY, "out of host memory (image)");
         if (!f->have_depth)
@@ -148,16 +159,16 @@ glint_result glint_frame_write(glint_frame *f, const char *path)
     if (!f || !path)
         return glint__fail(f ? f->ctx : NULL, GLINT_ERROR_INVALID_ARGUMENT,
                            "glint_frame_write: NULL argument");
-    glint_image im;
+    glint_image im = GLINT_IMAGE_INIT;
     if (has_ext(path, ".exr")) {
-        GLINT_TRY(glint_frame_image(f, GLINT_IMAGE_RGB_LINEAR, &im));
-        return glint_write_exr(f->ctx, path, im.width, im.height, im.data, GLINT_EXR_HALF);
+        GLINT_TRY(glint_frame_get_image(f, GLINT_IMAGE_KIND_RGB_LINEAR, &im));
+        return glint_exr_write(f->ctx, path, im.width, im.height, im.data, GLINT_EXR_TYPE_HALF);
     }
     bool png = has_ext(path, ".png");
     if (!png && !has_ext(path, ".ppm"))
         return glint__fail(f->ctx, GLINT_ERROR_INVALID_ARGUMENT,
                            "%s: unknown image type (use .png, .ppm or .exr)", path);
-    GLINT_TRY(glint_frame_image(f, GLINT_IMAGE_RGB8, &im));
-    return png ? glint_write_png(f->ctx, path, im.width, im.height, im.data)
-               : glint_write_ppm(f->ctx, path, im.width, im.height, im.data);
+    GLINT_TRY(glint_frame_get_image(f, GLINT_IMAGE_KIND_RGB8, &im));
+    return png ? glint_png_write(f->ctx, path, im.width, im.height, im.data)
+               : glint_ppm_write(f->ctx, path, im.width, im.height, im.data);
 }

@@ -20,6 +20,7 @@ struct glint_frame {
     glint_planes planes;   /* raster (and shading) -> post stage, readback */
     glint_post post;       /* -> the 8-bit image */
     bool rendered;
+    glint_render_stats stats; /* of the last render (glint_frame_get_stats) */
     bool have_rgb, have_linear, have_depth; /* host copies current */
     float *h_linear, *h_depth;
     uint8_t *h_rgb8;

@@ -175,11 +175,11 @@ static exr_result_t encode_rgb(exr_context_t exr, uint32_t width, uint32_t heigh
     return rv;
 }
 
-glint_result glint_write_exr(glint_context *ctx, const char *path, uint32_t width,
+glint_result glint_exr_write(glint_context *ctx, const char *path, uint32_t width,
                              uint32_t height, const float *rgb, glint_exr_type type)
 {
     GLINT_TRY(glint__image_args(ctx, "EXR", path, width, height, rgb));
-    if (type != GLINT_EXR_HALF && type != GLINT_EXR_FLOAT)
+    if (type != GLINT_EXR_TYPE_HALF && type != GLINT_EXR_TYPE_FLOAT)
         return glint__fail(ctx, GLINT_ERROR_INVALID_ARGUMENT, "EXR writer: unknown pixel type %d",
                            (int)type);
     /* The format's sizes are int32, and so are the library's line strides. */
@@ -197,7 +197,7 @@ glint_result glint_write_exr(glint_context *ctx, const char *path, uint32_t widt
     exr_result_t rv = exr_start_write(&exr, path, EXR_WRITE_FILE_DIRECTLY, &init);
     if (rv == EXR_ERR_SUCCESS)
         rv = encode_rgb(exr, width, height, rgb,
-                        type == GLINT_EXR_HALF ? EXR_PIXEL_HALF : EXR_PIXEL_FLOAT);
+                        type == GLINT_EXR_TYPE_HALF ? EXR_PIXEL_HALF : EXR_PIXEL_FLOAT);
     /* Always finish: it frees the context, and on success writes the chunk table. */
     exr_result_t frv = exr_finish(&exr);
     if (rv == EXR_ERR_SUCCESS)
@@ -313,7 +313,7 @@ static exr_result_t decode_rgb(exr_const_context_t exr, const exr_attr_box2i_t *
     return rv;
 }
 
-glint_result glint_read_exr(glint_context *ctx, const char *path, uint32_t *width,
+glint_result glint_exr_read(glint_context *ctx, const char *path, uint32_t *width,
                             uint32_t *height, float **rgb)
 {
     if (!path || !path[0] || !width || !height || !rgb)

@@ -83,14 +83,14 @@ static glint_result encode_png(writer_state *st, uint32_t width, uint32_t height
     png_set_user_limits(png, PNG_UINT_31_MAX, PNG_UINT_31_MAX);
     png_set_IHDR(png, info, width, height, 8, PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
                  PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
-    if (compression == GLINT_PNG_FAST) {
+    if (compression == GLINT_PNG_COMPRESSION_FAST) {
         /* rendered images are smooth along rows: "sub" leaves runs of small
          * differences that run-length matching finds (1080p demo: 44 ms,
          * 0.51 MB, against 380 ms, 0.41 MB for libpng's defaults) */
         png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_SUB);
         png_set_compression_strategy(png, Z_RLE);
         png_set_compression_level(png, 1);
-    } else if (compression == GLINT_PNG_SMALL) {
+    } else if (compression == GLINT_PNG_COMPRESSION_SMALL) {
         png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_ALL_FILTERS);
         png_set_compression_level(png, 9);
     }
@@ -104,7 +104,7 @@ static glint_result encode_png(writer_state *st, uint32_t width, uint32_t height
 }
 
 /* ------------------------------------------------------------ the fast path
- * GLINT_PNG_FAST on two cores: each half of the rows "sub"-filtered,
+ * GLINT_PNG_COMPRESSION_FAST on two cores: each half of the rows "sub"-filtered,
  * checksummed and deflated by its own thread in one pass (raw deflate,
  * zlib's run-length strategy at level 1; the first half's stream ends in
  * a sync flush, so the two concatenate into one), one zlib stream
@@ -265,18 +265,18 @@ done:
     return r;
 }
 
-glint_result glint_write_png(glint_context *ctx, const char *path, uint32_t width,
+glint_result glint_png_write(glint_context *ctx, const char *path, uint32_t width,
                              uint32_t height, const uint8_t *rgb)
 {
-    return glint_write_png_compressed(ctx, path, width, height, rgb, GLINT_PNG_FAST);
+    return glint_png_write_compressed(ctx, path, width, height, rgb, GLINT_PNG_COMPRESSION_FAST);
 }
 
-glint_result glint_write_png_compressed(glint_context *ctx, const char *path, uint32_t width,
+glint_result glint_png_write_compressed(glint_context *ctx, const char *path, uint32_t width,
                                         uint32_t height, const uint8_t *rgb,
                                         glint_png_compression compression)
 {
     GLINT_TRY(glint__image_args(ctx, "PNG", path, width, height, rgb));
-    if ((unsigned)compression > GLINT_PNG_SMALL)
+    if ((unsigned)compression > GLINT_PNG_COMPRESSION_SMALL)
         return glint__fail(ctx, GLINT_ERROR_INVALID_ARGUMENT,
                            "PNG writer: unknown compression %d", (int)compression);
     if (width > PNG_UINT_31_MAX || height > PNG_UINT_31_MAX)
@@ -286,7 +286,7 @@ glint_result glint_write_png_compressed(glint_context *ctx, const char *path, ui
     writer_state st = {.ctx = ctx, .path = path};
     GLINT_TRY(glint__image_open(ctx, "PNG", path, &st.file));
     glint_result r = GLINT_ERROR_OUT_OF_MEMORY;
-    if (compression == GLINT_PNG_FAST)
+    if (compression == GLINT_PNG_COMPRESSION_FAST)
         r = encode_png_fast(&st, width, height, rgb);
     if (r == GLINT_ERROR_OUT_OF_MEMORY) /* nothing written yet: stream through libpng */
         r = encode_png(&st, width, height, rgb, compression);

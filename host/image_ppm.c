@@ -56,7 +56,7 @@ glint_result glint__image_close(const glint_context *ctx, const char *format, co
     return r;
 }
 
-glint_result glint_write_ppm(glint_context *ctx, const char *path, uint32_t width,
+glint_result glint_ppm_write(glint_context *ctx, const char *path, uint32_t width,
                              uint32_t height, const uint8_t *rgb)
 {
     GLINT_TRY(glint__image_args(ctx, "PPM", path, width, height, rgb));

@@ -76,8 +76,6 @@ typedef struct glint_post_params {
 
 glint_result glint__post_params(const glint_context *ctx, const glint_encode_desc *d,
                                 glint_post_params *out);
-/* The post fields of a render desc (its gamma) as an encode desc. */
-void glint__post_desc_of_render(const glint_render_desc *r, glint_encode_desc *out);
 /* The output size: n times the input under halftone n. */
 void glint__post_out_size(const glint_post_params *p, uint32_t w, uint32_t h, uint32_t *ow,
                           uint32_t *oh);

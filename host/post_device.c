@@ -3,7 +3,7 @@
  * colour planes: the saturation maximum (one small blocking read), then the
  * encode (no dither), the ordered or halftone launch, or error diffusion:
  * the raster wavefront over launches (dither.cl explains the schedule) or
- * the serpentine scan. glint_encode_image runs the same on an image given in
+ * the serpentine scan. glint_image_encode runs the same on an image given in
  * memory, in planes of its own. */
 #include <math.h>
 #include <stddef.h>
@@ -410,22 +410,22 @@ cleanup:
     return r;
 }
 
-/* ------------------------------------------------------------ glint_encode_image */
+/* ------------------------------------------------------------ glint_image_encode */
 
-glint_result glint_encode_image(glint_context *ctx, const glint_encode_desc *desc, uint32_t width,
+glint_result glint_image_encode(glint_context *ctx, const glint_encode_desc *desc, uint32_t width,
                                 uint32_t height, const float *rgb, uint8_t **out,
                                 uint32_t *out_width, uint32_t *out_height)
 {
     if (!ctx || !rgb || !out || !out_width || !out_height)
-        return glint__fail(ctx, GLINT_ERROR_INVALID_ARGUMENT, "glint_encode_image: NULL argument");
+        return glint__fail(ctx, GLINT_ERROR_INVALID_ARGUMENT, "glint_image_encode: NULL argument");
     *out = NULL;
     *out_width = *out_height = 0;
     if (width == 0 || height == 0)
         return glint__fail(ctx, GLINT_ERROR_INVALID_ARGUMENT,
-                           "glint_encode_image: empty image (%u x %u)", width, height);
+                           "glint_image_encode: empty image (%u x %u)", width, height);
     if (width > GLINT_FRAME_MAX_SIDE || height > GLINT_FRAME_MAX_SIDE)
         return glint__fail(ctx, GLINT_ERROR_TOO_LARGE,
-                           "glint_encode_image: a %u x %u image exceeds the largest side, %u",
+                           "glint_image_encode: a %u x %u image exceeds the largest side, %u",
                            width, height, GLINT_FRAME_MAX_SIDE);
     glint_post_params p;
     GLINT_TRY(glint__post_params(ctx, desc, &p));

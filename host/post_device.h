@@ -1,7 +1,7 @@
 /* post_device.h: stage 3 on the device (post_device.c): the post stage as
  * an object of its own, with its tables on the device, its scratch and the
  * 8-bit image it writes, run on a raster's planes (or an image given in
- * memory: glint_encode_image). */
+ * memory: glint_image_encode). */
 #ifndef GLINT_POST_DEVICE_H
 #define GLINT_POST_DEVICE_H
 #include "post.h"

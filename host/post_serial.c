@@ -21,12 +21,13 @@ _Static_assert(GLINT_DITHER_NONE == GLINT_PM_NONE && GLINT_DITHER_FS == GLINT_PM
 
 #define EXPOSURE_MAX 64.0f
 
-glint_result glint__post_params(const glint_context *ctx, const glint_encode_desc *d,
+glint_result glint__post_params(const glint_context *ctx, const glint_encode_desc *in,
                                 glint_post_params *out)
 {
-    glint_encode_desc zero = {0};
-    if (!d)
-        d = &zero;
+    glint_encode_desc dv = GLINT_ENCODE_DESC_INIT;
+    if (in)
+        GLINT_TRY(GLINT_STRUCT_IN(ctx, in, &dv));
+    const glint_encode_desc *d = &dv;
     memset(out, 0, sizeof *out);
     GLINT_TRY(glint__check_gamma(ctx, d->gamma));
     if (d->display_max != 0 && !(d->display_max > 0 && isfinite(d->display_max)))
@@ -66,21 +67,6 @@ glint_result glint__post_params(const glint_context *ctx, const glint_encode_des
     out->domain = (uint32_t)d->domain;
     out->seed = d->seed;
     return GLINT_OK;
-}
-
-void glint__post_desc_of_render(const glint_render_desc *r, glint_encode_desc *out)
-{
-    memset(out, 0, sizeof *out);
-    out->gamma = r->gamma;
-    out->display_max = r->display_max;
-    out->exposure = r->exposure;
-    out->saturate = r->saturate;
-    out->bits = r->bits;
-    out->grey = r->grey;
-    out->dither = r->dither;
-    out->scan = r->scan;
-    out->domain = r->domain;
-    out->seed = r->seed;
 }
 
 static uint32_t cell_of(uint32_t method)

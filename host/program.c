@@ -162,7 +162,7 @@ static glint_result build_log_fail(glint_context *ctx, cl_program prog, cl_int e
     char *log = glint__build_log(ctx, prog);
     glint_result r = glint__fail(ctx, GLINT_ERROR_BUILD,
                                  "%s kernel program build failed (%s, %d) with options \"%s\"%s%.700s",
-                                 what, glint_result_string(err), (int)err, options,
+                                 what, glint_result_name(err), (int)err, options,
                                  log && log[0] ? ":\n" : "", log ? log : "");
     glint__free(ctx, log);
     return r;
@@ -256,12 +256,12 @@ glint_result glint__program_get(glint_context *ctx, glint_program_kind kind,
     *built_ms += glint__now_ms() - t0;
     glint__info(ctx, "%s kernel program built in %.1f ms%s", ki->name, glint__now_ms() - t0,
                 p.cached ? " (from the binary cache)" : "");
-    if (ctx->host.log && ctx->host.log_level >= GLINT_LOG_DEBUG) {
+    if (ctx->host.log && ctx->host.log_level >= GLINT_LOG_LEVEL_DEBUG) {
         /* only when it is printed: a debug message, so a failed allocation
          * leaves it out instead of failing the build */
         char *log = glint__build_log(ctx, p.program);
         if (log && log[0] && log[1])
-            glint__log(ctx, GLINT_LOG_DEBUG, "kernel build log:\n%.1500s", log);
+            glint__log(ctx, GLINT_LOG_LEVEL_DEBUG, "kernel build log:\n%.1500s", log);
         glint__free(ctx, log);
     }
     glint_program *kept = glint__alloc(ctx, sizeof *kept);

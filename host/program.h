@@ -58,7 +58,7 @@ typedef struct glint_kernel_features {
 } glint_kernel_features;
 
 /* The -D options of the lighting specialization for f (every flag; what
- * glint_render_kernel_options reports; snprintf's return value). */
+ * glint_scene_get_kernel_options reports; snprintf's return value). */
 int glint__program_options(const glint_kernel_features *f, char *buf, size_t n);
 /* The options of kind's program for f: only the flags its files read. */
 int glint__program_kind_options(glint_program_kind kind, const glint_kernel_features *f,

@@ -34,6 +34,16 @@ glint_result glint_render(glint_context *ctx, glint_scene *s, const glint_render
     return glint__render(ctx, s, desc, f, NULL);
 }
 
+glint_result glint_frame_get_stats(const glint_frame *f, glint_render_stats *out)
+{
+    if (!f || !out)
+        return glint__fail(f ? f->ctx : NULL, GLINT_ERROR_INVALID_ARGUMENT,
+                           "glint_frame_get_stats: NULL argument");
+    if (!f->rendered)
+        return glint__fail(f->ctx, GLINT_ERROR_NOT_READY, "frame stats read before any render");
+    return GLINT_STRUCT_OUT(f->ctx, &f->stats, out);
+}
+
 void glint__render_features(const glint_scene *s, const glint_render_desc *desc,
                             const glint_kernel_features *extra, glint_kernel_features *kf)
 {
@@ -42,8 +52,8 @@ void glint__render_features(const glint_scene *s, const glint_render_desc *desc,
     kf->general = desc->kernel == GLINT_KERNEL_GENERAL;
     /* per-pixel shading lights in the shade pass, from global memory */
     kf->light_tiles = !kf->per_pixel &&
-                      (desc->light_staging == GLINT_LIGHTS_LOCAL ||
-                       (desc->light_staging == GLINT_LIGHTS_AUTO && s->ctx->local_mem_dedicated));
+                      (desc->light_staging == GLINT_LIGHT_STAGING_LOCAL ||
+                       (desc->light_staging == GLINT_LIGHT_STAGING_AUTO && s->ctx->local_mem_dedicated));
     if (extra) {
         kf->coverage = extra->coverage;
         kf->general |= extra->general;
@@ -51,19 +61,21 @@ void glint__render_features(const glint_scene *s, const glint_render_desc *desc,
     }
 }
 
-glint_result glint_render_kernel_options(const glint_scene *s, const glint_render_desc *desc,
-                                         char *buf, size_t size)
+glint_result glint_scene_get_kernel_options(const glint_scene *s, const glint_render_desc *desc,
+                                            char *buf, size_t size)
 {
-    glint_render_desc zero = {0};
     if (!s || !buf)
         return GLINT_ERROR_INVALID_ARGUMENT;
+    glint_render_desc d = GLINT_RENDER_DESC_INIT;
+    if (desc)
+        GLINT_TRY(GLINT_STRUCT_IN(s->ctx, desc, &d));
     glint_kernel_features kf;
-    glint__render_features(s, desc ? desc : &zero, NULL, &kf);
+    glint__render_features(s, &d, NULL, &kf);
     int n = glint__program_options(&kf, buf, size);
     return n >= 0 && (size_t)n < size ? GLINT_OK : GLINT_ERROR_INVALID_ARGUMENT;
 }
 
-glint_result glint__render(glint_context *ctx, glint_scene *s, const glint_render_desc *desc,
+glint_result glint__render(glint_context *ctx, glint_scene *s, const glint_render_desc *in,
                            glint_frame *f, const glint_kernel_features *extra)
 {
     if (!ctx || !s || !f)
@@ -71,9 +83,10 @@ glint_result glint__render(glint_context *ctx, glint_scene *s, const glint_rende
     if (s->ctx != ctx || f->ctx != ctx)
         return glint__fail(ctx, GLINT_ERROR_INVALID_ARGUMENT,
                            "glint_render: scene and frame must belong to this context");
-    glint_render_desc zero = {0};
-    if (!desc)
-        desc = &zero;
+    glint_render_desc dv = GLINT_RENDER_DESC_INIT;
+    if (in)
+        GLINT_TRY(GLINT_STRUCT_IN(ctx, in, &dv));
+    const glint_render_desc *desc = &dv;
     if (desc->interp != GLINT_INTERP_PERSPECTIVE && desc->interp != GLINT_INTERP_LINEAR)
         return glint__fail(ctx, GLINT_ERROR_INVALID_ARGUMENT, "unknown interpolation %d",
                            (int)desc->interp);
@@ -83,13 +96,11 @@ glint_result glint__render(glint_context *ctx, glint_scene *s, const glint_rende
     if (desc->kernel != GLINT_KERNEL_SPECIALIZED && desc->kernel != GLINT_KERNEL_GENERAL)
         return glint__fail(ctx, GLINT_ERROR_INVALID_ARGUMENT, "unknown kernel choice %d",
                            (int)desc->kernel);
-    if ((unsigned)desc->light_staging > GLINT_LIGHTS_LOCAL)
+    if ((unsigned)desc->light_staging > GLINT_LIGHT_STAGING_LOCAL)
         return glint__fail(ctx, GLINT_ERROR_INVALID_ARGUMENT, "unknown light staging %d",
                            (int)desc->light_staging);
-    glint_encode_desc post_desc;
-    glint__post_desc_of_render(desc, &post_desc);
     glint_post_params post;
-    GLINT_TRY(glint__post_params(ctx, &post_desc, &post));
+    GLINT_TRY(glint__post_params(ctx, desc->encode, &post));
     if (desc->local_size > 256 || (desc->local_size & (desc->local_size - 1)))
         return glint__fail(ctx, GLINT_ERROR_INVALID_ARGUMENT,
                            "local_size must be 0 or a power of two up to 256, not %u",
@@ -103,7 +114,7 @@ glint_result glint__render(glint_context *ctx, glint_scene *s, const glint_rende
     snprintf(subject, sizeof subject, "rendering %u triangles (%u vertices) into a %u x %u frame",
              s->nt, s->nv, f->width, f->height);
     GLINT_TRY(glint__need_check(ctx, &need, subject));
-    glint_render_stats st = {0};
+    glint_render_stats st = GLINT_RENDER_STATS_INIT;
     st.device_bytes = need.total;
     glint_result r = GLINT_OK;
     glint_stage_events ev = {0};
@@ -171,8 +182,7 @@ glint_result glint__render(glint_context *ctx, glint_scene *s, const glint_rende
     st.light_tiles = kf.light_tiles;
     f->rendered = true;
     glint__programs_store(ctx); /* the first frame's programs, for the next process */
-    if (desc->stats)
-        *desc->stats = st;
+    f->stats = st;
 cleanup:
     if (r != GLINT_OK)
         clFinish(ctx->queue); /* nothing of this frame may still run on failure */

@@ -16,7 +16,7 @@ const char *glint_version_string(void)
     return STR(GLINT_VERSION_MAJOR) "." STR(GLINT_VERSION_MINOR) "." STR(GLINT_VERSION_PATCH);
 }
 
-const char *glint_result_string(glint_result r)
+const char *glint_result_name(glint_result r)
 {
     switch (r) {
 #define G(name) \
@@ -104,16 +104,16 @@ const char *glint_result_string(glint_result r)
     }
 }
 
-/* The host services of a context: its first member (context.h). */
+/* The host services of a context: its first member (context.h). Failures
+ * of calls without a context are kept per thread. */
 static glint_host *host_of(const glint_context *ctx) { return (glint_host *)ctx; }
+static _Thread_local glint_host thread_host;
 
 static void vlog(const glint_context *ctx, glint_log_level level, glint_result code,
                  const char *fmt, va_list ap)
 {
-    if (!ctx)
-        return;
-    glint_host *h = host_of(ctx);
-    const bool keep = level == GLINT_LOG_ERROR; /* glint_context_last_error */
+    glint_host *h = ctx ? host_of(ctx) : &thread_host;
+    const bool keep = level == GLINT_LOG_LEVEL_ERROR; /* glint_context_get_last_error */
     if (!keep && (!h->log || level > h->log_level))
         return;
     char msg[sizeof h->last_error];
@@ -130,7 +130,7 @@ glint_result glint__fail(const glint_context *ctx, glint_result code, const char
 {
     va_list ap;
     va_start(ap, fmt);
-    vlog(ctx, GLINT_LOG_ERROR, code, fmt, ap);
+    vlog(ctx, GLINT_LOG_LEVEL_ERROR, code, fmt, ap);
     va_end(ap);
     return code;
 }
@@ -141,8 +141,8 @@ glint_result glint__fail_cl(const glint_context *ctx, cl_int err, const char *wh
     if (err == CL_MEM_OBJECT_ALLOCATION_FAILURE || err == CL_OUT_OF_RESOURCES ||
         err == CL_OUT_OF_HOST_MEMORY || err == CL_INVALID_BUFFER_SIZE)
         return glint__fail(ctx, code, "%s failed: %s (%d): the device is out of memory", what,
-                           glint_result_string(code), (int)err);
-    return glint__fail(ctx, code, "%s failed: %s (%d)", what, glint_result_string(code), (int)err);
+                           glint_result_name(code), (int)err);
+    return glint__fail(ctx, code, "%s failed: %s (%d)", what, glint_result_name(code), (int)err);
 }
 
 void glint__log(const glint_context *ctx, glint_log_level level, const char *fmt, ...)
@@ -215,4 +215,69 @@ double glint__now_ms(void)
     struct timespec ts;
     clock_gettime(CLOCK_MONOTONIC, &ts);
     return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
+}
+
+const char *glint_context_get_last_error(const glint_context *ctx, glint_result *code)
+{
+    const glint_host *h = ctx ? host_of(ctx) : &thread_host;
+    if (code)
+        *code = h->last_code;
+    return h->last_error;
+}
+
+void glint__keep_thread_error(const glint_context *ctx)
+{
+    if (!ctx)
+        return;
+    thread_host.last_code = host_of(ctx)->last_code;
+    memcpy(thread_host.last_error, host_of(ctx)->last_error, sizeof thread_host.last_error);
+}
+
+/* ------------------------------------------------------------ versioned structs */
+
+static bool all_zero(const unsigned char *p, size_t n)
+{
+    for (size_t i = 0; i < n; ++i)
+        if (p[i])
+            return false;
+    return true;
+}
+
+glint_result glint__struct_in(const glint_context *ctx, const void *in, size_t have, void *out,
+                              const char *type)
+{
+    size_t size;
+    memcpy(&size, in, sizeof size);
+    if (size < sizeof size)
+        return glint__fail(ctx, GLINT_ERROR_INVALID_ARGUMENT,
+                           "%s.size is %zu: initialize it with its _INIT macro (the size of "
+                           "the struct, %zu bytes in this version)",
+                           type, size, have);
+    if (size > have && !all_zero((const unsigned char *)in + have, size - have))
+        return glint__fail(ctx, GLINT_ERROR_UNSUPPORTED,
+                           "%s of %zu bytes sets fields this library (%s, %zu bytes) does not "
+                           "know",
+                           type, size, glint_version_string(), have);
+    memset(out, 0, have);
+    memcpy(out, in, size < have ? size : have);
+    memcpy(out, &have, sizeof have);
+    return GLINT_OK;
+}
+
+glint_result glint__struct_out(const glint_context *ctx, const void *src, size_t have, void *out,
+                               const char *type)
+{
+    size_t size;
+    memcpy(&size, out, sizeof size);
+    if (size < sizeof size)
+        return glint__fail(ctx, GLINT_ERROR_INVALID_ARGUMENT,
+                           "%s.size is %zu: initialize it with its _INIT macro (the size of "
+                           "the struct, %zu bytes in this version)",
+                           type, size, have);
+    /* the fields the caller knows; a newer caller's own fields past ours: zero */
+    memcpy((char *)out + sizeof size, (const char *)src + sizeof size,
+           (size < have ? size : have) - sizeof size);
+    if (size > have)
+        memset((char *)out + have, 0, size - have);
+    return GLINT_OK;
 }

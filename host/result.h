@@ -88,8 +88,8 @@ glint_result glint__fail(const glint_context *ctx, glint_result code, const char
 glint_result glint__fail_cl(const glint_context *ctx, cl_int err, const char *what);
 void glint__log(const glint_context *ctx, glint_log_level level, const char *fmt, ...)
     __attribute__((format(printf, 3, 4)));
-#define glint__warn(ctx, ...) glint__log((ctx), GLINT_LOG_WARNING, __VA_ARGS__)
-#define glint__info(ctx, ...) glint__log((ctx), GLINT_LOG_INFO, __VA_ARGS__)
+#define glint__warn(ctx, ...) glint__log((ctx), GLINT_LOG_LEVEL_WARNING, __VA_ARGS__)
+#define glint__info(ctx, ...) glint__log((ctx), GLINT_LOG_LEVEL_INFO, __VA_ARGS__)
 
 /* Allocation through the context's allocator (ctx may be NULL: malloc). */
 void *glint__alloc(const glint_context *ctx, size_t size);
@@ -99,6 +99,44 @@ void glint__free(const glint_context *ctx, void *ptr);
 glint_result glint__reserve(const glint_context *ctx, void **ptr, size_t *cap, size_t need,
                             size_t elem);
 double glint__now_ms(void);
+
+/* The failure a context keeps for glint_context_get_last_error, copied to
+ * the calling thread's (a context about to go: glint_context_create). */
+void glint__keep_thread_error(const glint_context *ctx);
+
+/* Versioned structs (include/glint.h): a caller's struct `in`, whose first
+ * member is its size_t size, into `out`, this library's struct of `have`
+ * bytes: the fields the caller has, the rest zero (their defaults), and
+ * out's size set to have. GLINT_ERROR_INVALID_ARGUMENT when the size is
+ * under sizeof(size_t) (0: not initialized), GLINT_ERROR_UNSUPPORTED when
+ * the caller's struct is larger and sets a byte this library does not
+ * know. type names the struct in messages. */
+glint_result glint__struct_in(const glint_context *ctx, const void *in, size_t have, void *out,
+                              const char *type);
+/* This library's struct src (have bytes) into the caller's out, up to
+ * out's size (bytes past ours zeroed); out's size field kept. */
+glint_result glint__struct_out(const glint_context *ctx, const void *src, size_t have, void *out,
+                               const char *type);
+#define GLINT_STRUCT_IN(ctx, in, out) \
+    glint__struct_in((ctx), (in), sizeof *(out), (out), glint__type_name(*(out)))
+#define GLINT_STRUCT_OUT(ctx, src, out) \
+    glint__struct_out((ctx), (src), sizeof *(src), (out), glint__type_name(*(src)))
+/* The public struct's name, for messages. */
+#define glint__type_name(x)                                                  \
+    _Generic((x), glint_context_desc: "glint_context_desc",                  \
+             glint_device_info: "glint_device_info",                         \
+             glint_material_desc: "glint_material_desc",                     \
+             glint_mesh_desc: "glint_mesh_desc",                             \
+             glint_light_desc: "glint_light_desc",                           \
+             glint_area_light_desc: "glint_area_light_desc",                 \
+             glint_camera_desc: "glint_camera_desc",                         \
+             glint_scene_settings: "glint_scene_settings",                   \
+             glint_scene_info: "glint_scene_info",                           \
+             glint_frame_desc: "glint_frame_desc",                           \
+             glint_image: "glint_image",                                     \
+             glint_encode_desc: "glint_encode_desc",                         \
+             glint_render_stats: "glint_render_stats",                       \
+             glint_render_desc: "glint_render_desc", default: "struct")
 
 #ifdef __cplusplus
 }

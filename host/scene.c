@@ -184,11 +184,14 @@ static uint32_t material_features(const glint_material_desc *m)
     return f;
 }
 
-glint_result glint_scene_add_material(glint_scene *s, const glint_material_desc *m,
+glint_result glint_scene_add_material(glint_scene *s, const glint_material_desc *m_in,
                                       uint32_t *out_index)
 {
-    if (!s || !m)
+    if (!s || !m_in)
         return GLINT_ERROR_INVALID_ARGUMENT;
+    glint_material_desc m_v;
+    GLINT_TRY(GLINT_STRUCT_IN(s->ctx, m_in, &m_v));
+    const glint_material_desc *m = &m_v;
     /* kd first: the glTF loader copies a given kd into a missing ka, and the
      * message must name what the file says */
     GLINT_TRY(check_nonneg(s, "material kd", m->kd, 3));
@@ -255,10 +258,13 @@ static uint32_t tri_vertex(const glint_mesh_desc *m, uint32_t t, int k)
     return m->indices ? m->indices[3 * t + k] : 3 * t + k;
 }
 
-glint_result glint_scene_add_mesh(glint_scene *s, const glint_mesh_desc *m)
+glint_result glint_scene_add_mesh(glint_scene *s, const glint_mesh_desc *m_in)
 {
-    if (!s || !m)
+    if (!s || !m_in)
         return GLINT_ERROR_INVALID_ARGUMENT;
+    glint_mesh_desc m_v;
+    GLINT_TRY(GLINT_STRUCT_IN(s->ctx, m_in, &m_v));
+    const glint_mesh_desc *m = &m_v;
     const uint32_t nv = m->vertex_count;
     if (nv && !m->positions)
         return scene_fail(s, GLINT_ERROR_INVALID_ARGUMENT, "mesh positions are NULL");
@@ -352,7 +358,7 @@ glint_result glint_scene_add_mesh(glint_scene *s, const glint_mesh_desc *m)
     uint32_t bad = 0;
     bool compute_all = !m->normals || !have_nmat;
     if (m->normals && !have_nmat)
-        scene_log(s, GLINT_LOG_INFO,
+        scene_log(s, GLINT_LOG_LEVEL_INFO,
                   "mesh transform is singular: normals computed from the transformed positions");
     for (uint32_t i = 0; !compute_all && i < nv; ++i) {
         const float *n = m->normals + 3 * (size_t)i;
@@ -405,7 +411,7 @@ glint_result glint_scene_add_mesh(glint_scene *s, const glint_mesh_desc *m)
         }
     }
     if (bad)
-        scene_log(s, GLINT_LOG_WARNING,
+        scene_log(s, GLINT_LOG_LEVEL_WARNING,
                   "%u of %u mesh normals are zero-length or not finite: replaced by "
                   "computed normals",
                   bad, nv);
@@ -451,16 +457,19 @@ static void light_color(const float color[3], double scale, float out[3])
         out[i] = (float)((white ? 1.0 : color[i]) * scale);
 }
 
-glint_result glint_scene_add_light(glint_scene *s, const glint_light_desc *l)
+glint_result glint_scene_add_light(glint_scene *s, const glint_light_desc *l_in)
 {
-    if (!s || !l)
+    if (!s || !l_in)
         return GLINT_ERROR_INVALID_ARGUMENT;
-    if ((unsigned)l->type > GLINT_LIGHT_SPOT)
+    glint_light_desc l_v;
+    GLINT_TRY(GLINT_STRUCT_IN(s->ctx, l_in, &l_v));
+    const glint_light_desc *l = &l_v;
+    if ((unsigned)l->type > GLINT_LIGHT_TYPE_SPOT)
         return scene_fail(s, GLINT_ERROR_INVALID_ARGUMENT, "unknown light type %d", (int)l->type);
-    if ((unsigned)l->attenuation > GLINT_ATT_EMPIRICAL)
+    if ((unsigned)l->attenuation > GLINT_ATTENUATION_EMPIRICAL)
         return scene_fail(s, GLINT_ERROR_INVALID_ARGUMENT, "unknown light attenuation %d",
                           (int)l->attenuation);
-    const bool positional = l->type != GLINT_LIGHT_DIRECTIONAL;
+    const bool positional = l->type != GLINT_LIGHT_TYPE_DIRECTIONAL;
     if (positional && !finite3f(l->position))
         return scene_fail(s, GLINT_ERROR_INVALID_SCENE, "light position (%g, %g, %g) is not finite",
                           (double)l->position[0], (double)l->position[1], (double)l->position[2]);
@@ -472,9 +481,9 @@ glint_result glint_scene_add_light(glint_scene *s, const glint_light_desc *l)
     GLINT_TRY(check_nonneg(s, "light intensity", &l->intensity, 1));
     GLINT_TRY(check_nonneg(s, "light range", &l->range, 1));
     GLINT_TRY(check_nonneg(s, "light attenuation a", l->a, 3));
-    if (positional && l->attenuation == GLINT_ATT_RANGE && !(l->range > 0))
-        return scene_fail(s, GLINT_ERROR_INVALID_SCENE, "GLINT_ATT_RANGE needs a range > 0");
-    if (l->type == GLINT_LIGHT_SPOT) {
+    if (positional && l->attenuation == GLINT_ATTENUATION_RANGE && !(l->range > 0))
+        return scene_fail(s, GLINT_ERROR_INVALID_SCENE, "GLINT_ATTENUATION_RANGE needs a range > 0");
+    if (l->type == GLINT_LIGHT_TYPE_SPOT) {
         if (!(l->inner_cone >= 0 && l->inner_cone <= M_PI) ||
             !(l->outer_cone >= 0 && l->outer_cone <= M_PI))
             return scene_fail(s, GLINT_ERROR_INVALID_SCENE,
@@ -509,8 +518,8 @@ glint_result glint_scene_add_light(glint_scene *s, const glint_light_desc *l)
             g.a[i] = l->a[i];
         }
         glint_attenuation att = l->attenuation;
-        if (att == GLINT_ATT_DEFAULT)
-            att = l->range > 0 ? GLINT_ATT_RANGE : GLINT_ATT_INVSQ;
+        if (att == GLINT_ATTENUATION_DEFAULT)
+            att = l->range > 0 ? GLINT_ATTENUATION_RANGE : GLINT_ATTENUATION_INVSQ;
         static const uint32_t att_gpu[] = {0, GLINT_A_INVSQ, GLINT_A_RANGE, GLINT_A_EMPIRICAL};
         static const uint32_t att_feature[] = {0, GLINT_FEATURE_ATT_INVSQ, GLINT_FEATURE_ATT_RANGE,
                                                GLINT_FEATURE_ATT_EMPIRICAL};
@@ -518,7 +527,7 @@ glint_result glint_scene_add_light(glint_scene *s, const glint_light_desc *l)
         features = att_feature[att];
         if (l->range > 0)
             g.inv_range2 = (float)(1.0 / ((double)l->range * l->range));
-        if (l->type == GLINT_LIGHT_POINT) {
+        if (l->type == GLINT_LIGHT_TYPE_POINT) {
             g.type = GLINT_L_POINT;
             features |= GLINT_FEATURE_POINT;
         } else {
@@ -580,20 +589,23 @@ static void area_grid(const glint_scene *s, const glint_area_rec *a, uint32_t n[
     n[1] = s->area_samples ? s->area_samples : a->samples[1];
 }
 
-glint_result glint_scene_add_area_light(glint_scene *s, const glint_area_light_desc *a)
+glint_result glint_scene_add_area_light(glint_scene *s, const glint_area_light_desc *a_in)
 {
-    if (!s || !a)
+    if (!s || !a_in)
         return GLINT_ERROR_INVALID_ARGUMENT;
+    glint_area_light_desc a_v;
+    GLINT_TRY(GLINT_STRUCT_IN(s->ctx, a_in, &a_v));
+    const glint_area_light_desc *a = &a_v;
     glint_area_rec rec;
     memset(&rec, 0, sizeof rec);
     if (!load_transform(a->transform, rec.world))
         return scene_fail(s, GLINT_ERROR_INVALID_SCENE,
                           "area light transform has a non-finite element");
-    GLINT_TRY(check_nonneg(s, "area light size", a->size, 2));
+    GLINT_TRY(check_nonneg(s, "area light extent", a->extent, 2));
     GLINT_TRY(check_nonneg(s, "area light colour", a->color, 3));
     GLINT_TRY(check_nonneg(s, "area light intensity", &a->intensity, 1));
     /* zero (each component) = the default */
-    rec.size[0] = a->size[0] ? a->size[0] : 1, rec.size[1] = a->size[1] ? a->size[1] : 1;
+    rec.size[0] = a->extent[0] ? a->extent[0] : 1, rec.size[1] = a->extent[1] ? a->extent[1] : 1;
     rec.samples[0] = a->samples[0] ? a->samples[0] : 1;
     rec.samples[1] = a->samples[1] ? a->samples[1] : 1;
     uint32_t n[2];
@@ -690,11 +702,14 @@ glint_result glint_scene_set_area_samples(glint_scene *s, uint32_t n)
 
 /* ------------------------------------------------------------ camera, settings */
 
-glint_result glint_scene_set_camera(glint_scene *s, const glint_camera_desc *c)
+glint_result glint_scene_set_camera(glint_scene *s, const glint_camera_desc *c_in)
 {
-    if (!s || !c)
+    if (!s || !c_in)
         return GLINT_ERROR_INVALID_ARGUMENT;
-    if ((unsigned)c->type > GLINT_CAMERA_ORTHOGRAPHIC)
+    glint_camera_desc c_v;
+    GLINT_TRY(GLINT_STRUCT_IN(s->ctx, c_in, &c_v));
+    const glint_camera_desc *c = &c_v;
+    if ((unsigned)c->type > GLINT_CAMERA_TYPE_ORTHOGRAPHIC)
         return scene_fail(s, GLINT_ERROR_INVALID_ARGUMENT, "unknown camera type %d", (int)c->type);
     glint_scene_camera cam;
     memset(&cam, 0, sizeof cam);
@@ -706,7 +721,7 @@ glint_result glint_scene_set_camera(glint_scene *s, const glint_camera_desc *c)
         return scene_fail(s, GLINT_ERROR_INVALID_SCENE, "camera transform is singular");
     cam.type = c->type;
     double zn = c->znear, zf = c->zfar;
-    if (c->type == GLINT_CAMERA_PERSPECTIVE) {
+    if (c->type == GLINT_CAMERA_TYPE_PERSPECTIVE) {
         double yfov = c->yfov == 0 ? M_PI / 4 : c->yfov;
         if (zn == 0)
             zn = 0.1;
@@ -743,12 +758,15 @@ glint_result glint_scene_set_camera(glint_scene *s, const glint_camera_desc *c)
     return GLINT_OK;
 }
 
-glint_result glint_scene_set_settings(glint_scene *s, const glint_scene_settings *st)
+glint_result glint_scene_set_settings(glint_scene *s, const glint_scene_settings *st_in)
 {
-    if (!s || !st)
+    if (!s || !st_in)
         return GLINT_ERROR_INVALID_ARGUMENT;
+    glint_scene_settings st_v;
+    GLINT_TRY(GLINT_STRUCT_IN(s->ctx, st_in, &st_v));
+    const glint_scene_settings *st = &st_v;
     GLINT_TRY(check_nonneg(s, "ambient", st->ambient, 3));
-    if ((unsigned)st->specular > GLINT_SPECULAR_PHONG)
+    if ((unsigned)st->specular > GLINT_SPECULAR_MODEL_PHONG)
         return scene_fail(s, GLINT_ERROR_INVALID_ARGUMENT, "unknown specular model %d",
                           (int)st->specular);
     s->settings = *st;
@@ -762,7 +780,7 @@ glint_result glint_scene_set_settings(glint_scene *s, const glint_scene_settings
 uint32_t glint__scene_features(const glint_scene *s)
 {
     uint32_t f = s->used_features; /* lights, used materials, vertex colours */
-    f |= s->settings.specular == GLINT_SPECULAR_PHONG ? GLINT_FEATURE_PHONG : GLINT_FEATURE_BLINN;
+    f |= s->settings.specular == GLINT_SPECULAR_MODEL_PHONG ? GLINT_FEATURE_PHONG : GLINT_FEATURE_BLINN;
     if (s->settings.infinite_viewer)
         f |= GLINT_FEATURE_INFINITE_VIEWER;
     if (!is_zero3(s->settings.ambient))
@@ -771,7 +789,7 @@ uint32_t glint__scene_features(const glint_scene *s)
         f |= GLINT_FEATURE_HEADLIGHT;
     if (!s->camera.present)
         f |= GLINT_FEATURE_DEFAULT_CAMERA;
-    else if (s->camera.type == GLINT_CAMERA_ORTHOGRAPHIC)
+    else if (s->camera.type == GLINT_CAMERA_TYPE_ORTHOGRAPHIC)
         f |= GLINT_FEATURE_ORTHOGRAPHIC;
     return f;
 }
@@ -819,11 +837,11 @@ void glint__scene_kernel_features(const glint_scene *s, glint_kernel_features *k
         k->classes = 0;
 }
 
-glint_result glint_scene_info_get(const glint_scene *s, glint_scene_info *info)
+glint_result glint_scene_get_info(const glint_scene *s, glint_scene_info *out)
 {
-    if (!s || !info)
+    if (!s || !out)
         return GLINT_ERROR_INVALID_ARGUMENT;
-    memset(info, 0, sizeof *info);
+    glint_scene_info full = GLINT_SCENE_INFO_INIT, *info = &full;
     info->triangles = s->nt;
     info->vertices = s->nv;
     info->lights = s->nl;
@@ -838,7 +856,7 @@ glint_result glint_scene_info_get(const glint_scene *s, glint_scene_info *info)
             info->bounds_min[i] = s->bmin[i];
             info->bounds_max[i] = s->bmax[i];
         }
-    return GLINT_OK;
+    return GLINT_STRUCT_OUT(s->ctx, info, out);
 }
 
 const char *glint_feature_name(uint32_t bit)

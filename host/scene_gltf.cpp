@@ -496,7 +496,7 @@ glint_result Loader::check_extensions()
 /* scene.extras: ambient, infinite_viewer, specular */
 glint_result Loader::settings(const tinygltf::Scene &sc)
 {
-    glint_scene_settings st = {};
+    glint_scene_settings st = GLINT_SCENE_SETTINGS_INIT;
     if (get_floats(sc.extras, "ambient", 3, st.ambient) == Got::bad)
         return fail(GLINT_ERROR_INVALID_SCENE, "scene.extras.ambient must be [r, g, b]");
     bool infinite = false;
@@ -509,7 +509,7 @@ glint_result Loader::settings(const tinygltf::Scene &sc)
             return fail(GLINT_ERROR_INVALID_SCENE, "scene.extras.specular must be a string");
         const std::string &model = v->Get<std::string>();
         if (model == "phong")
-            st.specular = GLINT_SPECULAR_PHONG;
+            st.specular = GLINT_SPECULAR_MODEL_PHONG;
         else if (model != "blinn" && model != "blinn-phong")
             warn("scene.extras.specular \"%s\" unknown: Blinn-Phong used", model.c_str());
     }
@@ -853,7 +853,7 @@ glint_result Loader::primitive(int ni, int mi, int pi, const M4 &world)
     if (index_list.size() > UINT32_MAX)
         return fail(GLINT_ERROR_TOO_LARGE, "%zu indices", index_list.size());
 
-    glint_mesh_desc d = {};
+    glint_mesh_desc d = GLINT_MESH_DESC_INIT;
     GLINT_TRY(material(p.material, &d.material));
     float transform[16];
     to_floats(world, transform);
@@ -875,7 +875,7 @@ glint_result Loader::material(int mi, uint32_t *out)
 {
     if (mi == -1) {
         if (default_material < 0) {
-            glint_material_desc d = {};
+            glint_material_desc d = GLINT_MATERIAL_DESC_INIT;
             for (int i = 0; i < 3; ++i) {
                 d.ka[i] = d.kd[i] = 0.8f;
                 d.ks[i] = 0.04f;
@@ -903,7 +903,7 @@ glint_result Loader::material(int mi, uint32_t *out)
     for (size_t i = 0; i < 4 && i < pbr.baseColorFactor.size(); ++i)
         base[i] = pbr.baseColorFactor[i];
     const double met = pbr.metallicFactor, alpha = pbr.roughnessFactor * pbr.roughnessFactor;
-    glint_material_desc d = {};
+    glint_material_desc d = GLINT_MATERIAL_DESC_INIT;
     for (int i = 0; i < 3; ++i) {
         d.kd[i] = d.ka[i] = (float)(base[i] * (1 - met));
         d.ks[i] = (float)(0.04 * (1 - met) + base[i] * met);
@@ -970,13 +970,13 @@ glint_result Loader::light(int ni, const M4 &world)
     const int l_index = (int)index;
     const tinygltf::Light &l = m->lights[l_index];
     Scope sc(where, strf("light %d ('%s') at node %d", l_index, l.name.c_str(), ni));
-    glint_light_desc d = {};
+    glint_light_desc d = GLINT_LIGHT_DESC_INIT;
     if (l.type == "point")
-        d.type = GLINT_LIGHT_POINT;
+        d.type = GLINT_LIGHT_TYPE_POINT;
     else if (l.type == "spot")
-        d.type = GLINT_LIGHT_SPOT;
+        d.type = GLINT_LIGHT_TYPE_SPOT;
     else if (l.type == "directional")
-        d.type = GLINT_LIGHT_DIRECTIONAL;
+        d.type = GLINT_LIGHT_TYPE_DIRECTIONAL;
     else
         return fail(GLINT_ERROR_INVALID_SCENE, "unknown type \"%s\"", l.type.c_str());
     const double origin[3] = {0, 0, 0}, down[3] = {0, 0, -1};
@@ -994,14 +994,14 @@ glint_result Loader::light(int ni, const M4 &world)
     }
     d.range = (float)l.range;
     switch (get_floats(l.extras, "attenuation", 3, d.a)) {
-    case Got::ok: d.attenuation = GLINT_ATT_EMPIRICAL; break;
+    case Got::ok: d.attenuation = GLINT_ATTENUATION_EMPIRICAL; break;
     case Got::bad:
         return fail(GLINT_ERROR_INVALID_SCENE, "extras.attenuation must be [a0, a1, a2]");
     case Got::absent:
-        d.attenuation = GLINT_ATT_DEFAULT; /* by range */
+        d.attenuation = GLINT_ATTENUATION_DEFAULT; /* by range */
         break;
     }
-    if (d.type == GLINT_LIGHT_SPOT) {
+    if (d.type == GLINT_LIGHT_TYPE_SPOT) {
         d.inner_cone = (float)l.spot.innerConeAngle;
         d.outer_cone = (float)l.spot.outerConeAngle;
         double p;
@@ -1021,9 +1021,9 @@ glint_result Loader::light(int ni, const M4 &world)
 glint_result Loader::area_light(int ni, const Value &al, const M4 &world)
 {
     Scope sc(where, strf("area light at node %d", ni));
-    glint_area_light_desc d = {};
+    glint_area_light_desc d = GLINT_AREA_LIGHT_DESC_INIT;
     double samples[2] = {1, 1}, intensity = 1;
-    Got size = get_floats(al, "size", 2, d.size);
+    Got size = get_floats(al, "size", 2, d.extent);
     Got smp = get_numbers(al, "samples", 2, samples);
     Got color = get_floats(al, "color", 3, d.color);
     Got in = get_number(al, "intensity", &intensity);
@@ -1056,17 +1056,17 @@ glint_result Loader::camera(int ni, int ci, const M4 &world)
     if (camera_set)
         return GLINT_OK;
     const tinygltf::Camera &c = m->cameras[ci];
-    glint_camera_desc d = {};
+    glint_camera_desc d = GLINT_CAMERA_DESC_INIT;
     float transform[16];
     to_floats(world, transform);
     d.transform = transform;
     if (c.type == "orthographic") {
-        d.type = GLINT_CAMERA_ORTHOGRAPHIC;
+        d.type = GLINT_CAMERA_TYPE_ORTHOGRAPHIC;
         d.ymag = (float)c.orthographic.ymag;
         d.znear = (float)c.orthographic.znear;
         d.zfar = (float)c.orthographic.zfar;
     } else {
-        d.type = GLINT_CAMERA_PERSPECTIVE;
+        d.type = GLINT_CAMERA_TYPE_PERSPECTIVE;
         d.yfov = (float)c.perspective.yfov;
         d.znear = (float)c.perspective.znear;
         d.zfar = (float)c.perspective.zfar;

@@ -14,17 +14,31 @@
  *
  * Errors: every fallible call returns a glint_result. 0 is success. OpenCL's
  * own error codes (negative) pass through unchanged; glint's own codes are
- * positive, from 1000 up. glint_result_string() names either kind. The
- * detailed message goes to the context's log callback (silent without one).
+ * positive, from 1000 up. glint_result_name() names either kind. The
+ * detailed message goes to the context's log callback (silent without one)
+ * and stays readable with glint_context_get_last_error.
  *
  * Thread-safety: calls on different contexts, and on objects created from
  * different contexts, may run concurrently. Calls on one context or on any
  * object created from it must be serialized by the caller. The functions that
- * take no object (glint_result_string, glint_version_*, glint_device_list)
+ * take no object (glint_result_name, glint_version_*, glint_device_list)
  * may be called from any thread at any time.
  *
- * Desc structs: zero-initialize, set what you need; zero means the default
- * written beside each field.
+ * Names: functions are glint_<object>_<verb> (glint_scene_add_mesh,
+ * glint_frame_get_image, glint_png_write); enum values carry their type's
+ * name (GLINT_LIGHT_TYPE_POINT of glint_light_type).
+ *
+ * Versioned structs: every struct passed in or filled in begins with
+ * `size_t size`, the caller's sizeof, so that a program built against an
+ * older header (whose structs lack the newer fields at their end) keeps
+ * working with a newer library: the fields past its size take their
+ * defaults, and results are written only up to it. Initialize each with
+ * its GLINT_..._INIT macro (the size, every other field zero), then set
+ * what you need; zero means the default written beside each field. A size
+ * of 0 is refused (GLINT_ERROR_INVALID_ARGUMENT), and a size larger than
+ * this library's struct is accepted only when the bytes it does not know
+ * are zero (GLINT_ERROR_UNSUPPORTED otherwise). Fields are only ever added
+ * at the end.
  */
 #ifndef GLINT_H
 #define GLINT_H
@@ -37,7 +51,7 @@ extern "C" {
 #endif
 
 #define GLINT_VERSION_MAJOR 0
-#define GLINT_VERSION_MINOR 1
+#define GLINT_VERSION_MINOR 2
 #define GLINT_VERSION_PATCH 0
 #define GLINT_VERSION_NUMBER \
     (GLINT_VERSION_MAJOR * 10000 + GLINT_VERSION_MINOR * 100 + GLINT_VERSION_PATCH)
@@ -46,6 +60,22 @@ extern "C" {
 #define GLINT_API __attribute__((visibility("default")))
 #else
 #define GLINT_API
+#endif
+
+/* The initializer of a versioned struct: its size, every other field zero
+ * (designated, so that -Wextra stays quiet; a function template in C++). */
+#ifdef __cplusplus
+}
+template <class T> inline T glint_init_()
+{
+    T t{};
+    t.size = sizeof(T);
+    return t;
+}
+extern "C" {
+#define GLINT_INIT_(type) glint_init_<type>()
+#else
+#define GLINT_INIT_(type) {.size = sizeof(type)}
 #endif
 
 /* ------------------------------------------------------------------ results */
@@ -69,11 +99,11 @@ enum {
 };
 
 /* Static name of a result: "GLINT_OK", "CL_OUT_OF_RESOURCES", ... Never NULL. */
-GLINT_API const char *glint_result_string(glint_result r);
+GLINT_API const char *glint_result_name(glint_result r);
 
 /* Run-time version, equal to GLINT_VERSION_NUMBER of the header it was built with. */
 GLINT_API int glint_version_number(void);
-GLINT_API const char *glint_version_string(void); /* "0.1.0" */
+GLINT_API const char *glint_version_string(void); /* "0.2.0" */
 
 /* ------------------------------------------------------------------ context */
 
@@ -82,10 +112,10 @@ typedef struct glint_scene glint_scene;
 typedef struct glint_frame glint_frame;
 
 typedef enum glint_log_level {
-    GLINT_LOG_ERROR = 0,
-    GLINT_LOG_WARNING = 1,
-    GLINT_LOG_INFO = 2, /* program builds and their options, device chosen */
-    GLINT_LOG_DEBUG = 3
+    GLINT_LOG_LEVEL_ERROR = 0,
+    GLINT_LOG_LEVEL_WARNING = 1,
+    GLINT_LOG_LEVEL_INFO = 2, /* program builds and their options, device chosen */
+    GLINT_LOG_LEVEL_DEBUG = 3
 } glint_log_level;
 
 /* code is the result the message explains (GLINT_OK for warnings/info). */
@@ -103,6 +133,7 @@ typedef struct glint_allocator {
 } glint_allocator;
 
 typedef struct glint_context_desc {
+    size_t size; /* sizeof(glint_context_desc): GLINT_CONTEXT_DESC_INIT */
     /* Device selector: NULL or "" = the first CPU device of any platform,
      * else the first device of any type. "P:D" = device D of platform P
      * (indices as glint_device_list gives them). Anything else: the first
@@ -111,25 +142,37 @@ typedef struct glint_context_desc {
     const char *device;
     glint_log_fn log;         /* NULL = silent */
     void *log_user;           /* passed to log */
-    glint_log_level log_level; /* 0 = GLINT_LOG_ERROR: the most verbose level passed to log */
+    glint_log_level log_level; /* 0 = GLINT_LOG_LEVEL_ERROR: the most verbose level passed to log */
     glint_allocator allocator; /* zero = malloc/free */
 } glint_context_desc;
+#define GLINT_CONTEXT_DESC_INIT GLINT_INIT_(glint_context_desc)
 
+/* desc NULL = defaults. */
 GLINT_API glint_result glint_context_create(const glint_context_desc *desc, glint_context **out);
 GLINT_API void glint_context_destroy(glint_context *ctx);
 /* "platform name / device name" of the context's device. */
-GLINT_API const char *glint_context_device_name(const glint_context *ctx);
+GLINT_API const char *glint_context_get_device_name(const glint_context *ctx);
 /* Driver version string of the device (CL_DRIVER_VERSION). */
-GLINT_API const char *glint_context_driver_version(const glint_context *ctx);
+GLINT_API const char *glint_context_get_driver_version(const glint_context *ctx);
+/* The message of the last failure of a call on ctx (or on an object made
+ * from it), "" when none has failed; with ctx NULL, of the last failure on
+ * the calling thread of a call that had no context (glint_context_create,
+ * glint_device_list). *code (code may be NULL) gets its result. The text
+ * stays valid until the next failure it would report. */
+GLINT_API const char *glint_context_get_last_error(const glint_context *ctx, glint_result *code);
 
 typedef struct glint_device_info {
+    size_t size; /* sizeof(glint_device_info): GLINT_DEVICE_INFO_INIT */
     uint32_t platform_index, device_index;
     uint32_t is_cpu, is_gpu;
     char name[256]; /* "platform name / device name" */
 } glint_device_info;
+#define GLINT_DEVICE_INFO_INIT GLINT_INIT_(glint_device_info)
 
 /* Lists every OpenCL device. Fills up to cap entries of out (out may be NULL
- * when cap is 0) and sets *count to the total number of devices. */
+ * when cap is 0) and sets *count to the total number of devices. The
+ * entries are out[0].size bytes apart (set it; the others' size fields are
+ * written). */
 GLINT_API glint_result glint_device_list(glint_device_info *out, uint32_t cap, uint32_t *count);
 
 /* ------------------------------------------------------------------ scenes */
@@ -160,14 +203,17 @@ enum {
 };
 
 typedef struct glint_material_desc {
+    size_t size;               /* sizeof(glint_material_desc): GLINT_MATERIAL_DESC_INIT */
     float ka[3], kd[3], ks[3]; /* RGB, linear; all zero is a valid black material */
     float ns;                  /* specular exponent, >= 0 */
     float kt;                  /* transmission 0..1 (kept; drawn opaque for now) */
     uint32_t fresnel;          /* 0 = constant ks; 1 = Schlick with ks as F0 */
     uint32_t double_sided;     /* 0 = one-sided lighting; 1 = two-sided */
 } glint_material_desc;
+#define GLINT_MATERIAL_DESC_INIT GLINT_INIT_(glint_material_desc)
 
 typedef struct glint_mesh_desc {
+    size_t size;            /* sizeof(glint_mesh_desc): GLINT_MESH_DESC_INIT */
     uint32_t vertex_count;
     const float *positions; /* required: 3 floats per vertex */
     const float *normals;   /* NULL = area-weighted smooth normals per vertex */
@@ -177,21 +223,25 @@ typedef struct glint_mesh_desc {
     uint32_t material;      /* index returned by glint_scene_add_material */
     const float *transform; /* NULL = identity; else 16 floats, column-major, model->world */
 } glint_mesh_desc;
+#define GLINT_MESH_DESC_INIT GLINT_INIT_(glint_mesh_desc)
 
+/* The same numbers as the kernels' light kinds (kernels/glint_abi.h, where
+ * a spot with warn = 1 is a kind of its own, 3). */
 typedef enum glint_light_type {
-    GLINT_LIGHT_POINT = 0,
-    GLINT_LIGHT_DIRECTIONAL = 1,
-    GLINT_LIGHT_SPOT = 2
+    GLINT_LIGHT_TYPE_POINT = 0,
+    GLINT_LIGHT_TYPE_DIRECTIONAL = 1,
+    GLINT_LIGHT_TYPE_SPOT = 2
 } glint_light_type;
 
 typedef enum glint_attenuation {
-    GLINT_ATT_DEFAULT = 0,   /* range > 0 ? GLINT_ATT_RANGE : GLINT_ATT_INVSQ */
-    GLINT_ATT_INVSQ = 1,     /* 1 / max(d^2, 1e-4) */
-    GLINT_ATT_RANGE = 2,     /* clamp(1-(d/range)^4,0,1)^2 / max(d^2,1e-4) */
-    GLINT_ATT_EMPIRICAL = 3  /* min(1, 1/(a0 + a1 d + a2 d^2)) */
+    GLINT_ATTENUATION_DEFAULT = 0,  /* range > 0 ? GLINT_ATTENUATION_RANGE : GLINT_ATTENUATION_INVSQ */
+    GLINT_ATTENUATION_INVSQ = 1,    /* 1 / max(d^2, 1e-4) */
+    GLINT_ATTENUATION_RANGE = 2,    /* clamp(1-(d/range)^4,0,1)^2 / max(d^2,1e-4) */
+    GLINT_ATTENUATION_EMPIRICAL = 3 /* min(1, 1/(a0 + a1 d + a2 d^2)) */
 } glint_attenuation;
 
 typedef struct glint_light_desc {
+    size_t size;             /* sizeof(glint_light_desc): GLINT_LIGHT_DESC_INIT */
     glint_light_type type;   /* 0 = point */
     float position[3];       /* world space (point, spot) */
     float direction[3];      /* world space, the way the light travels (spot axis,
@@ -199,30 +249,34 @@ typedef struct glint_light_desc {
     float color[3];          /* zero = white */
     float intensity;         /* I = color * intensity; 0 = dark light */
     glint_attenuation attenuation; /* 0 = by range */
-    float range;             /* > 0 with GLINT_ATT_RANGE */
+    float range;             /* > 0 with GLINT_ATTENUATION_RANGE */
     float a[3];              /* empirical coefficients a0, a1, a2 */
     float inner_cone, outer_cone; /* spot half-angles in radians; outer 0 = pi/4 */
     uint32_t warn;           /* 0 = KHR smooth cone; 1 = Warn cos^p inside outer_cone */
     float warn_exponent;     /* p with warn = 1 */
 } glint_light_desc;
+#define GLINT_LIGHT_DESC_INIT GLINT_INIT_(glint_light_desc)
 
 /* A rectangle in the light's local XY plane facing its local -Z, emitting as
  * samples[0]*samples[1] point samples at cell centres, each a Warn spot with
  * p = 1 aimed down -Z, with intensity/(nx*ny) each. */
 typedef struct glint_area_light_desc {
+    size_t size;             /* sizeof(glint_area_light_desc): GLINT_AREA_LIGHT_DESC_INIT */
     const float *transform;  /* NULL = identity; 16 floats column-major, local->world */
-    float size[2];           /* zero = 1 x 1 */
+    float extent[2];         /* the rectangle, zero = 1 x 1 */
     uint32_t samples[2];     /* zero = 1 */
     float color[3];          /* zero = white */
     float intensity;
 } glint_area_light_desc;
+#define GLINT_AREA_LIGHT_DESC_INIT GLINT_INIT_(glint_area_light_desc)
 
 typedef enum glint_camera_type {
-    GLINT_CAMERA_PERSPECTIVE = 0,
-    GLINT_CAMERA_ORTHOGRAPHIC = 1
+    GLINT_CAMERA_TYPE_PERSPECTIVE = 0,
+    GLINT_CAMERA_TYPE_ORTHOGRAPHIC = 1
 } glint_camera_type;
 
 typedef struct glint_camera_desc {
+    size_t size;            /* sizeof(glint_camera_desc): GLINT_CAMERA_DESC_INIT */
     glint_camera_type type; /* 0 = perspective */
     const float *transform; /* NULL = identity; camera->world (looks down -Z, +Y up) */
     float yfov;             /* perspective vertical field of view, radians; 0 = pi/4 */
@@ -230,17 +284,20 @@ typedef struct glint_camera_desc {
     float znear;            /* > 0 (perspective); 0 = 0.1 */
     float zfar;             /* 0 = infinite (perspective only) */
 } glint_camera_desc;
+#define GLINT_CAMERA_DESC_INIT GLINT_INIT_(glint_camera_desc)
 
 typedef enum glint_specular_model {
-    GLINT_SPECULAR_BLINN = 0, /* max(N.H,0)^ns */
-    GLINT_SPECULAR_PHONG = 1  /* max(V.R,0)^ns */
+    GLINT_SPECULAR_MODEL_BLINN = 0, /* max(N.H,0)^ns */
+    GLINT_SPECULAR_MODEL_PHONG = 1  /* max(V.R,0)^ns */
 } glint_specular_model;
 
 typedef struct glint_scene_settings {
+    size_t size;                   /* sizeof(glint_scene_settings): GLINT_SCENE_SETTINGS_INIT */
     float ambient[3];              /* Ia; zero = none */
     glint_specular_model specular; /* 0 = Blinn */
     uint32_t infinite_viewer;      /* 0 = local viewer */
 } glint_scene_settings;
+#define GLINT_SCENE_SETTINGS_INIT GLINT_INIT_(glint_scene_settings)
 
 /* An empty scene. Add materials, meshes and lights; set a camera. */
 GLINT_API glint_result glint_scene_create(glint_context *ctx, glint_scene **out);
@@ -272,6 +329,7 @@ GLINT_API glint_result glint_scene_set_settings(glint_scene *scene,
                                                 const glint_scene_settings *s);
 
 typedef struct glint_scene_info {
+    size_t size;              /* sizeof(glint_scene_info): GLINT_SCENE_INFO_INIT */
     uint32_t triangles, vertices;
     uint32_t lights;          /* point lights after area-light expansion, headlight excluded */
     uint32_t punctual_lights, area_lights;
@@ -280,8 +338,10 @@ typedef struct glint_scene_info {
     uint32_t features;        /* GLINT_FEATURE_* bits */
     float bounds_min[3], bounds_max[3]; /* world-space box of the vertices */
 } glint_scene_info;
+#define GLINT_SCENE_INFO_INIT GLINT_INIT_(glint_scene_info)
 
-GLINT_API glint_result glint_scene_info_get(const glint_scene *scene, glint_scene_info *info);
+/* Fills *info up to info->size. */
+GLINT_API glint_result glint_scene_get_info(const glint_scene *scene, glint_scene_info *info);
 /* Name of one GLINT_FEATURE_* bit ("point", "spot-warn", ...); NULL if unknown. */
 GLINT_API const char *glint_feature_name(uint32_t feature_bit);
 
@@ -293,8 +353,10 @@ GLINT_API const char *glint_feature_name(uint32_t feature_bit);
 #define GLINT_FRAME_MAX_SIDE 32767u
 
 typedef struct glint_frame_desc {
+    size_t size;            /* sizeof(glint_frame_desc): GLINT_FRAME_DESC_INIT */
     uint32_t width, height; /* 0 = 1920 x 1080; each at most GLINT_FRAME_MAX_SIDE */
 } glint_frame_desc;
+#define GLINT_FRAME_DESC_INIT GLINT_INIT_(glint_frame_desc)
 
 /* glint_frame_create and glint_render check, before allocating, that the
  * device buffers they need fit the device (CL_DEVICE_GLOBAL_MEM_SIZE in all,
@@ -303,30 +365,34 @@ typedef struct glint_frame_desc {
  * has M MiB (max single allocation K MiB)". The check counts the frame and
  * scene at hand, not other objects of the context or other processes. */
 
+/* desc NULL = 1920 x 1080. */
 GLINT_API glint_result glint_frame_create(glint_context *ctx, const glint_frame_desc *desc,
                                           glint_frame **out);
 GLINT_API void glint_frame_destroy(glint_frame *frame);
 
 typedef enum glint_image_kind {
-    GLINT_IMAGE_RGB_LINEAR = 0, /* float RGB interleaved, linear radiance, unclamped */
-    GLINT_IMAGE_DEPTH = 1,      /* float, reversed-Z: 1 at near, 0 at far and background */
-    GLINT_IMAGE_RGB8 = 2        /* uint8 RGB interleaved, the post stage's output
-                                   (glint_render_desc); n times the frame's width
-                                   and height under GLINT_DITHER_HALFTONEn */
+    GLINT_IMAGE_KIND_RGB_LINEAR = 0, /* float RGB interleaved, linear radiance, unclamped */
+    GLINT_IMAGE_KIND_DEPTH = 1,      /* float, reversed-Z: 1 at near, 0 at far and background */
+    GLINT_IMAGE_KIND_RGB8 = 2        /* uint8 RGB interleaved, the post stage's output
+                                        (glint_render_desc.encode); n times the frame's
+                                        width and height under GLINT_DITHER_HALFTONEn */
 } glint_image_kind;
 
 typedef struct glint_image {
+    size_t size;             /* sizeof(glint_image): GLINT_IMAGE_INIT */
     uint32_t width, height;
     uint32_t channels;       /* 3 or 1 */
     uint32_t bytes_per_channel; /* 4 (float) or 1 (uint8) */
     const void *data;        /* rows top to bottom, tightly packed; owned by the frame */
 } glint_image;
+#define GLINT_IMAGE_INIT GLINT_INIT_(glint_image)
 
 /* The frame's image of the last render, read back from the device on first
  * use after each render (time this call to measure readback; it is not part
- * of glint_render_stats.frame_ms). Valid until the next render or destroy. */
-GLINT_API glint_result glint_frame_image(glint_frame *frame, glint_image_kind kind,
-                                         glint_image *out);
+ * of glint_render_stats.frame_ms), into *out up to out->size. Valid until
+ * the next render or destroy. */
+GLINT_API glint_result glint_frame_get_image(glint_frame *frame, glint_image_kind kind,
+                                             glint_image *out);
 
 /* ------------------------------------------------------------------ post stage
  * What turns linear radiance into the encoded 8-bit image, in this order:
@@ -368,6 +434,7 @@ typedef enum glint_domain {
 } glint_domain;
 
 typedef struct glint_encode_desc {
+    size_t size;        /* sizeof(glint_encode_desc): GLINT_ENCODE_DESC_INIT */
     float gamma;        /* 0 = exact sRGB (IEC 61966-2-1); else the pure power
                            V = (I / a)^(1 / gamma), gamma in [0.2, 10] */
     float display_max;  /* a: the display's maximum, I = a V^gamma; 0 = 1; > 0, finite */
@@ -382,13 +449,14 @@ typedef struct glint_encode_desc {
     glint_domain domain; /* error diffusion, ordered, random, halftone; 0 = display */
     uint32_t seed;      /* GLINT_DITHER_RANDOM: the seed of the threshold hash */
 } glint_encode_desc;
+#define GLINT_ENCODE_DESC_INIT GLINT_INIT_(glint_encode_desc)
 
 /* Runs the post stage on a linear float RGB image (interleaved, rows top to
- * bottom, as glint_read_exr returns it) on the context's device: the same
+ * bottom, as glint_exr_read returns it) on the context's device: the same
  * code path as glint_render's. desc NULL = defaults. *out gets out_width x
  * out_height RGB8 pixels (halftone: n times the input size), allocated with
  * the context's allocator; release it with glint_free. */
-GLINT_API glint_result glint_encode_image(glint_context *ctx, const glint_encode_desc *desc,
+GLINT_API glint_result glint_image_encode(glint_context *ctx, const glint_encode_desc *desc,
                                           uint32_t width, uint32_t height, const float *rgb,
                                           uint8_t **out, uint32_t *out_width,
                                           uint32_t *out_height);
@@ -408,6 +476,7 @@ typedef enum glint_shading {
 } glint_shading;
 
 typedef struct glint_render_stats {
+    size_t size;         /* sizeof(glint_render_stats): GLINT_RENDER_STATS_INIT */
     double frame_ms;     /* wall time: scene resident on device -> image on device */
     double upload_ms;    /* scene upload to the device (0 when already resident) */
     /* per stage, from OpenCL profiling events (device time) */
@@ -421,11 +490,12 @@ typedef struct glint_render_stats {
                               stage's tables and scratch (what the check compares
                               with the device's memory) */
 } glint_render_stats;
+#define GLINT_RENDER_STATS_INIT GLINT_INIT_(glint_render_stats)
 
 /* Which kernel program renders: by default one built for the features the
  * scene uses (light kinds, attenuation rules, cones, specular model,
  * Schlick, ks = 0, kd = 0, infinite viewer, two-sided; see
- * glint_render_kernel_options), which gives the same image as the general
+ * glint_scene_get_kernel_options), which gives the same image as the general
  * program (every feature compiled in) within float rounding; GENERAL is
  * for measuring what specialization buys. */
 typedef enum glint_kernel {
@@ -440,46 +510,45 @@ typedef enum glint_kernel {
  * the same cached memory and the copy only costs). The image is the same
  * bit for bit either way. */
 typedef enum glint_light_staging {
-    GLINT_LIGHTS_AUTO = 0,
-    GLINT_LIGHTS_GLOBAL = 1,
-    GLINT_LIGHTS_LOCAL = 2
+    GLINT_LIGHT_STAGING_AUTO = 0,
+    GLINT_LIGHT_STAGING_GLOBAL = 1,
+    GLINT_LIGHT_STAGING_LOCAL = 2
 } glint_light_staging;
 
+/* Input only: what a render computes is read back from the frame
+ * (glint_frame_get_image, glint_frame_get_stats). */
 typedef struct glint_render_desc {
-    glint_interp interp; /* 0 = perspective-correct */
+    size_t size;           /* sizeof(glint_render_desc): GLINT_RENDER_DESC_INIT */
+    glint_interp interp;   /* 0 = perspective-correct */
     glint_shading shading; /* 0 = Gouraud */
-    float gamma;         /* 0 = exact sRGB; else pure power V = I^(1/gamma), gamma in [0.2, 10] */
-    uint32_t local_size; /* raster work-group size, 0 = automatic; output
-                            bytes are the same for every value */
-    glint_render_stats *stats; /* NULL = not reported */
-    /* The post stage that makes GLINT_IMAGE_RGB8: the fields of
-     * glint_encode_desc (see there), gamma being the one above. Zero = exact
-     * sRGB (or gamma) to 8 bits, clamped, no dither. */
-    float display_max;       /* 0 = 1 */
-    float exposure;          /* EV, 0 = none */
-    glint_saturate saturate; /* 0 = clamp */
-    uint32_t bits;           /* 0 = 8 */
-    uint32_t grey;           /* 0 = RGB */
-    glint_dither dither;     /* 0 = none */
-    glint_scan scan;         /* 0 = raster */
-    glint_domain domain;     /* 0 = display code values */
-    uint32_t seed;           /* random dither seed */
-    glint_kernel kernel;     /* 0 = specialized to the features the scene uses */
+    uint32_t local_size;   /* raster work-group size, 0 = automatic; output
+                              bytes are the same for every value */
+    glint_kernel kernel;   /* 0 = specialized to the features the scene uses */
     glint_light_staging light_staging; /* 0 = by the device */
+    /* The post stage that makes GLINT_IMAGE_KIND_RGB8 (a desc of its own,
+     * versioned by its own size). NULL = exact sRGB to 8 bits, clamped, no
+     * dither. */
+    const glint_encode_desc *encode;
 } glint_render_desc;
+#define GLINT_RENDER_DESC_INIT GLINT_INIT_(glint_render_desc)
 
-/* Renders scene into frame (uploading the scene first if needed). Device
- * work completes before it returns; images are read back on demand. */
+/* Renders scene into frame (uploading the scene first if needed); desc NULL
+ * = defaults. Device work completes before it returns; images are read
+ * back on demand. */
 GLINT_API glint_result glint_render(glint_context *ctx, glint_scene *scene,
                                     const glint_render_desc *desc, glint_frame *frame);
+
+/* The figures of the last render into frame, into *out up to out->size
+ * (GLINT_ERROR_NOT_READY before any render). */
+GLINT_API glint_result glint_frame_get_stats(const glint_frame *frame, glint_render_stats *out);
 
 /* The build options (-D flags) of the kernel program glint_render would
  * use for scene and desc (NULL = defaults): the specialization chosen.
  * Writes a NUL-terminated string; GLINT_ERROR_INVALID_ARGUMENT when size
  * is too small. */
-GLINT_API glint_result glint_render_kernel_options(const glint_scene *scene,
-                                                   const glint_render_desc *desc, char *buf,
-                                                   size_t size);
+GLINT_API glint_result glint_scene_get_kernel_options(const glint_scene *scene,
+                                                      const glint_render_desc *desc, char *buf,
+                                                      size_t size);
 
 /* ------------------------------------------------------------------ image files */
 
@@ -490,33 +559,33 @@ GLINT_API glint_result glint_render_kernel_options(const glint_scene *scene,
  * BALANCED: libpng's defaults (level 6, adaptive filters); SMALL: level 9,
  * adaptive filters (seconds for a 1080p frame). */
 typedef enum glint_png_compression {
-    GLINT_PNG_FAST = 0,
-    GLINT_PNG_BALANCED = 1,
-    GLINT_PNG_SMALL = 2
+    GLINT_PNG_COMPRESSION_FAST = 0,
+    GLINT_PNG_COMPRESSION_BALANCED = 1,
+    GLINT_PNG_COMPRESSION_SMALL = 2
 } glint_png_compression;
 
 /* 8-bit RGB as PNG (libpng) or binary PPM (P6), rows top to bottom.
- * glint_write_png compresses GLINT_PNG_FAST. */
-GLINT_API glint_result glint_write_png(glint_context *ctx, const char *path, uint32_t width,
+ * glint_png_write compresses GLINT_PNG_COMPRESSION_FAST. */
+GLINT_API glint_result glint_png_write(glint_context *ctx, const char *path, uint32_t width,
                                        uint32_t height, const uint8_t *rgb);
-GLINT_API glint_result glint_write_png_compressed(glint_context *ctx, const char *path,
+GLINT_API glint_result glint_png_write_compressed(glint_context *ctx, const char *path,
                                                   uint32_t width, uint32_t height,
                                                   const uint8_t *rgb,
                                                   glint_png_compression compression);
-GLINT_API glint_result glint_write_ppm(glint_context *ctx, const char *path, uint32_t width,
+GLINT_API glint_result glint_ppm_write(glint_context *ctx, const char *path, uint32_t width,
                                        uint32_t height, const uint8_t *rgb);
 
 typedef enum glint_exr_type {
-    GLINT_EXR_HALF = 0,
-    GLINT_EXR_FLOAT = 1
+    GLINT_EXR_TYPE_HALF = 0,
+    GLINT_EXR_TYPE_FLOAT = 1
 } glint_exr_type;
 
 /* Linear float RGB (interleaved) as OpenEXR (R, G, B channels, ZIP compression). */
-GLINT_API glint_result glint_write_exr(glint_context *ctx, const char *path, uint32_t width,
+GLINT_API glint_result glint_exr_write(glint_context *ctx, const char *path, uint32_t width,
                                        uint32_t height, const float *rgb, glint_exr_type type);
 /* Reads an RGB EXR back as float RGB interleaved; *rgb is allocated with the
  * context's allocator and released with glint_free. */
-GLINT_API glint_result glint_read_exr(glint_context *ctx, const char *path, uint32_t *width,
+GLINT_API glint_result glint_exr_read(glint_context *ctx, const char *path, uint32_t *width,
                                       uint32_t *height, float **rgb);
 /* Writes by extension: .png, .ppm (RGB8) or .exr (half) of the frame. */
 GLINT_API glint_result glint_frame_write(glint_frame *frame, const char *path);

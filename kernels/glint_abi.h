@@ -56,11 +56,19 @@ typedef float glint_f32;
 #define GLINT_MAX_TRIANGLES 178956960u /* (2^32 - 1) / 24, a multiple of 16 */
 #define GLINT_MAX_VERTICES 429496720u  /* (2^32 - 1) / 10, a multiple of 16 */
 
-/* Light kinds (glint_gpu_light.type). Area lights arrive as WARN samples. */
-#define GLINT_L_DIRECTIONAL 0u
-#define GLINT_L_POINT 1u
+/* Light kinds (glint_gpu_light.type): the public glint_light_type's
+ * numbers (host/abi_check.c asserts them), a Warn spot being a kind of its
+ * own. Area lights arrive as WARN samples. */
+#define GLINT_L_POINT 0u
+#define GLINT_L_DIRECTIONAL 1u
 #define GLINT_L_SPOT_SMOOTH 2u
 #define GLINT_L_SPOT_WARN 3u
+/* The order of the kinds in the vertex stage's light groups
+ * (host/upload.c): directional, point, smooth spot, Warn spot, as before
+ * the kinds took the public numbers, so that the sums in light order, and
+ * the images, keep their bytes. */
+#define GLINT_L_ORDER(type) \
+    ((type) == GLINT_L_DIRECTIONAL ? 0u : (type) == GLINT_L_POINT ? 1u : ((type) & 3u))
 /* Attenuation rules (glint_gpu_light.att). */
 #define GLINT_A_NONE 0u
 #define GLINT_A_INVSQ 1u

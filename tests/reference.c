@@ -139,7 +139,7 @@ void ref_point(const glint_scene *s, const glint_view_setup *vs, const double P[
     double Ia[3] = {s->settings.ambient[0], s->settings.ambient[1], s->settings.ambient[2]};
     const glint_gpu_light *lights = vs->use_headlight ? &vs->headlight : s->lights;
     uint32_t nl = vs->use_headlight ? 1 : s->nl;
-    ref_shade(P, N, V, &m, lights, nl, Ia, s->settings.specular == GLINT_SPECULAR_PHONG, out,
+    ref_shade(P, N, V, &m, lights, nl, Ia, s->settings.specular == GLINT_SPECULAR_MODEL_PHONG, out,
               stats);
 }
 

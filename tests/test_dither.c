@@ -61,9 +61,9 @@ static uint8_t *device_run(test_env *e, const glint_encode_desc *d, uint32_t w, 
 {
     float *rgb = interleave(planes, w, h);
     uint8_t *out = NULL;
-    glint_result r = glint_encode_image(e->ctx, d, w, h, rgb, &out, ow, oh);
+    glint_result r = glint_image_encode(e->ctx, d, w, h, rgb, &out, ow, oh);
     if (r != GLINT_OK)
-        print_error("glint_encode_image: %s: %s\n", glint_result_string(r), e->last_error);
+        print_error("glint_image_encode: %s: %s\n", glint_result_name(r), e->last_error);
     assert_int_equal(r, GLINT_OK);
     free(rgb);
     return out;
@@ -205,7 +205,7 @@ static void test_device_codes_every_depth(void **state)
             }
             for (; n < cap; ++n)
                 planes[n] = bits_float(test_rng_u32(&rng) % 0x3f800001u);
-            glint_encode_desc d = {0};
+            glint_encode_desc d = GLINT_ENCODE_DESC_INIT;
             d.gamma = gammas[g];
             d.bits = bits;
             uint32_t ow, oh;
@@ -243,7 +243,7 @@ static void test_diffusion_device_matches_serial(void **state)
             for (int scan = 0; scan < 2; ++scan)
                 for (int domain = 0; domain < 2; ++domain)
                     for (uint32_t bits = 1; bits <= 8; bits *= 2) {
-                        glint_encode_desc d = {0};
+                        glint_encode_desc d = GLINT_ENCODE_DESC_INIT;
                         d.dither = (glint_dither)m;
                         d.scan = (glint_scan)scan;
                         d.domain = (glint_domain)domain;
@@ -266,7 +266,7 @@ static void test_diffusion_defaults_large(void **state)
     float *planes = random_planes(w, h, true);
     for (int m = GLINT_DITHER_FS; m <= GLINT_DITHER_ATKINSON; ++m)
         for (int variant = 0; variant < 3; ++variant) {
-            glint_encode_desc d = {0};
+            glint_encode_desc d = GLINT_ENCODE_DESC_INIT;
             d.dither = (glint_dither)m;
             d.domain = (glint_domain)(variant & 1);
             d.grey = variant == 1;
@@ -348,7 +348,7 @@ static void test_diffusion_matches_docs(void **state)
         for (int scan = 0; scan < 2; ++scan)
             for (int linear = 0; linear < 2; ++linear)
                 for (uint32_t bits = 1; bits <= 8; bits *= 2) {
-                    glint_encode_desc d = {0};
+                    glint_encode_desc d = GLINT_ENCODE_DESC_INIT;
                     d.dither = (glint_dither)m;
                     d.scan = (glint_scan)scan;
                     d.domain = (glint_domain)linear;
@@ -380,7 +380,7 @@ static void test_parallel_methods_match_serial(void **state)
             for (int domain = 0; domain < 2; ++domain)
                 for (uint32_t bits = 1; bits <= 8; bits *= 2)
                     for (uint32_t grey = 0; grey < 2; ++grey) {
-                        glint_encode_desc d = {0};
+                        glint_encode_desc d = GLINT_ENCODE_DESC_INIT;
                         d.dither = methods[m];
                         d.domain = (glint_domain)domain;
                         d.bits = bits;
@@ -414,7 +414,7 @@ static void test_fs_checkerboard(void **state)
     for (int domain = 0; domain < 2; ++domain) {
         float half = domain ? 0.5f : (float)glint__decode64(0, 0.5);
         float *planes = constant_planes(w, h, half);
-        glint_encode_desc d = {0};
+        glint_encode_desc d = GLINT_ENCODE_DESC_INIT;
         d.dither = GLINT_DITHER_FS;
         d.bits = 1;
         d.domain = (glint_domain)domain;
@@ -447,7 +447,7 @@ static void test_constant_images_stable(void **state)
     const uint32_t w = 96, h = 96;
     for (uint32_t bits = 1; bits <= 2; ++bits)
         for (int domain = 0; domain < 2; ++domain) {
-            glint_encode_desc base = {0};
+            glint_encode_desc base = GLINT_ENCODE_DESC_INIT;
             base.bits = bits;
             base.domain = (glint_domain)domain;
             glint_post_params p;
@@ -515,7 +515,7 @@ static void test_out_of_range_clamped(void **state)
         clamped[i] = raw[i] > 0 ? (raw[i] < 1 ? raw[i] : 1.0f) : 0.0f;
     for (int m = GLINT_DITHER_NONE; m <= GLINT_DITHER_HALFTONE4; ++m)
         for (int domain = 0; domain < 2; ++domain) {
-            glint_encode_desc d = {0};
+            glint_encode_desc d = GLINT_ENCODE_DESC_INIT;
             d.dither = (glint_dither)m;
             d.domain = (glint_domain)domain;
             d.bits = 2;
@@ -547,7 +547,7 @@ static void test_saturate_max(void **state)
         planes[i] = 0.25f * (float)(i % 9);
     planes[7] = INFINITY; /* not finite: ignored by the maximum, clamped to 1 */
     planes[8] = NAN;
-    glint_encode_desc d = {0};
+    glint_encode_desc d = GLINT_ENCODE_DESC_INIT;
     d.saturate = GLINT_SATURATE_MAX;
     uint32_t ow, oh;
     uint8_t *dev = device_run(e, &d, w, h, planes, &ow, &oh);
@@ -665,7 +665,7 @@ static void test_halftone_cells(void **state)
     const uint32_t w = 17, h = 5;
     float *planes = random_planes(w, h, false);
     for (int n = 2; n <= 4; ++n) {
-        glint_encode_desc d = {0};
+        glint_encode_desc d = GLINT_ENCODE_DESC_INIT;
         d.dither = (glint_dither)(GLINT_DITHER_HALFTONE2 + n - 2);
         d.bits = 1;
         uint32_t ow, oh;
@@ -701,7 +701,7 @@ static void test_ordered_and_random(void **state)
         assert_int_equal(seen[i], 1);
     const uint32_t w = 64, h = 64;
     float *planes = constant_planes(w, h, 0.3f);
-    glint_encode_desc d = {0};
+    glint_encode_desc d = GLINT_ENCODE_DESC_INIT;
     d.dither = GLINT_DITHER_RANDOM;
     d.bits = 1;
     d.domain = GLINT_DOMAIN_LINEAR;
@@ -734,7 +734,7 @@ static void test_ordered_and_random(void **state)
     float *rp = random_planes(rw, rh, false);
     for (int m = GLINT_DITHER_BAYER; m <= GLINT_DITHER_RANDOM; ++m)
         for (uint32_t bits = 1; bits <= 8; bits += 3) {
-            glint_encode_desc od = {0};
+            glint_encode_desc od = GLINT_ENCODE_DESC_INIT;
             od.dither = (glint_dither)m;
             od.bits = bits;
             od.seed = 99;
@@ -765,44 +765,45 @@ static void test_encode_api_errors(void **state)
     float rgb[3] = {0.5f, 0.5f, 0.5f};
     uint8_t *out = (uint8_t *)1;
     uint32_t ow, oh;
-    glint_encode_desc d = {0};
-    assert_int_equal(glint_encode_image(NULL, &d, 1, 1, rgb, &out, &ow, &oh),
+    glint_encode_desc d = GLINT_ENCODE_DESC_INIT;
+    assert_int_equal(glint_image_encode(NULL, &d, 1, 1, rgb, &out, &ow, &oh),
                      GLINT_ERROR_INVALID_ARGUMENT);
-    assert_int_equal(glint_encode_image(e->ctx, &d, 1, 1, NULL, &out, &ow, &oh),
+    assert_int_equal(glint_image_encode(e->ctx, &d, 1, 1, NULL, &out, &ow, &oh),
                      GLINT_ERROR_INVALID_ARGUMENT);
-    assert_int_equal(glint_encode_image(e->ctx, &d, 0, 1, rgb, &out, &ow, &oh),
+    assert_int_equal(glint_image_encode(e->ctx, &d, 0, 1, rgb, &out, &ow, &oh),
                      GLINT_ERROR_INVALID_ARGUMENT);
     assert_null(out);
     struct {
         glint_encode_desc d;
         const char *msg;
     } bad[] = {
-        {.d = {.bits = 9}, "bits"},
-        {.d = {.dither = (glint_dither)11}, "dither"},
-        {.d = {.scan = (glint_scan)2}, "scan"},
-        {.d = {.domain = (glint_domain)2}, "domain"},
-        {.d = {.saturate = (glint_saturate)2}, "saturation"},
-        {.d = {.grey = 2}, "grey"},
-        {.d = {.gamma = 0.1f}, "gamma"},
-        {.d = {.exposure = NAN}, "exposure"},
-        {.d = {.exposure = 65}, "exposure"},
-        {.d = {.display_max = -1}, "display maximum"},
-        {.d = {.display_max = INFINITY}, "display maximum"},
+        {.d = {.bits = 8}, "glint_encode_desc.size is 0: initialize it with its _INIT macro"},
+        {.d = {.size = sizeof(glint_encode_desc), .bits = 9}, "bits"},
+        {.d = {.size = sizeof(glint_encode_desc), .dither = (glint_dither)11}, "dither"},
+        {.d = {.size = sizeof(glint_encode_desc), .scan = (glint_scan)2}, "scan"},
+        {.d = {.size = sizeof(glint_encode_desc), .domain = (glint_domain)2}, "domain"},
+        {.d = {.size = sizeof(glint_encode_desc), .saturate = (glint_saturate)2}, "saturation"},
+        {.d = {.size = sizeof(glint_encode_desc), .grey = 2}, "grey"},
+        {.d = {.size = sizeof(glint_encode_desc), .gamma = 0.1f}, "gamma"},
+        {.d = {.size = sizeof(glint_encode_desc), .exposure = NAN}, "exposure"},
+        {.d = {.size = sizeof(glint_encode_desc), .exposure = 65}, "exposure"},
+        {.d = {.size = sizeof(glint_encode_desc), .display_max = -1}, "display maximum"},
+        {.d = {.size = sizeof(glint_encode_desc), .display_max = INFINITY}, "display maximum"},
     };
     for (size_t i = 0; i < sizeof bad / sizeof bad[0]; ++i) {
         test_env_clear(e);
-        assert_int_equal(glint_encode_image(e->ctx, &bad[i].d, 1, 1, rgb, &out, &ow, &oh),
+        assert_int_equal(glint_image_encode(e->ctx, &bad[i].d, 1, 1, rgb, &out, &ow, &oh),
                          GLINT_ERROR_INVALID_ARGUMENT);
         assert_non_null(strstr(e->last_error, bad[i].msg));
     }
     /* NULL desc: the defaults, 8-bit sRGB */
-    assert_int_equal(glint_encode_image(e->ctx, NULL, 1, 1, rgb, &out, &ow, &oh), GLINT_OK);
+    assert_int_equal(glint_image_encode(e->ctx, NULL, 1, 1, rgb, &out, &ow, &oh), GLINT_OK);
     assert_int_equal(ow, 1);
     assert_int_equal(out[0], glint__encode_reference(0, 0.5));
     glint_free(e->ctx, out);
 }
 
-/* glint_render's RGB8 is glint_encode_image of the frame's linear image, for
+/* glint_render's RGB8 is glint_image_encode of the frame's linear image, for
  * any post setting (one code path), halftone frames report their size, and
  * exposure +1 EV equals doubling the input. */
 static void test_render_and_encode_agree(void **state)
@@ -817,20 +818,20 @@ static void test_render_and_encode_agree(void **state)
     const double xy[] = {2, 2, 38, 4, 10, 28};
     const float colors[] = {1.2f, 0.1f, 0.4f, 0.3f, 0.9f, 0.05f, 0.02f, 0.5f, 1.0f};
     test_add_screen_tris(s, w, h, xy, 1, 0, mat, colors);
-    glint_render_desc rd = {0};
-    rd.dither = GLINT_DITHER_JJN;
-    rd.bits = 2;
-    rd.scan = GLINT_SCAN_SERPENTINE;
-    rd.exposure = 1;
+    glint_encode_desc d = GLINT_ENCODE_DESC_INIT;
+    d.dither = GLINT_DITHER_JJN;
+    d.bits = 2;
+    d.scan = GLINT_SCAN_SERPENTINE;
+    d.exposure = 1;
+    glint_render_desc rd = GLINT_RENDER_DESC_INIT;
+    rd.encode = &d;
     glint_frame *f = test_render(e, s, w, h, &rd);
-    glint_image lin, rgb8;
-    assert_int_equal(glint_frame_image(f, GLINT_IMAGE_RGB_LINEAR, &lin), GLINT_OK);
-    assert_int_equal(glint_frame_image(f, GLINT_IMAGE_RGB8, &rgb8), GLINT_OK);
-    glint_encode_desc d = {0};
-    glint__post_desc_of_render(&rd, &d);
+    glint_image lin = GLINT_IMAGE_INIT, rgb8 = GLINT_IMAGE_INIT;
+    assert_int_equal(glint_frame_get_image(f, GLINT_IMAGE_KIND_RGB_LINEAR, &lin), GLINT_OK);
+    assert_int_equal(glint_frame_get_image(f, GLINT_IMAGE_KIND_RGB8, &rgb8), GLINT_OK);
     uint8_t *out;
     uint32_t ow, oh;
-    assert_int_equal(glint_encode_image(e->ctx, &d, w, h, lin.data, &out, &ow, &oh), GLINT_OK);
+    assert_int_equal(glint_image_encode(e->ctx, &d, w, h, lin.data, &out, &ow, &oh), GLINT_OK);
     assert_memory_equal(out, rgb8.data, (size_t)w * h * 3);
     glint_free(e->ctx, out);
     /* +1 EV == twice the input (a power of two scales exactly) */
@@ -839,22 +840,23 @@ static void test_render_and_encode_agree(void **state)
     for (size_t i = 0; i < (size_t)w * h * 3; ++i)
         twice[i] = 2 * ((const float *)lin.data)[i];
     d.exposure = 0;
-    assert_int_equal(glint_encode_image(e->ctx, &d, w, h, twice, &out, &ow, &oh), GLINT_OK);
+    assert_int_equal(glint_image_encode(e->ctx, &d, w, h, twice, &out, &ow, &oh), GLINT_OK);
     assert_memory_equal(out, rgb8.data, (size_t)w * h * 3);
     glint_free(e->ctx, out);
     free(twice);
     /* halftone: the frame's RGB8 image is 3 times larger */
-    rd.dither = GLINT_DITHER_HALFTONE3;
+    d.exposure = 1;
+    d.dither = GLINT_DITHER_HALFTONE3;
     assert_int_equal(glint_render(e->ctx, s, &rd, f), GLINT_OK);
-    assert_int_equal(glint_frame_image(f, GLINT_IMAGE_RGB8, &rgb8), GLINT_OK);
+    assert_int_equal(glint_frame_get_image(f, GLINT_IMAGE_KIND_RGB8, &rgb8), GLINT_OK);
     assert_int_equal(rgb8.width, 3 * w);
     assert_int_equal(rgb8.height, 3 * h);
     /* and back to the default, whose bytes the golden images hold */
     assert_int_equal(glint_render(e->ctx, s, NULL, f), GLINT_OK);
-    assert_int_equal(glint_frame_image(f, GLINT_IMAGE_RGB8, &rgb8), GLINT_OK);
+    assert_int_equal(glint_frame_get_image(f, GLINT_IMAGE_KIND_RGB8, &rgb8), GLINT_OK);
     assert_int_equal(rgb8.width, w);
     const uint8_t *px = rgb8.data;
-    assert_int_equal(glint_frame_image(f, GLINT_IMAGE_RGB_LINEAR, &lin), GLINT_OK);
+    assert_int_equal(glint_frame_get_image(f, GLINT_IMAGE_KIND_RGB_LINEAR, &lin), GLINT_OK);
     const float *lx = lin.data;
     for (size_t i = 0; i < (size_t)w * h * 3; ++i)
         assert_int_equal(px[i], glint__encode_reference(0, lx[i]));

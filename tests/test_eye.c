@@ -79,7 +79,7 @@ static void test_checkerboard(void **state)
 
 static glint_post_params post_params(glint_dither dither, uint32_t bits)
 {
-    glint_encode_desc d = {0};
+    glint_encode_desc d = GLINT_ENCODE_DESC_INIT;
     d.dither = dither;
     d.bits = bits;
     d.grey = 1;

@@ -27,7 +27,7 @@ static void test_build_failure(void **state)
 {
     test_env *e = *state;
     /* a fresh context: the programs of the group's context are cached */
-    glint_context_desc d = {0};
+    glint_context_desc d = GLINT_CONTEXT_DESC_INIT;
     d.log = e->ctx->host.log;
     d.log_user = e;
     glint_context *ctx;
@@ -35,7 +35,7 @@ static void test_build_failure(void **state)
     glint_scene *s;
     assert_int_equal(glint_scene_create(ctx, &s), GLINT_OK);
     glint_frame *f;
-    glint_frame_desc fd = {32, 32};
+    glint_frame_desc fd = {sizeof(glint_frame_desc), 32, 32};
     assert_int_equal(glint_frame_create(ctx, &fd, &f), GLINT_OK);
     test_env_clear(e);
     cl_wrap.fail_build = 1;
@@ -64,7 +64,7 @@ static void test_buffer_failure_every_call(void **state)
         s = small_scene(e);
         cl_wrap.fail_buffer = n;
         glint_frame *f = NULL;
-        glint_frame_desc fd = {64, 64};
+        glint_frame_desc fd = {sizeof(glint_frame_desc), 64, 64};
         glint_result r = glint_frame_create(e->ctx, &fd, &f);
         if (r == GLINT_OK)
             r = glint_render(e->ctx, s, NULL, f);
@@ -88,15 +88,15 @@ static void test_enqueue_failure(void **state)
     test_env *e = *state;
     glint_scene *s = small_scene(e);
     glint_frame *f;
-    glint_frame_desc fd = {64, 64};
+    glint_frame_desc fd = {sizeof(glint_frame_desc), 64, 64};
     assert_int_equal(glint_frame_create(e->ctx, &fd, &f), GLINT_OK);
     for (long n = 1; n <= 4; ++n) { /* vertex, setup, chunks, raster (which encodes) */
         test_env_clear(e);
         cl_wrap.fail_enqueue = n;
         assert_int_equal(glint_render(e->ctx, s, NULL, f), CL_OUT_OF_RESOURCES);
         assert_non_null(strstr(e->last_error, "clEnqueueNDRangeKernel"));
-        glint_image im;
-        assert_int_equal(glint_frame_image(f, GLINT_IMAGE_RGB8, &im), GLINT_ERROR_NOT_READY);
+        glint_image im = GLINT_IMAGE_INIT;
+        assert_int_equal(glint_frame_get_image(f, GLINT_IMAGE_KIND_RGB8, &im), GLINT_ERROR_NOT_READY);
     }
     cl_wrap.fail_enqueue = 0;
     assert_int_equal(glint_render(e->ctx, s, NULL, f), GLINT_OK);
@@ -112,7 +112,7 @@ static void capture(void *user, glint_log_level level, glint_result code, const 
 static void test_no_device(void **state)
 {
     char msg[512] = "";
-    glint_context_desc d = {0};
+    glint_context_desc d = GLINT_CONTEXT_DESC_INIT;
     d.device = "no such device anywhere";
     d.log = capture;
     d.log_user = msg;
@@ -126,10 +126,11 @@ static void test_no_device(void **state)
     assert_int_equal(glint_context_create(&d, &ctx), GLINT_OK);
     glint_context_destroy(ctx);
     /* an allocator needs both functions */
-    glint_context_desc bad = {0};
+    glint_context_desc bad = GLINT_CONTEXT_DESC_INIT;
     bad.allocator.alloc = (void *(*)(void *, size_t))1;
     assert_int_equal(glint_context_create(&bad, &ctx), GLINT_ERROR_INVALID_ARGUMENT);
     glint_device_info info[4];
+    info[0].size = sizeof info[0];
     uint32_t n = 0;
     assert_int_equal(glint_device_list(info, 4, &n), GLINT_OK);
     assert_true(n >= 1);
@@ -140,19 +141,21 @@ static void test_absurd_sizes(void **state)
 {
     test_env *e = *state;
     glint_frame *f = NULL;
-    glint_frame_desc fd = {GLINT_FRAME_MAX_SIDE + 1, 16};
+    glint_frame_desc fd = {sizeof(glint_frame_desc), GLINT_FRAME_MAX_SIDE + 1, 16};
     test_env_clear(e);
     assert_int_equal(glint_frame_create(e->ctx, &fd, &f), GLINT_ERROR_TOO_LARGE);
     assert_null(f);
     assert_non_null(strstr(e->last_error, "32768 x 16"));
     assert_non_null(strstr(e->last_error, "largest side, 32767"));
-    glint_render_desc rd = {0};
+    glint_render_desc rd = GLINT_RENDER_DESC_INIT;
     glint_scene *s = small_scene(e);
     fd.width = fd.height = 16;
     assert_int_equal(glint_frame_create(e->ctx, &fd, &f), GLINT_OK);
-    rd.gamma = -1;
+    glint_encode_desc ed = GLINT_ENCODE_DESC_INIT;
+    ed.gamma = -1;
+    rd.encode = &ed;
     assert_int_equal(glint_render(e->ctx, s, &rd, f), GLINT_ERROR_INVALID_ARGUMENT);
-    rd.gamma = 0;
+    rd.encode = NULL;
     rd.local_size = 3;
     assert_int_equal(glint_render(e->ctx, s, &rd, f), GLINT_ERROR_INVALID_ARGUMENT);
     rd.local_size = 0;
@@ -178,7 +181,7 @@ static void test_allocation_failure_every_n(void **state)
     for (long n = 1;; ++n) {
         test_alloc a = {0};
         a.fail_at = n;
-        glint_context_desc d = {0};
+        glint_context_desc d = GLINT_CONTEXT_DESC_INIT;
         d.allocator = test_alloc_hooks(&a);
         glint_context *ctx = NULL;
         glint_scene *s = NULL;
@@ -186,7 +189,7 @@ static void test_allocation_failure_every_n(void **state)
         glint_result r = glint_context_create(&d, &ctx);
         if (!r)
             r = glint_scene_load_file(ctx, "scenes/primitives.gltf", &s);
-        glint_frame_desc fd = {96, 64};
+        glint_frame_desc fd = {sizeof(glint_frame_desc), 96, 64};
         if (!r)
             r = glint_frame_create(ctx, &fd, &f);
         if (!r)
@@ -203,7 +206,7 @@ static void test_allocation_failure_every_n(void **state)
             break;
         }
         if (r != GLINT_ERROR_OUT_OF_MEMORY)
-            fail_msg("allocation %ld failed: got %s", n, glint_result_string(r));
+            fail_msg("allocation %ld failed: got %s", n, glint_result_name(r));
     }
     printf("  %ld allocations along the path, each failed once\n", total);
     assert_true(total > 10);

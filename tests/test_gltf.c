@@ -36,8 +36,8 @@ static int teardown(void **state)
 
 static glint_scene_info info(void)
 {
-    glint_scene_info i;
-    assert_int_equal(glint_scene_info_get(scene, &i), GLINT_OK);
+    glint_scene_info i = GLINT_SCENE_INFO_INIT;
+    assert_int_equal(glint_scene_get_info(scene, &i), GLINT_OK);
     return i;
 }
 
@@ -69,7 +69,7 @@ static void load_model(const char *rel)
     const char *path = model(rel);
     glint_result r = glint_scene_load_file(env->ctx, path, &scene);
     if (r != GLINT_OK)
-        fail_msg("%s: %s: %s", rel, glint_result_string(r), env->last_error);
+        fail_msg("%s: %s: %s", rel, glint_result_name(r), env->last_error);
 }
 
 static unsigned char *read_all(const char *path, size_t *size)
@@ -144,14 +144,14 @@ static void test_all_models(void **state)
         glint_scene *s = NULL;
         glint_result r = glint_scene_load_file(env->ctx, list.paths[i], &s);
         if (r == GLINT_OK) {
-            glint_scene_info in;
-            assert_int_equal(glint_scene_info_get(s, &in), GLINT_OK);
+            glint_scene_info in = GLINT_SCENE_INFO_INIT;
+            assert_int_equal(glint_scene_get_info(s, &in), GLINT_OK);
             print_message("  %-50s OK: %u triangles, %u vertices, %u lights, %u materials%s\n",
                           list.paths[i] + prefix, in.triangles, in.vertices, in.lights,
                           in.materials, env->warnings ? " (warnings)" : "");
             loaded++;
         } else {
-            print_message("  %-50s %s: %s\n", list.paths[i] + prefix, glint_result_string(r),
+            print_message("  %-50s %s: %s\n", list.paths[i] + prefix, glint_result_name(r),
                           env->last_error);
             assert_null(s);
             assert_in_range(r, GLINT_ERROR_INVALID_ARGUMENT, GLINT_ERROR_TOO_LARGE);
@@ -320,7 +320,7 @@ static void test_cameras(void **state)
     load_model("Cameras/Cameras.gltf"); /* no "scene": scene 0 */
     const glint_scene_camera *c = &scene->camera;
     assert_true(c->present);
-    assert_int_equal(c->type, GLINT_CAMERA_PERSPECTIVE); /* the first one met */
+    assert_int_equal(c->type, GLINT_CAMERA_TYPE_PERSPECTIVE); /* the first one met */
     assert_float_equal(c->yfov, 0.7, 1e-6);
     assert_float_equal(c->znear, 0.01, 1e-6);
     assert_float_equal(c->zfar, 100, 1e-6);
@@ -345,8 +345,8 @@ static void test_point_light_glb(void **state)
     unsigned char *d = read_all(model("Cubes_PointLight/Cubes.glb"), &n);
     glint_scene *m;
     assert_int_equal(glint_scene_load_memory(env->ctx, d, n, NULL, &m), GLINT_OK);
-    glint_scene_info mi;
-    assert_int_equal(glint_scene_info_get(m, &mi), GLINT_OK);
+    glint_scene_info mi = GLINT_SCENE_INFO_INIT;
+    assert_int_equal(glint_scene_get_info(m, &mi), GLINT_OK);
     assert_memory_equal(&mi, &i, sizeof mi);
     glint_scene_destroy(m);
     /* truncated GLB */
@@ -591,7 +591,7 @@ static void test_malformed_structure(void **state)
         if (r != GLINT_ERROR_INVALID_SCENE || env->errors != 1 ||
             !strstr(env->last_error, cases[i][1]))
             fail_msg("case %zu: %s (%d errors): \"%s\", expected INVALID_SCENE with \"%s\"", i,
-                     glint_result_string(r), env->errors, env->last_error, cases[i][1]);
+                     glint_result_name(r), env->errors, env->last_error, cases[i][1]);
         assert_null(scene);
     }
     /* a malformed extras.phong names the key and the material */
@@ -688,7 +688,7 @@ static void test_conventions_extras(void **state)
     glint_result r = glint_scene_load_memory(env->ctx, text, strlen(text), NULL, &scene);
     free(text);
     if (r != GLINT_OK)
-        fail_msg("%s: %s", glint_result_string(r), env->last_error);
+        fail_msg("%s: %s", glint_result_name(r), env->last_error);
     glint_scene_info i = info();
     assert_int_equal(i.vertices, 12);
     assert_int_equal(i.triangles, 4);
@@ -785,10 +785,10 @@ static void test_conventions_extras(void **state)
 
     /* settings and the first camera */
     assert_near(scene->settings.ambient[2], 0.3f);
-    assert_int_equal(scene->settings.specular, GLINT_SPECULAR_PHONG);
+    assert_int_equal(scene->settings.specular, GLINT_SPECULAR_MODEL_PHONG);
     assert_int_equal(scene->settings.infinite_viewer, 1);
     assert_true(scene->camera.present);
-    assert_int_equal(scene->camera.type, GLINT_CAMERA_ORTHOGRAPHIC);
+    assert_int_equal(scene->camera.type, GLINT_CAMERA_TYPE_ORTHOGRAPHIC);
     assert_float_equal(scene->camera.ymag, 2, 1e-6);
     assert_float_equal(scene->camera.znear, 0.5, 1e-6);
     assert_float_equal(scene->camera.zfar, 50, 1e-6);

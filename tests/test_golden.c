@@ -22,20 +22,20 @@ static void check_scene(test_env *e, const char *name)
     glint_scene *s;
     glint_result r = glint_scene_load_file(e->ctx, scene_path, &s);
     if (r != GLINT_OK)
-        fail_msg("%s: %s: %s", scene_path, glint_result_string(r), e->last_error);
+        fail_msg("%s: %s: %s", scene_path, glint_result_name(r), e->last_error);
     glint_frame *f = test_render(e, s, GW, GH, NULL);
-    glint_image im;
-    assert_int_equal(glint_frame_image(f, GLINT_IMAGE_RGB8, &im), GLINT_OK);
+    glint_image im = GLINT_IMAGE_INIT;
+    assert_int_equal(glint_frame_get_image(f, GLINT_IMAGE_KIND_RGB8, &im), GLINT_OK);
     const uint8_t *got = im.data;
     /* the same bytes again: rendering is deterministic */
     glint_frame *f2 = test_render(e, s, GW, GH, NULL);
-    glint_image im2;
-    assert_int_equal(glint_frame_image(f2, GLINT_IMAGE_RGB8, &im2), GLINT_OK);
+    glint_image im2 = GLINT_IMAGE_INIT;
+    assert_int_equal(glint_frame_get_image(f2, GLINT_IMAGE_KIND_RGB8, &im2), GLINT_OK);
     assert_memory_equal(im.data, im2.data, GW * GH * 3);
     glint_frame_destroy(f2);
     const char *update = getenv("GLINT_UPDATE_GOLDEN");
     if (update && *update && strcmp(update, "0")) {
-        assert_int_equal(glint_write_png(e->ctx, golden, GW, GH, got), GLINT_OK);
+        assert_int_equal(glint_png_write(e->ctx, golden, GW, GH, got), GLINT_OK);
         printf("  rewrote %s\n", golden);
     } else {
         uint32_t w = 0, h = 0;

@@ -94,7 +94,7 @@ typedef struct capture {
 static void capture_log(void *user, glint_log_level level, glint_result code, const char *msg)
 {
     capture *c = user;
-    if (level == GLINT_LOG_ERROR) {
+    if (level == GLINT_LOG_LEVEL_ERROR) {
         c->errors++;
         c->code = code;
         snprintf(c->message, sizeof c->message, "%s", msg);
@@ -109,7 +109,7 @@ static glint_context *fake_context(capture *c)
     memset(&fake_ctx, 0, sizeof fake_ctx);
     fake_ctx.host.log = capture_log;
     fake_ctx.host.log_user = c;
-    fake_ctx.host.log_level = GLINT_LOG_WARNING;
+    fake_ctx.host.log_level = GLINT_LOG_LEVEL_WARNING;
     fake_ctx.host.allocator = test_alloc_hooks(&c->alloc);
     return &fake_ctx;
 }
@@ -133,11 +133,11 @@ static void test_png_round_trip(void **state)
     char path[256], path2[256];
     const uint32_t w = 37, h = 23; /* odd width: rows are not 4-byte multiples */
     uint8_t *rgb = random_rgb8(w, h);
-    assert_int_equal(glint_write_png(NULL, tmp_path(path, "a.png"), w, h, rgb), GLINT_OK);
+    assert_int_equal(glint_png_write(NULL, tmp_path(path, "a.png"), w, h, rgb), GLINT_OK);
     assert_png_is(path, w, h, rgb);
 
     /* Deterministic: the same pixels give the same bytes. */
-    assert_int_equal(glint_write_png(NULL, tmp_path(path2, "b.png"), w, h, rgb), GLINT_OK);
+    assert_int_equal(glint_png_write(NULL, tmp_path(path2, "b.png"), w, h, rgb), GLINT_OK);
     size_t n1, n2;
     uint8_t *f1 = test_read_file(path, &n1), *f2 = test_read_file(path2, &n2);
     assert_int_equal(n1, n2);
@@ -163,9 +163,9 @@ static void test_png_compression_levels(void **state)
             for (int c = 0; c < 3; ++c)
                 rgb[3 * ((size_t)y * w + x) + c] = (uint8_t)((x * (c + 1) + y * 3) / 5);
     size_t sizes[3];
-    for (int level = GLINT_PNG_FAST; level <= GLINT_PNG_SMALL; ++level) {
+    for (int level = GLINT_PNG_COMPRESSION_FAST; level <= GLINT_PNG_COMPRESSION_SMALL; ++level) {
         char path[256];
-        assert_int_equal(glint_write_png_compressed(NULL, tmp_path(path, "level.png"), w, h, rgb,
+        assert_int_equal(glint_png_write_compressed(NULL, tmp_path(path, "level.png"), w, h, rgb,
                                                     (glint_png_compression)level),
                          GLINT_OK);
         assert_png_is(path, w, h, rgb);
@@ -173,10 +173,10 @@ static void test_png_compression_levels(void **state)
         unlink(path);
     }
     /* the levels are taken: small is strictly smaller than fast */
-    assert_true(sizes[GLINT_PNG_SMALL] <= sizes[GLINT_PNG_BALANCED]);
-    assert_true(sizes[GLINT_PNG_SMALL] < sizes[GLINT_PNG_FAST]);
+    assert_true(sizes[GLINT_PNG_COMPRESSION_SMALL] <= sizes[GLINT_PNG_COMPRESSION_BALANCED]);
+    assert_true(sizes[GLINT_PNG_COMPRESSION_SMALL] < sizes[GLINT_PNG_COMPRESSION_FAST]);
     char path[256];
-    assert_int_equal(glint_write_png_compressed(NULL, tmp_path(path, "bad.png"), w, h, rgb,
+    assert_int_equal(glint_png_write_compressed(NULL, tmp_path(path, "bad.png"), w, h, rgb,
                                                 (glint_png_compression)3),
                      GLINT_ERROR_INVALID_ARGUMENT);
     free(rgb);
@@ -184,7 +184,7 @@ static void test_png_compression_levels(void **state)
      * pieces), an odd number of them (the halves differ) */
     const uint32_t ww = 25000, wh = 3;
     uint8_t *wide = random_rgb8(ww, wh);
-    assert_int_equal(glint_write_png(NULL, tmp_path(path, "wide.png"), ww, wh, wide), GLINT_OK);
+    assert_int_equal(glint_png_write(NULL, tmp_path(path, "wide.png"), ww, wh, wide), GLINT_OK);
     assert_png_is(path, ww, wh, wide);
     free(wide);
     unlink(path);
@@ -194,7 +194,7 @@ static void test_png_one_pixel(void **state)
 {
     char path[256];
     const uint8_t px[3] = {255, 0, 128};
-    assert_int_equal(glint_write_png(NULL, tmp_path(path, "one.png"), 1, 1, px), GLINT_OK);
+    assert_int_equal(glint_png_write(NULL, tmp_path(path, "one.png"), 1, 1, px), GLINT_OK);
     assert_png_is(path, 1, 1, px);
     unlink(path);
 }
@@ -206,7 +206,7 @@ static void test_ppm_round_trip(void **state)
     char path[256];
     const uint32_t w = 13, h = 7;
     uint8_t *rgb = random_rgb8(w, h);
-    assert_int_equal(glint_write_ppm(NULL, tmp_path(path, "a.ppm"), w, h, rgb), GLINT_OK);
+    assert_int_equal(glint_ppm_write(NULL, tmp_path(path, "a.ppm"), w, h, rgb), GLINT_OK);
 
     size_t n;
     uint8_t *file = test_read_file(path, &n);
@@ -306,11 +306,11 @@ static void test_exr_float_round_trip(void **state)
 {
     char path[256];
     float *rgb = exr_test_image(true);
-    assert_int_equal(glint_write_exr(NULL, tmp_path(path, "f.exr"), EW, EH, rgb, GLINT_EXR_FLOAT),
+    assert_int_equal(glint_exr_write(NULL, tmp_path(path, "f.exr"), EW, EH, rgb, GLINT_EXR_TYPE_FLOAT),
                      GLINT_OK);
     uint32_t w = 0, h = 0;
     float *back = NULL;
-    assert_int_equal(glint_read_exr(NULL, path, &w, &h, &back), GLINT_OK);
+    assert_int_equal(glint_exr_read(NULL, path, &w, &h, &back), GLINT_OK);
     assert_int_equal(w, EW);
     assert_int_equal(h, EH);
     /* Bit-exact, NaN payloads and the sign of zero included. */
@@ -324,11 +324,11 @@ static void test_exr_half_round_trip(void **state)
 {
     char path[256];
     float *rgb = exr_test_image(false);
-    assert_int_equal(glint_write_exr(NULL, tmp_path(path, "h.exr"), EW, EH, rgb, GLINT_EXR_HALF),
+    assert_int_equal(glint_exr_write(NULL, tmp_path(path, "h.exr"), EW, EH, rgb, GLINT_EXR_TYPE_HALF),
                      GLINT_OK);
     uint32_t w = 0, h = 0;
     float *back = NULL;
-    assert_int_equal(glint_read_exr(NULL, path, &w, &h, &back), GLINT_OK);
+    assert_int_equal(glint_exr_read(NULL, path, &w, &h, &back), GLINT_OK);
     assert_int_equal(w, EW);
     assert_int_equal(h, EH);
     for (size_t i = 0; i < (size_t)EW * EH * 3; i++) {
@@ -345,7 +345,7 @@ static void test_exr_half_round_trip(void **state)
 
     /* Half files are smaller than float ones of the same image. */
     char fpath[256];
-    assert_int_equal(glint_write_exr(NULL, tmp_path(fpath, "f.exr"), EW, EH, rgb, GLINT_EXR_FLOAT),
+    assert_int_equal(glint_exr_write(NULL, tmp_path(fpath, "f.exr"), EW, EH, rgb, GLINT_EXR_TYPE_FLOAT),
                      GLINT_OK);
     struct stat sh, sf;
     assert_int_equal(stat(path, &sh), 0);
@@ -459,7 +459,7 @@ static void test_exr_read_foreign(void **state)
     glint_context *ctx = fake_context(&cap);
     uint32_t rw, rh;
     float *rgb = NULL;
-    assert_int_equal(glint_read_exr(ctx, path, &rw, &rh, &rgb), GLINT_OK);
+    assert_int_equal(glint_exr_read(ctx, path, &rw, &rh, &rgb), GLINT_OK);
     assert_int_equal(cap.errors, 0);
     assert_int_equal(rw, w);
     assert_int_equal(rh, h);
@@ -482,7 +482,7 @@ static void expect_read_unsupported(const char *name, bool tiled, const test_cha
     glint_context *ctx = fake_context(&cap);
     uint32_t w = 1, h = 1;
     float *rgb = (float *)&w; /* must be reset to NULL */
-    assert_int_equal(glint_read_exr(ctx, path, &w, &h, &rgb), GLINT_ERROR_UNSUPPORTED);
+    assert_int_equal(glint_exr_read(ctx, path, &w, &h, &rgb), GLINT_ERROR_UNSUPPORTED);
     assert_null(rgb);
     assert_int_equal(w, 0);
     assert_int_equal(cap.errors, 1);
@@ -515,17 +515,17 @@ typedef glint_result (*writer_fn)(glint_context *ctx, const char *path, uint32_t
 static glint_result write_png(glint_context *c, const char *p, uint32_t w, uint32_t h,
                               const void *px)
 {
-    return glint_write_png(c, p, w, h, px);
+    return glint_png_write(c, p, w, h, px);
 }
 static glint_result write_ppm(glint_context *c, const char *p, uint32_t w, uint32_t h,
                               const void *px)
 {
-    return glint_write_ppm(c, p, w, h, px);
+    return glint_ppm_write(c, p, w, h, px);
 }
 static glint_result write_exr(glint_context *c, const char *p, uint32_t w, uint32_t h,
                               const void *px)
 {
-    return glint_write_exr(c, p, w, h, px, GLINT_EXR_HALF);
+    return glint_exr_write(c, p, w, h, px, GLINT_EXR_TYPE_HALF);
 }
 
 static const struct {
@@ -557,14 +557,14 @@ static void test_write_invalid_arguments(void **state)
         assert_false(file_exists(path)); /* checked before anything is created */
     }
     tmp_path(path, "x.exr");
-    assert_int_equal(glint_write_exr(NULL, path, 4, 4, some_pixels, (glint_exr_type)7),
+    assert_int_equal(glint_exr_write(NULL, path, 4, 4, some_pixels, (glint_exr_type)7),
                      GLINT_ERROR_INVALID_ARGUMENT);
     assert_false(file_exists(path));
 
     /* The message names the writer. */
     capture cap;
     glint_context *ctx = fake_context(&cap);
-    assert_int_equal(glint_write_ppm(ctx, path, 4, 4, NULL), GLINT_ERROR_INVALID_ARGUMENT);
+    assert_int_equal(glint_ppm_write(ctx, path, 4, 4, NULL), GLINT_ERROR_INVALID_ARGUMENT);
     assert_int_equal(cap.errors, 1);
     assert_int_equal(cap.code, GLINT_ERROR_INVALID_ARGUMENT);
     assert_non_null(strstr(cap.message, "PPM"));
@@ -671,25 +671,25 @@ static void test_read_exr_errors(void **state)
     char path[256];
     uint32_t w, h;
     float *rgb;
-    assert_int_equal(glint_read_exr(NULL, NULL, &w, &h, &rgb), GLINT_ERROR_INVALID_ARGUMENT);
-    assert_int_equal(glint_read_exr(NULL, "x.exr", NULL, &h, &rgb), GLINT_ERROR_INVALID_ARGUMENT);
-    assert_int_equal(glint_read_exr(NULL, "x.exr", &w, NULL, &rgb), GLINT_ERROR_INVALID_ARGUMENT);
-    assert_int_equal(glint_read_exr(NULL, "x.exr", &w, &h, NULL), GLINT_ERROR_INVALID_ARGUMENT);
+    assert_int_equal(glint_exr_read(NULL, NULL, &w, &h, &rgb), GLINT_ERROR_INVALID_ARGUMENT);
+    assert_int_equal(glint_exr_read(NULL, "x.exr", NULL, &h, &rgb), GLINT_ERROR_INVALID_ARGUMENT);
+    assert_int_equal(glint_exr_read(NULL, "x.exr", &w, NULL, &rgb), GLINT_ERROR_INVALID_ARGUMENT);
+    assert_int_equal(glint_exr_read(NULL, "x.exr", &w, &h, NULL), GLINT_ERROR_INVALID_ARGUMENT);
 
     /* Missing file. */
     capture cap;
     glint_context *ctx = fake_context(&cap);
     tmp_path(path, "missing.exr");
-    assert_int_equal(glint_read_exr(ctx, path, &w, &h, &rgb), GLINT_ERROR_IO);
+    assert_int_equal(glint_exr_read(ctx, path, &w, &h, &rgb), GLINT_ERROR_IO);
     assert_null(rgb);
     assert_int_equal(cap.errors, 1);
     assert_non_null(strstr(cap.message, path));
 
     /* Not an EXR: a PPM, then an empty file. */
     uint8_t px[12] = {0};
-    assert_int_equal(glint_write_ppm(NULL, tmp_path(path, "not.exr"), 2, 2, px), GLINT_OK);
+    assert_int_equal(glint_ppm_write(NULL, tmp_path(path, "not.exr"), 2, 2, px), GLINT_OK);
     ctx = fake_context(&cap);
-    assert_int_equal(glint_read_exr(ctx, path, &w, &h, &rgb), GLINT_ERROR_IO);
+    assert_int_equal(glint_exr_read(ctx, path, &w, &h, &rgb), GLINT_ERROR_IO);
     assert_null(rgb);
     assert_int_equal(cap.errors, 1);
     assert_int_equal(cap.code, GLINT_ERROR_IO);
@@ -698,19 +698,19 @@ static void test_read_exr_errors(void **state)
     FILE *f = fopen(path, "wb");
     assert_non_null(f);
     fclose(f);
-    assert_int_equal(glint_read_exr(NULL, path, &w, &h, &rgb), GLINT_ERROR_IO);
+    assert_int_equal(glint_exr_read(NULL, path, &w, &h, &rgb), GLINT_ERROR_IO);
     unlink(path);
 
     /* A truncated EXR: the header survives, the pixel data does not. */
     float *img = exr_test_image(false);
-    assert_int_equal(glint_write_exr(NULL, tmp_path(path, "cut.exr"), EW, EH, img, GLINT_EXR_FLOAT),
+    assert_int_equal(glint_exr_write(NULL, tmp_path(path, "cut.exr"), EW, EH, img, GLINT_EXR_TYPE_FLOAT),
                      GLINT_OK);
     free(img);
     struct stat st;
     assert_int_equal(stat(path, &st), 0);
     assert_int_equal(truncate(path, st.st_size / 2), 0);
     ctx = fake_context(&cap);
-    assert_int_equal(glint_read_exr(ctx, path, &w, &h, &rgb), GLINT_ERROR_IO);
+    assert_int_equal(glint_exr_read(ctx, path, &w, &h, &rgb), GLINT_ERROR_IO);
     assert_null(rgb);
     assert_int_equal(cap.alloc.allocs, cap.alloc.frees);
     unlink(path);

@@ -40,17 +40,17 @@ static glint_scene *random_scene(test_env *e, const config *cf, uint32_t nv)
         rng.state = rng.state * 31u + (uint8_t)*c;
     glint_scene *s;
     assert_int_equal(glint_scene_create(e->ctx, &s), GLINT_OK);
-    glint_scene_settings st = {{0.05f, 0.04f, 0.03f}, cf->specular, (uint32_t)cf->infinite_viewer};
+    glint_scene_settings st = {sizeof(glint_scene_settings), {0.05f, 0.04f, 0.03f}, cf->specular, (uint32_t)cf->infinite_viewer};
     assert_int_equal(glint_scene_set_settings(s, &st), GLINT_OK);
     float cam[16] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0.3f, -0.2f, 6, 1};
-    glint_camera_desc c = {0};
+    glint_camera_desc c = GLINT_CAMERA_DESC_INIT;
     c.transform = cam;
     c.znear = 0.1f;
     assert_int_equal(glint_scene_set_camera(s, &c), GLINT_OK);
     enum { NM = 6 };
     uint32_t mats[NM];
     for (int m = 0; m < NM; ++m) {
-        glint_material_desc md = {0};
+        glint_material_desc md = GLINT_MATERIAL_DESC_INIT;
         for (int k = 0; k < 3; ++k) {
             md.ka[k] = (float)test_rng_unit(&rng);
             md.kd[k] = cf->materials == MAT_AMBIENT ? 0 : (float)test_rng_unit(&rng);
@@ -87,7 +87,7 @@ static glint_scene *random_scene(test_env *e, const config *cf, uint32_t nv)
                 }
             }
         }
-        glint_mesh_desc md = {0};
+        glint_mesh_desc md = GLINT_MESH_DESC_INIT;
         md.vertex_count = n;
         md.positions = p;
         md.normals = nn;
@@ -106,10 +106,10 @@ static glint_scene *random_scene(test_env *e, const config *cf, uint32_t nv)
         if (kind == 4) {
             float tr[16] = {1, 0, 0, 0, 0, 0, -1, 0, 0, 1, 0, 0, 0, 3.5f, 0, 1}; /* faces -Y */
             tr[12] = (float)srand1();
-            glint_area_light_desc a = {0};
+            glint_area_light_desc a = GLINT_AREA_LIGHT_DESC_INIT;
             a.transform = tr;
-            a.size[0] = 2;
-            a.size[1] = 1;
+            a.extent[0] = 2;
+            a.extent[1] = 1;
             a.samples[0] = 3;
             a.samples[1] = 2;
             a.color[0] = 1, a.color[1] = 0.9f, a.color[2] = 0.8f;
@@ -117,8 +117,8 @@ static glint_scene *random_scene(test_env *e, const config *cf, uint32_t nv)
             assert_int_equal(glint_scene_add_area_light(s, &a), GLINT_OK);
             continue;
         }
-        glint_light_desc l = {0};
-        l.type = kind == 0 ? GLINT_LIGHT_DIRECTIONAL : kind == 1 ? GLINT_LIGHT_POINT : GLINT_LIGHT_SPOT;
+        glint_light_desc l = GLINT_LIGHT_DESC_INIT;
+        l.type = kind == 0 ? GLINT_LIGHT_TYPE_DIRECTIONAL : kind == 1 ? GLINT_LIGHT_TYPE_POINT : GLINT_LIGHT_TYPE_SPOT;
         for (int k = 0; k < 3; ++k) {
             l.position[k] = (float)(4 * srand1());
             l.direction[k] = (float)srand1();
@@ -127,7 +127,7 @@ static glint_scene *random_scene(test_env *e, const config *cf, uint32_t nv)
         l.intensity = (float)(3 * test_rng_unit(&rng));
         int att = i / 5 % 3;
         if (kind != 0) {
-            l.attenuation = att == 0 ? GLINT_ATT_INVSQ : att == 1 ? GLINT_ATT_RANGE : GLINT_ATT_EMPIRICAL;
+            l.attenuation = att == 0 ? GLINT_ATTENUATION_INVSQ : att == 1 ? GLINT_ATTENUATION_RANGE : GLINT_ATTENUATION_EMPIRICAL;
             l.range = (float)(2 + 4 * test_rng_unit(&rng));
             l.a[0] = (float)(0.5 + test_rng_unit(&rng));
             l.a[1] = (float)test_rng_unit(&rng);
@@ -152,11 +152,11 @@ static glint_scene *random_scene(test_env *e, const config *cf, uint32_t nv)
 static float *vertex_out_staged(test_env *e, glint_scene *s, const glint_kernel_features *extra,
                                 bool local)
 {
-    glint_render_stats st;
-    glint_render_desc d = {0};
-    d.light_staging = local ? GLINT_LIGHTS_LOCAL : GLINT_LIGHTS_GLOBAL;
-    d.stats = &st;
+    glint_render_stats st = GLINT_RENDER_STATS_INIT;
+    glint_render_desc d = GLINT_RENDER_DESC_INIT;
+    d.light_staging = local ? GLINT_LIGHT_STAGING_LOCAL : GLINT_LIGHT_STAGING_GLOBAL;
     glint_frame *f = test_render_with(e, s, 32, 32, &d, extra);
+    assert_int_equal(glint_frame_get_stats(f, &st), GLINT_OK);
     assert_int_equal(st.light_tiles, local);
     float *vout = test_vertex_out(e, s, f);
     glint_frame_destroy(f);
@@ -269,7 +269,7 @@ static void check_config(test_env *e, const config *cf)
 
 static void test_all_features_blinn(void **state)
 {
-    config cf = {"all lights, Blinn, local", GLINT_SPECULAR_BLINN, 0, 31, 1, 1, 32, 0, 0, 0};
+    config cf = {"all lights, Blinn, local", GLINT_SPECULAR_MODEL_BLINN, 0, 31, 1, 1, 32, 0, 0, 0};
     check_config(*state, &cf);
 }
 /* Blocks of neighbouring points (as real meshes give): the kernel's block
@@ -277,79 +277,79 @@ static void test_all_features_blinn(void **state)
  * the unculled kernel's, and match the reference. */
 static void test_coherent_blinn(void **state)
 {
-    config cf = {"coherent spheres, Blinn, local", GLINT_SPECULAR_BLINN, 0, 31, 1, 1, 64, 0, 64, 1};
+    config cf = {"coherent spheres, Blinn, local", GLINT_SPECULAR_MODEL_BLINN, 0, 31, 1, 1, 64, 0, 64, 1};
     check_config(*state, &cf);
 }
 static void test_coherent_phong_infinite(void **state)
 {
-    config cf = {"coherent spheres, Phong, inf.", GLINT_SPECULAR_PHONG, 1, 15, 0, 1, 64, 0, 64, 1};
+    config cf = {"coherent spheres, Phong, inf.", GLINT_SPECULAR_MODEL_PHONG, 1, 15, 0, 1, 64, 0, 64, 1};
     check_config(*state, &cf);
 }
 static void test_all_features_phong(void **state)
 {
-    config cf = {"all lights, Phong, local", GLINT_SPECULAR_PHONG, 0, 31, 1, 1, 32, 0, 0, 0};
+    config cf = {"all lights, Phong, local", GLINT_SPECULAR_MODEL_PHONG, 0, 31, 1, 1, 32, 0, 0, 0};
     check_config(*state, &cf);
 }
 static void test_infinite_viewer(void **state)
 {
-    config cf = {"all lights, Blinn, infinite", GLINT_SPECULAR_BLINN, 1, 31, 1, 0, 32, 0, 0, 0};
+    config cf = {"all lights, Blinn, infinite", GLINT_SPECULAR_MODEL_BLINN, 1, 31, 1, 0, 32, 0, 0, 0};
     check_config(*state, &cf);
 }
 static void test_phong_infinite_fresnel(void **state)
 {
-    config cf = {"all lights, Phong, infinite", GLINT_SPECULAR_PHONG, 1, 31, 1, 1, 32, 0, 0, 0};
+    config cf = {"all lights, Phong, infinite", GLINT_SPECULAR_MODEL_PHONG, 1, 31, 1, 1, 32, 0, 0, 0};
     check_config(*state, &cf);
 }
 static void test_directional_only(void **state)
 {
-    config cf = {"directional, constant ks", GLINT_SPECULAR_BLINN, 1, 1, 0, 0, 32, 0, 0, 0};
+    config cf = {"directional, constant ks", GLINT_SPECULAR_MODEL_BLINN, 1, 1, 0, 0, 32, 0, 0, 0};
     check_config(*state, &cf);
 }
 static void test_directional_local_fresnel(void **state)
 {
-    config cf = {"directional, local, fresnel", GLINT_SPECULAR_BLINN, 0, 1, 1, 1, 64, 0, 0, 0};
+    config cf = {"directional, local, fresnel", GLINT_SPECULAR_MODEL_BLINN, 0, 1, 1, 1, 64, 0, 0, 0};
     check_config(*state, &cf);
 }
 static void test_points_no_spot(void **state)
 {
-    config cf = {"point lights, fresnel", GLINT_SPECULAR_BLINN, 0, 2, 1, 0, 32, 0, 0, 0};
+    config cf = {"point lights, fresnel", GLINT_SPECULAR_MODEL_BLINN, 0, 2, 1, 0, 32, 0, 0, 0};
     check_config(*state, &cf);
 }
 static void test_smooth_spots_only(void **state)
 {
-    config cf = {"smooth spots only", GLINT_SPECULAR_BLINN, 0, 4, 0, 0, 32, 0, 0, 0};
+    config cf = {"smooth spots only", GLINT_SPECULAR_MODEL_BLINN, 0, 4, 0, 0, 32, 0, 0, 0};
     check_config(*state, &cf);
 }
 static void test_warn_spots_only(void **state)
 {
-    config cf = {"Warn spots only", GLINT_SPECULAR_BLINN, 0, 8, 0, 0, 32, 0, 0, 0};
+    config cf = {"Warn spots only", GLINT_SPECULAR_MODEL_BLINN, 0, 8, 0, 0, 32, 0, 0, 0};
     check_config(*state, &cf);
 }
 static void test_area_lights_only(void **state)
 {
-    config cf = {"area lights only", GLINT_SPECULAR_PHONG, 0, 16, 0, 1, 32, 0, 0, 0};
+    config cf = {"area lights only", GLINT_SPECULAR_MODEL_PHONG, 0, 16, 0, 1, 32, 0, 0, 0};
     check_config(*state, &cf);
 }
 static void test_diffuse_only(void **state) /* ks = 0 everywhere: no specular code */
 {
-    config cf = {"ks = 0, all lights", GLINT_SPECULAR_BLINN, 0, 31, 0, 1, 32, MAT_DIFFUSE, 0, 0};
+    config cf = {"ks = 0, all lights", GLINT_SPECULAR_MODEL_BLINN, 0, 31, 0, 1, 32, MAT_DIFFUSE, 0, 0};
     check_config(*state, &cf);
 }
 static void test_ambient_only(void **state) /* kd = ks = 0: no light loop */
 {
-    config cf = {"kd = ks = 0, all lights", GLINT_SPECULAR_BLINN, 0, 31, 0, 0, 32, MAT_AMBIENT, 0, 0};
+    config cf = {"kd = ks = 0, all lights", GLINT_SPECULAR_MODEL_BLINN, 0, 31, 0, 0, 32, MAT_AMBIENT, 0, 0};
     check_config(*state, &cf);
 }
 static void test_ten_thousand_lights(void **state)
 {
-    config cf = {"10^4 lights, all kinds", GLINT_SPECULAR_BLINN, 0, 31, 1, 0, 64, 0, 10000, 0};
+    config cf = {"10^4 lights, all kinds", GLINT_SPECULAR_MODEL_BLINN, 0, 31, 1, 0, 64, 0, 10000, 0};
     check_config(*state, &cf);
 }
 
 /* The headlight of a scene without lights: V.N lighting only from the eye. */
 static void test_headlight(void **state)
 {
-    config cf = {"no lights (headlight)", GLINT_SPECULAR_BLINN, 0, 0, 0, 1, 16, 0, 0, 0};
+    config cf = {"no lights (headlight)", GLINT_SPECULAR_MODEL_BLINN, 0, 0, 0, 1, 16, 0, 0, 0};
     check_config(*state, &cf);
 }
 
@@ -364,11 +364,11 @@ static void test_area_samples_converge(void **state)
     glint_scene *s;
     assert_int_equal(glint_scene_create(e->ctx, &s), GLINT_OK);
     float cam[16] = {1, 0, 0, 0, 0, 0, -1, 0, 0, 1, 0, 0, 0, 5, 0, 1}; /* looks down -Y */
-    glint_camera_desc c = {0};
+    glint_camera_desc c = GLINT_CAMERA_DESC_INIT;
     c.transform = cam;
     c.znear = 0.1f;
     assert_int_equal(glint_scene_set_camera(s, &c), GLINT_OK);
-    glint_material_desc md = {0};
+    glint_material_desc md = GLINT_MATERIAL_DESC_INIT;
     md.kd[0] = md.kd[1] = md.kd[2] = 0.7f;
     md.ks[0] = md.ks[1] = md.ks[2] = 0.3f;
     md.ns = 8;
@@ -382,16 +382,16 @@ static void test_area_samples_converge(void **state)
             q[0] = -2 + 4 * (k % G + 0.5f) / G, q[1] = 0, q[2] = -2 + 4 * (k / G + 0.5f) / G;
             m[0] = 0, m[1] = 1, m[2] = 0;
         }
-    glint_mesh_desc mesh = {0};
+    glint_mesh_desc mesh = GLINT_MESH_DESC_INIT;
     mesh.vertex_count = NV;
     mesh.positions = p;
     mesh.normals = nn;
     mesh.material = mat;
     assert_int_equal(glint_scene_add_mesh(s, &mesh), GLINT_OK);
     float tr[16] = {1, 0, 0, 0, 0, 0, -1, 0, 0, 1, 0, 0, 0.3f, 0.6f, 0, 1}; /* faces -Y */
-    glint_area_light_desc a = {0};
+    glint_area_light_desc a = GLINT_AREA_LIGHT_DESC_INIT;
     a.transform = tr;
-    a.size[0] = a.size[1] = 2;
+    a.extent[0] = a.extent[1] = 2;
     a.samples[0] = a.samples[1] = 1;
     a.intensity = 4;
     assert_int_equal(glint_scene_add_area_light(s, &a), GLINT_OK);

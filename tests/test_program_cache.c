@@ -19,7 +19,7 @@ typedef struct cache_log {
 static void count(void *user, glint_log_level level, glint_result code, const char *msg)
 {
     cache_log *c = user;
-    if (level == GLINT_LOG_INFO && strstr(msg, "kernel program built in"))
+    if (level == GLINT_LOG_LEVEL_INFO && strstr(msg, "kernel program built in"))
         ++*(strstr(msg, "from the binary cache") ? &c->from_cache : &c->built);
 }
 
@@ -28,10 +28,10 @@ static void count(void *user, glint_log_level level, glint_result code, const ch
 static uint8_t *render_once(cache_log *log)
 {
     memset(log, 0, sizeof *log);
-    glint_context_desc d = {0};
+    glint_context_desc d = GLINT_CONTEXT_DESC_INIT;
     d.log = count;
     d.log_user = log;
-    d.log_level = GLINT_LOG_INFO;
+    d.log_level = GLINT_LOG_LEVEL_INFO;
     d.device = getenv("GLINT_DEVICE");
     glint_context *ctx;
     assert_int_equal(glint_context_create(&d, &ctx), GLINT_OK);
@@ -43,11 +43,11 @@ static uint8_t *render_once(cache_log *log)
     test_ortho_pixels(s, 64, 64);
     test_add_screen_tris(s, 64, 64, xy, 1, 0, mat, NULL);
     glint_frame *f;
-    glint_frame_desc fd = {64, 64};
+    glint_frame_desc fd = {sizeof(glint_frame_desc), 64, 64};
     assert_int_equal(glint_frame_create(ctx, &fd, &f), GLINT_OK);
     assert_int_equal(glint_render(ctx, s, NULL, f), GLINT_OK);
-    glint_image im;
-    assert_int_equal(glint_frame_image(f, GLINT_IMAGE_RGB8, &im), GLINT_OK);
+    glint_image im = GLINT_IMAGE_INIT;
+    assert_int_equal(glint_frame_get_image(f, GLINT_IMAGE_KIND_RGB8, &im), GLINT_OK);
     uint8_t *out = malloc(64 * 64 * 3);
     assert_non_null(out);
     memcpy(out, im.data, 64 * 64 * 3);

@@ -91,7 +91,7 @@ static void test_watertight_perspective(void **state)
     uint32_t mat = test_flat_material(s);
     test_add_front_light(s);
     float cam[16] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0.1f, 0.2f, 3, 1};
-    glint_camera_desc c = {0};
+    glint_camera_desc c = GLINT_CAMERA_DESC_INIT;
     c.transform = cam;
     c.yfov = 1.0f;
     c.znear = 0.1f;
@@ -118,7 +118,7 @@ static void test_watertight_perspective(void **state)
             memcpy(&idx[n], t, sizeof t);
             n += 6;
         }
-    glint_mesh_desc m = {0};
+    glint_mesh_desc m = GLINT_MESH_DESC_INIT;
     m.vertex_count = (G + 1) * (G + 1);
     m.positions = p;
     m.index_count = n;
@@ -266,8 +266,8 @@ static void test_guard_band(void **state)
     }
     test_add_screen_tris(s, W, H, xy, 1, 0, mat, col);
     glint_frame *f = test_render(e, s, W, H, NULL);
-    glint_image im;
-    assert_int_equal(glint_frame_image(f, GLINT_IMAGE_RGB_LINEAR, &im), GLINT_OK);
+    glint_image im = GLINT_IMAGE_INIT;
+    assert_int_equal(glint_frame_get_image(f, GLINT_IMAGE_KIND_RGB_LINEAR, &im), GLINT_OK);
     const float *rgb = im.data;
     for (int y = 0; y < H; ++y)
         for (int x = 0; x < W; ++x) {
@@ -287,16 +287,16 @@ static void test_near_clip(void **state)
 {
     test_env *e = *state;
     glint_scene *s = new_scene(e);
-    glint_material_desc md = {0};
+    glint_material_desc md = GLINT_MATERIAL_DESC_INIT;
     md.kd[0] = md.kd[1] = md.kd[2] = 1;
     uint32_t mat;
     assert_int_equal(glint_scene_add_material(s, &md, &mat), GLINT_OK);
-    glint_light_desc l = {0};
-    l.type = GLINT_LIGHT_DIRECTIONAL;
+    glint_light_desc l = GLINT_LIGHT_DESC_INIT;
+    l.type = GLINT_LIGHT_TYPE_DIRECTIONAL;
     l.direction[1] = -1;
     l.intensity = 1;
     assert_int_equal(glint_scene_add_light(s, &l), GLINT_OK);
-    glint_camera_desc c = {0};
+    glint_camera_desc c = GLINT_CAMERA_DESC_INIT;
     c.yfov = 1.2f;
     c.znear = 0.5f;
     c.zfar = 500;
@@ -310,7 +310,7 @@ static void test_near_clip(void **state)
         C[3 * k + 2] = 0.5f;
     }
     const uint32_t idx[6] = {0, 1, 2, 0, 2, 3};
-    glint_mesh_desc m = {0};
+    glint_mesh_desc m = GLINT_MESH_DESC_INIT;
     m.vertex_count = 4;
     m.positions = &P[0][0];
     m.normals = N;
@@ -321,8 +321,8 @@ static void test_near_clip(void **state)
     assert_int_equal(glint_scene_add_mesh(s, &m), GLINT_OK);
     enum { PW = 128, PH = 96 };
     glint_frame *f = test_render(e, s, PW, PH, NULL);
-    glint_image im;
-    assert_int_equal(glint_frame_image(f, GLINT_IMAGE_RGB_LINEAR, &im), GLINT_OK);
+    glint_image im = GLINT_IMAGE_INIT;
+    assert_int_equal(glint_frame_get_image(f, GLINT_IMAGE_KIND_RGB_LINEAR, &im), GLINT_OK);
     const float *rgb = im.data;
     int checked = 0, bad = 0, sky_covered = 0;
     for (int y = 0; y < PH; ++y)
@@ -376,9 +376,9 @@ static void test_depth_order(void **state)
             test_add_screen_tris(s, W, H, sq2, 2, zg, mat, green);
         }
         glint_frame *f = test_render(e, s, W, H, NULL);
-        glint_image im, dm;
-        assert_int_equal(glint_frame_image(f, GLINT_IMAGE_RGB_LINEAR, &im), GLINT_OK);
-        assert_int_equal(glint_frame_image(f, GLINT_IMAGE_DEPTH, &dm), GLINT_OK);
+        glint_image im = GLINT_IMAGE_INIT, dm = GLINT_IMAGE_INIT;
+        assert_int_equal(glint_frame_get_image(f, GLINT_IMAGE_KIND_RGB_LINEAR, &im), GLINT_OK);
+        assert_int_equal(glint_frame_get_image(f, GLINT_IMAGE_KIND_DEPTH, &dm), GLINT_OK);
         const float *c = &((const float *)im.data)[3 * (30 * W + 30)]; /* overlap */
         assert_float_equal(c[0], 1, 1e-6); /* red: nearer, or drawn first */
         assert_float_equal(c[1], 0, 1e-6);
@@ -404,7 +404,7 @@ static void test_depth_precision(void **state)
             glint_scene *s = new_scene(e);
             uint32_t mat = test_flat_material(s);
             test_add_front_light(s);
-            glint_camera_desc c = {0};
+            glint_camera_desc c = GLINT_CAMERA_DESC_INIT;
             c.yfov = 0.5f;
             c.znear = 0.01f;
             c.zfar = 1e4f;
@@ -418,7 +418,7 @@ static void test_depth_precision(void **state)
                 for (int v = 0; v < 4; ++v)
                     col[3 * v + which] = 1; /* near: red, far: green */
                 const uint32_t idx[6] = {0, 1, 2, 0, 2, 3};
-                glint_mesh_desc m = {0};
+                glint_mesh_desc m = GLINT_MESH_DESC_INIT;
                 m.vertex_count = 4;
                 m.positions = &P[0][0];
                 m.colors = col;
@@ -428,8 +428,8 @@ static void test_depth_precision(void **state)
                 assert_int_equal(glint_scene_add_mesh(s, &m), GLINT_OK);
             }
             glint_frame *f = test_render(e, s, 48, 48, NULL);
-            glint_image im;
-            assert_int_equal(glint_frame_image(f, GLINT_IMAGE_RGB_LINEAR, &im), GLINT_OK);
+            glint_image im = GLINT_IMAGE_INIT;
+            assert_int_equal(glint_frame_get_image(f, GLINT_IMAGE_KIND_RGB_LINEAR, &im), GLINT_OK);
             const float *rgb = im.data;
             int red = 0, green = 0;
             for (int p = 0; p < 48 * 48; ++p) {
@@ -453,7 +453,7 @@ static void test_perspective_vs_linear(void **state)
     glint_scene *s = new_scene(e);
     uint32_t mat = test_flat_material(s);
     test_add_front_light(s);
-    glint_camera_desc c = {0};
+    glint_camera_desc c = GLINT_CAMERA_DESC_INIT;
     c.yfov = 0.9f;
     c.znear = 0.1f;
     c.zfar = 100;
@@ -462,7 +462,7 @@ static void test_perspective_vs_linear(void **state)
     const float C[4][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {1, 1, 0}};
     const float N[4][3] = {{0, 0, 1}, {0, 0, 1}, {0, 0, 1}, {0, 0, 1}};
     const uint32_t idx[6] = {0, 1, 2, 0, 2, 3};
-    glint_mesh_desc m = {0};
+    glint_mesh_desc m = GLINT_MESH_DESC_INIT;
     m.vertex_count = 4;
     m.positions = &P[0][0];
     m.normals = &N[0][0];
@@ -479,11 +479,11 @@ static void test_perspective_vs_linear(void **state)
         ref_clip(&vs, s, k, clip[k]);
     double maxdiff = 0;
     for (int linear = 0; linear < 2; ++linear) {
-        glint_render_desc rd = {0};
+        glint_render_desc rd = GLINT_RENDER_DESC_INIT;
         rd.interp = linear ? GLINT_INTERP_LINEAR : GLINT_INTERP_PERSPECTIVE;
         glint_frame *f = test_render(e, s, PW, PH, &rd);
-        glint_image im;
-        assert_int_equal(glint_frame_image(f, GLINT_IMAGE_RGB_LINEAR, &im), GLINT_OK);
+        glint_image im = GLINT_IMAGE_INIT;
+        assert_int_equal(glint_frame_get_image(f, GLINT_IMAGE_KIND_RGB_LINEAR, &im), GLINT_OK);
         const float *rgb = im.data;
         int checked = 0;
         for (int y = 0; y < PH; ++y)
@@ -554,12 +554,12 @@ static void test_deterministic_local_sizes(void **state)
     float *first_lin = NULL;
     const uint32_t sizes[] = {0, 1, 2, 8, 32, 0};
     for (size_t k = 0; k < sizeof sizes / sizeof sizes[0]; ++k) {
-        glint_render_desc rd = {0};
+        glint_render_desc rd = GLINT_RENDER_DESC_INIT;
         rd.local_size = sizes[k];
         glint_frame *f = test_render(e, s, PW, PH, &rd);
-        glint_image im, lin;
-        assert_int_equal(glint_frame_image(f, GLINT_IMAGE_RGB8, &im), GLINT_OK);
-        assert_int_equal(glint_frame_image(f, GLINT_IMAGE_RGB_LINEAR, &lin), GLINT_OK);
+        glint_image im = GLINT_IMAGE_INIT, lin = GLINT_IMAGE_INIT;
+        assert_int_equal(glint_frame_get_image(f, GLINT_IMAGE_KIND_RGB8, &im), GLINT_OK);
+        assert_int_equal(glint_frame_get_image(f, GLINT_IMAGE_KIND_RGB_LINEAR, &lin), GLINT_OK);
         if (!first) {
             first = malloc(PW * PH * 3);
             first_lin = malloc(PW * PH * 3 * sizeof(float));
@@ -602,8 +602,8 @@ static void test_odd_width(void **state)
         test_add_front_light(s);
         test_add_screen_tris(s, widths[k], OH, xy, NT, 0, mat, col);
         glint_frame *f = test_render(e, s, widths[k], OH, NULL);
-        glint_image im;
-        assert_int_equal(glint_frame_image(f, GLINT_IMAGE_RGB_LINEAR, &im), GLINT_OK);
+        glint_image im = GLINT_IMAGE_INIT;
+        assert_int_equal(glint_frame_get_image(f, GLINT_IMAGE_KIND_RGB_LINEAR, &im), GLINT_OK);
         img[k] = malloc(widths[k] * OH * 3 * sizeof(float));
         assert_non_null(img[k]);
         memcpy(img[k], im.data, widths[k] * OH * 3 * sizeof(float));
@@ -659,20 +659,23 @@ static void test_fused_encode(void **state)
     test_add_screen_tris(part, FW, FH, xy, NT, 0, m, col);
     const size_t px = (size_t)FW * FH;
     for (int grey = 0; grey < 2; ++grey) {
-        glint_render_desc rd = {0};
-        rd.grey = (uint32_t)grey;
-        rd.exposure = -0.5f;
-        rd.gamma = grey ? 2.2f : 0;
+        glint_encode_desc ed = GLINT_ENCODE_DESC_INIT;
+        ed.grey = (uint32_t)grey;
+        ed.exposure = -0.5f;
+        ed.gamma = grey ? 2.2f : 0;
+        glint_render_desc rd = GLINT_RENDER_DESC_INIT;
+        rd.encode = &ed;
         glint_frame *f = test_render(e, full, FW, FH, &rd), *g = test_render(e, part, FW, FH, &rd);
         assert_int_equal(glint_render(e->ctx, part, &rd, f), GLINT_OK);
         assert_true(f->planes.fused && g->planes.fused);
-        glint_image a[3], b[3];
-        const glint_image_kind kinds[3] = {GLINT_IMAGE_RGB8, GLINT_IMAGE_RGB_LINEAR,
-                                           GLINT_IMAGE_DEPTH};
+        glint_image a[3] = {GLINT_IMAGE_INIT, GLINT_IMAGE_INIT, GLINT_IMAGE_INIT};
+        glint_image b[3] = {GLINT_IMAGE_INIT, GLINT_IMAGE_INIT, GLINT_IMAGE_INIT};
+        const glint_image_kind kinds[3] = {GLINT_IMAGE_KIND_RGB8, GLINT_IMAGE_KIND_RGB_LINEAR,
+                                           GLINT_IMAGE_KIND_DEPTH};
         const size_t bytes[3] = {px * 3, px * 3 * sizeof(float), px * sizeof(float)};
         for (int k = 0; k < 3; ++k) {
-            assert_int_equal(glint_frame_image(f, kinds[k], &a[k]), GLINT_OK);
-            assert_int_equal(glint_frame_image(g, kinds[k], &b[k]), GLINT_OK);
+            assert_int_equal(glint_frame_get_image(f, kinds[k], &a[k]), GLINT_OK);
+            assert_int_equal(glint_frame_get_image(g, kinds[k], &b[k]), GLINT_OK);
             assert_memory_equal(a[k].data, b[k].data, bytes[k]);
         }
         const float *lin = a[1].data, *depth = a[2].data;
@@ -692,13 +695,9 @@ static void test_fused_encode(void **state)
             }
         assert_true(drawn > 200 && drawn < px / 4);
         assert_true(blank_tiles >= 14); /* the right half and the lower rows */
-        glint_encode_desc ed = {0};
-        ed.grey = rd.grey;
-        ed.exposure = rd.exposure;
-        ed.gamma = rd.gamma;
         uint8_t *ref;
         uint32_t ow, oh;
-        assert_int_equal(glint_encode_image(e->ctx, &ed, FW, FH, lin, &ref, &ow, &oh), GLINT_OK);
+        assert_int_equal(glint_image_encode(e->ctx, &ed, FW, FH, lin, &ref, &ow, &oh), GLINT_OK);
         assert_memory_equal(ref, a[0].data, px * 3);
         glint_free(e->ctx, ref);
         glint_frame_destroy(f);

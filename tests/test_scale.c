@@ -75,8 +75,8 @@ static small_ref *small_render(test_env *e)
     for (uint32_t c = 0; c < 3; ++c)
         assert_int_equal(glint__planes_region(e->ctx, &f->planes, c, 0, 0, S, S, r->color[c]), GLINT_OK);
     assert_int_equal(glint__planes_region(e->ctx, &f->planes, 3, 0, 0, S, S, r->depth), GLINT_OK);
-    glint_image im;
-    assert_int_equal(glint_frame_image(f, GLINT_IMAGE_RGB8, &im), GLINT_OK);
+    glint_image im = GLINT_IMAGE_INIT;
+    assert_int_equal(glint_frame_get_image(f, GLINT_IMAGE_KIND_RGB8, &im), GLINT_OK);
     memcpy(r->rgb8, im.data, sizeof r->rgb8);
     for (int i = 0; i < S * S; ++i)
         r->covered += r->depth[i] > 0;
@@ -122,12 +122,11 @@ static void check_corners(test_env *e, const small_ref *ref, uint32_t w, uint32_
             n++;
         }
     glint_scene *s = corner_scene(e, w, h, offsets, n);
-    glint_render_stats st;
-    glint_render_desc rd = {0};
-    rd.stats = &st;
+    glint_render_desc rd = GLINT_RENDER_DESC_INIT;
     double t0 = glint__now_ms();
     glint_frame *f = test_render(e, s, w, h, &rd);
     double ms = glint__now_ms() - t0;
+    const glint_render_stats st = test_stats(f);
     float *region = malloc(sizeof(float) * S * S);
     assert_non_null(region);
     for (int k = 0; k < n; ++k) {
@@ -144,8 +143,8 @@ static void check_corners(test_env *e, const small_ref *ref, uint32_t w, uint32_
         }
     }
     free(region);
-    glint_image im;
-    assert_int_equal(glint_frame_image(f, GLINT_IMAGE_RGB8, &im), GLINT_OK);
+    glint_image im = GLINT_IMAGE_INIT;
+    assert_int_equal(glint_frame_get_image(f, GLINT_IMAGE_KIND_RGB8, &im), GLINT_OK);
     assert_int_equal(im.width, w);
     assert_int_equal(im.height, h);
     const uint8_t *rgb = im.data;
@@ -300,13 +299,13 @@ static void test_device_bytes(void **state)
     test_env *e = *state;
     const uint32_t w = 96, h = 64;
     glint_render_stats st;
-    glint_render_desc rd = {0};
-    rd.stats = &st;
+    glint_render_desc rd = GLINT_RENDER_DESC_INIT;
     const uint32_t counts[] = {1, 300, 5000};
     uint64_t prev = 0;
     for (int k = 0; k < 3; ++k) {
         glint_scene *s = grid_scene(e, w, h, counts[k]);
         glint_frame *f = test_render(e, s, w, h, &rd);
+        st = test_stats(f);
         assert_int_equal(st.device_bytes, formula(w, h, s->nv, s->nt, s->nm, s->nl));
         assert_int_equal(st.device_bytes, glint__held_bytes(f, s));
         assert_true(st.device_bytes > prev);
@@ -314,6 +313,7 @@ static void test_device_bytes(void **state)
         glint_frame_destroy(f);
         /* pixels: 19 bytes each, tiles 1 (96 x 64: 6 tiles), nothing else changes */
         f = test_render(e, s, 2 * w, h, &rd);
+        st = test_stats(f);
         assert_int_equal(st.device_bytes, formula(2 * w, h, s->nv, s->nt, s->nm, s->nl));
         assert_int_equal(st.device_bytes - prev, 19ull * w * h + 6);
         glint_frame_destroy(f);
@@ -324,14 +324,16 @@ static void test_device_bytes(void **state)
     const glint_dither dithers[] = {GLINT_DITHER_NONE, GLINT_DITHER_FS,      GLINT_DITHER_FS,
                                     GLINT_DITHER_BAYER, GLINT_DITHER_RANDOM, GLINT_DITHER_HALFTONE3};
     for (size_t k = 0; k < sizeof dithers / sizeof dithers[0]; ++k) {
-        glint_render_desc d = {0};
-        d.stats = &st;
-        d.dither = dithers[k];
-        d.scan = k == 2 ? GLINT_SCAN_SERPENTINE : GLINT_SCAN_RASTER;
-        d.bits = k == 3 ? 3 : 0;
-        d.saturate = k == 4 ? GLINT_SATURATE_MAX : GLINT_SATURATE_CLAMP;
+        glint_encode_desc ed = GLINT_ENCODE_DESC_INIT;
+        ed.dither = dithers[k];
+        ed.scan = k == 2 ? GLINT_SCAN_SERPENTINE : GLINT_SCAN_RASTER;
+        ed.bits = k == 3 ? 3 : 0;
+        ed.saturate = k == 4 ? GLINT_SATURATE_MAX : GLINT_SATURATE_CLAMP;
+        glint_render_desc d = GLINT_RENDER_DESC_INIT;
+        d.encode = &ed;
         d.shading = k == 5 ? GLINT_SHADING_PHONG : GLINT_SHADING_GOURAUD;
         glint_frame *f = test_render(e, s, w, h, &d);
+        st = test_stats(f);
         assert_int_equal(st.device_bytes, glint__held_bytes(f, s));
         glint_frame_destroy(f);
     }
@@ -376,7 +378,7 @@ static void test_absurd_frame_refused(void **state)
 {
     test_env *e = *state, *env = e; /* assert_error's name */
     glint_frame *f = (glint_frame *)&f; /* overwritten with NULL */
-    glint_frame_desc fd = {1000000, 1000000};
+    glint_frame_desc fd = {sizeof(glint_frame_desc), 1000000, 1000000};
     test_env_clear(e);
     assert_error(glint_frame_create(e->ctx, &fd, &f), GLINT_ERROR_TOO_LARGE,
                  "of device memory, device has");
@@ -385,13 +387,13 @@ static void test_absurd_frame_refused(void **state)
                           19000000000000ull + 31250ull * 31250 + 176 + 80); /* tiles */
     assert_contains(e->last_error, "its largest buffer, the colour image, needs 11444092 MiB");
     /* the same sizes that overflow 64 bits: still a clean refusal */
-    glint_frame_desc huge = {UINT32_MAX, UINT32_MAX};
+    glint_frame_desc huge = {sizeof(glint_frame_desc), UINT32_MAX, UINT32_MAX};
     assert_error(glint_frame_create(e->ctx, &huge, &f), GLINT_ERROR_TOO_LARGE,
                  "needs more than");
     assert_null(f);
     /* a context with a counting allocator: a refusal allocates nothing */
     test_alloc a = {0};
-    glint_context_desc d = {0};
+    glint_context_desc d = GLINT_CONTEXT_DESC_INIT;
     d.log = e->ctx->host.log;
     d.log_user = e;
     d.allocator = test_alloc_hooks(&a);
@@ -417,7 +419,7 @@ static void test_render_refused(void **state)
     glint_frame *f;
     /* one buffer too large for the single allocation limit */
     saved_limits old = limit(e, e->ctx->global_mem, 1u << 20);
-    glint_frame_desc fd = {512, 512};
+    glint_frame_desc fd = {sizeof(glint_frame_desc), 512, 512};
     test_env_clear(e);
     assert_error(glint_frame_create(e->ctx, &fd, &f), GLINT_ERROR_TOO_LARGE,
                  "max single allocation 1 MiB");
@@ -427,51 +429,52 @@ static void test_render_refused(void **state)
     fd.width = fd.height = 256;
     assert_int_equal(glint_frame_create(e->ctx, &fd, &f), GLINT_OK);
     old = limit(e, 2u << 20, e->ctx->max_alloc);
-    glint_render_stats st = {0};
-    glint_render_desc rd = {0};
-    rd.stats = &st;
+    glint_encode_desc red = GLINT_ENCODE_DESC_INIT;
+    glint_render_desc rd = GLINT_RENDER_DESC_INIT;
+    rd.encode = &red;
     test_env_clear(e);
     assert_error(glint_render(e->ctx, s, &rd, f), GLINT_ERROR_TOO_LARGE,
                  "rendering 20000 triangles (60000 vertices) into a 256 x 256 frame needs");
     glint_device_need need = {0};
     glint_post_params pp;
-    glint_encode_desc ed = {0};
+    glint_encode_desc ed = GLINT_ENCODE_DESC_INIT;
     assert_int_equal(glint__post_params(e->ctx, &ed, &pp), GLINT_OK);
     glint__render_need(&need, s, f, &pp);
     expect_memory_message(e, "rendering 20000 triangles (60000 vertices) into a 256 x 256 frame",
                           need.total);
     assert_null(s->d_vin); /* refused before the upload */
     assert_null(f->bins.d_tri);
-    assert_int_equal(st.device_bytes, 0);
+    glint_render_stats st = GLINT_RENDER_STATS_INIT;
+    assert_int_equal(glint_frame_get_stats(f, &st), GLINT_ERROR_NOT_READY); /* none rendered */
     /* halftone output counts: 9 times the RGB8 image */
     glint_scene *small = grid_scene(e, 256, 256, 1);
-    rd.dither = GLINT_DITHER_HALFTONE3;
+    red.dither = GLINT_DITHER_HALFTONE3;
     unlimit(e, old);
     assert_int_equal(glint_render(e->ctx, small, &rd, f), GLINT_OK);
-    const uint64_t with_halftone = st.device_bytes;
-    rd.dither = GLINT_DITHER_NONE;
+    const uint64_t with_halftone = test_stats(f).device_bytes;
+    red.dither = GLINT_DITHER_NONE;
     assert_int_equal(glint_render(e->ctx, small, &rd, f), GLINT_OK);
-    assert_true(with_halftone - st.device_bytes >= 8ull * 3 * 256 * 256);
+    assert_true(with_halftone - test_stats(f).device_bytes >= 8ull * 3 * 256 * 256);
     old = limit(e, with_halftone - 1, e->ctx->max_alloc);
-    rd.dither = GLINT_DITHER_HALFTONE3;
+    red.dither = GLINT_DITHER_HALFTONE3;
     test_env_clear(e);
     assert_error(glint_render(e->ctx, small, &rd, f), GLINT_ERROR_TOO_LARGE,
                  "rendering 1 triangles (3 vertices) into a 256 x 256 frame needs");
-    /* glint_encode_image checks its output too */
+    /* glint_image_encode checks its output too */
     float *img = calloc(256 * 256 * 3, sizeof(float));
     assert_non_null(img);
     uint8_t *out = NULL;
     uint32_t ow, oh;
-    glint_encode_desc hd = {0};
+    glint_encode_desc hd = GLINT_ENCODE_DESC_INIT;
     hd.dither = GLINT_DITHER_HALFTONE4;
-    assert_error(glint_encode_image(e->ctx, &hd, 256, 256, img, &out, &ow, &oh),
+    assert_error(glint_image_encode(e->ctx, &hd, 256, 256, img, &out, &ow, &oh),
                  GLINT_ERROR_TOO_LARGE, "the post stage of a 256 x 256 image needs");
     assert_null(out);
     unlimit(e, old);
     /* recovers: the same frame and scene render once the device allows it */
-    rd.dither = GLINT_DITHER_NONE;
+    red.dither = GLINT_DITHER_NONE;
     assert_int_equal(glint_render(e->ctx, s, &rd, f), GLINT_OK);
-    assert_int_equal(st.device_bytes, need.total);
+    assert_int_equal(test_stats(f).device_bytes, need.total);
     free(img);
     glint_frame_destroy(f);
     glint_scene_destroy(small);
@@ -487,7 +490,7 @@ static void test_scene_limits(void **state)
     assert_int_equal(glint_scene_create(e->ctx, &s), GLINT_OK);
     uint32_t mat = test_flat_material(s);
     float p[9] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
-    glint_mesh_desc m = {0};
+    glint_mesh_desc m = GLINT_MESH_DESC_INIT;
     m.positions = p; /* refused on the count: never read past the 3 vertices */
     m.material = mat;
     m.vertex_count = GLINT_MAX_VERTICES + 3;

@@ -26,7 +26,7 @@ static int setup(void **state)
     flaky_counts.fail_at = 0;
     if (glint_scene_create(env->ctx, &scene) != GLINT_OK)
         return -1;
-    glint_material_desc m = {{0.1f, 0.1f, 0.1f}, {0.5f, 0.25f, 1}, {0}, 16, 0, 0, 0};
+    glint_material_desc m = {sizeof(glint_material_desc), {0.1f, 0.1f, 0.1f}, {0.5f, 0.25f, 1}, {0}, 16, 0, 0, 0};
     uint32_t idx;
     return glint_scene_add_material(scene, &m, &idx) == GLINT_OK ? 0 : -1;
 }
@@ -41,8 +41,8 @@ static int teardown(void **state)
 
 static glint_scene_info info(void)
 {
-    glint_scene_info i;
-    assert_int_equal(glint_scene_info_get(scene, &i), GLINT_OK);
+    glint_scene_info i = GLINT_SCENE_INFO_INIT;
+    assert_int_equal(glint_scene_get_info(scene, &i), GLINT_OK);
     return i;
 }
 
@@ -52,7 +52,7 @@ static const float tri_pos[9] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
 
 static glint_mesh_desc triangle(void)
 {
-    glint_mesh_desc m = {0};
+    glint_mesh_desc m = GLINT_MESH_DESC_INIT;
     m.vertex_count = 3;
     m.positions = tri_pos;
     m.material = 0;
@@ -73,8 +73,8 @@ static void test_empty_scene(void **state)
     (void)state;
     glint_scene *s;
     assert_int_equal(glint_scene_create(env->ctx, &s), GLINT_OK);
-    glint_scene_info i;
-    assert_int_equal(glint_scene_info_get(s, &i), GLINT_OK);
+    glint_scene_info i = GLINT_SCENE_INFO_INIT;
+    assert_int_equal(glint_scene_get_info(s, &i), GLINT_OK);
     assert_int_equal(i.triangles, 0);
     assert_int_equal(i.vertices, 0);
     assert_int_equal(i.materials, 0);
@@ -91,7 +91,7 @@ static void test_empty_scene(void **state)
     assert_int_equal(glint_scene_create(NULL, &s), GLINT_ERROR_INVALID_ARGUMENT);
     assert_null(s);
     assert_int_equal(glint_scene_add_mesh(NULL, NULL), GLINT_ERROR_INVALID_ARGUMENT);
-    assert_int_equal(glint_scene_info_get(NULL, &i), GLINT_ERROR_INVALID_ARGUMENT);
+    assert_int_equal(glint_scene_get_info(NULL, &i), GLINT_ERROR_INVALID_ARGUMENT);
 }
 
 static void test_generation(void **state)
@@ -102,20 +102,20 @@ static void test_generation(void **state)
     assert_int_equal(glint_scene_add_mesh(scene, &m), GLINT_OK);
     assert_true(scene->generation > g);
     g = scene->generation;
-    glint_light_desc l = {0};
+    glint_light_desc l = GLINT_LIGHT_DESC_INIT;
     l.intensity = 1;
     assert_int_equal(glint_scene_add_light(scene, &l), GLINT_OK);
     assert_true(scene->generation > g);
     g = scene->generation;
-    glint_camera_desc c = {0};
+    glint_camera_desc c = GLINT_CAMERA_DESC_INIT;
     assert_int_equal(glint_scene_set_camera(scene, &c), GLINT_OK);
     assert_true(scene->generation > g);
     g = scene->generation;
-    glint_scene_settings st = {{0.1f, 0.1f, 0.1f}, 0, 0};
+    glint_scene_settings st = {sizeof(glint_scene_settings), {0.1f, 0.1f, 0.1f}, 0, 0};
     assert_int_equal(glint_scene_set_settings(scene, &st), GLINT_OK);
     assert_true(scene->generation > g);
     g = scene->generation;
-    glint_area_light_desc a = {0};
+    glint_area_light_desc a = GLINT_AREA_LIGHT_DESC_INIT;
     assert_int_equal(glint_scene_add_area_light(scene, &a), GLINT_OK);
     assert_true(scene->generation > g);
     g = scene->generation;
@@ -130,7 +130,7 @@ static void test_generation(void **state)
 static void test_material_validation(void **state)
 {
     (void)state;
-    glint_material_desc m = {{0}, {0.5f, 0.5f, 0.5f}, {0}, 8, 0, 7, 3};
+    glint_material_desc m = {sizeof(glint_material_desc), {0}, {0.5f, 0.5f, 0.5f}, {0}, 8, 0, 7, 3};
     uint32_t idx = 99;
     assert_int_equal(glint_scene_add_material(scene, &m, &idx), GLINT_OK);
     assert_int_equal(idx, 1);
@@ -162,7 +162,7 @@ static void test_mesh_transform(void **state)
     const float t[16] = {2, 0, 0, 0, 0, 3, 0, 0, 0, 0, 4, 0, 10, 20, 30, 1};
     const float pos[9] = {1, 1, 1, -1, 0, 0, 0, 0, -1};
     const uint32_t idx[3] = {0, 1, 2};
-    glint_mesh_desc m = {3, pos, NULL, NULL, 3, idx, 0, t};
+    glint_mesh_desc m = {sizeof(glint_mesh_desc), 3, pos, NULL, NULL, 3, idx, 0, t};
     assert_int_equal(glint_scene_add_mesh(scene, &m), GLINT_OK);
     assert_near(scene->px[0], 12);
     assert_near(scene->py[0], 23);
@@ -222,7 +222,7 @@ static void test_computed_normals(void **state)
      * edge along Y. Non-indexed: every vertex gets its own face's normal. */
     const float pos[18] = {0, 0, 0, 0, 1, 0, -1, 0, 0,  /* in the z = 0 plane */
                            0, 0, 0, 0, 0, 1, 0,  1, 0}; /* in the x = 0 plane */
-    glint_mesh_desc m = {6, pos, NULL, NULL, 0, NULL, 0, NULL};
+    glint_mesh_desc m = {sizeof(glint_mesh_desc), 6, pos, NULL, NULL, 0, NULL, 0, NULL};
     assert_int_equal(glint_scene_add_mesh(scene, &m), GLINT_OK);
     float n[3];
     for (int v = 0; v < 3; ++v) { /* (0,1,0) x (-1,0,0) = (0,0,1) */
@@ -240,7 +240,7 @@ static void test_computed_normals(void **state)
      * the area of the first: shared vertices get (−2, 0, 1)/sqrt5. */
     const float pos2[12] = {0, 0, 0, 0, 1, 0, -1, 0, 0, 0, 0, 2};
     const uint32_t idx[6] = {0, 1, 2, 0, 3, 1};
-    glint_mesh_desc m2 = {4, pos2, NULL, NULL, 6, idx, 0, NULL};
+    glint_mesh_desc m2 = {sizeof(glint_mesh_desc), 4, pos2, NULL, NULL, 6, idx, 0, NULL};
     assert_int_equal(glint_scene_add_mesh(scene, &m2), GLINT_OK);
     normal_of(6 + 0, n);
     assert_near(n[0], -2 / sqrt(5));
@@ -261,7 +261,7 @@ static void test_zero_normals_repaired(void **state)
     const float pos[12] = {0, 0, 0, 1, 0, 0, 0, 1, 0, 5, 5, 5};
     const uint32_t idx[3] = {0, 1, 2};
     /* vertex 3 is used by no triangle: its computed normal is zero and kept */
-    glint_mesh_desc m = {4, pos, nrm, NULL, 3, idx, 0, NULL};
+    glint_mesh_desc m = {sizeof(glint_mesh_desc), 4, pos, nrm, NULL, 3, idx, 0, NULL};
     assert_int_equal(glint_scene_add_mesh(scene, &m), GLINT_OK);
     assert_int_equal(env->warnings, 1);
     assert_contains(env->last_warning, "3 of 4");
@@ -319,7 +319,7 @@ static void test_mesh_argument_errors(void **state)
     m.index_count = 3;
     assert_error(glint_scene_add_mesh(scene, &m), GLINT_ERROR_INVALID_ARGUMENT, "NULL");
     /* nothing at all: fine */
-    glint_mesh_desc empty = {0};
+    glint_mesh_desc empty = GLINT_MESH_DESC_INIT;
     assert_int_equal(glint_scene_add_mesh(scene, &empty), GLINT_OK);
     /* beyond the 32-bit ranges: refused before any data is read */
     m = triangle();
@@ -340,7 +340,7 @@ static void test_failed_add_leaves_scene_unchanged(void **state)
     const float pos[12] = {100, 100, 100, 200, 200, 200, -50, 0, 0, 0, INFINITY, 0};
     const float col[12] = {1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1};
     const uint32_t idx[3] = {0, 1, 2};
-    glint_mesh_desc bad = {4, pos, NULL, col, 3, idx, 0, NULL};
+    glint_mesh_desc bad = {sizeof(glint_mesh_desc), 4, pos, NULL, col, 3, idx, 0, NULL};
     assert_error(glint_scene_add_mesh(scene, &bad), GLINT_ERROR_INVALID_SCENE, "vertex 3");
     /* a bad colour */
     const float badcol[9] = {1, 1, 1, 1, -1, 1, 1, 1, 1};
@@ -350,8 +350,8 @@ static void test_failed_add_leaves_scene_unchanged(void **state)
     /* out of memory at each allocation of an add, in turn (each on a fresh
      * scene holding one triangle, so every allocation point is reached) */
     const float many[3 * 600] = {0};
-    glint_mesh_desc big = {600, many, NULL, NULL, 0, NULL, 0, NULL};
-    glint_context_desc cd = {0};
+    glint_mesh_desc big = {sizeof(glint_mesh_desc), 600, many, NULL, NULL, 0, NULL, 0, NULL};
+    glint_context_desc cd = GLINT_CONTEXT_DESC_INIT;
     cd.device = getenv("GLINT_DEVICE");
     cd.allocator = test_alloc_hooks(&flaky_counts);
     glint_context *flaky;
@@ -361,15 +361,15 @@ static void test_failed_add_leaves_scene_unchanged(void **state)
         glint_scene *s2;
         assert_int_equal(glint_scene_create(flaky, &s2), GLINT_OK);
         uint32_t idx2;
-        glint_material_desc md = {{0}, {1, 1, 1}, {0}, 1, 0, 0, 0};
+        glint_material_desc md = {sizeof(glint_material_desc), {0}, {1, 1, 1}, {0}, 1, 0, 0, 0};
         assert_int_equal(glint_scene_add_material(s2, &md, &idx2), GLINT_OK);
         assert_int_equal(glint_scene_add_mesh(s2, &m), GLINT_OK);
-        glint_scene_info i0, i1;
-        assert_int_equal(glint_scene_info_get(s2, &i0), GLINT_OK);
+        glint_scene_info i0 = GLINT_SCENE_INFO_INIT, i1 = GLINT_SCENE_INFO_INIT;
+        assert_int_equal(glint_scene_get_info(s2, &i0), GLINT_OK);
         flaky_counts.fail_at = flaky_counts.allocs + n; /* the n-th allocation from here */
         glint_result r = glint_scene_add_mesh(s2, &big); /* 600 vertices: the arrays grow */
         flaky_counts.fail_at = 0;
-        assert_int_equal(glint_scene_info_get(s2, &i1), GLINT_OK);
+        assert_int_equal(glint_scene_get_info(s2, &i1), GLINT_OK);
         glint_scene_destroy(s2);
         if (r == GLINT_OK) { /* the n-th allocation is beyond this add's */
             assert_int_equal(i1.vertices, 603);
@@ -415,8 +415,8 @@ static void test_vertex_colors(void **state)
 static void test_light_conversion(void **state)
 {
     (void)state;
-    glint_light_desc d = {0};
-    d.type = GLINT_LIGHT_DIRECTIONAL;
+    glint_light_desc d = GLINT_LIGHT_DESC_INIT;
+    d.type = GLINT_LIGHT_TYPE_DIRECTIONAL;
     d.direction[1] = -2;
     d.intensity = 3;
     d.range = 5; /* ignored: directional lights never attenuate */
@@ -429,7 +429,7 @@ static void test_light_conversion(void **state)
     assert_near(g->color[0], 3); /* zero colour = white */
     assert_near(g->color[2], 3);
 
-    glint_light_desc p = {0}; /* point, no range: inverse square */
+    glint_light_desc p = GLINT_LIGHT_DESC_INIT; /* point, no range: inverse square */
     p.position[0] = 1;
     p.position[1] = 2;
     p.position[2] = 3;
@@ -448,7 +448,7 @@ static void test_light_conversion(void **state)
     assert_int_equal(glint_scene_add_light(scene, &p), GLINT_OK);
     assert_int_equal(scene->lights[2].att, GLINT_A_RANGE);
     assert_near(scene->lights[2].inv_range2, 0.01f);
-    p.attenuation = GLINT_ATT_EMPIRICAL;
+    p.attenuation = GLINT_ATTENUATION_EMPIRICAL;
     p.a[0] = 1;
     p.a[1] = 0.5f;
     p.a[2] = 0.25f;
@@ -456,8 +456,8 @@ static void test_light_conversion(void **state)
     assert_int_equal(scene->lights[3].att, GLINT_A_EMPIRICAL);
     assert_near(scene->lights[3].a[2], 0.25f);
 
-    glint_light_desc s = {0};
-    s.type = GLINT_LIGHT_SPOT;
+    glint_light_desc s = GLINT_LIGHT_DESC_INIT;
+    s.type = GLINT_LIGHT_TYPE_SPOT;
     s.direction[0] = 3; /* normalized */
     s.inner_cone = 0.2f;
     s.outer_cone = 0.5f;
@@ -506,7 +506,7 @@ static void test_light_conversion(void **state)
 static void test_light_validation(void **state)
 {
     (void)state;
-    glint_light_desc base = {0};
+    glint_light_desc base = GLINT_LIGHT_DESC_INIT;
     base.intensity = 1;
     glint_light_desc d = base;
     d.color[1] = NAN;
@@ -518,17 +518,17 @@ static void test_light_validation(void **state)
     d.range = -2;
     assert_error(glint_scene_add_light(scene, &d), GLINT_ERROR_INVALID_SCENE, "range");
     d = base;
-    d.attenuation = GLINT_ATT_RANGE; /* without a range */
+    d.attenuation = GLINT_ATTENUATION_RANGE; /* without a range */
     assert_error(glint_scene_add_light(scene, &d), GLINT_ERROR_INVALID_SCENE, "range");
     d = base;
-    d.attenuation = GLINT_ATT_EMPIRICAL;
+    d.attenuation = GLINT_ATTENUATION_EMPIRICAL;
     d.a[1] = -0.5f;
     assert_error(glint_scene_add_light(scene, &d), GLINT_ERROR_INVALID_SCENE, "a[1]");
     d = base;
     d.position[2] = INFINITY;
     assert_error(glint_scene_add_light(scene, &d), GLINT_ERROR_INVALID_SCENE, "position");
     d = base;
-    d.type = GLINT_LIGHT_SPOT;
+    d.type = GLINT_LIGHT_TYPE_SPOT;
     d.outer_cone = -1;
     assert_error(glint_scene_add_light(scene, &d), GLINT_ERROR_INVALID_SCENE, "cone");
     d.outer_cone = 0.5f;
@@ -543,7 +543,7 @@ static void test_light_validation(void **state)
     assert_error(glint_scene_add_light(scene, &d), GLINT_ERROR_INVALID_ARGUMENT, "attenuation");
     /* a directional light has no position: a NaN one there is ignored */
     d = base;
-    d.type = GLINT_LIGHT_DIRECTIONAL;
+    d.type = GLINT_LIGHT_TYPE_DIRECTIONAL;
     d.position[0] = NAN;
     assert_int_equal(glint_scene_add_light(scene, &d), GLINT_OK);
     assert_int_equal(info().lights, 1);
@@ -555,7 +555,7 @@ static void test_area_light(void **state)
     /* rotation -90 degrees about X (local -Z -> world -Y, local Y -> world -Z)
      * then translation (1, 5, 2) */
     const float t[16] = {1, 0, 0, 0, 0, 0, -1, 0, 0, 1, 0, 0, 1, 5, 2, 1};
-    glint_area_light_desc a = {t, {2, 1}, {2, 3}, {1, 0.5f, 0}, 12};
+    glint_area_light_desc a = {sizeof(glint_area_light_desc), t, {2, 1}, {2, 3}, {1, 0.5f, 0}, 12};
     assert_int_equal(glint_scene_add_area_light(scene, &a), GLINT_OK);
     glint_scene_info i = info();
     assert_int_equal(i.lights, 6);
@@ -586,7 +586,7 @@ static void test_area_light(void **state)
     glint__scene_kernel_features(scene, &k);
     assert_true(k.spot_warn && k.positional && !k.spot_smooth);
     /* defaults: identity, 1 x 1, one sample, white */
-    glint_area_light_desc def = {0};
+    glint_area_light_desc def = GLINT_AREA_LIGHT_DESC_INIT;
     def.intensity = 1;
     assert_int_equal(glint_scene_add_area_light(scene, &def), GLINT_OK);
     const glint_gpu_light *g = &scene->lights[6];
@@ -615,7 +615,7 @@ static void test_camera_validation(void **state)
 {
     (void)state;
     const float t[16] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 1, 2, 3, 1};
-    glint_camera_desc c = {GLINT_CAMERA_PERSPECTIVE, t, 0, 0, 0, 0};
+    glint_camera_desc c = {sizeof(glint_camera_desc), GLINT_CAMERA_TYPE_PERSPECTIVE, t, 0, 0, 0, 0};
     assert_int_equal(glint_scene_set_camera(scene, &c), GLINT_OK); /* all defaults */
     assert_true(scene->camera.present);
     assert_float_equal(scene->camera.yfov, M_PI / 4, 1e-9);
@@ -641,9 +641,9 @@ static void test_camera_validation(void **state)
     bad.type = (glint_camera_type)5;
     assert_error(glint_scene_set_camera(scene, &bad), GLINT_ERROR_INVALID_ARGUMENT, "type");
 
-    glint_camera_desc o = {GLINT_CAMERA_ORTHOGRAPHIC, NULL, 0, 2, 0, 50};
+    glint_camera_desc o = {sizeof(glint_camera_desc), GLINT_CAMERA_TYPE_ORTHOGRAPHIC, NULL, 0, 2, 0, 50};
     assert_int_equal(glint_scene_set_camera(scene, &o), GLINT_OK);
-    assert_true(scene->camera.type == GLINT_CAMERA_ORTHOGRAPHIC);
+    assert_true(scene->camera.type == GLINT_CAMERA_TYPE_ORTHOGRAPHIC);
     assert_true(scene->camera.ymag == 2 && scene->camera.znear == 0 && scene->camera.zfar == 50);
     assert_true(info().features & GLINT_FEATURE_ORTHOGRAPHIC);
     glint_camera_desc ob = o;
@@ -653,13 +653,13 @@ static void test_camera_validation(void **state)
     ob.ymag = -1;
     assert_error(glint_scene_set_camera(scene, &ob), GLINT_ERROR_INVALID_SCENE, "ymag");
     /* the failed calls kept the orthographic camera */
-    assert_true(scene->camera.type == GLINT_CAMERA_ORTHOGRAPHIC && scene->camera.ymag == 2);
+    assert_true(scene->camera.type == GLINT_CAMERA_TYPE_ORTHOGRAPHIC && scene->camera.ymag == 2);
 }
 
 static void test_settings_and_material_features(void **state)
 {
     (void)state;
-    glint_scene_settings st = {{0, 0.1f, 0}, GLINT_SPECULAR_PHONG, 1};
+    glint_scene_settings st = {sizeof(glint_scene_settings), {0, 0.1f, 0}, GLINT_SPECULAR_MODEL_PHONG, 1};
     assert_int_equal(glint_scene_set_settings(scene, &st), GLINT_OK);
     uint32_t f = info().features;
     assert_true(f & GLINT_FEATURE_AMBIENT);
@@ -676,7 +676,7 @@ static void test_settings_and_material_features(void **state)
     assert_error(glint_scene_set_settings(scene, &st), GLINT_ERROR_INVALID_ARGUMENT, "specular");
 
     /* material features count once a mesh uses the material */
-    glint_material_desc m = {{0}, {1, 1, 1}, {0.5f, 0, 0}, 10, 0.25f, 1, 1};
+    glint_material_desc m = {sizeof(glint_material_desc), {0}, {1, 1, 1}, {0.5f, 0, 0}, 10, 0.25f, 1, 1};
     uint32_t idx;
     assert_int_equal(glint_scene_add_material(scene, &m, &idx), GLINT_OK);
     const uint32_t mf = GLINT_FEATURE_FRESNEL | GLINT_FEATURE_SPECULAR | GLINT_FEATURE_TWO_SIDED |

@@ -27,11 +27,11 @@ static agreement compare(test_env *e, const char *scene_path, glint_shading shad
     glint_result r = glint_scene_load_file(e->ctx, scene_path, &s);
     if (r != GLINT_OK)
         fail_msg("%s: %s", scene_path, e->last_error);
-    glint_render_desc rd = {0};
+    glint_render_desc rd = GLINT_RENDER_DESC_INIT;
     rd.shading = shading;
     glint_frame *f = test_render(e, s, w, h, &rd);
-    glint_image im;
-    assert_int_equal(glint_frame_image(f, GLINT_IMAGE_RGB8, &im), GLINT_OK);
+    glint_image im = GLINT_IMAGE_INIT;
+    assert_int_equal(glint_frame_get_image(f, GLINT_IMAGE_KIND_RGB8, &im), GLINT_OK);
     const uint8_t *rgb = im.data;
     glint_view_setup vs;
     assert_int_equal(glint__view_setup(s, w, h, &vs), GLINT_OK);

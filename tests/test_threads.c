@@ -25,7 +25,7 @@ typedef struct job {
 static void keep_first_error(void *user, glint_log_level level, glint_result code, const char *msg)
 {
     job *j = user;
-    if (level == GLINT_LOG_ERROR && !j->error[0])
+    if (level == GLINT_LOG_LEVEL_ERROR && !j->error[0])
         snprintf(j->error, sizeof j->error, "%s", msg);
 }
 
@@ -33,8 +33,8 @@ static void keep_first_error(void *user, glint_log_level level, glint_result cod
  * render or destroy). */
 static glint_result copy_image(glint_frame *f, glint_image_kind kind, size_t n, void **out)
 {
-    glint_image im;
-    glint_result r = glint_frame_image(f, kind, &im);
+    glint_image im = GLINT_IMAGE_INIT;
+    glint_result r = glint_frame_get_image(f, kind, &im);
     if (r != GLINT_OK)
         return r;
     if (!(*out = malloc(n)))
@@ -50,7 +50,7 @@ static void *run_job(void *arg)
     j->error[0] = 0;
     j->rgb8 = NULL;
     j->linear = NULL;
-    glint_context_desc cd = {0};
+    glint_context_desc cd = GLINT_CONTEXT_DESC_INIT;
     cd.device = getenv("GLINT_DEVICE");
     cd.log = keep_first_error;
     cd.log_user = j;
@@ -60,18 +60,18 @@ static void *run_job(void *arg)
     glint_result r = glint_context_create(&cd, &ctx);
     if (r == GLINT_OK)
         r = glint_scene_load_file(ctx, j->scene, &s);
-    glint_frame_desc fd = {j->w, j->h};
+    glint_frame_desc fd = {sizeof(glint_frame_desc), j->w, j->h};
     if (r == GLINT_OK)
         r = glint_frame_create(ctx, &fd, &f);
-    glint_render_desc rd = {0};
+    glint_render_desc rd = GLINT_RENDER_DESC_INIT;
     rd.shading = j->shading;
     if (r == GLINT_OK)
         r = glint_render(ctx, s, &rd, f);
     const size_t px = (size_t)j->w * j->h;
     if (r == GLINT_OK)
-        r = copy_image(f, GLINT_IMAGE_RGB8, px * 3, (void **)&j->rgb8);
+        r = copy_image(f, GLINT_IMAGE_KIND_RGB8, px * 3, (void **)&j->rgb8);
     if (r == GLINT_OK)
-        r = copy_image(f, GLINT_IMAGE_RGB_LINEAR, px * 3 * sizeof(float), (void **)&j->linear);
+        r = copy_image(f, GLINT_IMAGE_KIND_RGB_LINEAR, px * 3 * sizeof(float), (void **)&j->linear);
     glint_frame_destroy(f);
     glint_scene_destroy(s);
     glint_context_destroy(ctx);
@@ -82,7 +82,7 @@ static void *run_job(void *arg)
 static void check_ok(const job *j)
 {
     if (j->r != GLINT_OK)
-        fail_msg("%s: %s: %s", j->scene, glint_result_string(j->r), j->error);
+        fail_msg("%s: %s: %s", j->scene, glint_result_name(j->r), j->error);
 }
 
 static void free_job(job *j)

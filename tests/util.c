@@ -10,16 +10,16 @@
 static void capture(void *user, glint_log_level level, glint_result code, const char *msg)
 {
     test_env *e = user;
-    if (level == GLINT_LOG_ERROR) {
+    if (level == GLINT_LOG_LEVEL_ERROR) {
         e->errors++;
         e->last_code = code;
         snprintf(e->last_error, sizeof e->last_error, "%s", msg);
-    } else if (level == GLINT_LOG_WARNING) {
+    } else if (level == GLINT_LOG_LEVEL_WARNING) {
         e->warnings++;
         snprintf(e->last_warning, sizeof e->last_warning, "%s", msg);
     }
     if (getenv("GLINT_TEST_VERBOSE"))
-        fprintf(stderr, "  log[%d] %s: %s\n", level, glint_result_string(code), msg);
+        fprintf(stderr, "  log[%d] %s: %s\n", level, glint_result_name(code), msg);
 }
 
 int test_env_setup(void **state)
@@ -27,10 +27,10 @@ int test_env_setup(void **state)
     test_env *e = calloc(1, sizeof *e);
     if (!e)
         return -1;
-    glint_context_desc d = {0};
+    glint_context_desc d = GLINT_CONTEXT_DESC_INIT;
     d.log = capture;
     d.log_user = e;
-    d.log_level = GLINT_LOG_WARNING;
+    d.log_level = GLINT_LOG_LEVEL_WARNING;
     d.device = getenv("GLINT_DEVICE");
     if (glint_context_create(&d, &e->ctx) != GLINT_OK) {
         fprintf(stderr, "no OpenCL device: %s\n", e->last_error);
@@ -59,8 +59,8 @@ void test_env_clear(test_env *e)
 void test_ortho_pixels(glint_scene *s, uint32_t w, uint32_t h)
 {
     float m[16] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 100, 1};
-    glint_camera_desc c = {0};
-    c.type = GLINT_CAMERA_ORTHOGRAPHIC;
+    glint_camera_desc c = GLINT_CAMERA_DESC_INIT;
+    c.type = GLINT_CAMERA_TYPE_ORTHOGRAPHIC;
     c.transform = m;
     c.ymag = h / 2.0f;
     c.znear = 1;
@@ -82,7 +82,7 @@ void test_add_screen_tris(glint_scene *s, uint32_t w, uint32_t h, const double *
         n[3 * i] = n[3 * i + 1] = 0;
         n[3 * i + 2] = 1;
     }
-    glint_mesh_desc m = {0};
+    glint_mesh_desc m = GLINT_MESH_DESC_INIT;
     m.vertex_count = nv;
     m.positions = p;
     m.normals = n;
@@ -95,7 +95,7 @@ void test_add_screen_tris(glint_scene *s, uint32_t w, uint32_t h, const double *
 
 uint32_t test_flat_material(glint_scene *s)
 {
-    glint_material_desc md = {0};
+    glint_material_desc md = GLINT_MATERIAL_DESC_INIT;
     md.kd[0] = md.kd[1] = md.kd[2] = 1;
     uint32_t id;
     assert_int_equal(glint_scene_add_material(s, &md, &id), GLINT_OK);
@@ -104,8 +104,8 @@ uint32_t test_flat_material(glint_scene *s)
 
 void test_add_front_light(glint_scene *s)
 {
-    glint_light_desc l = {0};
-    l.type = GLINT_LIGHT_DIRECTIONAL;
+    glint_light_desc l = GLINT_LIGHT_DESC_INIT;
+    l.type = GLINT_LIGHT_TYPE_DIRECTIONAL;
     l.direction[2] = -1;
     l.intensity = 1;
     assert_int_equal(glint_scene_add_light(s, &l), GLINT_OK);
@@ -121,11 +121,11 @@ glint_frame *test_render_with(test_env *e, glint_scene *s, uint32_t w, uint32_t 
                               const glint_render_desc *desc, const glint_kernel_features *extra)
 {
     glint_frame *f;
-    glint_frame_desc fd = {w, h};
+    glint_frame_desc fd = {sizeof(glint_frame_desc), w, h};
     assert_int_equal(glint_frame_create(e->ctx, &fd, &f), GLINT_OK);
     glint_result r = extra ? glint__render(e->ctx, s, desc, f, extra) : glint_render(e->ctx, s, desc, f);
     if (r != GLINT_OK)
-        print_error("render: %s: %s\n", glint_result_string(r), e->last_error);
+        print_error("render: %s: %s\n", glint_result_name(r), e->last_error);
     assert_int_equal(r, GLINT_OK);
     return f;
 }
@@ -135,8 +135,8 @@ void test_coverage(test_env *e, glint_scene *s, uint32_t w, uint32_t h, float *o
     glint_kernel_features extra = {0};
     extra.coverage = true;
     glint_frame *f = test_render_with(e, s, w, h, NULL, &extra);
-    glint_image im;
-    assert_int_equal(glint_frame_image(f, GLINT_IMAGE_RGB_LINEAR, &im), GLINT_OK);
+    glint_image im = GLINT_IMAGE_INIT;
+    assert_int_equal(glint_frame_get_image(f, GLINT_IMAGE_KIND_RGB_LINEAR, &im), GLINT_OK);
     const float *rgb = im.data;
     for (size_t i = 0; i < (size_t)w * h; ++i)
         out[i] = rgb[3 * i];
@@ -158,6 +158,13 @@ float *test_vertex_out(test_env *e, const glint_scene *s, const glint_frame *f)
     return vout;
 }
 
+glint_render_stats test_stats(const glint_frame *f)
+{
+    glint_render_stats st = GLINT_RENDER_STATS_INIT;
+    assert_int_equal(glint_frame_get_stats(f, &st), GLINT_OK);
+    return st;
+}
+
 uint8_t *test_encode_planes(glint_context *ctx, uint32_t w, uint32_t h, const float *planes,
                             float gamma)
 {
@@ -167,12 +174,12 @@ uint8_t *test_encode_planes(glint_context *ctx, uint32_t w, uint32_t h, const fl
     for (size_t i = 0; i < px; ++i)
         for (int c = 0; c < 3; ++c)
             rgb[3 * i + c] = planes[c * px + i];
-    glint_encode_desc d = {0};
+    glint_encode_desc d = GLINT_ENCODE_DESC_INIT;
     d.gamma = gamma;
     uint8_t *out, *copy = malloc(px * 3);
     uint32_t ow, oh;
     assert_non_null(copy);
-    assert_int_equal(glint_encode_image(ctx, &d, w, h, rgb, &out, &ow, &oh), GLINT_OK);
+    assert_int_equal(glint_image_encode(ctx, &d, w, h, rgb, &out, &ow, &oh), GLINT_OK);
     assert_true(ow == w && oh == h);
     memcpy(copy, out, px * 3);
     glint_free(ctx, out);

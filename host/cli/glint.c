@@ -98,16 +98,16 @@ static void notice_observe(const char *message)
 static void cli_log_fn(void *user, glint_log_level level, glint_result code, const char *message)
 {
     cli_log *lg = user;
-    if (level == GLINT_LOG_INFO && message)
+    if (level == GLINT_LOG_LEVEL_INFO && message)
         notice_observe(message);
-    if ((int)level > (g_verbose >= 2 ? GLINT_LOG_DEBUG : g_verbose == 1 ? GLINT_LOG_INFO
-                                                                         : GLINT_LOG_WARNING))
+    if ((int)level > (g_verbose >= 2 ? GLINT_LOG_LEVEL_DEBUG : g_verbose == 1 ? GLINT_LOG_LEVEL_INFO
+                                                                         : GLINT_LOG_LEVEL_WARNING))
         return; /* asked for at INFO for the notice only */
     const char *tag;
     switch (level) {
-    case GLINT_LOG_ERROR: tag = "error"; break;
-    case GLINT_LOG_WARNING: tag = "warning"; break;
-    case GLINT_LOG_INFO: tag = "info"; break;
+    case GLINT_LOG_LEVEL_ERROR: tag = "error"; break;
+    case GLINT_LOG_LEVEL_WARNING: tag = "warning"; break;
+    case GLINT_LOG_LEVEL_INFO: tag = "info"; break;
     default: tag = "debug"; break;
     }
     (void)code;
@@ -118,17 +118,18 @@ static void cli_log_fn(void *user, glint_log_level level, glint_result code, con
         --n;
     fprintf(stderr, "glint: %s: %.*s\n", tag, (int)(n > (size_t)INT32_MAX ? INT32_MAX : n),
             message);
-    if (lg && level == GLINT_LOG_ERROR)
+    if (lg && level == GLINT_LOG_LEVEL_ERROR)
         lg->errors++;
 }
 
 static void cli_context_desc(glint_context_desc *cd, cli_log *lg, const char *device)
 {
-    memset(cd, 0, sizeof *cd);
+    const glint_context_desc init = GLINT_CONTEXT_DESC_INIT;
+    *cd = init;
     cd->device = device;
     cd->log = cli_log_fn;
     cd->log_user = lg;
-    cd->log_level = g_verbose >= 2 ? GLINT_LOG_DEBUG : GLINT_LOG_INFO; /* INFO: the notice */
+    cd->log_level = g_verbose >= 2 ? GLINT_LOG_LEVEL_DEBUG : GLINT_LOG_LEVEL_INFO; /* INFO: the notice */
 }
 
 /* After a failing call: explain it unless the logger already did (errors
@@ -144,7 +145,7 @@ static void report_failure(const cli_log *lg, unsigned mark, glint_result rc, co
     va_start(ap, fmt);
     fputs("glint: error: ", stderr);
     vfprintf(stderr, fmt, ap);
-    fprintf(stderr, ": %s\n", glint_result_string(rc));
+    fprintf(stderr, ": %s\n", glint_result_name(rc));
     va_end(ap);
 }
 
@@ -585,7 +586,7 @@ static int open_scene(cli_log *lg, const char *device, const char *path, glint_c
     }
     if (g_verbose)
         fprintf(stderr, "glint: info: device %s (driver %s)\n",
-                glint_context_device_name(*ctx), glint_context_driver_version(*ctx));
+                glint_context_get_device_name(*ctx), glint_context_get_driver_version(*ctx));
     mark = lg->errors;
     double t0 = now_ms();
     rc = glint_scene_load_file(*ctx, path, scene);
@@ -815,9 +816,10 @@ static int cmd_render(int argc, char **argv)
     glint_interp interp = GLINT_INTERP_PERSPECTIVE;
     glint_shading shading = GLINT_SHADING_GOURAUD;
     glint_kernel kernel = GLINT_KERNEL_SPECIALIZED;
-    glint_light_staging staging = GLINT_LIGHTS_AUTO;
+    glint_light_staging staging = GLINT_LIGHT_STAGING_AUTO;
     cli_post post;
     memset(&post, 0, sizeof post);
+    post.d.size = sizeof post.d;
     int json = 0, exr_float = 0;
 
     opterr = 0;
@@ -876,11 +878,11 @@ static int cmd_render(int argc, char **argv)
             break;
         case OPT_LIGHT_STAGING:
             if (strcmp(optarg, "auto") == 0)
-                staging = GLINT_LIGHTS_AUTO;
+                staging = GLINT_LIGHT_STAGING_AUTO;
             else if (strcmp(optarg, "global") == 0)
-                staging = GLINT_LIGHTS_GLOBAL;
+                staging = GLINT_LIGHT_STAGING_GLOBAL;
             else if (strcmp(optarg, "local") == 0)
-                staging = GLINT_LIGHTS_LOCAL;
+                staging = GLINT_LIGHT_STAGING_LOCAL;
             else
                 return usage_error(cmd,
                                    "--light-staging must be 'auto', 'global' or 'local', not '%s'",
@@ -943,17 +945,15 @@ static int cmd_render(int argc, char **argv)
         goto done;
     }
 
-    glint_scene_info info;
-    memset(&info, 0, sizeof info);
+    glint_scene_info info = GLINT_SCENE_INFO_INIT;
     mark = lg.errors;
-    rc = glint_scene_info_get(scene, &info);
+    rc = glint_scene_get_info(scene, &info);
     if (rc != GLINT_OK) {
         report_failure(&lg, mark, rc, "cannot query scene '%s'", scene_path);
         goto done;
     }
 
-    glint_frame_desc fd;
-    memset(&fd, 0, sizeof fd);
+    glint_frame_desc fd = GLINT_FRAME_DESC_INIT;
     fd.width = (uint32_t)width;
     fd.height = (uint32_t)height;
     mark = lg.errors;
@@ -973,25 +973,17 @@ static int cmd_render(int argc, char **argv)
         goto done;
     }
     for (size_t i = 0; i < renders; ++i) {
-        glint_render_desc rd;
-        memset(&rd, 0, sizeof rd);
+        glint_render_desc rd = GLINT_RENDER_DESC_INIT;
         rd.interp = interp;
         rd.shading = shading;
         rd.kernel = kernel;
         rd.light_staging = staging;
-        rd.gamma = post.d.gamma;
-        rd.display_max = post.d.display_max;
-        rd.exposure = post.d.exposure;
-        rd.saturate = post.d.saturate;
-        rd.bits = post.d.bits;
-        rd.grey = post.d.grey;
-        rd.dither = post.d.dither;
-        rd.scan = post.d.scan;
-        rd.domain = post.d.domain;
-        rd.seed = post.d.seed;
-        rd.stats = &st[i];
+        rd.encode = &post.d;
         mark = lg.errors;
         rc = glint_render(ctx, scene, &rd, frame);
+        st[i].size = sizeof st[i];
+        if (rc == GLINT_OK)
+            rc = glint_frame_get_stats(frame, &st[i]);
         if (rc != GLINT_OK) {
             if (renders > 1)
                 report_failure(&lg, mark, rc, "rendering '%s' (frame %zu of %zu) failed",
@@ -1004,13 +996,12 @@ static int cmd_render(int argc, char **argv)
     glint_render_stats *last = &st[renders - 1];
 
     /* Read back the image the output needs (timed), then write it. */
-    glint_image img;
-    memset(&img, 0, sizeof img);
-    glint_image_kind kind = fmt == OUT_EXR ? GLINT_IMAGE_RGB_LINEAR : GLINT_IMAGE_RGB8;
+    glint_image img = GLINT_IMAGE_INIT;
+    glint_image_kind kind = fmt == OUT_EXR ? GLINT_IMAGE_KIND_RGB_LINEAR : GLINT_IMAGE_KIND_RGB8;
     uint32_t want_bpc = fmt == OUT_EXR ? 4 : 1;
     mark = lg.errors;
     double t0 = now_ms();
-    rc = glint_frame_image(frame, kind, &img);
+    rc = glint_frame_get_image(frame, kind, &img);
     double readback_ms = now_ms() - t0; /* not part of frame_ms */
     if (rc != GLINT_OK) {
         report_failure(&lg, mark, rc, "reading back the %s image failed",
@@ -1029,12 +1020,12 @@ static int cmd_render(int argc, char **argv)
     t0 = now_ms();
     switch (fmt) {
     case OUT_PNG:
-        rc = glint_write_png_compressed(ctx, out_path, img.width, img.height, img.data, post.png);
+        rc = glint_png_write_compressed(ctx, out_path, img.width, img.height, img.data, post.png);
         break;
-    case OUT_PPM: rc = glint_write_ppm(ctx, out_path, img.width, img.height, img.data); break;
+    case OUT_PPM: rc = glint_ppm_write(ctx, out_path, img.width, img.height, img.data); break;
     case OUT_EXR:
-        rc = glint_write_exr(ctx, out_path, img.width, img.height, img.data,
-                             exr_float ? GLINT_EXR_FLOAT : GLINT_EXR_HALF);
+        rc = glint_exr_write(ctx, out_path, img.width, img.height, img.data,
+                             exr_float ? GLINT_EXR_TYPE_FLOAT : GLINT_EXR_TYPE_HALF);
         break;
     }
     double write_ms = now_ms() - t0;
@@ -1076,8 +1067,8 @@ static int cmd_render(int argc, char **argv)
         json_writer w;
         jw_begin(&w, stdout);
         jw_str(&w, "glint_version", glint_version_string());
-        jw_str(&w, "device", glint_context_device_name(ctx));
-        jw_str(&w, "driver", glint_context_driver_version(ctx));
+        jw_str(&w, "device", glint_context_get_device_name(ctx));
+        jw_str(&w, "driver", glint_context_get_driver_version(ctx));
         jw_str(&w, "scene", scene_path);
         jw_str(&w, "output", out_path);
         jw_uint(&w, "triangles", info.triangles);
@@ -1156,6 +1147,7 @@ static int cmd_encode(int argc, char **argv)
     const char *in_path = NULL, *out_path = NULL, *device_opt = NULL;
     cli_post post;
     memset(&post, 0, sizeof post);
+    post.d.size = sizeof post.d;
     int json = 0;
 
     opterr = 0;
@@ -1213,7 +1205,7 @@ static int cmd_encode(int argc, char **argv)
     uint32_t w = 0, h = 0, ow = 0, oh = 0;
     mark = lg.errors;
     double t0 = now_ms();
-    rc = glint_read_exr(ctx, in_path, &w, &h, &rgb);
+    rc = glint_exr_read(ctx, in_path, &w, &h, &rgb);
     double read_ms = now_ms() - t0;
     if (rc != GLINT_OK) {
         report_failure(&lg, mark, rc, "cannot read '%s'", in_path);
@@ -1221,7 +1213,7 @@ static int cmd_encode(int argc, char **argv)
     }
     mark = lg.errors;
     t0 = now_ms();
-    rc = glint_encode_image(ctx, &post.d, w, h, rgb, &out, &ow, &oh);
+    rc = glint_image_encode(ctx, &post.d, w, h, rgb, &out, &ow, &oh);
     double encode_ms = now_ms() - t0; /* upload, tables, the device stage, readback */
     if (rc != GLINT_OK) {
         report_failure(&lg, mark, rc, "encoding '%s' failed", in_path);
@@ -1229,8 +1221,8 @@ static int cmd_encode(int argc, char **argv)
     }
     mark = lg.errors;
     t0 = now_ms();
-    rc = fmt == OUT_PNG ? glint_write_png_compressed(ctx, out_path, ow, oh, out, post.png)
-                        : glint_write_ppm(ctx, out_path, ow, oh, out);
+    rc = fmt == OUT_PNG ? glint_png_write_compressed(ctx, out_path, ow, oh, out, post.png)
+                        : glint_ppm_write(ctx, out_path, ow, oh, out);
     double write_ms = now_ms() - t0;
     if (rc != GLINT_OK) {
         report_failure(&lg, mark, rc, "cannot write '%s'", out_path);
@@ -1240,7 +1232,7 @@ static int cmd_encode(int argc, char **argv)
         json_writer jw;
         jw_begin(&jw, stdout);
         jw_str(&jw, "glint_version", glint_version_string());
-        jw_str(&jw, "device", glint_context_device_name(ctx));
+        jw_str(&jw, "device", glint_context_get_device_name(ctx));
         jw_str(&jw, "input", in_path);
         jw_str(&jw, "output", out_path);
         jw_uint(&jw, "width", w);
@@ -1317,10 +1309,9 @@ static int cmd_info(int argc, char **argv)
     if (!open_scene(&lg, device_selector(device_opt), scene_path, &ctx, &scene, &load_ms))
         goto done;
 
-    glint_scene_info info;
-    memset(&info, 0, sizeof info);
+    glint_scene_info info = GLINT_SCENE_INFO_INIT;
     unsigned mark = lg.errors;
-    glint_result rc = glint_scene_info_get(scene, &info);
+    glint_result rc = glint_scene_get_info(scene, &info);
     if (rc != GLINT_OK) {
         report_failure(&lg, mark, rc, "cannot query scene '%s'", scene_path);
         goto done;
@@ -1328,7 +1319,7 @@ static int cmd_info(int argc, char **argv)
 
     /* the specialization glint render would build (default options) */
     char kopt[512];
-    rc = glint_render_kernel_options(scene, NULL, kopt, sizeof kopt);
+    rc = glint_scene_get_kernel_options(scene, NULL, kopt, sizeof kopt);
     if (rc != GLINT_OK) {
         report_failure(&lg, mark, rc, "cannot list the kernel options of '%s'", scene_path);
         goto done;
@@ -1338,7 +1329,7 @@ static int cmd_info(int argc, char **argv)
         json_writer w;
         jw_begin(&w, stdout);
         jw_str(&w, "glint_version", glint_version_string());
-        jw_str(&w, "device", glint_context_device_name(ctx));
+        jw_str(&w, "device", glint_context_get_device_name(ctx));
         jw_str(&w, "scene", scene_path);
         jw_str(&w, "kernel_options", kopt);
         jw_num(&w, "load_ms", load_ms);
@@ -1472,6 +1463,7 @@ static int cmd_devices(int argc, char **argv)
         cli_error("out of memory");
         return EXIT_FAIL;
     }
+    devs[0].size = sizeof *devs;
     uint32_t cap = count;
     rc = glint_device_list(devs, cap, &count);
     if (rc != GLINT_OK) {

@@ -35,7 +35,7 @@ static void count(void *user, glint_log_level level, glint_result code, const ch
 {
     fuzz_log *l = user;
     (void)message; /* formatted all the same: the messages are fuzzed too */
-    if (level == GLINT_LOG_ERROR) {
+    if (level == GLINT_LOG_LEVEL_ERROR) {
         l->errors++;
         l->code = code;
     }
@@ -72,7 +72,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     memset(&ctx, 0, sizeof ctx);
     ctx.host.log = count;
     ctx.host.log_user = &log;
-    ctx.host.log_level = GLINT_LOG_DEBUG; /* every message is formatted */
+    ctx.host.log_level = GLINT_LOG_LEVEL_DEBUG; /* every message is formatted */
 
     glint_scene *scene = (glint_scene *)&ctx; /* must come back NULL on failure */
     glint_result r = glint_scene_load_memory(&ctx, data, size, NULL, &scene);
@@ -84,8 +84,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     }
     if (!scene || log.errors)
         abort();
-    glint_scene_info info;
-    if (glint_scene_info_get(scene, &info) != GLINT_OK || info.triangles != scene->nt)
+    glint_scene_info info = GLINT_SCENE_INFO_INIT;
+    if (glint_scene_get_info(scene, &info) != GLINT_OK || info.triangles != scene->nt)
         abort();
     /* the extremes of the frame sizes a render accepts */
     const uint32_t sizes[3][2] = {{64, 48}, {16384, 1}, {1, 16384}};

@@ -89,8 +89,8 @@ static void assert_interpolates_vertices(const glint_scene *s, const float *rgb,
 
 const float *st_linear_image(glint_frame *f)
 {
-    glint_image im;
-    assert_int_equal(glint_frame_image(f, GLINT_IMAGE_RGB_LINEAR, &im), GLINT_OK);
+    glint_image im = GLINT_IMAGE_INIT;
+    assert_int_equal(glint_frame_get_image(f, GLINT_IMAGE_KIND_RGB_LINEAR, &im), GLINT_OK);
     return im.data;
 }
 
@@ -153,7 +153,7 @@ void st_uv_sphere(glint_scene *s, uint32_t mat, int seg, int rings, const float 
         }
 #undef V
     assert_int_equal(n, 3 * nt);
-    glint_mesh_desc m = {0};
+    glint_mesh_desc m = GLINT_MESH_DESC_INIT;
     m.vertex_count = nv;
     m.positions = p;
     m.normals = p; /* the unit position is the smooth normal */
@@ -183,8 +183,8 @@ static scanline sphere_scanline(test_env *e, int seg, int rings)
     glint_scene *s;
     assert_int_equal(glint_scene_create(e->ctx, &s), GLINT_OK);
     float cam[16] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 5, 1};
-    glint_camera_desc c = {0};
-    c.type = GLINT_CAMERA_ORTHOGRAPHIC; /* Gouraud is then affine in each triangle */
+    glint_camera_desc c = GLINT_CAMERA_DESC_INIT;
+    c.type = GLINT_CAMERA_TYPE_ORTHOGRAPHIC; /* Gouraud is then affine in each triangle */
     c.transform = cam;
     c.ymag = (float)mag;
     c.znear = 1;
@@ -193,8 +193,8 @@ static scanline sphere_scanline(test_env *e, int seg, int rings)
     glint_material_desc md = st_grey(0, 0.8f, 0, 1);
     uint32_t mat;
     assert_int_equal(glint_scene_add_material(s, &md, &mat), GLINT_OK);
-    glint_light_desc l = {0};
-    l.type = GLINT_LIGHT_DIRECTIONAL;
+    glint_light_desc l = GLINT_LIGHT_DESC_INIT;
+    l.type = GLINT_LIGHT_TYPE_DIRECTIONAL;
     l.direction[0] = 0.6f, l.direction[1] = -0.5f, l.direction[2] = -1;
     l.intensity = 1;
     assert_int_equal(glint_scene_add_light(s, &l), GLINT_OK);

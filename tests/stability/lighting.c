@@ -23,18 +23,18 @@ typedef struct probe {
 static void add_carriers(glint_scene *s)
 {
     uint32_t carrier;
-    glint_material_desc cm = {{0}, {1, 1, 1}, {0.5f, 0.5f, 0.5f}, 8, 0, 1, 1};
+    glint_material_desc cm = {sizeof(glint_material_desc), {0}, {1, 1, 1}, {0.5f, 0.5f, 0.5f}, 8, 0, 1, 1};
     assert_int_equal(glint_scene_add_material(s, &cm, &carrier), GLINT_OK);
     const float far_p[9] = {1e4f, 0, 0, 1e4f, 1, 0, 1e4f, 0, 1};
-    glint_mesh_desc m = {0};
+    glint_mesh_desc m = GLINT_MESH_DESC_INIT;
     m.vertex_count = 3;
     m.positions = far_p;
     m.material = carrier;
     assert_int_equal(glint_scene_add_mesh(s, &m), GLINT_OK);
-    const glint_attenuation att[3] = {GLINT_ATT_INVSQ, GLINT_ATT_RANGE, GLINT_ATT_EMPIRICAL};
+    const glint_attenuation att[3] = {GLINT_ATTENUATION_INVSQ, GLINT_ATTENUATION_RANGE, GLINT_ATTENUATION_EMPIRICAL};
     for (int k = 0; k < 3; ++k) {
-        glint_light_desc l = {0};
-        l.type = k ? GLINT_LIGHT_POINT : GLINT_LIGHT_SPOT;
+        glint_light_desc l = GLINT_LIGHT_DESC_INIT;
+        l.type = k ? GLINT_LIGHT_TYPE_POINT : GLINT_LIGHT_TYPE_SPOT;
         l.position[0] = -1e4f;
         l.attenuation = att[k];
         l.range = 1;
@@ -46,7 +46,7 @@ static void add_carriers(glint_scene *s)
 static void set_eye(glint_scene *s, const float eye[3])
 {
     float cam[16] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, eye[0], eye[1], eye[2], 1};
-    glint_camera_desc c = {0};
+    glint_camera_desc c = GLINT_CAMERA_DESC_INIT;
     c.transform = cam;
     assert_int_equal(glint_scene_set_camera(s, &c), GLINT_OK);
 }
@@ -73,7 +73,7 @@ static glint_scene *probe_scene(test_env *e, const glint_material_desc *md, cons
                 p[9 * k + 3 * v + c] = pr[k].p[c];
                 nn[9 * k + 3 * v + c] = pr[k].n[c];
             }
-    glint_mesh_desc m = {0};
+    glint_mesh_desc m = GLINT_MESH_DESC_INIT;
     m.vertex_count = 3 * n;
     m.positions = p;
     m.normals = nn;
@@ -141,21 +141,21 @@ static double probes_match(test_env *e, glint_scene *s, uint32_t n, double rel, 
 /* A material with the same coefficient on the three channels. */
 glint_material_desc st_grey(float ka, float kd, float ks, float ns)
 {
-    glint_material_desc m = {{ka, ka, ka}, {kd, kd, kd}, {ks, ks, ks}, ns, 0, 0, 0};
+    glint_material_desc m = {sizeof(glint_material_desc), {ka, ka, ka}, {kd, kd, kd}, {ks, ks, ks}, ns, 0, 0, 0};
     return m;
 }
 
 void st_add_point(glint_scene *s, float x, float y, float z, float intensity)
 {
-    glint_light_desc l = {0};
-    l.type = GLINT_LIGHT_POINT;
+    glint_light_desc l = GLINT_LIGHT_DESC_INIT;
+    l.type = GLINT_LIGHT_TYPE_POINT;
     l.position[0] = x, l.position[1] = y, l.position[2] = z;
     l.intensity = intensity;
-    l.attenuation = GLINT_ATT_INVSQ;
+    l.attenuation = GLINT_ATTENUATION_INVSQ;
     assert_int_equal(glint_scene_add_light(s, &l), GLINT_OK);
 }
 
-static const glint_scene_settings ambient02 = {{0.2f, 0.2f, 0.2f}, GLINT_SPECULAR_BLINN, 0};
+static const glint_scene_settings ambient02 = {sizeof(glint_scene_settings), {0.2f, 0.2f, 0.2f}, GLINT_SPECULAR_MODEL_BLINN, 0};
 
 /* ------------------------------------------------------------ lighting */
 
@@ -205,8 +205,8 @@ void test_specular_exponent_huge(void **state)
     for (size_t i = 0; i < sizeof ns / sizeof ns[0]; ++i) {
         const glint_material_desc md = st_grey(0, 0, 1, ns[i]);
         glint_scene *s = probe_scene(e, &md, eye, NULL, pr, NT);
-        glint_light_desc l = {0};
-        l.type = GLINT_LIGHT_DIRECTIONAL; /* towards -Z: L = +Z */
+        glint_light_desc l = GLINT_LIGHT_DESC_INIT;
+        l.type = GLINT_LIGHT_TYPE_DIRECTIONAL; /* towards -Z: L = +Z */
         l.intensity = 1;
         assert_int_equal(glint_scene_add_light(s, &l), GLINT_OK);
         float dev[3 * NT];
@@ -242,7 +242,7 @@ void test_unlit_side_no_highlight(void **state)
     const float eye[3] = {-6, 0, 8};
     for (int phong = 0; phong < 2; ++phong) {
         glint_scene_settings st = ambient02;
-        st.specular = phong ? GLINT_SPECULAR_PHONG : GLINT_SPECULAR_BLINN;
+        st.specular = phong ? GLINT_SPECULAR_MODEL_PHONG : GLINT_SPECULAR_MODEL_BLINN;
         glint_scene *s = probe_scene(e, &md, eye, &st, &pr, 1);
         st_add_point(s, 1, 0, -0.1f, 5);
         float dev[3];
@@ -318,8 +318,8 @@ void test_normals_zero_nan_unnormalized(void **state)
     glint_scene *want = probe_scene(e, &md, eye, NULL, pr, 3);
     set_eye(s, eye);
     add_carriers(s);
-    glint_light_desc l = {0};
-    l.type = GLINT_LIGHT_DIRECTIONAL;
+    glint_light_desc l = GLINT_LIGHT_DESC_INIT;
+    l.type = GLINT_LIGHT_TYPE_DIRECTIONAL;
     l.direction[0] = -0.3f, l.direction[2] = -1;
     l.intensity = 1;
     assert_int_equal(glint_scene_add_light(want, &l), GLINT_OK);
@@ -358,11 +358,11 @@ void test_light_at_vertex_every_rule(void **state)
     pr[6].p[0] = 3, pr[6].p[2] = -1;
     const float eye[3] = {2, 1, 5};
     glint_scene *s = probe_scene(e, &md, eye, &ambient02, pr, 7);
-    const glint_attenuation att[6] = {GLINT_ATT_INVSQ,     GLINT_ATT_RANGE, GLINT_ATT_EMPIRICAL,
-                                      GLINT_ATT_EMPIRICAL, GLINT_ATT_INVSQ, GLINT_ATT_RANGE};
+    const glint_attenuation att[6] = {GLINT_ATTENUATION_INVSQ,     GLINT_ATTENUATION_RANGE, GLINT_ATTENUATION_EMPIRICAL,
+                                      GLINT_ATTENUATION_EMPIRICAL, GLINT_ATTENUATION_INVSQ, GLINT_ATTENUATION_RANGE};
     for (int k = 0; k < 6; ++k) {
-        glint_light_desc l = {0};
-        l.type = k < 4 ? GLINT_LIGHT_POINT : GLINT_LIGHT_SPOT;
+        glint_light_desc l = GLINT_LIGHT_DESC_INIT;
+        l.type = k < 4 ? GLINT_LIGHT_TYPE_POINT : GLINT_LIGHT_TYPE_SPOT;
         l.position[0] = (float)k;
         l.intensity = 3;
         l.attenuation = att[k];
@@ -411,11 +411,11 @@ void test_spot_cone_edges(void **state)
     const float eye[3] = {0, 0, 10};
     for (int kind = 0; kind < 3; ++kind) { /* smooth, smooth inner == outer, Warn */
         glint_scene *s = probe_scene(e, &md, eye, &ambient02, pr, 9);
-        glint_light_desc l = {0};
-        l.type = GLINT_LIGHT_SPOT;
+        glint_light_desc l = GLINT_LIGHT_DESC_INIT;
+        l.type = GLINT_LIGHT_TYPE_SPOT;
         l.position[2] = 4;
         l.intensity = 16; /* f I = 1 on the axis */
-        l.attenuation = GLINT_ATT_INVSQ;
+        l.attenuation = GLINT_ATTENUATION_INVSQ;
         l.outer_cone = (float)outer;
         l.inner_cone = kind == 1 ? l.outer_cone : 0.3f;
         l.warn = kind == 2;
@@ -466,10 +466,10 @@ void test_empirical_all_zero(void **state)
         pr[k] = (probe){{0, 0, -dist[k]}, {0, 0, 1}};
     const float eye[3] = {0, 0, 10};
     glint_scene *s = probe_scene(e, &md, eye, &ambient02, pr, 4);
-    glint_light_desc l = {0};
-    l.type = GLINT_LIGHT_POINT;
+    glint_light_desc l = GLINT_LIGHT_DESC_INIT;
+    l.type = GLINT_LIGHT_TYPE_POINT;
     l.intensity = 1;
-    l.attenuation = GLINT_ATT_EMPIRICAL; /* a = 0 */
+    l.attenuation = GLINT_ATTENUATION_EMPIRICAL; /* a = 0 */
     assert_int_equal(glint_scene_add_light(s, &l), GLINT_OK);
     float dev[12];
     probe_light(e, s, 4, dev, NULL, NULL);
@@ -508,9 +508,9 @@ void test_ks_plus_kd_above_one(void **state)
         assert_true(got > 1.5f); /* kd N.L + ks (N.H)^1 with N.L = 1, N.H ~ 1 */
         lo = fminf(lo, got), hi = fmaxf(hi, got);
     }
-    glint_image lin, rgb;
-    assert_int_equal(glint_frame_image(f, GLINT_IMAGE_RGB_LINEAR, &lin), GLINT_OK);
-    assert_int_equal(glint_frame_image(f, GLINT_IMAGE_RGB8, &rgb), GLINT_OK);
+    glint_image lin = GLINT_IMAGE_INIT, rgb = GLINT_IMAGE_INIT;
+    assert_int_equal(glint_frame_get_image(f, GLINT_IMAGE_KIND_RGB_LINEAR, &lin), GLINT_OK);
+    assert_int_equal(glint_frame_get_image(f, GLINT_IMAGE_KIND_RGB8, &rgb), GLINT_OK);
     const float *l = lin.data;
     const uint8_t *b = rgb.data;
     for (int p = 0; p < W * H; ++p) {
@@ -626,8 +626,8 @@ void test_ten_thousand_lights(void **state)
     test_add_screen_tris(s, W, H, quad, 2, 0, mat, NULL);
     test_rng rng = {99};
     for (int i = 0; i < NL; ++i) { /* directional, from the upper hemisphere */
-        glint_light_desc l = {0};
-        l.type = GLINT_LIGHT_DIRECTIONAL;
+        glint_light_desc l = GLINT_LIGHT_DESC_INIT;
+        l.type = GLINT_LIGHT_TYPE_DIRECTIONAL;
         for (int c = 0; c < 2; ++c)
             l.direction[c] = (float)(test_rng_unit(&rng) - 0.5);
         l.direction[2] = -1;
@@ -651,9 +651,9 @@ void test_ten_thousand_lights(void **state)
            NL, lo, hi, worst);
     assert_true(lo > 1000);
     assert_true(worst < 1e-4); /* 10^4 terms of float32: n eps would be 6e-4 */
-    glint_image lin, rgb;
-    assert_int_equal(glint_frame_image(f, GLINT_IMAGE_RGB_LINEAR, &lin), GLINT_OK);
-    assert_int_equal(glint_frame_image(f, GLINT_IMAGE_RGB8, &rgb), GLINT_OK);
+    glint_image lin = GLINT_IMAGE_INIT, rgb = GLINT_IMAGE_INIT;
+    assert_int_equal(glint_frame_get_image(f, GLINT_IMAGE_KIND_RGB_LINEAR, &lin), GLINT_OK);
+    assert_int_equal(glint_frame_get_image(f, GLINT_IMAGE_KIND_RGB8, &rgb), GLINT_OK);
     const float *l = lin.data;
     for (int p = 0; p < W * H; ++p) {
         assert_true(l[3 * p] >= lo * (1 - 1e-6) && l[3 * p] <= hi * (1 + 1e-6));
@@ -664,10 +664,10 @@ void test_ten_thousand_lights(void **state)
     int fd = mkstemps(path, 4);
     assert_true(fd >= 0);
     close(fd);
-    assert_int_equal(glint_write_exr(e->ctx, path, W, H, l, GLINT_EXR_FLOAT), GLINT_OK);
+    assert_int_equal(glint_exr_write(e->ctx, path, W, H, l, GLINT_EXR_TYPE_FLOAT), GLINT_OK);
     uint32_t rw, rh;
     float *back;
-    assert_int_equal(glint_read_exr(e->ctx, path, &rw, &rh, &back), GLINT_OK);
+    assert_int_equal(glint_exr_read(e->ctx, path, &rw, &rh, &back), GLINT_OK);
     assert_memory_equal(back, l, sizeof(float) * 3 * W * H);
     glint_free(e->ctx, back);
     unlink(path);

@@ -64,8 +64,8 @@ void test_constant_images(void **state)
         /* through a render */
         glint_frame *f = constant_frame(e, W, H, v[i]);
         const float *lin = st_linear_image(f);
-        glint_image im;
-        assert_int_equal(glint_frame_image(f, GLINT_IMAGE_RGB8, &im), GLINT_OK);
+        glint_image im = GLINT_IMAGE_INIT;
+        assert_int_equal(glint_frame_get_image(f, GLINT_IMAGE_KIND_RGB8, &im), GLINT_OK);
         const uint8_t *b = im.data;
         int off = 0, flushed = 0;
         for (int p = 0; p < 3 * W * H; ++p) {
@@ -117,11 +117,11 @@ void test_hdr_out_of_gamut_and_infinite(void **state)
     close(fd);
     for (int half = 0; half < 2; ++half) {
         assert_int_equal(
-            glint_write_exr(e->ctx, path, W, H, x, half ? GLINT_EXR_HALF : GLINT_EXR_FLOAT),
+            glint_exr_write(e->ctx, path, W, H, x, half ? GLINT_EXR_TYPE_HALF : GLINT_EXR_TYPE_FLOAT),
             GLINT_OK);
         uint32_t w, h;
         float *back;
-        assert_int_equal(glint_read_exr(e->ctx, path, &w, &h, &back), GLINT_OK);
+        assert_int_equal(glint_exr_read(e->ctx, path, &w, &h, &back), GLINT_OK);
         assert_int_equal(w * h, W * H);
         for (int i = 0; i < 12; ++i) {
             float want = x[i];
@@ -144,8 +144,8 @@ void test_hdr_out_of_gamut_and_infinite(void **state)
     test_ortho_pixels(s, PW, PH);
     mat = test_flat_material(s);
     for (int k = 0; k < 2; ++k) {
-        glint_light_desc l = {0};
-        l.type = GLINT_LIGHT_DIRECTIONAL;
+        glint_light_desc l = GLINT_LIGHT_DESC_INIT;
+        l.type = GLINT_LIGHT_TYPE_DIRECTIONAL;
         l.intensity = FLT_MAX * 0.75f;
         assert_int_equal(glint_scene_add_light(s, &l), GLINT_OK);
     }
@@ -195,8 +195,8 @@ void test_tiny_images(void **state)
         const uint32_t w = sizes[k][0], h = sizes[k][1];
         glint_frame *f = gradient_frame(e, w, h);
         const float *lin = st_linear_image(f);
-        glint_image im;
-        assert_int_equal(glint_frame_image(f, GLINT_IMAGE_RGB8, &im), GLINT_OK);
+        glint_image im = GLINT_IMAGE_INIT;
+        assert_int_equal(glint_frame_get_image(f, GLINT_IMAGE_KIND_RGB8, &im), GLINT_OK);
         const uint8_t *b = im.data;
         for (uint32_t y = 0; y < h; ++y)
             for (uint32_t x = 0; x < w; ++x) {
@@ -231,7 +231,7 @@ void test_tiny_images(void **state)
         assert_memory_equal(file + hl, b, (size_t)w * h * 3);
         free(file);
         float *hdr;
-        assert_int_equal(glint_read_exr(e->ctx, exr, &rw, &rh, &hdr), GLINT_OK);
+        assert_int_equal(glint_exr_read(e->ctx, exr, &rw, &rh, &hdr), GLINT_OK);
         assert_true(rw == w && rh == h);
         for (size_t i = 0; i < (size_t)w * h * 3; ++i) /* half: 11 significant bits */
             assert_float_equal(hdr[i], lin[i], lin[i] * 0x1p-11);
@@ -250,7 +250,7 @@ void test_tiny_images(void **state)
  * back as garbage (upstream issue #2306, fixed by PR #2307). Tiny chunks
  * make the coincidence common: a 1 x 37 half image (its last chunk, 5 rows
  * of 30 bytes) and this 37 x 1 float one (444 bytes) both hit it.
- * glint_write_exr's compress step stores the packed bytes unless zlib makes
+ * glint_exr_write's compress step stores the packed bytes unless zlib makes
  * them strictly smaller: every value must come back (float bit for bit,
  * half within its rounding), and an image zlib can shrink must still be
  * written compressed. */
@@ -264,10 +264,10 @@ void test_exr_zip_equal_size(void **state)
     int fd = mkstemps(path, 4);
     assert_true(fd >= 0);
     close(fd);
-    assert_int_equal(glint_write_exr(e->ctx, path, 37, 1, rgb, GLINT_EXR_FLOAT), GLINT_OK);
+    assert_int_equal(glint_exr_write(e->ctx, path, 37, 1, rgb, GLINT_EXR_TYPE_FLOAT), GLINT_OK);
     uint32_t w, h;
     float *back;
-    assert_int_equal(glint_read_exr(e->ctx, path, &w, &h, &back), GLINT_OK);
+    assert_int_equal(glint_exr_read(e->ctx, path, &w, &h, &back), GLINT_OK);
     unlink(path);
     int bad_float = 0, bad_half = 0;
     for (int i = 0; i < 37 * 3; ++i) /* got: all garbage (-6.7e-37, -0.0002, ...) */
@@ -275,7 +275,7 @@ void test_exr_zip_equal_size(void **state)
     glint_free(e->ctx, back);
     glint_frame *f = gradient_frame(e, 1, 37); /* as test_tiny_images would draw it */
     assert_int_equal(glint_frame_write(f, path), GLINT_OK);
-    assert_int_equal(glint_read_exr(e->ctx, path, &w, &h, &back), GLINT_OK);
+    assert_int_equal(glint_exr_read(e->ctx, path, &w, &h, &back), GLINT_OK);
     unlink(path);
     const float *lin = st_linear_image(f);
     for (int i = 0; i < 37 * 3; ++i) /* got: -20384, ... from row 32 on */
@@ -292,13 +292,13 @@ void test_exr_zip_equal_size(void **state)
     assert_non_null(big);
     for (int i = 0; i < 3 * N * N; ++i)
         big[i] = 0.25f + (float)(i / 3 / N) / 256;
-    assert_int_equal(glint_write_exr(e->ctx, path, N, N, big, GLINT_EXR_FLOAT), GLINT_OK);
+    assert_int_equal(glint_exr_write(e->ctx, path, N, N, big, GLINT_EXR_TYPE_FLOAT), GLINT_OK);
     size_t bytes;
     uint8_t *file = test_read_file(path, &bytes);
     assert_non_null(file);
     free(file);
     assert_true(bytes < sizeof(float) * 3 * N * N / 8);
-    assert_int_equal(glint_read_exr(e->ctx, path, &w, &h, &back), GLINT_OK);
+    assert_int_equal(glint_exr_read(e->ctx, path, &w, &h, &back), GLINT_OK);
     unlink(path);
     assert_true(w == N && h == N);
     assert_memory_equal(back, big, sizeof(float) * 3 * N * N);

@@ -24,7 +24,7 @@ static void add_quad(glint_scene *s, uint32_t mat, const float P[4][3], const fl
 {
     const uint32_t idx[6] = {0, 1, 2, 0, 2, 3};
     float N[12] = {0, 0, 1, 0, 0, 1, 0, 0, 1, 0, 0, 1};
-    glint_mesh_desc m = {0};
+    glint_mesh_desc m = GLINT_MESH_DESC_INIT;
     m.vertex_count = 4;
     m.positions = &P[0][0];
     m.normals = N;
@@ -48,7 +48,7 @@ void test_eye_plane_and_behind(void **state)
     test_env *e = *state;
     enum { W = 128, H = 96 };
     const float yfov = 1.2f;
-    glint_camera_desc cam = {0};
+    glint_camera_desc cam = GLINT_CAMERA_DESC_INIT;
     cam.yfov = yfov;
     cam.znear = 0.5f;
     cam.zfar = 500; /* at the origin, looking down -Z */
@@ -95,7 +95,7 @@ void test_eye_plane_and_behind(void **state)
         s = st_flat_scene(e, &mat);
         assert_int_equal(glint_scene_set_camera(s, &cam), GLINT_OK);
         const float T[2][9] = {{0, 0, 0, -1, -1, -3, 1, -1, -3}, {-1, -1, 5, 1, -1, 5, 0, 1, 5}};
-        glint_mesh_desc m = {0};
+        glint_mesh_desc m = GLINT_MESH_DESC_INIT;
         m.vertex_count = 3;
         m.positions = T[k];
         m.material = mat;
@@ -128,8 +128,8 @@ static float *scaled_scene_image(test_env *e, double k)
     uint32_t mat;
     glint_scene *s = st_flat_scene(e, &mat);
     float cam[16] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, (float)(100 * k), 1};
-    glint_camera_desc c = {0};
-    c.type = GLINT_CAMERA_ORTHOGRAPHIC;
+    glint_camera_desc c = GLINT_CAMERA_DESC_INIT;
+    c.type = GLINT_CAMERA_TYPE_ORTHOGRAPHIC;
     c.transform = cam;
     c.ymag = (float)(H / 2 * k);
     c.znear = (float)k;
@@ -144,7 +144,7 @@ static float *scaled_scene_image(test_env *e, double k)
         for (int ch = 0; ch < 3; ++ch)
             col[3 * i + ch] = (float)grid(&rng, 0, 1);
     }
-    glint_mesh_desc m = {0};
+    glint_mesh_desc m = GLINT_MESH_DESC_INIT;
     m.vertex_count = NT * 3;
     m.positions = p;
     m.colors = col;
@@ -200,7 +200,7 @@ void test_coordinates_huge_and_tiny(void **state)
     glint_scene *s = st_flat_scene(e, &mat);
     test_ortho_pixels(s, W, H);
     const float P[9] = {8 - W / 2, H / 2 - 8, 0, 8 - W / 2, H / 2 - 56, 0, 1e30f, 0, 0};
-    glint_mesh_desc m = {0};
+    glint_mesh_desc m = GLINT_MESH_DESC_INIT;
     m.vertex_count = 3;
     m.positions = P;
     m.material = mat;
@@ -230,7 +230,7 @@ static glint_scene *bounds_scene(test_env *e, const float q[9], float k, bool in
     uint32_t mat;
     glint_scene *s = st_flat_scene(e, &mat);
     if (infinite) {
-        glint_scene_settings st = {{0}, GLINT_SPECULAR_BLINN, 1};
+        glint_scene_settings st = {sizeof(glint_scene_settings), {0}, GLINT_SPECULAR_MODEL_BLINN, 1};
         assert_int_equal(glint_scene_set_settings(s, &st), GLINT_OK);
     }
     float P[9];
@@ -238,7 +238,7 @@ static glint_scene *bounds_scene(test_env *e, const float q[9], float k, bool in
         P[i] = q[i] * k;
     const float N[9] = {0, 0, 1, 0, 0, 1, 0, 0, 1};
     const float C[9] = {0.2f, 0.5f, 0.9f, 0.9f, 0.2f, 0.5f, 0.5f, 0.9f, 0.2f};
-    glint_mesh_desc m = {0};
+    glint_mesh_desc m = GLINT_MESH_DESC_INIT;
     m.vertex_count = 3;
     m.positions = P;
     m.normals = N;
@@ -346,7 +346,7 @@ void test_default_camera_huge_bounds(void **state)
     /* local viewer, bounds 1e38: the eye does not fit float */
     glint_scene *s = bounds_scene(e, q, 1e38f, false);
     glint_frame *f;
-    glint_frame_desc fd = {64, 48};
+    glint_frame_desc fd = {sizeof(glint_frame_desc), 64, 48};
     assert_int_equal(glint_frame_create(e->ctx, &fd, &f), GLINT_OK);
     test_env_clear(e);
     assert_int_equal(glint_render(e->ctx, s, NULL, f), GLINT_ERROR_INVALID_SCENE);
@@ -358,7 +358,7 @@ void test_default_camera_huge_bounds(void **state)
     /* any camera: non-finite view constants are an error, not a black image */
     s = bounds_scene(e, q, 1, true);
     float cam[16] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 5, 1};
-    glint_camera_desc cd = {0};
+    glint_camera_desc cd = GLINT_CAMERA_DESC_INIT;
     cd.transform = cam;
     assert_int_equal(glint_scene_set_camera(s, &cd), GLINT_OK);
     s->camera.yfov = NAN; /* what glint_scene_set_camera refuses */
@@ -497,7 +497,7 @@ void test_coplanar_overlap(void **state)
 {
     test_env *e = *state;
     enum { W = 96, H = 96 };
-    glint_camera_desc cam = {0};
+    glint_camera_desc cam = GLINT_CAMERA_DESC_INIT;
     cam.yfov = 0.9f;
     cam.znear = 0.1f;
     cam.zfar = 100;
@@ -532,8 +532,8 @@ void test_coplanar_overlap(void **state)
                 overlap++;
                 later += rgb[3 * p + 1] > 0.5f;
             }
-        glint_image im;
-        assert_int_equal(glint_frame_image(f, GLINT_IMAGE_RGB8, &im), GLINT_OK);
+        glint_image im = GLINT_IMAGE_INIT;
+        assert_int_equal(glint_frame_get_image(f, GLINT_IMAGE_KIND_RGB8, &im), GLINT_OK);
         if (k == 1)
             memcpy(first, im.data, sizeof first);
         if (k == 2)
@@ -569,7 +569,7 @@ void test_camera_inside_mesh(void **state)
             uint32_t mat;
             glint_scene *s = st_flat_scene(e, &mat);
             if (shape == 0) {
-                glint_mesh_desc m = {0};
+                glint_mesh_desc m = GLINT_MESH_DESC_INIT;
                 m.vertex_count = 8;
                 m.positions = &cube_p[0][0];
                 m.index_count = 36;
@@ -593,7 +593,7 @@ void test_camera_inside_mesh(void **state)
             float M[16] = {
                 (float)R[0], (float)R[1], (float)R[2], 0, (float)R[3], (float)R[4], (float)R[5], 0,
                 (float)R[6], (float)R[7], (float)R[8], 0, 0.2f,        -0.1f,       0.3f,        1};
-            glint_camera_desc cam = {0};
+            glint_camera_desc cam = GLINT_CAMERA_DESC_INIT;
             cam.transform = M;
             cam.yfov = 1.5f;
             cam.znear = 0.01f;

@@ -74,7 +74,7 @@ LIB_OBJ := $(LIB_C:%.c=$(BUILD_DIR)/%.o) $(LIB_CXX:%.cpp=$(BUILD_DIR)/%.o)
 KERNEL_SRC := kernels/glint_abi.h kernels/glint_target.h kernels/lighting.cl kernels/vertex.cl \
               kernels/raster.cl kernels/shade.cl kernels/glint_post.h kernels/output.cl \
               kernels/dither.cl
-CLI_OBJ := $(BUILD_DIR)/host/cli/glint.o
+CLI_OBJ := $(patsubst %.c,$(BUILD_DIR)/%.o,$(wildcard host/cli/*.c))
 TEST_SRC := $(wildcard tests/test_*.c)
 TEST_BIN := $(TEST_SRC:tests/%.c=$(BUILD_DIR)/tests/%)
 TEST_COMMON := $(patsubst %.c,$(BUILD_DIR)/%.o,$(filter-out $(TEST_SRC),$(wildcard tests/*.c)))

@@ -200,7 +200,9 @@ fuzz-merge: fuzz-build
 # BENCH_SUITE=scale: the largest frames and scenes (not in default).
 BENCH_PACKAGES := gnuplot-nox
 BENCH := $(BUILD_DIR)/glint-bench
-BENCH_OBJ := $(BUILD_DIR)/bench/glint_bench.o $(BUILD_DIR)/bench/accuracy.o \
+BENCH_OBJ := $(patsubst %.c,$(BUILD_DIR)/%.o,bench/glint_bench.c bench/runner.c bench/suite_speed.c \
+             bench/suite_accuracy.c bench/suite_models.c bench/suite_dither.c bench/report.c) \
+             $(BUILD_DIR)/bench/accuracy.o \
              $(BUILD_DIR)/bench/eye.o $(BUILD_DIR)/tests/reference.o
 BENCH_OUT ?= $(BUILD_DIR)/bench
 BENCH_SUITE ?= default

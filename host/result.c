@@ -243,16 +243,25 @@ static bool all_zero(const unsigned char *p, size_t n)
     return true;
 }
 
+/* The size field a caller's struct begins with; under its own size: not
+ * initialized. */
+static glint_result caller_size(const glint_context *ctx, const void *p, size_t have,
+                                const char *type, size_t *size)
+{
+    memcpy(size, p, sizeof *size);
+    if (*size >= sizeof *size)
+        return GLINT_OK;
+    return glint__fail(ctx, GLINT_ERROR_INVALID_ARGUMENT,
+                       "%s.size is %zu: initialize it with its _INIT macro (the size of the "
+                       "struct, %zu bytes in this version)",
+                       type, *size, have);
+}
+
 glint_result glint__struct_in(const glint_context *ctx, const void *in, size_t have, void *out,
                               const char *type)
 {
     size_t size;
-    memcpy(&size, in, sizeof size);
-    if (size < sizeof size)
-        return glint__fail(ctx, GLINT_ERROR_INVALID_ARGUMENT,
-                           "%s.size is %zu: initialize it with its _INIT macro (the size of "
-                           "the struct, %zu bytes in this version)",
-                           type, size, have);
+    GLINT_TRY(caller_size(ctx, in, have, type, &size));
     if (size > have && !all_zero((const unsigned char *)in + have, size - have))
         return glint__fail(ctx, GLINT_ERROR_UNSUPPORTED,
                            "%s of %zu bytes sets fields this library (%s, %zu bytes) does not "
@@ -268,12 +277,7 @@ glint_result glint__struct_out(const glint_context *ctx, const void *src, size_t
                                const char *type)
 {
     size_t size;
-    memcpy(&size, out, sizeof size);
-    if (size < sizeof size)
-        return glint__fail(ctx, GLINT_ERROR_INVALID_ARGUMENT,
-                           "%s.size is %zu: initialize it with its _INIT macro (the size of "
-                           "the struct, %zu bytes in this version)",
-                           type, size, have);
+    GLINT_TRY(caller_size(ctx, out, have, type, &size));
     /* the fields the caller knows; a newer caller's own fields past ours: zero */
     memcpy((char *)out + sizeof size, (const char *)src + sizeof size,
            (size < have ? size : have) - sizeof size);

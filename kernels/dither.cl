@@ -1,6 +1,6 @@
-/* dither.cl: the post stage's dithering kernels (host/post.c launches them;
+/* dither.cl: the post stage's dithering kernels (host/post_device.c launches them;
  * the arithmetic is kernels/glint_post.h, shared with the serial C
- * reference of host/dither.c).
+ * reference of host/post_serial.c).
  *
  * Error diffusion in raster order runs as a wavefront over launches: pixel
  * (x, y) belongs to step T = x + skew * y, after every pixel that sends it
@@ -13,7 +13,10 @@
  * stored (integer sums: the same values as the serial scatter, in any order).
  * The errors live in a ring of two band slots (band i in slot i & 1;
  * host/post.c shows why two suffice), padded by two zero columns each side;
- * a third, all-zero slot stands for the rows above the image. */
+ * a third, all-zero slot stands for the rows above the image.
+ *
+ * Uses: glint_abi.h, glint_post.h.
+ */
 
 /* The saturation maximum of the colour planes: work-item g takes pixels
  * [g chunk, (g + 1) chunk); the host takes the largest of the partials. A

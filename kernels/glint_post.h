@@ -2,8 +2,8 @@
  * glint_post.h: the exact arithmetic of the post stage (transfer tables,
  * dithering, halftoning), shared by the host and the kernels. The host
  * (host/post_lut.c, host/post_serial.c, host/post_device.c) includes it as C11; the kernel
- * program gets it as part of its concatenated source (after glint_abi.h and
- * the raster stage), so the serial C reference and the device evaluate the
+ * programs get it as part of their concatenated source (after glint_abi.h;
+ * the raster program's before output.cl and raster.cl), so the serial C reference and the device evaluate the
  * same text and agree bit for bit. docs/dithering.md is the specification;
  * the comments here only say how the text maps onto it.
  *
@@ -11,6 +11,8 @@
  * well inside int32 (bounds in docs/dithering.md), so evaluation order and
  * the device's float rules cannot change a result. The one float expression
  * (the Rec. 709 luminance) is evaluated in a fixed order without contraction.
+ *
+ * Uses: glint_abi.h.
  */
 #ifndef GLINT_POST_H
 #define GLINT_POST_H

@@ -14,7 +14,10 @@
  *    (rsqrtps, rcpps) differ between Intel and AMD, and one Newton step
  *    does not hide the difference (it left N.H at the mirror point 1 ulp
  *    below 1 on Skylake-SP: a huge exponent turned that into 6e-4), so
- *    they would make the image depend on the CPU. */
+ *    they would make the image depend on the CPU.
+ *
+ * Uses: glint_abi.h.
+ */
 #ifndef GLINT_TARGET_H
 #define GLINT_TARGET_H
 

@@ -30,7 +30,10 @@
  * GLINT_HAS_EMPIRICAL, GLINT_HAS_DIFFUSE, GLINT_HAS_SPECULAR,
  * GLINT_HAS_FRESNEL, GLINT_PHONG, GLINT_INFINITE_VIEWER (H and V.L are
  * then constant per directional light). Each 0 removes code whose value
- * would be zero or unused for the scene, never an approximation. */
+ * would be zero or unused for the scene, never an approximation.
+ *
+ * Uses: glint_abi.h, glint_target.h.
+ */
 
 /* GLINT_CULL=0 (tests): no work skipped, to show that skipping changes no
  * result bit. */

@@ -9,7 +9,10 @@
  * 1080p (docs/bench.md). An explicit 8-pixel form was 4x slower, and one
  * with the AVX2 gathers by name (__builtin_ia32_gatherd_ps256) 2x slower
  * on this Skylake-SP (gathers take tens of cycles there). A Gouraud frame
- * skips this pass: the raster encodes each tile (glint_encode_tile). */
+ * skips this pass: the raster encodes each tile (glint_encode_tile).
+ *
+ * Uses: glint_abi.h, glint_post.h.
+ */
 
 __kernel void glint_encode(__constant glint_gpu_post *pp, __global const float *restrict color,
                            __global const float *restrict t, __global const ushort *restrict index,

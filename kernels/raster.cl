@@ -12,7 +12,10 @@
  * edge belongs to a triangle whose interior lies to its right or, for a
  * horizontal edge, below it). Depth: a fragment is written when its
  * reversed-Z depth is strictly greater than the stored one (cleared to 0:
- * far and background), so of two equal depths the earlier primitive wins. */
+ * far and background), so of two equal depths the earlier primitive wins.
+ *
+ * Uses: glint_abi.h, glint_target.h, glint_post.h, output.cl (glint_encode_tile).
+ */
 
 #pragma OPENCL FP_CONTRACT OFF /* bit-identical snapping wherever a vertex is snapped */
 

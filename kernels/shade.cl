@@ -5,7 +5,10 @@
  * Each work-item shades 8 consecutive pixels once each, whatever the
  * overdraw: the position, normal (renormalized) and kd are interpolated
  * from the triangle's world-space vertices, and the model is the same
- * glint_light8 the vertex stage uses. The result replaces the buffer. */
+ * glint_light8 the vertex stage uses. The result replaces the buffer.
+ *
+ * Uses: glint_abi.h, glint_target.h, lighting.cl.
+ */
 
 /* This file's own arithmetic (the interpolation) is not contracted to FMA,
  * as the raster's is not; the model (lighting.cl, above) is the vertex

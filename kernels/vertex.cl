@@ -12,7 +12,10 @@
  * work-item. The sums are the
  * chunked sums of glint_light8 in the same order: the same bits. Every
  * work-item reaches the barriers, those past the last vertex too (they
- * light block 0 and store nothing); the host launches whole work-groups. */
+ * light block 0 and store nothing); the host launches whole work-groups.
+ *
+ * Uses: glint_abi.h, glint_target.h, lighting.cl.
+ */
 #ifndef GLINT_LIGHT_TILES
 #define GLINT_LIGHT_TILES 0
 #endif

@@ -7,7 +7,12 @@ its name (X.c), or of the longest header name it starts with followed by
 is a module of its own. An edge A -> B is a file of A including "B.h".
 result.h lists the modules lowest first; every edge must go to a module
 listed before its own (which also rules out cycles), and every header must
-be listed. Prints the offending edges and exits 1 otherwise.
+be listed.
+
+The kernel programs are concatenated sources, not includes: each kernels/
+file says in its first comment what it uses ("Uses: a.h, b.cl."), and
+every program host/program.c lists must compile a file's uses before it.
+Prints the offending edges and exits 1 otherwise.
   usage: include_graph.py [HOST_DIR]
 """
 import os
@@ -52,6 +57,29 @@ for f in files:
             edges.add((a, b))
             if a in rank and (b not in rank or rank[b] >= rank[a]):
                 bad.append("%s (%s) includes %s.h: %s is not below %s" % (f, a, b, b, a))
+# kernel programs: each file's uses before it in every program's list
+kdir = os.path.join(host, "..", "kernels")
+kuses = {}
+for k in sorted(os.listdir(kdir)):
+    with open(os.path.join(kdir, k), encoding="utf-8") as src:
+        text = src.read()
+    first = text[: text.index("*/")] if "*/" in text else ""
+    m = re.search(r"Uses:\s*([^.]*(?:\.(?:h|cl)[^.]*)*)\.", first.replace("\n *", " "))
+    kuses[k] = re.findall(r"[\w]+\.(?:h|cl)", m.group(1)) if m else []
+    if k.endswith(".cl") and not m:
+        bad.append("kernels/%s: its first comment does not say what it uses (Uses: ...)" % k)
+with open(os.path.join(host, "program.c"), encoding="utf-8") as src:
+    prog = src.read()
+programs = re.findall(r'\[GLINT_PROGRAM_(\w+)\] = \{"\w+",\s*\{([^}]*)\}', prog)
+for name, files in programs:
+    lst = re.findall(r'"([\w.]+)"', files)
+    for i, f in enumerate(lst):
+        for u in kuses.get(f, []):
+            if u not in lst[:i]:
+                bad.append("the %s program compiles %s without %s before it" % (name.lower(), f, u))
+if len(programs) < 4:
+    bad.append("host/program.c: found %d program file lists, not 4" % len(programs))
+
 missing = sorted(headers - set(order))
 for h in missing:
     bad.append("%s.h is not in result.h's list of modules" % h)
@@ -61,6 +89,6 @@ if bad:
         print("  " + b)
     print("0 passed, 1 failed")
     sys.exit(1)
-print("include graph: %d modules, %d edges, every include to a module below its own"
-      % (len(order), len(edges)))
+print("include graph: %d modules, %d edges, every include to a module below its own; "
+      "%d kernel programs, each file after what it uses" % (len(order), len(edges), len(programs)))
 print("1 passed, 0 failed")

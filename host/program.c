@@ -99,8 +99,9 @@ int glint__program_kind_options(glint_program_kind kind, const glint_kernel_feat
     }
     case GLINT_PROGRAM_RASTER: /* and the encode kernels */
         return snprintf(buf, n, "-cl-std=CL1.2 -DGLINT_TWO_SIDED=%d -DGLINT_PER_PIXEL=%d "
-                        "-DGLINT_COVERAGE=%d",
-                        (f->general || f->two_sided) && !f->per_pixel, f->per_pixel, f->coverage);
+                        "-DGLINT_COVERAGE=%d -DGLINT_TRANSPARENT=%d",
+                        (f->general || f->two_sided) && !f->per_pixel, f->per_pixel, f->coverage,
+                        f->transparent && !f->per_pixel && !f->coverage);
     default:
         return snprintf(buf, n, "-cl-std=CL1.2");
     }

@@ -51,6 +51,8 @@ typedef struct glint_kernel_features {
     bool per_pixel; /* GLINT_SHADING_PHONG: visibility buffer, then a shade pass */
     bool coverage; /* tests only: raster counts covering triangles per pixel in R */
     bool light_tiles; /* the vertex stage stages the lights in local memory */
+    bool transparent; /* some triangle is transmissive: the raster peels its layers
+                         (Gouraud; per-pixel shading draws them opaque for now) */
     /* a bit per light class (GLINT_LIGHT_CLASS_KEY) with a copy of the light loop
      * of its own, and whether any other class may occur */
     uint32_t classes;

@@ -71,6 +71,18 @@ void glint__planes_release(glint_planes *pl)
     release_mem(&pl->d_color);
     release_mem(&pl->d_depth);
     release_mem(&pl->d_tiles);
+    release_mem(&pl->d_layers);
+    pl->layers_bytes = 0;
+}
+
+static uint64_t layers_bytes(uint32_t w, uint32_t h)
+{
+    return glint__mul_sat((uint64_t)w * h, GLINT_LAYER_PLANES * sizeof(float));
+}
+
+void glint__need_layers(glint_device_need *n, uint32_t w, uint32_t h)
+{
+    glint__need_add(n, layers_bytes(w, h), "the transparency layers");
 }
 
 void glint__need_planes(glint_device_need *n, uint32_t w, uint32_t h)
@@ -107,12 +119,13 @@ glint_result glint__planes_region(glint_context *ctx, const glint_planes *pl, ui
     if (!pl->fused)
         return GLINT_OK;
     /* a fused raster: the background is where the tile was not drawn, or
-     * the depth is 0 (kernels/raster.cl) */
+     * (unless it cleared the colour too) the depth is 0 (kernels/raster.cl) */
     const size_t nt = (size_t)pl->tiles_x * pl->tiles_y;
     const size_t px = (size_t)w * h;
     glint_result r = GLINT_OK;
     uint8_t *drawn = glint__alloc(ctx, nt);
-    float *depth = c < 3 ? glint__alloc(ctx, px * sizeof(float)) : out;
+    const bool by_depth = !pl->colour_cleared || c == 3;
+    float *depth = c < 3 && by_depth ? glint__alloc(ctx, px * sizeof(float)) : out;
     if (!drawn || !depth) {
         r = glint__fail(ctx, GLINT_ERROR_OUT_OF_MEMORY, "out of host memory (image)");
         goto cleanup;
@@ -120,13 +133,13 @@ glint_result glint__planes_region(glint_context *ctx, const glint_planes *pl, ui
     GLINT_CL(ctx, r,
              clEnqueueReadBuffer(ctx->queue, pl->d_tiles, CL_TRUE, 0, nt, drawn, 0, NULL, NULL),
              "clEnqueueReadBuffer (tile flags)");
-    if (c < 3)
+    if (c < 3 && by_depth)
         GLINT_CHECK(r, read_rect(ctx, pl, 3, x0, y0, w, h, depth));
     for (uint32_t y = 0; y < h; ++y)
         for (uint32_t x = 0; x < w; ++x) {
             const size_t i = (size_t)y * w + x;
             const size_t t = (size_t)((y0 + y) / GLINT_TILE) * pl->tiles_x + (x0 + x) / GLINT_TILE;
-            if (!drawn[t] || depth[i] == 0.0f)
+            if (!drawn[t] || (by_depth && depth[i] == 0.0f))
                 out[i] = 0.0f;
         }
 cleanup:
@@ -141,8 +154,8 @@ cleanup:
 glint_result glint__raster_stage(glint_context *ctx, glint_program *p, const glint_scene *s,
                                  const glint_view_device *v, const glint_vertex_out *vo,
                                  const glint_bins *b, glint_planes *pl,
-                                 const glint_raster_encode *enc, uint32_t local_size,
-                                 glint_raster_events *ev)
+                                 const glint_raster_encode *enc, bool transparent,
+                                 uint32_t local_size, glint_raster_events *ev)
 {
     cl_mem setup_args[] = {v->d_view, s->d_idx, vo->d_vout, b->d_tri};
     GLINT_TRY(glint__kernel_mems(ctx, p->k_setup, 0, setup_args, 4));
@@ -157,11 +170,17 @@ glint_result glint__raster_stage(glint_context *ctx, glint_program *p, const gli
     if (!enc)
         enc = &none;
     pl->fused = enc->rgb8 != NULL;
+    pl->colour_cleared = pl->fused && transparent;
+    if (transparent)
+        GLINT_TRY(glint__buffer_grow(ctx, &pl->d_layers, &pl->layers_bytes,
+                                     (size_t)layers_bytes(pl->width, pl->height),
+                                     "the transparency layers"));
     cl_mem raster_args[] = {v->d_view,     s->d_idx,        vo->d_vout,      b->d_tri,
                             b->d_chunks,   pl->d_color,     pl->d_depth,     enc->constants,
                             enc->code_t,   enc->code_index, enc->qtab,       enc->rgb8,
-                            pl->d_tiles};
-    GLINT_TRY(glint__kernel_mems(ctx, p->k_raster, 0, raster_args, 13));
+                            pl->d_tiles,   transparent ? s->d_tkt : NULL,
+                            transparent ? pl->d_layers : NULL};
+    GLINT_TRY(glint__kernel_mems(ctx, p->k_raster, 0, raster_args, 15));
     /* one work-item per tile: any local size gives the same bytes */
     n = (size_t)pl->tiles_x * pl->tiles_y, ls = local_size ? local_size : 4;
     return glint__launch(ctx, p->k_raster, 1, &n, &ls, &ev->raster);

@@ -34,13 +34,19 @@ typedef struct glint_planes {
     cl_mem d_color; /* float R, G, B planes */
     cl_mem d_depth; /* float plane */
     cl_mem d_tiles; /* uint8 per tile: drawn, written by a fused raster */
+    cl_mem d_layers; /* GLINT_LAYER_PLANES float planes: the transparency pass's, or NULL */
+    size_t layers_bytes;
     bool fused;
+    bool colour_cleared; /* the fused raster cleared the colour of the tiles it drew too
+                            (transparency): only the tile flags mask what is read back */
 } glint_planes;
 
 glint_result glint__planes_create(glint_context *ctx, uint32_t width, uint32_t height,
                                   glint_planes *out);
 void glint__planes_release(glint_planes *pl);
 void glint__need_planes(glint_device_need *n, uint32_t width, uint32_t height);
+/* The transparency pass's planes of a width x height raster. */
+void glint__need_layers(glint_device_need *n, uint32_t width, uint32_t height);
 /* Plane c (0..2: colour R, G, B; 3: depth) of the rectangle x0, y0, w x h
  * into out (w h floats), as a cleared image would hold it (see above). */
 glint_result glint__planes_region(glint_context *ctx, const glint_planes *pl, uint32_t c,
@@ -64,8 +70,8 @@ typedef struct glint_raster_events {
 glint_result glint__raster_stage(glint_context *ctx, glint_program *p, const glint_scene *s,
                                  const glint_view_device *v, const glint_vertex_out *vo,
                                  const glint_bins *b, glint_planes *pl,
-                                 const glint_raster_encode *enc, uint32_t local_size,
-                                 glint_raster_events *ev);
+                                 const glint_raster_encode *enc, bool transparent,
+                                 uint32_t local_size, glint_raster_events *ev);
 
 #ifdef __cplusplus
 }

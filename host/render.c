@@ -109,7 +109,7 @@ glint_result glint__render(glint_context *ctx, glint_scene *s, const glint_rende
      * allocated (the post stage's host tables first: their sizes count). */
     GLINT_TRY(glint__post_tables_ready(ctx, &f->post, &post));
     glint_device_need need = {0};
-    glint__render_need(&need, s, f, &post);
+    glint__render_need(&need, s, f, &post, desc->shading == GLINT_SHADING_PHONG);
     char subject[160];
     snprintf(subject, sizeof subject, "rendering %u triangles (%u vertices) into a %u x %u frame",
              s->nt, s->nv, f->width, f->height);
@@ -124,6 +124,9 @@ glint_result glint__render(glint_context *ctx, glint_scene *s, const glint_rende
     GLINT_CHECK(r, glint__scene_upload(s, &st.upload_ms));
     glint_kernel_features kf;
     glint__render_features(s, desc, extra, &kf);
+    if (kf.transparent && kf.per_pixel)
+        glint__warn(ctx, "%u transmissive triangle(s): drawn opaque with per-pixel shading for now "
+                    "(Gouraud composites them)", s->transmissive_tris);
     glint_program *vprog, *rprog, *sprog = NULL;
     GLINT_CHECK(r, glint__program_get(ctx, GLINT_PROGRAM_VERTEX, &kf, &vprog, &st.build_ms));
     GLINT_CHECK(r, glint__program_get(ctx, GLINT_PROGRAM_RASTER, &kf, &rprog, &st.build_ms));
@@ -162,8 +165,10 @@ glint_result glint__render(glint_context *ctx, glint_scene *s, const glint_rende
                                             vs.use_headlight ? &headlight : NULL));
     GLINT_CHECK(r, glint__vertex_stage(ctx, vprog, s, &f->view, vs.use_headlight, &f->vout,
                                        &ev.vertex));
+    const bool transparent = kf.transparent && !kf.per_pixel && !kf.coverage;
     GLINT_CHECK(r, glint__raster_stage(ctx, rprog, s, &f->view, &f->vout, &f->bins, &f->planes,
-                                       fused ? &enc : NULL, desc->local_size, &ev.raster));
+                                       fused ? &enc : NULL, transparent, desc->local_size,
+                                       &ev.raster));
     if (sprog)
         GLINT_CHECK(r, glint__shade_stage(ctx, sprog, s, &f->view, &f->planes, vs.use_headlight,
                                           &ev.shade));
@@ -198,7 +203,7 @@ cleanup:
 /* ------------------------------------------------------------ what a render holds */
 
 void glint__render_need(glint_device_need *n, const glint_scene *s, const glint_frame *f,
-                        const glint_post_params *p)
+                        const glint_post_params *p, bool per_pixel)
 {
     const uint32_t vstride = glint__soa_stride(s->nv), tstride = glint__soa_stride(s->nt);
     const uint32_t nchunks = (uint32_t)(((uint64_t)s->nt + GLINT_CHUNK - 1) / GLINT_CHUNK);
@@ -207,6 +212,8 @@ void glint__render_need(glint_device_need *n, const glint_scene *s, const glint_
     glint__need_bins(n, tstride, nchunks);
     glint__need_scene(n, s);
     glint__post_need(n, &f->post, f->width, f->height, p);
+    if (s->transmissive_tris && !per_pixel)
+        glint__need_layers(n, f->width, f->height);
 }
 
 uint64_t glint__held_bytes(const glint_frame *f, const glint_scene *s)
@@ -220,12 +227,12 @@ uint64_t glint__held_bytes(const glint_frame *f, const glint_scene *s)
                              st->d_post,       st->d_code_t,        st->d_code_index,
                              st->d_fine_t,     st->d_fine_index,    st->d_levels,
                              st->d_qtab,       st->d_ring,          st->d_acc,
-                             st->d_partial};
+                             st->d_partial,    f->planes.d_layers};
         for (size_t i = 0; i < sizeof ms / sizeof ms[0]; ++i)
             sum += glint__mem_size(ms[i]);
     }
     if (s) {
-        const cl_mem ms[] = {s->d_vin, s->d_vmat, s->d_idx, s->d_mat, s->d_lights};
+        const cl_mem ms[] = {s->d_vin, s->d_vmat, s->d_idx, s->d_mat, s->d_lights, s->d_tkt};
         for (size_t i = 0; i < sizeof ms / sizeof ms[0]; ++i)
             sum += glint__mem_size(ms[i]);
     }

@@ -142,7 +142,7 @@ glint_result glint_scene_create(glint_context *ctx, glint_scene **out)
 
 void glint__scene_release_device(glint_scene *s)
 {
-    cl_mem *mems[] = {&s->d_vin, &s->d_vmat, &s->d_idx, &s->d_mat, &s->d_lights};
+    cl_mem *mems[] = {&s->d_vin, &s->d_vmat, &s->d_idx, &s->d_mat, &s->d_lights, &s->d_tkt};
     for (size_t i = 0; i < sizeof mems / sizeof mems[0]; ++i)
         if (*mems[i]) {
             clReleaseMemObject(*mems[i]);
@@ -425,6 +425,8 @@ glint_result glint_scene_add_mesh(glint_scene *s, const glint_mesh_desc *m_in)
     /* commit */
     s->nv += nv;
     s->nt += ntri;
+    if (s->materials[m->material].kt > 0)
+        s->transmissive_tris += ntri;
     for (int k = 0; k < 3; ++k) {
         s->bmin[k] = fminf(s->bmin[k], lo[k]);
         s->bmax[k] = fmaxf(s->bmax[k], hi[k]);
@@ -812,6 +814,7 @@ void glint__scene_kernel_features(const glint_scene *s, glint_kernel_features *k
     k->phong = (f & GLINT_FEATURE_PHONG) != 0;
     k->infinite_viewer = (f & GLINT_FEATURE_INFINITE_VIEWER) != 0;
     k->two_sided = (f & GLINT_FEATURE_TWO_SIDED) != 0;
+    k->transparent = s->transmissive_tris > 0;
     /* the light loop's classes: where the scene has at most two classes (the
      * headlight's where it has no lights), a copy for each and no general
      * loop; where it has more and many lights, copies for the two with the

@@ -52,10 +52,12 @@ struct glint_scene {
     glint_scene_camera camera;
     glint_scene_settings settings;
     uint32_t used_features; /* GLINT_FEATURE_* accumulated while building */
+    uint32_t transmissive_tris; /* triangles whose material has kt > 0 */
     float bmin[3], bmax[3];
     /* device copy (upload.c) */
     uint64_t generation, uploaded_generation;
     cl_mem d_vin, d_vmat, d_idx, d_mat, d_lights;
+    cl_mem d_tkt; /* kt per triangle, where some triangle is transmissive (else NULL) */
     uint32_t d_vstride, d_ngroups; /* d_ngroups: light groups on the device (upload.c) */
     /* set by the glTF loader around each builder call: scene.c prefixes its
      * messages with it ("file.gltf: mesh 2 primitive 0 (node 5)") */

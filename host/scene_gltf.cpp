@@ -349,7 +349,7 @@ class Loader
     std::vector<int64_t> materials; /* glTF material -> glint material, -1: not added yet */
     int64_t default_material = -1;
     bool camera_set = false;
-    uint32_t skipped_mode = 0, skipped_no_position = 0, truncated = 0, transmissive = 0;
+    uint32_t skipped_mode = 0, skipped_no_position = 0, truncated = 0, skipped_mask = 0;
     std::string where; /* what is being read ("mesh 2 ('x') primitive 0 (node 5)") */
 
     glint_result fail(glint_result code, const char *fmt, ...)
@@ -365,6 +365,7 @@ class Loader
     glint_result visit(int ni, const M4 &world);
     glint_result primitive(int ni, int mi, int pi, const M4 &world);
     glint_result material(int mi, uint32_t *out);
+    bool masked_out(int mi) const;
     glint_result light(int ni, const M4 &world);
     glint_result area_light(int ni, const Value &al, const M4 &world);
     glint_result camera(int ni, int ci, const M4 &world);
@@ -457,14 +458,14 @@ glint_result Loader::run(const void *data, size_t size, bool is_glb, const char 
 
     if (skipped_mode)
         warn("%u point or line primitive(s) skipped: only triangles are drawn", skipped_mode);
+    if (skipped_mask)
+        warn("%u primitive(s) of alphaMode MASK below their alphaCutoff: not drawn", skipped_mask);
     if (skipped_no_position)
         warn("%u primitive(s) without POSITION skipped", skipped_no_position);
     if (truncated)
         warn("%u primitive(s) with a vertex or index count that is not a multiple of 3: the "
              "trailing ones were ignored",
              truncated);
-    if (transmissive)
-        warn("%u transmissive material(s) (kt > 0): drawn opaque for now", transmissive);
     return GLINT_OK;
 }
 
@@ -854,6 +855,10 @@ glint_result Loader::primitive(int ni, int mi, int pi, const M4 &world)
         return fail(GLINT_ERROR_TOO_LARGE, "%zu indices", index_list.size());
 
     glint_mesh_desc d = GLINT_MESH_DESC_INIT;
+    if (masked_out(p.material)) { /* alphaMode MASK below its cutoff: not drawn */
+        skipped_mask++;
+        return GLINT_OK;
+    }
     GLINT_TRY(material(p.material, &d.material));
     float transform[16];
     to_floats(world, transform);
@@ -868,6 +873,19 @@ glint_result Loader::primitive(int ni, int mi, int pi, const M4 &world)
     d.transform = transform;
     LogContext lc(s, here());
     return glint_scene_add_mesh(s, &d);
+}
+
+/* The conventions' MASK rule: a MASK material whose base colour alpha is
+ * below its alphaCutoff draws its primitives not at all (at or above it:
+ * opaque, as any material). */
+bool Loader::masked_out(int mi) const
+{
+    if (mi < 0 || (size_t)mi >= m->materials.size())
+        return false;
+    const tinygltf::Material &mat = m->materials[mi];
+    const auto &f = mat.pbrMetallicRoughness.baseColorFactor;
+    const double alpha = f.size() == 4 ? f[3] : 1.0;
+    return mat.alphaMode == "MASK" && alpha < mat.alphaCutoff;
 }
 
 /* glTF material mi (-1: none) -> glint material, added on first use. */
@@ -909,7 +927,18 @@ glint_result Loader::material(int mi, uint32_t *out)
         d.ks[i] = (float)(0.04 * (1 - met) + base[i] * met);
     }
     d.ns = (float)(alpha > 0 ? std::fmin(4096.0, std::fmax(1.0, 2 / (alpha * alpha) - 2)) : 4096.0);
+    /* kt: KHR_materials_transmission's factor (default 0), else 1 - alpha
+     * under BLEND (the conventions) */
     d.kt = mat.alphaMode == "BLEND" ? (float)(1 - base[3]) : 0.f;
+    auto tr = mat.extensions.find("KHR_materials_transmission");
+    if (tr != mat.extensions.end()) {
+        double v = 0;
+        Got got = get_number(tr->second, "transmissionFactor", &v);
+        if (got == Got::bad)
+            return fail(GLINT_ERROR_INVALID_SCENE,
+                        "malformed KHR_materials_transmission.transmissionFactor (a number)");
+        d.kt = got == Got::ok ? (float)v : 0.f;
+    }
     d.double_sided = mat.doubleSided;
     if (const Value *ph = member(mat.extras, "phong")) {
         /* each key optional; a kd given without ka sets ka too */
@@ -949,7 +978,6 @@ glint_result Loader::material(int mi, uint32_t *out)
     LogContext lc(s, here());
     GLINT_TRY(glint_scene_add_material(s, &d, &idx));
     materials[mi] = idx;
-    transmissive += d.kt > 0;
     *out = idx;
     return GLINT_OK;
 }

@@ -18,6 +18,8 @@ void glint__need_scene(glint_device_need *n, const glint_scene *s)
     glint__need_add(n, (uint64_t)(s->nm ? s->nm : 1) * sizeof(glint_gpu_material), "materials");
     glint__need_add(n, (uint64_t)glint__light_groups(s->lights, s->nl) * sizeof(glint_gpu_light8),
                     "lights");
+    if (s->transmissive_tris)
+        glint__need_add(n, (uint64_t)s->nt * sizeof(float), "triangle transmission");
 }
 
 /* The kernel's light loop (kernels/lighting.cl: glint_light_run) picks
@@ -112,6 +114,7 @@ glint_result glint__scene_upload(glint_scene *s, double *upload_ms)
     glint_gpu_light *ordered = glint__calloc(ctx, s->nl ? s->nl : 1, sizeof *ordered);
     const uint32_t ngroups = glint__light_groups(s->lights, s->nl);
     glint_gpu_light8 *lights = glint__calloc(ctx, ngroups, sizeof *lights);
+    float *tkt = NULL;
     if (!vin || !mats || !vmat || !ordered || !lights) {
         r = glint__fail(ctx, GLINT_ERROR_OUT_OF_MEMORY, "out of host memory (scene upload)");
         goto cleanup;
@@ -145,6 +148,17 @@ glint_result glint__scene_upload(glint_scene *s, double *upload_ms)
     glint__lights_pack(ordered, s->nl, lights);
     GLINT_CHECK(r, glint__device_buffer(ctx, ro, ngroups * sizeof *lights,
                                         lights, &s->d_lights, "lights"));
+    if (s->transmissive_tris) { /* the raster's transparency pass reads kt by triangle */
+        tkt = glint__alloc(ctx, (size_t)s->nt * sizeof *tkt);
+        if (!tkt) {
+            r = glint__fail(ctx, GLINT_ERROR_OUT_OF_MEMORY, "out of host memory (scene upload)");
+            goto cleanup;
+        }
+        for (uint32_t t = 0; t < s->nt; ++t)
+            tkt[t] = s->materials[s->mat[s->idx[3 * t]]].kt;
+        GLINT_CHECK(r, glint__device_buffer(ctx, ro, (size_t)s->nt * sizeof *tkt, tkt, &s->d_tkt,
+                                            "triangle transmission"));
+    }
     s->d_vstride = st;
     s->d_ngroups = ngroups;
     s->uploaded_generation = s->generation;
@@ -157,5 +171,6 @@ cleanup:
     glint__free(ctx, vmat);
     glint__free(ctx, ordered);
     glint__free(ctx, lights);
+    glint__free(ctx, tkt);
     return r;
 }

@@ -169,6 +169,24 @@ typedef struct glint_gpu_view {
 #define GLINT_VOUT_FIELDS_ONE_SIDED 7
 #define GLINT_VOUT_FIELDS 10
 
+/* The planes of the transparency pass (float, plane k of pixel p at
+ * k * W * H + p; kernels/raster.cl, glint_peel_tile): the sums
+ * acc = sum T (1 - kt) I, the transmittance T, the layer the last pass took
+ * (depth, triangle index as int bits) and the best candidate of the
+ * current one (depth, index, intensity, kt). */
+#define GLINT_LAYER_ACC_R 0
+#define GLINT_LAYER_ACC_G 1
+#define GLINT_LAYER_ACC_B 2
+#define GLINT_LAYER_T 3
+#define GLINT_LAYER_LAST_Z 4
+#define GLINT_LAYER_LAST_KEY 5
+#define GLINT_LAYER_BEST_Z 6
+#define GLINT_LAYER_BEST_KEY 7
+#define GLINT_LAYER_BEST_R 8
+#define GLINT_LAYER_BEST_KT 11
+#define GLINT_LAYER_PLANES 12
+#define GLINT_LAYER_NONE 0x7fffffff /* no candidate (above every triangle index) */
+
 /* Triangle setup records (32-bit SoA, stride glint_gpu_view.tri_stride).
  * X/Y: 24.8 fixed-point screen position (y down), Z: reversed depth,
  * IW: 1/w, C: intensities. BB0/BB1: the inclusive pixel bounding box,

@@ -48,14 +48,16 @@ __kernel void glint_encode_grey(__constant glint_gpu_post *pp, __global const fl
  * [x0,x1] x [y0,y1] of a width-wide image. A pixel no triangle covered
  * (depth 0: the raster clears only the depth of a tile it draws into, and
  * nothing of a tile it does not) gets the background's code, the code of
- * 0, which is what the separate encode gives the cleared colour. */
+ * 0, which is what the separate encode gives the cleared colour. With
+ * masked false (a program with transmissive triangles, whose raster clears
+ * the colour of a drawn tile too) every pixel of a drawn tile is encoded. */
 GLINT_INLINE void glint_encode_tile(__constant glint_gpu_post *pp, __global const float *restrict t,
                                     __global const ushort *restrict index,
                                     __global const uchar *restrict qtab,
                                     __global const float *restrict color,
                                     __global const float *restrict depth,
                                     __global uchar *restrict rgb8, int x0, int y0, int x1, int y1,
-                                    uint width, bool drawn)
+                                    uint width, bool drawn, bool masked)
 {
     const uint plane = pp->plane;
     const bool grey = pp->grey != 0;
@@ -71,7 +73,7 @@ GLINT_INLINE void glint_encode_tile(__constant glint_gpu_post *pp, __global cons
         for (int x = x0; x <= x1; ++x, o += 3) {
             const uint p = row + (uint)x;
             uchar r = bg, g = bg, b = bg;
-            if (depth[p] != 0.0f) {
+            if (!masked || depth[p] != 0.0f) {
                 const float cr = color[p], cg = color[plane + p], cb = color[2 * plane + p];
                 if (grey) {
                     r = g = b = qtab[glint_post_code(pp, t, index, glint_post_luma(cr, cg, cb))];

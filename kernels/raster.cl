@@ -23,6 +23,9 @@ typedef struct glint_cvert {
     float x, y, z, w, r, g, b;
 } glint_cvert;
 
+#ifndef GLINT_TRANSPARENT
+#define GLINT_TRANSPARENT 0 /* transmissive triangles: depth-peeled layers per tile */
+#endif
 #define GLINT_CLIP_MAX 9 /* 3 vertices + one per clip plane (5 planes) + 1 */
 
 /* Round to nearest, halves away from zero, from casts only (PoCL's rint is
@@ -506,7 +509,8 @@ GLINT_INLINE uint glint_overlaps8(int8 b0, int8 b1, int x0, int y0, int x1, int 
  * start plus the per-pixel step. */
 GLINT_INLINE void glint_draw(const glint_stri *t, int x0, int y0, int x1, int y1, uint width,
                              uint plane, bool linear, float id, __global float *restrict color,
-                             __global float *restrict depth)
+                             __global float *restrict depth, const bool peel, uint key,
+                             float kt, __global float *restrict layers)
 {
     const int tile_x0 = x0;
     x0 = max(x0, t->bx0), y0 = max(y0, t->by0);
@@ -569,12 +573,31 @@ GLINT_INLINE void glint_draw(const glint_stri *t, int x0, int y0, int x1, int y1
             const float8 l0 = l0s + lanef * ((float)ex[0] * invA);
             const float8 l1 = l1s + lanef * ((float)ex[1] * invA);
             const float8 l2 = l2s + lanef * ((float)ex[2] * invA);
-            const float8 z = l0 * z0 + l1 * z1 + l2 * z2;
+            const float8 z = z0 + l1 * (z1 - z0) + l2 * (z2 - z0); /* exact on a constant depth */
             const float8 d = glint_load8(depth, p, whole, n);
-            const int8 pass = in & (z > d);
+            int8 pass = in & (z > d);
             if (!any(pass))
                 continue;
-            glint_store8(depth, p, d, z, pass, whole);
+#if GLINT_TRANSPARENT
+            if (peel) { /* the nearest fragment behind the last layer taken (glint_peel_tile) */
+                const float8 lz = glint_load8(layers, GLINT_LAYER_LAST_Z * plane + p, whole, n);
+                const float8 bz = glint_load8(layers, GLINT_LAYER_BEST_Z * plane + p, whole, n);
+                const float8 lk = glint_load8(layers, GLINT_LAYER_LAST_KEY * plane + p, whole, n);
+                const float8 bk = glint_load8(layers, GLINT_LAYER_BEST_KEY * plane + p, whole, n);
+                const int8 k = (int8)(int)key;
+                pass &= ((z < lz) | ((z == lz) & (k > as_int8(lk)))) &
+                        ((z > bz) | ((z == bz) & (k < as_int8(bk))));
+                if (!any(pass))
+                    continue;
+                glint_store8(layers, GLINT_LAYER_BEST_Z * plane + p, bz, z, pass, whole);
+                glint_store8(layers, GLINT_LAYER_BEST_KEY * plane + p, bk, as_float8(k), pass,
+                             whole);
+                const uint pk = GLINT_LAYER_BEST_KT * plane + p;
+                glint_store8(layers, pk, glint_load8(layers, pk, whole, n), (float8)kt, pass,
+                             whole);
+            } else
+#endif
+                glint_store8(depth, p, d, z, pass, whole);
             float8 q0 = l0, q1 = l1, q2 = l2;
             if (!linear) {
                 q0 *= w0, q1 *= w1, q2 *= w2;
@@ -584,13 +607,21 @@ GLINT_INLINE void glint_draw(const glint_stri *t, int x0, int y0, int x1, int y1
 #pragma unroll
             for (int c = 0; c < 3; ++c) {
                 const uint pc = c * plane + p;
-                const float8 old = glint_load8(color, pc, whole, n);
+#if GLINT_TRANSPARENT
+                __global float *restrict out =
+                    peel ? layers + (GLINT_LAYER_BEST_R + c) * plane : color + c * plane;
+                const uint po = p;
+#else
+                __global float *restrict out = color;
+                const uint po = pc;
+#endif
+                const float8 old = glint_load8(out, po, whole, n);
                 float8 v = q0 * t->c[c] + q1 * t->c[3 + c] + q2 * t->c[6 + c];
 #if GLINT_PER_PIXEL /* visibility buffer: triangle id, barycentrics 1 and 2 */
                 if (c == 0)
                     v = id;
 #endif
-                glint_store8(color, pc, old, v, pass, whole);
+                glint_store8(out, po, old, v, pass, whole);
             }
         }
     }
@@ -628,7 +659,8 @@ GLINT_INLINE void glint_draw_triangle(__constant glint_gpu_view *view,
                                       __global const float *restrict vout,
                                       __global const int *restrict tri, uint t, uint flags, int x0,
                                       int y0, int x1, int y1, __global float *restrict color,
-                                      __global float *restrict depth)
+                                      __global float *restrict depth, const bool peel, float kt,
+                                      __global float *restrict layers)
 {
     const uint ts = view->tri_stride, width = view->width, plane = width * view->height;
     const bool back = (flags & GLINT_TF_BACK) != 0;
@@ -652,7 +684,7 @@ GLINT_INLINE void glint_draw_triangle(__constant glint_gpu_view *view,
     }
     for (int k = 0; k < n; ++k)
         glint_draw(&s[k], x0, y0, x1, y1, width, plane, view->interp_linear != 0,
-                   glint_vis_id(t, back), color, depth);
+                   glint_vis_id(t, back), color, depth, peel, t, kt, layers);
 }
 
 /* Clears the tile's depth (and its colour where all = true). */
@@ -669,48 +701,45 @@ GLINT_INLINE void glint_clear_tile(int x0, int y0, int x1, int y1, uint width, u
         }
 }
 
-/* One tile. With view->encode_fused (plain encode, Gouraud: host/render.c)
- * the tile is cleared only when a triangle's box reaches it, and then its
- * depth only (depth 0 marks the background); the tile is encoded at the
- * end, while it is in cache, and flags[tile] says whether it was drawn
- * (the host masks what it reads back of the colour and depth images with
- * both: host/frame.c). A tile no triangle reaches costs its 8-bit rows of
- * the background code and nothing else. Otherwise every tile is cleared
- * whole first, for the stages that read the colour image. */
-GLINT_BODY void glint_raster_body(__constant glint_gpu_view *view,
-                                  __global const uint *restrict idx,
+/* The peeling's start at a tile: no layer taken, nothing summed, T = 1. */
+GLINT_INLINE void glint_peel_init(int x0, int y0, int x1, int y1, uint width, uint plane,
+                                  __global float *restrict layers)
+{
+    for (int y = y0; y <= y1; ++y)
+        for (int x = x0; x <= x1; ++x) {
+            const uint p = (uint)y * width + (uint)x;
+            layers[GLINT_LAYER_ACC_R * plane + p] = layers[GLINT_LAYER_ACC_G * plane + p] =
+                layers[GLINT_LAYER_ACC_B * plane + p] = 0.0f;
+            layers[GLINT_LAYER_T * plane + p] = 1.0f;
+            layers[GLINT_LAYER_LAST_Z * plane + p] = INFINITY;
+            layers[GLINT_LAYER_LAST_KEY * plane + p] = as_float(0);
+            layers[GLINT_LAYER_BEST_Z * plane + p] = -1.0f;
+            layers[GLINT_LAYER_BEST_KEY * plane + p] = as_float(GLINT_LAYER_NONE);
+        }
+}
+
+/* One pass over the triangles whose boxes reach the tile, in primitive
+ * order: groups of chunks, chunks, triangles, each level skipped when its
+ * tile box misses this tile. The opaque pass draws the opaque triangles
+ * (clearing the tile at the first one when clear is set: a fused raster's
+ * lazy clear); a peel pass offers each pixel the fragments of the
+ * transmissive ones (glint_peel_tile; init: start the peeling at the
+ * first one). Returns whether a triangle of the pass's kind reached the
+ * tile. */
+GLINT_INLINE bool glint_tile_pass(__constant glint_gpu_view *view, __global const uint *restrict idx,
                                   __global const float *restrict vout,
                                   __global const int *restrict tri,
                                   __global const int *restrict bounds,
+                                  __global const float *restrict tkt,
                                   __global float *restrict color, __global float *restrict depth,
-                                  __constant glint_gpu_post *pp, __global const float *restrict ct,
-                                  __global const ushort *restrict ci,
-                                  __global const uchar *restrict qtab,
-                                  __global uchar *restrict rgb8, __global uchar *restrict flags,
-                                  uint gid)
+                                  __global float *restrict layers, int tx, int ty, int x0, int y0,
+                                  int x1, int y1, const bool peel, bool clear, bool init)
 {
-    const uint tile = gid;
-    const uint tx_n = view->tiles_x;
-    if (tile >= tx_n * view->tiles_y)
-        return;
-    const int tx = (int)(tile % tx_n), ty = (int)(tile / tx_n);
-    const uint width = view->width, plane = view->width * view->height;
-    const int x0 = tx * GLINT_TILE, y0 = ty * GLINT_TILE;
-    const int x1 = min(x0 + GLINT_TILE, (int)width) - 1;
-    const int y1 = min(y0 + GLINT_TILE, (int)view->height) - 1;
-#if GLINT_PER_PIXEL || GLINT_COVERAGE
-    const bool fused = false;
-#else
-    const bool fused = view->encode_fused != 0;
-#endif
-    if (!fused)
-        glint_clear_tile(x0, y0, x1, y1, width, plane, true, color, depth);
-    bool drawn = false;
-    /* groups of chunks, chunks, triangles: each level skipped when its tile
-     * box misses this tile; triangles in primitive order */
     const uint ts = view->tri_stride, nc = view->num_chunks, nt = view->num_triangles;
+    const uint width = view->width, plane = view->width * view->height;
     const uint ng = (nc + GLINT_GROUP - 1) / GLINT_GROUP;
     __global const int *restrict groups = bounds + 2 * nc;
+    bool reached = false;
     for (uint g = 0; g < ng; ++g) {
         if (!glint_overlaps(groups[2 * g], groups[2 * g + 1], tx, ty, tx, ty))
             continue;
@@ -740,35 +769,160 @@ GLINT_BODY void glint_raster_body(__constant glint_gpu_view *view,
                                                 x1, y1, t1 - t8);
                     for (; hits; hits &= hits - 1) {
                         const uint t = t8 + glint_lowest(hits);
-                        if (fused && !drawn)
-                            glint_clear_tile(x0, y0, x1, y1, width, plane, false, color, depth);
-                        drawn = true;
+                        float kt = 0.0f;
+#if GLINT_TRANSPARENT
+                        kt = tkt[t];
+                        if ((kt > 0.0f) != peel)
+                            continue; /* the other pass's */
+#endif
+                        if (!reached) {
+                            if (clear)
+                                glint_clear_tile(x0, y0, x1, y1, width, plane, GLINT_TRANSPARENT,
+                                                 color, depth);
+#if GLINT_TRANSPARENT
+                            if (init)
+                                glint_peel_init(x0, y0, x1, y1, width, plane, layers);
+#endif
+                        }
+                        reached = true;
                         glint_draw_triangle(view, idx, vout, tri, t,
                                             (uint)tri[GLINT_T_FLAGS * ts + t], x0, y0, x1, y1,
-                                            color, depth);
+                                            color, depth, peel, kt, layers);
                     }
                 }
             }
         }
     }
+    return reached;
+}
+
+#if GLINT_TRANSPARENT
+/* The transmissive layers of a tile whose opaque pass is done, exactly
+ * and in any number (docs/pipeline.md, "Transparency"): pass k offers
+ * every pixel the fragments of the transmissive triangles in front of its
+ * opaque depth and keeps the nearest one behind the layer pass k - 1 took
+ * (nearest: the greater reversed depth; equal depths: the lower triangle
+ * index, the scene's order), then composites it front to back,
+ * acc += T (1 - kt) I, T *= kt. The passes end when no pixel of the tile
+ * took a layer; the colour is then acc + T I_0, I_0 the opaque colour. The
+ * order of the fragments is a total one fixed by the depths and indices,
+ * so the bytes do not depend on the order of the triangles in the file.
+ * clear: the tile is not cleared yet (a fused raster's lazy clear). Returns
+ * whether a transmissive triangle reached the tile. */
+GLINT_INLINE bool glint_peel_tile(__constant glint_gpu_view *view,
+                                  __global const uint *restrict idx,
+                                  __global const float *restrict vout,
+                                  __global const int *restrict tri,
+                                  __global const int *restrict bounds,
+                                  __global const float *restrict tkt,
+                                  __global float *restrict color, __global float *restrict depth,
+                                  __global float *restrict layers, int tx, int ty, int x0, int y0,
+                                  int x1, int y1, bool clear)
+{
+    const uint width = view->width, plane = view->width * view->height;
+    for (bool took = true, first = true; took; first = false) {
+        took = false;
+        if (!glint_tile_pass(view, idx, vout, tri, bounds, tkt, color, depth, layers, tx, ty, x0,
+                             y0, x1, y1, true, first && clear, first))
+            return false; /* no transmissive triangle reaches the tile: colour stays I_0 */
+        for (int y = y0; y <= y1; ++y)
+            for (int x = x0; x <= x1; ++x) {
+                const uint p = (uint)y * width + (uint)x;
+                const int key = as_int(layers[GLINT_LAYER_BEST_KEY * plane + p]);
+                if (key == GLINT_LAYER_NONE)
+                    continue;
+                took = true;
+                const float kt = layers[GLINT_LAYER_BEST_KT * plane + p];
+                const float T = layers[GLINT_LAYER_T * plane + p], w = T * (1.0f - kt);
+                for (int c = 0; c < 3; ++c)
+                    layers[(GLINT_LAYER_ACC_R + c) * plane + p] +=
+                        w * layers[(GLINT_LAYER_BEST_R + c) * plane + p];
+                layers[GLINT_LAYER_T * plane + p] = T * kt;
+                layers[GLINT_LAYER_LAST_Z * plane + p] = layers[GLINT_LAYER_BEST_Z * plane + p];
+                layers[GLINT_LAYER_LAST_KEY * plane + p] = as_float(key);
+                layers[GLINT_LAYER_BEST_Z * plane + p] = -1.0f;
+                layers[GLINT_LAYER_BEST_KEY * plane + p] = as_float(GLINT_LAYER_NONE);
+            }
+    }
+    for (int y = y0; y <= y1; ++y)
+        for (int x = x0; x <= x1; ++x) {
+            const uint p = (uint)y * width + (uint)x;
+            const float T = layers[GLINT_LAYER_T * plane + p];
+            for (int c = 0; c < 3; ++c)
+                color[c * plane + p] =
+                    layers[(GLINT_LAYER_ACC_R + c) * plane + p] + T * color[c * plane + p];
+        }
+    return true;
+}
+#endif
+
+/* One tile. With view->encode_fused (plain encode, Gouraud: host/render.c)
+ * the tile is cleared only when a triangle's box reaches it, and then its
+ * depth only (depth 0 marks the background; with transmissive triangles,
+ * GLINT_TRANSPARENT, its colour too, since glass over the background is
+ * not background); the tile is encoded at the end, while it is in cache,
+ * and flags[tile] says whether it was drawn (the host masks what it reads
+ * back of the colour and depth images with both: host/raster.c). A tile no
+ * triangle reaches costs its 8-bit rows of the background code and
+ * nothing else. Otherwise every tile is cleared whole first, for the
+ * stages that read the colour image. */
+GLINT_BODY void glint_raster_body(__constant glint_gpu_view *view,
+                                  __global const uint *restrict idx,
+                                  __global const float *restrict vout,
+                                  __global const int *restrict tri,
+                                  __global const int *restrict bounds,
+                                  __global float *restrict color, __global float *restrict depth,
+                                  __constant glint_gpu_post *pp, __global const float *restrict ct,
+                                  __global const ushort *restrict ci,
+                                  __global const uchar *restrict qtab,
+                                  __global uchar *restrict rgb8, __global uchar *restrict flags,
+                                  __global const float *restrict tkt,
+                                  __global float *restrict layers, uint gid)
+{
+    const uint tile = gid;
+    const uint tx_n = view->tiles_x;
+    if (tile >= tx_n * view->tiles_y)
+        return;
+    const int tx = (int)(tile % tx_n), ty = (int)(tile / tx_n);
+    const uint width = view->width, plane = view->width * view->height;
+    const int x0 = tx * GLINT_TILE, y0 = ty * GLINT_TILE;
+    const int x1 = min(x0 + GLINT_TILE, (int)width) - 1;
+    const int y1 = min(y0 + GLINT_TILE, (int)view->height) - 1;
+#if GLINT_PER_PIXEL || GLINT_COVERAGE
+    const bool fused = false;
+#else
+    const bool fused = view->encode_fused != 0;
+#endif
+    if (!fused)
+        glint_clear_tile(x0, y0, x1, y1, width, plane, true, color, depth);
+    bool drawn = glint_tile_pass(view, idx, vout, tri, bounds, tkt, color, depth, layers, tx, ty,
+                                 x0, y0, x1, y1, false, fused, false);
+#if GLINT_TRANSPARENT
+    drawn |= glint_peel_tile(view, idx, vout, tri, bounds, tkt, color, depth, layers, tx, ty, x0,
+                             y0, x1, y1, fused && !drawn);
+#endif
 #if !(GLINT_PER_PIXEL || GLINT_COVERAGE)
     if (fused) {
         flags[tile] = drawn ? 1 : 0;
-        glint_encode_tile(pp, ct, ci, qtab, color, depth, rgb8, x0, y0, x1, y1, width, drawn);
+        glint_encode_tile(pp, ct, ci, qtab, color, depth, rgb8, x0, y0, x1, y1, width, drawn,
+                          !GLINT_TRANSPARENT);
     }
 #endif
 }
 
 /* pp .. flags: the plain encode's constants and tables, the 8-bit image
- * and the tile flags, read only where view->encode_fused is set */
+ * and the tile flags, read only where view->encode_fused is set; tkt, the
+ * transmission of each triangle, and layers, the peeling's planes, only in
+ * a GLINT_TRANSPARENT program */
 __kernel void glint_raster(__constant glint_gpu_view *view, __global const uint *restrict idx,
                            __global const float *restrict vout, __global const int *restrict tri,
                            __global const int *restrict bounds, __global float *restrict color,
                            __global float *restrict depth, __constant glint_gpu_post *pp,
                            __global const float *restrict ct, __global const ushort *restrict ci,
                            __global const uchar *restrict qtab, __global uchar *restrict rgb8,
-                           __global uchar *restrict flags)
+                           __global uchar *restrict flags, __global const float *restrict tkt,
+                           __global float *restrict layers)
 {
     glint_raster_body(view, idx, vout, tri, bounds, color, depth, pp, ct, ci, qtab, rgb8, flags,
-                      get_global_id(0));
+                      tkt, layers, get_global_id(0));
 }

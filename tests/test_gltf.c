@@ -694,8 +694,7 @@ static void test_conventions_extras(void **state)
     assert_int_equal(i.triangles, 4);
     assert_int_equal(i.materials, 4);
     assert_int_equal(i.transmissive_materials, 2);
-    assert_int_equal(env->warnings, 1);
-    assert_contains(env->last_warning, "2 transmissive");
+    assert_int_equal(env->warnings, 0); /* transmissive surfaces are composited: no warning */
 
     /* hierarchy: translate (10,0,0) * scale 2 */
     assert_near(scene->px[1], 12);
@@ -803,6 +802,47 @@ static void test_conventions_extras(void **state)
     assert_int_equal(i.features, want);
 }
 
+/* kt and alphaMode (scene conventions, "Material"): KHR_materials_transmission's
+ * factor wins over BLEND's 1 - alpha; MASK below its cutoff is not drawn,
+ * at or above it is opaque. */
+static void test_transmission_and_mask(void **state)
+{
+    (void)state;
+#define PRIM(m) "{\"attributes\": {\"POSITION\": 0}, \"indices\": 1, \"material\": " #m "}"
+    static const char json[] =
+        "{\"asset\": {\"version\": \"2.0\"}, \"scene\": 0, \"scenes\": [{\"nodes\": [0]}], "
+        "\"nodes\": [{\"mesh\": 0}], \"meshes\": [{\"primitives\": [" PRIM(0) ", " PRIM(1) ", "
+        PRIM(2) ", " PRIM(3) ", " PRIM(4) "]}], "
+        "\"extensionsUsed\": [\"KHR_materials_transmission\"], \"materials\": ["
+        "{\"alphaMode\": \"BLEND\", \"pbrMetallicRoughness\": {\"baseColorFactor\": [1, 1, 1, 0.5]},"
+        " \"extensions\": {\"KHR_materials_transmission\": {\"transmissionFactor\": 0.7}}}, "
+        "{\"alphaMode\": \"BLEND\", \"pbrMetallicRoughness\": {\"baseColorFactor\": [1, 1, 1, 0.25]}}, "
+        "{\"alphaMode\": \"MASK\", \"pbrMetallicRoughness\": {\"baseColorFactor\": [1, 1, 1, 0.3]}}, "
+        "{\"alphaMode\": \"MASK\", \"alphaCutoff\": 0.9, "
+        "\"pbrMetallicRoughness\": {\"baseColorFactor\": [1, 1, 1, 0.8]}}, "
+        "{\"alphaMode\": \"MASK\", \"pbrMetallicRoughness\": {\"baseColorFactor\": [1, 1, 1, 0.6]}}], "
+        "\"buffers\": [{\"byteLength\": @LEN@, \"uri\": \"@URI@\"}], "
+        "\"bufferViews\": [{\"buffer\": 0, \"byteLength\": 36}, "
+        "{\"buffer\": 0, \"byteOffset\": 36, \"byteLength\": 6}], "
+        "\"accessors\": [{\"componentType\": 5126, \"type\": \"VEC3\", " POS_OK "}, "
+        "{\"componentType\": 5123, \"type\": \"SCALAR\", " IDX_OK "}]}";
+#undef PRIM
+    test_env_clear(env);
+    assert_int_equal(load_json(json, &good_tri), GLINT_OK);
+    glint_scene_info i = info();
+    assert_int_equal(i.triangles, 3); /* the two MASK primitives below their cutoffs are not drawn */
+    assert_int_equal(i.transmissive_materials, 2);
+    assert_int_equal(env->warnings, 1);
+    assert_contains(env->last_warning, "2 primitive(s) of alphaMode MASK below their alphaCutoff");
+    float kt[3];
+    for (uint32_t t = 0; t < 3; ++t)
+        kt[t] = scene->materials[scene->mat[scene->idx[3 * t]]].kt;
+    assert_float_equal(kt[0], 0.7f, 0);  /* the extension wins over BLEND */
+    assert_float_equal(kt[1], 0.75f, 0); /* BLEND: 1 - alpha */
+    assert_float_equal(kt[2], 0.0f, 0);  /* MASK at or above the cutoff: opaque */
+    assert_int_equal(scene->transmissive_tris, 2);
+}
+
 int main(int argc, char **argv)
 {
 #define T(f) cmocka_unit_test_setup_teardown(f, setup, teardown)
@@ -827,6 +867,7 @@ int main(int argc, char **argv)
         T(test_extensions_required),
         T(test_malformed_structure),
         T(test_conventions_extras),
+        T(test_transmission_and_mask),
     };
 #undef T
     return test_main(argc, argv, "gltf", tests, test_env_setup, test_env_teardown);

@@ -1,0 +1,253 @@
+/* test_transparency.c: transmissive surfaces (scene conventions,
+ * "Transparency"; docs/pipeline.md): every pixel is the conventions'
+ * composite I = sum_j (prod_{i<j} kt_i) (1 - kt_j) I_j + (prod kt_i) I_0
+ * over all its transmissive fragments in front of the opaque surface,
+ * nearest first, computed here in float64 from the scene; any number of
+ * layers (64 stacked quads); the same bytes whatever the order of the
+ * triangles in the file; equal depths ordered by the scene's order; glass
+ * over the background; the same composite through the separate post stage
+ * (dithering) as through the raster's own encode. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "util.h"
+
+enum { W = 64, H = 48 };
+
+/* An axis-aligned quad of pixels [x0, x1) x [y0, y1) at world depth z (the
+ * ortho pixel camera: larger z is nearer), of constant intensity rgb and
+ * transmission kt (0: opaque). Integer edges: pixel centres are never on
+ * them, so coverage is the rectangle's. */
+typedef struct quad {
+    double x0, y0, x1, y1;
+    float z, rgb[3], kt;
+} quad;
+
+static void add_quads(glint_scene *s, const quad *q, size_t n)
+{
+    for (size_t i = 0; i < n; ++i) {
+        glint_material_desc md = GLINT_MATERIAL_DESC_INIT;
+        md.kd[0] = md.kd[1] = md.kd[2] = 1; /* the intensity is COLOR_0 (test_flat_material) */
+        md.kt = q[i].kt;
+        uint32_t m;
+        assert_int_equal(glint_scene_add_material(s, &md, &m), GLINT_OK);
+        const double xy[12] = {q[i].x0, q[i].y0, q[i].x1, q[i].y0, q[i].x1, q[i].y1,
+                               q[i].x0, q[i].y0, q[i].x1, q[i].y1, q[i].x0, q[i].y1};
+        float col[18];
+        for (int k = 0; k < 18; ++k)
+            col[k] = q[i].rgb[k % 3];
+        test_add_screen_tris(s, W, H, xy, 2, q[i].z, m, col);
+    }
+}
+
+static glint_scene *quad_scene(test_env *e, const quad *q, size_t n)
+{
+    glint_scene *s;
+    assert_int_equal(glint_scene_create(e->ctx, &s), GLINT_OK);
+    test_ortho_pixels(s, W, H);
+    test_add_front_light(s);
+    add_quads(s, q, n);
+    return s;
+}
+
+/* The conventions' composite at pixel (x, y) in float64: the nearest opaque
+ * quad (or black), the transmissive ones in front of it nearest first,
+ * equal depths by their order in q. */
+static void composite(const quad *q, size_t n, int x, int y, double out[3])
+{
+    const double cx = x + 0.5, cy = y + 0.5;
+    int opaque = -1;
+    for (size_t i = 0; i < n; ++i)
+        if (q[i].kt == 0 && cx > q[i].x0 && cx < q[i].x1 && cy > q[i].y0 && cy < q[i].y1 &&
+            (opaque < 0 || q[i].z > q[opaque].z))
+            opaque = (int)i;
+    int order[256], m = 0;
+    for (size_t i = 0; i < n; ++i)
+        if (q[i].kt > 0 && cx > q[i].x0 && cx < q[i].x1 && cy > q[i].y0 && cy < q[i].y1 &&
+            (opaque < 0 || q[i].z > q[opaque].z))
+            order[m++] = (int)i;
+    for (int a = 1; a < m; ++a) /* stable: nearest first, ties in scene order */
+        for (int b = a; b > 0 && q[order[b]].z > q[order[b - 1]].z; --b) {
+            int t = order[b];
+            order[b] = order[b - 1];
+            order[b - 1] = t;
+        }
+    double T = 1;
+    for (int c = 0; c < 3; ++c)
+        out[c] = 0;
+    for (int j = 0; j < m; ++j) {
+        const quad *l = &q[order[j]];
+        for (int c = 0; c < 3; ++c)
+            out[c] += T * (1 - l->kt) * l->rgb[c];
+        T *= l->kt;
+    }
+    for (int c = 0; c < 3; ++c)
+        out[c] += T * (opaque >= 0 ? q[opaque].rgb[c] : 0);
+}
+
+/* glint's linear image against the composite: within float32 rounding
+ * (a few ulps per layer), every pixel. */
+static void expect_composite(glint_frame *f, const quad *q, size_t n, const char *what)
+{
+    glint_image im = GLINT_IMAGE_INIT;
+    assert_int_equal(glint_frame_get_image(f, GLINT_IMAGE_KIND_RGB_LINEAR, &im), GLINT_OK);
+    const float *lin = im.data;
+    double worst = 0;
+    for (int y = 0; y < H; ++y)
+        for (int x = 0; x < W; ++x) {
+            double want[3];
+            composite(q, n, x, y, want);
+            for (int c = 0; c < 3; ++c) {
+                const double got = lin[3 * (y * W + x) + c];
+                const double err = fabs(got - want[c]) / fmax(fabs(want[c]), 1e-3);
+                worst = fmax(worst, err);
+                if (err > 2e-5 * (double)(n + 1))
+                    fail_msg("%s: pixel (%d,%d) channel %d: glint %.9g, the composite %.9g", what,
+                             x, y, c, got, want[c]);
+            }
+        }
+    printf("  %s: largest relative error %.3g\n", what, worst);
+}
+
+static uint8_t *rgb8_copy(glint_frame *f)
+{
+    glint_image im = GLINT_IMAGE_INIT;
+    assert_int_equal(glint_frame_get_image(f, GLINT_IMAGE_KIND_RGB8, &im), GLINT_OK);
+    uint8_t *c = malloc((size_t)W * H * 3);
+    assert_non_null(c);
+    memcpy(c, im.data, (size_t)W * H * 3);
+    return c;
+}
+
+static const quad layered[] = {
+    {0, 0, 40, 48, -8, {0.8f, 0.2f, 0.1f}, 0},      /* opaque, left part */
+    {30, 0, 64, 30, -9, {0.1f, 0.7f, 0.3f}, 0},     /* opaque, behind, upper right */
+    {4, 4, 50, 20, -2, {0.2f, 0.4f, 0.9f}, 0.6f},   /* glass */
+    {10, 10, 60, 40, -4, {0.9f, 0.9f, 0.1f}, 0.3f}, /* glass, behind the first */
+    {20, 2, 36, 46, -1, {0.5f, 0.1f, 0.6f}, 0.8f},  /* glass, nearest */
+    {44, 24, 60, 44, -12, {1.0f, 1.0f, 1.0f}, 0.5f}, /* glass behind the opaque: hidden where it is */
+};
+
+static void test_composite_formula(void **state)
+{
+    test_env *e = *state;
+    const size_t n = sizeof layered / sizeof layered[0];
+    glint_scene *s = quad_scene(e, layered, n);
+    glint_frame *f = test_render(e, s, W, H, NULL);
+    expect_composite(f, layered, n, "layers over opaque and over the background");
+    /* glass over the black background is glass, not background: its 8-bit
+     * code is the encode of its composite */
+    uint8_t *rgb = rgb8_copy(f);
+    double want[3];
+    const int y = 42, x = 50; /* the white glass alone, over the background */
+    composite(layered, n, x, y, want);
+    assert_true(want[0] > 0.4);
+    assert_int_equal(rgb[3 * (y * W + x)], glint__encode_reference(0, want[0]));
+    free(rgb);
+    glint_frame_destroy(f);
+    glint_scene_destroy(s);
+}
+
+/* The same bytes whatever the order of the quads (and their triangles) in
+ * the scene: the composite orders by depth. */
+static void test_order_independent(void **state)
+{
+    test_env *e = *state;
+    const size_t n = sizeof layered / sizeof layered[0];
+    quad shuffled[sizeof layered / sizeof layered[0]];
+    const int perm[] = {4, 2, 5, 0, 3, 1};
+    for (size_t i = 0; i < n; ++i)
+        shuffled[i] = layered[perm[i]];
+    glint_scene *a = quad_scene(e, layered, n), *b = quad_scene(e, shuffled, n);
+    glint_frame *fa = test_render(e, a, W, H, NULL), *fb = test_render(e, b, W, H, NULL);
+    uint8_t *ra = rgb8_copy(fa), *rb = rgb8_copy(fb);
+    assert_memory_equal(ra, rb, (size_t)W * H * 3);
+    glint_image la = GLINT_IMAGE_INIT, lb = GLINT_IMAGE_INIT;
+    assert_int_equal(glint_frame_get_image(fa, GLINT_IMAGE_KIND_RGB_LINEAR, &la), GLINT_OK);
+    assert_int_equal(glint_frame_get_image(fb, GLINT_IMAGE_KIND_RGB_LINEAR, &lb), GLINT_OK);
+    assert_memory_equal(la.data, lb.data, (size_t)W * H * 3 * sizeof(float));
+    free(ra);
+    free(rb);
+    glint_frame_destroy(fa);
+    glint_frame_destroy(fb);
+    glint_scene_destroy(a);
+    glint_scene_destroy(b);
+}
+
+/* 64 stacked glass quads over an opaque one: every layer counts (no cap),
+ * in a tile and across tile edges. */
+static void test_64_layers(void **state)
+{
+    test_env *e = *state;
+    enum { N = 64 };
+    quad q[N + 1];
+    q[0] = (quad){0, 0, W, H, -90, {0.9f, 0.8f, 0.7f}, 0}; /* the far plane is at -100 */
+    for (int i = 1; i <= N; ++i) {
+        const double m = i % 7;
+        q[i] = (quad){m, m, W - m, H - m, -(float)(i * 1.25), {0, 0, 0}, 0.9f};
+        q[i].rgb[0] = (float)(i % 5) / 4, q[i].rgb[1] = (float)(i % 3) / 2;
+        q[i].rgb[2] = (float)(i % 8) / 7;
+    }
+    glint_scene *s = quad_scene(e, q, N + 1);
+    glint_frame *f = test_render(e, s, W, H, NULL);
+    expect_composite(f, q, N + 1, "64 layers");
+    glint_frame_destroy(f);
+    glint_scene_destroy(s);
+}
+
+/* Equal depths: the earlier primitive in scene order counts as nearer. */
+static void test_equal_depths(void **state)
+{
+    test_env *e = *state;
+    const quad q[] = {{0, 0, W, H, -5, {0.2f, 0.2f, 0.2f}, 0},
+                      {8, 8, 40, 40, -1, {1, 0, 0}, 0.25f},
+                      {20, 20, 56, 44, -1, {0, 0, 1}, 0.75f}};
+    glint_scene *s = quad_scene(e, q, 3);
+    glint_frame *f = test_render(e, s, W, H, NULL);
+    expect_composite(f, q, 3, "equal depths, red first");
+    glint_image im = GLINT_IMAGE_INIT;
+    assert_int_equal(glint_frame_get_image(f, GLINT_IMAGE_KIND_RGB_LINEAR, &im), GLINT_OK);
+    const float red_first = ((const float *)im.data)[3 * (30 * W + 30)];
+    glint_frame_destroy(f);
+    glint_scene_destroy(s);
+    const quad r[] = {q[0], q[2], q[1]}; /* now blue is earlier, so nearer */
+    s = quad_scene(e, r, 3);
+    f = test_render(e, s, W, H, NULL);
+    expect_composite(f, r, 3, "equal depths, blue first");
+    assert_int_equal(glint_frame_get_image(f, GLINT_IMAGE_KIND_RGB_LINEAR, &im), GLINT_OK);
+    assert_true(((const float *)im.data)[3 * (30 * W + 30)] != red_first);
+    glint_frame_destroy(f);
+    glint_scene_destroy(s);
+}
+
+/* The separate post stage (dithering: the raster keeps the colour image)
+ * sees the same composite as the raster's own encode. */
+static void test_composite_through_post_stage(void **state)
+{
+    test_env *e = *state;
+    const size_t n = sizeof layered / sizeof layered[0];
+    glint_scene *s = quad_scene(e, layered, n);
+    glint_encode_desc ed = GLINT_ENCODE_DESC_INIT;
+    ed.dither = GLINT_DITHER_BAYER;
+    glint_render_desc rd = GLINT_RENDER_DESC_INIT;
+    rd.encode = &ed;
+    glint_frame *f = test_render(e, s, W, H, &rd);
+    assert_false(f->planes.fused);
+    expect_composite(f, layered, n, "through the dithering post stage");
+    glint_frame_destroy(f);
+    glint_scene_destroy(s);
+}
+
+int main(int argc, char **argv)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_composite_formula),
+        cmocka_unit_test(test_order_independent),
+        cmocka_unit_test(test_64_layers),
+        cmocka_unit_test(test_equal_depths),
+        cmocka_unit_test(test_composite_through_post_stage),
+    };
+    return test_main(argc, argv, "transparency", tests, test_env_setup, test_env_teardown);
+}

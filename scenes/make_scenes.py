@@ -169,15 +169,20 @@ class Doc:
         return path
 
 
-def phong(doc, name, kd, ks, ns, ka=None, fresnel=False, double_sided=False):
-    """extras.phong material (what glint uses) plus a PBR look-alike for ordinary glTF viewers."""
+def phong(doc, name, kd, ks, ns, ka=None, fresnel=False, double_sided=False, kt=0.0):
+    """extras.phong material (what glint uses) plus a PBR look-alike for ordinary glTF viewers
+    (a transmissive one, kt > 0, as BLEND with alpha 1 - kt)."""
     ph = {"ka": r6(ka if ka is not None else kd), "kd": r6(kd),
           "ks": r6(ks if isinstance(ks, (list, tuple)) else [ks] * 3), "ns": ns}
     if fresnel:
         ph["fresnel"] = True
+    if kt:
+        ph["kt"] = kt
     m = {"name": name, "extras": {"phong": ph},
-         "pbrMetallicRoughness": {"baseColorFactor": r6(kd) + [1.0], "metallicFactor": 0.0,
+         "pbrMetallicRoughness": {"baseColorFactor": r6(kd) + [r6(1.0 - kt)], "metallicFactor": 0.0,
                                   "roughnessFactor": r6((2.0 / (ns + 2.0)) ** 0.25)}}
+    if kt:
+        m["alphaMode"] = "BLEND"
     if double_sided:
         m["doubleSided"] = True
     return doc.add("materials", m)
@@ -430,8 +435,50 @@ def scene_spot_warn():
     return d.finish(roots, {"ambient": [0.0, 0.0, 0.0]})
 
 
+def scene_glass():
+    """Transparency: coloured boxes and a sphere behind a tinted glass pane, a glass sphere in
+    front of them (two layers wherever it is seen, both sides of a closed surface), and a second
+    pane crossing the first, so that no order of the triangles is right for a sorting renderer."""
+    d = Doc("glass")
+    floor = d.geometry(*ground(14.0, 14.0, 28, 28))
+    floor["material"] = phong(d, "floor", kd=[0.42, 0.42, 0.40], ks=0.15, ns=20)
+    roots = [d.node("floor", mesh=d.mesh("floor", [floor]))]
+    box = d.geometry(flat_box())
+    for i, (name, kd, x) in enumerate([("red_box", [0.75, 0.08, 0.06], -2.4),
+                                       ("green_box", [0.1, 0.6, 0.15], 0.0),
+                                       ("blue_box", [0.08, 0.15, 0.7], 2.4)]):
+        prim = dict(box, material=phong(d, name, kd=kd, ks=0.3, ns=40))
+        roots.append(d.node(name, mesh=d.mesh(name, [prim]), translation=[x, 0.6, -1.6],
+                            rotation=quat_axis_angle([0, 1, 0], 0.35 * (i - 1)), scale=[1.2, 1.2, 1.2]))
+    sphere = d.geometry(*uv_sphere(1.0, 40, 20))
+    ball = dict(sphere, material=phong(d, "ivory_ball", kd=[0.8, 0.75, 0.6], ks=0.5, ns=80))
+    roots.append(d.node("ivory_ball", mesh=d.mesh("ivory_ball", [ball]), translation=[1.2, 0.5, -3.4],
+                        scale=[0.5, 0.5, 0.5]))
+    pane = d.geometry(flat_box(6.0, 2.6, 0.04))
+    tint = phong(d, "blue_tinted_glass", kd=[0.25, 0.35, 0.45], ks=0.6, ns=120, kt=0.7, double_sided=True)
+    roots.append(d.node("pane", mesh=d.mesh("pane", [dict(pane, material=tint)]),
+                        translation=[0.0, 1.3, 0.3], rotation=quat_axis_angle([0, 1, 0], 0.25)))
+    amber = phong(d, "amber_glass", kd=[0.6, 0.35, 0.05], ks=0.5, ns=90, kt=0.55, double_sided=True)
+    roots.append(d.node("cross_pane", mesh=d.mesh("cross_pane", [dict(pane, material=amber)]),
+                        translation=[1.0, 1.3, 0.6], rotation=quat_axis_angle([0, 1, 0], -0.6),
+                        scale=[0.5, 1.0, 1.0]))
+    glass_ball = dict(sphere, material=phong(d, "clear_glass_ball", kd=[0.9, 0.9, 0.95], ks=0.8, ns=200,
+                                             kt=0.8, double_sided=True))
+    roots.append(d.node("glass_ball", mesh=d.mesh("glass_ball", [glass_ball]),
+                        translation=[-1.5, 0.8, 1.6], scale=[0.8, 0.8, 0.8]))
+    roots.append(d.light("sun", {"type": "directional", "color": [1.0, 0.95, 0.88], "intensity": 0.8},
+                         [-4.0, 8.0, 6.0], [0.0, 0.0, 0.0]))
+    roots.append(d.light("fill", {"type": "point", "color": [0.6, 0.75, 1.0], "intensity": 9.0},
+                         [3.5, 3.0, 4.0]))
+    cam = {"type": "perspective", "perspective": {"yfov": 0.7, "aspectRatio": round(16 / 9, 6),
+                                                  "znear": 0.1, "zfar": 60.0}}
+    roots.append(d.camera(cam, [0.6, 2.6, 7.8], [0.0, 0.9, 0.0]))
+    return d.finish(roots, {"ambient": [0.05, 0.05, 0.06]})
+
+
 SCENES = {
     "demo": scene_demo,
+    "glass": scene_glass,
     "quad": lambda: scene_quad("quad", 1),
     "quad_tess": lambda: scene_quad("quad_tess", 64),
     "two_sided": scene_two_sided,

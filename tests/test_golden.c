@@ -75,6 +75,7 @@ SCENE_TEST(two_sided)
 SCENE_TEST(area_light)
 SCENE_TEST(primitives)
 SCENE_TEST(spot_warn)
+SCENE_TEST(glass)
 
 int main(int argc, char **argv)
 {
@@ -82,7 +83,7 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_demo),       cmocka_unit_test(test_quad),
         cmocka_unit_test(test_quad_tess),  cmocka_unit_test(test_two_sided),
         cmocka_unit_test(test_area_light), cmocka_unit_test(test_primitives),
-        cmocka_unit_test(test_spot_warn),
+        cmocka_unit_test(test_spot_warn),  cmocka_unit_test(test_glass),
     };
     return test_main(argc, argv, "golden", tests, test_env_setup, test_env_teardown);
 }

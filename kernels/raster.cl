@@ -726,7 +726,15 @@ GLINT_INLINE void glint_peel_init(int x0, int y0, int x1, int y1, uint width, ui
  * transmissive ones (glint_peel_tile; init: start the peeling at the
  * first one). Returns whether a triangle of the pass's kind reached the
  * tile. */
-GLINT_INLINE bool glint_tile_pass(__constant glint_gpu_view *view, __global const uint *restrict idx,
+/* One copy of the pass (and of glint_draw inside it) for both the opaque
+ * and the peeling passes where there are both: two inlined copies made
+ * the transparent raster's first build 1.3 s longer. */
+#if GLINT_TRANSPARENT
+#define GLINT_PASS static __attribute__((noinline))
+#else
+#define GLINT_PASS GLINT_INLINE
+#endif
+GLINT_PASS bool glint_tile_pass(__constant glint_gpu_view *view, __global const uint *restrict idx,
                                   __global const float *restrict vout,
                                   __global const int *restrict tri,
                                   __global const int *restrict bounds,

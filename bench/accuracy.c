@@ -13,6 +13,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "../host/linalg.h"
 #include "../tests/reference.h"
 #include "bench.h"
 

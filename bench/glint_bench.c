@@ -59,6 +59,9 @@ static const char usage[] =
     "  accuracy     tessellation levels of the quad and of the spheres scene, 1280x720\n"
     "  dither       every dither method at 1, 2 and 4 bits on the demo render, 640x360:\n"
     "               eye-filtered error against the output stage's time\n"
+    "  transparency 40% transmissive spheres and crossing panes, 100k and 1M triangles,\n"
+    "               1920x1080: gl-peer --transparency sorted side by side, and the\n"
+    "               same scenes with kt 0 (in default)\n"
     "  models       every model of $GLINT_SHARED/models with at least 1000 triangles,\n"
     "               1920x1080, gl-peer side by side (in default)\n"
     "  scale        not in default: the tess-quad at 8192x8192 and 16384x16384, and\n"
@@ -226,7 +229,7 @@ static int parse_args(bench *b, int argc, char **argv)
         return usage_error("--width and --height go with --scene (the suites set sizes)");
     static const char *const suites[] = {"default",    "speed",    "triangles", "lights",
                                          "resolution", "accuracy", "dither",    "scale",
-                                         "models"};
+                                         "models",     "transparency"};
     if (!b->suite)
         b->suite = "default";
     int known = 0;
@@ -308,8 +311,9 @@ int main(int argc, char **argv)
         return EXIT_FAIL;
     }
     int models = !b.scene_file && has(b.suite, "models");
+    int transparency = !b.scene_file && has(b.suite, "transparency");
     int speed = b.scene_file || has(b.suite, "triangles") || has(b.suite, "lights") ||
-                has(b.suite, "resolution") || has(b.suite, "scale") || models;
+                has(b.suite, "resolution") || has(b.suite, "scale") || models || transparency;
     int accuracy = b.scene_accuracy || (!b.scene_file && has(b.suite, "accuracy"));
     int dither = !b.scene_file && has(b.suite, "dither");
     if (b.out_dir) {
@@ -335,11 +339,15 @@ int main(int argc, char **argv)
         char *model_paths[MODELS_MAX];
         const size_t nmodels = models ? model_files(&b, model_paths) : 0;
         b.steps += (unsigned)nmodels;
+        if (transparency)
+            b.steps += (unsigned)transparency_steps(&b);
         for (size_t i = 0; i < nsweeps; ++i)
             if (has(b.suite, sweeps[i].name))
                 run_sweep(&b, &sweeps[i]);
         if (models)
             run_models(&b, model_paths, nmodels);
+        if (transparency)
+            run_transparency(&b);
         if (accuracy)
             run_accuracy(&b);
         if (dither)

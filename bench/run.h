@@ -7,6 +7,7 @@
  *   suite_models.c    the shared models against gl-peer
  *   suite_dither.c    the post stage's methods
  *   report.c          gnuplot data and the summary table
+ *   suite_transparency.c  transmissive spheres and panes against gl-peer sorted
  * accuracy.c (bench.h) is the float64 truth they measure against. */
 #ifndef GLINT_BENCH_RUN_H
 #define GLINT_BENCH_RUN_H
@@ -55,6 +56,8 @@ typedef struct speed_result {
     double load_ms;
     glint_timing g;
     peer_timing p;
+    int peer_sorted; /* the peer blends sorted transmissive triangles (transparency suite) */
+    int kt_ignored;  /* every material's kt set to 0 after loading (the opaque twin) */
 } speed_result;
 
 typedef struct acc_result {
@@ -171,7 +174,9 @@ int glint_round(bench *b, glint_scene *s, glint_frame *f, const glint_render_des
 const char *interp_name(glint_interp i);
 double median(double *v, size_t n);
 int mkdir_p(const char *path);
-int peer_round(bench *b, const char *scene, uint32_t w, uint32_t h, uint32_t frames, double *med, double *min, double *first, char *renderer, size_t rsize);
+/* sorted: gl-peer --transparency sorted (an application's blending of the transmissive
+ * triangles, sorted back to front) */
+int peer_round(bench *b, const char *scene, uint32_t w, uint32_t h, uint32_t frames, int sorted, double *med, double *min, double *first, char *renderer, size_t rsize);
 void *push_zeroed(void **arr, size_t *n, size_t *cap, size_t size, size_t first);
 void rec_common(bench *b, record *r);
 void rec_emit(bench *b, const record *r, FILE *jsonl, FILE *csv, int *header_done);
@@ -180,7 +185,8 @@ void rec_str(record *r, const char *key, const char *v);
 void rec_timing(record *r, const glint_timing *g);
 void rec_uint(record *r, const char *key, uint64_t v);
 int run_capture(char *const argv[], char **out);
-int scene_generate(bench *b, const char *kind, uint32_t tris, uint32_t lights, char *path, size_t size);
+/* transparent: gen_scene.py --transparent F (NULL: none) */
+int scene_generate(bench *b, const char *kind, uint32_t tris, uint32_t lights, const char *transparent, char *path, size_t size);
 int scene_load(bench *b, const char *path, glint_scene **s, glint_scene_info *info, double *load_ms);
 const char *shading_name(glint_shading s);
 void timing_finish(glint_timing *g, const glint_render_stats *st, size_t n);
@@ -202,6 +208,10 @@ void run_dither(bench *b);
 /* suite_models.c */
 size_t model_files(const bench *b, char **out);
 void run_models(bench *b, char **files, size_t n);
+
+/* suite_transparency.c */
+size_t transparency_steps(const bench *b);
+void run_transparency(bench *b);
 
 /* suite_speed.c */
 void rec_case(record *r, const char *scene, const char *kind, uint32_t nominal, const glint_scene_info *info, uint32_t width, uint32_t height, glint_interp interp, glint_shading shading);

@@ -411,10 +411,12 @@ const char *shading_name(glint_shading s)
  * and is renamed in place (.bin first), so an interrupted run never leaves a
  * .gltf without its data. */
 int scene_generate(bench *b, const char *kind, uint32_t tris, uint32_t lights,
-                          char *path, size_t size)
+                   const char *transparent, char *path, size_t size)
 {
     char name[96];
-    if (strcmp(kind, "spheres") == 0)
+    if (strcmp(kind, "spheres") == 0 && transparent)
+        snprintf(name, sizeof name, "spheres_%u_%u_s1_t%s", tris, lights, transparent);
+    else if (strcmp(kind, "spheres") == 0)
         snprintf(name, sizeof name, "spheres_%u_%u_s1", tris, lights);
     else
         snprintf(name, sizeof name, "%s_%u", kind, tris);
@@ -438,7 +440,8 @@ int scene_generate(bench *b, const char *kind, uint32_t tris, uint32_t lights,
     snprintf(ntri, sizeof ntri, "%u", tris);
     snprintf(nlig, sizeof nlig, "%u", lights);
     char *argv[] = {(char *)b->python, gen, "--kind", (char *)kind, "--triangles", ntri,
-                    "--lights", nlig, "--seed", "1", "--out", out, NULL};
+                    "--lights", nlig, "--seed", "1", "--out", out,
+                    transparent ? "--transparent" : NULL, (char *)transparent, NULL};
     char *text;
     int st = run_capture(argv, &text), rc = 0;
     const char *line = text ? last_json_line(text) : NULL;
@@ -584,7 +587,8 @@ void timing_finish(glint_timing *g, const glint_render_stats *st, size_t n)
 
 /* One round of the peer on the same file and size, with the same frames. */
 int peer_round(bench *b, const char *scene, uint32_t w, uint32_t h, uint32_t frames,
-                      double *med, double *min, double *first, char *renderer, size_t rsize)
+               int sorted, double *med, double *min, double *first, char *renderer,
+               size_t rsize)
 {
     char sw[16], sh[16], sf[16], st[16];
     snprintf(sw, sizeof sw, "%u", w);
@@ -592,7 +596,8 @@ int peer_round(bench *b, const char *scene, uint32_t w, uint32_t h, uint32_t fra
     snprintf(sf, sizeof sf, "%u", frames);
     snprintf(st, sizeof st, "%u", b->threads);
     char *argv[] = {(char *)b->peer, (char *)scene, "--width", sw, "--height", sh,
-                    "--frames", sf, "--threads", st, NULL};
+                    "--frames", sf, "--threads", st,
+                    sorted ? "--transparency" : NULL, "sorted", NULL};
     char *text;
     int status = run_capture(argv, &text), rc = 0;
     const char *line = text ? last_json_line(text) : NULL;

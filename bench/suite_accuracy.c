@@ -323,7 +323,7 @@ void run_accuracy(bench *b)
             glint_scene *s = NULL;
             glint_scene_info info = GLINT_SCENE_INFO_INIT;
             progress(b, "accuracy %s %u: generating the scene", kinds[k], lv[l]);
-            if (scene_generate(b, kinds[k], lv[l], 8, path, sizeof path) ||
+            if (scene_generate(b, kinds[k], lv[l], 8, NULL, path, sizeof path) ||
                 scene_load(b, path, &s, &info, NULL)) {
                 b->failures++;
                 continue;

@@ -81,6 +81,12 @@ int speed_measure(bench *b, speed_result *c)
     progress(b, "%s %s: loading", c->sweep, c->name);
     if (scene_load(b, c->scene, &s, &c->info, &c->load_ms))
         goto done;
+    if (c->kt_ignored) { /* the opaque twin: the same scene with every kt 0 */
+        for (uint32_t i = 0; i < s->nm; ++i)
+            s->materials[i].kt = 0;
+        s->transmissive_tris = 0;
+        s->generation++;
+    }
     glint_frame_desc fd = {sizeof(glint_frame_desc), c->width, c->height};
     glint_result r = glint_frame_create(b->ctx, &fd, &f);
     if (r != GLINT_OK) {
@@ -99,7 +105,7 @@ int speed_measure(bench *b, speed_result *c)
     rd.shading = b->shading;
     uint32_t frames = 0;
     size_t n = 0;
-    c->p.ok = b->peer != NULL;
+    c->p.ok = b->peer != NULL && !c->kt_ignored;
     c->p.min = INFINITY;
     for (uint32_t round = 0; round < b->rounds; ++round) {
         progress(b, "%s %s: glint, round %u of %u", c->sweep, c->name, round + 1, b->rounds);
@@ -110,7 +116,8 @@ int speed_measure(bench *b, speed_result *c)
             continue;
         progress(b, "%s %s: gl-peer, round %u of %u", c->sweep, c->name, round + 1, b->rounds);
         double mn, first;
-        if (peer_round(b, c->scene, c->width, c->height, frames, &pmed[round], &mn, &first,
+        if (peer_round(b, c->scene, c->width, c->height, frames, c->peer_sorted, &pmed[round],
+                       &mn, &first,
                        c->p.renderer, sizeof c->p.renderer)) {
             c->p.ok = 0; /* glint's numbers still stand */
             continue;
@@ -155,7 +162,7 @@ static void speed_case(bench *b, const char *sweep_name, const char *kind, uint3
     uint32_t shown = *unit == 'M' ? tris / 1000000 : *unit == 'k' ? tris / 1000 : tris;
     snprintf(c->name, sizeof c->name, "%s-%u%s-%uL-%ux%u", kind, shown, unit, lights, w, h);
     progress(b, "%s %s: generating the scene", sweep_name, c->name);
-    if (scene_generate(b, kind, tris, lights, c->scene, sizeof c->scene)) {
+    if (scene_generate(b, kind, tris, lights, NULL, c->scene, sizeof c->scene)) {
         b->failures++;
         return;
     }

@@ -14,18 +14,21 @@ static void release_mem(cl_mem *m)
 
 /* ------------------------------------------------------------ bins */
 
-static uint64_t chunk_bytes(uint32_t nchunks)
+/* Chunk and group bounds; twice with transparency (the opaque and the
+ * transmissive triangles bounded apart: kernels/raster.cl, glint_chunks). */
+static uint64_t chunk_bytes(uint32_t nchunks, bool transparent)
 {
-    return ((uint64_t)nchunks + (nchunks + GLINT_GROUP - 1) / GLINT_GROUP + 1) * 2 * 4;
+    return ((uint64_t)nchunks + (nchunks + GLINT_GROUP - 1) / GLINT_GROUP + 1) * 2 * 4 *
+           (transparent ? 2 : 1);
 }
 
 glint_result glint__bins_reserve(glint_context *ctx, glint_bins *b, uint32_t tstride,
-                                 uint32_t nchunks)
+                                 uint32_t nchunks, bool transparent)
 {
     GLINT_TRY(glint__buffer_grow(ctx, &b->d_tri, &b->tri_bytes, (size_t)tstride * GLINT_T_FIELDS * 4,
                                  "triangle setup records"));
-    return glint__buffer_grow(ctx, &b->d_chunks, &b->chunk_bytes, chunk_bytes(nchunks),
-                              "chunk bounds");
+    return glint__buffer_grow(ctx, &b->d_chunks, &b->chunk_bytes,
+                              chunk_bytes(nchunks, transparent), "chunk bounds");
 }
 
 void glint__bins_release(glint_bins *b)
@@ -35,10 +38,10 @@ void glint__bins_release(glint_bins *b)
     b->tri_bytes = b->chunk_bytes = 0;
 }
 
-void glint__need_bins(glint_device_need *n, uint32_t tstride, uint32_t nchunks)
+void glint__need_bins(glint_device_need *n, uint32_t tstride, uint32_t nchunks, bool transparent)
 {
     glint__need_add(n, (uint64_t)tstride * GLINT_T_FIELDS * 4, "triangle setup records");
-    glint__need_add(n, chunk_bytes(nchunks), "chunk bounds");
+    glint__need_add(n, chunk_bytes(nchunks, transparent), "chunk bounds");
 }
 
 /* ------------------------------------------------------------ planes */
@@ -161,8 +164,8 @@ glint_result glint__raster_stage(glint_context *ctx, glint_program *p, const gli
     GLINT_TRY(glint__kernel_mems(ctx, p->k_setup, 0, setup_args, 4));
     size_t n = ((size_t)s->nt + 7) / 8, ls = 8; /* 8 triangles per work-item */
     GLINT_TRY(glint__launch(ctx, p->k_setup, 1, &n, &ls, &ev->setup));
-    cl_mem chunk_args[] = {v->d_view, b->d_tri, b->d_chunks};
-    GLINT_TRY(glint__kernel_mems(ctx, p->k_chunks, 0, chunk_args, 3));
+    cl_mem chunk_args[] = {v->d_view, b->d_tri, b->d_chunks, transparent ? s->d_tkt : NULL};
+    GLINT_TRY(glint__kernel_mems(ctx, p->k_chunks, 0, chunk_args, 4));
     size_t nchunks = ((size_t)s->nt + GLINT_CHUNK - 1) / GLINT_CHUNK;
     n = (nchunks + GLINT_GROUP - 1) / GLINT_GROUP, ls = 4;
     GLINT_TRY(glint__launch(ctx, p->k_chunks, 1, &n, &ls, &ev->chunks));

@@ -19,10 +19,11 @@ typedef struct glint_bins {
     size_t chunk_bytes;
 } glint_bins;
 
+/* transparent: the opaque and the transmissive triangles bounded apart */
 glint_result glint__bins_reserve(glint_context *ctx, glint_bins *b, uint32_t tstride,
-                                 uint32_t nchunks);
+                                 uint32_t nchunks, bool transparent);
 void glint__bins_release(glint_bins *b);
-void glint__need_bins(glint_device_need *n, uint32_t tstride, uint32_t nchunks);
+void glint__need_bins(glint_device_need *n, uint32_t tstride, uint32_t nchunks, bool transparent);
 
 /* The raster's images: float R, G, B planes and a depth plane of width x
  * height, and a byte per 32x32 tile. After a raster that encoded its

@@ -158,14 +158,14 @@ glint_result glint__render(glint_context *ctx, glint_scene *s, const glint_rende
         glint__post_raster_encode(&f->post, &enc);
     }
     GLINT_CHECK(r, glint__vertex_out_reserve(ctx, &f->vout, s->d_vstride));
-    GLINT_CHECK(r, glint__bins_reserve(ctx, &f->bins, vs.view.tri_stride, nchunks));
+    const bool transparent = kf.transparent && !kf.per_pixel && !kf.coverage;
+    GLINT_CHECK(r, glint__bins_reserve(ctx, &f->bins, vs.view.tri_stride, nchunks, transparent));
 
     double t0 = glint__now_ms();
     GLINT_CHECK(r, glint__view_device_write(ctx, &f->view, &vs.view,
                                             vs.use_headlight ? &headlight : NULL));
     GLINT_CHECK(r, glint__vertex_stage(ctx, vprog, s, &f->view, vs.use_headlight, &f->vout,
                                        &ev.vertex));
-    const bool transparent = kf.transparent && !kf.per_pixel && !kf.coverage;
     GLINT_CHECK(r, glint__raster_stage(ctx, rprog, s, &f->view, &f->vout, &f->bins, &f->planes,
                                        fused ? &enc : NULL, transparent, desc->local_size,
                                        &ev.raster));
@@ -209,7 +209,7 @@ void glint__render_need(glint_device_need *n, const glint_scene *s, const glint_
     const uint32_t nchunks = (uint32_t)(((uint64_t)s->nt + GLINT_CHUNK - 1) / GLINT_CHUNK);
     glint__need_frame(n, f->width, f->height, glint__post_out_bytes(p, f->width, f->height));
     glint__need_vertex_out(n, vstride);
-    glint__need_bins(n, tstride, nchunks);
+    glint__need_bins(n, tstride, nchunks, s->transmissive_tris && !per_pixel);
     glint__need_scene(n, s);
     glint__post_need(n, &f->post, f->width, f->height, p);
     if (s->transmissive_tris && !per_pixel)

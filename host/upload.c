@@ -19,7 +19,8 @@ void glint__need_scene(glint_device_need *n, const glint_scene *s)
     glint__need_add(n, (uint64_t)glint__light_groups(s->lights, s->nl) * sizeof(glint_gpu_light8),
                     "lights");
     if (s->transmissive_tris)
-        glint__need_add(n, (uint64_t)s->nt * sizeof(float), "triangle transmission");
+        glint__need_add(n, (uint64_t)glint__soa_stride(s->nt) * sizeof(float),
+                        "triangle transmission");
 }
 
 /* The kernel's light loop (kernels/lighting.cl: glint_light_run) picks
@@ -149,14 +150,15 @@ glint_result glint__scene_upload(glint_scene *s, double *upload_ms)
     GLINT_CHECK(r, glint__device_buffer(ctx, ro, ngroups * sizeof *lights,
                                         lights, &s->d_lights, "lights"));
     if (s->transmissive_tris) { /* the raster's transparency pass reads kt by triangle */
-        tkt = glint__alloc(ctx, (size_t)s->nt * sizeof *tkt);
+        const uint32_t ts = glint__soa_stride(s->nt); /* padded: read 8 at a time */
+        tkt = glint__calloc(ctx, ts, sizeof *tkt);
         if (!tkt) {
             r = glint__fail(ctx, GLINT_ERROR_OUT_OF_MEMORY, "out of host memory (scene upload)");
             goto cleanup;
         }
         for (uint32_t t = 0; t < s->nt; ++t)
             tkt[t] = s->materials[s->mat[s->idx[3 * t]]].kt;
-        GLINT_CHECK(r, glint__device_buffer(ctx, ro, (size_t)s->nt * sizeof *tkt, tkt, &s->d_tkt,
+        GLINT_CHECK(r, glint__device_buffer(ctx, ro, (size_t)ts * sizeof *tkt, tkt, &s->d_tkt,
                                             "triangle transmission"));
     }
     s->d_vstride = st;

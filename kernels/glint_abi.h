@@ -171,20 +171,20 @@ typedef struct glint_gpu_view {
 
 /* The planes of the transparency pass (float, plane k of pixel p at
  * k * W * H + p; kernels/raster.cl, glint_peel_tile): the sums
- * acc = sum T (1 - kt) I, the transmittance T, the layer the last pass took
- * (depth, triangle index as int bits) and the best candidate of the
- * current one (depth, index, intensity, kt). */
+ * acc = sum T (1 - kt) I, the transmittance T, the last layer taken (depth,
+ * triangle index as int bits), two slots for the pass's two nearest
+ * candidates (depth, index, intensity r g b, kt) and their count. */
 #define GLINT_LAYER_ACC_R 0
 #define GLINT_LAYER_ACC_G 1
 #define GLINT_LAYER_ACC_B 2
 #define GLINT_LAYER_T 3
 #define GLINT_LAYER_LAST_Z 4
 #define GLINT_LAYER_LAST_KEY 5
-#define GLINT_LAYER_BEST_Z 6
-#define GLINT_LAYER_BEST_KEY 7
-#define GLINT_LAYER_BEST_R 8
-#define GLINT_LAYER_BEST_KT 11
-#define GLINT_LAYER_PLANES 12
+#define GLINT_LAYER_SLOT 6 /* planes of a slot: z, key, r, g, b, kt */
+#define GLINT_LAYER_S1 6
+#define GLINT_LAYER_S2 12
+#define GLINT_LAYER_COUNT 18
+#define GLINT_LAYER_PLANES 19
 #define GLINT_LAYER_NONE 0x7fffffff /* no candidate (above every triangle index) */
 
 /* Triangle setup records (32-bit SoA, stride glint_gpu_view.tri_stride).

@@ -450,10 +450,21 @@ __kernel void glint_setup(__constant glint_gpu_view *view, __global const uint *
 
 /* Tile bounds of chunks and chunk groups: one work-item per group, in
  * triangle order. Packed like the boxes, in tiles; empty: BB_EMPTY, 0. */
+/* With GLINT_TRANSPARENT the opaque and the transmissive triangles are
+ * bounded apart: the opaque set first, the transmissive one
+ * GLINT_GLASS_BOUNDS(nc) ints further, so that each pass of the tile
+ * raster visits only the chunks of its own triangles. */
+#define GLINT_GLASS_BOUNDS(nc) (2 * ((nc) + ((nc) + GLINT_GROUP - 1) / GLINT_GROUP + 1))
+
 GLINT_BODY void glint_chunks_body(__constant glint_gpu_view *view,
                                   __global const int *restrict tri, __global int *restrict bounds,
-                                  uint gid)
+                                  __global const float *restrict tkt, uint gid)
 {
+#if GLINT_TRANSPARENT
+    for (int glass = 0; glass < 2; ++glass, bounds += GLINT_GLASS_BOUNDS(view->num_chunks)) {
+#else
+    {
+#endif
     const uint grp = gid, nc = view->num_chunks;
     const uint c0 = grp * GLINT_GROUP, c1 = min(c0 + GLINT_GROUP, nc);
     if (c0 >= nc)
@@ -467,6 +478,10 @@ GLINT_BODY void glint_chunks_body(__constant glint_gpu_view *view,
             const int b0 = tri[GLINT_T_BB0 * ts + t], b1 = tri[GLINT_T_BB1 * ts + t];
             if (b0 == GLINT_BB_EMPTY)
                 continue;
+#if GLINT_TRANSPARENT
+            if ((tkt[t] > 0.0f) != (glass != 0))
+                continue; /* the other set's */
+#endif
             x0 = min(x0, b0 & 0xffff), y0 = min(y0, b0 >> 16);
             x1 = max(x1, b1 & 0xffff), y1 = max(y1, b1 >> 16);
         }
@@ -479,12 +494,13 @@ GLINT_BODY void glint_chunks_body(__constant glint_gpu_view *view,
     bounds[2 * nc + 2 * grp] = empty ? GLINT_BB_EMPTY
                                      : (gx0 / GLINT_TILE) | (gy0 / GLINT_TILE) << 16;
     bounds[2 * nc + 2 * grp + 1] = empty ? 0 : (gx1 / GLINT_TILE) | (gy1 / GLINT_TILE) << 16;
+    }
 }
 
 __kernel void glint_chunks(__constant glint_gpu_view *view, __global const int *restrict tri,
-                           __global int *restrict bounds)
+                           __global int *restrict bounds, __global const float *restrict tkt)
 {
-    glint_chunks_body(view, tri, bounds, get_global_id(0));
+    glint_chunks_body(view, tri, bounds, tkt, get_global_id(0));
 }
 
 /* Does the packed box (b0, b1) overlap the packed point range [x0,x1]x[y0,y1]? */
@@ -501,6 +517,55 @@ GLINT_INLINE uint glint_overlaps8(int8 b0, int8 b1, int x0, int y0, int x1, int 
                    ((b1 >> 16) >= y0) & ((int8)(0, 1, 2, 3, 4, 5, 6, 7) < (int)n);
     return glint_bits8(m);
 }
+
+#if GLINT_TRANSPARENT
+/* a is before b in the layer order: nearer (greater reversed depth), or
+ * as near and earlier in the scene (lower triangle index) */
+GLINT_INLINE int8 glint_before(float8 za, int8 ka, float8 zb, int8 kb)
+{
+    return (za > zb) | ((za == zb) & (ka < kb));
+}
+
+/* Offers the 8 pixels from p (lanes in mask: covered, in front of the
+ * opaque depth) a transmissive fragment at depth z of triangle key with
+ * transmission kt and intensity q0 c[0..2] + q1 c[3..5] + q2 c[6..8]: where
+ * it lies behind the layer the last pass took, it is counted and kept if it
+ * is one of the two nearest such (slot 1 before slot 2; glint_peel_tile). */
+GLINT_INLINE void glint_peel_offer(__global float *restrict layers, uint plane, uint p, bool whole,
+                                   int n, int8 mask, float8 z, int key, float kt, float8 q0,
+                                   float8 q1, float8 q2, const float *c)
+{
+#define GLINT_L8(f) glint_load8(layers, (f) * plane + p, whole, n)
+    const int8 k = (int8)key;
+    mask &= glint_before(GLINT_L8(GLINT_LAYER_LAST_Z), as_int8(GLINT_L8(GLINT_LAYER_LAST_KEY)), z,
+                         k);
+    if (!any(mask))
+        return;
+    const float8 cnt = GLINT_L8(GLINT_LAYER_COUNT);
+    glint_store8(layers, GLINT_LAYER_COUNT * plane + p, cnt, cnt + 1.0f, mask, whole);
+    float8 s1[GLINT_LAYER_SLOT], s2[GLINT_LAYER_SLOT];
+#pragma unroll
+    for (int f = 0; f < GLINT_LAYER_SLOT; ++f)
+        s1[f] = GLINT_L8(GLINT_LAYER_S1 + f), s2[f] = GLINT_L8(GLINT_LAYER_S2 + f);
+    const int8 b1 = mask & glint_before(z, k, s1[0], as_int8(s1[1]));
+    const int8 b2 = mask & ~b1 & glint_before(z, k, s2[0], as_int8(s2[1]));
+    if (!any(b1 | b2))
+        return;
+    float8 fr[GLINT_LAYER_SLOT];
+    fr[0] = z, fr[1] = as_float8(k), fr[5] = (float8)kt;
+#pragma unroll
+    for (int ch = 0; ch < 3; ++ch)
+        fr[2 + ch] = q0 * c[ch] + q1 * c[3 + ch] + q2 * c[6 + ch];
+#pragma unroll
+    for (int f = 0; f < GLINT_LAYER_SLOT; ++f) {
+        /* slot 2 gets slot 1 where the fragment goes first, the fragment where second */
+        glint_store8(layers, (GLINT_LAYER_S2 + f) * plane + p, s2[f], select(fr[f], s1[f], b1),
+                     b1 | b2, whole);
+        glint_store8(layers, (GLINT_LAYER_S1 + f) * plane + p, s1[f], fr[f], b1, whole);
+    }
+#undef GLINT_L8
+}
+#endif
 
 /* Draws one snapped triangle into the pixel rectangle [x0,x1] x [y0,y1] of
  * a tile, in blocks of 8 pixels aligned to the tile (explicit vectors:
@@ -578,50 +643,30 @@ GLINT_INLINE void glint_draw(const glint_stri *t, int x0, int y0, int x1, int y1
             int8 pass = in & (z > d);
             if (!any(pass))
                 continue;
-#if GLINT_TRANSPARENT
-            if (peel) { /* the nearest fragment behind the last layer taken (glint_peel_tile) */
-                const float8 lz = glint_load8(layers, GLINT_LAYER_LAST_Z * plane + p, whole, n);
-                const float8 bz = glint_load8(layers, GLINT_LAYER_BEST_Z * plane + p, whole, n);
-                const float8 lk = glint_load8(layers, GLINT_LAYER_LAST_KEY * plane + p, whole, n);
-                const float8 bk = glint_load8(layers, GLINT_LAYER_BEST_KEY * plane + p, whole, n);
-                const int8 k = (int8)(int)key;
-                pass &= ((z < lz) | ((z == lz) & (k > as_int8(lk)))) &
-                        ((z > bz) | ((z == bz) & (k < as_int8(bk))));
-                if (!any(pass))
-                    continue;
-                glint_store8(layers, GLINT_LAYER_BEST_Z * plane + p, bz, z, pass, whole);
-                glint_store8(layers, GLINT_LAYER_BEST_KEY * plane + p, bk, as_float8(k), pass,
-                             whole);
-                const uint pk = GLINT_LAYER_BEST_KT * plane + p;
-                glint_store8(layers, pk, glint_load8(layers, pk, whole, n), (float8)kt, pass,
-                             whole);
-            } else
-#endif
-                glint_store8(depth, p, d, z, pass, whole);
             float8 q0 = l0, q1 = l1, q2 = l2;
             if (!linear) {
                 q0 *= w0, q1 *= w1, q2 *= w2;
                 const float8 s = 1.0f / (q0 + q1 + q2);
                 q0 *= s, q1 *= s, q2 *= s;
             }
+#if GLINT_TRANSPARENT
+            if (peel) {
+                glint_peel_offer(layers, plane, p, whole, n, pass, z, (int)key, kt, q0, q1, q2,
+                                 t->c);
+                continue;
+            }
+#endif
+            glint_store8(depth, p, d, z, pass, whole);
 #pragma unroll
             for (int c = 0; c < 3; ++c) {
                 const uint pc = c * plane + p;
-#if GLINT_TRANSPARENT
-                __global float *restrict out =
-                    peel ? layers + (GLINT_LAYER_BEST_R + c) * plane : color + c * plane;
-                const uint po = p;
-#else
-                __global float *restrict out = color;
-                const uint po = pc;
-#endif
-                const float8 old = glint_load8(out, po, whole, n);
+                const float8 old = glint_load8(color, pc, whole, n);
                 float8 v = q0 * t->c[c] + q1 * t->c[3 + c] + q2 * t->c[6 + c];
 #if GLINT_PER_PIXEL /* visibility buffer: triangle id, barycentrics 1 and 2 */
                 if (c == 0)
                     v = id;
 #endif
-                glint_store8(out, po, old, v, pass, whole);
+                glint_store8(color, pc, old, v, pass, whole);
             }
         }
     }
@@ -701,6 +746,15 @@ GLINT_INLINE void glint_clear_tile(int x0, int y0, int x1, int y1, uint width, u
         }
 }
 
+/* Empties a pixel's two slots and its count. */
+GLINT_INLINE void glint_peel_clear_slots(__global float *restrict layers, uint plane, uint p)
+{
+    layers[GLINT_LAYER_S1 * plane + p] = layers[GLINT_LAYER_S2 * plane + p] = -1.0f;
+    layers[(GLINT_LAYER_S1 + 1) * plane + p] = layers[(GLINT_LAYER_S2 + 1) * plane + p] =
+        as_float(GLINT_LAYER_NONE);
+    layers[GLINT_LAYER_COUNT * plane + p] = 0.0f;
+}
+
 /* The peeling's start at a tile: no layer taken, nothing summed, T = 1. */
 GLINT_INLINE void glint_peel_init(int x0, int y0, int x1, int y1, uint width, uint plane,
                                   __global float *restrict layers)
@@ -712,20 +766,11 @@ GLINT_INLINE void glint_peel_init(int x0, int y0, int x1, int y1, uint width, ui
                 layers[GLINT_LAYER_ACC_B * plane + p] = 0.0f;
             layers[GLINT_LAYER_T * plane + p] = 1.0f;
             layers[GLINT_LAYER_LAST_Z * plane + p] = INFINITY;
-            layers[GLINT_LAYER_LAST_KEY * plane + p] = as_float(0);
-            layers[GLINT_LAYER_BEST_Z * plane + p] = -1.0f;
-            layers[GLINT_LAYER_BEST_KEY * plane + p] = as_float(GLINT_LAYER_NONE);
+            layers[GLINT_LAYER_LAST_KEY * plane + p] = as_float(-1);
+            glint_peel_clear_slots(layers, plane, p);
         }
 }
 
-/* One pass over the triangles whose boxes reach the tile, in primitive
- * order: groups of chunks, chunks, triangles, each level skipped when its
- * tile box misses this tile. The opaque pass draws the opaque triangles
- * (clearing the tile at the first one when clear is set: a fused raster's
- * lazy clear); a peel pass offers each pixel the fragments of the
- * transmissive ones (glint_peel_tile; init: start the peeling at the
- * first one). Returns whether a triangle of the pass's kind reached the
- * tile. */
 /* One copy of the pass (and of glint_draw inside it) for both the opaque
  * and the peeling passes where there are both: two inlined copies made
  * the transparent raster's first build 1.3 s longer. */
@@ -746,6 +791,10 @@ GLINT_PASS bool glint_tile_pass(__constant glint_gpu_view *view, __global const 
     const uint ts = view->tri_stride, nc = view->num_chunks, nt = view->num_triangles;
     const uint width = view->width, plane = view->width * view->height;
     const uint ng = (nc + GLINT_GROUP - 1) / GLINT_GROUP;
+#if GLINT_TRANSPARENT
+    if (peel)
+        bounds += GLINT_GLASS_BOUNDS(nc); /* the transmissive triangles' chunks */
+#endif
     __global const int *restrict groups = bounds + 2 * nc;
     bool reached = false;
     for (uint g = 0; g < ng; ++g) {
@@ -775,13 +824,16 @@ GLINT_PASS bool glint_tile_pass(__constant glint_gpu_view *view, __global const 
                     uint hits = glint_overlaps8(vload8(0, tri + GLINT_T_BB0 * ts + t8),
                                                 vload8(0, tri + GLINT_T_BB1 * ts + t8), x0, y0,
                                                 x1, y1, t1 - t8);
+#if GLINT_TRANSPARENT
+                    /* the pass's own triangles (tkt is padded to the SoA stride) */
+                    const int8 glass = vload8(0, tkt + t8) > 0.0f;
+                    hits &= glint_bits8(peel ? glass : ~glass);
+#endif
                     for (; hits; hits &= hits - 1) {
                         const uint t = t8 + glint_lowest(hits);
                         float kt = 0.0f;
 #if GLINT_TRANSPARENT
                         kt = tkt[t];
-                        if ((kt > 0.0f) != peel)
-                            continue; /* the other pass's */
 #endif
                         if (!reached) {
                             if (clear)
@@ -806,17 +858,18 @@ GLINT_PASS bool glint_tile_pass(__constant glint_gpu_view *view, __global const 
 
 #if GLINT_TRANSPARENT
 /* The transmissive layers of a tile whose opaque pass is done, exactly
- * and in any number (docs/pipeline.md, "Transparency"): pass k offers
- * every pixel the fragments of the transmissive triangles in front of its
- * opaque depth and keeps the nearest one behind the layer pass k - 1 took
- * (nearest: the greater reversed depth; equal depths: the lower triangle
- * index, the scene's order), then composites it front to back,
- * acc += T (1 - kt) I, T *= kt. The passes end when no pixel of the tile
- * took a layer; the colour is then acc + T I_0, I_0 the opaque colour. The
- * order of the fragments is a total one fixed by the depths and indices,
- * so the bytes do not depend on the order of the triangles in the file.
- * clear: the tile is not cleared yet (a fused raster's lazy clear). Returns
- * whether a transmissive triangle reached the tile. */
+ * and in any number (docs/pipeline.md, "Transparency"): each pass offers
+ * every pixel the fragments of the transmissive triangles that reach the
+ * tile, in front of its opaque depth and behind the last layer taken, and
+ * keeps the two nearest (a 2-slot k-buffer: glint_peel_offer; nearest is
+ * the greater reversed depth, equal depths the lower triangle index, the
+ * scene's order) and their count; then composites them front to back,
+ * acc += T (1 - kt) I, T *= kt. A pixel that counted more than two needs
+ * another pass; when none did, the colour is acc + T I_0, I_0 the opaque
+ * colour. The order of the fragments is a total one fixed by the depths
+ * and indices, so the bytes do not depend on the order of the triangles
+ * in the file. clear: the tile is not cleared yet (a fused raster's lazy
+ * clear). Returns whether a transmissive triangle reached the tile. */
 GLINT_INLINE bool glint_peel_tile(__constant glint_gpu_view *view,
                                   __global const uint *restrict idx,
                                   __global const float *restrict vout,
@@ -836,20 +889,23 @@ GLINT_INLINE bool glint_peel_tile(__constant glint_gpu_view *view,
         for (int y = y0; y <= y1; ++y)
             for (int x = x0; x <= x1; ++x) {
                 const uint p = (uint)y * width + (uint)x;
-                const int key = as_int(layers[GLINT_LAYER_BEST_KEY * plane + p]);
-                if (key == GLINT_LAYER_NONE)
+                const float cnt = layers[GLINT_LAYER_COUNT * plane + p];
+                if (cnt == 0.0f)
                     continue;
-                took = true;
-                const float kt = layers[GLINT_LAYER_BEST_KT * plane + p];
-                const float T = layers[GLINT_LAYER_T * plane + p], w = T * (1.0f - kt);
-                for (int c = 0; c < 3; ++c)
-                    layers[(GLINT_LAYER_ACC_R + c) * plane + p] +=
-                        w * layers[(GLINT_LAYER_BEST_R + c) * plane + p];
-                layers[GLINT_LAYER_T * plane + p] = T * kt;
-                layers[GLINT_LAYER_LAST_Z * plane + p] = layers[GLINT_LAYER_BEST_Z * plane + p];
-                layers[GLINT_LAYER_LAST_KEY * plane + p] = as_float(key);
-                layers[GLINT_LAYER_BEST_Z * plane + p] = -1.0f;
-                layers[GLINT_LAYER_BEST_KEY * plane + p] = as_float(GLINT_LAYER_NONE);
+                took |= cnt > 2.0f; /* more layers behind the two kept: another pass */
+                float T = layers[GLINT_LAYER_T * plane + p];
+                for (int slot = 0; slot < 2 && slot < cnt; ++slot) {
+                    const uint f = slot ? GLINT_LAYER_S2 : GLINT_LAYER_S1;
+                    const float kt = layers[(f + 5) * plane + p], w = T * (1.0f - kt);
+                    for (int c = 0; c < 3; ++c)
+                        layers[(GLINT_LAYER_ACC_R + c) * plane + p] +=
+                            w * layers[(f + 2 + c) * plane + p];
+                    T *= kt;
+                    layers[GLINT_LAYER_LAST_Z * plane + p] = layers[f * plane + p];
+                    layers[GLINT_LAYER_LAST_KEY * plane + p] = layers[(f + 1) * plane + p];
+                }
+                layers[GLINT_LAYER_T * plane + p] = T;
+                glint_peel_clear_slots(layers, plane, p);
             }
     }
     for (int y = y0; y <= y1; ++y)

@@ -68,7 +68,8 @@ GLINT_INLINE float glint_plane(const glint_cvert *v, int plane, float g)
 /* The point where the edge between an inside and an outside vertex crosses
  * a plane, always computed from the inside vertex, so the two triangles
  * sharing an edge get bit-identical vertices there. */
-GLINT_INLINE glint_cvert glint_cross(const glint_cvert *in, float din, const glint_cvert *out, float dout)
+GLINT_INLINE glint_cvert glint_cross(const glint_cvert *in, float din, const glint_cvert *out,
+                                     float dout)
 {
     float t = din / (din - dout);
     glint_cvert c;
@@ -104,8 +105,14 @@ GLINT_INLINE int glint_clip(glint_cvert *poly, int n, float g)
     return n;
 }
 
-GLINT_INLINE int glint_ceil_div(int a, int b) { return a >= 0 ? (a + b - 1) / b : -((-a) / b); }
-GLINT_INLINE int glint_floor_div(int a, int b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
+GLINT_INLINE int glint_ceil_div(int a, int b)
+{
+    return a >= 0 ? (a + b - 1) / b : -((-a) / b);
+}
+GLINT_INLINE int glint_floor_div(int a, int b)
+{
+    return a >= 0 ? a / b : -((-a + b - 1) / b);
+}
 
 /* Fixed-point triangle with its interpolants, oriented with positive area. */
 typedef struct glint_stri {
@@ -117,7 +124,7 @@ typedef struct glint_stri {
 /* Snaps three clip-space vertices; false when the triangle covers no pixel
  * centre for certain (zero area, empty box). */
 GLINT_INLINE bool glint_snap_tri(const glint_cvert *a, const glint_cvert *b, const glint_cvert *c,
-                           float width, float height, glint_stri *t)
+                                 float width, float height, glint_stri *t)
 {
     const glint_cvert *v[3] = {a, b, c};
     for (int k = 0; k < 3; ++k) {
@@ -199,13 +206,14 @@ GLINT_INLINE bool glint_needs_clip(const glint_cvert *v, float g)
 
 GLINT_INLINE bool glint_finite(const glint_cvert *v)
 {
-    return isfinite(v->x) && isfinite(v->y) && isfinite(v->z) && isfinite(v->w) &&
-           isfinite(v->r) && isfinite(v->g) && isfinite(v->b);
+    return isfinite(v->x) && isfinite(v->y) && isfinite(v->z) && isfinite(v->w) && isfinite(v->r) &&
+           isfinite(v->g) && isfinite(v->b);
 }
 
 /* Loads triangle t's clipped polygon; returns its vertex count (0: nothing). */
 GLINT_INLINE int glint_load_clipped(__constant glint_gpu_view *view, __global const uint *idx,
-                              __global const float *vout, uint t, bool back, glint_cvert *poly)
+                                    __global const float *vout, uint t, bool back,
+                                    glint_cvert *poly)
 {
     const uint st = view->vertex_stride;
     for (int k = 0; k < 3; ++k)
@@ -288,7 +296,10 @@ static __attribute__((noinline)) void glint_setup_one(__constant glint_gpu_view 
 }
 
 /* finite, by the exponent bits (isfinite is an out-of-line call) */
-GLINT_INLINE int8 glint_finite8(float8 x) { return (as_int8(x) & 0x7fffffff) < 0x7f800000; }
+GLINT_INLINE int8 glint_finite8(float8 x)
+{
+    return (as_int8(x) & 0x7fffffff) < 0x7f800000;
+}
 
 /* glint_round for 8 lanes: the same casts, so the same results */
 GLINT_INLINE int8 glint_round8(float8 v)
@@ -365,11 +376,14 @@ __kernel void glint_setup(__constant glint_gpu_view *view, __global const uint *
         via[k] = idx[3 * t], vib[k] = idx[3 * t + 1], vic[k] = idx[3 * t + 2];
     }
     glint_corner8 a, b, c;
-    a.x = glint_gather(vout, GLINT_VOUT_CX, st, via), a.y = glint_gather(vout, GLINT_VOUT_CY, st, via);
+    a.x = glint_gather(vout, GLINT_VOUT_CX, st, via),
+    a.y = glint_gather(vout, GLINT_VOUT_CY, st, via);
     a.w = glint_gather(vout, GLINT_VOUT_CW, st, via);
-    b.x = glint_gather(vout, GLINT_VOUT_CX, st, vib), b.y = glint_gather(vout, GLINT_VOUT_CY, st, vib);
+    b.x = glint_gather(vout, GLINT_VOUT_CX, st, vib),
+    b.y = glint_gather(vout, GLINT_VOUT_CY, st, vib);
     b.w = glint_gather(vout, GLINT_VOUT_CW, st, vib);
-    c.x = glint_gather(vout, GLINT_VOUT_CX, st, vic), c.y = glint_gather(vout, GLINT_VOUT_CY, st, vic);
+    c.x = glint_gather(vout, GLINT_VOUT_CX, st, vic),
+    c.y = glint_gather(vout, GLINT_VOUT_CY, st, vic);
     c.w = glint_gather(vout, GLINT_VOUT_CW, st, vic);
     /* facing from the homogeneous determinant: valid across w = 0 */
     const float8 det = a.x * (b.y * c.w - c.y * b.w) - b.x * (a.y * c.w - c.y * a.w) +
@@ -378,11 +392,10 @@ __kernel void glint_setup(__constant glint_gpu_view *view, __global const uint *
     glint_load_corner8(vout, st, via, 0, back, &a);
     glint_load_corner8(vout, st, vib, 1, back, &b);
     glint_load_corner8(vout, st, vic, 2, back, &c);
-    const int8 live = glint_corner_finite(&a) & glint_corner_finite(&b) &
-                      glint_corner_finite(&c) &
+    const int8 live = glint_corner_finite(&a) & glint_corner_finite(&b) & glint_corner_finite(&c) &
                       ((glint_outcode8(&a) & glint_outcode8(&b) & glint_outcode8(&c)) == 0);
-    const int8 clip = live & (glint_needs_clip8(&a, g) | glint_needs_clip8(&b, g) |
-                              glint_needs_clip8(&c, g));
+    const int8 clip =
+        live & (glint_needs_clip8(&a, g) | glint_needs_clip8(&b, g) | glint_needs_clip8(&c, g));
     /* snap: the float operations of glint_snap_tri, in the same order */
     const float sx = width * (float)GLINT_SUBPIXEL, sy = height * (float)GLINT_SUBPIXEL;
     const float8 iwa = 1.0f / a.w, iwb = 1.0f / b.w, iwc = 1.0f / c.w;
@@ -422,9 +435,9 @@ __kernel void glint_setup(__constant glint_gpu_view *view, __global const uint *
     const int8 bx1 = min((max(xa, max(xb, xc)) - hp) >> GLINT_SUBPIXEL_BITS, (int)view->width - 1);
     const int8 by1 = min((max(ya, max(yb, yc)) - hp) >> GLINT_SUBPIXEL_BITS, (int)view->height - 1);
     const int8 drawn = live & ~clip & (area_sign != 0) & (bx0 <= bx1) & (by0 <= by1);
-    const int8 flags = select((int8)GLINT_TF_EMPTY,
-                              (int8)GLINT_TF_DIRECT | select((int8)0, (int8)GLINT_TF_BACK, back),
-                              drawn);
+    const int8 flags =
+        select((int8)GLINT_TF_EMPTY,
+               (int8)GLINT_TF_DIRECT | select((int8)0, (int8)GLINT_TF_BACK, back), drawn);
     __global int *restrict r = tri + t0;
     vstore8(flags, 0, r + GLINT_T_FLAGS * ts);
     vstore8(select((int8)GLINT_BB_EMPTY, bx0 | by0 << 16, drawn), 0, r + GLINT_T_BB0 * ts);
@@ -456,44 +469,44 @@ __kernel void glint_setup(__constant glint_gpu_view *view, __global const uint *
  * raster visits only the chunks of its own triangles. */
 #define GLINT_GLASS_BOUNDS(nc) (2 * ((nc) + ((nc) + GLINT_GROUP - 1) / GLINT_GROUP + 1))
 
-GLINT_BODY void glint_chunks_body(__constant glint_gpu_view *view,
-                                  __global const int *restrict tri, __global int *restrict bounds,
-                                  __global const float *restrict tkt, uint gid)
+GLINT_BODY void glint_chunks_body(__constant glint_gpu_view *view, __global const int *restrict tri,
+                                  __global int *restrict bounds, __global const float *restrict tkt,
+                                  uint gid)
 {
 #if GLINT_TRANSPARENT
     for (int glass = 0; glass < 2; ++glass, bounds += GLINT_GLASS_BOUNDS(view->num_chunks)) {
 #else
     {
 #endif
-    const uint grp = gid, nc = view->num_chunks;
-    const uint c0 = grp * GLINT_GROUP, c1 = min(c0 + GLINT_GROUP, nc);
-    if (c0 >= nc)
-        return;
-    const uint ts = view->tri_stride, nt = view->num_triangles;
-    int gx0 = INT_MAX, gy0 = INT_MAX, gx1 = -1, gy1 = -1;
-    for (uint c = c0; c < c1; ++c) {
-        int x0 = INT_MAX, y0 = INT_MAX, x1 = -1, y1 = -1;
-        const uint t1 = min((c + 1) * GLINT_CHUNK, nt);
-        for (uint t = c * GLINT_CHUNK; t < t1; ++t) {
-            const int b0 = tri[GLINT_T_BB0 * ts + t], b1 = tri[GLINT_T_BB1 * ts + t];
-            if (b0 == GLINT_BB_EMPTY)
-                continue;
+        const uint grp = gid, nc = view->num_chunks;
+        const uint c0 = grp * GLINT_GROUP, c1 = min(c0 + GLINT_GROUP, nc);
+        if (c0 >= nc)
+            return;
+        const uint ts = view->tri_stride, nt = view->num_triangles;
+        int gx0 = INT_MAX, gy0 = INT_MAX, gx1 = -1, gy1 = -1;
+        for (uint c = c0; c < c1; ++c) {
+            int x0 = INT_MAX, y0 = INT_MAX, x1 = -1, y1 = -1;
+            const uint t1 = min((c + 1) * GLINT_CHUNK, nt);
+            for (uint t = c * GLINT_CHUNK; t < t1; ++t) {
+                const int b0 = tri[GLINT_T_BB0 * ts + t], b1 = tri[GLINT_T_BB1 * ts + t];
+                if (b0 == GLINT_BB_EMPTY)
+                    continue;
 #if GLINT_TRANSPARENT
-            if ((tkt[t] > 0.0f) != (glass != 0))
-                continue; /* the other set's */
+                if ((tkt[t] > 0.0f) != (glass != 0))
+                    continue; /* the other set's */
 #endif
-            x0 = min(x0, b0 & 0xffff), y0 = min(y0, b0 >> 16);
-            x1 = max(x1, b1 & 0xffff), y1 = max(y1, b1 >> 16);
+                x0 = min(x0, b0 & 0xffff), y0 = min(y0, b0 >> 16);
+                x1 = max(x1, b1 & 0xffff), y1 = max(y1, b1 >> 16);
+            }
+            const bool empty = x1 < 0;
+            bounds[2 * c] = empty ? GLINT_BB_EMPTY : (x0 / GLINT_TILE) | (y0 / GLINT_TILE) << 16;
+            bounds[2 * c + 1] = empty ? 0 : (x1 / GLINT_TILE) | (y1 / GLINT_TILE) << 16;
+            gx0 = min(gx0, x0), gy0 = min(gy0, y0), gx1 = max(gx1, x1), gy1 = max(gy1, y1);
         }
-        const bool empty = x1 < 0;
-        bounds[2 * c] = empty ? GLINT_BB_EMPTY : (x0 / GLINT_TILE) | (y0 / GLINT_TILE) << 16;
-        bounds[2 * c + 1] = empty ? 0 : (x1 / GLINT_TILE) | (y1 / GLINT_TILE) << 16;
-        gx0 = min(gx0, x0), gy0 = min(gy0, y0), gx1 = max(gx1, x1), gy1 = max(gy1, y1);
-    }
-    const bool empty = gx1 < 0;
-    bounds[2 * nc + 2 * grp] = empty ? GLINT_BB_EMPTY
-                                     : (gx0 / GLINT_TILE) | (gy0 / GLINT_TILE) << 16;
-    bounds[2 * nc + 2 * grp + 1] = empty ? 0 : (gx1 / GLINT_TILE) | (gy1 / GLINT_TILE) << 16;
+        const bool empty = gx1 < 0;
+        bounds[2 * nc + 2 * grp] =
+            empty ? GLINT_BB_EMPTY : (gx0 / GLINT_TILE) | (gy0 / GLINT_TILE) << 16;
+        bounds[2 * nc + 2 * grp + 1] = empty ? 0 : (gx1 / GLINT_TILE) | (gy1 / GLINT_TILE) << 16;
     }
 }
 
@@ -535,10 +548,10 @@ GLINT_INLINE void glint_peel_offer(__global float *restrict layers, uint plane, 
                                    int n, int8 mask, float8 z, int key, float kt, float8 q0,
                                    float8 q1, float8 q2, const float *c)
 {
-#define GLINT_L8(f) glint_load8(layers, (f) * plane + p, whole, n)
+#define GLINT_L8(f) glint_load8(layers, (f)*plane + p, whole, n)
     const int8 k = (int8)key;
-    mask &= glint_before(GLINT_L8(GLINT_LAYER_LAST_Z), as_int8(GLINT_L8(GLINT_LAYER_LAST_KEY)), z,
-                         k);
+    mask &=
+        glint_before(GLINT_L8(GLINT_LAYER_LAST_Z), as_int8(GLINT_L8(GLINT_LAYER_LAST_KEY)), z, k);
     if (!any(mask))
         return;
     const float8 cnt = GLINT_L8(GLINT_LAYER_COUNT);
@@ -574,8 +587,8 @@ GLINT_INLINE void glint_peel_offer(__global float *restrict layers, uint plane, 
  * start plus the per-pixel step. */
 GLINT_INLINE void glint_draw(const glint_stri *t, int x0, int y0, int x1, int y1, uint width,
                              uint plane, bool linear, float id, __global float *restrict color,
-                             __global float *restrict depth, const bool peel, uint key,
-                             float kt, __global float *restrict layers)
+                             __global float *restrict depth, const bool peel, uint key, float kt,
+                             __global float *restrict layers)
 {
     const int tile_x0 = x0;
     x0 = max(x0, t->bx0), y0 = max(y0, t->by0);
@@ -674,7 +687,10 @@ GLINT_INLINE void glint_draw(const glint_stri *t, int x0, int y0, int x1, int y1
 
 /* Per-pixel mode: the visibility buffer's first plane holds the triangle
  * index and its facing (bit 31) as float bits. */
-GLINT_INLINE float glint_vis_id(uint t, bool back) { return as_float(t | (back ? 0x80000000u : 0u)); }
+GLINT_INLINE float glint_vis_id(uint t, bool back)
+{
+    return as_float(t | (back ? 0x80000000u : 0u));
+}
 
 /* A clipped triangle (rare): the same clip the setup did, then a fan; the
  * fan's triangles that cover a pixel centre go to out (at most
@@ -733,9 +749,8 @@ GLINT_INLINE void glint_draw_triangle(__constant glint_gpu_view *view,
 }
 
 /* Clears the tile's depth (and its colour where all = true). */
-GLINT_INLINE void glint_clear_tile(int x0, int y0, int x1, int y1, uint width, uint plane,
-                                   bool all, __global float *restrict color,
-                                   __global float *restrict depth)
+GLINT_INLINE void glint_clear_tile(int x0, int y0, int x1, int y1, uint width, uint plane, bool all,
+                                   __global float *restrict color, __global float *restrict depth)
 {
     for (int y = y0; y <= y1; ++y)
         for (int x = x0; x <= x1; ++x) {
@@ -746,28 +761,44 @@ GLINT_INLINE void glint_clear_tile(int x0, int y0, int x1, int y1, uint width, u
         }
 }
 
-/* Empties a pixel's two slots and its count. */
-GLINT_INLINE void glint_peel_clear_slots(__global float *restrict layers, uint plane, uint p)
+/* The first n of 8 lanes (a block at the image's right edge). */
+GLINT_INLINE int8 glint_lanes_below(int n)
 {
-    layers[GLINT_LAYER_S1 * plane + p] = layers[GLINT_LAYER_S2 * plane + p] = -1.0f;
-    layers[(GLINT_LAYER_S1 + 1) * plane + p] = layers[(GLINT_LAYER_S2 + 1) * plane + p] =
-        as_float(GLINT_LAYER_NONE);
-    layers[GLINT_LAYER_COUNT * plane + p] = 0.0f;
+    return (int8)(0, 1, 2, 3, 4, 5, 6, 7) < n;
 }
 
-/* The peeling's start at a tile: no layer taken, nothing summed, T = 1. */
+/* Stores v to plane f of the block (its lanes only). */
+GLINT_INLINE void glint_layer_put(__global float *restrict layers, uint f, uint plane, uint p,
+                                  float8 v, int8 lanes, bool whole)
+{
+    glint_store8(layers, f * plane + p, v, v, lanes, whole);
+}
+
+/* The peeling's start at a tile: no layer taken, nothing summed, T = 1,
+ * the slots empty. */
 GLINT_INLINE void glint_peel_init(int x0, int y0, int x1, int y1, uint width, uint plane,
                                   __global float *restrict layers)
 {
     for (int y = y0; y <= y1; ++y)
-        for (int x = x0; x <= x1; ++x) {
-            const uint p = (uint)y * width + (uint)x;
-            layers[GLINT_LAYER_ACC_R * plane + p] = layers[GLINT_LAYER_ACC_G * plane + p] =
-                layers[GLINT_LAYER_ACC_B * plane + p] = 0.0f;
-            layers[GLINT_LAYER_T * plane + p] = 1.0f;
-            layers[GLINT_LAYER_LAST_Z * plane + p] = INFINITY;
-            layers[GLINT_LAYER_LAST_KEY * plane + p] = as_float(-1);
-            glint_peel_clear_slots(layers, plane, p);
+        for (int xb = x0; xb <= x1; xb += 8) { /* blocks of 8 along the tile's rows */
+            const uint p = (uint)y * width + (uint)xb;
+            const int n = min(8, x1 - xb + 1);
+            const bool whole = n == 8;
+            const int8 lanes = glint_lanes_below(n);
+            const float8 zero = 0.0f;
+            for (uint f = GLINT_LAYER_ACC_R; f <= GLINT_LAYER_ACC_B; ++f)
+                glint_layer_put(layers, f, plane, p, zero, lanes, whole);
+            glint_layer_put(layers, GLINT_LAYER_T, plane, p, 1.0f, lanes, whole);
+            glint_layer_put(layers, GLINT_LAYER_LAST_Z, plane, p, INFINITY, lanes, whole);
+            glint_layer_put(layers, GLINT_LAYER_LAST_KEY, plane, p, as_float8((int8)-1), lanes,
+                            whole);
+            glint_layer_put(layers, GLINT_LAYER_S1, plane, p, -1.0f, lanes, whole);
+            glint_layer_put(layers, GLINT_LAYER_S2, plane, p, -1.0f, lanes, whole);
+            glint_layer_put(layers, GLINT_LAYER_S1 + 1, plane, p, as_float8((int8)GLINT_LAYER_NONE),
+                            lanes, whole);
+            glint_layer_put(layers, GLINT_LAYER_S2 + 1, plane, p, as_float8((int8)GLINT_LAYER_NONE),
+                            lanes, whole);
+            glint_layer_put(layers, GLINT_LAYER_COUNT, plane, p, zero, lanes, whole);
         }
 }
 
@@ -780,13 +811,13 @@ GLINT_INLINE void glint_peel_init(int x0, int y0, int x1, int y1, uint width, ui
 #define GLINT_PASS GLINT_INLINE
 #endif
 GLINT_PASS bool glint_tile_pass(__constant glint_gpu_view *view, __global const uint *restrict idx,
-                                  __global const float *restrict vout,
-                                  __global const int *restrict tri,
-                                  __global const int *restrict bounds,
-                                  __global const float *restrict tkt,
-                                  __global float *restrict color, __global float *restrict depth,
-                                  __global float *restrict layers, int tx, int ty, int x0, int y0,
-                                  int x1, int y1, const bool peel, bool clear, bool init)
+                                __global const float *restrict vout,
+                                __global const int *restrict tri,
+                                __global const int *restrict bounds,
+                                __global const float *restrict tkt, __global float *restrict color,
+                                __global float *restrict depth, __global float *restrict layers,
+                                int tx, int ty, int x0, int y0, int x1, int y1, const bool peel,
+                                bool clear, bool init)
 {
     const uint ts = view->tri_stride, nc = view->num_chunks, nt = view->num_triangles;
     const uint width = view->width, plane = view->width * view->height;
@@ -822,8 +853,8 @@ GLINT_PASS bool glint_tile_pass(__constant glint_gpu_view *view, __global const 
                 const uint t1 = min((c + 1) * GLINT_CHUNK, nt);
                 for (uint t8 = c * GLINT_CHUNK; t8 < t1; t8 += 8) {
                     uint hits = glint_overlaps8(vload8(0, tri + GLINT_T_BB0 * ts + t8),
-                                                vload8(0, tri + GLINT_T_BB1 * ts + t8), x0, y0,
-                                                x1, y1, t1 - t8);
+                                                vload8(0, tri + GLINT_T_BB1 * ts + t8), x0, y0, x1,
+                                                y1, t1 - t8);
 #if GLINT_TRANSPARENT
                     /* the pass's own triangles (tkt is padded to the SoA stride) */
                     const int8 glass = vload8(0, tkt + t8) > 0.0f;
@@ -870,15 +901,13 @@ GLINT_PASS bool glint_tile_pass(__constant glint_gpu_view *view, __global const 
  * and indices, so the bytes do not depend on the order of the triangles
  * in the file. clear: the tile is not cleared yet (a fused raster's lazy
  * clear). Returns whether a transmissive triangle reached the tile. */
-GLINT_INLINE bool glint_peel_tile(__constant glint_gpu_view *view,
-                                  __global const uint *restrict idx,
-                                  __global const float *restrict vout,
-                                  __global const int *restrict tri,
-                                  __global const int *restrict bounds,
-                                  __global const float *restrict tkt,
-                                  __global float *restrict color, __global float *restrict depth,
-                                  __global float *restrict layers, int tx, int ty, int x0, int y0,
-                                  int x1, int y1, bool clear)
+GLINT_INLINE bool
+glint_peel_tile(__constant glint_gpu_view *view, __global const uint *restrict idx,
+                __global const float *restrict vout, __global const int *restrict tri,
+                __global const int *restrict bounds, __global const float *restrict tkt,
+                __global float *restrict color, __global float *restrict depth,
+                __global float *restrict layers, int tx, int ty, int x0, int y0, int x1, int y1,
+                bool clear)
 {
     const uint width = view->width, plane = view->width * view->height;
     for (bool took = true, first = true; took; first = false) {
@@ -887,34 +916,60 @@ GLINT_INLINE bool glint_peel_tile(__constant glint_gpu_view *view,
                              y0, x1, y1, true, first && clear, first))
             return false; /* no transmissive triangle reaches the tile: colour stays I_0 */
         for (int y = y0; y <= y1; ++y)
-            for (int x = x0; x <= x1; ++x) {
-                const uint p = (uint)y * width + (uint)x;
-                const float cnt = layers[GLINT_LAYER_COUNT * plane + p];
-                if (cnt == 0.0f)
+            for (int xb = x0; xb <= x1; xb += 8) {
+                const uint p = (uint)y * width + (uint)xb;
+                const int n = min(8, x1 - xb + 1);
+                const bool whole = n == 8;
+                const int8 lanes = glint_lanes_below(n);
+#define GLINT_G8(f) glint_load8(layers, (f)*plane + p, whole, n)
+                const float8 cnt = GLINT_G8(GLINT_LAYER_COUNT);
+                const int8 any1 = lanes & (cnt > 0.0f);
+                if (!glint_any(any1))
                     continue;
-                took |= cnt > 2.0f; /* more layers behind the two kept: another pass */
-                float T = layers[GLINT_LAYER_T * plane + p];
-                for (int slot = 0; slot < 2 && slot < cnt; ++slot) {
+                took |=
+                    glint_any(lanes & (cnt > 2.0f)); /* more behind the two kept: another pass */
+                float8 T = GLINT_G8(GLINT_LAYER_T), acc[3], lz = GLINT_G8(GLINT_LAYER_LAST_Z);
+                float8 lk = GLINT_G8(GLINT_LAYER_LAST_KEY);
+                for (int c = 0; c < 3; ++c)
+                    acc[c] = GLINT_G8(GLINT_LAYER_ACC_R + c);
+                for (int slot = 0; slot < 2; ++slot) { /* slot 1, then slot 2 where it holds one */
                     const uint f = slot ? GLINT_LAYER_S2 : GLINT_LAYER_S1;
-                    const float kt = layers[(f + 5) * plane + p], w = T * (1.0f - kt);
+                    const int8 has = any1 & (cnt > (float)slot);
+                    const float8 kt = GLINT_G8(f + 5), w = T * (1.0f - kt);
                     for (int c = 0; c < 3; ++c)
-                        layers[(GLINT_LAYER_ACC_R + c) * plane + p] +=
-                            w * layers[(f + 2 + c) * plane + p];
-                    T *= kt;
-                    layers[GLINT_LAYER_LAST_Z * plane + p] = layers[f * plane + p];
-                    layers[GLINT_LAYER_LAST_KEY * plane + p] = layers[(f + 1) * plane + p];
+                        acc[c] = select(acc[c], acc[c] + w * GLINT_G8(f + 2 + c), has);
+                    T = select(T, T * kt, has);
+                    lz = select(lz, GLINT_G8(f), has);
+                    lk = select(lk, GLINT_G8(f + 1), has);
                 }
-                layers[GLINT_LAYER_T * plane + p] = T;
-                glint_peel_clear_slots(layers, plane, p);
+#undef GLINT_G8
+                for (int c = 0; c < 3; ++c)
+                    glint_layer_put(layers, GLINT_LAYER_ACC_R + c, plane, p, acc[c], any1, whole);
+                glint_layer_put(layers, GLINT_LAYER_T, plane, p, T, any1, whole);
+                glint_layer_put(layers, GLINT_LAYER_LAST_Z, plane, p, lz, any1, whole);
+                glint_layer_put(layers, GLINT_LAYER_LAST_KEY, plane, p, lk, any1, whole);
+                glint_layer_put(layers, GLINT_LAYER_S1, plane, p, -1.0f, any1, whole);
+                glint_layer_put(layers, GLINT_LAYER_S2, plane, p, -1.0f, any1, whole);
+                glint_layer_put(layers, GLINT_LAYER_S1 + 1, plane, p,
+                                as_float8((int8)GLINT_LAYER_NONE), any1, whole);
+                glint_layer_put(layers, GLINT_LAYER_S2 + 1, plane, p,
+                                as_float8((int8)GLINT_LAYER_NONE), any1, whole);
+                glint_layer_put(layers, GLINT_LAYER_COUNT, plane, p, 0.0f, any1, whole);
             }
     }
     for (int y = y0; y <= y1; ++y)
-        for (int x = x0; x <= x1; ++x) {
-            const uint p = (uint)y * width + (uint)x;
-            const float T = layers[GLINT_LAYER_T * plane + p];
-            for (int c = 0; c < 3; ++c)
-                color[c * plane + p] =
-                    layers[(GLINT_LAYER_ACC_R + c) * plane + p] + T * color[c * plane + p];
+        for (int xb = x0; xb <= x1; xb += 8) { /* blocks of 8 along the tile's rows */
+            const uint p = (uint)y * width + (uint)xb;
+            const int n = min(8, x1 - xb + 1);
+            const bool whole = n == 8;
+            const int8 lanes = glint_lanes_below(n);
+            const float8 T = glint_load8(layers, GLINT_LAYER_T * plane + p, whole, n);
+            for (int c = 0; c < 3; ++c) {
+                const float8 acc =
+                    glint_load8(layers, (GLINT_LAYER_ACC_R + c) * plane + p, whole, n);
+                const float8 i0 = glint_load8(color, c * plane + p, whole, n);
+                glint_store8(color, c * plane + p, i0, acc + T * i0, lanes, whole);
+            }
         }
     return true;
 }
@@ -930,18 +985,15 @@ GLINT_INLINE bool glint_peel_tile(__constant glint_gpu_view *view,
  * triangle reaches costs its 8-bit rows of the background code and
  * nothing else. Otherwise every tile is cleared whole first, for the
  * stages that read the colour image. */
-GLINT_BODY void glint_raster_body(__constant glint_gpu_view *view,
-                                  __global const uint *restrict idx,
-                                  __global const float *restrict vout,
-                                  __global const int *restrict tri,
-                                  __global const int *restrict bounds,
-                                  __global float *restrict color, __global float *restrict depth,
-                                  __constant glint_gpu_post *pp, __global const float *restrict ct,
-                                  __global const ushort *restrict ci,
-                                  __global const uchar *restrict qtab,
-                                  __global uchar *restrict rgb8, __global uchar *restrict flags,
-                                  __global const float *restrict tkt,
-                                  __global float *restrict layers, uint gid)
+GLINT_BODY void
+glint_raster_body(__constant glint_gpu_view *view, __global const uint *restrict idx,
+                  __global const float *restrict vout, __global const int *restrict tri,
+                  __global const int *restrict bounds, __global float *restrict color,
+                  __global float *restrict depth, __constant glint_gpu_post *pp,
+                  __global const float *restrict ct, __global const ushort *restrict ci,
+                  __global const uchar *restrict qtab, __global uchar *restrict rgb8,
+                  __global uchar *restrict flags, __global const float *restrict tkt,
+                  __global float *restrict layers, uint gid)
 {
     const uint tile = gid;
     const uint tx_n = view->tiles_x;

@@ -201,6 +201,17 @@ glint_result glint_scene_add_material(glint_scene *s, const glint_material_desc 
     if (!(m->kt >= 0 && m->kt <= 1))
         return scene_fail(s, GLINT_ERROR_INVALID_SCENE, "material kt = %g: must be in [0, 1]",
                           (double)m->kt);
+    if (m->ior != 0 && !(isfinite(m->ior) && m->ior > 0))
+        return scene_fail(s, GLINT_ERROR_INVALID_SCENE,
+                          "material ior = %g: must be finite and > 0 (or 0: 1.5)", (double)m->ior);
+    GLINT_TRY(check_nonneg(s, "material thickness", &m->thickness, 1));
+    if (!(m->frost >= 0 && m->frost <= 1))
+        return scene_fail(s, GLINT_ERROR_INVALID_SCENE, "material frost = %g: must be in [0, 1]",
+                          (double)m->frost);
+    if (m->kt > 0 && m->frost > 0)
+        scene_log(s, GLINT_LOG_LEVEL_WARNING,
+                  "material frost = %g: frosted glass is not applied yet (drawn clear)",
+                  (double)m->frost);
     if (s->nm == UINT32_MAX)
         return scene_fail(s, GLINT_ERROR_TOO_LARGE, "too many materials");
     GLINT_TRY(glint__reserve(s->ctx, (void **)&s->materials, &s->cap_m, (size_t)s->nm + 1,
@@ -209,6 +220,8 @@ glint_result glint_scene_add_material(glint_scene *s, const glint_material_desc 
     *d = *m;
     d->fresnel = m->fresnel != 0;
     d->double_sided = m->double_sided != 0;
+    if (d->ior == 0)
+        d->ior = 1.5f;
     if (out_index)
         *out_index = s->nm;
     s->nm++;

@@ -938,6 +938,24 @@ glint_result Loader::material(int mi, uint32_t *out)
             return fail(GLINT_ERROR_INVALID_SCENE,
                         "malformed KHR_materials_transmission.transmissionFactor (a number)");
         d.kt = got == Got::ok ? (float)v : 0.f;
+        d.frost = (float)pbr.roughnessFactor; /* the conventions' default frost */
+    }
+    /* ior and thickness: KHR_materials_ior / _volume, for extras.phong to override */
+    const struct {
+        const char *ext, *key;
+        float *out;
+    } from_ext[] = {{"KHR_materials_ior", "ior", &d.ior},
+                    {"KHR_materials_volume", "thicknessFactor", &d.thickness}};
+    for (const auto &fe : from_ext) {
+        auto e = mat.extensions.find(fe.ext);
+        double v = 0;
+        if (e == mat.extensions.end())
+            continue;
+        Got got = get_number(e->second, fe.key, &v);
+        if (got == Got::bad)
+            return fail(GLINT_ERROR_INVALID_SCENE, "malformed %s.%s (a number)", fe.ext, fe.key);
+        if (got == Got::ok)
+            *fe.out = (float)v;
     }
     d.double_sided = mat.doubleSided;
     if (const Value *ph = member(mat.extras, "phong")) {
@@ -959,6 +977,18 @@ glint_result Loader::material(int mi, uint32_t *out)
             d.kt = (float)v;
         Got fr = get_bool(*ph, "fresnel", &fresnel);
         d.fresnel = fresnel;
+        const struct {
+            const char *key;
+            float *out;
+        } glass[] = {{"ior", &d.ior}, {"thickness", &d.thickness}, {"frost", &d.frost}};
+        const char *bad_glass = nullptr;
+        for (const auto &g : glass) {
+            Got got = get_number(*ph, g.key, &v);
+            if (got == Got::ok)
+                *g.out = (float)v;
+            else if (got == Got::bad && !bad_glass)
+                bad_glass = g.key;
+        }
         if (ka == Got::bad)
             bad = "phong.ka ([r, g, b])";
         else if (kd == Got::bad)
@@ -973,6 +1003,9 @@ glint_result Loader::material(int mi, uint32_t *out)
             bad = "phong.fresnel (true or false)";
         if (bad)
             return fail(GLINT_ERROR_INVALID_SCENE, "malformed extras.%s", bad);
+        if (bad_glass)
+            return fail(GLINT_ERROR_INVALID_SCENE, "malformed extras.phong.%s (a number)",
+                        bad_glass);
     }
     uint32_t idx;
     LogContext lc(s, here());

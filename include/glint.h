@@ -209,6 +209,12 @@ typedef struct glint_material_desc {
     float kt;                  /* transmission 0..1 (kept; drawn opaque for now) */
     uint32_t fresnel;          /* 0 = constant ks; 1 = Schlick with ks as F0 */
     uint32_t double_sided;     /* 0 = one-sided lighting; 1 = two-sided */
+    /* Transmissive materials (kt > 0; scene conventions, "Transparency"): */
+    float ior;                 /* index of refraction, > 0; 0 = 1.5 */
+    float thickness;           /* the refraction shift's path, >= 0; 0 = a thin wall
+                                  (the shift itself is not done yet) */
+    float frost;               /* diffuse transmission, 0..1 (not applied yet: a
+                                  warning says so); 0 = clear */
 } glint_material_desc;
 #define GLINT_MATERIAL_DESC_INIT GLINT_INIT_(glint_material_desc)
 

@@ -110,6 +110,36 @@ static void test_older_and_newer_render_desc(void **state)
     glint_scene_destroy(s);
 }
 
+/* The material desc of 0.2.0, before the glass parameters (ior, thickness,
+ * frost) were added at its end: a real older struct. */
+typedef struct older_material_desc {
+    size_t size;
+    float ka[3], kd[3], ks[3];
+    float ns, kt;
+    uint32_t fresnel, double_sided;
+} older_material_desc;
+
+static void test_older_material_desc(void **state)
+{
+    test_env *e = *state;
+    glint_scene *s;
+    assert_int_equal(glint_scene_create(e->ctx, &s), GLINT_OK);
+    older_material_desc old;
+    memset(&old, 0, sizeof old);
+    old.size = sizeof old;
+    old.kd[0] = 0.5f;
+    old.kt = 0.25f;
+    assert_true(sizeof old < sizeof(glint_material_desc));
+    uint32_t m;
+    assert_int_equal(glint_scene_add_material(s, (const glint_material_desc *)&old, &m), GLINT_OK);
+    assert_float_equal(s->materials[m].kd[0], 0.5f, 0);
+    assert_float_equal(s->materials[m].kt, 0.25f, 0);
+    assert_float_equal(s->materials[m].ior, 1.5f, 0); /* the fields it lacks: defaults */
+    assert_float_equal(s->materials[m].thickness, 0, 0);
+    assert_float_equal(s->materials[m].frost, 0, 0);
+    glint_scene_destroy(s);
+}
+
 /* The stats as a caller built before device_bytes was added has them. */
 typedef struct older_render_stats {
     size_t size;
@@ -285,6 +315,7 @@ int main(int argc, char **argv)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_older_and_newer_render_desc),
         cmocka_unit_test(test_older_stats_and_info),
+        cmocka_unit_test(test_older_material_desc),
         cmocka_unit_test(test_uninitialized_refused),
         cmocka_unit_test(test_last_error_without_log),
         cmocka_unit_test(test_version),

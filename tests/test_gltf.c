@@ -814,8 +814,11 @@ static void test_transmission_and_mask(void **state)
         "\"nodes\": [{\"mesh\": 0}], \"meshes\": [{\"primitives\": [" PRIM(0) ", " PRIM(1) ", "
         PRIM(2) ", " PRIM(3) ", " PRIM(4) "]}], "
         "\"extensionsUsed\": [\"KHR_materials_transmission\"], \"materials\": ["
-        "{\"alphaMode\": \"BLEND\", \"pbrMetallicRoughness\": {\"baseColorFactor\": [1, 1, 1, 0.5]},"
-        " \"extensions\": {\"KHR_materials_transmission\": {\"transmissionFactor\": 0.7}}}, "
+        "{\"alphaMode\": \"BLEND\", \"pbrMetallicRoughness\": {\"baseColorFactor\": [1, 1, 1, 0.5],"
+        " \"roughnessFactor\": 0.25}, \"extensions\": {\"KHR_materials_transmission\": "
+        "{\"transmissionFactor\": 0.7}, \"KHR_materials_ior\": {\"ior\": 1.33}, "
+        "\"KHR_materials_volume\": {\"thicknessFactor\": 0.2}}, "
+        "\"extras\": {\"phong\": {\"thickness\": 0.4}}}, "
         "{\"alphaMode\": \"BLEND\", \"pbrMetallicRoughness\": {\"baseColorFactor\": [1, 1, 1, 0.25]}}, "
         "{\"alphaMode\": \"MASK\", \"pbrMetallicRoughness\": {\"baseColorFactor\": [1, 1, 1, 0.3]}}, "
         "{\"alphaMode\": \"MASK\", \"alphaCutoff\": 0.9, "
@@ -832,7 +835,7 @@ static void test_transmission_and_mask(void **state)
     glint_scene_info i = info();
     assert_int_equal(i.triangles, 3); /* the two MASK primitives below their cutoffs are not drawn */
     assert_int_equal(i.transmissive_materials, 2);
-    assert_int_equal(env->warnings, 1);
+    assert_int_equal(env->warnings, 2);
     assert_contains(env->last_warning, "2 primitive(s) of alphaMode MASK below their alphaCutoff");
     float kt[3];
     for (uint32_t t = 0; t < 3; ++t)
@@ -841,6 +844,17 @@ static void test_transmission_and_mask(void **state)
     assert_float_equal(kt[1], 0.75f, 0); /* BLEND: 1 - alpha */
     assert_float_equal(kt[2], 0.0f, 0);  /* MASK at or above the cutoff: opaque */
     assert_int_equal(scene->transmissive_tris, 2);
+    /* the glass parameters: ior from KHR_materials_ior, thickness from
+     * extras.phong over KHR_materials_volume, frost the roughness (with a
+     * warning: not applied yet); the others their defaults */
+    const glint_material_desc *m0 = &scene->materials[scene->mat[scene->idx[0]]];
+    assert_float_equal(m0->ior, 1.33f, 0);
+    assert_float_equal(m0->thickness, 0.4f, 0);
+    assert_float_equal(m0->frost, 0.25f, 0);
+    const glint_material_desc *m1 = &scene->materials[scene->mat[scene->idx[3]]];
+    assert_float_equal(m1->ior, 1.5f, 0);
+    assert_float_equal(m1->thickness, 0, 0);
+    assert_float_equal(m1->frost, 0, 0);
 }
 
 int main(int argc, char **argv)

@@ -240,6 +240,43 @@ static void test_composite_through_post_stage(void **state)
     glint_scene_destroy(s);
 }
 
+/* Bad glass parameters: a clear error naming the field and the material;
+ * frost, not applied yet, says so. */
+static void test_glass_parameters(void **state)
+{
+    test_env *e = *state, *env = e; /* assert_error's name */
+    glint_scene *s;
+    assert_int_equal(glint_scene_create(e->ctx, &s), GLINT_OK);
+    const struct {
+        float kt, ior, thickness, frost;
+        const char *msg;
+    } bad[] = {{1.5f, 0, 0, 0, "material kt = 1.5: must be in [0, 1]"},
+               {-0.1f, 0, 0, 0, "material kt = -0.1"},
+               {0.5f, -1, 0, 0, "material ior = -1: must be finite and > 0"},
+               {0.5f, NAN, 0, 0, "material ior = nan"},
+               {0.5f, INFINITY, 0, 0, "material ior = inf"},
+               {0.5f, 0, -2, 0, "material thickness = -2: must be finite and >= 0"},
+               {0.5f, 0, 0, 1.5f, "material frost = 1.5: must be in [0, 1]"},
+               {0.5f, 0, 0, -0.5f, "material frost = -0.5"}};
+    uint32_t m;
+    for (size_t i = 0; i < sizeof bad / sizeof bad[0]; ++i) {
+        glint_material_desc md = GLINT_MATERIAL_DESC_INIT;
+        md.kt = bad[i].kt, md.ior = bad[i].ior, md.thickness = bad[i].thickness;
+        md.frost = bad[i].frost;
+        test_env_clear(e);
+        assert_error(glint_scene_add_material(s, &md, &m), GLINT_ERROR_INVALID_SCENE, bad[i].msg);
+    }
+    glint_material_desc md = GLINT_MATERIAL_DESC_INIT;
+    md.kt = 0.5f;
+    md.frost = 0.3f;
+    test_env_clear(e);
+    assert_int_equal(glint_scene_add_material(s, &md, &m), GLINT_OK);
+    assert_int_equal(e->warnings, 1);
+    assert_contains(e->last_warning, "frosted glass is not applied yet");
+    assert_float_equal(s->materials[m].ior, 1.5f, 0); /* 0 = the default */
+    glint_scene_destroy(s);
+}
+
 int main(int argc, char **argv)
 {
     const struct CMUnitTest tests[] = {
@@ -248,6 +285,7 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_64_layers),
         cmocka_unit_test(test_equal_depths),
         cmocka_unit_test(test_composite_through_post_stage),
+        cmocka_unit_test(test_glass_parameters),
     };
     return test_main(argc, argv, "transparency", tests, test_env_setup, test_env_teardown);
 }

@@ -172,7 +172,7 @@ typedef struct glint_gpu_view {
 /* The planes of the transparency pass (float, plane k of pixel p at
  * k * W * H + p; kernels/raster.cl, glint_peel_tile): the sums
  * acc = sum T (1 - kt) I, the transmittance T, the last layer taken (depth,
- * triangle index as int bits), two slots for the pass's two nearest
+ * triangle index as int bits), GLINT_LAYER_K slots for the pass's nearest
  * candidates (depth, index, intensity r g b, kt) and their count. */
 #define GLINT_LAYER_ACC_R 0
 #define GLINT_LAYER_ACC_G 1
@@ -180,11 +180,11 @@ typedef struct glint_gpu_view {
 #define GLINT_LAYER_T 3
 #define GLINT_LAYER_LAST_Z 4
 #define GLINT_LAYER_LAST_KEY 5
+#define GLINT_LAYER_K 2    /* candidates a pass keeps per pixel (the k-buffer's k) */
 #define GLINT_LAYER_SLOT 6 /* planes of a slot: z, key, r, g, b, kt */
-#define GLINT_LAYER_S1 6
-#define GLINT_LAYER_S2 12
-#define GLINT_LAYER_COUNT 18
-#define GLINT_LAYER_PLANES 19
+#define GLINT_LAYER_S(j) (6 + GLINT_LAYER_SLOT * (j)) /* slot j, nearest first */
+#define GLINT_LAYER_COUNT GLINT_LAYER_S(GLINT_LAYER_K)
+#define GLINT_LAYER_PLANES (GLINT_LAYER_COUNT + 1)
 #define GLINT_LAYER_NONE 0x7fffffff /* no candidate (above every triangle index) */
 
 /* Triangle setup records (32-bit SoA, stride glint_gpu_view.tri_stride).

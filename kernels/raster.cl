@@ -556,25 +556,37 @@ GLINT_INLINE void glint_peel_offer(__global float *restrict layers, uint plane, 
         return;
     const float8 cnt = GLINT_L8(GLINT_LAYER_COUNT);
     glint_store8(layers, GLINT_LAYER_COUNT * plane + p, cnt, cnt + 1.0f, mask, whole);
-    float8 s1[GLINT_LAYER_SLOT], s2[GLINT_LAYER_SLOT];
+    /* before[j]: the fragment goes before slot j (then before every later one) */
+    int8 before[GLINT_LAYER_K];
+    bool any_before = false;
 #pragma unroll
-    for (int f = 0; f < GLINT_LAYER_SLOT; ++f)
-        s1[f] = GLINT_L8(GLINT_LAYER_S1 + f), s2[f] = GLINT_L8(GLINT_LAYER_S2 + f);
-    const int8 b1 = mask & glint_before(z, k, s1[0], as_int8(s1[1]));
-    const int8 b2 = mask & ~b1 & glint_before(z, k, s2[0], as_int8(s2[1]));
-    if (!any(b1 | b2))
+    for (int j = 0; j < GLINT_LAYER_K; ++j) {
+        before[j] = mask & glint_before(z, k, GLINT_L8(GLINT_LAYER_S(j)),
+                                        as_int8(GLINT_L8(GLINT_LAYER_S(j) + 1)));
+        any_before |= glint_any(before[j]);
+    }
+    if (!any_before)
         return;
     float8 fr[GLINT_LAYER_SLOT];
     fr[0] = z, fr[1] = as_float8(k), fr[5] = (float8)kt;
 #pragma unroll
     for (int ch = 0; ch < 3; ++ch)
         fr[2 + ch] = q0 * c[ch] + q1 * c[3 + ch] + q2 * c[6 + ch];
+        /* insertion from the last slot down: slot j takes slot j - 1 where the
+         * fragment goes before that one too, else the fragment */
 #pragma unroll
-    for (int f = 0; f < GLINT_LAYER_SLOT; ++f) {
-        /* slot 2 gets slot 1 where the fragment goes first, the fragment where second */
-        glint_store8(layers, (GLINT_LAYER_S2 + f) * plane + p, s2[f], select(fr[f], s1[f], b1),
-                     b1 | b2, whole);
-        glint_store8(layers, (GLINT_LAYER_S1 + f) * plane + p, s1[f], fr[f], b1, whole);
+    for (int j = GLINT_LAYER_K - 1; j >= 0; --j) {
+        if (!glint_any(before[j]))
+            continue;
+#pragma unroll
+        for (int f = 0; f < GLINT_LAYER_SLOT; ++f) {
+            const uint pj = (GLINT_LAYER_S(j) + f) * plane + p;
+            const float8 from = j > 0
+                                    ? select(fr[f], GLINT_L8(GLINT_LAYER_S(j > 0 ? j - 1 : 0) + f),
+                                             before[j > 0 ? j - 1 : 0])
+                                    : fr[f];
+            glint_store8(layers, pj, GLINT_L8(GLINT_LAYER_S(j) + f), from, before[j], whole);
+        }
     }
 #undef GLINT_L8
 }
@@ -774,6 +786,19 @@ GLINT_INLINE void glint_layer_put(__global float *restrict layers, uint f, uint 
     glint_store8(layers, f * plane + p, v, v, lanes, whole);
 }
 
+/* Empties the slots of the block's lanes and zeroes their count. */
+GLINT_INLINE void glint_peel_clear_slots(__global float *restrict layers, uint plane, uint p,
+                                         int8 lanes, bool whole)
+{
+#pragma unroll
+    for (int j = 0; j < GLINT_LAYER_K; ++j) {
+        glint_layer_put(layers, GLINT_LAYER_S(j), plane, p, -1.0f, lanes, whole);
+        glint_layer_put(layers, GLINT_LAYER_S(j) + 1, plane, p, as_float8((int8)GLINT_LAYER_NONE),
+                        lanes, whole);
+    }
+    glint_layer_put(layers, GLINT_LAYER_COUNT, plane, p, 0.0f, lanes, whole);
+}
+
 /* The peeling's start at a tile: no layer taken, nothing summed, T = 1,
  * the slots empty. */
 GLINT_INLINE void glint_peel_init(int x0, int y0, int x1, int y1, uint width, uint plane,
@@ -792,13 +817,7 @@ GLINT_INLINE void glint_peel_init(int x0, int y0, int x1, int y1, uint width, ui
             glint_layer_put(layers, GLINT_LAYER_LAST_Z, plane, p, INFINITY, lanes, whole);
             glint_layer_put(layers, GLINT_LAYER_LAST_KEY, plane, p, as_float8((int8)-1), lanes,
                             whole);
-            glint_layer_put(layers, GLINT_LAYER_S1, plane, p, -1.0f, lanes, whole);
-            glint_layer_put(layers, GLINT_LAYER_S2, plane, p, -1.0f, lanes, whole);
-            glint_layer_put(layers, GLINT_LAYER_S1 + 1, plane, p, as_float8((int8)GLINT_LAYER_NONE),
-                            lanes, whole);
-            glint_layer_put(layers, GLINT_LAYER_S2 + 1, plane, p, as_float8((int8)GLINT_LAYER_NONE),
-                            lanes, whole);
-            glint_layer_put(layers, GLINT_LAYER_COUNT, plane, p, zero, lanes, whole);
+            glint_peel_clear_slots(layers, plane, p, lanes, whole);
         }
 }
 
@@ -932,8 +951,8 @@ glint_peel_tile(__constant glint_gpu_view *view, __global const uint *restrict i
                 float8 lk = GLINT_G8(GLINT_LAYER_LAST_KEY);
                 for (int c = 0; c < 3; ++c)
                     acc[c] = GLINT_G8(GLINT_LAYER_ACC_R + c);
-                for (int slot = 0; slot < 2; ++slot) { /* slot 1, then slot 2 where it holds one */
-                    const uint f = slot ? GLINT_LAYER_S2 : GLINT_LAYER_S1;
+                for (int slot = 0; slot < GLINT_LAYER_K; ++slot) { /* nearest first */
+                    const uint f = GLINT_LAYER_S(slot);
                     const int8 has = any1 & (cnt > (float)slot);
                     const float8 kt = GLINT_G8(f + 5), w = T * (1.0f - kt);
                     for (int c = 0; c < 3; ++c)
@@ -948,13 +967,7 @@ glint_peel_tile(__constant glint_gpu_view *view, __global const uint *restrict i
                 glint_layer_put(layers, GLINT_LAYER_T, plane, p, T, any1, whole);
                 glint_layer_put(layers, GLINT_LAYER_LAST_Z, plane, p, lz, any1, whole);
                 glint_layer_put(layers, GLINT_LAYER_LAST_KEY, plane, p, lk, any1, whole);
-                glint_layer_put(layers, GLINT_LAYER_S1, plane, p, -1.0f, any1, whole);
-                glint_layer_put(layers, GLINT_LAYER_S2, plane, p, -1.0f, any1, whole);
-                glint_layer_put(layers, GLINT_LAYER_S1 + 1, plane, p,
-                                as_float8((int8)GLINT_LAYER_NONE), any1, whole);
-                glint_layer_put(layers, GLINT_LAYER_S2 + 1, plane, p,
-                                as_float8((int8)GLINT_LAYER_NONE), any1, whole);
-                glint_layer_put(layers, GLINT_LAYER_COUNT, plane, p, 0.0f, any1, whole);
+                glint_peel_clear_slots(layers, plane, p, any1, whole);
             }
     }
     for (int y = y0; y <= y1; ++y)

@@ -319,6 +319,27 @@ static void test_device_bytes(void **state)
         glint_frame_destroy(f);
         glint_scene_destroy(s);
     }
+    /* transparency: the layer planes, kt per triangle and the second set
+     * of chunk bounds, as docs/pipeline.md's formula has them */
+    {
+        glint_scene *g = grid_scene(e, w, h, 300);
+        glint_material_desc md = GLINT_MATERIAL_DESC_INIT;
+        md.kd[0] = md.kd[1] = md.kd[2] = 1;
+        md.kt = 0.5f;
+        uint32_t m;
+        assert_int_equal(glint_scene_add_material(g, &md, &m), GLINT_OK);
+        const double glass[6] = {4, 4, 60, 8, 10, 50};
+        test_add_screen_tris(g, w, h, glass, 1, 1, m, NULL);
+        glint_frame *f = test_render(e, g, w, h, &rd);
+        st = test_stats(f);
+        const uint64_t nt = g->nt, ts = (nt + 15) / 16 * 16, nc = (nt + 127) / 128;
+        const uint64_t extra = 76ull * w * h + 4 * ts + (nc + (nc + 31) / 32 + 1) * 8;
+        assert_int_equal(st.device_bytes,
+                         formula(w, h, g->nv, g->nt, g->nm, g->nl) + extra);
+        assert_int_equal(st.device_bytes, glint__held_bytes(f, g));
+        glint_frame_destroy(f);
+        glint_scene_destroy(g);
+    }
     /* every post stage and shading configuration: what the render holds */
     glint_scene *s = grid_scene(e, w, h, 300);
     const glint_dither dithers[] = {GLINT_DITHER_NONE, GLINT_DITHER_FS,      GLINT_DITHER_FS,

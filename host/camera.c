@@ -121,6 +121,10 @@ glint_result glint__view_setup(const glint_scene *s, uint32_t width, uint32_t he
         out->view_proj[i] = ldexp(vp[i], e);
         out->view.view_proj[i] = (float)out->view_proj[i];
     }
+    double inv[16];
+    if (glint__mat4_invert(out->view_proj, inv)) /* singular: zeros (no refraction shift) */
+        for (int i = 0; i < 16; ++i)
+            out->view.inv_view_proj[i] = (float)inv[i];
     for (int i = 0; i < 3; ++i) {
         out->eye[i] = cam.world[12 + i];
         out->to_viewer[i] = cam.world[8 + i];

@@ -52,7 +52,8 @@ static const kind_info kinds[GLINT_PROGRAM_KINDS] = {
                                "raster.cl"},
                               {K(k_setup, "glint_setup"), K(k_chunks, "glint_chunks"),
                                K(k_raster, "glint_raster"), K(k_encode, "glint_encode"),
-                               K(k_encode_grey, "glint_encode_grey")}},
+                               K(k_encode_grey, "glint_encode_grey"),
+                               K(k_refract, "glint_refract")}},
     [GLINT_PROGRAM_SHADE] = {"shade",
                              {"glint_abi.h", "glint_target.h", "lighting.cl", "shade.cl"},
                              {K(k_shade, "glint_shade")}},
@@ -99,9 +100,10 @@ int glint__program_kind_options(glint_program_kind kind, const glint_kernel_feat
     }
     case GLINT_PROGRAM_RASTER: /* and the encode kernels */
         return snprintf(buf, n, "-cl-std=CL1.2 -DGLINT_TWO_SIDED=%d -DGLINT_PER_PIXEL=%d "
-                        "-DGLINT_COVERAGE=%d -DGLINT_TRANSPARENT=%d",
+                        "-DGLINT_COVERAGE=%d -DGLINT_TRANSPARENT=%d -DGLINT_REFRACT=%d",
                         (f->general || f->two_sided) && !f->per_pixel, f->per_pixel, f->coverage,
-                        f->transparent && !f->per_pixel && !f->coverage);
+                        f->transparent && !f->per_pixel && !f->coverage,
+                        f->refract && f->transparent && !f->per_pixel && !f->coverage);
     default:
         return snprintf(buf, n, "-cl-std=CL1.2");
     }

@@ -28,7 +28,7 @@ struct glint_program {
     bool stored; /* in the binary cache (loaded from it, or written after its first use) */
     bool cached; /* loaded from the binary cache */
     /* the kernels of its kind; the others stay NULL */
-    cl_kernel k_vertex, k_setup, k_chunks, k_raster, k_shade, k_encode;
+    cl_kernel k_vertex, k_setup, k_chunks, k_raster, k_shade, k_encode, k_refract;
     /* post stage (post_device.c): maximum, ordered/random, halftone, and per error
      * diffusion kernel (GLINT_PM_FS..ATKINSON) the raster wavefront and the
      * serpentine scan */
@@ -53,6 +53,7 @@ typedef struct glint_kernel_features {
     bool light_tiles; /* the vertex stage stages the lights in local memory */
     bool transparent; /* some triangle is transmissive: the raster peels its layers
                          (Gouraud; per-pixel shading draws them opaque for now) */
+    bool refract;     /* with the refraction shift, where some glass has a thickness */
     /* a bit per light class (GLINT_LIGHT_CLASS_KEY) with a copy of the light loop
      * of its own, and whether any other class may occur */
     uint32_t classes;

@@ -154,6 +154,19 @@ cleanup:
 
 /* ------------------------------------------------------------ stage */
 
+glint_result glint__refract_stage(glint_context *ctx, glint_program *p, const glint_scene *s,
+                                  const glint_view_device *v, glint_planes *pl)
+{
+    cl_mem args[] = {v->d_view, s->d_idx, s->d_vin, s->d_tkt, pl->d_color, pl->d_layers};
+    GLINT_TRY(glint__kernel_mems(ctx, p->k_refract, 0, args, 6));
+    size_t n = (size_t)pl->width * pl->height, ls = 64;
+    GLINT_TRY(glint__launch(ctx, p->k_refract, 1, &n, &ls, NULL));
+    /* the sum planes (the first three) are the composite */
+    cl_int err = clEnqueueCopyBuffer(ctx->queue, pl->d_layers, pl->d_color, 0, 0,
+                                     n * 3 * sizeof(float), 0, NULL, NULL);
+    return err == CL_SUCCESS ? GLINT_OK : glint__fail_cl(ctx, err, "clEnqueueCopyBuffer (refraction)");
+}
+
 glint_result glint__raster_stage(glint_context *ctx, glint_program *p, const glint_scene *s,
                                  const glint_view_device *v, const glint_vertex_out *vo,
                                  const glint_bins *b, glint_planes *pl,

@@ -68,6 +68,10 @@ typedef struct glint_raster_events {
  * in between); enc NULL: the raster leaves the encode to the post stage
  * (the view's encode_fused must say the same). local_size: the raster's
  * work-group size, 0 = automatic (the bytes are the same for every one). */
+/* The refraction shift's composite after the raster (kernels/raster.cl,
+ * glint_refract): the planes' colour becomes the layers' composite. */
+glint_result glint__refract_stage(glint_context *ctx, glint_program *p, const glint_scene *s,
+                                  const glint_view_device *v, glint_planes *pl);
 glint_result glint__raster_stage(glint_context *ctx, glint_program *p, const glint_scene *s,
                                  const glint_view_device *v, const glint_vertex_out *vo,
                                  const glint_bins *b, glint_planes *pl,

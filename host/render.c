@@ -50,6 +50,7 @@ void glint__render_features(const glint_scene *s, const glint_render_desc *desc,
     glint__scene_kernel_features(s, kf);
     kf->per_pixel = desc->shading == GLINT_SHADING_PHONG;
     kf->general = desc->kernel == GLINT_KERNEL_GENERAL;
+    kf->refract = desc->refraction == GLINT_REFRACTION_SHIFT && s->thick_tris > 0;
     /* per-pixel shading lights in the shade pass, from global memory */
     kf->light_tiles = !kf->per_pixel &&
                       (desc->light_staging == GLINT_LIGHT_STAGING_LOCAL ||
@@ -96,6 +97,9 @@ glint_result glint__render(glint_context *ctx, glint_scene *s, const glint_rende
     if (desc->kernel != GLINT_KERNEL_SPECIALIZED && desc->kernel != GLINT_KERNEL_GENERAL)
         return glint__fail(ctx, GLINT_ERROR_INVALID_ARGUMENT, "unknown kernel choice %d",
                            (int)desc->kernel);
+    if ((unsigned)desc->refraction > GLINT_REFRACTION_SHIFT)
+        return glint__fail(ctx, GLINT_ERROR_INVALID_ARGUMENT, "unknown refraction %d",
+                           (int)desc->refraction);
     if ((unsigned)desc->light_staging > GLINT_LIGHT_STAGING_LOCAL)
         return glint__fail(ctx, GLINT_ERROR_INVALID_ARGUMENT, "unknown light staging %d",
                            (int)desc->light_staging);
@@ -150,8 +154,10 @@ glint_result glint__render(glint_context *ctx, glint_scene *s, const glint_rende
     GLINT_CHECK(r, glint__post_prepare(ctx, &f->post, f->width, f->height, &post));
     vs.view.encode_shift = f->post.tables.code.shift;
     /* the plain encode of a Gouraud frame runs in the raster, tile by tile */
-    const bool fused = glint__post_fusable(&post) && !kf.per_pixel && !kf.coverage;
+    const bool refract = kf.refract && kf.transparent && !kf.per_pixel && !kf.coverage;
+    const bool fused = glint__post_fusable(&post) && !kf.per_pixel && !kf.coverage && !refract;
     vs.view.encode_fused = fused;
+    vs.view.infinite_viewer = s->settings.infinite_viewer != 0;
     glint_raster_encode enc;
     if (fused) {
         GLINT_CHECK(r, glint__post_constants(ctx, &f->post, 0));
@@ -169,6 +175,8 @@ glint_result glint__render(glint_context *ctx, glint_scene *s, const glint_rende
     GLINT_CHECK(r, glint__raster_stage(ctx, rprog, s, &f->view, &f->vout, &f->bins, &f->planes,
                                        fused ? &enc : NULL, transparent, desc->local_size,
                                        &ev.raster));
+    if (refract)
+        GLINT_CHECK(r, glint__refract_stage(ctx, rprog, s, &f->view, &f->planes));
     if (sprog)
         GLINT_CHECK(r, glint__shade_stage(ctx, sprog, s, &f->view, &f->planes, vs.use_headlight,
                                           &ev.shade));

@@ -440,6 +440,8 @@ glint_result glint_scene_add_mesh(glint_scene *s, const glint_mesh_desc *m_in)
     s->nt += ntri;
     if (s->materials[m->material].kt > 0)
         s->transmissive_tris += ntri;
+    if (s->materials[m->material].kt > 0 && s->materials[m->material].thickness > 0)
+        s->thick_tris += ntri;
     for (int k = 0; k < 3; ++k) {
         s->bmin[k] = fminf(s->bmin[k], lo[k]);
         s->bmax[k] = fmaxf(s->bmax[k], hi[k]);

@@ -53,6 +53,7 @@ struct glint_scene {
     glint_scene_settings settings;
     uint32_t used_features; /* GLINT_FEATURE_* accumulated while building */
     uint32_t transmissive_tris; /* triangles whose material has kt > 0 */
+    uint32_t thick_tris;        /* of them, those with a thickness > 0 (the refraction shift) */
     float bmin[3], bmax[3];
     /* device copy (upload.c) */
     uint64_t generation, uploaded_generation;

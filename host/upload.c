@@ -19,8 +19,8 @@ void glint__need_scene(glint_device_need *n, const glint_scene *s)
     glint__need_add(n, (uint64_t)glint__light_groups(s->lights, s->nl) * sizeof(glint_gpu_light8),
                     "lights");
     if (s->transmissive_tris)
-        glint__need_add(n, (uint64_t)glint__soa_stride(s->nt) * sizeof(float),
-                        "triangle transmission");
+        glint__need_add(n, (uint64_t)glint__soa_stride(s->nt) * GLINT_TGLASS_FIELDS * sizeof(float),
+                        "triangle glass");
 }
 
 /* The kernel's light loop (kernels/lighting.cl: glint_light_run) picks
@@ -151,15 +151,19 @@ glint_result glint__scene_upload(glint_scene *s, double *upload_ms)
                                         lights, &s->d_lights, "lights"));
     if (s->transmissive_tris) { /* the raster's transparency pass reads kt by triangle */
         const uint32_t ts = glint__soa_stride(s->nt); /* padded: read 8 at a time */
-        tkt = glint__calloc(ctx, ts, sizeof *tkt);
+        tkt = glint__calloc(ctx, (size_t)ts * GLINT_TGLASS_FIELDS, sizeof *tkt);
         if (!tkt) {
             r = glint__fail(ctx, GLINT_ERROR_OUT_OF_MEMORY, "out of host memory (scene upload)");
             goto cleanup;
         }
-        for (uint32_t t = 0; t < s->nt; ++t)
-            tkt[t] = s->materials[s->mat[s->idx[3 * t]]].kt;
-        GLINT_CHECK(r, glint__device_buffer(ctx, ro, (size_t)ts * sizeof *tkt, tkt, &s->d_tkt,
-                                            "triangle transmission"));
+        for (uint32_t t = 0; t < s->nt; ++t) {
+            const glint_material_desc *m = &s->materials[s->mat[s->idx[3 * t]]];
+            tkt[GLINT_TGLASS_KT * ts + t] = m->kt;
+            tkt[GLINT_TGLASS_IOR * ts + t] = m->ior;
+            tkt[GLINT_TGLASS_THICKNESS * ts + t] = m->thickness;
+        }
+        GLINT_CHECK(r, glint__device_buffer(ctx, ro, (size_t)ts * GLINT_TGLASS_FIELDS * sizeof *tkt,
+                                            tkt, &s->d_tkt, "triangle glass"));
     }
     s->d_vstride = st;
     s->d_ngroups = ngroups;

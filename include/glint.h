@@ -521,6 +521,14 @@ typedef enum glint_light_staging {
     GLINT_LIGHT_STAGING_LOCAL = 2
 } glint_light_staging;
 
+/* The refraction path shift of transmissive surfaces (scene conventions,
+ * "Transparency"). */
+typedef enum glint_refraction {
+    GLINT_REFRACTION_NONE = 0, /* ignored: what lies behind is seen at the same pixel */
+    GLINT_REFRACTION_SHIFT = 1 /* behind the nearest layer, seen where P + thickness T
+                                  projects (T the refracted ray; Gouraud shading) */
+} glint_refraction;
+
 /* Input only: what a render computes is read back from the frame
  * (glint_frame_get_image, glint_frame_get_stats). */
 typedef struct glint_render_desc {
@@ -535,6 +543,7 @@ typedef struct glint_render_desc {
      * versioned by its own size). NULL = exact sRGB to 8 bits, clamped, no
      * dither. */
     const glint_encode_desc *encode;
+    glint_refraction refraction; /* 0 = none */
 } glint_render_desc;
 #define GLINT_RENDER_DESC_INIT GLINT_INIT_(glint_render_desc)
 

@@ -138,8 +138,10 @@ typedef struct glint_gpu_view {
     glint_u32 width, height, tiles_x, tiles_y;
     glint_u32 tri_stride, num_chunks, interp_linear, encode_shift;
     glint_u32 encode_fused; /* 1: the raster encodes its tiles (glint_raster) */
-    glint_u32 pad2[3];
-} glint_gpu_view; /* 176 bytes */
+    glint_u32 infinite_viewer; /* V is to_viewer, else eye - P (glint_refract) */
+    glint_u32 pad2[2];
+    glint_f32 inv_view_proj[16]; /* clip -> world (the refraction shift's unprojection) */
+} glint_gpu_view; /* 240 bytes */
 
 /* Vertex-stage input fields (float SoA, stride glint_gpu_view.vertex_stride). */
 #define GLINT_VIN_PX 0
@@ -173,7 +175,14 @@ typedef struct glint_gpu_view {
  * k * W * H + p; kernels/raster.cl, glint_peel_tile): the sums
  * acc = sum T (1 - kt) I, the transmittance T, the last layer taken (depth,
  * triangle index as int bits), GLINT_LAYER_K slots for the pass's nearest
- * candidates (depth, index, intensity r g b, kt) and their count. */
+ * candidates (depth, index, intensity r g b, kt) and their
+ * count, and the nearest layer of all. */
+/* Per-triangle glass (float SoA, stride glint_gpu_view.tri_stride): kt,
+ * ior, thickness. */
+#define GLINT_TGLASS_KT 0
+#define GLINT_TGLASS_IOR 1
+#define GLINT_TGLASS_THICKNESS 2
+#define GLINT_TGLASS_FIELDS 3
 #define GLINT_LAYER_ACC_R 0
 #define GLINT_LAYER_ACC_G 1
 #define GLINT_LAYER_ACC_B 2
@@ -184,7 +193,10 @@ typedef struct glint_gpu_view {
 #define GLINT_LAYER_SLOT 6 /* planes of a slot: z, key, r, g, b, kt */
 #define GLINT_LAYER_S(j) (6 + GLINT_LAYER_SLOT * (j)) /* slot j, nearest first */
 #define GLINT_LAYER_COUNT GLINT_LAYER_S(GLINT_LAYER_K)
-#define GLINT_LAYER_PLANES (GLINT_LAYER_COUNT + 1)
+/* the nearest layer of all (the refraction shift's): triangle index, depth */
+#define GLINT_LAYER_NEAR_KEY (GLINT_LAYER_COUNT + 1)
+#define GLINT_LAYER_NEAR_Z (GLINT_LAYER_COUNT + 2)
+#define GLINT_LAYER_PLANES (GLINT_LAYER_COUNT + 3)
 #define GLINT_LAYER_NONE 0x7fffffff /* no candidate (above every triangle index) */
 
 /* Triangle setup records (32-bit SoA, stride glint_gpu_view.tri_stride).

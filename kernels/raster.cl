@@ -26,6 +26,9 @@ typedef struct glint_cvert {
 #ifndef GLINT_TRANSPARENT
 #define GLINT_TRANSPARENT 0 /* transmissive triangles: depth-peeled layers per tile */
 #endif
+#ifndef GLINT_REFRACT
+#define GLINT_REFRACT 0 /* the refraction shift: glint_refract composites */
+#endif
 #define GLINT_CLIP_MAX 9 /* 3 vertices + one per clip plane (5 planes) + 1 */
 
 /* Round to nearest, halves away from zero, from casts only (PoCL's rint is
@@ -818,6 +821,8 @@ GLINT_INLINE void glint_peel_init(int x0, int y0, int x1, int y1, uint width, ui
             glint_layer_put(layers, GLINT_LAYER_LAST_KEY, plane, p, as_float8((int8)-1), lanes,
                             whole);
             glint_peel_clear_slots(layers, plane, p, lanes, whole);
+            glint_layer_put(layers, GLINT_LAYER_NEAR_KEY, plane, p,
+                            as_float8((int8)GLINT_LAYER_NONE), lanes, whole);
         }
 }
 
@@ -949,6 +954,14 @@ glint_peel_tile(__constant glint_gpu_view *view, __global const uint *restrict i
                     glint_any(lanes & (cnt > 2.0f)); /* more behind the two kept: another pass */
                 float8 T = GLINT_G8(GLINT_LAYER_T), acc[3], lz = GLINT_G8(GLINT_LAYER_LAST_Z);
                 float8 lk = GLINT_G8(GLINT_LAYER_LAST_KEY);
+                /* the first layer a pixel takes is its nearest of all */
+                const int8 first = any1 & (as_int8(lk) == -1);
+                if (glint_any(first)) {
+                    glint_layer_put(layers, GLINT_LAYER_NEAR_KEY, plane, p,
+                                    GLINT_G8(GLINT_LAYER_S(0) + 1), first, whole);
+                    glint_layer_put(layers, GLINT_LAYER_NEAR_Z, plane, p,
+                                    GLINT_G8(GLINT_LAYER_S(0)), first, whole);
+                }
                 for (int c = 0; c < 3; ++c)
                     acc[c] = GLINT_G8(GLINT_LAYER_ACC_R + c);
                 for (int slot = 0; slot < GLINT_LAYER_K; ++slot) { /* nearest first */
@@ -970,6 +983,7 @@ glint_peel_tile(__constant glint_gpu_view *view, __global const uint *restrict i
                 glint_peel_clear_slots(layers, plane, p, any1, whole);
             }
     }
+#if !GLINT_REFRACT /* else glint_refract composites, once every tile is drawn */
     for (int y = y0; y <= y1; ++y)
         for (int xb = x0; xb <= x1; xb += 8) { /* blocks of 8 along the tile's rows */
             const uint p = (uint)y * width + (uint)xb;
@@ -984,6 +998,7 @@ glint_peel_tile(__constant glint_gpu_view *view, __global const uint *restrict i
                 glint_store8(color, c * plane + p, i0, acc + T * i0, lanes, whole);
             }
         }
+#endif
     return true;
 }
 #endif
@@ -1027,8 +1042,13 @@ glint_raster_body(__constant glint_gpu_view *view, __global const uint *restrict
     bool drawn = glint_tile_pass(view, idx, vout, tri, bounds, tkt, color, depth, layers, tx, ty,
                                  x0, y0, x1, y1, false, fused, false);
 #if GLINT_TRANSPARENT
-    drawn |= glint_peel_tile(view, idx, vout, tri, bounds, tkt, color, depth, layers, tx, ty, x0,
-                             y0, x1, y1, fused && !drawn);
+    const bool glass = glint_peel_tile(view, idx, vout, tri, bounds, tkt, color, depth, layers, tx,
+                                       ty, x0, y0, x1, y1, fused && !drawn);
+    drawn |= glass;
+#if GLINT_REFRACT
+    if (!glass) /* glint_refract reads every pixel's layers */
+        glint_peel_init(x0, y0, x1, y1, width, plane, layers);
+#endif
 #endif
 #if !(GLINT_PER_PIXEL || GLINT_COVERAGE)
     if (fused) {
@@ -1054,4 +1074,107 @@ __kernel void glint_raster(__constant glint_gpu_view *view, __global const uint 
 {
     glint_raster_body(view, idx, vout, tri, bounds, color, depth, pp, ct, ci, qtab, rgb8, flags,
                       tkt, layers, get_global_id(0));
+}
+
+/* The refraction shift (scene conventions, "Transparency"; --refraction
+ * shift), one work-item per pixel, after every tile is drawn: for the
+ * nearest transmissive layer, P is the pixel centre unprojected at its
+ * depth, N the triangle's vertex normals interpolated at P's barycentrics
+ * (in the triangle's own vertex order, whatever the raster's orientation or
+ * clipping did), flipped to face the viewer; T = refract(-V, N, 1 / ior),
+ * and I_0 is read at the pixel where P + thickness T projects (clamped to
+ * the image; no shift where the thickness is 0, the point is behind the
+ * eye, N is zero, or the ray is totally reflected).
+ * The composite acc + T_trans I_0 goes to the layers' sum planes (the host
+ * copies them to the colour image). */
+__kernel void glint_refract(__constant glint_gpu_view *view, __global const uint *restrict idx,
+                            __global const float *restrict vin,
+                            __global const float *restrict tglass,
+                            __global const float *restrict color, __global float *restrict layers)
+{
+#if GLINT_REFRACT
+    const uint p = get_global_id(0), width = view->width, height = view->height;
+    const uint plane = width * height;
+    if (p >= plane)
+        return;
+    const float T = layers[GLINT_LAYER_T * plane + p];
+    const int key = as_int(layers[GLINT_LAYER_NEAR_KEY * plane + p]);
+    uint src = p;
+    const uint ts = view->tri_stride, vs = view->vertex_stride;
+    const float thickness =
+        key != GLINT_LAYER_NONE ? tglass[GLINT_TGLASS_THICKNESS * ts + (uint)key] : 0.0f;
+    /* P: the pixel centre at the layer's depth, back to world space */
+    const float ndx = ((float)(p % width) + 0.5f) / (float)width * 2.0f - 1.0f;
+    const float ndy = 1.0f - ((float)(p / width) + 0.5f) / (float)height * 2.0f;
+    const float ndz = layers[GLINT_LAYER_NEAR_Z * plane + p];
+    __constant const float *im = view->inv_view_proj;
+    float h[4];
+    for (int r = 0; r < 4; ++r)
+        h[r] = im[r] * ndx + im[4 + r] * ndy + im[8 + r] * ndz + im[12 + r];
+    if (thickness > 0.0f && h[3] != 0.0f) {
+        const uint t = (uint)key;
+        const uint iv[3] = {idx[3 * t], idx[3 * t + 1], idx[3 * t + 2]};
+        float P[3], A[3][3], N[3], V[3];
+        for (int c = 0; c < 3; ++c) {
+            P[c] = h[c] / h[3];
+            for (int k = 0; k < 3; ++k)
+                A[k][c] = vin[(GLINT_VIN_PX + c) * vs + iv[k]];
+        }
+        /* P's barycentrics in the world triangle: sub-areas along its normal */
+        float e1[3], e2[3], ep[3];
+        for (int c = 0; c < 3; ++c)
+            e1[c] = A[1][c] - A[0][c], e2[c] = A[2][c] - A[0][c], ep[c] = P[c] - A[0][c];
+        const float n[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2],
+                            e1[0] * e2[1] - e1[1] * e2[0]};
+        const float n2 = n[0] * n[0] + n[1] * n[1] + n[2] * n[2];
+        const float u[3] = {ep[1] * e2[2] - ep[2] * e2[1], ep[2] * e2[0] - ep[0] * e2[2],
+                            ep[0] * e2[1] - ep[1] * e2[0]};
+        const float w[3] = {e1[1] * ep[2] - e1[2] * ep[1], e1[2] * ep[0] - e1[0] * ep[2],
+                            e1[0] * ep[1] - e1[1] * ep[0]};
+        const float b1 = n2 > 0.0f ? (u[0] * n[0] + u[1] * n[1] + u[2] * n[2]) / n2 : 0.0f;
+        const float b2 = n2 > 0.0f ? (w[0] * n[0] + w[1] * n[1] + w[2] * n[2]) / n2 : 0.0f;
+        const float b0 = 1.0f - b1 - b2;
+        for (int c = 0; c < 3; ++c) {
+            const uint fn = (GLINT_VIN_NX + c) * vs;
+            N[c] = b0 * vin[fn + iv[0]] + b1 * vin[fn + iv[1]] + b2 * vin[fn + iv[2]];
+            V[c] = view->infinite_viewer ? view->to_viewer[c] : view->eye[c] - P[c];
+        }
+        const float nn = N[0] * N[0] + N[1] * N[1] + N[2] * N[2];
+        const float vv = V[0] * V[0] + V[1] * V[1] + V[2] * V[2];
+        if (nn > 0.0f && vv > 0.0f) {
+            const float in = 1.0f / sqrt(nn), iv = 1.0f / sqrt(vv);
+            float c = 0.0f; /* N . I with I = -V, N facing the viewer: c <= 0 */
+            for (int k = 0; k < 3; ++k)
+                N[k] *= in, V[k] *= iv, c -= N[k] * V[k];
+            if (c > 0.0f) {
+                for (int k = 0; k < 3; ++k)
+                    N[k] = -N[k];
+                c = -c;
+            }
+            const float eta = 1.0f / tglass[GLINT_TGLASS_IOR * ts + t];
+            const float k2 = 1.0f - eta * eta * (1.0f - c * c);
+            if (k2 >= 0.0f) { /* else total internal reflection: no transmitted ray, no shift */
+                const float b = eta * c + sqrt(k2);
+                float Q[3];
+                for (int k = 0; k < 3; ++k)
+                    Q[k] = P[k] + thickness * (-eta * V[k] - b * N[k]);
+                __constant const float *m = view->view_proj;
+                const float cx = m[0] * Q[0] + m[4] * Q[1] + m[8] * Q[2] + m[12];
+                const float cy = m[1] * Q[0] + m[5] * Q[1] + m[9] * Q[2] + m[13];
+                const float cw = m[3] * Q[0] + m[7] * Q[1] + m[11] * Q[2] + m[15];
+                const float x = (cx / cw * 0.5f + 0.5f) * (float)width;
+                const float y = (0.5f - cy / cw * 0.5f) * (float)height;
+                if (cw > 0.0f && isfinite(x) && isfinite(y)) {
+                    const int xi = clamp((int)floor(x), 0, (int)width - 1);
+                    const int yi = clamp((int)floor(y), 0, (int)height - 1);
+                    src = (uint)yi * width + (uint)xi;
+                }
+            }
+        }
+    }
+    for (int c = 0; c < 3; ++c)
+        layers[(GLINT_LAYER_ACC_R + c) * plane + p] += T * color[c * plane + src];
+#else
+    (void)view, (void)idx, (void)vin, (void)tglass, (void)color, (void)layers;
+#endif
 }

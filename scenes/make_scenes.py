@@ -169,7 +169,8 @@ class Doc:
         return path
 
 
-def phong(doc, name, kd, ks, ns, ka=None, fresnel=False, double_sided=False, kt=0.0):
+def phong(doc, name, kd, ks, ns, ka=None, fresnel=False, double_sided=False, kt=0.0, ior=None,
+          thickness=None):
     """extras.phong material (what glint uses) plus a PBR look-alike for ordinary glTF viewers
     (a transmissive one, kt > 0, as BLEND with alpha 1 - kt)."""
     ph = {"ka": r6(ka if ka is not None else kd), "kd": r6(kd),
@@ -178,6 +179,10 @@ def phong(doc, name, kd, ks, ns, ka=None, fresnel=False, double_sided=False, kt=
         ph["fresnel"] = True
     if kt:
         ph["kt"] = kt
+    if ior is not None:
+        ph["ior"] = ior
+    if thickness is not None:
+        ph["thickness"] = thickness
     m = {"name": name, "extras": {"phong": ph},
          "pbrMetallicRoughness": {"baseColorFactor": r6(kd) + [r6(1.0 - kt)], "metallicFactor": 0.0,
                                   "roughnessFactor": r6((2.0 / (ns + 2.0)) ** 0.25)}}
@@ -437,8 +442,9 @@ def scene_spot_warn():
 
 def scene_glass():
     """Transparency: coloured boxes and a sphere behind a tinted glass pane, a glass sphere in
-    front of them (two layers wherever it is seen, both sides of a closed surface), and a second
-    pane crossing the first, so that no order of the triangles is right for a sorting renderer."""
+    front of them (two layers wherever it is seen, both sides of a closed surface), a second
+    pane crossing the first, so that no order of the triangles is right for a sorting renderer,
+    and a refracting block (ior 1.5, thickness 1.4: --refraction shift displaces what lies behind)."""
     d = Doc("glass")
     floor = d.geometry(*ground(14.0, 14.0, 28, 28))
     floor["material"] = phong(d, "floor", kd=[0.42, 0.42, 0.40], ks=0.15, ns=20)
@@ -466,6 +472,12 @@ def scene_glass():
                                              kt=0.8, double_sided=True))
     roots.append(d.node("glass_ball", mesh=d.mesh("glass_ball", [glass_ball]),
                         translation=[-1.5, 0.8, 1.6], scale=[0.8, 0.8, 0.8]))
+    # a refracting block: with --refraction shift what lies behind it is seen displaced
+    block = d.geometry(flat_box(1.4, 1.4, 1.4))
+    clear = phong(d, "refracting_block", kd=[0.85, 0.9, 0.9], ks=0.7, ns=150, kt=0.85, ior=1.5,
+                  thickness=1.4, double_sided=True)
+    roots.append(d.node("refracting_block", mesh=d.mesh("refracting_block", [dict(block, material=clear)]),
+                        translation=[3.3, 0.7, 1.8], rotation=quat_axis_angle([0, 1, 0], 0.5)))
     roots.append(d.light("sun", {"type": "directional", "color": [1.0, 0.95, 0.88], "intensity": 0.8},
                          [-4.0, 8.0, 6.0], [0.0, 0.0, 0.0]))
     roots.append(d.light("fill", {"type": "point", "color": [0.6, 0.75, 1.0], "intensity": 9.0},
@@ -630,7 +642,9 @@ def validate(path):
             for k, v in ph.items():
                 ok = (isvec(v, 3) and all(x >= 0 for x in v) if k in ("ka", "kd", "ks") else
                       isnum(v) and v > 0 if k == "ns" else
-                      isnum(v) and 0 <= v <= 1 if k == "kt" else
+                      isnum(v) and 0 <= v <= 1 if k in ("kt", "frost") else
+                      isnum(v) and v > 0 if k == "ior" else
+                      isnum(v) and v >= 0 if k == "thickness" else
                       isinstance(v, bool) if k == "fresnel" else False)
                 req(ok, "material %d: bad extras.phong.%s" % (i, k))
 

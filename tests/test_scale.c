@@ -287,7 +287,7 @@ static uint64_t formula(uint64_t w, uint64_t h, uint64_t nv, uint64_t nt, uint64
     const uint64_t per_vertex = vs * (40 + 36 + 4);              /* output, input, material */
     const uint64_t per_triangle = ts * 96 + (nt ? nt * 12 : 64) + (nc + ng + 1) * 8;
     const uint64_t scene = (nm ? nm : 1) * 48 + (nl ? (nl + 7) / 8 : 1) * 640;
-    const uint64_t fixed = 176 + 640 + 96 + 258 * 4 + 16257 * 2 + 2048 + 256;
+    const uint64_t fixed = 240 + 640 + 96 + 258 * 4 + 16257 * 2 + 2048 + 256;
     return per_pixel + per_tile + per_vertex + per_triangle + scene + fixed;
 }
 
@@ -319,7 +319,7 @@ static void test_device_bytes(void **state)
         glint_frame_destroy(f);
         glint_scene_destroy(s);
     }
-    /* transparency: the layer planes, kt per triangle and the second set
+    /* transparency: the layer planes, the glass per triangle and the second set
      * of chunk bounds, as docs/pipeline.md's formula has them */
     {
         glint_scene *g = grid_scene(e, w, h, 300);
@@ -333,7 +333,7 @@ static void test_device_bytes(void **state)
         glint_frame *f = test_render(e, g, w, h, &rd);
         st = test_stats(f);
         const uint64_t nt = g->nt, ts = (nt + 15) / 16 * 16, nc = (nt + 127) / 128;
-        const uint64_t extra = 76ull * w * h + 4 * ts + (nc + (nc + 31) / 32 + 1) * 8;
+        const uint64_t extra = 84ull * w * h + 12 * ts + (nc + (nc + 31) / 32 + 1) * 8;
         assert_int_equal(st.device_bytes,
                          formula(w, h, g->nv, g->nt, g->nm, g->nl) + extra);
         assert_int_equal(st.device_bytes, glint__held_bytes(f, g));
@@ -405,7 +405,7 @@ static void test_absurd_frame_refused(void **state)
                  "of device memory, device has");
     assert_null(f);
     expect_memory_message(e, "a 1000000 x 1000000 frame",
-                          19000000000000ull + 31250ull * 31250 + 176 + 80); /* tiles */
+                          19000000000000ull + 31250ull * 31250 + 240 + 80); /* tiles */
     assert_contains(e->last_error, "its largest buffer, the colour image, needs 11444092 MiB");
     /* the same sizes that overflow 64 bits: still a clean refusal */
     glint_frame_desc huge = {sizeof(glint_frame_desc), UINT32_MAX, UINT32_MAX};

@@ -277,6 +277,116 @@ static void test_glass_parameters(void **state)
     glint_scene_destroy(s);
 }
 
+/* A scene of the pixel camera with the infinite viewer: a colour ramp
+ * (opaque, z = -50) and, with glass, a transmissive quad over pixels
+ * [2, 56) x [8, 40) at z = 0 whose vertex normals lean to +x. */
+static glint_scene *ramp_scene(test_env *e, bool glass, float kt, float ior, float thickness,
+                               double sx)
+{
+    glint_scene *s;
+    assert_int_equal(glint_scene_create(e->ctx, &s), GLINT_OK);
+    test_ortho_pixels(s, W, H);
+    test_add_front_light(s);
+    glint_scene_settings st = GLINT_SCENE_SETTINGS_INIT;
+    st.infinite_viewer = 1;
+    assert_int_equal(glint_scene_set_settings(s, &st), GLINT_OK);
+    const quad ramp = {0, 0, W, H, -50, {0, 0, 0}, 0};
+    uint32_t m = test_flat_material(s);
+    const double xy[12] = {ramp.x0, ramp.y0, ramp.x1, ramp.y0, ramp.x1, ramp.y1,
+                           ramp.x0, ramp.y0, ramp.x1, ramp.y1, ramp.x0, ramp.y1};
+    float col[18];
+    for (int v = 0; v < 6; ++v) { /* colour along x: every pixel its own value */
+        const double u = xy[2 * v] / W;
+        col[3 * v] = (float)u, col[3 * v + 1] = (float)(0.5 * u + 0.2), col[3 * v + 2] = 0.3f;
+    }
+    test_add_screen_tris(s, W, H, xy, 2, ramp.z, m, col);
+    if (glass) {
+        glint_material_desc md = GLINT_MATERIAL_DESC_INIT;
+        md.kd[0] = 0.2f, md.kd[1] = 0.6f, md.kd[2] = 0.9f;
+        md.kt = kt, md.ior = ior, md.thickness = thickness;
+        assert_int_equal(glint_scene_add_material(s, &md, &m), GLINT_OK);
+        const double gx0 = 2, gx1 = 56, gy0 = 8, gy1 = 40;
+        const float p[12] = {(float)(gx0 - W / 2.0), (float)(H / 2.0 - gy0), 0,
+                             (float)(gx1 - W / 2.0), (float)(H / 2.0 - gy0), 0,
+                             (float)(gx1 - W / 2.0), (float)(H / 2.0 - gy1), 0,
+                             (float)(gx0 - W / 2.0), (float)(H / 2.0 - gy1), 0};
+        const double l = sqrt(sx * sx + 1);
+        float n[12];
+        for (int v = 0; v < 4; ++v)
+            n[3 * v] = (float)(sx / l), n[3 * v + 1] = 0, n[3 * v + 2] = (float)(1 / l);
+        const uint32_t idx[6] = {0, 2, 1, 0, 3, 2};
+        glint_mesh_desc mesh = GLINT_MESH_DESC_INIT;
+        mesh.vertex_count = 4, mesh.positions = p, mesh.normals = n;
+        mesh.index_count = 6, mesh.indices = idx, mesh.material = m;
+        assert_int_equal(glint_scene_add_mesh(s, &mesh), GLINT_OK);
+    }
+    return s;
+}
+
+static const float *linear_of(glint_frame *f)
+{
+    glint_image im = GLINT_IMAGE_INIT;
+    assert_int_equal(glint_frame_get_image(f, GLINT_IMAGE_KIND_RGB_LINEAR, &im), GLINT_OK);
+    return im.data;
+}
+
+/* The refraction shift against float64: behind the glass, I_0 comes from
+ * the pixel where P + thickness T projects, T = refract(-V, N, 1 / ior)
+ * computed here in float64 (5 pixels to the left here, clamped at the
+ * image's edge); the glass's own term is the unshifted render's; where the
+ * thickness is 0 nothing moves. */
+static void test_refraction_shift(void **state)
+{
+    test_env *e = *state;
+    const float kt = 0.5f, ior = 1.5f, th = 31.2f;
+    const double sx = 0.5;
+    /* float64: T for N = (sx, 0, 1) / l, I = -V = (0, 0, -1), eta = 1 / ior */
+    const double l = sqrt(sx * sx + 1), N[3] = {sx / l, 0, 1 / l}, eta = 1.0 / ior;
+    const double c = -N[2], k = 1 - eta * eta * (1 - c * c), b = eta * c + sqrt(k);
+    const double T[3] = {-b * N[0], 0, -eta - b * N[2]};
+    glint_scene *ramp = ramp_scene(e, false, 0, 0, 0, sx);
+    glint_scene *flat = ramp_scene(e, true, kt, ior, th, sx);
+    glint_frame *f0 = test_render(e, ramp, W, H, NULL), *fn = test_render(e, flat, W, H, NULL);
+    glint_render_desc rd = GLINT_RENDER_DESC_INIT;
+    rd.refraction = GLINT_REFRACTION_SHIFT;
+    glint_frame *fs = test_render(e, flat, W, H, &rd);
+    const float *i0 = linear_of(f0), *none = linear_of(fn), *shift = linear_of(fs);
+    int shifted = 0;
+    for (int y = 0; y < H; ++y)
+        for (int x = 0; x < W; ++x) {
+            const bool in_glass = x >= 2 && x < 56 && y >= 8 && y < 40;
+            int xs = x;
+            if (in_glass) {
+                const double px = x + 0.5 + th * T[0]; /* screen x of P + th T */
+                xs = (int)floor(px);
+                xs = xs < 0 ? 0 : xs > W - 1 ? W - 1 : xs;
+                shifted += xs != x;
+            }
+            for (int ch = 0; ch < 3; ++ch) {
+                const size_t p = 3 * ((size_t)y * W + x), q = 3 * ((size_t)y * W + xs);
+                const double want = in_glass ? none[p] - kt * (double)i0[p] + kt * (double)i0[q]
+                                             : none[p];
+                if (fabs(shift[p] - want) > 1e-5)
+                    fail_msg("pixel (%d,%d) channel %d: glint %.7g, want %.7g (from x = %d)", x,
+                             y, ch, shift[p], want, xs);
+            }
+        }
+    assert_true(shifted > 40 * 20); /* the shift moved what is seen behind the glass */
+    printf("  %d pixels see I_0 from %.3f pixels away (float64)\n", shifted, th * T[0]);
+    glint_frame_destroy(f0);
+    glint_frame_destroy(fn);
+    glint_frame_destroy(fs);
+    glint_scene_destroy(flat);
+    /* thickness 0: a thin wall, no shift: the same bytes as refraction none */
+    glint_scene *thin = ramp_scene(e, true, kt, ior, 0, sx);
+    glint_frame *a = test_render(e, thin, W, H, NULL), *bsh = test_render(e, thin, W, H, &rd);
+    assert_memory_equal(linear_of(a), linear_of(bsh), (size_t)W * H * 3 * sizeof(float));
+    glint_frame_destroy(a);
+    glint_frame_destroy(bsh);
+    glint_scene_destroy(thin);
+    glint_scene_destroy(ramp);
+}
+
 int main(int argc, char **argv)
 {
     const struct CMUnitTest tests[] = {
@@ -286,6 +396,7 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_equal_depths),
         cmocka_unit_test(test_composite_through_post_stage),
         cmocka_unit_test(test_glass_parameters),
+        cmocka_unit_test(test_refraction_shift),
     };
     return test_main(argc, argv, "transparency", tests, test_env_setup, test_env_teardown);
 }

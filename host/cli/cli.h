@@ -108,7 +108,8 @@ enum {
     OPT_SCAN,
     OPT_DOMAIN,
     OPT_SEED,
-    OPT_PNG
+    OPT_PNG,
+    OPT_REFRACTION
 };
 
 /* The post stage's options, shared by render and encode. */

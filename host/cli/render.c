@@ -24,6 +24,9 @@ const char usage_render[] =
     "      --shading MODE        gouraud (default) or phong (per-pixel lighting)\n"
     "      --area-samples N      sample every area light on an N x N grid, 1..1024\n"
     "                            (default: each light's own samples from the file)\n"
+    "      --refraction MODE     none (default: what lies behind glass is seen at the same\n"
+    "                            pixel) or shift (seen where the refracted ray leaves a\n"
+    "                            glass of the material's thickness; Gouraud)\n"
     "      --kernel KIND         specialized (default: built for the scene's features,\n"
     "                            see glint info) or general (every feature compiled in)\n"
     "      --light-staging WHERE auto (default: local memory on GPUs, else global),\n"
@@ -47,6 +50,7 @@ typedef struct render_opts {
     glint_shading shading;
     glint_kernel kernel;
     glint_light_staging staging;
+    glint_refraction refraction;
     cli_post post;
     int json, exr_float;
     out_format fmt;
@@ -65,6 +69,7 @@ static int parse_render_args(int argc, char **argv, render_opts *o)
         {"kernel", required_argument, NULL, OPT_KERNEL},
         {"light-staging", required_argument, NULL, OPT_LIGHT_STAGING},
         {"area-samples", required_argument, NULL, OPT_AREA_SAMPLES},
+        {"refraction", required_argument, NULL, OPT_REFRACTION},
         POST_LONG_OPTIONS,
         {"device", required_argument, NULL, OPT_DEVICE},
         {"frames", required_argument, NULL, OPT_FRAMES},
@@ -148,6 +153,14 @@ static int parse_render_args(int argc, char **argv, render_opts *o)
                                    "--light-staging must be 'auto', 'global' or 'local', not '%s'",
                                    optarg);
             break;
+        case OPT_REFRACTION:
+            if (strcmp(optarg, "none") == 0)
+                o->refraction = GLINT_REFRACTION_NONE;
+            else if (strcmp(optarg, "shift") == 0)
+                o->refraction = GLINT_REFRACTION_SHIFT;
+            else
+                return usage_error(cmd, "--refraction must be 'none' or 'shift', not '%s'", optarg);
+            break;
         case OPT_AREA_SAMPLES:
             if (!parse_long(optarg, 1, 1024, &o->area_samples))
                 return usage_error(cmd, "--area-samples must be an integer in 1..1024, not '%s'",
@@ -197,6 +210,7 @@ static int render_frames(cli_log *lg, glint_context *ctx, glint_scene *scene, gl
         rd.kernel = o->kernel;
         rd.light_staging = o->staging;
         rd.encode = &o->post.d;
+        rd.refraction = o->refraction;
         unsigned mark = lg->errors;
         glint_result rc = glint_render(ctx, scene, &rd, frame);
         st[i].size = sizeof st[i];
@@ -323,6 +337,7 @@ static void report_json(const render_opts *o, glint_context *ctx, const glint_sc
     jw_str(&w, "shading", o->shading == GLINT_SHADING_PHONG ? "phong" : "gouraud");
     jw_str(&w, "kernel", o->kernel == GLINT_KERNEL_GENERAL ? "general" : "specialized");
     jw_str(&w, "light_staging", st[0].light_tiles ? "local" : "global");
+    jw_str(&w, "refraction", o->refraction == GLINT_REFRACTION_SHIFT ? "shift" : "none");
     jw_post(&w, &o->post);
     jw_num(&w, "load_ms", fg->load_ms);
     jw_num(&w, "upload_ms", st[0].upload_ms);

@@ -189,6 +189,9 @@ int cmd_info(int argc, char **argv)
         printf("              left out:%s\n", off[0] ? off : " (nothing)");
         printf("              light loops:%s\n", loops);
         printf("              (%s)\n", kopt);
+        if (info.transmissive_materials)
+            printf("transparency: exact layers, depth-peeled per tile (Gouraud; --refraction "
+                   "shift for the path shift; --shading phong draws them opaque)\n");
     }
     status = EXIT_OK;
 

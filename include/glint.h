@@ -195,7 +195,7 @@ enum {
     GLINT_FEATURE_AMBIENT = 1u << 13,     /* Ia != 0 */
     GLINT_FEATURE_TWO_SIDED = 1u << 14,   /* doubleSided material */
     GLINT_FEATURE_VERTEX_COLOR = 1u << 15, /* COLOR_0 */
-    GLINT_FEATURE_TRANSMISSION = 1u << 16, /* kt > 0 (drawn opaque for now) */
+    GLINT_FEATURE_TRANSMISSION = 1u << 16, /* kt > 0: composited layers (docs/pipeline.md) */
     GLINT_FEATURE_HEADLIGHT = 1u << 17,   /* no light in the scene: headlight added */
     GLINT_FEATURE_ORTHOGRAPHIC = 1u << 18,
     GLINT_FEATURE_DEFAULT_CAMERA = 1u << 19,
@@ -206,7 +206,7 @@ typedef struct glint_material_desc {
     size_t size;               /* sizeof(glint_material_desc): GLINT_MATERIAL_DESC_INIT */
     float ka[3], kd[3], ks[3]; /* RGB, linear; all zero is a valid black material */
     float ns;                  /* specular exponent, >= 0 */
-    float kt;                  /* transmission 0..1 (kept; drawn opaque for now) */
+    float kt;                  /* transmission 0..1: I = (1 - kt) I_refl + kt I_behind */
     uint32_t fresnel;          /* 0 = constant ks; 1 = Schlick with ks as F0 */
     uint32_t double_sided;     /* 0 = one-sided lighting; 1 = two-sided */
     /* Transmissive materials (kt > 0; scene conventions, "Transparency"): */
@@ -340,7 +340,7 @@ typedef struct glint_scene_info {
     uint32_t lights;          /* point lights after area-light expansion, headlight excluded */
     uint32_t punctual_lights, area_lights;
     uint32_t materials;
-    uint32_t transmissive_materials; /* kt > 0: drawn opaque for now */
+    uint32_t transmissive_materials; /* kt > 0 */
     uint32_t features;        /* GLINT_FEATURE_* bits */
     float bounds_min[3], bounds_max[3]; /* world-space box of the vertices */
 } glint_scene_info;

@@ -102,8 +102,7 @@ int glint__program_kind_options(glint_program_kind kind, const glint_kernel_feat
         return snprintf(buf, n, "-cl-std=CL1.2 -DGLINT_TWO_SIDED=%d -DGLINT_PER_PIXEL=%d "
                         "-DGLINT_COVERAGE=%d -DGLINT_TRANSPARENT=%d -DGLINT_REFRACT=%d",
                         (f->general || f->two_sided) && !f->per_pixel, f->per_pixel, f->coverage,
-                        f->transparent && !f->per_pixel && !f->coverage,
-                        f->refract && f->transparent && !f->per_pixel && !f->coverage);
+                        f->transparent, f->refract);
     default:
         return snprintf(buf, n, "-cl-std=CL1.2");
     }

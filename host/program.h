@@ -51,9 +51,10 @@ typedef struct glint_kernel_features {
     bool per_pixel; /* GLINT_SHADING_PHONG: visibility buffer, then a shade pass */
     bool coverage; /* tests only: raster counts covering triangles per pixel in R */
     bool light_tiles; /* the vertex stage stages the lights in local memory */
-    bool transparent; /* some triangle is transmissive: the raster peels its layers
-                         (Gouraud; per-pixel shading draws them opaque for now) */
-    bool refract;     /* with the refraction shift, where some glass has a thickness */
+    bool transparent; /* some triangle is transmissive and the frame is Gouraud (not
+                         per-pixel, not coverage): the raster peels its layers */
+    bool refract;     /* transparent, with the refraction shift, where some glass has a
+                         thickness */
     /* a bit per light class (GLINT_LIGHT_CLASS_KEY) with a copy of the light loop
      * of its own, and whether any other class may occur */
     uint32_t classes;

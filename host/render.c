@@ -60,6 +60,10 @@ void glint__render_features(const glint_scene *s, const glint_render_desc *desc,
         kf->general |= extra->general;
         kf->no_cull = extra->no_cull;
     }
+    /* the raster composites transmissive layers in Gouraud frames only
+     * (per-pixel shading draws them opaque; coverage counts them) */
+    kf->transparent = kf->transparent && !kf->per_pixel && !kf->coverage;
+    kf->refract = kf->refract && kf->transparent;
 }
 
 glint_result glint_scene_get_kernel_options(const glint_scene *s, const glint_render_desc *desc,
@@ -112,8 +116,10 @@ glint_result glint__render(glint_context *ctx, glint_scene *s, const glint_rende
     /* Everything this render needs on the device, before any of it is
      * allocated (the post stage's host tables first: their sizes count). */
     GLINT_TRY(glint__post_tables_ready(ctx, &f->post, &post));
+    glint_kernel_features kf;
+    glint__render_features(s, desc, extra, &kf);
     glint_device_need need = {0};
-    glint__render_need(&need, s, f, &post, desc->shading == GLINT_SHADING_PHONG);
+    glint__render_need(&need, s, f, &post, kf.transparent);
     char subject[160];
     snprintf(subject, sizeof subject, "rendering %u triangles (%u vertices) into a %u x %u frame",
              s->nt, s->nv, f->width, f->height);
@@ -126,9 +132,7 @@ glint_result glint__render(glint_context *ctx, glint_scene *s, const glint_rende
     f->have_rgb = f->have_linear = f->have_depth = false;
 
     GLINT_CHECK(r, glint__scene_upload(s, &st.upload_ms));
-    glint_kernel_features kf;
-    glint__render_features(s, desc, extra, &kf);
-    if (kf.transparent && kf.per_pixel)
+    if (s->transmissive_tris && kf.per_pixel)
         glint__warn(ctx, "%u transmissive triangle(s): drawn opaque with per-pixel shading for now "
                     "(Gouraud composites them)", s->transmissive_tris);
     glint_program *vprog, *rprog, *sprog = NULL;
@@ -154,7 +158,7 @@ glint_result glint__render(glint_context *ctx, glint_scene *s, const glint_rende
     GLINT_CHECK(r, glint__post_prepare(ctx, &f->post, f->width, f->height, &post));
     vs.view.encode_shift = f->post.tables.code.shift;
     /* the plain encode of a Gouraud frame runs in the raster, tile by tile */
-    const bool refract = kf.refract && kf.transparent && !kf.per_pixel && !kf.coverage;
+    const bool refract = kf.refract;
     const bool fused = glint__post_fusable(&post) && !kf.per_pixel && !kf.coverage && !refract;
     vs.view.encode_fused = fused;
     vs.view.infinite_viewer = s->settings.infinite_viewer != 0;
@@ -164,7 +168,7 @@ glint_result glint__render(glint_context *ctx, glint_scene *s, const glint_rende
         glint__post_raster_encode(&f->post, &enc);
     }
     GLINT_CHECK(r, glint__vertex_out_reserve(ctx, &f->vout, s->d_vstride));
-    const bool transparent = kf.transparent && !kf.per_pixel && !kf.coverage;
+    const bool transparent = kf.transparent;
     GLINT_CHECK(r, glint__bins_reserve(ctx, &f->bins, vs.view.tri_stride, nchunks, transparent));
 
     double t0 = glint__now_ms();
@@ -211,16 +215,16 @@ cleanup:
 /* ------------------------------------------------------------ what a render holds */
 
 void glint__render_need(glint_device_need *n, const glint_scene *s, const glint_frame *f,
-                        const glint_post_params *p, bool per_pixel)
+                        const glint_post_params *p, bool transparent)
 {
     const uint32_t vstride = glint__soa_stride(s->nv), tstride = glint__soa_stride(s->nt);
     const uint32_t nchunks = (uint32_t)(((uint64_t)s->nt + GLINT_CHUNK - 1) / GLINT_CHUNK);
     glint__need_frame(n, f->width, f->height, glint__post_out_bytes(p, f->width, f->height));
     glint__need_vertex_out(n, vstride);
-    glint__need_bins(n, tstride, nchunks, s->transmissive_tris && !per_pixel);
+    glint__need_bins(n, tstride, nchunks, transparent);
     glint__need_scene(n, s);
     glint__post_need(n, &f->post, f->width, f->height, p);
-    if (s->transmissive_tris && !per_pixel)
+    if (transparent)
         glint__need_layers(n, f->width, f->height);
 }
 

@@ -53,7 +53,18 @@ static const kind_info kinds[GLINT_PROGRAM_KINDS] = {
                               {K(k_setup, "glint_setup"), K(k_chunks, "glint_chunks"),
                                K(k_raster, "glint_raster"), K(k_encode, "glint_encode"),
                                K(k_encode_grey, "glint_encode_grey"),
-                               K(k_refract, "glint_refract")}},
+                               K(k_composite, "glint_composite"), K(k_pyramid, "glint_pyramid")}},
+    /* the same with the lighting: per-pixel transparency lights each layer
+     * as it composites it (the lighting's options, so it is rebuilt with
+     * the scene's features, as the shade program is) */
+    [GLINT_PROGRAM_RASTER_LIT] = {"raster_lit",
+                                  {"glint_abi.h", "glint_target.h", "glint_post.h", "output.cl",
+                                   "lighting.cl", "shade.cl", "raster.cl"},
+                                  {K(k_setup, "glint_setup"), K(k_chunks, "glint_chunks"),
+                                   K(k_raster, "glint_raster"), K(k_encode, "glint_encode"),
+                                   K(k_encode_grey, "glint_encode_grey"),
+                                   K(k_composite, "glint_composite"),
+                                   K(k_pyramid, "glint_pyramid")}},
     [GLINT_PROGRAM_SHADE] = {"shade",
                              {"glint_abi.h", "glint_target.h", "lighting.cl", "shade.cl"},
                              {K(k_shade, "glint_shade")}},
@@ -77,6 +88,11 @@ static const kind_info kinds[GLINT_PROGRAM_KINDS] = {
 };
 #undef K
 
+glint_program_kind glint__raster_kind(const glint_kernel_features *f)
+{
+    return f->per_pixel && f->transparent ? GLINT_PROGRAM_RASTER_LIT : GLINT_PROGRAM_RASTER;
+}
+
 const char *glint__program_kind_name(glint_program_kind kind)
 {
     return (unsigned)kind < GLINT_PROGRAM_KINDS ? kinds[kind].name : "?";
@@ -92,17 +108,24 @@ int glint__program_kind_options(glint_program_kind kind, const glint_kernel_feat
         if (f->per_pixel) /* it only transforms: no lighting code */
             return snprintf(buf, n, "-cl-std=CL1.2 -DGLINT_PER_PIXEL=1");
         return glint__program_options(f, buf, n);
-    case GLINT_PROGRAM_SHADE: {
+    case GLINT_PROGRAM_SHADE:
+    case GLINT_PROGRAM_RASTER_LIT: {
         glint_kernel_features s = *f;
         s.two_sided = s.coverage = s.light_tiles = false; /* read per lane / not used there */
         s.per_pixel = true;
-        return glint__program_options(&s, buf, n);
+        const int k = glint__program_options(&s, buf, n);
+        if (kind == GLINT_PROGRAM_SHADE || k < 0 || (size_t)k >= n)
+            return k;
+        return k + snprintf(buf + k, n - (size_t)k,
+                            " -DGLINT_TRANSPARENT=1 -DGLINT_REFRACT=%d -DGLINT_FROST=%d",
+                            f->refract, f->frost);
     }
     case GLINT_PROGRAM_RASTER: /* and the encode kernels */
         return snprintf(buf, n, "-cl-std=CL1.2 -DGLINT_TWO_SIDED=%d -DGLINT_PER_PIXEL=%d "
-                        "-DGLINT_COVERAGE=%d -DGLINT_TRANSPARENT=%d -DGLINT_REFRACT=%d",
+                        "-DGLINT_COVERAGE=%d -DGLINT_TRANSPARENT=%d -DGLINT_REFRACT=%d "
+                        "-DGLINT_FROST=%d",
                         (f->general || f->two_sided) && !f->per_pixel, f->per_pixel, f->coverage,
-                        f->transparent, f->refract);
+                        f->transparent, f->refract, f->frost);
     default:
         return snprintf(buf, n, "-cl-std=CL1.2");
     }

@@ -14,12 +14,14 @@ extern "C" {
 typedef enum glint_program_kind {
     GLINT_PROGRAM_VERTEX, /* glint_vertex: the lighting features */
     GLINT_PROGRAM_RASTER, /* glint_setup, glint_chunks, glint_raster; glint_encode(_grey) */
+    GLINT_PROGRAM_RASTER_LIT, /* the raster's kernels with the lighting: it lights the
+                                 transmissive layers of a per-pixel frame itself */
     GLINT_PROGRAM_SHADE,  /* glint_shade (per-pixel lighting) */
     GLINT_PROGRAM_DITHER, /* the post stage's maximum, ordered, halftone, diffusion */
     GLINT_PROGRAM_KINDS
 } glint_program_kind;
 #define GLINT_PROGRAM_MAX_KERNELS 16
-#define GLINT_PROGRAM_MAX_FILES 6 /* kernels/ files a program compiles */
+#define GLINT_PROGRAM_MAX_FILES 8 /* kernels/ files a program compiles */
 
 struct glint_program {
     glint_program_kind kind;
@@ -28,7 +30,8 @@ struct glint_program {
     bool stored; /* in the binary cache (loaded from it, or written after its first use) */
     bool cached; /* loaded from the binary cache */
     /* the kernels of its kind; the others stay NULL */
-    cl_kernel k_vertex, k_setup, k_chunks, k_raster, k_shade, k_encode, k_refract;
+    cl_kernel k_vertex, k_setup, k_chunks, k_raster, k_shade, k_encode, k_composite;
+    cl_kernel k_pyramid;
     /* post stage (post_device.c): maximum, ordered/random, halftone, and per error
      * diffusion kernel (GLINT_PM_FS..ATKINSON) the raster wavefront and the
      * serpentine scan */
@@ -55,6 +58,7 @@ typedef struct glint_kernel_features {
                          per-pixel, not coverage): the raster peels its layers */
     bool refract;     /* transparent, with the refraction shift, where some glass has a
                          thickness */
+    bool frost;       /* transparent, and some glass is frosted (glint__frost_weight) */
     /* a bit per light class (GLINT_LIGHT_CLASS_KEY) with a copy of the light loop
      * of its own, and whether any other class may occur */
     uint32_t classes;
@@ -68,6 +72,15 @@ int glint__program_options(const glint_kernel_features *f, char *buf, size_t n);
 int glint__program_kind_options(glint_program_kind kind, const glint_kernel_features *f,
                                 char *buf, size_t n);
 const char *glint__program_kind_name(glint_program_kind kind);
+/* The program of the raster stage for f: GLINT_PROGRAM_RASTER_LIT where the
+ * raster lights transmissive layers per pixel, else GLINT_PROGRAM_RASTER. */
+glint_program_kind glint__raster_kind(const glint_kernel_features *f);
+/* The composite waits for every tile (glint_composite, kernels/raster.cl):
+ * I_0 is read elsewhere than at the pixel, or lit after the raster. */
+static inline bool glint__composite_deferred(const glint_kernel_features *f)
+{
+    return f->transparent && (f->refract || f->frost || f->per_pixel);
+}
 /* The embedded sources of kind's program, in order (*count of them, at
  * most GLINT_PROGRAM_MAX_FILES). */
 glint_result glint__program_source(glint_program_kind kind, const char **src, cl_uint *count);

@@ -1,6 +1,7 @@
 /* raster.c: stage 2 launches: triangle setup, chunk bounds, tile raster;
  * and its hand-offs: the bins (setup -> raster) and the planes (raster ->
  * shading, post stage, readback). */
+#include <math.h>
 #include <string.h>
 
 #include "raster.h"
@@ -75,7 +76,8 @@ void glint__planes_release(glint_planes *pl)
     release_mem(&pl->d_depth);
     release_mem(&pl->d_tiles);
     release_mem(&pl->d_layers);
-    pl->layers_bytes = 0;
+    release_mem(&pl->d_pyramid);
+    pl->layers_bytes = pl->pyramid_bytes = 0;
 }
 
 static uint64_t layers_bytes(uint32_t w, uint32_t h)
@@ -83,9 +85,29 @@ static uint64_t layers_bytes(uint32_t w, uint32_t h)
     return glint__mul_sat((uint64_t)w * h, GLINT_LAYER_PLANES * sizeof(float));
 }
 
-void glint__need_layers(glint_device_need *n, uint32_t w, uint32_t h)
+uint32_t glint__pyramid_levels(uint32_t w, uint32_t h)
+{
+    uint32_t l = 0;
+    for (; w > 1 || h > 1; ++l)
+        w = (w + 1) / 2, h = (h + 1) / 2;
+    return l;
+}
+
+uint64_t glint__pyramid_bytes(uint32_t w, uint32_t h)
+{
+    uint64_t sum = 0;
+    while (w > 1 || h > 1) {
+        w = (w + 1) / 2, h = (h + 1) / 2;
+        sum += (uint64_t)w * h * 3 * sizeof(float);
+    }
+    return sum;
+}
+
+void glint__need_layers(glint_device_need *n, uint32_t w, uint32_t h, bool frost)
 {
     glint__need_add(n, layers_bytes(w, h), "the transparency layers");
+    if (frost)
+        glint__need_add(n, glint__pyramid_bytes(w, h), "the frosted glass's image pyramid");
 }
 
 void glint__need_planes(glint_device_need *n, uint32_t w, uint32_t h)
@@ -154,23 +176,52 @@ cleanup:
 
 /* ------------------------------------------------------------ stage */
 
-glint_result glint__refract_stage(glint_context *ctx, glint_program *p, const glint_scene *s,
-                                  const glint_view_device *v, glint_planes *pl)
+glint_result glint__composite_stage(glint_context *ctx, glint_program *p, const glint_scene *s,
+                                    const glint_view_device *v, glint_planes *pl, bool frost)
 {
-    cl_mem args[] = {v->d_view, s->d_idx, s->d_vin, s->d_tkt, pl->d_color, pl->d_layers};
-    GLINT_TRY(glint__kernel_mems(ctx, p->k_refract, 0, args, 6));
+    const uint32_t levels = frost ? glint__pyramid_levels(pl->width, pl->height) : 0;
+    if (levels) {
+        GLINT_TRY(glint__buffer_grow(ctx, &pl->d_pyramid, &pl->pyramid_bytes,
+                                     (size_t)glint__pyramid_bytes(pl->width, pl->height),
+                                     "the frosted glass's image pyramid"));
+        /* level l + 1 from level l, the colour image being level 0; the
+         * levels lie one after the other in the pyramid (offsets in floats) */
+        cl_uint w = pl->width, h = pl->height, from = 0, to = 0;
+        for (uint32_t l = 0; l < levels; ++l) {
+            const cl_uint dw = (w + 1) / 2, dh = (h + 1) / 2;
+            cl_mem args[] = {l ? pl->d_pyramid : pl->d_color, pl->d_pyramid};
+            const cl_uint vals[] = {from, to, w, h};
+            size_t n = (size_t)dw * dh, ls = 64;
+            GLINT_TRY(glint__kernel_mems(ctx, p->k_pyramid, 0, args, 2));
+            GLINT_TRY(glint__kernel_uints(ctx, p->k_pyramid, 2, vals, 4));
+            GLINT_TRY(glint__launch(ctx, p->k_pyramid, 1, &n, &ls, NULL));
+            from = to, to += 3 * dw * dh;
+            w = dw, h = dh;
+        }
+    }
+    cl_mem args[] = {v->d_view,   s->d_idx,                          s->d_vin, s->d_tkt,
+                     pl->d_color, levels ? pl->d_pyramid : NULL, pl->d_layers};
+    GLINT_TRY(glint__kernel_mems(ctx, p->k_composite, 0, args, 7));
+    const uint32_t big = pl->width > pl->height ? pl->width : pl->height;
+    const cl_float lod_scale = (cl_float)log2((double)big);
+    const cl_int nlev = (cl_int)levels;
+    cl_int err = clSetKernelArg(p->k_composite, 7, sizeof lod_scale, &lod_scale);
+    if (err == CL_SUCCESS)
+        err = clSetKernelArg(p->k_composite, 8, sizeof nlev, &nlev);
+    if (err != CL_SUCCESS)
+        return glint__fail_cl(ctx, err, "clSetKernelArg (glint_composite)");
     size_t n = (size_t)pl->width * pl->height, ls = 64;
-    GLINT_TRY(glint__launch(ctx, p->k_refract, 1, &n, &ls, NULL));
+    GLINT_TRY(glint__launch(ctx, p->k_composite, 1, &n, &ls, NULL));
     /* the sum planes (the first three) are the composite */
-    cl_int err = clEnqueueCopyBuffer(ctx->queue, pl->d_layers, pl->d_color, 0, 0,
-                                     n * 3 * sizeof(float), 0, NULL, NULL);
-    return err == CL_SUCCESS ? GLINT_OK : glint__fail_cl(ctx, err, "clEnqueueCopyBuffer (refraction)");
+    err = clEnqueueCopyBuffer(ctx->queue, pl->d_layers, pl->d_color, 0, 0, n * 3 * sizeof(float),
+                              0, NULL, NULL);
+    return err == CL_SUCCESS ? GLINT_OK : glint__fail_cl(ctx, err, "clEnqueueCopyBuffer (composite)");
 }
 
 glint_result glint__raster_stage(glint_context *ctx, glint_program *p, const glint_scene *s,
                                  const glint_view_device *v, const glint_vertex_out *vo,
                                  const glint_bins *b, glint_planes *pl,
-                                 const glint_raster_encode *enc, bool transparent,
+                                 const glint_raster_encode *enc, bool transparent, cl_mem lights,
                                  uint32_t local_size, glint_raster_events *ev)
 {
     cl_mem setup_args[] = {v->d_view, s->d_idx, vo->d_vout, b->d_tri};
@@ -195,8 +246,12 @@ glint_result glint__raster_stage(glint_context *ctx, glint_program *p, const gli
                             b->d_chunks,   pl->d_color,     pl->d_depth,     enc->constants,
                             enc->code_t,   enc->code_index, enc->qtab,       enc->rgb8,
                             pl->d_tiles,   transparent ? s->d_tkt : NULL,
-                            transparent ? pl->d_layers : NULL};
-    GLINT_TRY(glint__kernel_mems(ctx, p->k_raster, 0, raster_args, 15));
+                            transparent ? pl->d_layers : NULL,
+                            lights ? s->d_vin : NULL,
+                            lights ? s->d_vmat : NULL,
+                            lights ? s->d_mat : NULL,
+                            lights};
+    GLINT_TRY(glint__kernel_mems(ctx, p->k_raster, 0, raster_args, 19));
     /* one work-item per tile: any local size gives the same bytes */
     n = (size_t)pl->tiles_x * pl->tiles_y, ls = local_size ? local_size : 4;
     return glint__launch(ctx, p->k_raster, 1, &n, &ls, &ev->raster);

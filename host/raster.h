@@ -37,6 +37,8 @@ typedef struct glint_planes {
     cl_mem d_tiles; /* uint8 per tile: drawn, written by a fused raster */
     cl_mem d_layers; /* GLINT_LAYER_PLANES float planes: the transparency pass's, or NULL */
     size_t layers_bytes;
+    cl_mem d_pyramid; /* frosted glass: the opaque image's levels 1.. (glint__pyramid_levels) */
+    size_t pyramid_bytes;
     bool fused;
     bool colour_cleared; /* the fused raster cleared the colour of the tiles it drew too
                             (transparency): only the tile flags mask what is read back */
@@ -46,8 +48,13 @@ glint_result glint__planes_create(glint_context *ctx, uint32_t width, uint32_t h
                                   glint_planes *out);
 void glint__planes_release(glint_planes *pl);
 void glint__need_planes(glint_device_need *n, uint32_t width, uint32_t height);
-/* The transparency pass's planes of a width x height raster. */
-void glint__need_layers(glint_device_need *n, uint32_t width, uint32_t height);
+/* The transparency pass's planes of a width x height raster, and with
+ * frost the pyramid of the opaque image. */
+void glint__need_layers(glint_device_need *n, uint32_t width, uint32_t height, bool frost);
+/* Levels of the pyramid above a width x height image (halving, rounded
+ * up, down to 1 x 1), and their bytes (three float planes each). */
+uint32_t glint__pyramid_levels(uint32_t width, uint32_t height);
+uint64_t glint__pyramid_bytes(uint32_t width, uint32_t height);
 /* Plane c (0..2: colour R, G, B; 3: depth) of the rectangle x0, y0, w x h
  * into out (w h floats), as a cleared image would hold it (see above). */
 glint_result glint__planes_region(glint_context *ctx, const glint_planes *pl, uint32_t c,
@@ -68,15 +75,19 @@ typedef struct glint_raster_events {
  * in between); enc NULL: the raster leaves the encode to the post stage
  * (the view's encode_fused must say the same). local_size: the raster's
  * work-group size, 0 = automatic (the bytes are the same for every one). */
-/* The refraction shift's composite after the raster (kernels/raster.cl,
- * glint_refract): the planes' colour becomes the layers' composite. */
-glint_result glint__refract_stage(glint_context *ctx, glint_program *p, const glint_scene *s,
-                                  const glint_view_device *v, glint_planes *pl);
+/* lights: where the raster lights transmissive layers per pixel
+ * (GLINT_PROGRAM_RASTER_LIT), the lights to light them with, else NULL. */
 glint_result glint__raster_stage(glint_context *ctx, glint_program *p, const glint_scene *s,
                                  const glint_view_device *v, const glint_vertex_out *vo,
                                  const glint_bins *b, glint_planes *pl,
-                                 const glint_raster_encode *enc, bool transparent,
+                                 const glint_raster_encode *enc, bool transparent, cl_mem lights,
                                  uint32_t local_size, glint_raster_events *ev);
+/* The deferred composite (glint__composite_deferred; kernels/raster.cl,
+ * glint_composite), after the raster and the shade pass: with frost the
+ * pyramid of the opaque image first; then the planes' colour becomes the
+ * layers' composite. */
+glint_result glint__composite_stage(glint_context *ctx, glint_program *p, const glint_scene *s,
+                                    const glint_view_device *v, glint_planes *pl, bool frost);
 
 #ifdef __cplusplus
 }

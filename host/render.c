@@ -2,7 +2,8 @@
  *   upload (when the scene changed) -> program for the scene's features ->
  *   view constants -> vertex lighting -> setup -> chunk bounds -> tile
  *   raster (which encodes its tiles itself in a Gouraud frame with the
- *   plain encode) -> (per-pixel shading) -> encode or dither. frame_ms is the wall time from the first enqueue of
+ *   plain encode) -> (per-pixel shading) -> (the deferred transparency
+ *   composite) -> encode or dither. frame_ms is the wall time from the first enqueue of
  *   the frame to its completion on the device; stage times come from the
  *   queue's profiling events. */
 #include <string.h>
@@ -51,6 +52,7 @@ void glint__render_features(const glint_scene *s, const glint_render_desc *desc,
     kf->per_pixel = desc->shading == GLINT_SHADING_PHONG;
     kf->general = desc->kernel == GLINT_KERNEL_GENERAL;
     kf->refract = desc->refraction == GLINT_REFRACTION_SHIFT && s->thick_tris > 0;
+    kf->frost = s->frost_tris > 0;
     /* per-pixel shading lights in the shade pass, from global memory */
     kf->light_tiles = !kf->per_pixel &&
                       (desc->light_staging == GLINT_LIGHT_STAGING_LOCAL ||
@@ -60,10 +62,10 @@ void glint__render_features(const glint_scene *s, const glint_render_desc *desc,
         kf->general |= extra->general;
         kf->no_cull = extra->no_cull;
     }
-    /* the raster composites transmissive layers in Gouraud frames only
-     * (per-pixel shading draws them opaque; coverage counts them) */
-    kf->transparent = kf->transparent && !kf->per_pixel && !kf->coverage;
+    /* the raster composites transmissive layers (coverage counts them) */
+    kf->transparent = kf->transparent && !kf->coverage;
     kf->refract = kf->refract && kf->transparent;
+    kf->frost = kf->frost && kf->transparent;
 }
 
 glint_result glint_scene_get_kernel_options(const glint_scene *s, const glint_render_desc *desc,
@@ -119,7 +121,7 @@ glint_result glint__render(glint_context *ctx, glint_scene *s, const glint_rende
     glint_kernel_features kf;
     glint__render_features(s, desc, extra, &kf);
     glint_device_need need = {0};
-    glint__render_need(&need, s, f, &post, kf.transparent);
+    glint__render_need(&need, s, f, &post, &kf);
     char subject[160];
     snprintf(subject, sizeof subject, "rendering %u triangles (%u vertices) into a %u x %u frame",
              s->nt, s->nv, f->width, f->height);
@@ -132,12 +134,9 @@ glint_result glint__render(glint_context *ctx, glint_scene *s, const glint_rende
     f->have_rgb = f->have_linear = f->have_depth = false;
 
     GLINT_CHECK(r, glint__scene_upload(s, &st.upload_ms));
-    if (s->transmissive_tris && kf.per_pixel)
-        glint__warn(ctx, "%u transmissive triangle(s): drawn opaque with per-pixel shading for now "
-                    "(Gouraud composites them)", s->transmissive_tris);
     glint_program *vprog, *rprog, *sprog = NULL;
     GLINT_CHECK(r, glint__program_get(ctx, GLINT_PROGRAM_VERTEX, &kf, &vprog, &st.build_ms));
-    GLINT_CHECK(r, glint__program_get(ctx, GLINT_PROGRAM_RASTER, &kf, &rprog, &st.build_ms));
+    GLINT_CHECK(r, glint__program_get(ctx, glint__raster_kind(&kf), &kf, &rprog, &st.build_ms));
     if (kf.per_pixel && !kf.coverage)
         GLINT_CHECK(r, glint__program_get(ctx, GLINT_PROGRAM_SHADE, &kf, &sprog, &st.build_ms));
 
@@ -158,8 +157,8 @@ glint_result glint__render(glint_context *ctx, glint_scene *s, const glint_rende
     GLINT_CHECK(r, glint__post_prepare(ctx, &f->post, f->width, f->height, &post));
     vs.view.encode_shift = f->post.tables.code.shift;
     /* the plain encode of a Gouraud frame runs in the raster, tile by tile */
-    const bool refract = kf.refract;
-    const bool fused = glint__post_fusable(&post) && !kf.per_pixel && !kf.coverage && !refract;
+    const bool deferred = glint__composite_deferred(&kf);
+    const bool fused = glint__post_fusable(&post) && !kf.per_pixel && !kf.coverage && !deferred;
     vs.view.encode_fused = fused;
     vs.view.infinite_viewer = s->settings.infinite_viewer != 0;
     glint_raster_encode enc;
@@ -168,6 +167,7 @@ glint_result glint__render(glint_context *ctx, glint_scene *s, const glint_rende
         glint__post_raster_encode(&f->post, &enc);
     }
     GLINT_CHECK(r, glint__vertex_out_reserve(ctx, &f->vout, s->d_vstride));
+    const cl_mem lights = vs.use_headlight ? f->view.d_headlight : s->d_lights;
     const bool transparent = kf.transparent;
     GLINT_CHECK(r, glint__bins_reserve(ctx, &f->bins, vs.view.tri_stride, nchunks, transparent));
 
@@ -177,13 +177,14 @@ glint_result glint__render(glint_context *ctx, glint_scene *s, const glint_rende
     GLINT_CHECK(r, glint__vertex_stage(ctx, vprog, s, &f->view, vs.use_headlight, &f->vout,
                                        &ev.vertex));
     GLINT_CHECK(r, glint__raster_stage(ctx, rprog, s, &f->view, &f->vout, &f->bins, &f->planes,
-                                       fused ? &enc : NULL, transparent, desc->local_size,
-                                       &ev.raster));
-    if (refract)
-        GLINT_CHECK(r, glint__refract_stage(ctx, rprog, s, &f->view, &f->planes));
+                                       fused ? &enc : NULL, transparent,
+                                       transparent && kf.per_pixel ? lights : NULL,
+                                       desc->local_size, &ev.raster));
     if (sprog)
         GLINT_CHECK(r, glint__shade_stage(ctx, sprog, s, &f->view, &f->planes, vs.use_headlight,
                                           &ev.shade));
+    if (deferred)
+        GLINT_CHECK(r, glint__composite_stage(ctx, rprog, s, &f->view, &f->planes, kf.frost));
     if (!fused)
         GLINT_CHECK(r, glint__post_stage(ctx, rprog, &f->post, &f->planes, &ev.encode,
                                          &ev.encode_last, &st.build_ms));
@@ -215,8 +216,9 @@ cleanup:
 /* ------------------------------------------------------------ what a render holds */
 
 void glint__render_need(glint_device_need *n, const glint_scene *s, const glint_frame *f,
-                        const glint_post_params *p, bool transparent)
+                        const glint_post_params *p, const glint_kernel_features *kf)
 {
+    const bool transparent = kf->transparent;
     const uint32_t vstride = glint__soa_stride(s->nv), tstride = glint__soa_stride(s->nt);
     const uint32_t nchunks = (uint32_t)(((uint64_t)s->nt + GLINT_CHUNK - 1) / GLINT_CHUNK);
     glint__need_frame(n, f->width, f->height, glint__post_out_bytes(p, f->width, f->height));
@@ -225,7 +227,7 @@ void glint__render_need(glint_device_need *n, const glint_scene *s, const glint_
     glint__need_scene(n, s);
     glint__post_need(n, &f->post, f->width, f->height, p);
     if (transparent)
-        glint__need_layers(n, f->width, f->height);
+        glint__need_layers(n, f->width, f->height, kf->frost);
 }
 
 uint64_t glint__held_bytes(const glint_frame *f, const glint_scene *s)
@@ -239,7 +241,7 @@ uint64_t glint__held_bytes(const glint_frame *f, const glint_scene *s)
                              st->d_post,       st->d_code_t,        st->d_code_index,
                              st->d_fine_t,     st->d_fine_index,    st->d_levels,
                              st->d_qtab,       st->d_ring,          st->d_acc,
-                             st->d_partial,    f->planes.d_layers};
+                             st->d_partial,    f->planes.d_layers, f->planes.d_pyramid};
         for (size_t i = 0; i < sizeof ms / sizeof ms[0]; ++i)
             sum += glint__mem_size(ms[i]);
     }

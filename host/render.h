@@ -17,12 +17,12 @@ typedef struct glint_stage_events {
  * forced ones (tests) on top. */
 void glint__render_features(const glint_scene *s, const glint_render_desc *desc,
                             const glint_kernel_features *extra, glint_kernel_features *kf);
-/* Everything a render of s into f with post stage p needs on the device
- * (the post stage's tables must be ready: glint__post_tables_ready);
- * transparent: the render's kernel features say so (the layers, the
- * second chunk bounds). */
+/* Everything a render of s into f with post stage p and kernel features
+ * kf needs on the device (the post stage's tables must be ready:
+ * glint__post_tables_ready; kf->transparent: the layers and the second
+ * chunk bounds, kf->frost: the pyramid). */
 void glint__render_need(glint_device_need *n, const glint_scene *s, const glint_frame *f,
-                        const glint_post_params *p, bool transparent);
+                        const glint_post_params *p, const glint_kernel_features *kf);
 /* glint_render with the kernel features forced on top of the scene's
  * (tests: coverage counting). */
 glint_result glint__render(glint_context *ctx, glint_scene *s, const glint_render_desc *desc,

@@ -208,10 +208,6 @@ glint_result glint_scene_add_material(glint_scene *s, const glint_material_desc 
     if (!(m->frost >= 0 && m->frost <= 1))
         return scene_fail(s, GLINT_ERROR_INVALID_SCENE, "material frost = %g: must be in [0, 1]",
                           (double)m->frost);
-    if (m->kt > 0 && m->frost > 0)
-        scene_log(s, GLINT_LOG_LEVEL_WARNING,
-                  "material frost = %g: frosted glass is not applied yet (drawn clear)",
-                  (double)m->frost);
     if (s->nm == UINT32_MAX)
         return scene_fail(s, GLINT_ERROR_TOO_LARGE, "too many materials");
     GLINT_TRY(glint__reserve(s->ctx, (void **)&s->materials, &s->cap_m, (size_t)s->nm + 1,
@@ -442,6 +438,8 @@ glint_result glint_scene_add_mesh(glint_scene *s, const glint_mesh_desc *m_in)
         s->transmissive_tris += ntri;
     if (s->materials[m->material].kt > 0 && s->materials[m->material].thickness > 0)
         s->thick_tris += ntri;
+    if (s->materials[m->material].kt > 0 && glint__frost_weight(&s->materials[m->material]) > 0)
+        s->frost_tris += ntri;
     for (int k = 0; k < 3; ++k) {
         s->bmin[k] = fminf(s->bmin[k], lo[k]);
         s->bmax[k] = fmaxf(s->bmax[k], hi[k]);

@@ -54,6 +54,7 @@ struct glint_scene {
     uint32_t used_features; /* GLINT_FEATURE_* accumulated while building */
     uint32_t transmissive_tris; /* triangles whose material has kt > 0 */
     uint32_t thick_tris;        /* of them, those with a thickness > 0 (the refraction shift) */
+    uint32_t frost_tris;        /* of them, those frosted (glint__frost_weight > 0) */
     float bmin[3], bmax[3];
     /* device copy (upload.c) */
     uint64_t generation, uploaded_generation;
@@ -67,6 +68,14 @@ struct glint_scene {
 
 /* Computes the scene's features (glint_scene_info.features) */
 uint32_t glint__scene_features(const glint_scene *s);
+/* A frosted material's blur level per log2 of the image size (scene
+ * conventions, "Transparency": lod = log2(max(W, H)) frost clamp(2 ior - 2,
+ * 0, 1); kernels/raster.cl, glint_composite, computes the same). */
+static inline float glint__frost_weight(const glint_material_desc *m)
+{
+    const float g = 2.0f * m->ior - 2.0f;
+    return m->frost * (g < 0.0f ? 0.0f : g > 1.0f ? 1.0f : g);
+}
 /* The light classes of a scene that get a copy of the light loop of their
  * own (those with the most lights; lighting.cl, GLINT_CLASSES): each copy
  * costs the program build about as much as the rest of the vertex kernel. */

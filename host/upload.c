@@ -161,6 +161,7 @@ glint_result glint__scene_upload(glint_scene *s, double *upload_ms)
             tkt[GLINT_TGLASS_KT * ts + t] = m->kt;
             tkt[GLINT_TGLASS_IOR * ts + t] = m->ior;
             tkt[GLINT_TGLASS_THICKNESS * ts + t] = m->thickness;
+            tkt[GLINT_TGLASS_FROST * ts + t] = m->frost;
         }
         GLINT_CHECK(r, glint__device_buffer(ctx, ro, (size_t)ts * GLINT_TGLASS_FIELDS * sizeof *tkt,
                                             tkt, &s->d_tkt, "triangle glass"));

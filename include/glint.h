@@ -212,9 +212,9 @@ typedef struct glint_material_desc {
     /* Transmissive materials (kt > 0; scene conventions, "Transparency"): */
     float ior;                 /* index of refraction, > 0; 0 = 1.5 */
     float thickness;           /* the refraction shift's path, >= 0; 0 = a thin wall
-                                  (the shift itself is not done yet) */
-    float frost;               /* diffuse transmission, 0..1 (not applied yet: a
-                                  warning says so); 0 = clear */
+                                  (applied with GLINT_REFRACTION_SHIFT) */
+    float frost;               /* diffuse transmission, 0..1: what is seen through
+                                  the glass is blurred; 0 = clear */
 } glint_material_desc;
 #define GLINT_MATERIAL_DESC_INIT GLINT_INIT_(glint_material_desc)
 

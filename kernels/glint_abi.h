@@ -180,14 +180,17 @@ typedef struct glint_gpu_view {
  * k * W * H + p; kernels/raster.cl, glint_peel_tile): the sums
  * acc = sum T (1 - kt) I, the transmittance T, the last layer taken (depth,
  * triangle index as int bits), GLINT_LAYER_K slots for the pass's nearest
- * candidates (depth, index, intensity r g b, kt) and their
- * count, and the nearest layer of all. */
+ * candidates (depth, index, intensity r g b, kt; per-pixel shading keeps
+ * the fragment's visibility id and barycentrics l1 l2 where r g b go, and
+ * lights it when it is composited) and their count, and the nearest layer
+ * of all. */
 /* Per-triangle glass (float SoA, stride glint_gpu_view.tri_stride): kt,
- * ior, thickness. */
+ * ior, thickness, frost. */
 #define GLINT_TGLASS_KT 0
 #define GLINT_TGLASS_IOR 1
 #define GLINT_TGLASS_THICKNESS 2
-#define GLINT_TGLASS_FIELDS 3
+#define GLINT_TGLASS_FROST 3
+#define GLINT_TGLASS_FIELDS 4
 #define GLINT_LAYER_ACC_R 0
 #define GLINT_LAYER_ACC_G 1
 #define GLINT_LAYER_ACC_B 2

@@ -15,6 +15,9 @@
  * far and background), so of two equal depths the earlier primitive wins.
  *
  * Uses: glint_abi.h, glint_target.h, glint_post.h, output.cl (glint_encode_tile).
+ * Its per-pixel transparency (GLINT_PER_PIXEL with GLINT_TRANSPARENT) lights
+ * the layers with shade.cl's glint_shade_lanes: the raster_lit program
+ * compiles lighting.cl and shade.cl before it.
  */
 
 #pragma OPENCL FP_CONTRACT OFF /* bit-identical snapping wherever a vertex is snapped */
@@ -27,8 +30,21 @@ typedef struct glint_cvert {
 #define GLINT_TRANSPARENT 0 /* transmissive triangles: depth-peeled layers per tile */
 #endif
 #ifndef GLINT_REFRACT
-#define GLINT_REFRACT 0 /* the refraction shift: glint_refract composites */
+#define GLINT_REFRACT 0 /* the refraction shift (in glint_composite) */
 #endif
+#ifndef GLINT_FROST
+#define GLINT_FROST 0 /* frosted glass: I_0 from the opaque image's pyramid */
+#endif
+/* The last step, I = acc + T I_0, waits for every tile (glint_composite)
+ * where I_0 is read elsewhere than at the pixel, or where the opaque image
+ * is a visibility buffer until the shade pass lights it. */
+#define GLINT_DEFERRED (GLINT_TRANSPARENT && (GLINT_REFRACT || GLINT_FROST || GLINT_PER_PIXEL))
+/* The scene's vertices, materials and lights: the raster lights its
+ * transmissive layers itself with per-pixel shading (glint_shade_lanes). */
+#define GLINT_LIT_PARAMS                                                              \
+    __global const float *restrict vin, __global const uint *restrict vmat,          \
+        __global const glint_gpu_material *restrict materials,                       \
+        __global const glint_gpu_light8 *restrict lights
 #define GLINT_CLIP_MAX 9 /* 3 vertices + one per clip plane (5 planes) + 1 */
 
 /* Round to nearest, halves away from zero, from casts only (PoCL's rint is
@@ -544,12 +560,14 @@ GLINT_INLINE int8 glint_before(float8 za, int8 ka, float8 zb, int8 kb)
 
 /* Offers the 8 pixels from p (lanes in mask: covered, in front of the
  * opaque depth) a transmissive fragment at depth z of triangle key with
- * transmission kt and intensity q0 c[0..2] + q1 c[3..5] + q2 c[6..8]: where
- * it lies behind the layer the last pass took, it is counted and kept if it
- * is one of the two nearest such (slot 1 before slot 2; glint_peel_tile). */
+ * transmission kt and intensity q0 c[0..2] + q1 c[3..5] + q2 c[6..8] (with
+ * per-pixel shading the barycentrics l0 l1 l2, of which l0 is replaced by
+ * the visibility id): where it lies behind the layer the last pass took, it
+ * is counted and kept if it is one of the two nearest such (slot 1 before
+ * slot 2; glint_peel_tile). */
 GLINT_INLINE void glint_peel_offer(__global float *restrict layers, uint plane, uint p, bool whole,
-                                   int n, int8 mask, float8 z, int key, float kt, float8 q0,
-                                   float8 q1, float8 q2, const float *c)
+                                   int n, int8 mask, float8 z, int key, float id, float kt,
+                                   float8 q0, float8 q1, float8 q2, const float *c)
 {
 #define GLINT_L8(f) glint_load8(layers, (f)*plane + p, whole, n)
     const int8 k = (int8)key;
@@ -575,6 +593,11 @@ GLINT_INLINE void glint_peel_offer(__global float *restrict layers, uint plane, 
 #pragma unroll
     for (int ch = 0; ch < 3; ++ch)
         fr[2 + ch] = q0 * c[ch] + q1 * c[3 + ch] + q2 * c[6 + ch];
+#if GLINT_PER_PIXEL
+    fr[2] = (float8)id;
+#else
+    (void)id;
+#endif
         /* insertion from the last slot down: slot j takes slot j - 1 where the
          * fragment goes before that one too, else the fragment */
 #pragma unroll
@@ -679,8 +702,8 @@ GLINT_INLINE void glint_draw(const glint_stri *t, int x0, int y0, int x1, int y1
             }
 #if GLINT_TRANSPARENT
             if (peel) {
-                glint_peel_offer(layers, plane, p, whole, n, pass, z, (int)key, kt, q0, q1, q2,
-                                 t->c);
+                glint_peel_offer(layers, plane, p, whole, n, pass, z, (int)key, id, kt, q0, q1,
+                                 q2, t->c);
                 continue;
             }
 #endif
@@ -930,8 +953,8 @@ glint_peel_tile(__constant glint_gpu_view *view, __global const uint *restrict i
                 __global const float *restrict vout, __global const int *restrict tri,
                 __global const int *restrict bounds, __global const float *restrict tkt,
                 __global float *restrict color, __global float *restrict depth,
-                __global float *restrict layers, int tx, int ty, int x0, int y0, int x1, int y1,
-                bool clear)
+                __global float *restrict layers, GLINT_LIT_PARAMS, int tx, int ty, int x0, int y0,
+                int x1, int y1, bool clear)
 {
     const uint width = view->width, plane = view->width * view->height;
     for (bool took = true, first = true; took; first = false) {
@@ -968,8 +991,18 @@ glint_peel_tile(__constant glint_gpu_view *view, __global const uint *restrict i
                     const uint f = GLINT_LAYER_S(slot);
                     const int8 has = any1 & (cnt > (float)slot);
                     const float8 kt = GLINT_G8(f + 5), w = T * (1.0f - kt);
+                    float8 I[3] = {0.0f, 0.0f, 0.0f};
+#if GLINT_PER_PIXEL /* the fragment is lit here, once: it is a layer */
+                    if (glint_any(has))
+                        glint_shade_lanes(view, idx, vin, vmat, materials, lights,
+                                          as_int8(GLINT_G8(f + 2)), GLINT_G8(f + 3),
+                                          GLINT_G8(f + 4), has, &I[0], &I[1], &I[2]);
+#else
                     for (int c = 0; c < 3; ++c)
-                        acc[c] = select(acc[c], acc[c] + w * GLINT_G8(f + 2 + c), has);
+                        I[c] = GLINT_G8(f + 2 + c);
+#endif
+                    for (int c = 0; c < 3; ++c)
+                        acc[c] = select(acc[c], acc[c] + w * I[c], has);
                     T = select(T, T * kt, has);
                     lz = select(lz, GLINT_G8(f), has);
                     lk = select(lk, GLINT_G8(f + 1), has);
@@ -983,7 +1016,7 @@ glint_peel_tile(__constant glint_gpu_view *view, __global const uint *restrict i
                 glint_peel_clear_slots(layers, plane, p, any1, whole);
             }
     }
-#if !GLINT_REFRACT /* else glint_refract composites, once every tile is drawn */
+#if !GLINT_DEFERRED /* else glint_composite composites, once every tile is drawn */
     for (int y = y0; y <= y1; ++y)
         for (int xb = x0; xb <= x1; xb += 8) { /* blocks of 8 along the tile's rows */
             const uint p = (uint)y * width + (uint)xb;
@@ -1021,7 +1054,7 @@ glint_raster_body(__constant glint_gpu_view *view, __global const uint *restrict
                   __global const float *restrict ct, __global const ushort *restrict ci,
                   __global const uchar *restrict qtab, __global uchar *restrict rgb8,
                   __global uchar *restrict flags, __global const float *restrict tkt,
-                  __global float *restrict layers, uint gid)
+                  __global float *restrict layers, GLINT_LIT_PARAMS, uint gid)
 {
     const uint tile = gid;
     const uint tx_n = view->tiles_x;
@@ -1042,11 +1075,12 @@ glint_raster_body(__constant glint_gpu_view *view, __global const uint *restrict
     bool drawn = glint_tile_pass(view, idx, vout, tri, bounds, tkt, color, depth, layers, tx, ty,
                                  x0, y0, x1, y1, false, fused, false);
 #if GLINT_TRANSPARENT
-    const bool glass = glint_peel_tile(view, idx, vout, tri, bounds, tkt, color, depth, layers, tx,
-                                       ty, x0, y0, x1, y1, fused && !drawn);
+    const bool glass = glint_peel_tile(view, idx, vout, tri, bounds, tkt, color, depth, layers,
+                                       vin, vmat, materials, lights, tx, ty, x0, y0, x1, y1,
+                                       fused && !drawn);
     drawn |= glass;
-#if GLINT_REFRACT
-    if (!glass) /* glint_refract reads every pixel's layers */
+#if GLINT_DEFERRED
+    if (!glass) /* glint_composite reads every pixel's layers */
         glint_peel_init(x0, y0, x1, y1, width, plane, layers);
 #endif
 #endif
@@ -1062,7 +1096,8 @@ glint_raster_body(__constant glint_gpu_view *view, __global const uint *restrict
 /* pp .. flags: the plain encode's constants and tables, the 8-bit image
  * and the tile flags, read only where view->encode_fused is set; tkt, the
  * transmission of each triangle, and layers, the peeling's planes, only in
- * a GLINT_TRANSPARENT program */
+ * a GLINT_TRANSPARENT program; vin .. lights, the scene's vertices,
+ * materials and lights, only where it lights its layers per pixel */
 __kernel void glint_raster(__constant glint_gpu_view *view, __global const uint *restrict idx,
                            __global const float *restrict vout, __global const int *restrict tri,
                            __global const int *restrict bounds, __global float *restrict color,
@@ -1070,29 +1105,91 @@ __kernel void glint_raster(__constant glint_gpu_view *view, __global const uint 
                            __global const float *restrict ct, __global const ushort *restrict ci,
                            __global const uchar *restrict qtab, __global uchar *restrict rgb8,
                            __global uchar *restrict flags, __global const float *restrict tkt,
-                           __global float *restrict layers)
+                           __global float *restrict layers, GLINT_LIT_PARAMS)
 {
     glint_raster_body(view, idx, vout, tri, bounds, color, depth, pp, ct, ci, qtab, rgb8, flags,
-                      tkt, layers, get_global_id(0));
+                      tkt, layers, vin, vmat, materials, lights, get_global_id(0));
 }
 
-/* The refraction shift (scene conventions, "Transparency"; --refraction
- * shift), one work-item per pixel, after every tile is drawn: for the
- * nearest transmissive layer, P is the pixel centre unprojected at its
- * depth, N the triangle's vertex normals interpolated at P's barycentrics
- * (in the triangle's own vertex order, whatever the raster's orientation or
- * clipping did), flipped to face the viewer; T = refract(-V, N, 1 / ior),
- * and I_0 is read at the pixel where P + thickness T projects (clamped to
- * the image; no shift where the thickness is 0, the point is behind the
- * eye, N is zero, or the ray is totally reflected).
- * The composite acc + T_trans I_0 goes to the layers' sum planes (the host
- * copies them to the colour image). */
-__kernel void glint_refract(__constant glint_gpu_view *view, __global const uint *restrict idx,
-                            __global const float *restrict vin,
-                            __global const float *restrict tglass,
-                            __global const float *restrict color, __global float *restrict layers)
+/* Level l + 1 of the opaque image's pyramid from level l (sw x sh, three
+ * planes): each texel the 2x2 box average of the one below, at an odd edge
+ * of the texels that exist (the clamped tap counted twice is their mean),
+ * one work-item per texel of the level made ((sw + 1) / 2 x (sh + 1) / 2).
+ * The levels above the colour image lie one after the other in one buffer
+ * (offsets in floats). */
+__kernel void glint_pyramid(__global const float *restrict src, __global float *restrict dst,
+                            uint src_offset, uint dst_offset, uint sw, uint sh)
 {
-#if GLINT_REFRACT
+    const uint dw = (sw + 1) / 2, dh = (sh + 1) / 2, p = get_global_id(0);
+    src += src_offset, dst += dst_offset;
+    if (p >= dw * dh)
+        return;
+    const uint x0 = 2 * (p % dw), y0 = 2 * (p / dw);
+    const uint x1 = min(x0 + 1, sw - 1), y1 = min(y0 + 1, sh - 1);
+    for (uint c = 0; c < 3; ++c) {
+        __global const float *s = src + c * sw * sh;
+        dst[c * dw * dh + p] =
+            ((s[y0 * sw + x0] + s[y0 * sw + x1]) + (s[y1 * sw + x0] + s[y1 * sw + x1])) * 0.25f;
+    }
+}
+
+#if GLINT_FROST
+/* Level l (0: the colour image itself) of the pyramid, bilinear at the
+ * level-0 position (x, y) (pixel units; texel i of level l covers pixels
+ * [i 2^l, (i + 1) 2^l)), clamped to the level's edge. */
+GLINT_INLINE void glint_level_sample(__global const float *restrict color,
+                                     __global const float *restrict pyramid, uint width,
+                                     uint height, int l, float x, float y, float out[3])
+{
+    __global const float *restrict lv = color;
+    uint w = width, h = height;
+    for (int k = 0; k < l; ++k) { /* level k + 1 follows level k (k >= 1) in pyramid */
+        if (k > 0)
+            lv += 3 * w * h;
+        else
+            lv = pyramid;
+        w = (w + 1) / 2, h = (h + 1) / 2;
+    }
+    const float s = 1.0f / (float)(1u << l);
+    const float u = x * s - 0.5f, v = y * s - 0.5f;
+    const float fu0 = floor(u), fv0 = floor(v), fu = u - fu0, fv = v - fv0;
+    const int i0 = clamp((int)fu0, 0, (int)w - 1), i1 = clamp((int)fu0 + 1, 0, (int)w - 1);
+    const int j0 = clamp((int)fv0, 0, (int)h - 1), j1 = clamp((int)fv0 + 1, 0, (int)h - 1);
+    for (int c = 0; c < 3; ++c) {
+        __global const float *restrict q = lv + (uint)c * w * h;
+        const float a = q[j0 * w + i0], b = q[j0 * w + i1];
+        const float d = q[j1 * w + i0], e = q[j1 * w + i1];
+        out[c] = (1.0f - fv) * ((1.0f - fu) * a + fu * b) + fv * ((1.0f - fu) * d + fu * e);
+    }
+}
+#endif
+
+/* The last step of a deferred composite (GLINT_DEFERRED), one work-item
+ * per pixel once every tile is drawn (and, per pixel, lit): the colour is
+ * acc + T I_0, written to the layers' sum planes (the host copies them to
+ * the colour image).
+ * - I_0 is the opaque image at the pixel, or, with the refraction shift
+ *   (scene conventions, "Transparency"; --refraction shift), at the pixel
+ *   where P + thickness T projects: for the nearest transmissive layer, P
+ *   is the pixel centre unprojected at its depth, N the triangle's vertex
+ *   normals interpolated at P's barycentrics (in the triangle's own vertex
+ *   order, whatever the raster's orientation or clipping did), flipped to
+ *   face the viewer, T = refract(-V, N, 1 / ior) (clamped to the image; no
+ *   shift where the thickness is 0, the point is behind the eye, N is
+ *   zero, or the ray is totally reflected).
+ * - Frosted glass (GLINT_FROST): where the nearest layer's lod =
+ *   lod_scale frost clamp(2 ior - 2, 0, 1) is above 0 (lod_scale =
+ *   log2(max(W, H)), from the host), I_0 is the pyramid read at the centre
+ *   of that pixel, linearly between levels floor(lod) and floor(lod) + 1
+ *   (the last level at most: levels of them above the colour image). */
+__kernel void glint_composite(__constant glint_gpu_view *view, __global const uint *restrict idx,
+                              __global const float *restrict vin,
+                              __global const float *restrict tglass,
+                              __global const float *restrict color,
+                              __global const float *restrict pyramid,
+                              __global float *restrict layers, float lod_scale, int levels)
+{
+#if GLINT_DEFERRED
     const uint p = get_global_id(0), width = view->width, height = view->height;
     const uint plane = width * height;
     if (p >= plane)
@@ -1100,7 +1197,9 @@ __kernel void glint_refract(__constant glint_gpu_view *view, __global const uint
     const float T = layers[GLINT_LAYER_T * plane + p];
     const int key = as_int(layers[GLINT_LAYER_NEAR_KEY * plane + p]);
     uint src = p;
-    const uint ts = view->tri_stride, vs = view->vertex_stride;
+    const uint ts = view->tri_stride;
+#if GLINT_REFRACT
+    const uint vs = view->vertex_stride;
     const float thickness =
         key != GLINT_LAYER_NONE ? tglass[GLINT_TGLASS_THICKNESS * ts + (uint)key] : 0.0f;
     /* P: the pixel centre at the layer's depth, back to world space */
@@ -1172,9 +1271,33 @@ __kernel void glint_refract(__constant glint_gpu_view *view, __global const uint
             }
         }
     }
-    for (int c = 0; c < 3; ++c)
-        layers[(GLINT_LAYER_ACC_R + c) * plane + p] += T * color[c * plane + src];
+#endif
+    float i0[3] = {color[src], color[plane + src], color[2 * plane + src]};
+#if GLINT_FROST
+    if (key != GLINT_LAYER_NONE) {
+        const float g = clamp(2.0f * tglass[GLINT_TGLASS_IOR * ts + (uint)key] - 2.0f, 0.0f, 1.0f);
+        const float lod = min(lod_scale * tglass[GLINT_TGLASS_FROST * ts + (uint)key] * g,
+                              (float)levels);
+        if (lod > 0.0f) {
+            const float x = (float)(src % width) + 0.5f, y = (float)(src / width) + 0.5f;
+            const int l = (int)floor(lod);
+            const float f = lod - (float)l;
+            glint_level_sample(color, pyramid, width, height, l, x, y, i0);
+            if (f > 0.0f) {
+                float i1[3];
+                glint_level_sample(color, pyramid, width, height, l + 1, x, y, i1);
+                for (int c = 0; c < 3; ++c)
+                    i0[c] = (1.0f - f) * i0[c] + f * i1[c];
+            }
+        }
+    }
 #else
-    (void)view, (void)idx, (void)vin, (void)tglass, (void)color, (void)layers;
+    (void)pyramid, (void)lod_scale, (void)levels;
+#endif
+    for (int c = 0; c < 3; ++c)
+        layers[(GLINT_LAYER_ACC_R + c) * plane + p] += T * i0[c];
+#else
+    (void)view, (void)idx, (void)vin, (void)tglass, (void)color, (void)pyramid, (void)layers;
+    (void)lod_scale, (void)levels;
 #endif
 }

@@ -3,9 +3,10 @@
  * facing) as float bits, planes 1 and 2 its perspective-correct
  * barycentrics l1, l2 (l0 = 1 - l1 - l2); depth 0 marks the background.
  * Each work-item shades 8 consecutive pixels once each, whatever the
- * overdraw: the position, normal (renormalized) and kd are interpolated
- * from the triangle's world-space vertices, and the model is the same
- * glint_light8 the vertex stage uses. The result replaces the buffer.
+ * overdraw (glint_shade_lanes: the position, normal (renormalized) and kd
+ * are interpolated from the triangle's world-space vertices, and the model
+ * is the same glint_light8 the vertex stage uses). The result replaces the
+ * buffer.
  *
  * Uses: glint_abi.h, glint_target.h, lighting.cl.
  */
@@ -15,27 +16,22 @@
  * stage's, contracted alike in both. */
 #pragma OPENCL FP_CONTRACT OFF
 
-GLINT_BODY void glint_shade_body(__constant glint_gpu_view *view,
-                                 __global const uint *restrict idx,
-                                 __global const float *restrict vin,
-                                 __global const uint *restrict vmat,
-                                 __global const glint_gpu_material *restrict materials,
-                                 __global const glint_gpu_light8 *restrict lights,
-                                 __global float *restrict color,
-                                 __global const float *restrict depth, uint gid)
+/* The model at 8 visibility-buffer entries (ids: triangle index | bit 31
+ * back facing; l1, l2 its perspective-correct barycentrics) in the lanes
+ * of covered: the position, normal (renormalized) and kd interpolated from
+ * the triangle's world-space vertices, lit by glint_light8. The shade pass
+ * and the raster's per-pixel transparency (kernels/raster.cl,
+ * glint_peel_tile) both light their fragments here. */
+GLINT_INLINE void glint_shade_lanes(__constant glint_gpu_view *view,
+                                    __global const uint *restrict idx,
+                                    __global const float *restrict vin,
+                                    __global const uint *restrict vmat,
+                                    __global const glint_gpu_material *restrict materials,
+                                    __global const glint_gpu_light8 *restrict lights,
+                                    glint_vi ids, glint_vf l1, glint_vf l2, glint_vi covered,
+                                    glint_vf *r, glint_vf *g, glint_vf *b)
 {
-    const uint plane = view->width * view->height, p = 8 * gid;
-    if (p >= plane)
-        return;
-    const bool whole = p + 8 <= plane;
-    const int n = whole ? 8 : (int)(plane - p);
-    const glint_vi covered = glint_load8(depth, p, whole, n) > 0.0f;
-    if (!any(covered))
-        return;
-    const glint_vf l1 = glint_load8(color, plane + p, whole, n);
-    const glint_vf l2 = glint_load8(color, 2 * plane + p, whole, n);
     const glint_vf l0 = 1.0f - l1 - l2;
-    const glint_vi ids = as_int8(glint_load8(color, p, whole, n));
     const glint_vi back = select((glint_vi)0, (glint_vi)-1, ids < 0); /* bit 31 */
     /* the triangle's three vertices per lane (lane 0's for uncovered lanes) */
     const int id[8] = {ids.s0, ids.s1, ids.s2, ids.s3, ids.s4, ids.s5, ids.s6, ids.s7};
@@ -78,8 +74,31 @@ GLINT_BODY void glint_shade_body(__constant glint_gpu_view *view,
     glint_vpoint_init(view, px, py, pz, nx, ny, nz, kdr, kdg, kdb, &vm, &pt);
     glint_vsum sum;
     glint_light8(view, &pt, &sum, lights);
+    glint_vfinish(view, &pt, &sum, r, g, b);
+}
+
+GLINT_BODY void glint_shade_body(__constant glint_gpu_view *view,
+                                 __global const uint *restrict idx,
+                                 __global const float *restrict vin,
+                                 __global const uint *restrict vmat,
+                                 __global const glint_gpu_material *restrict materials,
+                                 __global const glint_gpu_light8 *restrict lights,
+                                 __global float *restrict color,
+                                 __global const float *restrict depth, uint gid)
+{
+    const uint plane = view->width * view->height, p = 8 * gid;
+    if (p >= plane)
+        return;
+    const bool whole = p + 8 <= plane;
+    const int n = whole ? 8 : (int)(plane - p);
+    const glint_vi covered = glint_load8(depth, p, whole, n) > 0.0f;
+    if (!any(covered))
+        return;
     glint_vf r, g, b;
-    glint_vfinish(view, &pt, &sum, &r, &g, &b);
+    glint_shade_lanes(view, idx, vin, vmat, materials, lights,
+                      as_int8(glint_load8(color, p, whole, n)),
+                      glint_load8(color, plane + p, whole, n),
+                      glint_load8(color, 2 * plane + p, whole, n), covered, &r, &g, &b);
     const glint_vf zero = 0.0f;
     glint_store8(color, p, zero, r, covered, whole);
     glint_store8(color, plane + p, zero, g, covered, whole);

@@ -77,8 +77,8 @@ for name, files in programs:
         for u in kuses.get(f, []):
             if u not in lst[:i]:
                 bad.append("the %s program compiles %s without %s before it" % (name.lower(), f, u))
-if len(programs) < 4:
-    bad.append("host/program.c: found %d program file lists, not 4" % len(programs))
+if len(programs) < 5:
+    bad.append("host/program.c: found %d program file lists, not 5" % len(programs))
 
 missing = sorted(headers - set(order))
 for h in missing:

@@ -247,30 +247,36 @@ void ref_frame_free(ref_frame *rf)
     free(rf->box);
 }
 
-int ref_pixel(const ref_frame *rf, uint32_t x, uint32_t y, double out[3], double *margin,
-              uint32_t *tri)
+/* The intensity of triangle t's fragment at perspective-correct
+ * barycentrics bq: per pixel, its position, normal (renormalized) and kd
+ * lit by ref_point; else (Gouraud) its vertices' reference intensities
+ * interpolated. Two-sided: a back-facing triangle is lit with the flipped
+ * normal. */
+static void ref_fragment(const ref_frame *rf, uint32_t t, const double bq[3], int per_pixel,
+                         double out[3])
 {
     const glint_scene *s = rf->s;
-    const glint_view_setup *vs = rf->vs;
-    double px = x + 0.5, py = y + 0.5, best = 0, bq[3] = {0, 0, 0};
-    int hit = -1;
-    for (uint32_t t = 0; t < s->nt; ++t) {
-        const float *b = &rf->box[4 * t];
-        if (px < b[0] || px > b[2] || py < b[1] || py > b[3])
-            continue;
-        double c[3][4], q[3], zw;
-        for (int k = 0; k < 3; ++k)
-            memcpy(c[k], &rf->clip[4 * s->idx[3 * t + k]], sizeof c[k]);
-        if (!ref_bary(c, px, py, rf->width, rf->height, q, &zw) || !(zw > best) || zw > 1)
-            continue;
-        best = zw, hit = (int)t;
-        memcpy(bq, q, sizeof bq);
-    }
-    if (hit < 0)
-        return 0;
-    const uint32_t *v = &s->idx[3 * hit];
+    const uint32_t *v = &s->idx[3 * t];
     const uint32_t mat = s->mat[v[0]]; /* materials are per primitive */
-    double P[3] = {0, 0, 0}, N[3] = {0, 0, 0}, kdi[3] = {0, 0, 0}, nl = 0;
+    double c3[3][4];
+    for (int k = 0; k < 3; ++k)
+        memcpy(c3[k], &rf->clip[4 * v[k]], sizeof c3[k]);
+    const double det = c3[0][0] * (c3[1][1] * c3[2][3] - c3[2][1] * c3[1][3]) -
+                       c3[1][0] * (c3[0][1] * c3[2][3] - c3[2][1] * c3[0][3]) +
+                       c3[2][0] * (c3[0][1] * c3[1][3] - c3[1][1] * c3[0][3]);
+    const int back = s->materials[mat].double_sided && det < 0;
+    if (!per_pixel) {
+        for (int c = 0; c < 3; ++c)
+            out[c] = 0;
+        for (int k = 0; k < 3; ++k) {
+            double vi[3];
+            ref_vertex(s, rf->vs, v[k], back, vi, NULL);
+            for (int c = 0; c < 3; ++c)
+                out[c] += bq[k] * vi[c];
+        }
+        return;
+    }
+    double P[3] = {0, 0, 0}, N[3] = {0, 0, 0}, kdi[3] = {0, 0, 0};
     for (int k = 0; k < 3; ++k) {
         const double pk[3] = {s->px[v[k]], s->py[v[k]], s->pz[v[k]]};
         const double nk[3] = {s->nx[v[k]], s->ny[v[k]], s->nz[v[k]]};
@@ -281,23 +287,253 @@ int ref_pixel(const ref_frame *rf, uint32_t x, uint32_t y, double out[3], double
             kdi[c] += bq[k] * kd[c];
         }
     }
-    nl = sqrt(N[0] * N[0] + N[1] * N[1] + N[2] * N[2]);
+    const double nl = sqrt(N[0] * N[0] + N[1] * N[1] + N[2] * N[2]);
     for (int c = 0; c < 3; ++c)
-        N[c] = nl > 0 ? N[c] / nl : 0;
-    /* two-sided: a back-facing triangle is lit with the flipped normal */
-    double c3[3][4];
-    for (int k = 0; k < 3; ++k)
-        memcpy(c3[k], &rf->clip[4 * v[k]], sizeof c3[k]);
-    double det = c3[0][0] * (c3[1][1] * c3[2][3] - c3[2][1] * c3[1][3]) -
-                 c3[1][0] * (c3[0][1] * c3[2][3] - c3[2][1] * c3[0][3]) +
-                 c3[2][0] * (c3[0][1] * c3[1][3] - c3[1][1] * c3[0][3]);
-    if (s->materials[mat].double_sided && det < 0)
-        for (int c = 0; c < 3; ++c)
-            N[c] = -N[c];
-    ref_point(s, vs, P, N, mat, kdi, out, NULL);
-    *margin = fmin(bq[0], fmin(bq[1], bq[2]));
-    *tri = (uint32_t)hit;
+        N[c] = nl > 0 ? (back ? -N[c] : N[c]) / nl : 0;
+    ref_point(s, rf->vs, P, N, mat, kdi, out, NULL);
+}
+
+/* Every fragment at the centre of pixel (x, y) in front of the near plane
+ * (at most max of them, into fr), in triangle order. */
+typedef struct ref_frag {
+    uint32_t t;
+    double zw, bq[3];
+} ref_frag;
+
+static int ref_fragments(const ref_frame *rf, uint32_t x, uint32_t y, ref_frag *fr, int max)
+{
+    const glint_scene *s = rf->s;
+    const double px = x + 0.5, py = y + 0.5;
+    int n = 0;
+    for (uint32_t t = 0; t < s->nt && n < max; ++t) {
+        const float *b = &rf->box[4 * t];
+        if (px < b[0] || px > b[2] || py < b[1] || py > b[3])
+            continue;
+        double c[3][4];
+        for (int k = 0; k < 3; ++k)
+            memcpy(c[k], &rf->clip[4 * s->idx[3 * t + k]], sizeof c[k]);
+        if (!ref_bary(c, px, py, rf->width, rf->height, fr[n].bq, &fr[n].zw) ||
+            !(fr[n].zw > 0) || fr[n].zw > 1)
+            continue;
+        fr[n++].t = t;
+    }
+    return n;
+}
+
+int ref_pixel(const ref_frame *rf, uint32_t x, uint32_t y, double out[3], double *margin,
+              uint32_t *tri)
+{
+    ref_frag fr[256];
+    const int n = ref_fragments(rf, x, y, fr, 256);
+    int hit = -1;
+    for (int i = 0; i < n; ++i)
+        if (hit < 0 || fr[i].zw > fr[hit].zw)
+            hit = i;
+    if (hit < 0)
+        return 0;
+    ref_fragment(rf, fr[hit].t, fr[hit].bq, 1, out);
+    *margin = fmin(fr[hit].bq[0], fmin(fr[hit].bq[1], fr[hit].bq[2]));
+    *tri = fr[hit].t;
     return 1;
+}
+
+void ref_pyramid_build(ref_pyramid *py, const double *img, uint32_t w, uint32_t h)
+{
+    memset(py, 0, sizeof *py);
+    py->lv[0] = malloc((size_t)w * h * 3 * sizeof(double));
+    memcpy(py->lv[0], img, (size_t)w * h * 3 * sizeof(double));
+    py->w[0] = w, py->h[0] = h;
+    int l = 0;
+    while (py->w[l] > 1 || py->h[l] > 1) {
+        const uint32_t sw = py->w[l], sh = py->h[l], dw = (sw + 1) / 2, dh = (sh + 1) / 2;
+        double *d = malloc((size_t)dw * dh * 3 * sizeof *d);
+        for (uint32_t y = 0; y < dh; ++y)
+            for (uint32_t x = 0; x < dw; ++x) {
+                const uint32_t xs[2] = {2 * x, 2 * x + 1 < sw ? 2 * x + 1 : 2 * x};
+                const uint32_t ys[2] = {2 * y, 2 * y + 1 < sh ? 2 * y + 1 : 2 * y};
+                int cnt = 0;
+                double sum[3] = {0, 0, 0};
+                for (int b = 0; b < 2; ++b) /* the texels that exist, each once */
+                    for (int a = 0; a < 2; ++a) {
+                        if ((a && xs[1] == xs[0]) || (b && ys[1] == ys[0]))
+                            continue;
+                        ++cnt;
+                        for (int c = 0; c < 3; ++c)
+                            sum[c] += py->lv[l][3 * ((size_t)ys[b] * sw + xs[a]) + c];
+                    }
+                for (int c = 0; c < 3; ++c)
+                    d[3 * ((size_t)y * dw + x) + c] = sum[c] / cnt;
+            }
+        ++l;
+        py->lv[l] = d, py->w[l] = dw, py->h[l] = dh;
+    }
+    py->levels = l;
+}
+
+void ref_pyramid_free(ref_pyramid *py)
+{
+    for (int l = 0; l <= py->levels; ++l)
+        free(py->lv[l]);
+    memset(py, 0, sizeof *py);
+}
+
+/* Level l bilinear at level-0 position (x, y): texel i of level l covers
+ * pixels [i 2^l, (i + 1) 2^l), clamped at the edges. */
+static void level_sample(const ref_pyramid *py, int l, double x, double y, double out[3])
+{
+    const double u = ldexp(x, -l) - 0.5, v = ldexp(y, -l) - 0.5;
+    const double fu = u - floor(u), fv = v - floor(v);
+    const long w = py->w[l], h = py->h[l];
+    long i[2] = {(long)floor(u), (long)floor(u) + 1}, j[2] = {(long)floor(v), (long)floor(v) + 1};
+    for (int k = 0; k < 2; ++k) {
+        i[k] = i[k] < 0 ? 0 : i[k] > w - 1 ? w - 1 : i[k];
+        j[k] = j[k] < 0 ? 0 : j[k] > h - 1 ? h - 1 : j[k];
+    }
+    for (int c = 0; c < 3; ++c) {
+#define TAP(a, b) py->lv[l][3 * ((size_t)j[b] * (size_t)w + (size_t)i[a]) + c]
+        out[c] = (1 - fv) * ((1 - fu) * TAP(0, 0) + fu * TAP(1, 0)) +
+                 fv * ((1 - fu) * TAP(0, 1) + fu * TAP(1, 1));
+#undef TAP
+    }
+}
+
+void ref_pyramid_read(const ref_pyramid *py, double lod, double x, double y, double out[3])
+{
+    lod = fmin(fmax(lod, 0), py->levels);
+    const int l = (int)floor(lod);
+    const double f = lod - l;
+    level_sample(py, l, x, y, out);
+    if (f > 0) {
+        double o1[3];
+        level_sample(py, l + 1, x, y, o1);
+        for (int c = 0; c < 3; ++c)
+            out[c] = (1 - f) * out[c] + f * o1[c];
+    }
+}
+
+void ref_glass_image(const ref_frame *rf, int per_pixel, int refract, double *out, double *margin)
+{
+    const glint_scene *s = rf->s;
+    const glint_view_setup *vs = rf->vs;
+    const uint32_t W = rf->width, H = rf->height;
+    const size_t np = (size_t)W * H;
+    double *i0 = calloc(np * 3, sizeof *i0), *T = malloc(np * sizeof *T);
+    int64_t *nearest = malloc(np * sizeof *nearest);
+    double *nbq = malloc(np * 3 * sizeof *nbq);
+    ref_frag *fr = malloc(1024 * sizeof *fr);
+    for (uint32_t y = 0; y < H; ++y)
+        for (uint32_t x = 0; x < W; ++x) {
+            const size_t p = (size_t)y * W + x;
+            const int n = ref_fragments(rf, x, y, fr, 1024);
+            /* the nearest opaque fragment (equal depths: the earlier triangle) */
+            int op = -1;
+            for (int i = 0; i < n; ++i)
+                if (s->materials[s->mat[s->idx[3 * fr[i].t]]].kt == 0 &&
+                    (op < 0 || fr[i].zw > fr[op].zw))
+                    op = i;
+            const double zop = op >= 0 ? fr[op].zw : 0;
+            const ref_frag opf = op >= 0 ? fr[op] : fr[0];
+            /* the transmissive ones in front of it, nearest first (ties: scene order) */
+            int m = 0;
+            double mg = 1;
+            for (int i = 0; i < n; ++i) {
+                const int glass = s->materials[s->mat[s->idx[3 * fr[i].t]]].kt > 0;
+                if (i == op || (glass && fr[i].zw > zop))
+                    mg = fmin(mg, fmin(fr[i].bq[0], fmin(fr[i].bq[1], fr[i].bq[2])));
+                /* glass coplanar with the opaque surface: in front or behind by rounding */
+                if (glass && op >= 0 && fabs(fr[i].zw - zop) <= 4e-6 * zop)
+                    mg = 0;
+                if (glass && fr[i].zw > zop)
+                    fr[m++] = fr[i];
+            }
+            if (op >= 0)
+                ref_fragment(rf, opf.t, opf.bq, per_pixel, &i0[3 * p]);
+            for (int a = 1; a < m; ++a)
+                for (int b = a; b > 0 && fr[b].zw > fr[b - 1].zw; --b) {
+                    const ref_frag tmp = fr[b];
+                    fr[b] = fr[b - 1], fr[b - 1] = tmp;
+                }
+            double acc[3] = {0, 0, 0}, tr = 1;
+            for (int j = 0; j < m; ++j) {
+                const double kt = s->materials[s->mat[s->idx[3 * fr[j].t]]].kt;
+                double I[3];
+                ref_fragment(rf, fr[j].t, fr[j].bq, per_pixel, I);
+                for (int c = 0; c < 3; ++c)
+                    acc[c] += tr * (1 - kt) * I[c];
+                tr *= kt;
+            }
+            memcpy(&out[3 * p], acc, sizeof acc);
+            T[p] = tr;
+            nearest[p] = m ? (int64_t)fr[0].t : -1;
+            if (m)
+                memcpy(&nbq[3 * p], fr[0].bq, sizeof fr[0].bq);
+            margin[p] = n ? mg : -1;
+        }
+    ref_pyramid py; /* of the opaque image */
+    ref_pyramid_build(&py, i0, W, H);
+    const double lod_scale = log2((double)(W > H ? W : H));
+    for (uint32_t y = 0; y < H; ++y)
+        for (uint32_t x = 0; x < W; ++x) {
+            const size_t p = (size_t)y * W + x;
+            uint32_t sx = x, sy = y;
+            const glint_material_desc *gm =
+                nearest[p] >= 0 ? &s->materials[s->mat[s->idx[3 * nearest[p]]]] : NULL;
+            if (refract && gm && gm->thickness > 0) {
+                /* T = refract(-V, N, 1 / ior) at the nearest layer's point P */
+                const uint32_t *v = &s->idx[3 * nearest[p]];
+                const double *q = &nbq[3 * p];
+                double P[3] = {0, 0, 0}, N[3] = {0, 0, 0}, V[3], nn = 0, vv = 0, c = 0;
+                for (int k = 0; k < 3; ++k) {
+                    P[0] += q[k] * s->px[v[k]], P[1] += q[k] * s->py[v[k]];
+                    P[2] += q[k] * s->pz[v[k]];
+                    N[0] += q[k] * s->nx[v[k]], N[1] += q[k] * s->ny[v[k]];
+                    N[2] += q[k] * s->nz[v[k]];
+                }
+                for (int k = 0; k < 3; ++k) {
+                    V[k] = s->settings.infinite_viewer ? vs->to_viewer[k] : vs->eye[k] - P[k];
+                    nn += N[k] * N[k], vv += V[k] * V[k];
+                }
+                if (nn > 0 && vv > 0) {
+                    for (int k = 0; k < 3; ++k)
+                        N[k] /= sqrt(nn), V[k] /= sqrt(vv), c -= N[k] * V[k];
+                    if (c > 0) { /* N faces the viewer */
+                        for (int k = 0; k < 3; ++k)
+                            N[k] = -N[k];
+                        c = -c;
+                    }
+                    const double eta = 1 / gm->ior, k2 = 1 - eta * eta * (1 - c * c);
+                    if (k2 >= 0) {
+                        const double b = eta * c + sqrt(k2);
+                        double Q[4] = {0, 0, 0, 1}, h[4];
+                        for (int k = 0; k < 3; ++k)
+                            Q[k] = P[k] + gm->thickness * (-eta * V[k] - b * N[k]);
+                        for (int r = 0; r < 4; ++r) {
+                            h[r] = 0;
+                            for (int k = 0; k < 4; ++k)
+                                h[r] += vs->view_proj[k * 4 + r] * Q[k];
+                        }
+                        const double fx = (h[0] / h[3] * 0.5 + 0.5) * W;
+                        const double fy = (0.5 - h[1] / h[3] * 0.5) * H;
+                        if (h[3] > 0 && isfinite(fx) && isfinite(fy)) {
+                            const double cx = floor(fx), cy = floor(fy);
+                            sx = cx < 0 ? 0 : cx > W - 1 ? W - 1 : (uint32_t)cx;
+                            sy = cy < 0 ? 0 : cy > H - 1 ? H - 1 : (uint32_t)cy;
+                            margin[p] = fmin(margin[p], margin[(size_t)sy * W + sx]);
+                        }
+                    }
+                }
+            }
+            double I0[3];
+            memcpy(I0, &i0[3 * ((size_t)sy * W + sx)], sizeof I0);
+            const double g = gm ? fmin(fmax(2 * (double)gm->ior - 2, 0), 1) : 0;
+            const double lod = gm ? lod_scale * gm->frost * g : 0;
+            if (lod > 0)
+                ref_pyramid_read(&py, lod, sx + 0.5, sy + 0.5, I0);
+            for (int c = 0; c < 3; ++c)
+                out[3 * p + c] += T[p] * I0[c];
+        }
+    ref_pyramid_free(&py);
+    free(i0), free(T), free(nearest), free(nbq), free(fr);
 }
 
 uint8_t ref_srgb8(double x)

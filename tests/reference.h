@@ -72,6 +72,36 @@ void ref_frame_free(ref_frame *rf);
 int ref_pixel(const ref_frame *rf, uint32_t x, uint32_t y, double out[3], double *margin,
               uint32_t *tri);
 
+/* The frosted glass's pyramid of an image (scene conventions,
+ * "Transparency"): level 0 the image (3 doubles a pixel, copied), each
+ * level above the 2x2 box average of the one below (at an odd edge, of the
+ * texels that exist), down to 1 x 1; read at a level-0 position (x, y)
+ * (pixel units), linearly between levels and bilinearly within one (clamped
+ * to the edges). */
+typedef struct ref_pyramid {
+    int levels; /* above level 0 */
+    double *lv[40];
+    uint32_t w[40], h[40];
+} ref_pyramid;
+void ref_pyramid_build(ref_pyramid *py, const double *img, uint32_t w, uint32_t h);
+void ref_pyramid_read(const ref_pyramid *py, double lod, double x, double y, double out[3]);
+void ref_pyramid_free(ref_pyramid *py);
+
+/* The scene conventions' transparency ("Transparency") at every pixel
+ * centre of the frame, in float64, into out (3 linear values a pixel): every
+ * fragment at the centre, the nearest opaque one I_0 (black where none),
+ * the transmissive ones in front of it sorted nearest first (equal depths:
+ * scene order), composited I = sum_j (prod_{i<j} kt_i) (1 - kt_j) I_j +
+ * (prod kt_i) I_0. per_pixel: each fragment lit at the pixel (else its
+ * vertices' reference intensities interpolated: Gouraud). refract: I_0
+ * shifted by the refraction rule; frost where the nearest layer's material
+ * asks (the pyramid of the reference's own I_0 image). margin: per pixel,
+ * the smallest barycentric of the fragments it uses (near 0: a silhouette
+ * or a triangle edge, where the winner may legitimately differ), 0 where a
+ * transmissive fragment lies within float rounding of the opaque depth, -1
+ * where there is no fragment (the background). */
+void ref_glass_image(const ref_frame *rf, int per_pixel, int refract, double *out, double *margin);
+
 /* sRGB encode of a linear value, float64, clamped, rounded half up to 8 bits */
 uint8_t ref_srgb8(double x);
 

@@ -835,7 +835,7 @@ static void test_transmission_and_mask(void **state)
     glint_scene_info i = info();
     assert_int_equal(i.triangles, 3); /* the two MASK primitives below their cutoffs are not drawn */
     assert_int_equal(i.transmissive_materials, 2);
-    assert_int_equal(env->warnings, 2);
+    assert_int_equal(env->warnings, 1);
     assert_contains(env->last_warning, "2 primitive(s) of alphaMode MASK below their alphaCutoff");
     float kt[3];
     for (uint32_t t = 0; t < 3; ++t)
@@ -845,8 +845,8 @@ static void test_transmission_and_mask(void **state)
     assert_float_equal(kt[2], 0.0f, 0);  /* MASK at or above the cutoff: opaque */
     assert_int_equal(scene->transmissive_tris, 2);
     /* the glass parameters: ior from KHR_materials_ior, thickness from
-     * extras.phong over KHR_materials_volume, frost the roughness (with a
-     * warning: not applied yet); the others their defaults */
+     * extras.phong over KHR_materials_volume, frost the roughness; the
+     * others their defaults */
     const glint_material_desc *m0 = &scene->materials[scene->mat[scene->idx[0]]];
     assert_float_equal(m0->ior, 1.33f, 0);
     assert_float_equal(m0->thickness, 0.4f, 0);

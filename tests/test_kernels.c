@@ -53,6 +53,10 @@ static void test_programs_build_clean(void **state)
     build_clean(e, "per-pixel: transform only", GLINT_PROGRAM_VERTEX, &f);
     build_clean(e, "per-pixel: visibility buffer", GLINT_PROGRAM_RASTER, &f);
     build_clean(e, "general, Phong, infinite viewer", GLINT_PROGRAM_SHADE, &f);
+    f.transparent = f.refract = f.frost = true;
+    build_clean(e, "per-pixel glass: shift, frost", GLINT_PROGRAM_RASTER_LIT, &f);
+    f = general, f.transparent = f.frost = true;
+    build_clean(e, "glass, frosted", GLINT_PROGRAM_RASTER, &f);
     f = general, f.no_cull = true, f.coverage = true;
     build_clean(e, "general, no skipping (tests)", GLINT_PROGRAM_VERTEX, &f);
     build_clean(e, "coverage (tests)", GLINT_PROGRAM_RASTER, &f);

@@ -333,9 +333,27 @@ static void test_device_bytes(void **state)
         glint_frame *f = test_render(e, g, w, h, &rd);
         st = test_stats(f);
         const uint64_t nt = g->nt, ts = (nt + 15) / 16 * 16, nc = (nt + 127) / 128;
-        const uint64_t extra = 84ull * w * h + 12 * ts + (nc + (nc + 31) / 32 + 1) * 8;
+        const uint64_t extra = 84ull * w * h + 16 * ts + (nc + (nc + 31) / 32 + 1) * 8;
         assert_int_equal(st.device_bytes,
                          formula(w, h, g->nv, g->nt, g->nm, g->nl) + extra);
+        assert_int_equal(st.device_bytes, glint__held_bytes(f, g));
+        glint_frame_destroy(f);
+        /* frosted glass: the pyramid too, 12 bytes a texel of every level
+         * above the image, each half the one below (rounded up) */
+        md.frost = 0.5f;
+        assert_int_equal(glint_scene_add_material(g, &md, &m), GLINT_OK);
+        const double frosted[6] = {40, 40, 90, 44, 60, 60};
+        test_add_screen_tris(g, w, h, frosted, 1, 2, m, NULL);
+        f = test_render(e, g, w, h, &rd);
+        st = test_stats(f);
+        uint64_t pyramid = 0;
+        for (uint64_t lw = w, lh = h; lw > 1 || lh > 1;)
+            lw = (lw + 1) / 2, lh = (lh + 1) / 2, pyramid += 12 * lw * lh;
+        assert_int_equal(pyramid, 12 * (48 * 32 + 24 * 16 + 12 * 8 + 6 * 4 + 3 * 2 + 2 + 1));
+        const uint64_t nt2 = g->nt, ts2 = (nt2 + 15) / 16 * 16, nc2 = (nt2 + 127) / 128;
+        assert_int_equal(st.device_bytes, formula(w, h, g->nv, g->nt, g->nm, g->nl) +
+                                              84ull * w * h + 16 * ts2 +
+                                              (nc2 + (nc2 + 31) / 32 + 1) * 8 + pyramid);
         assert_int_equal(st.device_bytes, glint__held_bytes(f, g));
         glint_frame_destroy(f);
         glint_scene_destroy(g);
@@ -460,7 +478,8 @@ static void test_render_refused(void **state)
     glint_post_params pp;
     glint_encode_desc ed = GLINT_ENCODE_DESC_INIT;
     assert_int_equal(glint__post_params(e->ctx, &ed, &pp), GLINT_OK);
-    glint__render_need(&need, s, f, &pp, false);
+    const glint_kernel_features opaque = {0};
+    glint__render_need(&need, s, f, &pp, &opaque);
     expect_memory_message(e, "rendering 20000 triangles (60000 vertices) into a 256 x 256 frame",
                           need.total);
     assert_null(s->d_vin); /* refused before the upload */

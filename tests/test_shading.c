@@ -1,5 +1,6 @@
 /* test_shading.c: per-pixel shading (GLINT_SHADING_PHONG) against the
- * float64 per-pixel reference (tests/reference.c, ref_pixel): on the
+ * float64 per-pixel reference (tests/reference.c, ref_glass_image: the
+ * nearest surface lit per pixel, and glass composited over it): on the
  * two-triangle quad with a close point light, where Gouraud misses the
  * highlight, per-pixel shading matches within 1 step on at least 99.9% of
  * the pixels and Gouraud does not; on curved meshes (renormalized
@@ -38,15 +39,18 @@ static agreement compare(test_env *e, const char *scene_path, glint_shading shad
     agreement a = {0, 0, 0, 0};
     ref_frame rf;
     ref_frame_init(&rf, s, &vs, w, h);
+    double *ref = malloc(sizeof(double) * w * h * 3), *margin = malloc(sizeof(double) * w * h);
+    assert_non_null(ref);
+    assert_non_null(margin);
+    ref_glass_image(&rf, 1, 0, ref, margin);
     for (uint32_t y = 0; y < h; ++y)
         for (uint32_t x = 0; x < w; ++x) {
-            double c[3], margin;
-            uint32_t tri;
-            if (!ref_pixel(&rf, x, y, c, &margin, &tri) || margin < margin_min)
+            const size_t p = (size_t)y * w + x;
+            if (margin[p] < 0 || margin[p] < margin_min) /* the background, or an edge */
                 continue;
             int d = 0;
             for (int k = 0; k < 3; ++k) {
-                int dk = abs((int)rgb[3 * ((size_t)y * w + x) + k] - (int)ref_srgb8(c[k]));
+                int dk = abs((int)rgb[3 * p + k] - (int)ref_srgb8(ref[3 * p + k]));
                 d = dk > d ? dk : d;
             }
             a.checked++;
@@ -55,6 +59,8 @@ static agreement compare(test_env *e, const char *scene_path, glint_shading shad
                 a.worst = d, a.worst_pixel = (size_t)y * w + x;
         }
     ref_frame_free(&rf);
+    free(ref);
+    free(margin);
     printf("  %-26s %-7s %zu pixels, %.4f within 1 step, worst %d\n", scene_path,
            shading == GLINT_SHADING_PHONG ? "phong" : "gouraud", a.checked,
            a.checked ? (double)a.within1 / a.checked : 0.0, a.worst);

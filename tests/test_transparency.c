@@ -12,6 +12,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "reference.h"
 #include "util.h"
 
 enum { W = 64, H = 48 };
@@ -151,7 +152,7 @@ static void test_composite_formula(void **state)
 }
 
 /* The same bytes whatever the order of the quads (and their triangles) in
- * the scene: the composite orders by depth. */
+ * the scene: the composite orders by depth (Gouraud and per pixel). */
 static void test_order_independent(void **state)
 {
     test_env *e = *state;
@@ -161,23 +162,29 @@ static void test_order_independent(void **state)
     for (size_t i = 0; i < n; ++i)
         shuffled[i] = layered[perm[i]];
     glint_scene *a = quad_scene(e, layered, n), *b = quad_scene(e, shuffled, n);
-    glint_frame *fa = test_render(e, a, W, H, NULL), *fb = test_render(e, b, W, H, NULL);
-    uint8_t *ra = rgb8_copy(fa), *rb = rgb8_copy(fb);
-    assert_memory_equal(ra, rb, (size_t)W * H * 3);
-    glint_image la = GLINT_IMAGE_INIT, lb = GLINT_IMAGE_INIT;
-    assert_int_equal(glint_frame_get_image(fa, GLINT_IMAGE_KIND_RGB_LINEAR, &la), GLINT_OK);
-    assert_int_equal(glint_frame_get_image(fb, GLINT_IMAGE_KIND_RGB_LINEAR, &lb), GLINT_OK);
-    assert_memory_equal(la.data, lb.data, (size_t)W * H * 3 * sizeof(float));
-    free(ra);
-    free(rb);
-    glint_frame_destroy(fa);
-    glint_frame_destroy(fb);
+    for (int per_pixel = 0; per_pixel < 2; ++per_pixel) { /* Gouraud, then per pixel */
+        glint_render_desc rd = GLINT_RENDER_DESC_INIT;
+        rd.shading = per_pixel ? GLINT_SHADING_PHONG : GLINT_SHADING_GOURAUD;
+        glint_frame *fa = test_render(e, a, W, H, &rd), *fb = test_render(e, b, W, H, &rd);
+        uint8_t *ra = rgb8_copy(fa), *rb = rgb8_copy(fb);
+        assert_memory_equal(ra, rb, (size_t)W * H * 3);
+        glint_image la = GLINT_IMAGE_INIT, lb = GLINT_IMAGE_INIT;
+        assert_int_equal(glint_frame_get_image(fa, GLINT_IMAGE_KIND_RGB_LINEAR, &la), GLINT_OK);
+        assert_int_equal(glint_frame_get_image(fb, GLINT_IMAGE_KIND_RGB_LINEAR, &lb), GLINT_OK);
+        assert_memory_equal(la.data, lb.data, (size_t)W * H * 3 * sizeof(float));
+        if (per_pixel) /* flat quads lit per pixel: the same composite */
+            expect_composite(fa, layered, n, "per pixel");
+        free(ra);
+        free(rb);
+        glint_frame_destroy(fa);
+        glint_frame_destroy(fb);
+    }
     glint_scene_destroy(a);
     glint_scene_destroy(b);
 }
 
 /* 64 stacked glass quads over an opaque one: every layer counts (no cap),
- * in a tile and across tile edges. */
+ * in a tile and across tile edges, Gouraud and per pixel. */
 static void test_64_layers(void **state)
 {
     test_env *e = *state;
@@ -193,6 +200,11 @@ static void test_64_layers(void **state)
     glint_scene *s = quad_scene(e, q, N + 1);
     glint_frame *f = test_render(e, s, W, H, NULL);
     expect_composite(f, q, N + 1, "64 layers");
+    glint_frame_destroy(f);
+    glint_render_desc rd = GLINT_RENDER_DESC_INIT;
+    rd.shading = GLINT_SHADING_PHONG; /* each layer lit per pixel as it is composited */
+    f = test_render(e, s, W, H, &rd);
+    expect_composite(f, q, N + 1, "64 layers, per pixel");
     glint_frame_destroy(f);
     glint_scene_destroy(s);
 }
@@ -240,8 +252,7 @@ static void test_composite_through_post_stage(void **state)
     glint_scene_destroy(s);
 }
 
-/* Bad glass parameters: a clear error naming the field and the material;
- * frost, not applied yet, says so. */
+/* Bad glass parameters: a clear error naming the field and the material. */
 static void test_glass_parameters(void **state)
 {
     test_env *e = *state, *env = e; /* assert_error's name */
@@ -271,8 +282,7 @@ static void test_glass_parameters(void **state)
     md.frost = 0.3f;
     test_env_clear(e);
     assert_int_equal(glint_scene_add_material(s, &md, &m), GLINT_OK);
-    assert_int_equal(e->warnings, 1);
-    assert_contains(e->last_warning, "frosted glass is not applied yet");
+    assert_int_equal(e->warnings, 0);
     assert_float_equal(s->materials[m].ior, 1.5f, 0); /* 0 = the default */
     glint_scene_destroy(s);
 }
@@ -281,7 +291,7 @@ static void test_glass_parameters(void **state)
  * (opaque, z = -50) and, with glass, a transmissive quad over pixels
  * [2, 56) x [8, 40) at z = 0 whose vertex normals lean to +x. */
 static glint_scene *ramp_scene(test_env *e, bool glass, float kt, float ior, float thickness,
-                               double sx)
+                               float frost, double sx)
 {
     glint_scene *s;
     assert_int_equal(glint_scene_create(e->ctx, &s), GLINT_OK);
@@ -303,7 +313,7 @@ static glint_scene *ramp_scene(test_env *e, bool glass, float kt, float ior, flo
     if (glass) {
         glint_material_desc md = GLINT_MATERIAL_DESC_INIT;
         md.kd[0] = 0.2f, md.kd[1] = 0.6f, md.kd[2] = 0.9f;
-        md.kt = kt, md.ior = ior, md.thickness = thickness;
+        md.kt = kt, md.ior = ior, md.thickness = thickness, md.frost = frost;
         assert_int_equal(glint_scene_add_material(s, &md, &m), GLINT_OK);
         const double gx0 = 2, gx1 = 56, gy0 = 8, gy1 = 40;
         const float p[12] = {(float)(gx0 - W / 2.0), (float)(H / 2.0 - gy0), 0,
@@ -344,8 +354,8 @@ static void test_refraction_shift(void **state)
     const double l = sqrt(sx * sx + 1), N[3] = {sx / l, 0, 1 / l}, eta = 1.0 / ior;
     const double c = -N[2], k = 1 - eta * eta * (1 - c * c), b = eta * c + sqrt(k);
     const double T[3] = {-b * N[0], 0, -eta - b * N[2]};
-    glint_scene *ramp = ramp_scene(e, false, 0, 0, 0, sx);
-    glint_scene *flat = ramp_scene(e, true, kt, ior, th, sx);
+    glint_scene *ramp = ramp_scene(e, false, 0, 0, 0, 0, sx);
+    glint_scene *flat = ramp_scene(e, true, kt, ior, th, 0, sx);
     glint_frame *f0 = test_render(e, ramp, W, H, NULL), *fn = test_render(e, flat, W, H, NULL);
     glint_render_desc rd = GLINT_RENDER_DESC_INIT;
     rd.refraction = GLINT_REFRACTION_SHIFT;
@@ -378,13 +388,177 @@ static void test_refraction_shift(void **state)
     glint_frame_destroy(fs);
     glint_scene_destroy(flat);
     /* thickness 0: a thin wall, no shift: the same bytes as refraction none */
-    glint_scene *thin = ramp_scene(e, true, kt, ior, 0, sx);
+    glint_scene *thin = ramp_scene(e, true, kt, ior, 0, 0, sx);
     glint_frame *a = test_render(e, thin, W, H, NULL), *bsh = test_render(e, thin, W, H, &rd);
     assert_memory_equal(linear_of(a), linear_of(bsh), (size_t)W * H * 3 * sizeof(float));
     glint_frame_destroy(a);
     glint_frame_destroy(bsh);
     glint_scene_destroy(thin);
     glint_scene_destroy(ramp);
+}
+
+/* Frosted glass against float64: behind a frosted quad, I_0 is the
+ * pyramid of the opaque image (here glint's own, stripes over a ramp, read
+ * back) at lod = log2(max(W, H)) frost clamp(2 ior - 2, 0, 1), linearly
+ * between levels, bilinearly within one (tests/reference.c, written from
+ * the conventions); the glass's own term is the clear render's. Frost 0,
+ * or an ior of 1, blurs nothing: the same bytes as clear glass. */
+static void test_frost(void **state)
+{
+    test_env *e = *state;
+    const float kt = 0.6f;
+    const struct {
+        float frost, ior;
+    } cases[] = {{0.3f, 1.5f}, {0.55f, 1.2f}, {1.0f, 1.5f}};
+    /* stripes over the ramp, so that a blur shows */
+    quad stripes[8];
+    for (int i = 0; i < 8; ++i)
+        stripes[i] = (quad){8.0 * i + 1, 2, 8.0 * i + 4, 46, -40, {0.9f, 0.8f, 0.2f * i}, 0};
+    glint_scene *ramp = ramp_scene(e, false, 0, 0, 0, 0, 0);
+    glint_scene *clear = ramp_scene(e, true, kt, 1.5f, 0, 0, 0);
+    add_quads(ramp, stripes, 8);
+    add_quads(clear, stripes, 8);
+    glint_frame *f0 = test_render(e, ramp, W, H, NULL), *fc = test_render(e, clear, W, H, NULL);
+    const float *i0 = linear_of(f0), *none = linear_of(fc);
+    double *img = malloc(sizeof(double) * W * H * 3);
+    assert_non_null(img);
+    for (size_t i = 0; i < (size_t)W * H * 3; ++i)
+        img[i] = i0[i];
+    ref_pyramid py;
+    ref_pyramid_build(&py, img, W, H);
+    assert_int_equal(py.levels, 6); /* 64 x 48 -> 32 x 24 ... 2 x 2, 1 x 1 */
+    for (size_t k = 0; k < sizeof cases / sizeof cases[0]; ++k) {
+        glint_scene *fr = ramp_scene(e, true, kt, cases[k].ior, 0, cases[k].frost, 0);
+        add_quads(fr, stripes, 8);
+        glint_frame *ff = test_render(e, fr, W, H, NULL);
+        const float *got = linear_of(ff);
+        const double g = fmin(fmax(2.0 * cases[k].ior - 2, 0), 1);
+        const double lod = log2((double)W) * cases[k].frost * g;
+        double worst = 0, moved = 0;
+        for (int y = 0; y < H; ++y)
+            for (int x = 0; x < W; ++x) {
+                const bool in_glass = x >= 2 && x < 56 && y >= 8 && y < 40;
+                double blur[3];
+                ref_pyramid_read(&py, lod, x + 0.5, y + 0.5, blur);
+                for (int ch = 0; ch < 3; ++ch) {
+                    const size_t p = 3 * ((size_t)y * W + x);
+                    const double want =
+                        in_glass ? none[p + ch] - kt * (double)i0[p + ch] + kt * blur[ch]
+                                 : none[p + ch];
+                    const double err = fabs(got[p + ch] - want);
+                    worst = fmax(worst, err);
+                    if (in_glass)
+                        moved = fmax(moved, fabs(got[p + ch] - none[p + ch]));
+                    if (err > 2e-6)
+                        fail_msg("frost %g, ior %g: pixel (%d,%d) channel %d: glint %.7g, want "
+                                 "%.7g (lod %.3f)",
+                                 cases[k].frost, cases[k].ior, x, y, ch, got[p + ch], want, lod);
+                }
+            }
+        assert_true(moved > 0.01); /* the blur changed what is seen behind the glass */
+        printf("  frost %.2f ior %.2f: lod %.3f, largest error %.2g, largest change %.3f\n",
+               cases[k].frost, cases[k].ior, lod, worst, moved);
+        glint_frame_destroy(ff);
+        glint_scene_destroy(fr);
+    }
+    /* no blur: frost 0, or ior 1 (clamp(2 ior - 2, 0, 1) = 0) */
+    glint_scene *f1 = ramp_scene(e, true, kt, 1.0f, 0, 0.8f, 0);
+    add_quads(f1, stripes, 8);
+    glint_frame *ff1 = test_render(e, f1, W, H, NULL);
+    glint_scene *c1 = ramp_scene(e, true, kt, 1.0f, 0, 0, 0);
+    add_quads(c1, stripes, 8);
+    glint_frame *fc1 = test_render(e, c1, W, H, NULL);
+    assert_memory_equal(linear_of(ff1), linear_of(fc1), (size_t)W * H * 3 * sizeof(float));
+    glint_frame_destroy(ff1);
+    glint_frame_destroy(fc1);
+    glint_scene_destroy(f1);
+    glint_scene_destroy(c1);
+    ref_pyramid_free(&py);
+    free(img);
+    glint_frame_destroy(f0);
+    glint_frame_destroy(fc);
+    glint_scene_destroy(ramp);
+    glint_scene_destroy(clear);
+}
+
+/* scenes/glass.gltf (tinted and crossing panes, a glass sphere, a
+ * refracting block, a frosted pane) against the float64 reference of every
+ * fragment at every pixel centre (tests/reference.c, ref_glass_image),
+ * Gouraud (the reference interpolating its own vertex intensities) and per
+ * pixel, with and without the refraction shift: within 1 step of the 8-bit
+ * sRGB output on at least 99.9% of the pixels away from silhouettes and
+ * triangle edges. */
+static void test_glass_reference(void **state)
+{
+    test_env *e = *state;
+    enum { GW = 256, GH = 144 };
+    glint_scene *s;
+    if (glint_scene_load_file(e->ctx, "scenes/glass.gltf", &s) != GLINT_OK)
+        fail_msg("scenes/glass.gltf: %s", e->last_error);
+    glint_view_setup vs;
+    assert_int_equal(glint__view_setup(s, GW, GH, &vs), GLINT_OK);
+    ref_frame rf;
+    ref_frame_init(&rf, s, &vs, GW, GH);
+    double *ref = malloc(sizeof(double) * GW * GH * 3), *margin = malloc(sizeof(double) * GW * GH);
+    assert_non_null(ref);
+    assert_non_null(margin);
+    for (int mode = 0; mode < 4; ++mode) {
+        const int per_pixel = mode & 1, refract = mode >> 1;
+        glint_render_desc rd = GLINT_RENDER_DESC_INIT;
+        rd.shading = per_pixel ? GLINT_SHADING_PHONG : GLINT_SHADING_GOURAUD;
+        rd.refraction = refract ? GLINT_REFRACTION_SHIFT : GLINT_REFRACTION_NONE;
+        glint_frame *f = test_render(e, s, GW, GH, &rd);
+        glint_image im = GLINT_IMAGE_INIT;
+        assert_int_equal(glint_frame_get_image(f, GLINT_IMAGE_KIND_RGB8, &im), GLINT_OK);
+        const uint8_t *rgb = im.data;
+        ref_glass_image(&rf, per_pixel, refract, ref, margin);
+        size_t checked = 0, within = 0;
+        int worst = 0;
+        for (size_t p = 0; p < (size_t)GW * GH; ++p) {
+            if (margin[p] < 2e-2)
+                continue;
+            ++checked;
+            int d = 0;
+            for (int c = 0; c < 3; ++c)
+                d = abs((int)rgb[3 * p + c] - ref_srgb8(ref[3 * p + c])) > d
+                        ? abs((int)rgb[3 * p + c] - ref_srgb8(ref[3 * p + c]))
+                        : d;
+            within += d <= 1;
+            worst = d > worst ? d : worst;
+        }
+        if (getenv("GLINT_TEST_DUMP")) { /* where they differ, for a person to look at */
+            char name[64];
+            snprintf(name, sizeof name, "/tmp/glass_diff_%d.ppm", mode);
+            FILE *fp = fopen(name, "wb");
+            if (fp) {
+                fprintf(fp, "P6 %d %d 255\n", GW * 2, GH);
+                for (int y = 0; y < GH; ++y)
+                    for (int x = 0; x < 2 * GW; ++x) {
+                        const size_t p = (size_t)y * GW + (size_t)(x % GW);
+                        uint8_t px[3];
+                        for (int c = 0; c < 3; ++c) {
+                            const int d = abs((int)rgb[3 * p + c] - ref_srgb8(ref[3 * p + c]));
+                            px[c] = x < GW ? rgb[3 * p + c]
+                                           : (uint8_t)(margin[p] < 2e-2 ? 40 : d > 1 ? 255 : 0);
+                        }
+                        fwrite(px, 1, 3, fp);
+                    }
+                fclose(fp);
+            }
+        }
+        const double share = (double)within / (double)checked;
+        printf("  %s, refraction %s: %zu pixels checked, %.3f%% within 1 step, worst %d\n",
+               per_pixel ? "per pixel" : "Gouraud", refract ? "shift" : "none", checked,
+               100 * share, worst);
+        assert_true(checked > (size_t)GW * GH / 3);
+        if (share < 0.999)
+            fail_msg("only %.3f%% of the pixels within 1 step of the reference", 100 * share);
+        glint_frame_destroy(f);
+    }
+    free(ref);
+    free(margin);
+    ref_frame_free(&rf);
+    glint_scene_destroy(s);
 }
 
 int main(int argc, char **argv)
@@ -397,6 +571,8 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_composite_through_post_stage),
         cmocka_unit_test(test_glass_parameters),
         cmocka_unit_test(test_refraction_shift),
+        cmocka_unit_test(test_frost),
+        cmocka_unit_test(test_glass_reference),
     };
     return test_main(argc, argv, "transparency", tests, test_env_setup, test_env_teardown);
 }

@@ -190,8 +190,9 @@ int cmd_info(int argc, char **argv)
         printf("              light loops:%s\n", loops);
         printf("              (%s)\n", kopt);
         if (info.transmissive_materials)
-            printf("transparency: exact layers, depth-peeled per tile (Gouraud; --refraction "
-                   "shift for the path shift; --shading phong draws them opaque)\n");
+            printf("transparency: exact layers, depth-peeled per tile (lit per vertex, or per "
+                   "pixel with --shading phong; --refraction shift for the path shift; frosted "
+                   "glass blurs what is behind it)\n");
     }
     status = EXIT_OK;
 

@@ -170,7 +170,7 @@ class Doc:
 
 
 def phong(doc, name, kd, ks, ns, ka=None, fresnel=False, double_sided=False, kt=0.0, ior=None,
-          thickness=None):
+          thickness=None, frost=None):
     """extras.phong material (what glint uses) plus a PBR look-alike for ordinary glTF viewers
     (a transmissive one, kt > 0, as BLEND with alpha 1 - kt)."""
     ph = {"ka": r6(ka if ka is not None else kd), "kd": r6(kd),
@@ -183,6 +183,8 @@ def phong(doc, name, kd, ks, ns, ka=None, fresnel=False, double_sided=False, kt=
         ph["ior"] = ior
     if thickness is not None:
         ph["thickness"] = thickness
+    if frost is not None:
+        ph["frost"] = frost
     m = {"name": name, "extras": {"phong": ph},
          "pbrMetallicRoughness": {"baseColorFactor": r6(kd) + [r6(1.0 - kt)], "metallicFactor": 0.0,
                                   "roughnessFactor": r6((2.0 / (ns + 2.0)) ** 0.25)}}
@@ -282,7 +284,7 @@ def flat_box(sx=1.0, sy=1.0, sz=1.0):
 
 # ------------------------------------------------------------------ scenes
 def scene_demo():
-    """Default demo: seven UV spheres on a tessellated floor under five coloured lights."""
+    """Default demo: seven UV spheres and a glass one on a tessellated floor under five coloured lights."""
     d = Doc("demo")
     roots = []
     floor = d.geometry(*ground(20.0, 20.0, 40, 40))
@@ -302,6 +304,11 @@ def scene_demo():
     for name, (x, z), r, mat in balls:
         prim = dict(sphere, material=phong(d, name, **mat))
         roots.append(d.node(name, mesh=d.mesh(name, [prim]), translation=r6([x, r, z]), scale=r6([r] * 3)))
+    # a glass ball in front: the gold and teal balls seen through it
+    glass = dict(sphere, material=phong(d, "clear_glass", kd=[0.85, 0.9, 0.95], ks=0.9, ns=250, kt=0.8,
+                                        double_sided=True))
+    roots.append(d.node("clear_glass", mesh=d.mesh("clear_glass", [glass]), translation=r6([1.0, 0.8, 3.6]),
+                        scale=r6([0.8] * 3)))
 
     roots.append(d.light("sun", {"type": "directional", "color": [1.0, 0.93, 0.82], "intensity": 0.45},
                          [-7.0, 9.0, 5.0], [0.0, 0.0, 0.0]))
@@ -444,7 +451,8 @@ def scene_glass():
     """Transparency: coloured boxes and a sphere behind a tinted glass pane, a glass sphere in
     front of them (two layers wherever it is seen, both sides of a closed surface), a second
     pane crossing the first, so that no order of the triangles is right for a sorting renderer,
-    and a refracting block (ior 1.5, thickness 1.4: --refraction shift displaces what lies behind)."""
+    a refracting block (ior 1.5, thickness 1.4: --refraction shift displaces what lies behind) and
+    a frosted pane (frost 0.35: what lies behind it is blurred)."""
     d = Doc("glass")
     floor = d.geometry(*ground(14.0, 14.0, 28, 28))
     floor["material"] = phong(d, "floor", kd=[0.42, 0.42, 0.40], ks=0.15, ns=20)
@@ -478,6 +486,12 @@ def scene_glass():
                   thickness=1.4, double_sided=True)
     roots.append(d.node("refracting_block", mesh=d.mesh("refracting_block", [dict(block, material=clear)]),
                         translation=[3.3, 0.7, 1.8], rotation=quat_axis_angle([0, 1, 0], 0.5)))
+    # a frosted pane: what lies behind it is blurred (the pyramid of the opaque image)
+    frosted = phong(d, "frosted_glass", kd=[0.8, 0.82, 0.85], ks=0.3, ns=40, kt=0.75, frost=0.45,
+                    double_sided=True)
+    roots.append(d.node("frosted_pane", mesh=d.mesh("frosted_pane", [dict(d.geometry(flat_box(1.8, 1.9, 0.04)),
+                                                                          material=frosted)]),
+                        translation=[-2.3, 1.0, 2.9], rotation=quat_axis_angle([0, 1, 0], 0.2)))
     roots.append(d.light("sun", {"type": "directional", "color": [1.0, 0.95, 0.88], "intensity": 0.8},
                          [-4.0, 8.0, 6.0], [0.0, 0.0, 0.0]))
     roots.append(d.light("fill", {"type": "point", "color": [0.6, 0.75, 1.0], "intensity": 9.0},

@@ -72,7 +72,8 @@ LIB_C := $(wildcard host/*.c)
 LIB_CXX := $(wildcard host/*.cpp)
 LIB_OBJ := $(LIB_C:%.c=$(BUILD_DIR)/%.o) $(LIB_CXX:%.cpp=$(BUILD_DIR)/%.o)
 KERNEL_SRC := kernels/glint_abi.h kernels/glint_target.h kernels/lighting.cl kernels/vertex.cl \
-              kernels/raster.cl kernels/shade.cl kernels/glint_post.h kernels/output.cl \
+              kernels/raster.cl kernels/shadow.cl kernels/shade.cl kernels/glint_post.h \
+              kernels/output.cl \
               kernels/dither.cl
 CLI_OBJ := $(patsubst %.c,$(BUILD_DIR)/%.o,$(wildcard host/cli/*.c))
 TEST_SRC := $(wildcard tests/test_*.c)

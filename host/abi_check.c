@@ -15,6 +15,9 @@ _Static_assert(sizeof(glint_gpu_material) == 48, "glint_gpu_material layout");
 _Static_assert(offsetof(glint_gpu_material, ns) == 24, "glint_gpu_material.ns");
 _Static_assert(offsetof(glint_gpu_material, double_sided) == 32, "glint_gpu_material.double_sided");
 _Static_assert(sizeof(glint_gpu_view) == 240, "glint_gpu_view layout");
+_Static_assert(sizeof(glint_gpu_shadow) == 480, "glint_gpu_shadow layout");
+_Static_assert(offsetof(glint_gpu_shadow, faces) == 408, "glint_gpu_shadow.faces");
+_Static_assert(offsetof(glint_gpu_shadow, texel) == 456, "glint_gpu_shadow.texel");
 _Static_assert(offsetof(glint_gpu_view, eye) == 64, "glint_gpu_view.eye");
 _Static_assert(offsetof(glint_gpu_view, ambient) == 96, "glint_gpu_view.ambient");
 _Static_assert(offsetof(glint_gpu_view, num_light_groups) == 112,

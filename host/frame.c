@@ -51,6 +51,7 @@ void glint_frame_destroy(glint_frame *f)
     glint__vertex_out_release(&f->vout);
     glint__bins_release(&f->bins);
     glint__planes_release(&f->planes);
+    glint__shadow_release(f->ctx, &f->shadows);
     glint__post_release(f->ctx, &f->post);
     glint__free(f->ctx, f->h_linear);
     glint__free(f->ctx, f->h_depth);

@@ -18,6 +18,7 @@ struct glint_frame {
     glint_vertex_out vout; /* vertex stage -> raster */
     glint_bins bins;       /* setup -> raster */
     glint_planes planes;   /* raster (and shading) -> post stage, readback */
+    glint_shadow_maps shadows; /* shadow maps -> the shading */
     glint_post post;       /* -> the 8-bit image */
     bool rendered;
     glint_render_stats stats; /* of the last render (glint_frame_get_stats) */

@@ -59,15 +59,16 @@ static const kind_info kinds[GLINT_PROGRAM_KINDS] = {
      * the scene's features, as the shade program is) */
     [GLINT_PROGRAM_RASTER_LIT] = {"raster_lit",
                                   {"glint_abi.h", "glint_target.h", "glint_post.h", "output.cl",
-                                   "lighting.cl", "shade.cl", "raster.cl"},
+                                   "lighting.cl", "shadow.cl", "shade.cl", "raster.cl"},
                                   {K(k_setup, "glint_setup"), K(k_chunks, "glint_chunks"),
                                    K(k_raster, "glint_raster"), K(k_encode, "glint_encode"),
                                    K(k_encode_grey, "glint_encode_grey"),
                                    K(k_composite, "glint_composite"),
                                    K(k_pyramid, "glint_pyramid")}},
     [GLINT_PROGRAM_SHADE] = {"shade",
-                             {"glint_abi.h", "glint_target.h", "lighting.cl", "shade.cl"},
-                             {K(k_shade, "glint_shade")}},
+                             {"glint_abi.h", "glint_target.h", "lighting.cl", "shadow.cl",
+                              "shade.cl"},
+                             {K(k_shade, "glint_shade"), K(k_shadow_add, "glint_shadow_add")}},
     [GLINT_PROGRAM_DITHER] = {"dither",
                               {"glint_abi.h", "glint_post.h", "dither.cl"},
                               {K(k_post_max, "glint_post_max"), K(k_ordered[0], "glint_ordered"),
@@ -90,7 +91,9 @@ static const kind_info kinds[GLINT_PROGRAM_KINDS] = {
 
 glint_program_kind glint__raster_kind(const glint_kernel_features *f)
 {
-    return f->per_pixel && f->transparent ? GLINT_PROGRAM_RASTER_LIT : GLINT_PROGRAM_RASTER;
+    return f->transparent && !f->depth_only && (f->per_pixel || f->shadow_vis)
+               ? GLINT_PROGRAM_RASTER_LIT
+               : GLINT_PROGRAM_RASTER;
 }
 
 const char *glint__program_kind_name(glint_program_kind kind)
@@ -111,21 +114,29 @@ int glint__program_kind_options(glint_program_kind kind, const glint_kernel_feat
     case GLINT_PROGRAM_SHADE:
     case GLINT_PROGRAM_RASTER_LIT: {
         glint_kernel_features s = *f;
-        s.two_sided = s.coverage = s.light_tiles = false; /* read per lane / not used there */
-        s.per_pixel = true;
+        s.coverage = s.light_tiles = false; /* not used there */
+        /* the shading reads two-sidedness per lane; the lit raster's setup
+         * reads the back colours as the raster's does */
+        s.two_sided = kind == GLINT_PROGRAM_RASTER_LIT && (f->general || f->two_sided) &&
+                      !f->per_pixel;
+        s.per_pixel = kind == GLINT_PROGRAM_SHADE || f->per_pixel;
         const int k = glint__program_options(&s, buf, n);
-        if (kind == GLINT_PROGRAM_SHADE || k < 0 || (size_t)k >= n)
+        if (k < 0 || (size_t)k >= n)
             return k;
+        if (kind == GLINT_PROGRAM_SHADE)
+            return k + snprintf(buf + k, n - (size_t)k, " -DGLINT_SHADOWS=%d", f->shadows);
         return k + snprintf(buf + k, n - (size_t)k,
-                            " -DGLINT_TRANSPARENT=1 -DGLINT_REFRACT=%d -DGLINT_FROST=%d",
-                            f->refract, f->frost);
+                            " -DGLINT_TRANSPARENT=1 -DGLINT_REFRACT=%d -DGLINT_FROST=%d "
+                            "-DGLINT_SHADOWS=%d -DGLINT_SHADOW_VIS=%d",
+                            f->refract, f->frost, f->shadows, f->shadow_vis);
     }
     case GLINT_PROGRAM_RASTER: /* and the encode kernels */
         return snprintf(buf, n, "-cl-std=CL1.2 -DGLINT_TWO_SIDED=%d -DGLINT_PER_PIXEL=%d "
                         "-DGLINT_COVERAGE=%d -DGLINT_TRANSPARENT=%d -DGLINT_REFRACT=%d "
-                        "-DGLINT_FROST=%d",
-                        (f->general || f->two_sided) && !f->per_pixel, f->per_pixel, f->coverage,
-                        f->transparent, f->refract, f->frost);
+                        "-DGLINT_FROST=%d -DGLINT_DEPTH_ONLY=%d -DGLINT_SHADOW_VIS=%d",
+                        (f->general || f->two_sided) && !f->per_pixel && !f->depth_only,
+                        f->per_pixel || f->depth_only, f->coverage, f->transparent, f->refract,
+                        f->frost, f->depth_only, f->shadow_vis);
     default:
         return snprintf(buf, n, "-cl-std=CL1.2");
     }

@@ -31,7 +31,7 @@ struct glint_program {
     bool cached; /* loaded from the binary cache */
     /* the kernels of its kind; the others stay NULL */
     cl_kernel k_vertex, k_setup, k_chunks, k_raster, k_shade, k_encode, k_composite;
-    cl_kernel k_pyramid;
+    cl_kernel k_pyramid, k_shadow_add;
     /* post stage (post_device.c): maximum, ordered/random, halftone, and per error
      * diffusion kernel (GLINT_PM_FS..ATKINSON) the raster wavefront and the
      * serpentine scan */
@@ -59,6 +59,10 @@ typedef struct glint_kernel_features {
     bool refract;     /* transparent, with the refraction shift, where some glass has a
                          thickness */
     bool frost;       /* transparent, and some glass is frosted (glint__frost_weight) */
+    bool shadows;     /* some light casts shadows: the shading reads the shadow maps */
+    bool shadow_vis;  /* a Gouraud frame with casting lights: the raster records each
+                         pixel's triangle, glint_shadow_add lights the casting lights */
+    bool depth_only;  /* the shadow maps' raster program: depth, nothing else */
     /* a bit per light class (GLINT_LIGHT_CLASS_KEY) with a copy of the light loop
      * of its own, and whether any other class may occur */
     uint32_t classes;
@@ -73,13 +77,14 @@ int glint__program_kind_options(glint_program_kind kind, const glint_kernel_feat
                                 char *buf, size_t n);
 const char *glint__program_kind_name(glint_program_kind kind);
 /* The program of the raster stage for f: GLINT_PROGRAM_RASTER_LIT where the
- * raster lights transmissive layers per pixel, else GLINT_PROGRAM_RASTER. */
+ * raster lights transmissive layers per pixel (all lights, or the casting
+ * ones), else GLINT_PROGRAM_RASTER. */
 glint_program_kind glint__raster_kind(const glint_kernel_features *f);
 /* The composite waits for every tile (glint_composite, kernels/raster.cl):
  * I_0 is read elsewhere than at the pixel, or lit after the raster. */
 static inline bool glint__composite_deferred(const glint_kernel_features *f)
 {
-    return f->transparent && (f->refract || f->frost || f->per_pixel);
+    return f->transparent && (f->refract || f->frost || f->per_pixel || f->shadow_vis);
 }
 /* The embedded sources of kind's program, in order (*count of them, at
  * most GLINT_PROGRAM_MAX_FILES). */

@@ -59,6 +59,7 @@ glint_result glint__planes_create(glint_context *ctx, uint32_t width, uint32_t h
     glint_result r = GLINT_OK;
     GLINT_CHECK(r, glint__device_buffer(ctx, CL_MEM_READ_WRITE, px * 3 * sizeof(float), NULL,
                                         &out->d_color, "the colour image"));
+    out->color_bytes = px * 3 * sizeof(float);
     GLINT_CHECK(r, glint__device_buffer(ctx, CL_MEM_READ_WRITE, px * sizeof(float), NULL,
                                         &out->d_depth, "the depth image"));
     GLINT_CHECK(r, glint__device_buffer(ctx, CL_MEM_READ_WRITE,
@@ -83,6 +84,18 @@ void glint__planes_release(glint_planes *pl)
 static uint64_t layers_bytes(uint32_t w, uint32_t h)
 {
     return glint__mul_sat((uint64_t)w * h, GLINT_LAYER_PLANES * sizeof(float));
+}
+
+glint_result glint__planes_reserve_vis(glint_context *ctx, glint_planes *pl)
+{
+    return glint__buffer_grow(ctx, &pl->d_color, &pl->color_bytes,
+                              (size_t)pl->width * pl->height * 4 * sizeof(float),
+                              "the colour image");
+}
+
+void glint__need_planes_vis(glint_device_need *n, uint32_t w, uint32_t h)
+{
+    glint__need_add(n, (uint64_t)w * h * sizeof(float), "the colour image's triangle plane");
 }
 
 uint32_t glint__pyramid_levels(uint32_t w, uint32_t h)
@@ -221,9 +234,14 @@ glint_result glint__composite_stage(glint_context *ctx, glint_program *p, const 
 glint_result glint__raster_stage(glint_context *ctx, glint_program *p, const glint_scene *s,
                                  const glint_view_device *v, const glint_vertex_out *vo,
                                  const glint_bins *b, glint_planes *pl,
-                                 const glint_raster_encode *enc, bool transparent, cl_mem lights,
-                                 uint32_t local_size, glint_raster_events *ev)
+                                 const glint_raster_encode *enc, bool transparent,
+                                 const glint_raster_lit *lit, uint32_t local_size,
+                                 glint_raster_events *ev)
 {
+    const glint_raster_lit unlit = {NULL, NULL, NULL, NULL};
+    if (!lit)
+        lit = &unlit;
+    const bool lights = lit->lights != NULL;
     cl_mem setup_args[] = {v->d_view, s->d_idx, vo->d_vout, b->d_tri};
     GLINT_TRY(glint__kernel_mems(ctx, p->k_setup, 0, setup_args, 4));
     size_t n = ((size_t)s->nt + 7) / 8, ls = 8; /* 8 triangles per work-item */
@@ -238,7 +256,8 @@ glint_result glint__raster_stage(glint_context *ctx, glint_program *p, const gli
         enc = &none;
     pl->fused = enc->rgb8 != NULL;
     pl->colour_cleared = pl->fused && transparent;
-    if (transparent)
+    const bool layers = transparent && !pl->depth_only; /* a map draws no glass */
+    if (layers)
         GLINT_TRY(glint__buffer_grow(ctx, &pl->d_layers, &pl->layers_bytes,
                                      (size_t)layers_bytes(pl->width, pl->height),
                                      "the transparency layers"));
@@ -246,12 +265,12 @@ glint_result glint__raster_stage(glint_context *ctx, glint_program *p, const gli
                             b->d_chunks,   pl->d_color,     pl->d_depth,     enc->constants,
                             enc->code_t,   enc->code_index, enc->qtab,       enc->rgb8,
                             pl->d_tiles,   transparent ? s->d_tkt : NULL,
-                            transparent ? pl->d_layers : NULL,
+                            layers ? pl->d_layers : NULL,
                             lights ? s->d_vin : NULL,
                             lights ? s->d_vmat : NULL,
                             lights ? s->d_mat : NULL,
-                            lights};
-    GLINT_TRY(glint__kernel_mems(ctx, p->k_raster, 0, raster_args, 19));
+                            lit->lights,   lit->casters,    lit->records,    lit->maps};
+    GLINT_TRY(glint__kernel_mems(ctx, p->k_raster, 0, raster_args, 22));
     /* one work-item per tile: any local size gives the same bytes */
     n = (size_t)pl->tiles_x * pl->tiles_y, ls = local_size ? local_size : 4;
     return glint__launch(ctx, p->k_raster, 1, &n, &ls, &ev->raster);

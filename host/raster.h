@@ -39,7 +39,9 @@ typedef struct glint_planes {
     size_t layers_bytes;
     cl_mem d_pyramid; /* frosted glass: the opaque image's levels 1.. (glint__pyramid_levels) */
     size_t pyramid_bytes;
+    size_t color_bytes; /* of d_color: 3 planes, or 4 with the shadows' triangle plane */
     bool fused;
+    bool depth_only; /* a shadow map: d_depth only (d_color NULL) */
     bool colour_cleared; /* the fused raster cleared the colour of the tiles it drew too
                             (transparency): only the tile flags mask what is read back */
 } glint_planes;
@@ -48,6 +50,11 @@ glint_result glint__planes_create(glint_context *ctx, uint32_t width, uint32_t h
                                   glint_planes *out);
 void glint__planes_release(glint_planes *pl);
 void glint__need_planes(glint_device_need *n, uint32_t width, uint32_t height);
+/* The colour image with a fourth plane, the triangle of each pixel (a
+ * Gouraud frame with shadows: GLINT_SHADOW_VIS), and its bytes beyond the
+ * three planes. */
+glint_result glint__planes_reserve_vis(glint_context *ctx, glint_planes *pl);
+void glint__need_planes_vis(glint_device_need *n, uint32_t width, uint32_t height);
 /* The transparency pass's planes of a width x height raster, and with
  * frost the pyramid of the opaque image. */
 void glint__need_layers(glint_device_need *n, uint32_t width, uint32_t height, bool frost);
@@ -75,13 +82,21 @@ typedef struct glint_raster_events {
  * in between); enc NULL: the raster leaves the encode to the post stage
  * (the view's encode_fused must say the same). local_size: the raster's
  * work-group size, 0 = automatic (the bytes are the same for every one). */
-/* lights: where the raster lights transmissive layers per pixel
- * (GLINT_PROGRAM_RASTER_LIT), the lights to light them with, else NULL. */
+/* What a raster that lights transmissive layers per pixel reads
+ * (GLINT_PROGRAM_RASTER_LIT): the lights (the headlight's group, the
+ * scene's, or those that cast no shadow), and with shadows the casting
+ * lights, their records and maps (host/shadow.h), else NULL. */
+typedef struct glint_raster_lit {
+    cl_mem lights, casters, records, maps;
+} glint_raster_lit;
+
+/* lit: where the raster lights transmissive layers (NULL: it does not). */
 glint_result glint__raster_stage(glint_context *ctx, glint_program *p, const glint_scene *s,
                                  const glint_view_device *v, const glint_vertex_out *vo,
                                  const glint_bins *b, glint_planes *pl,
-                                 const glint_raster_encode *enc, bool transparent, cl_mem lights,
-                                 uint32_t local_size, glint_raster_events *ev);
+                                 const glint_raster_encode *enc, bool transparent,
+                                 const glint_raster_lit *lit, uint32_t local_size,
+                                 glint_raster_events *ev);
 /* The deferred composite (glint__composite_deferred; kernels/raster.cl,
  * glint_composite), after the raster and the shade pass: with frost the
  * pyramid of the opaque image first; then the planes' colour becomes the

@@ -1,9 +1,10 @@
 /* render.c: glint_render, the stages in order:
  *   upload (when the scene changed) -> program for the scene's features ->
- *   view constants -> vertex lighting -> setup -> chunk bounds -> tile
+ *   view constants -> (the shadow maps: transform, setup, chunk bounds and a
+ *   depth-only raster per face) -> vertex lighting -> setup -> chunk bounds -> tile
  *   raster (which encodes its tiles itself in a Gouraud frame with the
- *   plain encode) -> (per-pixel shading) -> (the deferred transparency
- *   composite) -> encode or dither. frame_ms is the wall time from the first enqueue of
+ *   plain encode) -> (per-pixel shading, or a Gouraud frame's casting lights
+ *   per pixel) -> (the deferred transparency composite) -> encode or dither. frame_ms is the wall time from the first enqueue of
  *   the frame to its completion on the device; stage times come from the
  *   queue's profiling events. */
 #include <string.h>
@@ -62,6 +63,10 @@ void glint__render_features(const glint_scene *s, const glint_render_desc *desc,
         kf->general |= extra->general;
         kf->no_cull = extra->no_cull;
     }
+    /* casting lights: the shading tests them per pixel; a Gouraud frame
+     * adds them per pixel to its vertex colours (coverage draws none) */
+    kf->shadows = !kf->coverage && glint__shadow_casters(s, desc->shadows) > 0;
+    kf->shadow_vis = kf->shadows && !kf->per_pixel;
     /* the raster composites transmissive layers (coverage counts them) */
     kf->transparent = kf->transparent && !kf->coverage;
     kf->refract = kf->refract && kf->transparent;
@@ -111,6 +116,8 @@ glint_result glint__render(glint_context *ctx, glint_scene *s, const glint_rende
                            (int)desc->light_staging);
     glint_post_params post;
     GLINT_TRY(glint__post_params(ctx, desc->encode, &post));
+    glint_shadow_params shp;
+    GLINT_TRY(glint__shadow_params(ctx, s, desc, &shp));
     if (desc->local_size > 256 || (desc->local_size & (desc->local_size - 1)))
         return glint__fail(ctx, GLINT_ERROR_INVALID_ARGUMENT,
                            "local_size must be 0 or a power of two up to 256, not %u",
@@ -121,7 +128,9 @@ glint_result glint__render(glint_context *ctx, glint_scene *s, const glint_rende
     glint_kernel_features kf;
     glint__render_features(s, desc, extra, &kf);
     glint_device_need need = {0};
-    glint__render_need(&need, s, f, &post, &kf);
+    if (!kf.shadows)
+        shp.count = shp.faces = 0;
+    glint__render_need(&need, s, f, &post, &kf, &shp);
     char subject[160];
     snprintf(subject, sizeof subject, "rendering %u triangles (%u vertices) into a %u x %u frame",
              s->nt, s->nv, f->width, f->height);
@@ -134,11 +143,19 @@ glint_result glint__render(glint_context *ctx, glint_scene *s, const glint_rende
     f->have_rgb = f->have_linear = f->have_depth = false;
 
     GLINT_CHECK(r, glint__scene_upload(s, &st.upload_ms));
-    glint_program *vprog, *rprog, *sprog = NULL;
+    glint_program *vprog, *rprog, *sprog = NULL, *tprog = NULL, *dprog = NULL;
     GLINT_CHECK(r, glint__program_get(ctx, GLINT_PROGRAM_VERTEX, &kf, &vprog, &st.build_ms));
     GLINT_CHECK(r, glint__program_get(ctx, glint__raster_kind(&kf), &kf, &rprog, &st.build_ms));
-    if (kf.per_pixel && !kf.coverage)
+    if ((kf.per_pixel && !kf.coverage) || kf.shadow_vis)
         GLINT_CHECK(r, glint__program_get(ctx, GLINT_PROGRAM_SHADE, &kf, &sprog, &st.build_ms));
+    if (kf.shadows) { /* the maps: the transform alone, then the depth-only raster */
+        glint_kernel_features tf = {0}, df = {0};
+        tf.per_pixel = true;
+        df.depth_only = true;
+        df.transparent = kf.transparent; /* the frame's bins bound the glass apart */
+        GLINT_CHECK(r, glint__program_get(ctx, GLINT_PROGRAM_VERTEX, &tf, &tprog, &st.build_ms));
+        GLINT_CHECK(r, glint__program_get(ctx, GLINT_PROGRAM_RASTER, &df, &dprog, &st.build_ms));
+    }
 
     glint_view_setup vs;
     GLINT_CHECK(r, glint__view_setup(s, f->width, f->height, &vs));
@@ -147,7 +164,6 @@ glint_result glint__render(glint_context *ctx, glint_scene *s, const glint_rende
     if (vs.use_headlight)
         glint__lights_pack(&vs.headlight, 1, &headlight);
     const uint32_t real_lights = vs.use_headlight ? 1 : s->nl;
-    vs.view.num_light_groups = vs.use_headlight ? 1 : s->d_ngroups;
     vs.view.num_vertices = s->nv;
     vs.view.num_triangles = s->nt;
     vs.view.vertex_stride = s->d_vstride;
@@ -158,7 +174,8 @@ glint_result glint__render(glint_context *ctx, glint_scene *s, const glint_rende
     vs.view.encode_shift = f->post.tables.code.shift;
     /* the plain encode of a Gouraud frame runs in the raster, tile by tile */
     const bool deferred = glint__composite_deferred(&kf);
-    const bool fused = glint__post_fusable(&post) && !kf.per_pixel && !kf.coverage && !deferred;
+    const bool fused = glint__post_fusable(&post) && !kf.per_pixel && !kf.coverage && !deferred &&
+                       !kf.shadow_vis;
     vs.view.encode_fused = fused;
     vs.view.infinite_viewer = s->settings.infinite_viewer != 0;
     glint_raster_encode enc;
@@ -167,22 +184,42 @@ glint_result glint__render(glint_context *ctx, glint_scene *s, const glint_rende
         glint__post_raster_encode(&f->post, &enc);
     }
     GLINT_CHECK(r, glint__vertex_out_reserve(ctx, &f->vout, s->d_vstride));
-    const cl_mem lights = vs.use_headlight ? f->view.d_headlight : s->d_lights;
+    /* the shadow maps' cameras and the lights split: the casting ones one
+     * per group, the others lit as any (per vertex in a Gouraud frame) */
+    GLINT_CHECK(r, glint__shadow_prepare(ctx, s, &vs, &shp, &f->shadows));
+    vs.view.num_light_groups = kf.shadows ? f->shadows.light_groups
+                               : vs.use_headlight ? 1 : s->d_ngroups;
+    vs.view.num_shadow_lights = kf.shadows ? shp.count : 0;
+    const cl_mem lights = kf.shadows          ? f->shadows.d_lights
+                          : vs.use_headlight ? f->view.d_headlight
+                                             : s->d_lights;
+    const glint_raster_lit lit = {lights, kf.shadows ? f->shadows.d_casters : NULL,
+                                  kf.shadows ? f->shadows.d_records : NULL,
+                                  kf.shadows ? f->shadows.d_maps : NULL};
+    if (kf.shadow_vis)
+        GLINT_CHECK(r, glint__planes_reserve_vis(ctx, &f->planes));
     const bool transparent = kf.transparent;
     GLINT_CHECK(r, glint__bins_reserve(ctx, &f->bins, vs.view.tri_stride, nchunks, transparent));
 
     double t0 = glint__now_ms();
     GLINT_CHECK(r, glint__view_device_write(ctx, &f->view, &vs.view,
                                             vs.use_headlight ? &headlight : NULL));
-    GLINT_CHECK(r, glint__vertex_stage(ctx, vprog, s, &f->view, vs.use_headlight, &f->vout,
-                                       &ev.vertex));
+    if (kf.shadows)
+        GLINT_CHECK(r, glint__shadow_stage(ctx, tprog, dprog, s, &f->shadows, &f->view, &f->vout,
+                                           &f->bins, transparent, desc->local_size,
+                                           &ev.shadow_first, &ev.shadow_last));
+    GLINT_CHECK(r, glint__vertex_stage(ctx, vprog, s, &f->view, lights, &f->vout, &ev.vertex));
     GLINT_CHECK(r, glint__raster_stage(ctx, rprog, s, &f->view, &f->vout, &f->bins, &f->planes,
                                        fused ? &enc : NULL, transparent,
-                                       transparent && kf.per_pixel ? lights : NULL,
+                                       glint__raster_kind(&kf) == GLINT_PROGRAM_RASTER_LIT ? &lit
+                                                                                           : NULL,
                                        desc->local_size, &ev.raster));
-    if (sprog)
-        GLINT_CHECK(r, glint__shade_stage(ctx, sprog, s, &f->view, &f->planes, vs.use_headlight,
-                                          &ev.shade));
+    if (sprog && kf.per_pixel)
+        GLINT_CHECK(r, glint__shade_stage(ctx, sprog, s, &f->view, &f->planes, lights,
+                                          &f->shadows, &ev.shade));
+    if (kf.shadow_vis)
+        GLINT_CHECK(r, glint__shadow_add_stage(ctx, sprog, s, &f->view, &f->vout, &f->planes,
+                                               &f->shadows, &ev.shade));
     if (deferred)
         GLINT_CHECK(r, glint__composite_stage(ctx, rprog, s, &f->view, &f->planes, kf.frost));
     if (!fused)
@@ -198,6 +235,9 @@ glint_result glint__render(glint_context *ctx, glint_scene *s, const glint_rende
     st.output_ms = span_ms(ev.encode, ev.encode_last); /* dithering: many launches */
     st.vertex_light_evals = kf.per_pixel ? 0 : (uint64_t)s->nv * real_lights;
     st.light_tiles = kf.light_tiles;
+    st.shadow_ms = span_ms(ev.shadow_first, ev.shadow_last);
+    st.shadow_lights = kf.shadows ? shp.count : 0;
+    st.shadow_maps = kf.shadows ? shp.faces : 0;
     f->rendered = true;
     glint__programs_store(ctx); /* the first frame's programs, for the next process */
     f->stats = st;
@@ -206,7 +246,7 @@ cleanup:
         clFinish(ctx->queue); /* nothing of this frame may still run on failure */
     cl_event *es[] = {&ev.vertex,        &ev.raster.setup, &ev.raster.chunks,
                       &ev.raster.raster, &ev.shade,        &ev.encode,
-                      &ev.encode_last};
+                      &ev.encode_last,   &ev.shadow_first, &ev.shadow_last};
     for (size_t i = 0; i < sizeof es / sizeof es[0]; ++i)
         if (*es[i])
             clReleaseEvent(*es[i]);
@@ -216,7 +256,8 @@ cleanup:
 /* ------------------------------------------------------------ what a render holds */
 
 void glint__render_need(glint_device_need *n, const glint_scene *s, const glint_frame *f,
-                        const glint_post_params *p, const glint_kernel_features *kf)
+                        const glint_post_params *p, const glint_kernel_features *kf,
+                        const glint_shadow_params *shp)
 {
     const bool transparent = kf->transparent;
     const uint32_t vstride = glint__soa_stride(s->nv), tstride = glint__soa_stride(s->nt);
@@ -228,6 +269,10 @@ void glint__render_need(glint_device_need *n, const glint_scene *s, const glint_
     glint__post_need(n, &f->post, f->width, f->height, p);
     if (transparent)
         glint__need_layers(n, f->width, f->height, kf->frost);
+    if (shp && shp->count)
+        glint__need_shadows(n, s, shp);
+    if (kf->shadow_vis)
+        glint__need_planes_vis(n, f->width, f->height);
 }
 
 uint64_t glint__held_bytes(const glint_frame *f, const glint_scene *s)
@@ -241,7 +286,9 @@ uint64_t glint__held_bytes(const glint_frame *f, const glint_scene *s)
                              st->d_post,       st->d_code_t,        st->d_code_index,
                              st->d_fine_t,     st->d_fine_index,    st->d_levels,
                              st->d_qtab,       st->d_ring,          st->d_acc,
-                             st->d_partial,    f->planes.d_layers, f->planes.d_pyramid};
+                             st->d_partial,    f->planes.d_layers, f->planes.d_pyramid,
+                             f->shadows.d_maps, f->shadows.d_records, f->shadows.d_casters,
+                             f->shadows.d_lights, f->shadows.d_view, f->shadows.d_tiles};
         for (size_t i = 0; i < sizeof ms / sizeof ms[0]; ++i)
             sum += glint__mem_size(ms[i]);
     }

@@ -9,7 +9,7 @@ extern "C" {
 #endif
 
 typedef struct glint_stage_events {
-    cl_event vertex, shade, encode, encode_last;
+    cl_event vertex, shade, encode, encode_last, shadow_first, shadow_last;
     glint_raster_events raster;
 } glint_stage_events;
 
@@ -22,7 +22,8 @@ void glint__render_features(const glint_scene *s, const glint_render_desc *desc,
  * glint__post_tables_ready; kf->transparent: the layers and the second
  * chunk bounds, kf->frost: the pyramid). */
 void glint__render_need(glint_device_need *n, const glint_scene *s, const glint_frame *f,
-                        const glint_post_params *p, const glint_kernel_features *kf);
+                        const glint_post_params *p, const glint_kernel_features *kf,
+                        const glint_shadow_params *shp);
 /* glint_render with the kernel features forced on top of the scene's
  * (tests: coverage counting). */
 glint_result glint__render(glint_context *ctx, glint_scene *s, const glint_render_desc *desc,

@@ -13,6 +13,7 @@
  *   upload    the scene's device copy            upload.c
  *   vertex    stage 1: vertex lighting           vertex.c
  *   raster    stage 2: setup, bins, tiles        raster.c
+ *   shadow    stage 1b: the shadow maps          shadow.c
  *   shade     stage 2b: per-pixel lighting       shade.c
  *   post      stage 3 on the host: tables, the serial reference
  *                                                post_lut.c, post_serial.c

@@ -556,6 +556,7 @@ glint_result glint_scene_add_light(glint_scene *s, const glint_light_desc *l_in)
             features |= l->warn ? GLINT_FEATURE_SPOT_WARN : GLINT_FEATURE_SPOT_SMOOTH;
         }
     }
+    g.casts = l->shadows != 0;
     s->lights[s->nl++] = g;
     s->punctual_lights++;
     s->used_features |= features;
@@ -578,6 +579,7 @@ static glint_result expand_area(glint_scene *s, const glint_area_rec *a, const u
     g.sin_outer = 1;
     g.spot_scale = 1;
     g.warn_p = 1;
+    g.casts = a->casts;
     for (int i = 0; i < 3; ++i)
         g.axis[i] = (float)a->axis[i];
     light_color(a->color, (double)a->intensity / count, g.color);
@@ -636,6 +638,7 @@ glint_result glint_scene_add_area_light(glint_scene *s, const glint_area_light_d
                           "area light transform maps its -Z axis to zero");
     memcpy(rec.color, a->color, sizeof rec.color);
     rec.intensity = a->intensity;
+    rec.casts = a->shadows != 0;
     GLINT_TRY(glint__reserve(s->ctx, (void **)&s->areas, &s->cap_a, (size_t)s->nareas + 1,
                              sizeof *s->areas));
     const uint32_t count = n[0] * n[1];
@@ -786,6 +789,7 @@ glint_result glint_scene_set_settings(glint_scene *s, const glint_scene_settings
                           (int)st->specular);
     s->settings = *st;
     s->settings.infinite_viewer = st->infinite_viewer != 0;
+    s->settings.shadows = st->shadows != 0;
     s->generation++;
     return GLINT_OK;
 }
@@ -802,6 +806,11 @@ uint32_t glint__scene_features(const glint_scene *s)
         f |= GLINT_FEATURE_AMBIENT;
     if (s->nl == 0)
         f |= GLINT_FEATURE_HEADLIGHT;
+    for (uint32_t i = 0; i < s->nl; ++i)
+        if (s->lights[i].casts || s->settings.shadows) {
+            f |= GLINT_FEATURE_SHADOWS;
+            break;
+        }
     if (!s->camera.present)
         f |= GLINT_FEATURE_DEFAULT_CAMERA;
     else if (s->camera.type == GLINT_CAMERA_TYPE_ORTHOGRAPHIC)
@@ -882,7 +891,7 @@ const char *glint_feature_name(uint32_t bit)
         "att-invsq",    "att-range",    "att-empirical",   "blinn",        "phong",
         "fresnel",      "specular",     "infinite-viewer", "ambient",      "two-sided",
         "vertex-color", "transmission", "headlight",       "orthographic", "default-camera",
-        "diffuse"};
+        "diffuse",      "shadows"};
     for (unsigned i = 0; i < sizeof names / sizeof names[0]; ++i)
         if (bit == 1u << i)
             return names[i];

@@ -23,6 +23,7 @@ typedef struct glint_area_rec {
     uint32_t samples[2]; /* its own grid */
     float color[3], intensity;
     uint32_t first, count;
+    uint32_t casts; /* its samples cast shadows */
 } glint_area_rec;
 
 struct glint_scene {

@@ -494,7 +494,7 @@ glint_result Loader::check_extensions()
     return GLINT_OK;
 }
 
-/* scene.extras: ambient, infinite_viewer, specular */
+/* scene.extras: ambient, infinite_viewer, shadows, specular */
 glint_result Loader::settings(const tinygltf::Scene &sc)
 {
     glint_scene_settings st = GLINT_SCENE_SETTINGS_INIT;
@@ -505,6 +505,10 @@ glint_result Loader::settings(const tinygltf::Scene &sc)
         return fail(GLINT_ERROR_INVALID_SCENE,
                     "scene.extras.infinite_viewer must be true or false");
     st.infinite_viewer = infinite;
+    bool shadows = false;
+    if (get_bool(sc.extras, "shadows", &shadows) == Got::bad)
+        return fail(GLINT_ERROR_INVALID_SCENE, "scene.extras.shadows must be true or false");
+    st.shadows = shadows;
     if (const Value *v = member(sc.extras, "specular")) {
         if (!v->IsString())
             return fail(GLINT_ERROR_INVALID_SCENE, "scene.extras.specular must be a string");
@@ -1074,11 +1078,15 @@ glint_result Loader::light(int ni, const M4 &world)
         d.warn = w == Got::ok;
         d.warn_exponent = w == Got::ok ? (float)p : 0.f;
     }
+    bool casts = false;
+    if (get_bool(l.extras, "shadows", &casts) == Got::bad)
+        return fail(GLINT_ERROR_INVALID_SCENE, "extras.shadows must be true or false");
+    d.shadows = casts;
     LogContext lc(s, here());
     return glint_scene_add_light(s, &d);
 }
 
-/* node extras.area_light = {size: [sx, sy], samples: [nx, ny], color, intensity} */
+/* node extras.area_light = {size: [sx, sy], samples: [nx, ny], color, intensity, shadows} */
 glint_result Loader::area_light(int ni, const Value &al, const M4 &world)
 {
     Scope sc(where, strf("area light at node %d", ni));
@@ -1088,14 +1096,18 @@ glint_result Loader::area_light(int ni, const Value &al, const M4 &world)
     Got smp = get_numbers(al, "samples", 2, samples);
     Got color = get_floats(al, "color", 3, d.color);
     Got in = get_number(al, "intensity", &intensity);
+    bool casts = false;
+    const Got sh = get_bool(al, "shadows", &casts);
     for (int i = 0; i < 2; ++i)
         if (!(samples[i] >= 0 && samples[i] <= UINT32_MAX && samples[i] == std::floor(samples[i])))
             smp = Got::bad;
     if (!al.IsObject() || size == Got::bad || smp == Got::bad || color == Got::bad ||
-        in == Got::bad)
+        in == Got::bad || sh == Got::bad)
         return fail(GLINT_ERROR_INVALID_SCENE,
                     "malformed extras.area_light (expected {\"size\": [sx, sy], "
-                    "\"samples\": [nx, ny], \"color\": [r, g, b], \"intensity\": x})");
+                    "\"samples\": [nx, ny], \"color\": [r, g, b], \"intensity\": x, "
+                    "\"shadows\": true or false})");
+    d.shadows = casts;
     d.samples[0] = (uint32_t)samples[0];
     d.samples[1] = (uint32_t)samples[1];
     d.intensity = (float)intensity;

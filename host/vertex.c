@@ -24,11 +24,10 @@ void glint__need_vertex_out(glint_device_need *n, uint32_t vstride)
 }
 
 glint_result glint__vertex_stage(glint_context *ctx, glint_program *p, const glint_scene *s,
-                                 const glint_view_device *v, bool headlight,
+                                 const glint_view_device *v, cl_mem lights,
                                  const glint_vertex_out *vo, cl_event *ev)
 {
     cl_kernel k = p->k_vertex;
-    cl_mem lights = headlight ? v->d_headlight : s->d_lights;
     cl_mem args[] = {v->d_view, s->d_vin, s->d_vmat, s->d_mat, lights, vo->d_vout};
     GLINT_TRY(glint__kernel_mems(ctx, k, 0, args, sizeof args / sizeof args[0]));
     size_t items = ((size_t)s->nv + 7) / 8; /* 8 vertices per work-item */

@@ -21,10 +21,10 @@ glint_result glint__vertex_out_reserve(glint_context *ctx, glint_vertex_out *vo,
 void glint__vertex_out_release(glint_vertex_out *vo);
 void glint__need_vertex_out(glint_device_need *n, uint32_t vstride);
 
-/* Lights every vertex of s (from the headlight's group with headlight)
- * into vo, with v's constants. */
+/* Lights every vertex of s with the light groups lights (the headlight's,
+ * the scene's, or those that cast no shadow) into vo, with v's constants. */
 glint_result glint__vertex_stage(glint_context *ctx, glint_program *p, const glint_scene *s,
-                                 const glint_view_device *v, bool headlight,
+                                 const glint_view_device *v, cl_mem lights,
                                  const glint_vertex_out *vo, cl_event *ev);
 
 #ifdef __cplusplus

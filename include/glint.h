@@ -199,7 +199,8 @@ enum {
     GLINT_FEATURE_HEADLIGHT = 1u << 17,   /* no light in the scene: headlight added */
     GLINT_FEATURE_ORTHOGRAPHIC = 1u << 18,
     GLINT_FEATURE_DEFAULT_CAMERA = 1u << 19,
-    GLINT_FEATURE_DIFFUSE = 1u << 20      /* some material has kd != 0 */
+    GLINT_FEATURE_DIFFUSE = 1u << 20,     /* some material has kd != 0 */
+    GLINT_FEATURE_SHADOWS = 1u << 21      /* some light casts shadows (GLINT_SHADOWS_SCENE) */
 };
 
 typedef struct glint_material_desc {
@@ -260,6 +261,7 @@ typedef struct glint_light_desc {
     float inner_cone, outer_cone; /* spot half-angles in radians; outer 0 = pi/4 */
     uint32_t warn;           /* 0 = KHR smooth cone; 1 = Warn cos^p inside outer_cone */
     float warn_exponent;     /* p with warn = 1 */
+    uint32_t shadows;        /* 1 = casts shadows (with GLINT_SHADOWS_SCENE) */
 } glint_light_desc;
 #define GLINT_LIGHT_DESC_INIT GLINT_INIT_(glint_light_desc)
 
@@ -273,6 +275,7 @@ typedef struct glint_area_light_desc {
     uint32_t samples[2];     /* zero = 1 */
     float color[3];          /* zero = white */
     float intensity;
+    uint32_t shadows;        /* 1 = every sample casts shadows (GLINT_SHADOWS_SCENE) */
 } glint_area_light_desc;
 #define GLINT_AREA_LIGHT_DESC_INIT GLINT_INIT_(glint_area_light_desc)
 
@@ -302,6 +305,7 @@ typedef struct glint_scene_settings {
     float ambient[3];              /* Ia; zero = none */
     glint_specular_model specular; /* 0 = Blinn */
     uint32_t infinite_viewer;      /* 0 = local viewer */
+    uint32_t shadows;              /* 1 = every light casts shadows (GLINT_SHADOWS_SCENE) */
 } glint_scene_settings;
 #define GLINT_SCENE_SETTINGS_INIT GLINT_INIT_(glint_scene_settings)
 
@@ -495,6 +499,9 @@ typedef struct glint_render_stats {
                               per-scene buffers, the scene's copy and the post
                               stage's tables and scratch (what the check compares
                               with the device's memory) */
+    double shadow_ms;      /* the shadow maps' passes (device time), 0 without */
+    uint32_t shadow_lights; /* lights that cast shadows in this render */
+    uint32_t shadow_maps;   /* maps rendered (a point light's cube counts 6) */
 } glint_render_stats;
 #define GLINT_RENDER_STATS_INIT GLINT_INIT_(glint_render_stats)
 
@@ -526,8 +533,18 @@ typedef enum glint_light_staging {
 typedef enum glint_refraction {
     GLINT_REFRACTION_NONE = 0, /* ignored: what lies behind is seen at the same pixel */
     GLINT_REFRACTION_SHIFT = 1 /* behind the nearest layer, seen where P + thickness T
-                                  projects (T the refracted ray; Gouraud shading) */
+                                  projects (T the refracted ray) */
 } glint_refraction;
+
+/* Which lights cast shadows (scene conventions, "Shadows"). */
+typedef enum glint_shadows {
+    GLINT_SHADOWS_SCENE = 0, /* those the scene marks (glint_light_desc.shadows,
+                                glint_scene_settings.shadows) */
+    GLINT_SHADOWS_NONE = 1,  /* none: every light reaches every point facing it */
+    GLINT_SHADOWS_ALL = 2    /* every light, area lights included */
+} glint_shadows;
+/* The most lights one render may shadow (GLINT_ERROR_TOO_LARGE past it). */
+#define GLINT_MAX_SHADOW_LIGHTS 16
 
 /* Input only: what a render computes is read back from the frame
  * (glint_frame_get_image, glint_frame_get_stats). */
@@ -544,6 +561,15 @@ typedef struct glint_render_desc {
      * dither. */
     const glint_encode_desc *encode;
     glint_refraction refraction; /* 0 = none */
+    /* Shadows: a shadow map per casting light (a point light: a cube of six),
+     * rendered by glint's own raster, depth only; docs/pipeline.md. */
+    glint_shadows shadows;      /* 0 = the lights the scene marks */
+    uint32_t shadow_resolution; /* texels per side of a map, a multiple of 32 up to
+                                   8192; 0 = 2048 */
+    int32_t shadow_filter;      /* percentage-closer filter radius in texels,
+                                   (2 r + 1)^2 taps; 0 = 1; -1 = one hard tap */
+    float shadow_bias;          /* the slope-scaled depth bias and the normal offset,
+                                   in texels; 0 = 1; negative = none (tests) */
 } glint_render_desc;
 #define GLINT_RENDER_DESC_INIT GLINT_INIT_(glint_render_desc)
 

@@ -95,7 +95,7 @@ typedef struct glint_gpu_light {
     glint_f32 spot_scale; /* smooth: 1 / max(0.001, cos_inner - cos_outer) */
     glint_f32 warn_p;     /* Warn exponent */
     glint_f32 sin_outer;  /* sin of the outer cone angle */
-    glint_u32 pad;
+    glint_u32 casts;      /* 1: the scene marks it as casting shadows (read by the host) */
 } glint_gpu_light; /* 80 bytes */
 
 /* The device's copy of the lights: 8 at a time, field by field (the
@@ -143,10 +143,36 @@ typedef struct glint_gpu_view {
     glint_u32 width, height, tiles_x, tiles_y;
     glint_u32 tri_stride, num_chunks, interp_linear, encode_shift;
     glint_u32 encode_fused; /* 1: the raster encodes its tiles (glint_raster) */
-    glint_u32 infinite_viewer; /* V is to_viewer, else eye - P (glint_refract) */
-    glint_u32 pad2[2];
+    glint_u32 infinite_viewer; /* V is to_viewer, else eye - P (glint_composite) */
+    glint_u32 num_shadow_lights; /* casting lights (glint_gpu_shadow records), 0 = none */
+    glint_u32 pad2;
     glint_f32 inv_view_proj[16]; /* clip -> world (the refraction shift's unprojection) */
 } glint_gpu_view; /* 240 bytes */
+
+/* A casting light's shadow map (kernels/shadow.cl; host/shadow.c): faces 1
+ * (directional: orthographic; spot: perspective over its cone) or 6 (a
+ * point light's cube, +X -X +Y -Y +Z -Z, each a perspective a little wider
+ * than 90 degrees, so that a filter's taps stay in the face the point's
+ * direction picks). m[f] is face f's world -> clip (reversed Z: the map
+ * holds the nearest opaque surface's z / w, 0 where nothing was drawn), its
+ * texels at maps[offset[f] + y res + x]. Depths are compared as view
+ * distances: d = near far / (z (far - near) + near) for a perspective face,
+ * far - z (far - near) for the orthographic one. texel: a texel's world
+ * size per unit of view distance (perspective) or in all (orthographic);
+ * bias: the bias in texels; radius: the filter's. */
+#define GLINT_SHADOW_FACES 6
+#define GLINT_SHADOW_TAN_MAX 12.0f /* the slope the bias covers: 85.2 degrees */
+typedef struct glint_gpu_shadow {
+    glint_f32 m[GLINT_SHADOW_FACES][16];
+    glint_u32 offset[GLINT_SHADOW_FACES];
+    glint_u32 faces, res, radius, ortho;
+    glint_f32 pos[3];     /* the light's position (perspective faces) */
+    glint_f32 near_z;
+    glint_f32 dir[3];     /* unit, towards the light (orthographic) */
+    glint_f32 far_z;
+    glint_f32 texel, bias;
+    glint_u32 pad[4];
+} glint_gpu_shadow; /* 480 bytes */
 
 /* Vertex-stage input fields (float SoA, stride glint_gpu_view.vertex_stride). */
 #define GLINT_VIN_PX 0

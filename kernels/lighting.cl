@@ -720,12 +720,17 @@ GLINT_INLINE void glint_light8(__constant glint_gpu_view *view, const glint_vpoi
 }
 #endif
 
-/* The colour of a block from its sums: ka Ia + kd D + ks S. */
-GLINT_INLINE void glint_vfinish(__constant glint_gpu_view *view, const glint_vpoint *p,
-                                const glint_vsum *a, glint_vf *r, glint_vf *g, glint_vf *b)
+/* The colour of a block from its sums: ka Ia + kd D + ks S (without the
+ * ambient term: kd D + ks S, a part to add to a colour). */
+GLINT_INLINE void glint_vfinish_part(__constant glint_gpu_view *view, const glint_vpoint *p,
+                                     const glint_vsum *a, bool ambient, glint_vf *r, glint_vf *g,
+                                     glint_vf *b)
 {
     const glint_vmaterial *m = &p->m;
-    *r = m->kar * view->ambient[0], *g = m->kag * view->ambient[1], *b = m->kab * view->ambient[2];
+    *r = *g = *b = 0.0f;
+    if (ambient)
+        *r = m->kar * view->ambient[0], *g = m->kag * view->ambient[1],
+        *b = m->kab * view->ambient[2];
 #if GLINT_HAS_DIFFUSE
     *r += p->kdr * a->dr, *g += p->kdg * a->dg, *b += p->kdb * a->db;
 #endif
@@ -736,4 +741,10 @@ GLINT_INLINE void glint_vfinish(__constant glint_gpu_view *view, const glint_vpo
     *r += m->ksr * a->sr, *g += m->ksg * a->sg, *b += m->ksb * a->sb;
 #endif
 #endif
+}
+
+GLINT_INLINE void glint_vfinish(__constant glint_gpu_view *view, const glint_vpoint *p,
+                                const glint_vsum *a, glint_vf *r, glint_vf *g, glint_vf *b)
+{
+    glint_vfinish_part(view, p, a, true, r, g, b);
 }

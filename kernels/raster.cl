@@ -17,7 +17,9 @@
  * Uses: glint_abi.h, glint_target.h, glint_post.h, output.cl (glint_encode_tile).
  * Its per-pixel transparency (GLINT_PER_PIXEL with GLINT_TRANSPARENT) lights
  * the layers with shade.cl's glint_shade_lanes: the raster_lit program
- * compiles lighting.cl and shade.cl before it.
+ * compiles lighting.cl, shadow.cl and shade.cl before it. GLINT_DEPTH_ONLY
+ * (the shadow maps: host/shadow.c) draws the opaque triangles' depth and
+ * nothing else.
  */
 
 #pragma OPENCL FP_CONTRACT OFF /* bit-identical snapping wherever a vertex is snapped */
@@ -35,16 +37,27 @@ typedef struct glint_cvert {
 #ifndef GLINT_FROST
 #define GLINT_FROST 0 /* frosted glass: I_0 from the opaque image's pyramid */
 #endif
+#ifndef GLINT_DEPTH_ONLY
+#define GLINT_DEPTH_ONLY 0 /* a shadow map: the opaque triangles' depth only */
+#endif
+#ifndef GLINT_SHADOW_VIS
+#define GLINT_SHADOW_VIS 0 /* a Gouraud frame with casting lights: the colour image's fourth
+                              plane gets each pixel's triangle (shade.cl, glint_shadow_add) */
+#endif
 /* The last step, I = acc + T I_0, waits for every tile (glint_composite)
  * where I_0 is read elsewhere than at the pixel, or where the opaque image
  * is a visibility buffer until the shade pass lights it. */
-#define GLINT_DEFERRED (GLINT_TRANSPARENT && (GLINT_REFRACT || GLINT_FROST || GLINT_PER_PIXEL))
+#define GLINT_DEFERRED                                                                  \
+    (GLINT_TRANSPARENT && !GLINT_DEPTH_ONLY &&                                           \
+     (GLINT_REFRACT || GLINT_FROST || GLINT_PER_PIXEL || GLINT_SHADOW_VIS))
 /* The scene's vertices, materials and lights: the raster lights its
  * transmissive layers itself with per-pixel shading (glint_shade_lanes). */
 #define GLINT_LIT_PARAMS                                                              \
     __global const float *restrict vin, __global const uint *restrict vmat,          \
         __global const glint_gpu_material *restrict materials,                       \
-        __global const glint_gpu_light8 *restrict lights
+        __global const glint_gpu_light8 *restrict lights,                            \
+        __global const glint_gpu_light8 *restrict casters,                           \
+        __global const glint_gpu_shadow *restrict shadows, __global const float *restrict maps
 #define GLINT_CLIP_MAX 9 /* 3 vertices + one per clip plane (5 planes) + 1 */
 
 /* Round to nearest, halves away from zero, from casts only (PoCL's rint is
@@ -708,6 +721,9 @@ GLINT_INLINE void glint_draw(const glint_stri *t, int x0, int y0, int x1, int y1
             }
 #endif
             glint_store8(depth, p, d, z, pass, whole);
+#if GLINT_DEPTH_ONLY
+            continue;
+#endif
 #pragma unroll
             for (int c = 0; c < 3; ++c) {
                 const uint pc = c * plane + p;
@@ -719,6 +735,10 @@ GLINT_INLINE void glint_draw(const glint_stri *t, int x0, int y0, int x1, int y1
 #endif
                 glint_store8(color, pc, old, v, pass, whole);
             }
+#if GLINT_SHADOW_VIS
+            glint_store8(color, 3 * plane + p, glint_load8(color, 3 * plane + p, whole, n),
+                         (float8)id, pass, whole);
+#endif
         }
     }
 }
@@ -934,7 +954,7 @@ GLINT_PASS bool glint_tile_pass(__constant glint_gpu_view *view, __global const 
     return reached;
 }
 
-#if GLINT_TRANSPARENT
+#if GLINT_TRANSPARENT && !GLINT_DEPTH_ONLY
 /* The transmissive layers of a tile whose opaque pass is done, exactly
  * and in any number (docs/pipeline.md, "Transparency"): each pass offers
  * every pixel the fragments of the transmissive triangles that reach the
@@ -994,12 +1014,26 @@ glint_peel_tile(__constant glint_gpu_view *view, __global const uint *restrict i
                     float8 I[3] = {0.0f, 0.0f, 0.0f};
 #if GLINT_PER_PIXEL /* the fragment is lit here, once: it is a layer */
                     if (glint_any(has))
-                        glint_shade_lanes(view, idx, vin, vmat, materials, lights,
-                                          as_int8(GLINT_G8(f + 2)), GLINT_G8(f + 3),
-                                          GLINT_G8(f + 4), has, &I[0], &I[1], &I[2]);
+                        glint_shade_lanes(view, idx, vin, vmat, materials, lights, casters,
+                                          shadows, maps, as_int8(GLINT_G8(f + 2)), GLINT_G8(f + 3),
+                                          GLINT_G8(f + 4), has, false, &I[0], &I[1], &I[2]);
 #else
                     for (int c = 0; c < 3; ++c)
                         I[c] = GLINT_G8(f + 2 + c);
+#if GLINT_SHADOW_VIS /* the casting lights, per pixel, on the vertex colour of the rest */
+                    if (glint_any(has)) {
+                        glint_vf X, Y, l1, l2, cr, cg, cb;
+                        glint_vi back;
+                        const glint_vi keys = as_int8(GLINT_G8(f + 1));
+                        glint_pixel_ndc(p, width, view->height, &X, &Y);
+                        glint_clip_bary(idx, vout, view->vertex_stride, keys, has, X, Y, &l1, &l2,
+                                        &back);
+                        const glint_vi ids = keys | (back & (glint_vi)(int)0x80000000u);
+                        glint_shade_lanes(view, idx, vin, vmat, materials, lights, casters,
+                                          shadows, maps, ids, l1, l2, has, true, &cr, &cg, &cb);
+                        I[0] += cr, I[1] += cg, I[2] += cb;
+                    }
+#endif
 #endif
                     for (int c = 0; c < 3; ++c)
                         acc[c] = select(acc[c], acc[c] + w * I[c], has);
@@ -1071,13 +1105,13 @@ glint_raster_body(__constant glint_gpu_view *view, __global const uint *restrict
     const bool fused = view->encode_fused != 0;
 #endif
     if (!fused)
-        glint_clear_tile(x0, y0, x1, y1, width, plane, true, color, depth);
+        glint_clear_tile(x0, y0, x1, y1, width, plane, !GLINT_DEPTH_ONLY, color, depth);
     bool drawn = glint_tile_pass(view, idx, vout, tri, bounds, tkt, color, depth, layers, tx, ty,
                                  x0, y0, x1, y1, false, fused, false);
-#if GLINT_TRANSPARENT
+#if GLINT_TRANSPARENT && !GLINT_DEPTH_ONLY
     const bool glass = glint_peel_tile(view, idx, vout, tri, bounds, tkt, color, depth, layers,
-                                       vin, vmat, materials, lights, tx, ty, x0, y0, x1, y1,
-                                       fused && !drawn);
+                                       vin, vmat, materials, lights, casters, shadows, maps, tx,
+                                       ty, x0, y0, x1, y1, fused && !drawn);
     drawn |= glass;
 #if GLINT_DEFERRED
     if (!glass) /* glint_composite reads every pixel's layers */
@@ -1108,7 +1142,8 @@ __kernel void glint_raster(__constant glint_gpu_view *view, __global const uint 
                            __global float *restrict layers, GLINT_LIT_PARAMS)
 {
     glint_raster_body(view, idx, vout, tri, bounds, color, depth, pp, ct, ci, qtab, rgb8, flags,
-                      tkt, layers, vin, vmat, materials, lights, get_global_id(0));
+                      tkt, layers, vin, vmat, materials, lights, casters, shadows, maps,
+                      get_global_id(0));
 }
 
 /* Level l + 1 of the opaque image's pyramid from level l (sw x sh, three

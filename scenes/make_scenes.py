@@ -502,6 +502,45 @@ def scene_glass():
     return d.finish(roots, {"ambient": [0.05, 0.05, 0.06]})
 
 
+def scene_shadows():
+    """Shadows: a box, a sphere and a pillar on a 2-triangle floor (so a Gouraud shadow edge cannot
+    come from the vertices) under a sun, a spot and a point light that cast (extras.shadows), and a
+    fill light that does not."""
+    d = Doc("shadows")
+    floor = d.geometry(*ground(12.0, 12.0, 1, 1))
+    floor["material"] = phong(d, "floor", kd=[0.55, 0.55, 0.52], ks=0.1, ns=16)
+    roots = [d.node("floor", mesh=d.mesh("floor", [floor]))]
+    box = d.geometry(flat_box())
+    roots.append(d.node("box", mesh=d.mesh("box", [dict(box, material=phong(d, "brick", kd=[0.7, 0.25, 0.15],
+                                                                            ks=0.2, ns=20))]),
+                        translation=[-2.0, 0.6, 0.0], rotation=quat_axis_angle([0, 1, 0], 0.5),
+                        scale=[1.2, 1.2, 1.2]))
+    sphere = d.geometry(*uv_sphere(1.0, 40, 20))
+    roots.append(d.node("ball", mesh=d.mesh("ball", [dict(sphere, material=phong(d, "teal", kd=[0.1, 0.45, 0.5],
+                                                                                 ks=0.5, ns=80))]),
+                        translation=[1.2, 0.8, 0.6], scale=[0.8, 0.8, 0.8]))
+    pillar = d.geometry(flat_box(0.35, 2.6, 0.35))
+    roots.append(d.node("pillar", mesh=d.mesh("pillar", [dict(pillar, material=phong(d, "stone", kd=[0.6, 0.6, 0.65],
+                                                                                     ks=0.1, ns=10))]),
+                        translation=[0.2, 1.3, -2.2]))
+    roots.append(d.light("sun", {"type": "directional", "color": [1.0, 0.95, 0.85], "intensity": 0.7,
+                                 "extras": {"shadows": True}},
+                         [-5.0, 8.0, 4.0], [0.0, 0.0, 0.0]))
+    roots.append(d.light("spot", {"type": "spot", "color": [0.4, 0.6, 1.0], "intensity": 40.0,
+                                  "spot": {"innerConeAngle": 0.3, "outerConeAngle": 0.5},
+                                  "extras": {"shadows": True}},
+                         [3.5, 5.0, 3.0], [0.5, 0.0, 0.0]))
+    roots.append(d.light("lamp", {"type": "point", "color": [1.0, 0.6, 0.3], "intensity": 6.0,
+                                  "extras": {"shadows": True}},
+                         [-0.5, 2.2, 2.2]))
+    roots.append(d.light("fill", {"type": "directional", "color": [0.5, 0.55, 0.6], "intensity": 0.12},
+                         [4.0, 6.0, 8.0], [0.0, 0.0, 0.0]))
+    cam = {"type": "perspective", "perspective": {"yfov": 0.7, "aspectRatio": round(16 / 9, 6),
+                                                  "znear": 0.1, "zfar": 60.0}}
+    roots.append(d.camera(cam, [0.5, 6.0, 9.5], [0.0, 0.3, 0.0]))
+    return d.finish(roots, {"ambient": [0.04, 0.04, 0.05]})
+
+
 SCENES = {
     "demo": scene_demo,
     "glass": scene_glass,
@@ -511,6 +550,7 @@ SCENES = {
     "area_light": scene_area_light,
     "primitives": scene_primitives,
     "spot_warn": scene_spot_warn,
+    "shadows": scene_shadows,
 }
 
 

@@ -337,6 +337,79 @@ int ref_pixel(const ref_frame *rf, uint32_t x, uint32_t y, double out[3], double
     return 1;
 }
 
+int ref_surface(const ref_frame *rf, uint32_t x, uint32_t y, double P[3], double N[3],
+                uint32_t *tri, double *margin)
+{
+    const glint_scene *s = rf->s;
+    ref_frag fr[1024];
+    const int n = ref_fragments(rf, x, y, fr, 1024);
+    int op = -1;
+    for (int i = 0; i < n; ++i)
+        if (s->materials[s->mat[s->idx[3 * fr[i].t]]].kt == 0 && (op < 0 || fr[i].zw > fr[op].zw))
+            op = i;
+    if (op < 0)
+        return 0;
+    const uint32_t *v = &s->idx[3 * fr[op].t];
+    const double *q = fr[op].bq;
+    for (int c = 0; c < 3; ++c)
+        P[c] = N[c] = 0;
+    for (int k = 0; k < 3; ++k) {
+        P[0] += q[k] * s->px[v[k]], P[1] += q[k] * s->py[v[k]], P[2] += q[k] * s->pz[v[k]];
+        N[0] += q[k] * s->nx[v[k]], N[1] += q[k] * s->ny[v[k]], N[2] += q[k] * s->nz[v[k]];
+    }
+    const double l = sqrt(N[0] * N[0] + N[1] * N[1] + N[2] * N[2]);
+    for (int c = 0; c < 3; ++c)
+        N[c] = l > 0 ? N[c] / l : 0;
+    *tri = fr[op].t;
+    *margin = fmin(q[0], fmin(q[1], q[2]));
+    return 1;
+}
+
+/* Does the segment from o along d, for t in (0, tmax), cross triangle t
+ * (Moller-Trumbore, float64)? */
+static int ray_hits(const glint_scene *s, uint32_t t, const double o[3], const double d[3],
+                    double tmax)
+{
+    const uint32_t *v = &s->idx[3 * t];
+    const double a[3] = {s->px[v[0]], s->py[v[0]], s->pz[v[0]]};
+    const double e1[3] = {s->px[v[1]] - a[0], s->py[v[1]] - a[1], s->pz[v[1]] - a[2]};
+    const double e2[3] = {s->px[v[2]] - a[0], s->py[v[2]] - a[1], s->pz[v[2]] - a[2]};
+    const double p[3] = {d[1] * e2[2] - d[2] * e2[1], d[2] * e2[0] - d[0] * e2[2],
+                         d[0] * e2[1] - d[1] * e2[0]};
+    const double det = e1[0] * p[0] + e1[1] * p[1] + e1[2] * p[2];
+    if (det == 0)
+        return 0;
+    const double tv[3] = {o[0] - a[0], o[1] - a[1], o[2] - a[2]};
+    const double u = (tv[0] * p[0] + tv[1] * p[1] + tv[2] * p[2]) / det;
+    if (u < 0 || u > 1)
+        return 0;
+    const double qv[3] = {tv[1] * e1[2] - tv[2] * e1[1], tv[2] * e1[0] - tv[0] * e1[2],
+                          tv[0] * e1[1] - tv[1] * e1[0]};
+    const double w = (d[0] * qv[0] + d[1] * qv[1] + d[2] * qv[2]) / det;
+    if (w < 0 || u + w > 1)
+        return 0;
+    const double hit = (e2[0] * qv[0] + e2[1] * qv[1] + e2[2] * qv[2]) / det;
+    return hit > 0 && hit < tmax;
+}
+
+int ref_lit(const glint_scene *s, const glint_gpu_light *l, const double P[3], uint32_t skip)
+{
+    double d[3], tmax;
+    if (l->type == GLINT_L_DIRECTIONAL) {
+        for (int c = 0; c < 3; ++c)
+            d[c] = l->p[c]; /* towards the light */
+        tmax = INFINITY;
+    } else {
+        for (int c = 0; c < 3; ++c)
+            d[c] = l->p[c] - P[c];
+        tmax = 1; /* the segment to the light */
+    }
+    for (uint32_t t = 0; t < s->nt; ++t)
+        if (t != skip && s->materials[s->mat[s->idx[3 * t]]].kt == 0 && ray_hits(s, t, P, d, tmax))
+            return 0;
+    return 1;
+}
+
 void ref_pyramid_build(ref_pyramid *py, const double *img, uint32_t w, uint32_t h)
 {
     memset(py, 0, sizeof *py);

@@ -102,6 +102,16 @@ void ref_pyramid_free(ref_pyramid *py);
  * where there is no fragment (the background). */
 void ref_glass_image(const ref_frame *rf, int per_pixel, int refract, double *out, double *margin);
 
+/* The nearest opaque surface at the centre of pixel (x, y): its world
+ * point P, unit normal N (interpolated), triangle and smallest barycentric.
+ * 0 where there is none. */
+int ref_surface(const ref_frame *rf, uint32_t x, uint32_t y, double P[3], double N[3],
+                uint32_t *tri, double *margin);
+/* The scene conventions' shadow truth ("Shadows"): is P lit by light l,
+ * i.e. does the segment from P to the light (a directional light: the ray
+ * towards it) meet no opaque triangle but skip (P's own)? float64. */
+int ref_lit(const glint_scene *s, const glint_gpu_light *l, const double P[3], uint32_t skip);
+
 /* sRGB encode of a linear value, float64, clamped, rounded half up to 8 bits */
 uint8_t ref_srgb8(double x);
 

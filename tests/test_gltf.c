@@ -583,6 +583,16 @@ static void test_malformed_structure(void **state)
          "\"extensions\": {\"KHR_lights_punctual\": {\"lights\": [{\"type\": \"point\", "
          "\"extras\": {\"attenuation\": [1, 2]}}]}}}",
          "attenuation"},
+        {"{\"asset\": {\"version\": \"2.0\"}, \"scenes\": [{\"nodes\": [0]}], "
+         "\"nodes\": [{\"extensions\": {\"KHR_lights_punctual\": {\"light\": 0}}}], "
+         "\"extensions\": {\"KHR_lights_punctual\": {\"lights\": [{\"type\": \"point\", "
+         "\"extras\": {\"shadows\": 1}}]}}}",
+         "extras.shadows must be true or false"},
+        {"{\"asset\": {\"version\": \"2.0\"}, \"scenes\": [{\"extras\": {\"shadows\": \"yes\"}}]}",
+         "scene.extras.shadows must be true or false"},
+        {"{\"asset\": {\"version\": \"2.0\"}, \"scenes\": [{\"nodes\": [0]}], "
+         "\"nodes\": [{\"extras\": {\"area_light\": {\"shadows\": 2}}}]}",
+         "area_light"},
     };
     for (size_t i = 0; i < sizeof cases / sizeof cases[0]; ++i) {
         test_env_clear(env);
@@ -653,7 +663,7 @@ static const char conventions_json[] =
     "   \"extras\": {\"warn_exponent\": 8}},"
     "  {\"type\": \"spot\", \"spot\": {\"outerConeAngle\": 0.5, \"extras\": {\"warn_exponent\": "
     "4}}},"
-    "  {\"type\": \"directional\", \"intensity\": 3},"
+    "  {\"type\": \"directional\", \"intensity\": 3, \"extras\": {\"shadows\": true}},"
     "  {\"type\": \"spot\", \"spot\": {\"innerConeAngle\": 0.2, \"outerConeAngle\": 0.4}}]}},"
     " \"materials\": ["
     "  {\"name\": \"phong\", \"doubleSided\": true, \"extras\": {\"phong\": {"
@@ -761,6 +771,9 @@ static void test_conventions_extras(void **state)
     assert_near(L[2].warn_p, 4); /* from spot.extras */
     assert_int_equal(L[2].att, GLINT_A_INVSQ);
     assert_int_equal(L[3].type, GLINT_L_DIRECTIONAL);
+    assert_int_equal(L[3].casts, 1); /* extras.shadows */
+    assert_int_equal(L[0].casts, 0);
+    assert_true(i.features & GLINT_FEATURE_SHADOWS);
     assert_int_equal(L[3].att, GLINT_A_NONE);
     assert_near(L[3].axis[1], 1); /* rotated +90 about X: -Z -> +Y */
     assert_near(L[3].p[1], -1);
@@ -798,7 +811,8 @@ static void test_conventions_extras(void **state)
                     GLINT_FEATURE_ATT_RANGE | GLINT_FEATURE_ATT_EMPIRICAL | GLINT_FEATURE_PHONG |
                     GLINT_FEATURE_FRESNEL | GLINT_FEATURE_SPECULAR | GLINT_FEATURE_INFINITE_VIEWER |
                     GLINT_FEATURE_AMBIENT | GLINT_FEATURE_TWO_SIDED | GLINT_FEATURE_VERTEX_COLOR |
-                    GLINT_FEATURE_TRANSMISSION | GLINT_FEATURE_ORTHOGRAPHIC | GLINT_FEATURE_DIFFUSE;
+                    GLINT_FEATURE_TRANSMISSION | GLINT_FEATURE_ORTHOGRAPHIC | GLINT_FEATURE_DIFFUSE |
+                    GLINT_FEATURE_SHADOWS;
     assert_int_equal(i.features, want);
 }
 

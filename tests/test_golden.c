@@ -76,6 +76,7 @@ SCENE_TEST(area_light)
 SCENE_TEST(primitives)
 SCENE_TEST(spot_warn)
 SCENE_TEST(glass)
+SCENE_TEST(shadows)
 
 int main(int argc, char **argv)
 {
@@ -84,6 +85,7 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_quad_tess),  cmocka_unit_test(test_two_sided),
         cmocka_unit_test(test_area_light), cmocka_unit_test(test_primitives),
         cmocka_unit_test(test_spot_warn),  cmocka_unit_test(test_glass),
+        cmocka_unit_test(test_shadows),
     };
     return test_main(argc, argv, "golden", tests, test_env_setup, test_env_teardown);
 }

@@ -57,6 +57,14 @@ static void test_programs_build_clean(void **state)
     build_clean(e, "per-pixel glass: shift, frost", GLINT_PROGRAM_RASTER_LIT, &f);
     f = general, f.transparent = f.frost = true;
     build_clean(e, "glass, frosted", GLINT_PROGRAM_RASTER, &f);
+    f = general, f.shadows = true;
+    build_clean(e, "per-pixel, shadows", GLINT_PROGRAM_SHADE, &f);
+    f.shadow_vis = true;
+    build_clean(e, "Gouraud, shadows: the triangle plane", GLINT_PROGRAM_RASTER, &f);
+    f.transparent = true;
+    build_clean(e, "Gouraud glass, shadows", GLINT_PROGRAM_RASTER_LIT, &f);
+    f = (glint_kernel_features){.depth_only = true, .transparent = true};
+    build_clean(e, "shadow maps: depth only", GLINT_PROGRAM_RASTER, &f);
     f = general, f.no_cull = true, f.coverage = true;
     build_clean(e, "general, no skipping (tests)", GLINT_PROGRAM_VERTEX, &f);
     build_clean(e, "coverage (tests)", GLINT_PROGRAM_RASTER, &f);

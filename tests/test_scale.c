@@ -479,7 +479,7 @@ static void test_render_refused(void **state)
     glint_encode_desc ed = GLINT_ENCODE_DESC_INIT;
     assert_int_equal(glint__post_params(e->ctx, &ed, &pp), GLINT_OK);
     const glint_kernel_features opaque = {0};
-    glint__render_need(&need, s, f, &pp, &opaque);
+    glint__render_need(&need, s, f, &pp, &opaque, NULL);
     expect_memory_message(e, "rendering 20000 triangles (60000 vertices) into a 256 x 256 frame",
                           need.total);
     assert_null(s->d_vin); /* refused before the upload */

@@ -697,7 +697,7 @@ static void test_feature_names(void **state)
 {
     (void)state;
     const char *seen[32] = {0};
-    for (uint32_t b = 0; b < 21; ++b) {
+    for (uint32_t b = 0; b < 22; ++b) {
         const char *n = glint_feature_name(1u << b);
         assert_non_null(n);
         for (uint32_t j = 0; j < b; ++j)
@@ -709,7 +709,8 @@ static void test_feature_names(void **state)
     assert_null(glint_feature_name(0));
     assert_null(glint_feature_name(3));
     assert_string_equal(glint_feature_name(GLINT_FEATURE_DIFFUSE), "diffuse");
-    assert_null(glint_feature_name(1u << 21));
+    assert_string_equal(glint_feature_name(GLINT_FEATURE_SHADOWS), "shadows");
+    assert_null(glint_feature_name(1u << 22));
 }
 
 int main(int argc, char **argv)

@@ -491,8 +491,7 @@ static int name_index(const char *s, const char *const *names, int n)
     return -1;
 }
 
-/* A finite number in [lo, hi] (the whole string). */
-static int parse_double(const char *s, double lo, double hi, double *out)
+int parse_double(const char *s, double lo, double hi, double *out)
 {
     if (!s || !*s || !(s[0] == '+' || s[0] == '-' || s[0] == '.' || (s[0] >= '0' && s[0] <= '9')))
         return 0;

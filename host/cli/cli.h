@@ -46,6 +46,8 @@ int finish_stdout(int status);
 
 /* An integer in [lo, hi] (the whole string). */
 int parse_long(const char *s, long lo, long hi, long *out);
+/* A finite number in [lo, hi] (the whole string). */
+int parse_double(const char *s, double lo, double hi, double *out);
 /* --device, else GLINT_DEVICE, else NULL. */
 const char *device_selector(const char *opt);
 /* "point", ... or "bit-N". */
@@ -109,7 +111,11 @@ enum {
     OPT_DOMAIN,
     OPT_SEED,
     OPT_PNG,
-    OPT_REFRACTION
+    OPT_REFRACTION,
+    OPT_SHADOWS,
+    OPT_SHADOW_RES,
+    OPT_SHADOW_FILTER,
+    OPT_SHADOW_BIAS
 };
 
 /* The post stage's options, shared by render and encode. */

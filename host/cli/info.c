@@ -193,6 +193,9 @@ int cmd_info(int argc, char **argv)
             printf("transparency: exact layers, depth-peeled per tile (lit per vertex, or per "
                    "pixel with --shading phong; --refraction shift for the path shift; frosted "
                    "glass blurs what is behind it)\n");
+        if (info.features & GLINT_FEATURE_SHADOWS)
+            printf("shadows:      a shadow map per casting light (a cube for a point light), "
+                   "tested per pixel; --shadows none|scene|all\n");
     }
     status = EXIT_OK;
 

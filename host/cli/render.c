@@ -26,7 +26,15 @@ const char usage_render[] =
     "                            (default: each light's own samples from the file)\n"
     "      --refraction MODE     none (default: what lies behind glass is seen at the same\n"
     "                            pixel) or shift (seen where the refracted ray leaves a\n"
-    "                            glass of the material's thickness; Gouraud)\n"
+    "                            glass of the material's thickness)\n"
+    "      --shadows MODE        scene (default: the lights the file marks cast shadows),\n"
+    "                            none, or all (every light, area lights included)\n"
+    "      --shadow-resolution N texels per side of a shadow map, a multiple of 32 up to\n"
+    "                            8192 (default 2048; a point light has six maps)\n"
+    "      --shadow-filter R     percentage-closer filter radius in texels, 0..16\n"
+    "                            (default 1; 0: one hard tap)\n"
+    "      --shadow-bias B       the depth bias and normal offset in texels, 0..64\n"
+    "                            (default 1; 0: none)\n"
     "      --kernel KIND         specialized (default: built for the scene's features,\n"
     "                            see glint info) or general (every feature compiled in)\n"
     "      --light-staging WHERE auto (default: local memory on GPUs, else global),\n"
@@ -51,6 +59,9 @@ typedef struct render_opts {
     glint_kernel kernel;
     glint_light_staging staging;
     glint_refraction refraction;
+    glint_shadows shadows;
+    long shadow_res, shadow_filter;
+    double shadow_bias;
     cli_post post;
     int json, exr_float;
     out_format fmt;
@@ -70,6 +81,10 @@ static int parse_render_args(int argc, char **argv, render_opts *o)
         {"light-staging", required_argument, NULL, OPT_LIGHT_STAGING},
         {"area-samples", required_argument, NULL, OPT_AREA_SAMPLES},
         {"refraction", required_argument, NULL, OPT_REFRACTION},
+        {"shadows", required_argument, NULL, OPT_SHADOWS},
+        {"shadow-resolution", required_argument, NULL, OPT_SHADOW_RES},
+        {"shadow-filter", required_argument, NULL, OPT_SHADOW_FILTER},
+        {"shadow-bias", required_argument, NULL, OPT_SHADOW_BIAS},
         POST_LONG_OPTIONS,
         {"device", required_argument, NULL, OPT_DEVICE},
         {"frames", required_argument, NULL, OPT_FRAMES},
@@ -85,6 +100,9 @@ static int parse_render_args(int argc, char **argv, render_opts *o)
     o->shading = GLINT_SHADING_GOURAUD;
     o->kernel = GLINT_KERNEL_SPECIALIZED;
     o->staging = GLINT_LIGHT_STAGING_AUTO;
+    o->shadows = GLINT_SHADOWS_SCENE;
+    o->shadow_filter = 1;
+    o->shadow_bias = 1;
     cli_post_init(&o->post);
 
     opterr = 0;
@@ -161,6 +179,34 @@ static int parse_render_args(int argc, char **argv, render_opts *o)
             else
                 return usage_error(cmd, "--refraction must be 'none' or 'shift', not '%s'", optarg);
             break;
+        case OPT_SHADOWS:
+            if (strcmp(optarg, "scene") == 0)
+                o->shadows = GLINT_SHADOWS_SCENE;
+            else if (strcmp(optarg, "none") == 0)
+                o->shadows = GLINT_SHADOWS_NONE;
+            else if (strcmp(optarg, "all") == 0)
+                o->shadows = GLINT_SHADOWS_ALL;
+            else
+                return usage_error(cmd, "--shadows must be 'scene', 'none' or 'all', not '%s'",
+                                   optarg);
+            break;
+        case OPT_SHADOW_RES:
+            if (!parse_long(optarg, 32, 8192, &o->shadow_res) || o->shadow_res % 32)
+                return usage_error(cmd,
+                                   "--shadow-resolution must be a multiple of 32 in 32..8192, "
+                                   "not '%s'",
+                                   optarg);
+            break;
+        case OPT_SHADOW_FILTER:
+            if (!parse_long(optarg, 0, 16, &o->shadow_filter))
+                return usage_error(cmd, "--shadow-filter must be an integer in 0..16, not '%s'",
+                                   optarg);
+            break;
+        case OPT_SHADOW_BIAS:
+            if (!parse_double(optarg, 0, 64, &o->shadow_bias))
+                return usage_error(cmd, "--shadow-bias must be a number in 0..64, not '%s'",
+                                   optarg);
+            break;
         case OPT_AREA_SAMPLES:
             if (!parse_long(optarg, 1, 1024, &o->area_samples))
                 return usage_error(cmd, "--area-samples must be an integer in 1..1024, not '%s'",
@@ -211,6 +257,10 @@ static int render_frames(cli_log *lg, glint_context *ctx, glint_scene *scene, gl
         rd.light_staging = o->staging;
         rd.encode = &o->post.d;
         rd.refraction = o->refraction;
+        rd.shadows = o->shadows;
+        rd.shadow_resolution = (uint32_t)o->shadow_res;
+        rd.shadow_filter = o->shadow_filter ? (int32_t)o->shadow_filter : -1;
+        rd.shadow_bias = o->shadow_bias > 0 ? (float)o->shadow_bias : -1.0f;
         unsigned mark = lg->errors;
         glint_result rc = glint_render(ctx, scene, &rd, frame);
         st[i].size = sizeof st[i];
@@ -280,7 +330,7 @@ static int write_output(cli_log *lg, glint_context *ctx, glint_frame *frame, con
 typedef struct render_figures {
     double load_ms, readback_ms, write_ms, build_ms;
     double median, min, max, mean;
-    double vertex, setup, bin, raster, output, shade; /* medians */
+    double vertex, setup, bin, raster, output, shade, shadow; /* medians */
     double evals_per_s; /* the lighting stage's rate */
 } render_figures;
 
@@ -292,7 +342,7 @@ static void figures_of(const glint_render_stats *st, size_t renders, size_t time
     for (size_t i = 0; i < renders; ++i)
         fg->build_ms += st[i].build_ms;
     fg->median = fg->min = fg->max = fg->mean = NAN;
-    fg->vertex = fg->setup = fg->bin = fg->raster = fg->output = fg->shade = NAN;
+    fg->vertex = fg->setup = fg->bin = fg->raster = fg->output = fg->shade = fg->shadow = NAN;
     fg->evals_per_s = NAN;
     if (!ts)
         return;
@@ -311,6 +361,7 @@ static void figures_of(const glint_render_stats *st, size_t renders, size_t time
     fg->raster = stats_median(ts, timed, offsetof(glint_render_stats, raster_ms), tmp);
     fg->output = stats_median(ts, timed, offsetof(glint_render_stats, output_ms), tmp);
     fg->shade = stats_median(ts, timed, offsetof(glint_render_stats, shade_ms), tmp);
+    fg->shadow = stats_median(ts, timed, offsetof(glint_render_stats, shadow_ms), tmp);
     const glint_render_stats *last = &st[renders - 1];
     if (fg->vertex > 0.0)
         fg->evals_per_s = (double)last->vertex_light_evals / (fg->vertex * 1e-3);
@@ -338,6 +389,11 @@ static void report_json(const render_opts *o, glint_context *ctx, const glint_sc
     jw_str(&w, "kernel", o->kernel == GLINT_KERNEL_GENERAL ? "general" : "specialized");
     jw_str(&w, "light_staging", st[0].light_tiles ? "local" : "global");
     jw_str(&w, "refraction", o->refraction == GLINT_REFRACTION_SHIFT ? "shift" : "none");
+    jw_str(&w, "shadows", o->shadows == GLINT_SHADOWS_ALL    ? "all"
+                          : o->shadows == GLINT_SHADOWS_NONE ? "none"
+                                                             : "scene");
+    jw_uint(&w, "shadow_lights", last->shadow_lights);
+    jw_uint(&w, "shadow_maps", last->shadow_maps);
     jw_post(&w, &o->post);
     jw_num(&w, "load_ms", fg->load_ms);
     jw_num(&w, "upload_ms", st[0].upload_ms);
@@ -354,6 +410,7 @@ static void report_json(const render_opts *o, glint_context *ctx, const glint_sc
     jw_num(&w, "bin_ms", fg->bin);
     jw_num(&w, "raster_ms", fg->raster);
     jw_num(&w, "shade_ms", fg->shade);
+    jw_num(&w, "shadow_ms", fg->shadow);
     jw_num(&w, "output_ms", fg->output);
     jw_uint(&w, "vertex_light_evals", (unsigned long long)last->vertex_light_evals);
     jw_uint(&w, "device_bytes", (unsigned long long)last->device_bytes);

@@ -28,7 +28,7 @@ void glint__need_scene(glint_device_need *n, const glint_scene *s)
  * rule, and Warn p = 1 (where the spot factor is the cosine itself). */
 static uint32_t light_class(const glint_gpu_light *l)
 {
-    return GLINT_L_ORDER(l->type) * 8u + (l->att & 3u) * 2u + (l->warn_p == 1.0f);
+    return (l->type & 3u) * 8u + (l->att & 3u) * 2u + (l->warn_p == 1.0f);
 }
 #define LIGHT_CLASSES 32u
 

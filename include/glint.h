@@ -51,7 +51,7 @@ extern "C" {
 #endif
 
 #define GLINT_VERSION_MAJOR 0
-#define GLINT_VERSION_MINOR 2
+#define GLINT_VERSION_MINOR 3
 #define GLINT_VERSION_PATCH 0
 #define GLINT_VERSION_NUMBER \
     (GLINT_VERSION_MAJOR * 10000 + GLINT_VERSION_MINOR * 100 + GLINT_VERSION_PATCH)
@@ -103,7 +103,7 @@ GLINT_API const char *glint_result_name(glint_result r);
 
 /* Run-time version, equal to GLINT_VERSION_NUMBER of the header it was built with. */
 GLINT_API int glint_version_number(void);
-GLINT_API const char *glint_version_string(void); /* "0.2.0" */
+GLINT_API const char *glint_version_string(void); /* "0.3.0" */
 
 /* ------------------------------------------------------------------ context */
 
@@ -235,8 +235,8 @@ typedef struct glint_mesh_desc {
 /* The same numbers as the kernels' light kinds (kernels/glint_abi.h, where
  * a spot with warn = 1 is a kind of its own, 3). */
 typedef enum glint_light_type {
-    GLINT_LIGHT_TYPE_POINT = 0,
-    GLINT_LIGHT_TYPE_DIRECTIONAL = 1,
+    GLINT_LIGHT_TYPE_DIRECTIONAL = 0,
+    GLINT_LIGHT_TYPE_POINT = 1,
     GLINT_LIGHT_TYPE_SPOT = 2
 } glint_light_type;
 
@@ -249,7 +249,7 @@ typedef enum glint_attenuation {
 
 typedef struct glint_light_desc {
     size_t size;             /* sizeof(glint_light_desc): GLINT_LIGHT_DESC_INIT */
-    glint_light_type type;   /* 0 = point */
+    glint_light_type type;   /* 0 = directional (set it: the default is no choice) */
     float position[3];       /* world space (point, spot) */
     float direction[3];      /* world space, the way the light travels (spot axis,
                                 directional); zero = (0,0,-1) */

@@ -59,30 +59,19 @@ typedef float glint_f32;
 /* Light kinds (glint_gpu_light.type): the public glint_light_type's
  * numbers (host/abi_check.c asserts them), a Warn spot being a kind of its
  * own. Area lights arrive as WARN samples. */
-#define GLINT_L_POINT 0u
-#define GLINT_L_DIRECTIONAL 1u
+#define GLINT_L_DIRECTIONAL 0u
+#define GLINT_L_POINT 1u
 #define GLINT_L_SPOT_SMOOTH 2u
 #define GLINT_L_SPOT_WARN 3u
-/* The order of the kinds in the vertex stage's light groups
- * (host/upload.c): directional, point, smooth spot, Warn spot, as before
- * the kinds took the public numbers, so that the sums in light order, and
- * the images, keep their bytes. */
-#define GLINT_L_ORDER(type) \
-    ((type) == GLINT_L_DIRECTIONAL ? 0u : (type) == GLINT_L_POINT ? 1u : ((type) & 3u))
-/* The kind in place o of that order. */
-#define GLINT_L_OF_ORDER(o) \
-    ((o) == 0u ? GLINT_L_DIRECTIONAL : (o) == 1u ? GLINT_L_POINT : (o))
 /* Attenuation rules (glint_gpu_light.att). */
 #define GLINT_A_NONE 0u
 #define GLINT_A_INVSQ 1u
 #define GLINT_A_RANGE 2u
 #define GLINT_A_EMPIRICAL 3u
 /* The class of a light for the vertex stage's light-loop copies (0..15):
- * its kind's place in the order above and its attenuation rule
- * (lighting.cl, GLINT_CLASSES; the host picks the copies in
- * glint__scene_kernel_features), so that the keys, and the copies chosen,
- * are those of the kinds' old numbers. */
-#define GLINT_LIGHT_CLASS_KEY(type, att) (GLINT_L_ORDER(type) << 2 | ((att) & 3u))
+ * its kind and its attenuation rule (lighting.cl, GLINT_CLASSES; the host
+ * picks the copies in glint__scene_kernel_features). */
+#define GLINT_LIGHT_CLASS_KEY(type, att) (((type) & 3u) << 2 | ((att) & 3u))
 
 typedef struct glint_gpu_light {
     glint_u32 type, att;

@@ -670,7 +670,7 @@ GLINT_INLINE void glint_light_run(const glint_vpoint *p, const glint_vbound *b, 
         /* one test per class the program has a copy for; the others fold away */
 #define GLINT_CLASS_COPY(K)                                                                      \
     if ((GLINT_CLASSES >> (K) & 1) && key == (K)) {                                              \
-        glint_light_group(p, b, a, g, GLINT_L_OF_ORDER((uint)(K) >> 2), (uint)(K) & 3u);         \
+        glint_light_group(p, b, a, g, (uint)(K) >> 2, (uint)(K) & 3u);                           \
         continue;                                                                                \
     }
         GLINT_CLASS_COPY(0) GLINT_CLASS_COPY(1) GLINT_CLASS_COPY(2) GLINT_CLASS_COPY(3)

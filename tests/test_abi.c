@@ -33,6 +33,7 @@ static glint_scene *quad_scene(test_env *e)
     mesh.material = m;
     assert_int_equal(glint_scene_add_mesh(s, &mesh), GLINT_OK);
     glint_light_desc l = GLINT_LIGHT_DESC_INIT;
+    l.type = GLINT_LIGHT_TYPE_POINT;
     l.position[2] = 1.5f;
     l.intensity = 3;
     assert_int_equal(glint_scene_add_light(s, &l), GLINT_OK);
@@ -305,8 +306,8 @@ static void test_version(void **state)
 {
     (void)state;
     assert_int_equal(glint_version_number(), GLINT_VERSION_NUMBER);
-    assert_int_equal(GLINT_VERSION_NUMBER, 200);
-    assert_string_equal(glint_version_string(), "0.2.0");
+    assert_int_equal(GLINT_VERSION_NUMBER, 300);
+    assert_string_equal(glint_version_string(), "0.3.0");
     assert_string_equal(glint_result_name(GLINT_ERROR_UNSUPPORTED), "GLINT_ERROR_UNSUPPORTED");
 }
 

@@ -430,6 +430,7 @@ static void test_light_conversion(void **state)
     assert_near(g->color[2], 3);
 
     glint_light_desc p = GLINT_LIGHT_DESC_INIT; /* point, no range: inverse square */
+    p.type = GLINT_LIGHT_TYPE_POINT;
     p.position[0] = 1;
     p.position[1] = 2;
     p.position[2] = 3;
@@ -507,6 +508,7 @@ static void test_light_validation(void **state)
 {
     (void)state;
     glint_light_desc base = GLINT_LIGHT_DESC_INIT;
+    base.type = GLINT_LIGHT_TYPE_POINT;
     base.intensity = 1;
     glint_light_desc d = base;
     d.color[1] = NAN;

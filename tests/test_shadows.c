@@ -519,6 +519,7 @@ static void test_settings_and_errors(void **state)
     add_box(many, lo, hi, m);
     for (int i = 0; i < GLINT_MAX_SHADOW_LIGHTS + 1; ++i) {
         glint_light_desc l = GLINT_LIGHT_DESC_INIT;
+        l.type = GLINT_LIGHT_TYPE_POINT;
         l.position[0] = (float)i, l.position[1] = 5, l.intensity = 1;
         assert_int_equal(glint_scene_add_light(many, &l), GLINT_OK);
     }

@@ -16,6 +16,7 @@
 
 #include "bench.h"
 #include "eye.h"
+#include "../host/cli/shared.h"
 
 enum { EXIT_OK = 0, EXIT_FAIL = 1, EXIT_USAGE = 2 };
 
@@ -172,7 +173,6 @@ const char *find_program(const char *name, char *buf, size_t size);
 void glint_log(void *user, glint_log_level level, glint_result code, const char *message);
 int glint_round(bench *b, glint_scene *s, glint_frame *f, const glint_render_desc *base, uint32_t max_frames, double budget_ms, uint32_t *frames, glint_render_stats *st, size_t *n, glint_timing *g, int first_round);
 const char *interp_name(glint_interp i);
-double median(double *v, size_t n);
 int mkdir_p(const char *path);
 /* sorted: gl-peer --transparency sorted (an application's blending of the transmissive
  * triangles, sorted back to front) */

@@ -84,19 +84,6 @@ void progress(bench *b, const char *fmt, ...)
 
 /* ------------------------------------------------------------------ helpers */
 
-static int cmp_double(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
-}
-
-double median(double *v, size_t n)
-{
-    if (n == 0)
-        return NAN;
-    qsort(v, n, sizeof *v, cmp_double);
-    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
 
 static int file_exists(const char *path)
 {
@@ -281,19 +268,6 @@ void rec_uint(record *r, const char *key, uint64_t v)
     rec_add(r, key, FIELD_UINT)->u = v;
 }
 
-static void json_escaped(FILE *f, const char *s)
-{
-    fputc('"', f);
-    for (const unsigned char *p = (const unsigned char *)(s ? s : ""); *p; ++p) {
-        if (*p == '"' || *p == '\\')
-            fprintf(f, "\\%c", *p);
-        else if (*p < 0x20)
-            fprintf(f, "\\u%04x", *p);
-        else
-            fputc(*p, f);
-    }
-    fputc('"', f);
-}
 
 static void rec_json(const record *r, FILE *f)
 {
@@ -302,10 +276,10 @@ static void rec_json(const record *r, FILE *f)
         const field *x = &r->f[i];
         if (i)
             fputc(',', f);
-        json_escaped(f, x->key);
+        json_string(f, x->key);
         fputc(':', f);
         if (x->type == FIELD_STR && x->s)
-            json_escaped(f, x->s);
+            json_string(f, x->s);
         else if (x->type == FIELD_UINT)
             fprintf(f, "%llu", (unsigned long long)x->u);
         else if (x->type == FIELD_NUM && isfinite(x->d))

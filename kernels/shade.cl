@@ -16,6 +16,43 @@
  * stage's, contracted alike in both. */
 #pragma OPENCL FP_CONTRACT OFF
 
+/* Work-item gid's block of 8 pixels: its first pixel *p, whether it is
+ * whole (else its *n pixels reach the image's end) and its covered lanes;
+ * false where it has none. */
+GLINT_INLINE bool glint_block8(__constant glint_gpu_view *view, __global const float *restrict depth,
+                               uint gid, uint *p, bool *whole, int *n, glint_vi *covered)
+{
+    const uint plane = view->width * view->height;
+    *p = 8 * gid;
+    if (*p >= plane)
+        return false;
+    *whole = *p + 8 <= plane;
+    *n = *whole ? 8 : (int)(plane - *p);
+    *covered = glint_load8(depth, *p, *whole, *n) > 0.0f;
+    return any(*covered);
+}
+
+/* The three vertices of each lane's triangle (ids: triangle index | bit
+ * 31); a lane outside covered takes the first covered lane's. */
+GLINT_INLINE void glint_lane_vertices(__global const uint *restrict idx, glint_vi ids,
+                                      glint_vi covered, uint v[3][8])
+{
+    const int id[8] = {ids.s0, ids.s1, ids.s2, ids.s3, ids.s4, ids.s5, ids.s6, ids.s7};
+    const int cov[8] = {covered.s0, covered.s1, covered.s2, covered.s3,
+                        covered.s4, covered.s5, covered.s6, covered.s7};
+    uint t0 = 0;
+    for (int k = 0; k < 8; ++k)
+        if (cov[k]) {
+            t0 = (uint)id[k] & 0x7fffffffu;
+            break;
+        }
+    for (int k = 0; k < 8; ++k) {
+        const uint t = cov[k] ? (uint)id[k] & 0x7fffffffu : t0;
+        for (int c = 0; c < 3; ++c)
+            v[c][k] = idx[3 * t + c];
+    }
+}
+
 /* The model at 8 visibility-buffer entries (ids: triangle index | bit 31
  * back facing; l1, l2 its perspective-correct barycentrics) in the lanes
  * of covered: the position, normal (renormalized) and kd interpolated from
@@ -37,20 +74,9 @@ GLINT_INLINE void glint_shade_lanes(__constant glint_gpu_view *view,
 {
     const glint_vf l0 = 1.0f - l1 - l2;
     const glint_vi back = select((glint_vi)0, (glint_vi)-1, ids < 0); /* bit 31 */
-    /* the triangle's three vertices per lane (lane 0's for uncovered lanes) */
-    const int id[8] = {ids.s0, ids.s1, ids.s2, ids.s3, ids.s4, ids.s5, ids.s6, ids.s7};
-    const int cov[8] = {covered.s0, covered.s1, covered.s2, covered.s3,
-                        covered.s4, covered.s5, covered.s6, covered.s7};
-    uint v0[8], v1[8], v2[8], t0 = 0;
-    for (int k = 0; k < 8; ++k)
-        if (cov[k]) {
-            t0 = (uint)id[k] & 0x7fffffffu;
-            break;
-        }
-    for (int k = 0; k < 8; ++k) {
-        const uint t = cov[k] ? (uint)id[k] & 0x7fffffffu : t0;
-        v0[k] = idx[3 * t], v1[k] = idx[3 * t + 1], v2[k] = idx[3 * t + 2];
-    }
+    uint v[3][8];
+    glint_lane_vertices(idx, ids, covered, v);
+    const uint *v0 = v[0], *v1 = v[1], *v2 = v[2];
     const uint st = view->vertex_stride;
 #define GLINT_LERP(f) \
     (l0 * glint_gather(vin, f, st, v0) + l1 * glint_gather(vin, f, st, v1) + \
@@ -101,20 +127,8 @@ GLINT_INLINE void glint_clip_bary(__global const uint *restrict idx,
                                   glint_vi covered, glint_vf X, glint_vf Y, glint_vf *l1,
                                   glint_vf *l2, glint_vi *back)
 {
-    const int id[8] = {ids.s0, ids.s1, ids.s2, ids.s3, ids.s4, ids.s5, ids.s6, ids.s7};
-    const int cov[8] = {covered.s0, covered.s1, covered.s2, covered.s3,
-                        covered.s4, covered.s5, covered.s6, covered.s7};
-    uint v[3][8], t0 = 0;
-    for (int k = 0; k < 8; ++k)
-        if (cov[k]) {
-            t0 = (uint)id[k] & 0x7fffffffu;
-            break;
-        }
-    for (int k = 0; k < 8; ++k) {
-        const uint t = cov[k] ? (uint)id[k] & 0x7fffffffu : t0;
-        for (int c = 0; c < 3; ++c)
-            v[c][k] = idx[3 * t + c];
-    }
+    uint v[3][8];
+    glint_lane_vertices(idx, ids, covered, v);
     glint_vf x[3], y[3], w[3];
     for (int c = 0; c < 3; ++c) {
         x[c] = glint_gather(vout, GLINT_VOUT_CX, st, v[c]);
@@ -157,13 +171,12 @@ __kernel void glint_shadow_add(__constant glint_gpu_view *view, __global const u
                                __global float *restrict color, __global const float *restrict depth)
 {
 #if GLINT_SHADOWS
-    const uint width = view->width, plane = width * view->height, p = 8 * get_global_id(0);
-    if (p >= plane)
-        return;
-    const bool whole = p + 8 <= plane;
-    const int n = whole ? 8 : (int)(plane - p);
-    const glint_vi covered = glint_load8(depth, p, whole, n) > 0.0f;
-    if (!any(covered))
+    const uint width = view->width, plane = width * view->height;
+    uint p;
+    bool whole;
+    int n;
+    glint_vi covered;
+    if (!glint_block8(view, depth, get_global_id(0), &p, &whole, &n, &covered))
         return;
     /* the triangle ids: the colour image's fourth plane (the raster's) */
     const glint_vi ids = as_int8(glint_load8(color, 3 * plane + p, whole, n));
@@ -171,6 +184,7 @@ __kernel void glint_shadow_add(__constant glint_gpu_view *view, __global const u
     glint_vi back;
     glint_pixel_ndc(p, width, view->height, &X, &Y);
     glint_clip_bary(idx, vout, view->vertex_stride, ids, covered, X, Y, &l1, &l2, &back);
+    (void)back; /* the id's bit 31 has it (glint_vis_id) */
     glint_shade_lanes(view, idx, vin, vmat, materials, casters, casters, shadows, maps, ids, l1, l2,
                       covered, true, &r, &g, &b);
     glint_vf c[3] = {r, g, b};
@@ -193,13 +207,12 @@ GLINT_BODY void glint_shade_body(__constant glint_gpu_view *view,
                                  GLINT_SHADOW_PARAMS, __global float *restrict color,
                                  __global const float *restrict depth, uint gid)
 {
-    const uint plane = view->width * view->height, p = 8 * gid;
-    if (p >= plane)
-        return;
-    const bool whole = p + 8 <= plane;
-    const int n = whole ? 8 : (int)(plane - p);
-    const glint_vi covered = glint_load8(depth, p, whole, n) > 0.0f;
-    if (!any(covered))
+    const uint plane = view->width * view->height;
+    uint p;
+    bool whole;
+    int n;
+    glint_vi covered;
+    if (!glint_block8(view, depth, gid, &p, &whole, &n, &covered))
         return;
     glint_vf r, g, b;
     glint_shade_lanes(view, idx, vin, vmat, materials, lights, casters, shadows, maps,

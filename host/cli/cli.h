@@ -10,6 +10,7 @@
 #include <stdio.h>
 
 #include "glint.h"
+#include "shared.h"
 
 enum { EXIT_OK = 0, EXIT_FAIL = 1, EXIT_USAGE = 2 };
 
@@ -64,7 +65,6 @@ typedef struct json_writer {
     int fields;
 } json_writer;
 
-void json_string(FILE *f, const char *s);
 void jw_begin(json_writer *w, FILE *f);
 void jw_end(json_writer *w);
 void jw_key(json_writer *w, const char *key);
@@ -77,8 +77,6 @@ void jw_vec3(json_writer *w, const char *key, const float v[3]);
 /* ------------------------------------------------------------------ helpers */
 
 double now_ms(void);
-/* The median of v[0..n) (sorts v). */
-double median(double *v, size_t n);
 /* The median of the double at offset in each of st[0..n), through tmp. */
 double stats_median(const glint_render_stats *st, size_t n, size_t offset, double *tmp);
 /* A context on device and the scene at path loaded into it (load_ms: the

@@ -28,70 +28,98 @@
         __global const glint_gpu_shadow *restrict shadows, __global const float *restrict maps
 
 #if GLINT_SHADOWS
-/* The view distance of a map's value (reversed Z; 0: nothing drawn). */
-GLINT_INLINE float glint_shadow_distance(__global const glint_gpu_shadow *sh, float z)
+/* The 8 lanes of an int8 and of a float8, as arrays (gathers). */
+GLINT_INLINE void glint_lanes_u(glint_vi v, uint out[8])
 {
-    const float n = sh->near_z, f = sh->far_z;
-    return sh->ortho ? f - z * (f - n) : n * f / (z * (f - n) + n);
+    out[0] = (uint)v.s0, out[1] = (uint)v.s1, out[2] = (uint)v.s2, out[3] = (uint)v.s3;
+    out[4] = (uint)v.s4, out[5] = (uint)v.s5, out[6] = (uint)v.s6, out[7] = (uint)v.s7;
 }
 
-/* The visibility of shadow record sh's light at one point. */
-GLINT_INLINE float glint_shadow_vis1(__global const glint_gpu_shadow *restrict sh,
-                                     __global const float *restrict maps, float px, float py,
-                                     float pz, float nx, float ny, float nz)
+/* The visibility of shadow record sh's light at 8 points (world position,
+ * unit normal) in the lanes of on, 1 elsewhere. The bias is applied in view
+ * distance and then turned into the map's z, so that each tap is one
+ * compare: a tap lights the point when the map's z (the nearest surface,
+ * 0 where none) is at most the biased point's. */
+GLINT_INLINE glint_vf glint_shadow_vis8(__global const glint_gpu_shadow *restrict sh,
+                                        __global const float *restrict maps, glint_vf px,
+                                        glint_vf py, glint_vf pz, glint_vf nx, glint_vf ny,
+                                        glint_vf nz, glint_vi on)
 {
-    float L[3], d[3] = {px - sh->pos[0], py - sh->pos[1], pz - sh->pos[2]};
-    if (sh->ortho) {
-        L[0] = sh->dir[0], L[1] = sh->dir[1], L[2] = sh->dir[2];
-    } else {
-        const float l = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
-        if (!(l > 0.0f))
-            return 1.0f;
-        L[0] = -d[0] / l, L[1] = -d[1] / l, L[2] = -d[2] / l;
+    const glint_vf zero = 0.0f, one = 1.0f;
+    const glint_vf dx = px - sh->pos[0], dy = py - sh->pos[1], dz = pz - sh->pos[2];
+    glint_vf lx = sh->dir[0], ly = sh->dir[1], lz = sh->dir[2];
+    if (!sh->ortho) {
+        const glint_vf l = sqrt(dx * dx + dy * dy + dz * dz);
+        const glint_vf il = select(zero, -1.0f / l, l > 0.0f);
+        lx = dx * il, ly = dy * il, lz = dz * il;
     }
-    const float c = nx * L[0] + ny * L[1] + nz * L[2];
-    if (!(c > 0.0f))
-        return 1.0f; /* the light does not reach the side: its term is 0 */
-    const float s = sqrt(max(1.0f - c * c, 0.0f));
-    const float tn = min(s / c, GLINT_SHADOW_TAN_MAX);
-    /* the face: a cube's by the dominant axis of P - light */
-    uint f = 0;
+    const glint_vf c = nx * lx + ny * ly + nz * lz;
+    glint_vi need = on & (c > 0.0f); /* elsewhere the light's term is 0 */
+    if (!any(need))
+        return one;
+    const glint_vf s = sqrt(glint_vmax(zero, 1.0f - c * c));
+    const glint_vf tn = min(s / select(one, c, need), (glint_vf)GLINT_SHADOW_TAN_MAX);
+    /* each lane's face: a cube's by the dominant axis of P - light */
+    glint_vi face = 0;
     if (sh->faces == GLINT_SHADOW_FACES) {
-        const float ax = fabs(d[0]), ay = fabs(d[1]), az = fabs(d[2]);
-        f = ax >= ay && ax >= az ? (d[0] < 0.0f ? 1u : 0u)
-            : ay >= az           ? (d[1] < 0.0f ? 3u : 2u)
-                                 : (d[2] < 0.0f ? 5u : 4u);
+        const glint_vf ax = fabs(dx), ay = fabs(dy), az = fabs(dz);
+        const glint_vi fx = select((glint_vi)0, (glint_vi)1, dx < 0.0f);
+        const glint_vi fy = select((glint_vi)2, (glint_vi)3, dy < 0.0f);
+        const glint_vi fz = select((glint_vi)4, (glint_vi)5, dz < 0.0f);
+        face = select(select(fz, fy, ay >= az), fx, (ax >= ay) & (ax >= az));
     }
-    __global const float *m = sh->m[f];
+    uint f[8];
+    glint_lanes_u(face, f);
+    glint_vf m[16];
+    __global const float *restrict mb = &sh->m[0][0];
+    for (int k = 0; k < 16; ++k) {
+        uint e[8];
+        for (int j = 0; j < 8; ++j)
+            e[j] = f[j] * 16u + (uint)k;
+        m[k] = sh->faces == GLINT_SHADOW_FACES ? glint_gather(mb, 0, 0, e) : (glint_vf)mb[k];
+    }
     /* the texel's world size at P: its view distance times the per-unit size */
-    const float wp = m[3] * px + m[7] * py + m[11] * pz + m[15];
-    const float t = sh->ortho ? sh->texel : sh->texel * wp;
-    const float off = sh->bias * t * s;
-    const float qx = px + nx * off, qy = py + ny * off, qz = pz + nz * off;
-    const float cx = m[0] * qx + m[4] * qy + m[8] * qz + m[12];
-    const float cy = m[1] * qx + m[5] * qy + m[9] * qz + m[13];
-    const float cz = m[2] * qx + m[6] * qy + m[10] * qz + m[14];
-    const float cw = m[3] * qx + m[7] * qy + m[11] * qz + m[15];
-    if (!(cw > 0.0f))
-        return 1.0f;
-    const float x = cx / cw, y = cy / cw;
-    if (!(x >= -1.0f && x <= 1.0f && y >= -1.0f && y <= 1.0f))
-        return 1.0f;
+    const glint_vf wp = m[3] * px + m[7] * py + m[11] * pz + m[15];
+    const glint_vf t = sh->ortho ? (glint_vf)sh->texel : sh->texel * wp;
+    const glint_vf off = sh->bias * t * s; /* the normal offset */
+    const glint_vf qx = px + nx * off, qy = py + ny * off, qz = pz + nz * off;
+    const glint_vf cx = m[0] * qx + m[4] * qy + m[8] * qz + m[12];
+    const glint_vf cy = m[1] * qx + m[5] * qy + m[9] * qz + m[13];
+    const glint_vf cz = m[2] * qx + m[6] * qy + m[10] * qz + m[14];
+    const glint_vf cw = m[3] * qx + m[7] * qy + m[11] * qz + m[15];
+    const glint_vf icw = select(zero, 1.0f / cw, cw > 0.0f);
+    const glint_vf x = cx * icw, y = cy * icw, z = cz * icw;
+    need &= (cw > 0.0f) & (x >= -1.0f) & (x <= 1.0f) & (y >= -1.0f) & (y <= 1.0f);
+    if (!any(need))
+        return one; /* outside every map: lit */
     const int res = (int)sh->res, r = (int)sh->radius;
-    const int ix = min((int)((x * 0.5f + 0.5f) * (float)res), res - 1);
-    const int iy = min((int)((0.5f - y * 0.5f) * (float)res), res - 1);
-    const float dq = glint_shadow_distance(sh, cz / cw) - sh->bias * t * (1.0f + (float)(r + 1) * tn);
-    __global const float *restrict map = maps + sh->offset[f];
-    int lit = 0;
-    for (int dy = -r; dy <= r; ++dy) {
-        const int ty = clamp(iy + dy, 0, res - 1);
-        for (int dx = -r; dx <= r; ++dx) {
-            const int tx = clamp(ix + dx, 0, res - 1);
-            const float z = map[ty * res + tx];
-            lit += z == 0.0f || dq <= glint_shadow_distance(sh, z);
+    const glint_vf fres = (float)res;
+    const glint_vi ix = min(convert_int8((x * 0.5f + 0.5f) * fres), (glint_vi)(res - 1));
+    const glint_vi iy = min(convert_int8((0.5f - y * 0.5f) * fres), (glint_vi)(res - 1));
+    /* the biased view distance, back to the map's z */
+    const float n = sh->near_z, fz = sh->far_z;
+    const glint_vf d = sh->ortho ? fz - z * (fz - n) : n * fz / (z * (fz - n) + n);
+    const glint_vf dq = d - sh->bias * t * (1.0f + (float)(r + 1) * tn);
+    glint_vf zq = sh->ortho ? (fz - dq) / (fz - n) : n * (fz - dq) / (dq * (fz - n));
+    zq = select((glint_vf)INFINITY, glint_vmax(zq, zero), sh->ortho ? (glint_vi)-1 : dq > 0.0f);
+    glint_vi base = (glint_vi)(int)sh->offset[0];
+    if (sh->faces == GLINT_SHADOW_FACES) {
+        uint o[8];
+        for (int j = 0; j < 8; ++j)
+            o[j] = sh->offset[f[j]];
+        base = (glint_vi)((int)o[0], (int)o[1], (int)o[2], (int)o[3], (int)o[4], (int)o[5],
+                          (int)o[6], (int)o[7]);
+    }
+    glint_vf lit = zero;
+    for (int oy = -r; oy <= r; ++oy) {
+        const glint_vi row = base + clamp(iy + oy, 0, res - 1) * res;
+        for (int ox = -r; ox <= r; ++ox) {
+            uint at[8];
+            glint_lanes_u(row + clamp(ix + ox, 0, res - 1), at);
+            lit += select(zero, one, glint_gather(maps, 0, 0, at) <= zq);
         }
     }
-    return (float)lit / (float)((2 * r + 1) * (2 * r + 1));
+    return select(one, lit * (1.0f / (float)((2 * r + 1) * (2 * r + 1))), need);
 }
 
 /* Adds the casting lights' sums at the 8 points of p (world position and
@@ -104,25 +132,17 @@ GLINT_INLINE void glint_shadow_lights(__constant glint_gpu_view *view, const gli
                                       __global const glint_gpu_shadow *restrict shadows,
                                       __global const float *restrict maps, glint_vsum *sum)
 {
-    const float ax[8] = {px.s0, px.s1, px.s2, px.s3, px.s4, px.s5, px.s6, px.s7};
-    const float ay[8] = {py.s0, py.s1, py.s2, py.s3, py.s4, py.s5, py.s6, py.s7};
-    const float az[8] = {pz.s0, pz.s1, pz.s2, pz.s3, pz.s4, pz.s5, pz.s6, pz.s7};
-    const float bx[8] = {nx.s0, nx.s1, nx.s2, nx.s3, nx.s4, nx.s5, nx.s6, nx.s7};
-    const float by[8] = {ny.s0, ny.s1, ny.s2, ny.s3, ny.s4, ny.s5, ny.s6, ny.s7};
-    const float bz[8] = {nz.s0, nz.s1, nz.s2, nz.s3, nz.s4, nz.s5, nz.s6, nz.s7};
-    const int on[8] = {lanes.s0, lanes.s1, lanes.s2, lanes.s3,
-                       lanes.s4, lanes.s5, lanes.s6, lanes.s7};
     glint_vbound b;
     glint_vbound_init(p, &b);
     for (uint j = 0; j < view->num_shadow_lights; ++j) {
         glint_vsum part;
         glint_light_run(p, &b, &part, casters, j, j + 1);
-        float v[8];
-        for (int k = 0; k < 8; ++k)
-            v[k] = on[k] ? glint_shadow_vis1(&shadows[j], maps, ax[k], ay[k], az[k], bx[k], by[k],
-                                             bz[k])
-                         : 0.0f;
-        const glint_vf vis = (glint_vf)(v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7]);
+        /* only where the light adds something (a spot's cone, the lit side) */
+        const glint_vi adds = lanes & ((part.dr != 0.0f) | (part.dg != 0.0f) | (part.db != 0.0f) |
+                                       (part.sr != 0.0f) | (part.sg != 0.0f) | (part.sb != 0.0f));
+        if (!any(adds))
+            continue;
+        const glint_vf vis = glint_shadow_vis8(&shadows[j], maps, px, py, pz, nx, ny, nz, adds);
         part.dr *= vis, part.dg *= vis, part.db *= vis;
         part.sr *= vis, part.sg *= vis, part.sb *= vis;
         glint_vsum_add(sum, &part);

@@ -40,7 +40,7 @@ static glint_scene *random_scene(test_env *e, const config *cf, uint32_t nv)
         rng.state = rng.state * 31u + (uint8_t)*c;
     glint_scene *s;
     assert_int_equal(glint_scene_create(e->ctx, &s), GLINT_OK);
-    glint_scene_settings st = {sizeof(glint_scene_settings), {0.05f, 0.04f, 0.03f}, cf->specular, (uint32_t)cf->infinite_viewer};
+    glint_scene_settings st = {sizeof(glint_scene_settings), {0.05f, 0.04f, 0.03f}, cf->specular, (uint32_t)cf->infinite_viewer, 0};
     assert_int_equal(glint_scene_set_settings(s, &st), GLINT_OK);
     float cam[16] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0.3f, -0.2f, 6, 1};
     glint_camera_desc c = GLINT_CAMERA_DESC_INIT;

@@ -26,7 +26,7 @@ static int setup(void **state)
     flaky_counts.fail_at = 0;
     if (glint_scene_create(env->ctx, &scene) != GLINT_OK)
         return -1;
-    glint_material_desc m = {sizeof(glint_material_desc), {0.1f, 0.1f, 0.1f}, {0.5f, 0.25f, 1}, {0}, 16, 0, 0, 0};
+    glint_material_desc m = {sizeof(glint_material_desc), {0.1f, 0.1f, 0.1f}, {0.5f, 0.25f, 1}, {0}, 16, 0, 0, 0, 0, 0, 0};
     uint32_t idx;
     return glint_scene_add_material(scene, &m, &idx) == GLINT_OK ? 0 : -1;
 }
@@ -111,7 +111,7 @@ static void test_generation(void **state)
     assert_int_equal(glint_scene_set_camera(scene, &c), GLINT_OK);
     assert_true(scene->generation > g);
     g = scene->generation;
-    glint_scene_settings st = {sizeof(glint_scene_settings), {0.1f, 0.1f, 0.1f}, 0, 0};
+    glint_scene_settings st = {sizeof(glint_scene_settings), {0.1f, 0.1f, 0.1f}, 0, 0, 0};
     assert_int_equal(glint_scene_set_settings(scene, &st), GLINT_OK);
     assert_true(scene->generation > g);
     g = scene->generation;
@@ -130,7 +130,7 @@ static void test_generation(void **state)
 static void test_material_validation(void **state)
 {
     (void)state;
-    glint_material_desc m = {sizeof(glint_material_desc), {0}, {0.5f, 0.5f, 0.5f}, {0}, 8, 0, 7, 3};
+    glint_material_desc m = {sizeof(glint_material_desc), {0}, {0.5f, 0.5f, 0.5f}, {0}, 8, 0, 7, 3, 0, 0, 0};
     uint32_t idx = 99;
     assert_int_equal(glint_scene_add_material(scene, &m, &idx), GLINT_OK);
     assert_int_equal(idx, 1);
@@ -361,7 +361,7 @@ static void test_failed_add_leaves_scene_unchanged(void **state)
         glint_scene *s2;
         assert_int_equal(glint_scene_create(flaky, &s2), GLINT_OK);
         uint32_t idx2;
-        glint_material_desc md = {sizeof(glint_material_desc), {0}, {1, 1, 1}, {0}, 1, 0, 0, 0};
+        glint_material_desc md = {sizeof(glint_material_desc), {0}, {1, 1, 1}, {0}, 1, 0, 0, 0, 0, 0, 0};
         assert_int_equal(glint_scene_add_material(s2, &md, &idx2), GLINT_OK);
         assert_int_equal(glint_scene_add_mesh(s2, &m), GLINT_OK);
         glint_scene_info i0 = GLINT_SCENE_INFO_INIT, i1 = GLINT_SCENE_INFO_INIT;
@@ -557,7 +557,7 @@ static void test_area_light(void **state)
     /* rotation -90 degrees about X (local -Z -> world -Y, local Y -> world -Z)
      * then translation (1, 5, 2) */
     const float t[16] = {1, 0, 0, 0, 0, 0, -1, 0, 0, 1, 0, 0, 1, 5, 2, 1};
-    glint_area_light_desc a = {sizeof(glint_area_light_desc), t, {2, 1}, {2, 3}, {1, 0.5f, 0}, 12};
+    glint_area_light_desc a = {sizeof(glint_area_light_desc), t, {2, 1}, {2, 3}, {1, 0.5f, 0}, 12, 0};
     assert_int_equal(glint_scene_add_area_light(scene, &a), GLINT_OK);
     glint_scene_info i = info();
     assert_int_equal(i.lights, 6);
@@ -661,7 +661,7 @@ static void test_camera_validation(void **state)
 static void test_settings_and_material_features(void **state)
 {
     (void)state;
-    glint_scene_settings st = {sizeof(glint_scene_settings), {0, 0.1f, 0}, GLINT_SPECULAR_MODEL_PHONG, 1};
+    glint_scene_settings st = {sizeof(glint_scene_settings), {0, 0.1f, 0}, GLINT_SPECULAR_MODEL_PHONG, 1, 0};
     assert_int_equal(glint_scene_set_settings(scene, &st), GLINT_OK);
     uint32_t f = info().features;
     assert_true(f & GLINT_FEATURE_AMBIENT);
@@ -678,7 +678,7 @@ static void test_settings_and_material_features(void **state)
     assert_error(glint_scene_set_settings(scene, &st), GLINT_ERROR_INVALID_ARGUMENT, "specular");
 
     /* material features count once a mesh uses the material */
-    glint_material_desc m = {sizeof(glint_material_desc), {0}, {1, 1, 1}, {0.5f, 0, 0}, 10, 0.25f, 1, 1};
+    glint_material_desc m = {sizeof(glint_material_desc), {0}, {1, 1, 1}, {0.5f, 0, 0}, 10, 0.25f, 1, 1, 0, 0, 0};
     uint32_t idx;
     assert_int_equal(glint_scene_add_material(scene, &m, &idx), GLINT_OK);
     const uint32_t mf = GLINT_FEATURE_FRESNEL | GLINT_FEATURE_SPECULAR | GLINT_FEATURE_TWO_SIDED |

@@ -23,7 +23,7 @@ typedef struct probe {
 static void add_carriers(glint_scene *s)
 {
     uint32_t carrier;
-    glint_material_desc cm = {sizeof(glint_material_desc), {0}, {1, 1, 1}, {0.5f, 0.5f, 0.5f}, 8, 0, 1, 1};
+    glint_material_desc cm = {sizeof(glint_material_desc), {0}, {1, 1, 1}, {0.5f, 0.5f, 0.5f}, 8, 0, 1, 1, 0, 0, 0};
     assert_int_equal(glint_scene_add_material(s, &cm, &carrier), GLINT_OK);
     const float far_p[9] = {1e4f, 0, 0, 1e4f, 1, 0, 1e4f, 0, 1};
     glint_mesh_desc m = GLINT_MESH_DESC_INIT;
@@ -141,7 +141,7 @@ static double probes_match(test_env *e, glint_scene *s, uint32_t n, double rel, 
 /* A material with the same coefficient on the three channels. */
 glint_material_desc st_grey(float ka, float kd, float ks, float ns)
 {
-    glint_material_desc m = {sizeof(glint_material_desc), {ka, ka, ka}, {kd, kd, kd}, {ks, ks, ks}, ns, 0, 0, 0};
+    glint_material_desc m = {sizeof(glint_material_desc), {ka, ka, ka}, {kd, kd, kd}, {ks, ks, ks}, ns, 0, 0, 0, 0, 0, 0};
     return m;
 }
 
@@ -155,7 +155,7 @@ void st_add_point(glint_scene *s, float x, float y, float z, float intensity)
     assert_int_equal(glint_scene_add_light(s, &l), GLINT_OK);
 }
 
-static const glint_scene_settings ambient02 = {sizeof(glint_scene_settings), {0.2f, 0.2f, 0.2f}, GLINT_SPECULAR_MODEL_BLINN, 0};
+static const glint_scene_settings ambient02 = {sizeof(glint_scene_settings), {0.2f, 0.2f, 0.2f}, GLINT_SPECULAR_MODEL_BLINN, 0, 0};
 
 /* ------------------------------------------------------------ lighting */
 

@@ -230,7 +230,7 @@ static glint_scene *bounds_scene(test_env *e, const float q[9], float k, bool in
     uint32_t mat;
     glint_scene *s = st_flat_scene(e, &mat);
     if (infinite) {
-        glint_scene_settings st = {sizeof(glint_scene_settings), {0}, GLINT_SPECULAR_MODEL_BLINN, 1};
+        glint_scene_settings st = {sizeof(glint_scene_settings), {0}, GLINT_SPECULAR_MODEL_BLINN, 1, 0};
         assert_int_equal(glint_scene_set_settings(s, &st), GLINT_OK);
     }
     float P[9];

@@ -284,7 +284,7 @@ def flat_box(sx=1.0, sy=1.0, sz=1.0):
 
 # ------------------------------------------------------------------ scenes
 def scene_demo():
-    """Default demo: seven UV spheres and a glass one on a tessellated floor under five coloured lights."""
+    """Default demo: seven UV spheres on a tessellated floor under five coloured lights."""
     d = Doc("demo")
     roots = []
     floor = d.geometry(*ground(20.0, 20.0, 40, 40))
@@ -304,11 +304,9 @@ def scene_demo():
     for name, (x, z), r, mat in balls:
         prim = dict(sphere, material=phong(d, name, **mat))
         roots.append(d.node(name, mesh=d.mesh(name, [prim]), translation=r6([x, r, z]), scale=r6([r] * 3)))
-    # a glass ball in front: the gold and teal balls seen through it
-    glass = dict(sphere, material=phong(d, "clear_glass", kd=[0.85, 0.9, 0.95], ks=0.9, ns=250, kt=0.8,
-                                        double_sided=True))
-    roots.append(d.node("clear_glass", mesh=d.mesh("clear_glass", [glass]), translation=r6([1.0, 0.8, 3.6]),
-                        scale=r6([0.8] * 3)))
+    # no glass here (yet): the transparent raster program would double the
+    # first run's time on a fresh machine (11.3 s against 5.8 s measured);
+    # scenes/glass.gltf shows transparency
 
     roots.append(d.light("sun", {"type": "directional", "color": [1.0, 0.93, 0.82], "intensity": 0.45},
                          [-7.0, 9.0, 5.0], [0.0, 0.0, 0.0]))

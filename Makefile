@@ -267,6 +267,15 @@ bench-peak: deps
 	$(Q)$(MAKE) --no-print-directory $(BENCH_PEAK)
 	$(Q)$(BENCH_PEAK) $(or $(BENCH_ROUNDS),3)
 
+# The shadows' speed-accuracy chart (bench/shadows.c; never part of make test).
+BENCH_SHADOWS := $(BUILD_DIR)/bench-shadows
+$(BENCH_SHADOWS): $(BUILD_DIR)/bench/shadows.o $(BUILD_DIR)/tests/reference.o $(STATIC)
+	$(Q)$(CC) $(LDFLAGS) -o $@ $^ $(LDLIBS)
+
+bench-shadows: deps
+	$(Q)$(MAKE) --no-print-directory $(BENCH_SHADOWS)
+	$(Q)$(BENCH_SHADOWS) $(or $(BENCH_ROUNDS),3)
+
 bench-mix: deps
 	$(Q)$(MAKE) --no-print-directory $(CLI) $(BENCH_PEAK)
 	$(Q)GLINT_SHARED=$(GLINT_SHARED) sh bench/mix.sh $(CLI) $(or $(BENCH_ROUNDS),3)
@@ -311,7 +320,7 @@ uninstall:
 clean:
 	rm -rf $(BUILD_DIR)
 
-.PHONY: all tests test valgrind demo deps install uninstall clean fuzz fuzz-build fuzz-merge bench \
+.PHONY: all tests test valgrind demo deps install uninstall clean fuzz fuzz-build fuzz-merge bench bench-shadows \
         bench-dither bench-specialize bench-lights bench-peak bench-mix bench-build
 .SECONDARY:
 

@@ -288,6 +288,19 @@ assert "-DGLINT_HAS_POSITIONAL=1" in d["kernel_options"], d  # the quad has a po
   run 2 "render --area-samples 0 -> 2" render "$quad" -o "$tmp/gen.png" --area-samples 0
   run 2 "render --kernel bogus -> 2" render "$quad" -o "$tmp/gen.png" --kernel bogus
   expect_stderr "--kernel bogus: names the choices" "specialized' or 'general"
+  # shadows: the scene's marks by default, none, and clear errors
+  sh=$scenes/shadows.gltf
+  run 0 "render shadows.gltf --json" render "$sh" -o "$tmp/sh.png" --width 64 --height 36 \
+    --shadow-resolution 256 --json
+  json_check "render: the scene's 3 casting lights, 8 maps" \
+    'assert d["shadows"] == "scene" and d["shadow_lights"] == 3 and d["shadow_maps"] == 8, d'
+  run 0 "render --shadows none" render "$sh" -o "$tmp/sh.png" --width 64 --height 36 \
+    --shadows none --json
+  json_check "--shadows none: no map" 'assert d["shadow_lights"] == 0 and d["shadow_maps"] == 0, d'
+  run 2 "render --shadows bogus -> 2" render "$sh" -o "$tmp/sh.png" --shadows bogus
+  expect_stderr "--shadows bogus: names the choices" "'scene', 'none' or 'all'"
+  run 2 "render --shadow-resolution 100 -> 2" render "$sh" -o "$tmp/sh.png" --shadow-resolution 100
+  expect_stderr "--shadow-resolution 100: names the rule" "multiple of 32"
 
   if [ "${GLINT_TEST_VALGRIND:-0}" = 1 ] && command -v valgrind >/dev/null 2>&1; then
     for args in "render $quad -o $tmp/vg.png --width 16 --height 16 --frames 1 --json" \

@@ -190,7 +190,8 @@ cleanup:
 /* ------------------------------------------------------------ stage */
 
 glint_result glint__composite_stage(glint_context *ctx, glint_program *p, const glint_scene *s,
-                                    const glint_view_device *v, glint_planes *pl, bool frost)
+                                    const glint_view_device *v, glint_planes *pl, bool frost,
+                                    bool in_place)
 {
     const uint32_t levels = frost ? glint__pyramid_levels(pl->width, pl->height) : 0;
     if (levels) {
@@ -225,6 +226,8 @@ glint_result glint__composite_stage(glint_context *ctx, glint_program *p, const 
         return glint__fail_cl(ctx, err, "clSetKernelArg (glint_composite)");
     size_t n = (size_t)pl->width * pl->height, ls = 64;
     GLINT_TRY(glint__launch(ctx, p->k_composite, 1, &n, &ls, NULL));
+    if (in_place)
+        return GLINT_OK;
     /* the sum planes (the first three) are the composite */
     err = clEnqueueCopyBuffer(ctx->queue, pl->d_layers, pl->d_color, 0, 0, n * 3 * sizeof(float),
                               0, NULL, NULL);

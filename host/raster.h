@@ -100,9 +100,11 @@ glint_result glint__raster_stage(glint_context *ctx, glint_program *p, const gli
 /* The deferred composite (glint__composite_deferred; kernels/raster.cl,
  * glint_composite), after the raster and the shade pass: with frost the
  * pyramid of the opaque image first; then the planes' colour becomes the
- * layers' composite. */
+ * layers' composite (in_place: the program has neither the shift nor
+ * frost, and writes the colour image itself). */
 glint_result glint__composite_stage(glint_context *ctx, glint_program *p, const glint_scene *s,
-                                    const glint_view_device *v, glint_planes *pl, bool frost);
+                                    const glint_view_device *v, glint_planes *pl, bool frost,
+                                    bool in_place);
 
 #ifdef __cplusplus
 }

@@ -221,7 +221,8 @@ glint_result glint__render(glint_context *ctx, glint_scene *s, const glint_rende
         GLINT_CHECK(r, glint__shadow_add_stage(ctx, sprog, s, &f->view, &f->vout, &f->planes,
                                                &f->shadows, &ev.shade));
     if (deferred)
-        GLINT_CHECK(r, glint__composite_stage(ctx, rprog, s, &f->view, &f->planes, kf.frost));
+        GLINT_CHECK(r, glint__composite_stage(ctx, rprog, s, &f->view, &f->planes, kf.frost,
+                                              !kf.refract && !kf.frost));
     if (!fused)
         GLINT_CHECK(r, glint__post_stage(ctx, rprog, &f->post, &f->planes, &ev.encode,
                                          &ev.encode_last, &st.build_ms));

@@ -1202,7 +1202,9 @@ GLINT_INLINE void glint_level_sample(__global const float *restrict color,
 /* The last step of a deferred composite (GLINT_DEFERRED), one work-item
  * per pixel once every tile is drawn (and, per pixel, lit): the colour is
  * acc + T I_0, written to the layers' sum planes (the host copies them to
- * the colour image).
+ * the colour image), or, where I_0 is read at the pixel alone (neither the
+ * shift nor frost: per-pixel or shadowed Gouraud frames), into the colour
+ * image in place, at the pixels with a layer only.
  * - I_0 is the opaque image at the pixel, or, with the refraction shift
  *   (scene conventions, "Transparency"; --refraction shift), at the pixel
  *   where P + thickness T projects: for the nearest transmissive layer, P
@@ -1220,7 +1222,7 @@ GLINT_INLINE void glint_level_sample(__global const float *restrict color,
 __kernel void glint_composite(__constant glint_gpu_view *view, __global const uint *restrict idx,
                               __global const float *restrict vin,
                               __global const float *restrict tglass,
-                              __global const float *restrict color,
+                              __global float *restrict color,
                               __global const float *restrict pyramid,
                               __global float *restrict layers, float lod_scale, int levels)
 {
@@ -1231,6 +1233,16 @@ __kernel void glint_composite(__constant glint_gpu_view *view, __global const ui
         return;
     const float T = layers[GLINT_LAYER_T * plane + p];
     const int key = as_int(layers[GLINT_LAYER_NEAR_KEY * plane + p]);
+#if !GLINT_REFRACT && !GLINT_FROST
+    /* I_0 is read at the pixel alone: the composite goes in place, and a
+     * pixel with no layer keeps its colour (the host copies nothing back) */
+    if (key == GLINT_LAYER_NONE)
+        return;
+    for (int c = 0; c < 3; ++c)
+        color[c * plane + p] = layers[(GLINT_LAYER_ACC_R + c) * plane + p] + T * color[c * plane + p];
+    (void)idx, (void)vin, (void)tglass, (void)pyramid, (void)lod_scale, (void)levels;
+    return;
+#endif
     uint src = p;
     const uint ts = view->tri_stride;
 #if GLINT_REFRACT

@@ -37,6 +37,17 @@ static uint32_t light_faces(const glint_gpu_light *l)
     return 1;
 }
 
+/* The lights of s that cast no shadow under mode, in scene order, into
+ * out (s->nl of room); their count. */
+static uint32_t other_lights(const glint_scene *s, glint_shadows mode, glint_gpu_light *out)
+{
+    uint32_t n = 0;
+    for (uint32_t i = 0; i < s->nl; ++i)
+        if (!light_casts(s, &s->lights[i], mode))
+            out[n++] = s->lights[i];
+    return n;
+}
+
 glint_result glint__shadow_params(glint_context *ctx, const glint_scene *s,
                                   const glint_render_desc *desc, glint_shadow_params *out)
 {
@@ -72,6 +83,14 @@ glint_result glint__shadow_params(glint_context *ctx, const glint_scene *s,
                            "%u lights cast shadows: at most %d per render (mark fewer, or render "
                            "with shadows none)",
                            out->count, GLINT_MAX_SHADOW_LIGHTS);
+    if (!out->count)
+        return GLINT_OK;
+    /* the other lights' groups, as glint__shadow_prepare packs them */
+    glint_gpu_light *others = glint__alloc(ctx, (s->nl ? s->nl : 1) * sizeof *others);
+    if (!others)
+        return glint__fail(ctx, GLINT_ERROR_OUT_OF_MEMORY, "out of host memory (shadows)");
+    out->groups = glint__light_groups(others, other_lights(s, out->mode, others));
+    glint__free(ctx, others);
     return GLINT_OK;
 }
 
@@ -93,21 +112,10 @@ void glint__need_shadows(glint_device_need *n, const glint_scene *s, const glint
 {
     if (!p->count)
         return;
-    /* the other lights' groups, as glint__shadow_prepare packs them */
-    uint32_t groups = glint__light_groups(s->lights, s->nl) + 1; /* a bound, without memory */
-    glint_gpu_light *others = glint__alloc(s->ctx, (s->nl ? s->nl : 1) * sizeof *others);
-    if (others) {
-        uint32_t no = 0;
-        for (uint32_t i = 0; i < s->nl; ++i)
-            if (!light_casts(s, &s->lights[i], p->mode))
-                others[no++] = s->lights[i];
-        groups = glint__light_groups(others, no);
-        glint__free(s->ctx, others);
-    }
     glint__need_add(n, maps_bytes(p), "the shadow maps");
     glint__need_add(n, (uint64_t)p->count * sizeof(glint_gpu_shadow), "shadow records");
     glint__need_add(n, (uint64_t)p->count * sizeof(glint_gpu_light8), "casting lights");
-    glint__need_add(n, (uint64_t)groups * sizeof(glint_gpu_light8), "the other lights");
+    glint__need_add(n, (uint64_t)p->groups * sizeof(glint_gpu_light8), "the other lights");
     glint__need_add(n, sizeof(glint_gpu_view), "shadow view constants");
     glint__need_add(n, (uint64_t)(p->res / GLINT_TILE) * (p->res / GLINT_TILE), "shadow tiles");
 }
@@ -289,12 +297,9 @@ glint_result glint__shadow_prepare(glint_context *ctx, const glint_scene *s,
         r = glint__fail(ctx, GLINT_ERROR_OUT_OF_MEMORY, "out of host memory (shadows)");
         goto cleanup;
     }
-    uint32_t no = 0; /* the lights that do not cast */
-    for (uint32_t i = 0; i < s->nl; ++i)
-        if (!light_casts(s, &s->lights[i], mode))
-            others[no++] = s->lights[i];
+    const uint32_t no = other_lights(s, mode, others);
     glint__lights_ordered(others, no, ordered);
-    const uint32_t groups = glint__light_groups(ordered, no);
+    const uint32_t groups = p->groups;
     glint__free(ctx, sm->lights);
     sm->lights = glint__calloc(ctx, groups, sizeof *sm->lights);
     if (!sm->lights) {
@@ -363,10 +368,10 @@ glint_result glint__shadow_stage(glint_context *ctx, glint_program *tprog, glint
                                  cl_event *first, cl_event *last)
 {
     glint_result r = GLINT_OK;
-    const glint_view_device vd = {sm->d_view, camera->d_headlight};
+    glint_view_device vd = {sm->d_view, camera->d_headlight};
     const size_t face_bytes = (size_t)sm->res * sm->res * sizeof(float);
     for (uint32_t f = 0; f < sm->faces; ++f) {
-        GLINT_TRY(glint__view_device_write(ctx, (glint_view_device *)&vd, &sm->views[f], NULL));
+        GLINT_TRY(glint__view_device_write(ctx, &vd, &sm->views[f], NULL));
         GLINT_TRY(glint__vertex_stage(ctx, tprog, s, &vd, sm->d_lights, vo, f ? NULL : first));
         const cl_buffer_region region = {f * face_bytes, face_bytes};
         cl_int err = CL_SUCCESS;

@@ -43,6 +43,7 @@ typedef struct glint_shadow_maps {
 typedef struct glint_shadow_params {
     glint_shadows mode;
     uint32_t count, faces, res, radius;
+    uint32_t groups; /* the light groups of the lights that cast no shadow */
     float bias;
 } glint_shadow_params;
 glint_result glint__shadow_params(glint_context *ctx, const glint_scene *s,

@@ -252,6 +252,36 @@ void ref_frame_free(ref_frame *rf)
  * lit by ref_point; else (Gouraud) its vertices' reference intensities
  * interpolated. Two-sided: a back-facing triangle is lit with the flipped
  * normal. */
+/* Triangle t's world point P and normal N (not renormalized) at the
+ * barycentrics bq, and its kd where kd is not NULL. */
+static void ref_tri_point(const glint_scene *s, uint32_t t, const double bq[3], double P[3],
+                          double N[3], double kd[3])
+{
+    const uint32_t *v = &s->idx[3 * t];
+    for (int c = 0; c < 3; ++c) {
+        P[c] = N[c] = 0;
+        if (kd)
+            kd[c] = 0;
+    }
+    for (int k = 0; k < 3; ++k) {
+        const double pk[3] = {s->px[v[k]], s->py[v[k]], s->pz[v[k]]};
+        const double nk[3] = {s->nx[v[k]], s->ny[v[k]], s->nz[v[k]]};
+        const double dk[3] = {s->kdr[v[k]], s->kdg[v[k]], s->kdb[v[k]]};
+        for (int c = 0; c < 3; ++c) {
+            P[c] += bq[k] * pk[c];
+            N[c] += bq[k] * nk[c];
+            if (kd)
+                kd[c] += bq[k] * dk[c];
+        }
+    }
+}
+
+/* The transmission of triangle t's material (0: opaque). */
+static double tri_kt(const glint_scene *s, uint32_t t)
+{
+    return s->materials[s->mat[s->idx[3 * t]]].kt;
+}
+
 static void ref_fragment(const ref_frame *rf, uint32_t t, const double bq[3], int per_pixel,
                          double out[3])
 {
@@ -276,17 +306,8 @@ static void ref_fragment(const ref_frame *rf, uint32_t t, const double bq[3], in
         }
         return;
     }
-    double P[3] = {0, 0, 0}, N[3] = {0, 0, 0}, kdi[3] = {0, 0, 0};
-    for (int k = 0; k < 3; ++k) {
-        const double pk[3] = {s->px[v[k]], s->py[v[k]], s->pz[v[k]]};
-        const double nk[3] = {s->nx[v[k]], s->ny[v[k]], s->nz[v[k]]};
-        const double kd[3] = {s->kdr[v[k]], s->kdg[v[k]], s->kdb[v[k]]};
-        for (int c = 0; c < 3; ++c) {
-            P[c] += bq[k] * pk[c];
-            N[c] += bq[k] * nk[c];
-            kdi[c] += bq[k] * kd[c];
-        }
-    }
+    double P[3], N[3], kdi[3];
+    ref_tri_point(s, t, bq, P, N, kdi);
     const double nl = sqrt(N[0] * N[0] + N[1] * N[1] + N[2] * N[2]);
     for (int c = 0; c < 3; ++c)
         N[c] = nl > 0 ? (back ? -N[c] : N[c]) / nl : 0;
@@ -320,6 +341,17 @@ static int ref_fragments(const ref_frame *rf, uint32_t x, uint32_t y, ref_frag *
     return n;
 }
 
+/* The nearest opaque fragment of fr[0..n) (equal depths: the earlier
+ * triangle), -1 where there is none. */
+static int nearest_opaque(const glint_scene *s, const ref_frag *fr, int n)
+{
+    int op = -1;
+    for (int i = 0; i < n; ++i)
+        if (tri_kt(s, fr[i].t) == 0 && (op < 0 || fr[i].zw > fr[op].zw))
+            op = i;
+    return op;
+}
+
 int ref_pixel(const ref_frame *rf, uint32_t x, uint32_t y, double out[3], double *margin,
               uint32_t *tri)
 {
@@ -343,20 +375,11 @@ int ref_surface(const ref_frame *rf, uint32_t x, uint32_t y, double P[3], double
     const glint_scene *s = rf->s;
     ref_frag fr[1024];
     const int n = ref_fragments(rf, x, y, fr, 1024);
-    int op = -1;
-    for (int i = 0; i < n; ++i)
-        if (s->materials[s->mat[s->idx[3 * fr[i].t]]].kt == 0 && (op < 0 || fr[i].zw > fr[op].zw))
-            op = i;
+    const int op = nearest_opaque(s, fr, n);
     if (op < 0)
         return 0;
-    const uint32_t *v = &s->idx[3 * fr[op].t];
     const double *q = fr[op].bq;
-    for (int c = 0; c < 3; ++c)
-        P[c] = N[c] = 0;
-    for (int k = 0; k < 3; ++k) {
-        P[0] += q[k] * s->px[v[k]], P[1] += q[k] * s->py[v[k]], P[2] += q[k] * s->pz[v[k]];
-        N[0] += q[k] * s->nx[v[k]], N[1] += q[k] * s->ny[v[k]], N[2] += q[k] * s->nz[v[k]];
-    }
+    ref_tri_point(s, fr[op].t, q, P, N, NULL);
     const double l = sqrt(N[0] * N[0] + N[1] * N[1] + N[2] * N[2]);
     for (int c = 0; c < 3; ++c)
         N[c] = l > 0 ? N[c] / l : 0;
@@ -405,7 +428,7 @@ int ref_lit(const glint_scene *s, const glint_gpu_light *l, const double P[3], u
         tmax = 1; /* the segment to the light */
     }
     for (uint32_t t = 0; t < s->nt; ++t)
-        if (t != skip && s->materials[s->mat[s->idx[3 * t]]].kt == 0 && ray_hits(s, t, P, d, tmax))
+        if (t != skip && tri_kt(s, t) == 0 && ray_hits(s, t, P, d, tmax))
             return 0;
     return 1;
 }
@@ -499,18 +522,14 @@ void ref_glass_image(const ref_frame *rf, int per_pixel, int refract, double *ou
             const size_t p = (size_t)y * W + x;
             const int n = ref_fragments(rf, x, y, fr, 1024);
             /* the nearest opaque fragment (equal depths: the earlier triangle) */
-            int op = -1;
-            for (int i = 0; i < n; ++i)
-                if (s->materials[s->mat[s->idx[3 * fr[i].t]]].kt == 0 &&
-                    (op < 0 || fr[i].zw > fr[op].zw))
-                    op = i;
+            const int op = nearest_opaque(s, fr, n);
             const double zop = op >= 0 ? fr[op].zw : 0;
             const ref_frag opf = op >= 0 ? fr[op] : fr[0];
             /* the transmissive ones in front of it, nearest first (ties: scene order) */
             int m = 0;
             double mg = 1;
             for (int i = 0; i < n; ++i) {
-                const int glass = s->materials[s->mat[s->idx[3 * fr[i].t]]].kt > 0;
+                const int glass = tri_kt(s, fr[i].t) > 0;
                 if (i == op || (glass && fr[i].zw > zop))
                     mg = fmin(mg, fmin(fr[i].bq[0], fmin(fr[i].bq[1], fr[i].bq[2])));
                 /* glass coplanar with the opaque surface: in front or behind by rounding */
@@ -528,7 +547,7 @@ void ref_glass_image(const ref_frame *rf, int per_pixel, int refract, double *ou
                 }
             double acc[3] = {0, 0, 0}, tr = 1;
             for (int j = 0; j < m; ++j) {
-                const double kt = s->materials[s->mat[s->idx[3 * fr[j].t]]].kt;
+                const double kt = tri_kt(s, fr[j].t);
                 double I[3];
                 ref_fragment(rf, fr[j].t, fr[j].bq, per_pixel, I);
                 for (int c = 0; c < 3; ++c)
@@ -553,15 +572,8 @@ void ref_glass_image(const ref_frame *rf, int per_pixel, int refract, double *ou
                 nearest[p] >= 0 ? &s->materials[s->mat[s->idx[3 * nearest[p]]]] : NULL;
             if (refract && gm && gm->thickness > 0) {
                 /* T = refract(-V, N, 1 / ior) at the nearest layer's point P */
-                const uint32_t *v = &s->idx[3 * nearest[p]];
-                const double *q = &nbq[3 * p];
-                double P[3] = {0, 0, 0}, N[3] = {0, 0, 0}, V[3], nn = 0, vv = 0, c = 0;
-                for (int k = 0; k < 3; ++k) {
-                    P[0] += q[k] * s->px[v[k]], P[1] += q[k] * s->py[v[k]];
-                    P[2] += q[k] * s->pz[v[k]];
-                    N[0] += q[k] * s->nx[v[k]], N[1] += q[k] * s->ny[v[k]];
-                    N[2] += q[k] * s->nz[v[k]];
-                }
+                double P[3], N[3], V[3], nn = 0, vv = 0, c = 0;
+                ref_tri_point(s, (uint32_t)nearest[p], &nbq[3 * p], P, N, NULL);
                 for (int k = 0; k < 3; ++k) {
                     V[k] = s->settings.infinite_viewer ? vs->to_viewer[k] : vs->eye[k] - P[k];
                     nn += N[k] * N[k], vv += V[k] * V[k];
@@ -617,6 +629,16 @@ uint8_t ref_srgb8(double x)
         return 255;
     double v = x <= 0.0031308 ? 12.92 * x : 1.055 * pow(x, 1 / 2.4) - 0.055;
     return (uint8_t)floor(255 * v + 0.5);
+}
+
+int ref_step_error(const uint8_t rgb[3], const double lin[3])
+{
+    int d = 0;
+    for (int c = 0; c < 3; ++c) {
+        const int dc = abs((int)rgb[c] - (int)ref_srgb8(lin[c]));
+        d = dc > d ? dc : d;
+    }
+    return d;
 }
 
 int ref_covers(const double x[3], const double y[3], int px, int py)

@@ -114,6 +114,9 @@ int ref_lit(const glint_scene *s, const glint_gpu_light *l, const double P[3], u
 
 /* sRGB encode of a linear value, float64, clamped, rounded half up to 8 bits */
 uint8_t ref_srgb8(double x);
+/* The largest of the three channels' distances, in 8-bit steps, between
+ * an RGB8 pixel and the sRGB encode of a linear reference (ref_srgb8). */
+int ref_step_error(const uint8_t rgb[3], const double lin[3]);
 
 /* Coverage by the fill rule of docs/pipeline.md: does the triangle with
  * screen vertices (x[k], y[k]) (pixels, y down, multiples of 1/256 as the

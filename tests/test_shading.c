@@ -48,11 +48,7 @@ static agreement compare(test_env *e, const char *scene_path, glint_shading shad
             const size_t p = (size_t)y * w + x;
             if (margin[p] < 0 || margin[p] < margin_min) /* the background, or an edge */
                 continue;
-            int d = 0;
-            for (int k = 0; k < 3; ++k) {
-                int dk = abs((int)rgb[3 * p + k] - (int)ref_srgb8(ref[3 * p + k]));
-                d = dk > d ? dk : d;
-            }
+            const int d = ref_step_error(&rgb[3 * p], &ref[3 * p]);
             a.checked++;
             a.within1 += d <= 1;
             if (d > a.worst)

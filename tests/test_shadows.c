@@ -110,15 +110,24 @@ static void look_from(glint_scene *s, const double eye[3], const double at[3])
     assert_int_equal(glint_scene_set_camera(s, &c), GLINT_OK);
 }
 
-/* A floor of 2 triangles (10 x 10 at y = 0), a floating box and a pillar
- * standing on it, under one casting light of the given type, ambient 0. */
-static glint_scene *occluder_scene(test_env *e, glint_light_type type)
+/* A scene of a floor of 2 triangles (10 x 10 at y = 0, facing up) in the
+ * opaque material *m. */
+static glint_scene *floor_scene(test_env *e, uint32_t *m)
 {
     glint_scene *s;
     assert_int_equal(glint_scene_create(e->ctx, &s), GLINT_OK);
-    const uint32_t m = material(s, 0);
+    *m = material(s, 0);
     const float o[3] = {-5, 0, -5}, u[3] = {0, 0, 10}, v[3] = {10, 0, 0}, up[3] = {0, 1, 0};
-    add_quad(s, o, u, v, up, m);
+    add_quad(s, o, u, v, up, *m);
+    return s;
+}
+
+/* The floor, a floating box and a pillar standing on it, under one casting
+ * light of the given type, ambient 0. */
+static glint_scene *occluder_scene(test_env *e, glint_light_type type)
+{
+    uint32_t m;
+    glint_scene *s = floor_scene(e, &m);
     const float blo[3] = {-1.2f, 1.2f, -0.6f}, bhi[3] = {0.2f, 1.8f, 0.8f};
     add_box(s, blo, bhi, m);
     const float plo[3] = {1.5f, 0, -1.5f}, phi[3] = {1.9f, 2.0f, -1.1f};
@@ -344,15 +353,12 @@ static void test_acne(void **state)
 
 /* A thin wall standing on the floor, the light low behind it: the shadow
  * must start at the wall's foot (peter-panning at most the bias plus a
- * texel), and a slab thicker than the bias lets no light through. */
+ * texel), and the wall, thicker than the bias, lets no light through. */
 static void test_contact_and_leaks(void **state)
 {
     test_env *e = *state;
-    glint_scene *s;
-    assert_int_equal(glint_scene_create(e->ctx, &s), GLINT_OK);
-    const uint32_t m = material(s, 0);
-    const float o[3] = {-5, 0, -5}, u[3] = {0, 0, 10}, v[3] = {10, 0, 0}, up[3] = {0, 1, 0};
-    add_quad(s, o, u, v, up, m);
+    uint32_t m;
+    glint_scene *s = floor_scene(e, &m);
     const float wlo[3] = {-0.05f, 0, -3}, whi[3] = {0.05f, 1.5f, 3};
     add_box(s, wlo, whi, m); /* the wall, along Z at x = 0 */
     glint_light_desc l = GLINT_LIGHT_DESC_INIT;

@@ -518,11 +518,7 @@ static void test_glass_reference(void **state)
             if (margin[p] < 2e-2)
                 continue;
             ++checked;
-            int d = 0;
-            for (int c = 0; c < 3; ++c)
-                d = abs((int)rgb[3 * p + c] - ref_srgb8(ref[3 * p + c])) > d
-                        ? abs((int)rgb[3 * p + c] - ref_srgb8(ref[3 * p + c]))
-                        : d;
+            const int d = ref_step_error(&rgb[3 * p], &ref[3 * p]);
             within += d <= 1;
             worst = d > worst ? d : worst;
         }
@@ -535,12 +531,11 @@ static void test_glass_reference(void **state)
                 for (int y = 0; y < GH; ++y)
                     for (int x = 0; x < 2 * GW; ++x) {
                         const size_t p = (size_t)y * GW + (size_t)(x % GW);
+                        const int d = ref_step_error(&rgb[3 * p], &ref[3 * p]);
                         uint8_t px[3];
-                        for (int c = 0; c < 3; ++c) {
-                            const int d = abs((int)rgb[3 * p + c] - ref_srgb8(ref[3 * p + c]));
+                        for (int c = 0; c < 3; ++c)
                             px[c] = x < GW ? rgb[3 * p + c]
                                            : (uint8_t)(margin[p] < 2e-2 ? 40 : d > 1 ? 255 : 0);
-                        }
                         fwrite(px, 1, 3, fp);
                     }
                 fclose(fp);

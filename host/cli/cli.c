@@ -419,7 +419,7 @@ const char *const saturate_names[] = {"clamp", "max"};
 
 const char *const png_names[] = {"fast", "balanced", "small"}; /* glint_png_compression */
 
-static int name_index(const char *s, const char *const *names, int n)
+int name_index(const char *s, const char *const *names, int n)
 {
     for (int i = 0; i < n; ++i)
         if (strcmp(s, names[i]) == 0)

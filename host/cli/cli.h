@@ -49,6 +49,8 @@ int finish_stdout(int status);
 int parse_long(const char *s, long lo, long hi, long *out);
 /* A finite number in [lo, hi] (the whole string). */
 int parse_double(const char *s, double lo, double hi, double *out);
+/* The index of s among names[0..n), -1 when it is none of them. */
+int name_index(const char *s, const char *const *names, int n);
 /* --device, else GLINT_DEVICE, else NULL. */
 const char *device_selector(const char *opt);
 /* "point", ... or "bit-N". */

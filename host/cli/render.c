@@ -50,6 +50,14 @@ const char usage_render[] =
     "  -h, --help                print this text and exit\n"
     "\n" POST_OPTIONS_HELP;
 
+/* The choices' names, in their enums' order. */
+static const char *const interp_names[] = {"perspective", "linear"};    /* glint_interp */
+static const char *const shading_names[] = {"gouraud", "phong"};        /* glint_shading */
+static const char *const kernel_names[] = {"specialized", "general"};   /* glint_kernel */
+static const char *const staging_names[] = {"auto", "global", "local"}; /* glint_light_staging */
+static const char *const refraction_names[] = {"none", "shift"};        /* glint_refraction */
+static const char *const shadows_names[] = {"scene", "none", "all"};    /* glint_shadows */
+
 /* What the command line asks for. */
 typedef struct render_opts {
     const char *scene_path, *out_path, *device_opt;
@@ -106,6 +114,7 @@ static int parse_render_args(int argc, char **argv, render_opts *o)
     cli_post_init(&o->post);
 
     opterr = 0;
+    int i; /* a choice's index among its names */
     for (;;) {
         /* "-": positional arguments come back in order as option 1, so that
          * options may follow SCENE; after "--" the rest is positional. */
@@ -133,62 +142,40 @@ static int parse_render_args(int argc, char **argv, render_opts *o)
                                    GLINT_FRAME_MAX_SIDE, optarg);
             break;
         case OPT_INTERP:
-            if (strcmp(optarg, "perspective") == 0)
-                o->interp = GLINT_INTERP_PERSPECTIVE;
-            else if (strcmp(optarg, "linear") == 0)
-                o->interp = GLINT_INTERP_LINEAR;
-            else
+            if ((i = name_index(optarg, interp_names, 2)) < 0)
                 return usage_error(cmd, "--interp must be 'perspective' or 'linear', not '%s'",
                                    optarg);
+            o->interp = (glint_interp)i;
             break;
         case OPT_SHADING:
-            if (strcmp(optarg, "gouraud") == 0)
-                o->shading = GLINT_SHADING_GOURAUD;
-            else if (strcmp(optarg, "phong") == 0)
-                o->shading = GLINT_SHADING_PHONG;
-            else
+            if ((i = name_index(optarg, shading_names, 2)) < 0)
                 return usage_error(cmd, "--shading must be 'gouraud' or 'phong', not '%s'",
                                    optarg);
+            o->shading = (glint_shading)i;
             break;
         case OPT_KERNEL:
-            if (strcmp(optarg, "specialized") == 0)
-                o->kernel = GLINT_KERNEL_SPECIALIZED;
-            else if (strcmp(optarg, "general") == 0)
-                o->kernel = GLINT_KERNEL_GENERAL;
-            else
+            if ((i = name_index(optarg, kernel_names, 2)) < 0)
                 return usage_error(cmd, "--kernel must be 'specialized' or 'general', not '%s'",
                                    optarg);
+            o->kernel = (glint_kernel)i;
             break;
         case OPT_LIGHT_STAGING:
-            if (strcmp(optarg, "auto") == 0)
-                o->staging = GLINT_LIGHT_STAGING_AUTO;
-            else if (strcmp(optarg, "global") == 0)
-                o->staging = GLINT_LIGHT_STAGING_GLOBAL;
-            else if (strcmp(optarg, "local") == 0)
-                o->staging = GLINT_LIGHT_STAGING_LOCAL;
-            else
+            if ((i = name_index(optarg, staging_names, 3)) < 0)
                 return usage_error(cmd,
                                    "--light-staging must be 'auto', 'global' or 'local', not '%s'",
                                    optarg);
+            o->staging = (glint_light_staging)i;
             break;
         case OPT_REFRACTION:
-            if (strcmp(optarg, "none") == 0)
-                o->refraction = GLINT_REFRACTION_NONE;
-            else if (strcmp(optarg, "shift") == 0)
-                o->refraction = GLINT_REFRACTION_SHIFT;
-            else
+            if ((i = name_index(optarg, refraction_names, 2)) < 0)
                 return usage_error(cmd, "--refraction must be 'none' or 'shift', not '%s'", optarg);
+            o->refraction = (glint_refraction)i;
             break;
         case OPT_SHADOWS:
-            if (strcmp(optarg, "scene") == 0)
-                o->shadows = GLINT_SHADOWS_SCENE;
-            else if (strcmp(optarg, "none") == 0)
-                o->shadows = GLINT_SHADOWS_NONE;
-            else if (strcmp(optarg, "all") == 0)
-                o->shadows = GLINT_SHADOWS_ALL;
-            else
+            if ((i = name_index(optarg, shadows_names, 3)) < 0)
                 return usage_error(cmd, "--shadows must be 'scene', 'none' or 'all', not '%s'",
                                    optarg);
+            o->shadows = (glint_shadows)i;
             break;
         case OPT_SHADOW_RES:
             if (!parse_long(optarg, 32, 8192, &o->shadow_res) || o->shadow_res % 32)
@@ -384,14 +371,12 @@ static void report_json(const render_opts *o, glint_context *ctx, const glint_sc
     jw_uint(&w, "width", (unsigned long long)o->width);
     jw_uint(&w, "height", (unsigned long long)o->height);
     jw_uint(&w, "frames", (unsigned long long)o->frames);
-    jw_str(&w, "interp", o->interp == GLINT_INTERP_LINEAR ? "linear" : "perspective");
-    jw_str(&w, "shading", o->shading == GLINT_SHADING_PHONG ? "phong" : "gouraud");
-    jw_str(&w, "kernel", o->kernel == GLINT_KERNEL_GENERAL ? "general" : "specialized");
+    jw_str(&w, "interp", interp_names[o->interp]);
+    jw_str(&w, "shading", shading_names[o->shading]);
+    jw_str(&w, "kernel", kernel_names[o->kernel]);
     jw_str(&w, "light_staging", st[0].light_tiles ? "local" : "global");
-    jw_str(&w, "refraction", o->refraction == GLINT_REFRACTION_SHIFT ? "shift" : "none");
-    jw_str(&w, "shadows", o->shadows == GLINT_SHADOWS_ALL    ? "all"
-                          : o->shadows == GLINT_SHADOWS_NONE ? "none"
-                                                             : "scene");
+    jw_str(&w, "refraction", refraction_names[o->refraction]);
+    jw_str(&w, "shadows", shadows_names[o->shadows]);
     jw_uint(&w, "shadow_lights", last->shadow_lights);
     jw_uint(&w, "shadow_maps", last->shadow_maps);
     jw_post(&w, &o->post);

@@ -18,7 +18,7 @@
 #include "linalg.h"
 #include "shadow.h"
 
-#define DEFAULT_RES 2048u
+#define DEFAULT_RES 1024u
 #define MAX_RES 8192u
 #define MAX_RADIUS 16u
 #define NARROW_SPOT_COS 0.5 /* cos 60 degrees: a single face up to it */

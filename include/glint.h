@@ -565,7 +565,7 @@ typedef struct glint_render_desc {
      * rendered by glint's own raster, depth only; docs/pipeline.md. */
     glint_shadows shadows;      /* 0 = the lights the scene marks */
     uint32_t shadow_resolution; /* texels per side of a map, a multiple of 32 up to
-                                   8192; 0 = 2048 */
+                                   8192; 0 = 1024 */
     int32_t shadow_filter;      /* percentage-closer filter radius in texels,
                                    (2 r + 1)^2 taps; 0 = 1; -1 = one hard tap */
     float shadow_bias;          /* the slope-scaled depth bias and the normal offset,

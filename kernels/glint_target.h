@@ -84,6 +84,15 @@ GLINT_INLINE glint_vf glint_gather(__global const float *restrict v, uint f, uin
                       v[b + vi[5]], v[b + vi[6]], v[b + vi[7]]);
 }
 
+/* glint_gather where uni says every lane names the same element vi[0]:
+ * one load, broadcast (a block inside one triangle or one material, the
+ * common case, costs no gather). */
+GLINT_INLINE glint_vf glint_gather_u(__global const float *restrict v, uint f, uint st,
+                                     const uint *vi, bool uni)
+{
+    return uni ? (glint_vf)v[f * st + vi[0]] : glint_gather(v, f, st, vi);
+}
+
 /* Stores v into the 8 pixels from p where mask is set (old holds their
  * current values). A block inside the image is one vector store; a block
  * reaching past the right edge (width not a multiple of 8) stores lane by

@@ -171,6 +171,23 @@ GLINT_INLINE glint_vf glint_vpow_ns(const glint_vmaterial *m, glint_vf x)
 GLINT_INLINE void glint_load_vmaterial(__global const glint_gpu_material *restrict materials,
                                        const uint *mi, glint_vmaterial *vm, glint_vi *two_sided)
 {
+    bool uni = true;
+    for (int k = 1; k < 8; ++k)
+        uni = uni && mi[k] == mi[0];
+    if (uni) { /* one material (the common case): its fields, broadcast */
+        __global const glint_gpu_material *m = &materials[mi[0]];
+        vm->kar = m->ka[0], vm->kag = m->ka[1], vm->kab = m->ka[2];
+        vm->ksr = m->ks[0], vm->ksg = m->ks[1], vm->ksb = m->ks[2];
+        vm->ns = m->ns;
+        vm->cut = GLINT_CULL ? m->spec_cut : 0.0f;
+        vm->fresnel = m->fresnel ? -1 : 0;
+        *two_sided = m->double_sided ? -1 : 0;
+        const int ni = (int)glint_powi_of(m->ns);
+        vm->nsv = ni;
+        vm->nsi = (uint)ni;
+        vm->mixed = false;
+        return;
+    }
     float ka[3][8], ks[3][8], ns[8], cut[8];
     int fr[8], two[8], ni[8];
     for (int k = 0; k < 8; ++k) {

@@ -586,7 +586,7 @@ GLINT_INLINE void glint_peel_offer(__global float *restrict layers, uint plane, 
     const int8 k = (int8)key;
     mask &=
         glint_before(GLINT_L8(GLINT_LAYER_LAST_Z), as_int8(GLINT_L8(GLINT_LAYER_LAST_KEY)), z, k);
-    if (!any(mask))
+    if (!glint_any(mask))
         return;
     const float8 cnt = GLINT_L8(GLINT_LAYER_COUNT);
     glint_store8(layers, GLINT_LAYER_COUNT * plane + p, cnt, cnt + 1.0f, mask, whole);
@@ -689,7 +689,7 @@ GLINT_INLINE void glint_draw(const glint_stri *t, int x0, int y0, int x1, int y1
 #pragma unroll
             for (int k = 0; k < 3; ++k)
                 r[k] += 8 * ex[k];
-            if (!any(in))
+            if (!glint_any(in))
                 continue;
             const uint p = row + (uint)xb;
             const bool whole = (uint)xb + 8 <= width;
@@ -705,7 +705,7 @@ GLINT_INLINE void glint_draw(const glint_stri *t, int x0, int y0, int x1, int y1
             const float8 z = z0 + l1 * (z1 - z0) + l2 * (z2 - z0); /* exact on a constant depth */
             const float8 d = glint_load8(depth, p, whole, n);
             int8 pass = in & (z > d);
-            if (!any(pass))
+            if (!glint_any(pass))
                 continue;
             float8 q0 = l0, q1 = l1, q2 = l2;
             if (!linear) {

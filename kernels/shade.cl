@@ -29,12 +29,13 @@ GLINT_INLINE bool glint_block8(__constant glint_gpu_view *view, __global const f
     *whole = *p + 8 <= plane;
     *n = *whole ? 8 : (int)(plane - *p);
     *covered = glint_load8(depth, *p, *whole, *n) > 0.0f;
-    return any(*covered);
+    return glint_any(*covered);
 }
 
 /* The three vertices of each lane's triangle (ids: triangle index | bit
- * 31); a lane outside covered takes the first covered lane's. */
-GLINT_INLINE void glint_lane_vertices(__global const uint *restrict idx, glint_vi ids,
+ * 31); a lane outside covered takes the first covered lane's. True where
+ * every lane has the same triangle (then glint_gather_u loads once). */
+GLINT_INLINE bool glint_lane_vertices(__global const uint *restrict idx, glint_vi ids,
                                       glint_vi covered, uint v[3][8])
 {
     const int id[8] = {ids.s0, ids.s1, ids.s2, ids.s3, ids.s4, ids.s5, ids.s6, ids.s7};
@@ -46,11 +47,23 @@ GLINT_INLINE void glint_lane_vertices(__global const uint *restrict idx, glint_v
             t0 = (uint)id[k] & 0x7fffffffu;
             break;
         }
+    uint t[8];
+    bool uni = true;
     for (int k = 0; k < 8; ++k) {
-        const uint t = cov[k] ? (uint)id[k] & 0x7fffffffu : t0;
-        for (int c = 0; c < 3; ++c)
-            v[c][k] = idx[3 * t + c];
+        t[k] = cov[k] ? (uint)id[k] & 0x7fffffffu : t0;
+        uni = uni && t[k] == t0;
     }
+    for (int c = 0; c < 3; ++c) {
+        if (uni) {
+            const uint vc = idx[3 * t0 + c];
+            for (int k = 0; k < 8; ++k)
+                v[c][k] = vc;
+        } else {
+            for (int k = 0; k < 8; ++k)
+                v[c][k] = idx[3 * t[k] + c];
+        }
+    }
+    return uni;
 }
 
 /* The model at 8 visibility-buffer entries (ids: triangle index | bit 31
@@ -75,12 +88,12 @@ GLINT_INLINE void glint_shade_lanes(__constant glint_gpu_view *view,
     const glint_vf l0 = 1.0f - l1 - l2;
     const glint_vi back = select((glint_vi)0, (glint_vi)-1, ids < 0); /* bit 31 */
     uint v[3][8];
-    glint_lane_vertices(idx, ids, covered, v);
+    const bool uni = glint_lane_vertices(idx, ids, covered, v);
     const uint *v0 = v[0], *v1 = v[1], *v2 = v[2];
     const uint st = view->vertex_stride;
 #define GLINT_LERP(f) \
-    (l0 * glint_gather(vin, f, st, v0) + l1 * glint_gather(vin, f, st, v1) + \
-     l2 * glint_gather(vin, f, st, v2))
+    (l0 * glint_gather_u(vin, f, st, v0, uni) + l1 * glint_gather_u(vin, f, st, v1, uni) + \
+     l2 * glint_gather_u(vin, f, st, v2, uni))
     const glint_vf px = GLINT_LERP(GLINT_VIN_PX), py = GLINT_LERP(GLINT_VIN_PY),
                    pz = GLINT_LERP(GLINT_VIN_PZ);
     glint_vf nx = GLINT_LERP(GLINT_VIN_NX), ny = GLINT_LERP(GLINT_VIN_NY),
@@ -128,12 +141,12 @@ GLINT_INLINE void glint_clip_bary(__global const uint *restrict idx,
                                   glint_vf *l2, glint_vi *back)
 {
     uint v[3][8];
-    glint_lane_vertices(idx, ids, covered, v);
+    const bool uni = glint_lane_vertices(idx, ids, covered, v);
     glint_vf x[3], y[3], w[3];
     for (int c = 0; c < 3; ++c) {
-        x[c] = glint_gather(vout, GLINT_VOUT_CX, st, v[c]);
-        y[c] = glint_gather(vout, GLINT_VOUT_CY, st, v[c]);
-        w[c] = glint_gather(vout, GLINT_VOUT_CW, st, v[c]);
+        x[c] = glint_gather_u(vout, GLINT_VOUT_CX, st, v[c], uni);
+        y[c] = glint_gather_u(vout, GLINT_VOUT_CY, st, v[c], uni);
+        w[c] = glint_gather_u(vout, GLINT_VOUT_CW, st, v[c], uni);
     }
     glint_vf b[3];
     for (int c = 0; c < 3; ++c) {

@@ -55,7 +55,7 @@ GLINT_INLINE glint_vf glint_shadow_vis8(__global const glint_gpu_shadow *restric
     }
     const glint_vf c = nx * lx + ny * ly + nz * lz;
     glint_vi need = on & (c > 0.0f); /* elsewhere the light's term is 0 */
-    if (!any(need))
+    if (!glint_any(need))
         return one;
     const glint_vf s = sqrt(glint_vmax(zero, 1.0f - c * c));
     const glint_vf tn = min(s / select(one, c, need), (glint_vf)GLINT_SHADOW_TAN_MAX);
@@ -90,7 +90,7 @@ GLINT_INLINE glint_vf glint_shadow_vis8(__global const glint_gpu_shadow *restric
     const glint_vf icw = select(zero, 1.0f / cw, cw > 0.0f);
     const glint_vf x = cx * icw, y = cy * icw, z = cz * icw;
     need &= (cw > 0.0f) & (x >= -1.0f) & (x <= 1.0f) & (y >= -1.0f) & (y <= 1.0f);
-    if (!any(need))
+    if (!glint_any(need))
         return one; /* outside every map: lit */
     const int res = (int)sh->res, r = (int)sh->radius;
     const glint_vf fres = (float)res;
@@ -140,7 +140,7 @@ GLINT_INLINE void glint_shadow_lights(__constant glint_gpu_view *view, const gli
         /* only where the light adds something (a spot's cone, the lit side) */
         const glint_vi adds = lanes & ((part.dr != 0.0f) | (part.dg != 0.0f) | (part.db != 0.0f) |
                                        (part.sr != 0.0f) | (part.sg != 0.0f) | (part.sb != 0.0f));
-        if (!any(adds))
+        if (!glint_any(adds))
             continue;
         const glint_vf vis = glint_shadow_vis8(&shadows[j], maps, px, py, pz, nx, ny, nz, adds);
         part.dr *= vis, part.dg *= vis, part.db *= vis;

@@ -30,7 +30,7 @@ const char usage_render[] =
     "      --shadows MODE        scene (default: the lights the file marks cast shadows),\n"
     "                            none, or all (every light, area lights included)\n"
     "      --shadow-resolution N texels per side of a shadow map, a multiple of 32 up to\n"
-    "                            8192 (default 2048; a point light has six maps)\n"
+    "                            8192 (default 1024; a point light has six maps)\n"
     "      --shadow-filter R     percentage-closer filter radius in texels, 0..16\n"
     "                            (default 1; 0: one hard tap)\n"
     "      --shadow-bias B       the depth bias and normal offset in texels, 0..64\n"

@@ -20,9 +20,9 @@ set key outside bottom center horizontal maxrows 3 font ",9"
 set logscale x
 set format x "%g"
 # Okabe-Ito colours (distinct in colour-blind vision too), one per series
-array colour[8] = ["#000000", "#E69F00", "#56B4E9", "#009E73", "#0072B2", "#D55E00", \
-                   "#CC79A7", "#999999"]
-do for [i=1:8] { set linetype i lc rgb colour[i] lw 1.5 pt (i + 3) }
+array colour[10] = ["#000000", "#E69F00", "#56B4E9", "#009E73", "#0072B2", "#D55E00", \
+                    "#CC79A7", "#999999", "#F0E442", "#882255"]
+do for [i=1:10] { set linetype i lc rgb colour[i] lw 1.5 pt (i + 3) }
 
 do for [fmt in "png svg"] {
     if (fmt eq "png") {

@@ -74,7 +74,8 @@ static const char usage[] =
     "  --accuracy          with --scene: also its error (planes and spheres only)\n"
     "  --width W, --height H   image size for --scene (default 1920 x 1080)\n"
     "  --interp MODE       perspective (default) or linear, for --scene and the sweeps\n"
-    "  --shading MODE      gouraud (default) or phong (per pixel), likewise\n"
+    "  --shading MODE      gouraud (default), phong (per pixel) or adaptive, likewise\n"
+    "  --tolerance T       adaptive shading's tolerance in 8-bit steps (default 1)\n"
     "  --frames N          timed frames per round after a warm-up (default 10)\n"
     "  --rounds R          glint / gl-peer rounds per case, interleaved (default 2)\n"
     "  --budget S          seconds of timed frames per round and renderer before the\n"
@@ -103,6 +104,7 @@ enum {
     OPT_HEIGHT,
     OPT_INTERP,
     OPT_SHADING,
+    OPT_TOLERANCE,
     OPT_FRAMES,
     OPT_ROUNDS,
     OPT_BUDGET,
@@ -148,6 +150,7 @@ static int parse_args(bench *b, int argc, char **argv)
         {"height", required_argument, NULL, OPT_HEIGHT},
         {"interp", required_argument, NULL, OPT_INTERP},
         {"shading", required_argument, NULL, OPT_SHADING},
+        {"tolerance", required_argument, NULL, OPT_TOLERANCE},
         {"frames", required_argument, NULL, OPT_FRAMES},
         {"rounds", required_argument, NULL, OPT_ROUNDS},
         {"budget", required_argument, NULL, OPT_BUDGET},
@@ -188,11 +191,20 @@ static int parse_args(bench *b, int argc, char **argv)
                                                       : GLINT_INTERP_PERSPECTIVE;
             break;
         case OPT_SHADING:
-            if (strcmp(optarg, "gouraud") && strcmp(optarg, "phong"))
-                return usage_error("--shading must be gouraud or phong, not '%s'", optarg);
-            b->shading = strcmp(optarg, "phong") == 0 ? GLINT_SHADING_PHONG
-                                                      : GLINT_SHADING_GOURAUD;
+            if (strcmp(optarg, "gouraud") && strcmp(optarg, "phong") && strcmp(optarg, "adaptive"))
+                return usage_error("--shading must be gouraud, phong or adaptive, not '%s'",
+                                   optarg);
+            b->shading = strcmp(optarg, "phong") == 0      ? GLINT_SHADING_PHONG
+                         : strcmp(optarg, "adaptive") == 0 ? GLINT_SHADING_ADAPTIVE
+                                                           : GLINT_SHADING_GOURAUD;
             break;
+        case OPT_TOLERANCE: {
+            double t;
+            if (!parse_double(optarg, 0.01, 255, &t))
+                return usage_error("--tolerance must be a number in 0.01..255, not '%s'", optarg);
+            b->tolerance = (float)t;
+            break;
+        }
         case OPT_FRAMES:
             if (!parse_uint(optarg, 1, 10000, &b->frames))
                 return usage_error("--frames must be in 1..10000, not '%s'", optarg);

@@ -73,6 +73,8 @@ typedef struct acc_result {
     glint_timing g;
     bench_error err;
     double flip;          /* mean FLIP, NAN when not measured */
+    double tolerance;     /* adaptive shading's, else 0 */
+    double pixel_share;   /* covered pixels lit per pixel: 1 per-pixel, 0 Gouraud */
     double reference_ms;  /* 0 when the reference came from the cache */
     uint32_t planes, spheres;
 } acc_result;
@@ -104,6 +106,7 @@ typedef struct bench {
     int quick, json, scene_accuracy;
     glint_interp interp;
     glint_shading shading;
+    float tolerance; /* --tolerance: adaptive shading's (0 = its default, 1) */
     /* run */
     glint_context *ctx;
     FILE *speed_jsonl, *speed_csv, *acc_jsonl, *acc_csv, *dith_jsonl, *dith_csv;

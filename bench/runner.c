@@ -375,7 +375,7 @@ const char *interp_name(glint_interp i)
 
 const char *shading_name(glint_shading s)
 {
-    return s == GLINT_SHADING_PHONG ? "phong" : "gouraud";
+    return s == GLINT_SHADING_PHONG ? "phong" : s == GLINT_SHADING_ADAPTIVE ? "adaptive" : "gouraud";
 }
 
 /* ------------------------------------------------------------------ scenes */

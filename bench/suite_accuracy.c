@@ -23,21 +23,30 @@ typedef struct acc_series {
     glint_interp interp;
     glint_shading shading;
     glint_specular_model specular;
+    float tolerance; /* GLINT_SHADING_ADAPTIVE's, else 0 */
 } acc_series;
 
 static const acc_series series_list[] = {
     {"quad-gouraud", "quad, Gouraud", "tess-quad", GLINT_INTERP_PERSPECTIVE,
-     GLINT_SHADING_GOURAUD, GLINT_SPECULAR_MODEL_BLINN},
+     GLINT_SHADING_GOURAUD, GLINT_SPECULAR_MODEL_BLINN, 0},
     {"quad-linear", "quad, Gouraud, screen-linear", "tess-quad", GLINT_INTERP_LINEAR,
-     GLINT_SHADING_GOURAUD, GLINT_SPECULAR_MODEL_BLINN},
+     GLINT_SHADING_GOURAUD, GLINT_SPECULAR_MODEL_BLINN, 0},
     {"quad-phong-specular", "quad, Gouraud, Phong specular", "tess-quad",
-     GLINT_INTERP_PERSPECTIVE, GLINT_SHADING_GOURAUD, GLINT_SPECULAR_MODEL_PHONG},
+     GLINT_INTERP_PERSPECTIVE, GLINT_SHADING_GOURAUD, GLINT_SPECULAR_MODEL_PHONG, 0},
     {"quad-per-pixel", "quad, per-pixel", "tess-quad", GLINT_INTERP_PERSPECTIVE,
-     GLINT_SHADING_PHONG, GLINT_SPECULAR_MODEL_BLINN},
+     GLINT_SHADING_PHONG, GLINT_SPECULAR_MODEL_BLINN, 0},
     {"spheres-gouraud", "spheres, Gouraud", "spheres", GLINT_INTERP_PERSPECTIVE,
-     GLINT_SHADING_GOURAUD, GLINT_SPECULAR_MODEL_BLINN},
+     GLINT_SHADING_GOURAUD, GLINT_SPECULAR_MODEL_BLINN, 0},
     {"spheres-per-pixel", "spheres, per-pixel", "spheres", GLINT_INTERP_PERSPECTIVE,
-     GLINT_SHADING_PHONG, GLINT_SPECULAR_MODEL_BLINN},
+     GLINT_SHADING_PHONG, GLINT_SPECULAR_MODEL_BLINN, 0},
+    {"quad-adaptive-1", "quad, adaptive T=1", "tess-quad", GLINT_INTERP_PERSPECTIVE,
+     GLINT_SHADING_ADAPTIVE, GLINT_SPECULAR_MODEL_BLINN, 1},
+    {"quad-adaptive-4", "quad, adaptive T=4", "tess-quad", GLINT_INTERP_PERSPECTIVE,
+     GLINT_SHADING_ADAPTIVE, GLINT_SPECULAR_MODEL_BLINN, 4},
+    {"spheres-adaptive-1", "spheres, adaptive T=1", "spheres", GLINT_INTERP_PERSPECTIVE,
+     GLINT_SHADING_ADAPTIVE, GLINT_SPECULAR_MODEL_BLINN, 1},
+    {"spheres-adaptive-4", "spheres, adaptive T=4", "spheres", GLINT_INTERP_PERSPECTIVE,
+     GLINT_SHADING_ADAPTIVE, GLINT_SPECULAR_MODEL_BLINN, 4},
 };
 
 /* Tessellation levels: tess-quad's n x n cells (2 n^2 triangles, n = 1..1024);
@@ -168,6 +177,8 @@ static void acc_record(bench *b, const acc_result *a)
     rec_case(&r, a->scene, a->kind, a->nominal, &a->info, a->width, a->height, a->interp,
              a->shading);
     rec_str(&r, "specular", a->specular == GLINT_SPECULAR_MODEL_PHONG ? "phong" : "blinn");
+    rec_num(&r, "tolerance", a->tolerance);
+    rec_num(&r, "per_pixel_share", a->pixel_share);
     rec_timing(&r, &a->g);
     const bench_error_part *part[2] = {&a->err.all, &a->err.interior};
     static const char *const keys[2][5] = {
@@ -220,6 +231,7 @@ static int acc_point(bench *b, ref_cache *rc, glint_scene *s, const glint_scene_
     a->interp = se->interp;
     a->shading = se->shading;
     a->specular = se->specular;
+    a->tolerance = se->tolerance;
     a->info = *info;
     a->flip = NAN;
 
@@ -246,6 +258,7 @@ static int acc_point(bench *b, ref_cache *rc, glint_scene *s, const glint_scene_
     glint_render_desc rd = GLINT_RENDER_DESC_INIT;
     rd.interp = se->interp;
     rd.shading = se->shading;
+    rd.tolerance = se->tolerance;
     uint32_t frames = 0;
     size_t n = 0;
     progress(b, "accuracy %s %u triangles: rendering", se->name, info->triangles);
@@ -256,6 +269,10 @@ static int acc_point(bench *b, ref_cache *rc, glint_scene *s, const glint_scene_
     a->g.frames = frames;
     a->g.rounds = 1;
     timing_finish(&a->g, st, n);
+    a->pixel_share = se->shading == GLINT_SHADING_PHONG ? 1.0 : 0.0;
+    if (se->shading == GLINT_SHADING_ADAPTIVE && n && st[n - 1].adaptive_pixels)
+        a->pixel_share =
+            (double)st[n - 1].adaptive_pixel_pixels / (double)st[n - 1].adaptive_pixels;
     glint_image img = GLINT_IMAGE_INIT;
     if ((r = glint_frame_get_image(f, GLINT_IMAGE_KIND_RGB8, &img)) != GLINT_OK) {
         bench_fail("readback failed: %s", glint_result_name(r));
@@ -369,7 +386,8 @@ void run_scene(bench *b)
         b->failures++;
         return;
     }
-    acc_series se = {"scene", "scene", NULL, b->interp, b->shading, s->settings.specular};
+    acc_series se = {"scene", "scene", NULL, b->interp, b->shading, s->settings.specular,
+                     b->tolerance};
     ref_cache rc;
     memset(&rc, 0, sizeof rc);
     if (acc_point(b, &rc, s, &info, &se, b->scene_file, NULL, 0, b->width, b->height))

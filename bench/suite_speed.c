@@ -103,6 +103,7 @@ int speed_measure(bench *b, speed_result *c)
     glint_render_desc rd = GLINT_RENDER_DESC_INIT;
     rd.interp = b->interp;
     rd.shading = b->shading;
+    rd.tolerance = b->tolerance;
     uint32_t frames = 0;
     size_t n = 0;
     c->p.ok = b->peer != NULL && !c->kt_ignored;

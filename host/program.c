@@ -68,7 +68,8 @@ static const kind_info kinds[GLINT_PROGRAM_KINDS] = {
     [GLINT_PROGRAM_SHADE] = {"shade",
                              {"glint_abi.h", "glint_target.h", "lighting.cl", "shadow.cl",
                               "shade.cl"},
-                             {K(k_shade, "glint_shade"), K(k_shadow_add, "glint_shadow_add")}},
+                             {K(k_shade, "glint_shade"), K(k_shadow_add, "glint_shadow_add"),
+                              K(k_adaptive, "glint_adaptive")}},
     [GLINT_PROGRAM_DITHER] = {"dither",
                               {"glint_abi.h", "glint_post.h", "dither.cl"},
                               {K(k_post_max, "glint_post_max"), K(k_ordered[0], "glint_ordered"),
@@ -124,19 +125,21 @@ int glint__program_kind_options(glint_program_kind kind, const glint_kernel_feat
         if (k < 0 || (size_t)k >= n)
             return k;
         if (kind == GLINT_PROGRAM_SHADE)
-            return k + snprintf(buf + k, n - (size_t)k, " -DGLINT_SHADOWS=%d", f->shadows);
+            return k + snprintf(buf + k, n - (size_t)k, " -DGLINT_SHADOWS=%d -DGLINT_ADAPTIVE=%d",
+                                f->shadows, f->adaptive);
         return k + snprintf(buf + k, n - (size_t)k,
                             " -DGLINT_TRANSPARENT=1 -DGLINT_REFRACT=%d -DGLINT_FROST=%d "
-                            "-DGLINT_SHADOWS=%d -DGLINT_SHADOW_VIS=%d",
-                            f->refract, f->frost, f->shadows, f->shadow_vis);
+                            "-DGLINT_SHADOWS=%d -DGLINT_SHADOW_VIS=%d -DGLINT_ADAPTIVE=%d",
+                            f->refract, f->frost, f->shadows, f->shadow_vis, f->adaptive);
     }
     case GLINT_PROGRAM_RASTER: /* and the encode kernels */
         return snprintf(buf, n, "-cl-std=CL1.2 -DGLINT_TWO_SIDED=%d -DGLINT_PER_PIXEL=%d "
                         "-DGLINT_COVERAGE=%d -DGLINT_TRANSPARENT=%d -DGLINT_REFRACT=%d "
-                        "-DGLINT_FROST=%d -DGLINT_DEPTH_ONLY=%d -DGLINT_SHADOW_VIS=%d",
+                        "-DGLINT_FROST=%d -DGLINT_DEPTH_ONLY=%d -DGLINT_SHADOW_VIS=%d "
+                        "-DGLINT_ADAPTIVE=%d",
                         (f->general || f->two_sided) && !f->per_pixel && !f->depth_only,
                         f->per_pixel || f->depth_only, f->coverage, f->transparent, f->refract,
-                        f->frost, f->depth_only, f->shadow_vis);
+                        f->frost, f->depth_only, f->shadow_vis, f->adaptive && !f->depth_only);
     default:
         return snprintf(buf, n, "-cl-std=CL1.2");
     }
@@ -224,7 +227,7 @@ glint_result glint__program_get(glint_context *ctx, glint_program_kind kind,
                                 const glint_kernel_features *f, glint_program **out,
                                 double *built_ms)
 {
-    char options[512];
+    char options[1024];
     const glint_kernel_features none = {0};
     const int olen = glint__program_kind_options(kind, f ? f : &none, options, sizeof options);
     if (olen < 0 || (size_t)olen >= sizeof options)
@@ -352,6 +355,17 @@ glint_result glint__kernel_uints(glint_context *ctx, cl_kernel k, cl_uint first,
 {
     for (cl_uint i = 0; i < n; ++i) {
         cl_int err = clSetKernelArg(k, first + i, sizeof(cl_uint), &vals[i]);
+        if (err != CL_SUCCESS)
+            return arg_fail(ctx, k, first + i, err);
+    }
+    return GLINT_OK;
+}
+
+glint_result glint__kernel_floats(glint_context *ctx, cl_kernel k, cl_uint first,
+                                  const cl_float *vals, cl_uint n)
+{
+    for (cl_uint i = 0; i < n; ++i) {
+        cl_int err = clSetKernelArg(k, first + i, sizeof(cl_float), &vals[i]);
         if (err != CL_SUCCESS)
             return arg_fail(ctx, k, first + i, err);
     }

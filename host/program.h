@@ -31,6 +31,7 @@ struct glint_program {
     bool cached; /* loaded from the binary cache */
     /* the kernels of its kind; the others stay NULL */
     cl_kernel k_vertex, k_setup, k_chunks, k_raster, k_shade, k_encode, k_composite;
+    cl_kernel k_adaptive;
     cl_kernel k_pyramid, k_shadow_add;
     /* post stage (post_device.c): maximum, ordered/random, halftone, and per error
      * diffusion kernel (GLINT_PM_FS..ATKINSON) the raster wavefront and the
@@ -63,6 +64,9 @@ typedef struct glint_kernel_features {
     bool shadow_vis;  /* a Gouraud frame with casting lights: the raster records each
                          pixel's triangle, glint_shadow_add lights the casting lights */
     bool depth_only;  /* the shadow maps' raster program: depth, nothing else */
+    bool adaptive;    /* GLINT_SHADING_ADAPTIVE: glint_adaptive marks the triangles lit per
+                         pixel, the raster records each pixel's triangle, glint_shadow_add
+                         lights those pixels */
     /* a bit per light class (GLINT_LIGHT_CLASS_KEY) with a copy of the light loop
      * of its own, and whether any other class may occur */
     uint32_t classes;
@@ -84,7 +88,8 @@ glint_program_kind glint__raster_kind(const glint_kernel_features *f);
  * I_0 is read elsewhere than at the pixel, or lit after the raster. */
 static inline bool glint__composite_deferred(const glint_kernel_features *f)
 {
-    return f->transparent && (f->refract || f->frost || f->per_pixel || f->shadow_vis);
+    return f->transparent &&
+           (f->refract || f->frost || f->per_pixel || f->shadow_vis || f->adaptive);
 }
 /* The embedded sources of kind's program, in order (*count of them, at
  * most GLINT_PROGRAM_MAX_FILES). */
@@ -119,6 +124,9 @@ glint_result glint__kernel_mems(glint_context *ctx, cl_kernel k, cl_uint first, 
 /* Sets n uint arguments of k from index first on. */
 glint_result glint__kernel_uints(glint_context *ctx, cl_kernel k, cl_uint first,
                                  const cl_uint *vals, cl_uint n);
+/* Sets n float arguments of k from index first on. */
+glint_result glint__kernel_floats(glint_context *ctx, cl_kernel k, cl_uint first,
+                                  const cl_float *vals, cl_uint n);
 /* Enqueues k over dims (1 or 2) dimensions of global work-items, each
  * rounded up to a multiple of local[d] (local NULL: the implementation
  * chooses), at least one work-group; *ev (ev may be NULL) gets its event. */

@@ -78,6 +78,9 @@ void glint__planes_release(glint_planes *pl)
     release_mem(&pl->d_tiles);
     release_mem(&pl->d_layers);
     release_mem(&pl->d_pyramid);
+    release_mem(&pl->d_counts);
+    release_mem(&pl->d_seen);
+    pl->seen_bytes = 0;
     pl->layers_bytes = pl->pyramid_bytes = 0;
 }
 
@@ -91,6 +94,28 @@ glint_result glint__planes_reserve_vis(glint_context *ctx, glint_planes *pl)
     return glint__buffer_grow(ctx, &pl->d_color, &pl->color_bytes,
                               (size_t)pl->width * pl->height * 4 * sizeof(float),
                               "the colour image");
+}
+
+glint_result glint__planes_reserve_adaptive(glint_context *ctx, glint_planes *pl, uint32_t nt)
+{
+    if (!pl->d_counts)
+        GLINT_TRY(glint__device_buffer(ctx, CL_MEM_READ_WRITE, GLINT_AD_COUNTS * sizeof(cl_uint),
+                                       NULL, &pl->d_counts, "the adaptive shading counters"));
+    GLINT_TRY(glint__buffer_grow(ctx, &pl->d_seen, &pl->seen_bytes, nt ? nt : 1,
+                                 "the triangles seen (adaptive shading)"));
+    const cl_uchar zero = 0;
+    cl_int err = clEnqueueFillBuffer(ctx->queue, pl->d_counts, &zero, 1, 0,
+                                     GLINT_AD_COUNTS * sizeof(cl_uint), 0, NULL, NULL);
+    if (err == CL_SUCCESS)
+        err = clEnqueueFillBuffer(ctx->queue, pl->d_seen, &zero, 1, 0, nt ? nt : 1, 0, NULL, NULL);
+    return err == CL_SUCCESS ? GLINT_OK
+                             : glint__fail_cl(ctx, err, "clEnqueueFillBuffer (adaptive shading)");
+}
+
+void glint__need_adaptive(glint_device_need *n, uint32_t nt)
+{
+    glint__need_add(n, GLINT_AD_COUNTS * sizeof(cl_uint), "the adaptive shading counters");
+    glint__need_add(n, nt, "the triangles seen (adaptive shading)");
 }
 
 void glint__need_planes_vis(glint_device_need *n, uint32_t w, uint32_t h)
@@ -238,8 +263,8 @@ glint_result glint__raster_stage(glint_context *ctx, glint_program *p, const gli
                                  const glint_view_device *v, const glint_vertex_out *vo,
                                  const glint_bins *b, glint_planes *pl,
                                  const glint_raster_encode *enc, bool transparent,
-                                 const glint_raster_lit *lit, uint32_t local_size,
-                                 glint_raster_events *ev)
+                                 const glint_raster_lit *lit, const glint_adaptive_pass *ad,
+                                 uint32_t local_size, glint_raster_events *ev)
 {
     const glint_raster_lit unlit = {NULL, NULL, NULL, NULL};
     if (!lit)
@@ -272,8 +297,9 @@ glint_result glint__raster_stage(glint_context *ctx, glint_program *p, const gli
                             lights ? s->d_vin : NULL,
                             lights ? s->d_vmat : NULL,
                             lights ? s->d_mat : NULL,
-                            lit->lights,   lit->casters,    lit->records,    lit->maps};
-    GLINT_TRY(glint__kernel_mems(ctx, p->k_raster, 0, raster_args, 22));
+                            lit->lights,   lit->casters,    lit->records,    lit->maps,
+                            ad ? ad->counts : NULL, ad ? ad->seen : NULL};
+    GLINT_TRY(glint__kernel_mems(ctx, p->k_raster, 0, raster_args, 24));
     /* one work-item per tile: any local size gives the same bytes */
     n = (size_t)pl->tiles_x * pl->tiles_y, ls = local_size ? local_size : 4;
     return glint__launch(ctx, p->k_raster, 1, &n, &ls, &ev->raster);

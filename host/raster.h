@@ -38,6 +38,9 @@ typedef struct glint_planes {
     cl_mem d_layers; /* GLINT_LAYER_PLANES float planes: the transparency pass's, or NULL */
     size_t layers_bytes;
     cl_mem d_pyramid; /* frosted glass: the opaque image's levels 1.. (glint__pyramid_levels) */
+    cl_mem d_counts;  /* adaptive shading's GLINT_AD_COUNTS counters, or NULL */
+    cl_mem d_seen;    /* adaptive shading: a byte per triangle, 1 where it is seen */
+    size_t seen_bytes;
     size_t pyramid_bytes;
     size_t color_bytes; /* of d_color: 3 planes, or 4 with the shadows' triangle plane */
     bool fused;
@@ -90,13 +93,24 @@ typedef struct glint_raster_lit {
     cl_mem lights, casters, records, maps;
 } glint_raster_lit;
 
-/* lit: where the raster lights transmissive layers (NULL: it does not). */
+/* Adaptive shading's buffers the raster writes: the counters (it adds its
+ * covered pixels) and a byte per triangle, 1 where a tile shows it. */
+typedef struct glint_adaptive_pass {
+    cl_mem counts, seen;
+} glint_adaptive_pass;
+
+/* lit: where the raster lights transmissive layers (NULL: it does not);
+ * ad: adaptive shading (NULL: none). */
 glint_result glint__raster_stage(glint_context *ctx, glint_program *p, const glint_scene *s,
                                  const glint_view_device *v, const glint_vertex_out *vo,
                                  const glint_bins *b, glint_planes *pl,
                                  const glint_raster_encode *enc, bool transparent,
-                                 const glint_raster_lit *lit, uint32_t local_size,
-                                 glint_raster_events *ev);
+                                 const glint_raster_lit *lit, const glint_adaptive_pass *ad,
+                                 uint32_t local_size, glint_raster_events *ev);
+/* Adaptive shading's counters (GLINT_AD_COUNTS uints) and seen bytes (nt),
+ * kept in pl, zeroed. */
+glint_result glint__planes_reserve_adaptive(glint_context *ctx, glint_planes *pl, uint32_t nt);
+void glint__need_adaptive(glint_device_need *n, uint32_t nt);
 /* The deferred composite (glint__composite_deferred; kernels/raster.cl,
  * glint_composite), after the raster and the shade pass: with frost the
  * pyramid of the opaque image first; then the planes' colour becomes the

@@ -7,6 +7,7 @@
  *   per pixel) -> (the deferred transparency composite) -> encode or dither. frame_ms is the wall time from the first enqueue of
  *   the frame to its completion on the device; stage times come from the
  *   queue's profiling events. */
+#include <stdlib.h>
 #include <string.h>
 
 #include "render.h"
@@ -51,6 +52,7 @@ void glint__render_features(const glint_scene *s, const glint_render_desc *desc,
 {
     glint__scene_kernel_features(s, kf);
     kf->per_pixel = desc->shading == GLINT_SHADING_PHONG;
+    kf->adaptive = desc->shading == GLINT_SHADING_ADAPTIVE;
     kf->general = desc->kernel == GLINT_KERNEL_GENERAL;
     kf->refract = desc->refraction == GLINT_REFRACTION_SHIFT && s->thick_tris > 0;
     kf->frost = s->frost_tris > 0;
@@ -67,6 +69,7 @@ void glint__render_features(const glint_scene *s, const glint_render_desc *desc,
      * adds them per pixel to its vertex colours (coverage draws none) */
     kf->shadows = !kf->coverage && glint__shadow_casters(s, desc->shadows) > 0;
     kf->shadow_vis = kf->shadows && !kf->per_pixel;
+    kf->adaptive = kf->adaptive && !kf->coverage; /* coverage counts, it lights nothing */
     /* the raster composites transmissive layers (coverage counts them) */
     kf->transparent = kf->transparent && !kf->coverage;
     kf->refract = kf->refract && kf->transparent;
@@ -102,9 +105,13 @@ glint_result glint__render(glint_context *ctx, glint_scene *s, const glint_rende
     if (desc->interp != GLINT_INTERP_PERSPECTIVE && desc->interp != GLINT_INTERP_LINEAR)
         return glint__fail(ctx, GLINT_ERROR_INVALID_ARGUMENT, "unknown interpolation %d",
                            (int)desc->interp);
-    if (desc->shading != GLINT_SHADING_GOURAUD && desc->shading != GLINT_SHADING_PHONG)
+    if ((unsigned)desc->shading > GLINT_SHADING_ADAPTIVE)
         return glint__fail(ctx, GLINT_ERROR_INVALID_ARGUMENT, "unknown shading %d",
                            (int)desc->shading);
+    if (!(desc->tolerance == 0 || (desc->tolerance >= 0.01f && desc->tolerance <= 255.0f)))
+        return glint__fail(ctx, GLINT_ERROR_INVALID_ARGUMENT,
+                           "tolerance %g: 0.01 to 255 steps of the 8-bit output (0: 1)",
+                           (double)desc->tolerance);
     if (desc->kernel != GLINT_KERNEL_SPECIALIZED && desc->kernel != GLINT_KERNEL_GENERAL)
         return glint__fail(ctx, GLINT_ERROR_INVALID_ARGUMENT, "unknown kernel choice %d",
                            (int)desc->kernel);
@@ -146,7 +153,7 @@ glint_result glint__render(glint_context *ctx, glint_scene *s, const glint_rende
     glint_program *vprog, *rprog, *sprog = NULL, *tprog = NULL, *dprog = NULL;
     GLINT_CHECK(r, glint__program_get(ctx, GLINT_PROGRAM_VERTEX, &kf, &vprog, &st.build_ms));
     GLINT_CHECK(r, glint__program_get(ctx, glint__raster_kind(&kf), &kf, &rprog, &st.build_ms));
-    if ((kf.per_pixel && !kf.coverage) || kf.shadow_vis)
+    if ((kf.per_pixel && !kf.coverage) || kf.shadow_vis || kf.adaptive)
         GLINT_CHECK(r, glint__program_get(ctx, GLINT_PROGRAM_SHADE, &kf, &sprog, &st.build_ms));
     if (kf.shadows) { /* the maps: the transform alone, then the depth-only raster */
         glint_kernel_features tf = {0}, df = {0};
@@ -175,7 +182,7 @@ glint_result glint__render(glint_context *ctx, glint_scene *s, const glint_rende
     /* the plain encode of a Gouraud frame runs in the raster, tile by tile */
     const bool deferred = glint__composite_deferred(&kf);
     const bool fused = glint__post_fusable(&post) && !kf.per_pixel && !kf.coverage && !deferred &&
-                       !kf.shadow_vis;
+                       !kf.shadow_vis && !kf.adaptive;
     vs.view.encode_fused = fused;
     vs.view.infinite_viewer = s->settings.infinite_viewer != 0;
     glint_raster_encode enc;
@@ -196,10 +203,42 @@ glint_result glint__render(glint_context *ctx, glint_scene *s, const glint_rende
     const glint_raster_lit lit = {lights, kf.shadows ? f->shadows.d_casters : NULL,
                                   kf.shadows ? f->shadows.d_records : NULL,
                                   kf.shadows ? f->shadows.d_maps : NULL};
-    if (kf.shadow_vis)
+    if (kf.shadow_vis || kf.adaptive)
         GLINT_CHECK(r, glint__planes_reserve_vis(ctx, &f->planes));
     const bool transparent = kf.transparent;
     GLINT_CHECK(r, glint__bins_reserve(ctx, &f->bins, vs.view.tri_stride, nchunks, transparent));
+    glint_adaptive_pass ad = {NULL, NULL};
+    cl_kernel estimator = NULL;
+    if (kf.adaptive) { /* the estimator's arguments; the counters and seen bytes zeroed */
+        GLINT_CHECK(r, glint__planes_reserve_adaptive(ctx, &f->planes, s->nt));
+        ad.counts = f->planes.d_counts, ad.seen = f->planes.d_seen;
+        estimator = sprog->k_adaptive;
+        const bool sh = kf.shadows;
+        cl_mem args[] = {f->view.d_view,
+                         s->d_idx,
+                         s->d_vin,
+                         s->d_vmat,
+                         s->d_mat,
+                         lights,
+                         sh ? f->shadows.d_casters : NULL,
+                         sh ? f->shadows.d_records : NULL,
+                         sh ? f->shadows.d_maps : NULL,
+                         f->vout.d_vout,
+                         f->bins.d_tri,
+                         kf.transparent ? s->d_tkt : NULL,
+                         f->planes.d_counts,
+                         f->planes.d_seen,
+                         f->planes.d_tiles};
+        GLINT_CHECK(r, glint__kernel_mems(ctx, estimator, 0, args, 15));
+        /* the steps of the 8-bit image after the transfer, and the
+         * tolerance: the limit on the sampled error (docs/pipeline.md) */
+        const cl_float fv[] = {glint__post_scale(&post, post.display_max),
+                               post.gamma > 0 ? 1.0f / post.gamma : 0.0f, 255.0f,
+                               desc->tolerance > 0 ? desc->tolerance : 1.0f};
+        const cl_uint uv[] = {kf.transparent, (kf.general || kf.two_sided) && !kf.per_pixel};
+        GLINT_CHECK(r, glint__kernel_floats(ctx, estimator, 15, fv, 4));
+        GLINT_CHECK(r, glint__kernel_uints(ctx, estimator, 19, uv, 2));
+    }
 
     double t0 = glint__now_ms();
     GLINT_CHECK(r, glint__view_device_write(ctx, &f->view, &vs.view,
@@ -213,13 +252,17 @@ glint_result glint__render(glint_context *ctx, glint_scene *s, const glint_rende
                                        fused ? &enc : NULL, transparent,
                                        glint__raster_kind(&kf) == GLINT_PROGRAM_RASTER_LIT ? &lit
                                                                                            : NULL,
-                                       desc->local_size, &ev.raster));
+                                       kf.adaptive ? &ad : NULL, desc->local_size, &ev.raster));
+    if (estimator) { /* one work-item per triangle: it marks its own record only */
+        size_t n = s->nt, ls = 8;
+        GLINT_CHECK(r, glint__launch(ctx, estimator, 1, &n, &ls, &ev.adaptive));
+    }
     if (sprog && kf.per_pixel)
         GLINT_CHECK(r, glint__shade_stage(ctx, sprog, s, &f->view, &f->planes, lights,
                                           &f->shadows, &ev.shade));
-    if (kf.shadow_vis)
+    if (kf.shadow_vis || kf.adaptive)
         GLINT_CHECK(r, glint__shadow_add_stage(ctx, sprog, s, &f->view, &f->vout, &f->planes,
-                                               &f->shadows, &ev.shade));
+                                               lights, &f->shadows, f->bins.d_tri, &ev.shade));
     if (deferred)
         GLINT_CHECK(r, glint__composite_stage(ctx, rprog, s, &f->view, &f->planes, kf.frost,
                                               !kf.refract && !kf.frost));
@@ -228,6 +271,16 @@ glint_result glint__render(glint_context *ctx, glint_scene *s, const glint_rende
                                          &ev.encode_last, &st.build_ms));
     GLINT_CL(ctx, r, clFinish(ctx->queue), "clFinish");
     st.frame_ms = glint__now_ms() - t0;
+    if (kf.adaptive) {
+        cl_uint c[GLINT_AD_COUNTS];
+        GLINT_CL(ctx, r,
+                 clEnqueueReadBuffer(ctx->queue, f->planes.d_counts, CL_TRUE, 0, sizeof c, c, 0,
+                                     NULL, NULL),
+                 "clEnqueueReadBuffer (adaptive counters)");
+        st.adaptive_triangles = c[GLINT_AD_TRI], st.adaptive_pixel_triangles = c[GLINT_AD_TRI_PIXEL];
+        st.adaptive_pixels = c[GLINT_AD_PIX], st.adaptive_pixel_pixels = c[GLINT_AD_PIX_PIXEL];
+        st.adaptive_ms = event_ms(ev.adaptive);
+    }
     st.vertex_ms = event_ms(ev.vertex);
     st.setup_ms = event_ms(ev.raster.setup);
     st.bin_ms = event_ms(ev.raster.chunks);
@@ -247,7 +300,8 @@ cleanup:
         clFinish(ctx->queue); /* nothing of this frame may still run on failure */
     cl_event *es[] = {&ev.vertex,        &ev.raster.setup, &ev.raster.chunks,
                       &ev.raster.raster, &ev.shade,        &ev.encode,
-                      &ev.encode_last,   &ev.shadow_first, &ev.shadow_last};
+                      &ev.encode_last,   &ev.shadow_first, &ev.shadow_last,
+                      &ev.adaptive};
     for (size_t i = 0; i < sizeof es / sizeof es[0]; ++i)
         if (*es[i])
             clReleaseEvent(*es[i]);
@@ -272,8 +326,10 @@ void glint__render_need(glint_device_need *n, const glint_scene *s, const glint_
         glint__need_layers(n, f->width, f->height, kf->frost);
     if (shp && shp->count)
         glint__need_shadows(n, s, shp);
-    if (kf->shadow_vis)
+    if (kf->shadow_vis || kf->adaptive)
         glint__need_planes_vis(n, f->width, f->height);
+    if (kf->adaptive)
+        glint__need_adaptive(n, s->nt);
 }
 
 uint64_t glint__held_bytes(const glint_frame *f, const glint_scene *s)
@@ -289,7 +345,8 @@ uint64_t glint__held_bytes(const glint_frame *f, const glint_scene *s)
                              st->d_qtab,       st->d_ring,          st->d_acc,
                              st->d_partial,    f->planes.d_layers, f->planes.d_pyramid,
                              f->shadows.d_maps, f->shadows.d_records, f->shadows.d_casters,
-                             f->shadows.d_lights, f->shadows.d_view, f->shadows.d_tiles};
+                             f->shadows.d_lights, f->shadows.d_view, f->shadows.d_tiles,
+                             f->planes.d_counts, f->planes.d_seen};
         for (size_t i = 0; i < sizeof ms / sizeof ms[0]; ++i)
             sum += glint__mem_size(ms[i]);
     }

@@ -9,7 +9,7 @@ extern "C" {
 #endif
 
 typedef struct glint_stage_events {
-    cl_event vertex, shade, encode, encode_last, shadow_first, shadow_last;
+    cl_event vertex, shade, encode, encode_last, shadow_first, shadow_last, adaptive;
     glint_raster_events raster;
 } glint_stage_events;
 

@@ -21,13 +21,15 @@ glint_result glint__shade_stage(glint_context *ctx, glint_program *p, const glin
 
 glint_result glint__shadow_add_stage(glint_context *ctx, glint_program *p, const glint_scene *s,
                                      const glint_view_device *v, const glint_vertex_out *vo,
-                                     const glint_planes *pl, const glint_shadow_maps *sm,
-                                     cl_event *ev)
+                                     const glint_planes *pl, cl_mem lights,
+                                     const glint_shadow_maps *sm, cl_mem tri, cl_event *ev)
 {
     cl_kernel k = p->k_shadow_add;
-    cl_mem args[] = {v->d_view,    s->d_idx,      s->d_vin,     s->d_vmat,  s->d_mat,
-                     vo->d_vout,   sm->d_casters, sm->d_records, sm->d_maps, pl->d_color,
-                     pl->d_depth};
+    const bool sh = sm->count > 0;
+    cl_mem args[] = {v->d_view,   s->d_idx,   s->d_vin,  s->d_vmat,
+                     s->d_mat,    vo->d_vout, lights,    sh ? sm->d_casters : NULL,
+                     sh ? sm->d_records : NULL, sh ? sm->d_maps : NULL, pl->d_color,
+                     pl->d_depth, pl->d_tiles, tri, pl->d_counts};
     GLINT_TRY(glint__kernel_mems(ctx, k, 0, args, sizeof args / sizeof args[0]));
     size_t items = ((size_t)pl->width * pl->height + 7) / 8, ls = 8;
     return glint__launch(ctx, k, 1, &items, &ls, ev);

@@ -14,13 +14,14 @@ extern "C" {
 glint_result glint__shade_stage(glint_context *ctx, glint_program *p, const glint_scene *s,
                                 const glint_view_device *v, const glint_planes *pl,
                                 cl_mem lights, const glint_shadow_maps *sm, cl_event *ev);
-/* Adds the casting lights of sm to a Gouraud frame's colour, per pixel, at
- * the triangles the raster recorded (GLINT_SHADOW_VIS), from vo's clip
- * positions. */
+/* The per-pixel work of a Gouraud frame at the triangles the raster
+ * recorded (GLINT_SHADOW_VIS, GLINT_ADAPTIVE), from vo's clip positions:
+ * adds the casting lights of sm, and lights the pixels of the triangles
+ * adaptive shading chose (their setup records in tri) with lights and sm. */
 glint_result glint__shadow_add_stage(glint_context *ctx, glint_program *p, const glint_scene *s,
                                      const glint_view_device *v, const glint_vertex_out *vo,
-                                     const glint_planes *pl, const glint_shadow_maps *sm,
-                                     cl_event *ev);
+                                     const glint_planes *pl, cl_mem lights,
+                                     const glint_shadow_maps *sm, cl_mem tri, cl_event *ev);
 
 #ifdef __cplusplus
 }

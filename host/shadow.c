@@ -387,7 +387,7 @@ glint_result glint__shadow_stage(glint_context *ctx, glint_program *tprog, glint
         pl.d_tiles = sm->d_tiles;
         pl.depth_only = true;
         glint_raster_events ev = {NULL, NULL, NULL};
-        r = glint__raster_stage(ctx, dprog, s, &vd, vo, b, &pl, NULL, transparent, NULL,
+        r = glint__raster_stage(ctx, dprog, s, &vd, vo, b, &pl, NULL, transparent, NULL, NULL,
                                 local_size, &ev);
         clReleaseMemObject(map); /* the queue keeps it while it needs it */
         if (ev.setup)

@@ -480,9 +480,13 @@ typedef enum glint_interp {
 
 typedef enum glint_shading {
     GLINT_SHADING_GOURAUD = 0, /* light each vertex, interpolate the intensity */
-    GLINT_SHADING_PHONG = 1    /* per pixel: interpolate position and normal
+    GLINT_SHADING_PHONG = 1,   /* per pixel: interpolate position and normal
                                   (renormalized) and light each visible pixel
                                   once, with the same model */
+    GLINT_SHADING_ADAPTIVE = 2 /* per triangle: Gouraud where the sampled error of
+                                  its interpolation is at most half the tolerance
+                                  (glint_render_desc.tolerance), else per pixel
+                                  (docs/pipeline.md, "Adaptive shading") */
 } glint_shading;
 
 typedef struct glint_render_stats {
@@ -502,6 +506,13 @@ typedef struct glint_render_stats {
     double shadow_ms;      /* the shadow maps' passes (device time), 0 without */
     uint32_t shadow_lights; /* lights that cast shadows in this render */
     uint32_t shadow_maps;   /* maps rendered (a point light's cube counts 6) */
+    /* GLINT_SHADING_ADAPTIVE (else 0): triangles seen (covering a pixel) and
+     * the ones of them lit per pixel; covered pixels and the ones of them
+     * lit per pixel */
+    uint64_t adaptive_triangles, adaptive_pixel_triangles;
+    uint64_t adaptive_pixels, adaptive_pixel_pixels;
+    double adaptive_ms; /* the per-triangle choice (device time); the per-pixel
+                           lighting of the chosen pixels is in shade_ms */
 } glint_render_stats;
 #define GLINT_RENDER_STATS_INIT GLINT_INIT_(glint_render_stats)
 
@@ -570,6 +581,8 @@ typedef struct glint_render_desc {
                                    (2 r + 1)^2 taps; 0 = 1; -1 = one hard tap */
     float shadow_bias;          /* the slope-scaled depth bias and the normal offset,
                                    in texels; 0 = 1; negative = none (tests) */
+    float tolerance;            /* GLINT_SHADING_ADAPTIVE: the error allowed, in steps of
+                                   the 8-bit output, finite, 0.01..255; 0 = 1 */
 } glint_render_desc;
 #define GLINT_RENDER_DESC_INIT GLINT_INIT_(glint_render_desc)
 

@@ -256,6 +256,23 @@ typedef struct glint_gpu_shadow {
 #define GLINT_TF_CLIP 2u   /* crosses the near or a guard-band plane: the raster
                               pass clips it from the vertex data */
 #define GLINT_TF_BACK 4u   /* back-facing: two-sided materials use the back intensity */
+#define GLINT_TF_PIXEL 8u  /* adaptive shading: lit per pixel (kernels/shade.cl,
+                              glint_adaptive) */
+
+/* A pixel's triangle as the raster records it (the visibility buffer's
+ * first plane, or a Gouraud frame's fourth): the index, bit 31 where it
+ * faces away. */
+#define GLINT_VIS_BACK 0x80000000u
+#define GLINT_VIS_INDEX 0x7fffffffu
+
+/* Adaptive shading's counters (uint): triangles lit per pixel, triangles
+ * seen (glint_adaptive's), covered pixels lit per pixel (glint_shadow_add's),
+ * covered pixels (the raster's). */
+#define GLINT_AD_TRI_PIXEL 0
+#define GLINT_AD_TRI 1
+#define GLINT_AD_PIX_PIXEL 2
+#define GLINT_AD_PIX 3
+#define GLINT_AD_COUNTS 4
 
 /* Culling hierarchy: chunks of GLINT_CHUNK consecutive triangles, groups of
  * GLINT_GROUP chunks. Bounds buffer (int): chunk c's tile box at [2c],

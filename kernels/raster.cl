@@ -40,6 +40,11 @@ typedef struct glint_cvert {
 #ifndef GLINT_DEPTH_ONLY
 #define GLINT_DEPTH_ONLY 0 /* a shadow map: the opaque triangles' depth only */
 #endif
+#ifndef GLINT_ADAPTIVE
+#define GLINT_ADAPTIVE 0 /* adaptive shading: the colour image's fourth plane gets each
+                            pixel's triangle, and each tile marks the triangles it shows
+                            (shade.cl, glint_adaptive, judges those) */
+#endif
 #ifndef GLINT_SHADOW_VIS
 #define GLINT_SHADOW_VIS 0 /* a Gouraud frame with casting lights: the colour image's fourth
                               plane gets each pixel's triangle (shade.cl, glint_shadow_add) */
@@ -49,7 +54,7 @@ typedef struct glint_cvert {
  * is a visibility buffer until the shade pass lights it. */
 #define GLINT_DEFERRED                                                                  \
     (GLINT_TRANSPARENT && !GLINT_DEPTH_ONLY &&                                           \
-     (GLINT_REFRACT || GLINT_FROST || GLINT_PER_PIXEL || GLINT_SHADOW_VIS))
+     (GLINT_REFRACT || GLINT_FROST || GLINT_PER_PIXEL || GLINT_SHADOW_VIS || GLINT_ADAPTIVE))
 /* The scene's vertices, materials and lights: the raster lights its
  * transmissive layers itself with per-pixel shading (glint_shade_lanes). */
 #define GLINT_LIT_PARAMS                                                              \
@@ -735,7 +740,7 @@ GLINT_INLINE void glint_draw(const glint_stri *t, int x0, int y0, int x1, int y1
 #endif
                 glint_store8(color, pc, old, v, pass, whole);
             }
-#if GLINT_SHADOW_VIS
+#if GLINT_SHADOW_VIS || GLINT_ADAPTIVE
             glint_store8(color, 3 * plane + p, glint_load8(color, 3 * plane + p, whole, n),
                          (float8)id, pass, whole);
 #endif
@@ -747,7 +752,7 @@ GLINT_INLINE void glint_draw(const glint_stri *t, int x0, int y0, int x1, int y1
  * index and its facing (bit 31) as float bits. */
 GLINT_INLINE float glint_vis_id(uint t, bool back)
 {
-    return as_float(t | (back ? 0x80000000u : 0u));
+    return as_float(t | (back ? GLINT_VIS_BACK : 0u));
 }
 
 /* A clipped triangle (rare): the same clip the setup did, then a fan; the
@@ -1016,7 +1021,7 @@ glint_peel_tile(__constant glint_gpu_view *view, __global const uint *restrict i
                     if (glint_any(has))
                         glint_shade_lanes(view, idx, vin, vmat, materials, lights, casters,
                                           shadows, maps, as_int8(GLINT_G8(f + 2)), GLINT_G8(f + 3),
-                                          GLINT_G8(f + 4), has, false, &I[0], &I[1], &I[2]);
+                                          GLINT_G8(f + 4), has, GLINT_PART_ALL, &I[0], &I[1], &I[2]);
 #else
                     for (int c = 0; c < 3; ++c)
                         I[c] = GLINT_G8(f + 2 + c);
@@ -1028,9 +1033,10 @@ glint_peel_tile(__constant glint_gpu_view *view, __global const uint *restrict i
                         glint_pixel_ndc(p, width, view->height, &X, &Y);
                         glint_clip_bary(idx, vout, view->vertex_stride, keys, has, X, Y, &l1, &l2,
                                         &back);
-                        const glint_vi ids = keys | (back & (glint_vi)(int)0x80000000u);
+                        const glint_vi ids = keys | (back & (glint_vi)(int)GLINT_VIS_BACK);
                         glint_shade_lanes(view, idx, vin, vmat, materials, lights, casters,
-                                          shadows, maps, ids, l1, l2, has, true, &cr, &cg, &cb);
+                                          shadows, maps, ids, l1, l2, has, GLINT_PART_CASTING, &cr,
+                                          &cg, &cb);
                         I[0] += cr, I[1] += cg, I[2] += cb;
                     }
 #endif
@@ -1088,7 +1094,8 @@ glint_raster_body(__constant glint_gpu_view *view, __global const uint *restrict
                   __global const float *restrict ct, __global const ushort *restrict ci,
                   __global const uchar *restrict qtab, __global uchar *restrict rgb8,
                   __global uchar *restrict flags, __global const float *restrict tkt,
-                  __global float *restrict layers, GLINT_LIT_PARAMS, uint gid)
+                  __global float *restrict layers, GLINT_LIT_PARAMS,
+                  __global uint *restrict counts, __global uchar *restrict seen, uint gid)
 {
     const uint tile = gid;
     const uint tx_n = view->tiles_x;
@@ -1118,6 +1125,37 @@ glint_raster_body(__constant glint_gpu_view *view, __global const uint *restrict
         glint_peel_init(x0, y0, x1, y1, width, plane, layers);
 #endif
 #endif
+#if GLINT_ADAPTIVE
+    /* the triangles seen in the tile (glint_adaptive judges those alone:
+     * every writer stores the same 1) and its covered pixels; its flag is
+     * cleared, for glint_adaptive to set */
+    uint cov = 0;
+    for (int y = y0; y <= y1; ++y) {
+        uint last = 0xffffffffu;
+        for (int xb = x0; xb <= x1; xb += 8) {
+            const uint p = (uint)y * width + (uint)xb;
+            const int n = min(8, x1 - xb + 1);
+            const bool whole = n == 8;
+            const int8 in = glint_lanes_below(n) & (glint_load8(depth, p, whole, n) > 0.0f);
+            const uint bits = glint_bits8(in);
+            if (!bits)
+                continue;
+            cov += popcount(bits);
+            uint ids[8];
+            vstore8(as_uint8(glint_load8(color, 3 * plane + p, whole, n)), 0, ids);
+            for (int k = 0; k < 8; ++k) {
+                const uint t = ids[k] & GLINT_VIS_INDEX;
+                if ((bits >> k & 1u) && t != last)
+                    seen[t] = 1, last = t;
+            }
+        }
+    }
+    flags[tile] = 0;
+    if (cov)
+        atomic_add(&counts[GLINT_AD_PIX], cov);
+#else
+    (void)counts, (void)seen;
+#endif
 #if !(GLINT_PER_PIXEL || GLINT_COVERAGE)
     if (fused) {
         flags[tile] = drawn ? 1 : 0;
@@ -1139,11 +1177,12 @@ __kernel void glint_raster(__constant glint_gpu_view *view, __global const uint 
                            __global const float *restrict ct, __global const ushort *restrict ci,
                            __global const uchar *restrict qtab, __global uchar *restrict rgb8,
                            __global uchar *restrict flags, __global const float *restrict tkt,
-                           __global float *restrict layers, GLINT_LIT_PARAMS)
+                           __global float *restrict layers, GLINT_LIT_PARAMS,
+                           __global uint *restrict counts, __global uchar *restrict seen)
 {
     glint_raster_body(view, idx, vout, tri, bounds, color, depth, pp, ct, ci, qtab, rgb8, flags,
-                      tkt, layers, vin, vmat, materials, lights, casters, shadows, maps,
-                      get_global_id(0));
+                      tkt, layers, vin, vmat, materials, lights, casters, shadows, maps, counts,
+                      seen, get_global_id(0));
 }
 
 /* Level l + 1 of the opaque image's pyramid from level l (sw x sh, three

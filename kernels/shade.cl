@@ -44,13 +44,13 @@ GLINT_INLINE bool glint_lane_vertices(__global const uint *restrict idx, glint_v
     uint t0 = 0;
     for (int k = 0; k < 8; ++k)
         if (cov[k]) {
-            t0 = (uint)id[k] & 0x7fffffffu;
+            t0 = (uint)id[k] & GLINT_VIS_INDEX;
             break;
         }
     uint t[8];
     bool uni = true;
     for (int k = 0; k < 8; ++k) {
-        t[k] = cov[k] ? (uint)id[k] & 0x7fffffffu : t0;
+        t[k] = cov[k] ? (uint)id[k] & GLINT_VIS_INDEX : t0;
         uni = uni && t[k] == t0;
     }
     for (int c = 0; c < 3; ++c) {
@@ -66,15 +66,21 @@ GLINT_INLINE bool glint_lane_vertices(__global const uint *restrict idx, glint_v
     return uni;
 }
 
-/* The model at 8 visibility-buffer entries (ids: triangle index | bit 31
- * back facing; l1, l2 its perspective-correct barycentrics) in the lanes
+/* Which lights glint_shade_lanes sums: all (and the ambient term); the
+ * casting lights alone, without the ambient term (what a Gouraud frame adds
+ * per pixel to its vertex colours: glint_shadow_add); or all but the
+ * casting lights (what the vertex colours hold: glint_adaptive's truth). */
+#define GLINT_PART_ALL 0
+#define GLINT_PART_CASTING 1
+#define GLINT_PART_OTHERS 2
+
+/* The model at 8 visibility-buffer entries (ids: triangle index | bit
+ * 31 back facing; l1, l2 its perspective-correct barycentrics) in the lanes
  * of covered: the position, normal (renormalized) and kd interpolated from
  * the triangle's world-space vertices, lit by glint_light8 and the casting
- * lights (GLINT_SHADOWS). The shade pass and the raster's per-pixel
- * transparency (kernels/raster.cl, glint_peel_tile) both light their
- * fragments here. casting_only: the casting lights alone, without the
- * ambient term (what a Gouraud frame adds per pixel to its vertex colours:
- * glint_shadow_add). */
+ * lights (GLINT_SHADOWS), as part says. The shade pass, the raster's
+ * per-pixel transparency (kernels/raster.cl, glint_peel_tile) and adaptive
+ * shading all light their fragments here. */
 GLINT_INLINE void glint_shade_lanes(__constant glint_gpu_view *view,
                                     __global const uint *restrict idx,
                                     __global const float *restrict vin,
@@ -82,7 +88,7 @@ GLINT_INLINE void glint_shade_lanes(__constant glint_gpu_view *view,
                                     __global const glint_gpu_material *restrict materials,
                                     __global const glint_gpu_light8 *restrict lights,
                                     GLINT_SHADOW_PARAMS, glint_vi ids, glint_vf l1, glint_vf l2,
-                                    glint_vi covered, const bool casting_only, glint_vf *r,
+                                    glint_vi covered, const int part, glint_vf *r,
                                     glint_vf *g, glint_vf *b)
 {
     const glint_vf l0 = 1.0f - l1 - l2;
@@ -116,16 +122,18 @@ GLINT_INLINE void glint_shade_lanes(__constant glint_gpu_view *view,
     glint_vpoint pt;
     glint_vpoint_init(view, px, py, pz, nx, ny, nz, kdr, kdg, kdb, &vm, &pt);
     glint_vsum sum;
-    if (casting_only)
+    if (part == GLINT_PART_CASTING)
         glint_vsum_zero(&sum);
     else
         glint_light8(view, &pt, &sum, lights);
 #if GLINT_SHADOWS /* the casting lights, each weighted by its visibility */
-    glint_shadow_lights(view, &pt, px, py, pz, nx, ny, nz, covered, casters, shadows, maps, &sum);
+    if (part != GLINT_PART_OTHERS)
+        glint_shadow_lights(view, &pt, px, py, pz, nx, ny, nz, covered, casters, shadows, maps,
+                            &sum);
 #else
     (void)casters, (void)shadows, (void)maps;
 #endif
-    glint_vfinish_part(view, &pt, &sum, !casting_only, r, g, b);
+    glint_vfinish_part(view, &pt, &sum, part != GLINT_PART_CASTING, r, g, b);
 }
 
 /* Perspective-correct barycentrics l1, l2 of the pixel centres at NDC
@@ -171,43 +179,105 @@ GLINT_INLINE void glint_pixel_ndc(uint p, uint width, uint height, glint_vf *X, 
     *Y = 1.0f - (convert_float8(pi / (int)width) + 0.5f) / (float)height * 2.0f;
 }
 
-/* A Gouraud frame with casting lights (GLINT_SHADOW_VIS in the raster):
- * the vertex colours hold the other lights; each covered pixel adds the
- * casting lights, lit per pixel and weighted by their visibility, at the
- * triangle the raster recorded there (its id in the colour image's fourth
- * plane), 8 pixels per work-item. */
+#ifndef GLINT_ADAPTIVE
+#define GLINT_ADAPTIVE 0 /* adaptive shading: some triangles are lit per pixel */
+#endif
+
+/* The per-pixel work of a Gouraud frame (the raster recorded each pixel's
+ * triangle in the colour image's fourth plane: GLINT_SHADOW_VIS or
+ * GLINT_ADAPTIVE there), 8 pixels per work-item: a pixel of a triangle
+ * glint_adaptive chose (GLINT_TF_PIXEL in its setup record) is lit per
+ * pixel, its colour replaced (counts: GLINT_AD_PIX_PIXEL); at every other
+ * covered pixel the casting lights, lit per pixel and weighted by their
+ * visibility, are added to the vertex colour (which holds the other
+ * lights). Without casting lights a block in a tile glint_adaptive did not
+ * flag returns at once. */
 __kernel void glint_shadow_add(__constant glint_gpu_view *view, __global const uint *restrict idx,
                                __global const float *restrict vin,
                                __global const uint *restrict vmat,
                                __global const glint_gpu_material *restrict materials,
-                               __global const float *restrict vout, GLINT_SHADOW_PARAMS,
-                               __global float *restrict color, __global const float *restrict depth)
+                               __global const float *restrict vout,
+                               __global const glint_gpu_light8 *restrict lights,
+                               GLINT_SHADOW_PARAMS, __global float *restrict color,
+                               __global const float *restrict depth,
+                               __global const uchar *restrict tile_flags,
+                               __global const int *restrict tri, __global uint *restrict counts)
 {
-#if GLINT_SHADOWS
+#if GLINT_SHADOWS || GLINT_ADAPTIVE
     const uint width = view->width, plane = width * view->height;
+    const uint gid = get_global_id(0);
+#if GLINT_ADAPTIVE && !GLINT_SHADOWS
+    { /* the tiles of the block's first and last pixels (a block spans at most two rows) */
+        const uint p0 = 8 * gid, p1 = min(p0 + 7, plane - 1);
+        if (p0 >= plane)
+            return;
+        const uint t0 = (p0 / width / GLINT_TILE) * view->tiles_x + (p0 % width) / GLINT_TILE;
+        const uint t1 = (p1 / width / GLINT_TILE) * view->tiles_x + (p1 % width) / GLINT_TILE;
+        if (!tile_flags[t0] && !tile_flags[t1])
+            return;
+    }
+#else
+    (void)tile_flags;
+#endif
     uint p;
     bool whole;
     int n;
     glint_vi covered;
-    if (!glint_block8(view, depth, get_global_id(0), &p, &whole, &n, &covered))
+    if (!glint_block8(view, depth, gid, &p, &whole, &n, &covered))
         return;
     /* the triangle ids: the colour image's fourth plane (the raster's) */
     const glint_vi ids = as_int8(glint_load8(color, 3 * plane + p, whole, n));
+#if GLINT_ADAPTIVE /* the lanes whose triangle glint_adaptive chose */
+    glint_vi pix;
+    {
+        int id[8], cov[8], px[8];
+        vstore8(ids, 0, id), vstore8(covered, 0, cov);
+        const uint ts = view->tri_stride;
+        for (int k = 0; k < 8; ++k)
+            px[k] = cov[k] && (tri[GLINT_T_FLAGS * ts + ((uint)id[k] & GLINT_VIS_INDEX)] &
+                               (int)GLINT_TF_PIXEL)
+                        ? -1
+                        : 0;
+        pix = vload8(0, px);
+        const uint np = popcount(glint_bits8(pix));
+        if (np)
+            atomic_add(&counts[GLINT_AD_PIX_PIXEL], np);
+    }
+#else
+    const glint_vi pix = 0;
+    (void)tri, (void)counts;
+#endif
+#if !GLINT_SHADOWS
+    if (!glint_any(pix))
+        return;
+#endif
     glint_vf X, Y, l1, l2, r, g, b;
     glint_vi back;
     glint_pixel_ndc(p, width, view->height, &X, &Y);
     glint_clip_bary(idx, vout, view->vertex_stride, ids, covered, X, Y, &l1, &l2, &back);
     (void)back; /* the id's bit 31 has it (glint_vis_id) */
-    glint_shade_lanes(view, idx, vin, vmat, materials, casters, casters, shadows, maps, ids, l1, l2,
-                      covered, true, &r, &g, &b);
-    glint_vf c[3] = {r, g, b};
+    glint_vf c[3] = {0.0f, 0.0f, 0.0f};
+#if GLINT_SHADOWS
+    const glint_vi add = covered & ~pix;
+    if (glint_any(add)) {
+        glint_shade_lanes(view, idx, vin, vmat, materials, casters, casters, shadows, maps, ids,
+                          l1, l2, add, GLINT_PART_CASTING, &r, &g, &b);
+        c[0] = r, c[1] = g, c[2] = b;
+    }
+#endif
+    if (glint_any(pix)) {
+        glint_shade_lanes(view, idx, vin, vmat, materials, lights, casters, shadows, maps, ids,
+                          l1, l2, pix, GLINT_PART_ALL, &r, &g, &b);
+        c[0] = select(c[0], r, pix), c[1] = select(c[1], g, pix), c[2] = select(c[2], b, pix);
+    }
     for (int k = 0; k < 3; ++k) {
         const glint_vf old = glint_load8(color, k * plane + p, whole, n);
-        glint_store8(color, k * plane + p, old, old + c[k], covered, whole);
+        glint_store8(color, k * plane + p, old, select(old + c[k], c[k], pix), covered, whole);
     }
 #else
-    (void)view, (void)idx, (void)vin, (void)vmat, (void)materials, (void)vout, (void)casters;
-    (void)shadows, (void)maps, (void)color, (void)depth;
+    (void)view, (void)idx, (void)vin, (void)vmat, (void)materials, (void)vout, (void)lights;
+    (void)casters, (void)shadows, (void)maps, (void)color, (void)depth, (void)tile_flags;
+    (void)tri, (void)counts;
 #endif
 }
 
@@ -231,7 +301,8 @@ GLINT_BODY void glint_shade_body(__constant glint_gpu_view *view,
     glint_shade_lanes(view, idx, vin, vmat, materials, lights, casters, shadows, maps,
                       as_int8(glint_load8(color, p, whole, n)),
                       glint_load8(color, plane + p, whole, n),
-                      glint_load8(color, 2 * plane + p, whole, n), covered, false, &r, &g, &b);
+                      glint_load8(color, 2 * plane + p, whole, n), covered, GLINT_PART_ALL, &r,
+                      &g, &b);
     const glint_vf zero = 0.0f;
     glint_store8(color, p, zero, r, covered, whole);
     glint_store8(color, plane + p, zero, g, covered, whole);
@@ -247,4 +318,251 @@ __kernel void glint_shade(__constant glint_gpu_view *view, __global const uint *
 {
     glint_shade_body(view, idx, vin, vmat, materials, lights, casters, shadows, maps, color, depth,
                      get_global_id(0));
+}
+
+#if GLINT_ADAPTIVE
+#define GLINT_AD_SAMPLES 20 /* the estimator's samples per triangle: 4 fixed, 16 peaks */
+
+GLINT_INLINE float glint_dot3(const float *a, const float *b)
+{
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+
+GLINT_INLINE void glint_unit3(float *a)
+{
+    const float l = sqrt(glint_dot3(a, a));
+    const float il = l > 0.0f ? 1.0f / l : 0.0f;
+    a[0] *= il, a[1] *= il, a[2] *= il;
+}
+
+/* The largest error, in output steps after the display transfer, of the
+ * vertex colours' interpolation (c: the setup record's, as the raster
+ * draws them) against the model at the 8 points (l1, l2) of triangle t
+ * (ids: its visibility id in every lane): transfer E(sat(scale I)), E
+ * sRGB where inv_gamma is 0, else x^inv_gamma; top steps to 1. */
+GLINT_INLINE float glint_adaptive_batch(__constant glint_gpu_view *view,
+                                        __global const uint *restrict idx,
+                                        __global const float *restrict vin,
+                                        __global const uint *restrict vmat,
+                                        __global const glint_gpu_material *restrict materials,
+                                        __global const glint_gpu_light8 *restrict lights,
+                                        GLINT_SHADOW_PARAMS, glint_vi ids, const float *c,
+                                        const float *l1, const float *l2, float scale,
+                                        float inv_gamma, float top)
+{
+    const glint_vf b1 = vload8(0, l1), b2 = vload8(0, l2), b0 = 1.0f - b1 - b2;
+    glint_vf I[3];
+    glint_shade_lanes(view, idx, vin, vmat, materials, lights, casters, shadows, maps, ids, b1, b2,
+                      (glint_vi)-1, GLINT_PART_OTHERS, &I[0], &I[1], &I[2]);
+    glint_vf worst = 0.0f;
+    for (int k = 0; k < 3; ++k) {
+        const glint_vf g = b0 * c[k] + b1 * c[3 + k] + b2 * c[6 + k];
+        const glint_vf x[2] = {clamp(I[k] * scale, 0.0f, 1.0f), clamp(g * scale, 0.0f, 1.0f)};
+        glint_vf e[2];
+        for (int j = 0; j < 2; ++j) { /* lighting.cl's pow (x <= 0 masked) */
+            const glint_vf pw = glint_vpow(x[j], (glint_vf)(inv_gamma > 0.0f ? inv_gamma
+                                                                               : 1.0f / 2.4f));
+            e[j] = inv_gamma > 0.0f
+                       ? select((glint_vf)0.0f, pw, x[j] > 0.0f)
+                       : select(1.055f * pw - 0.055f, 12.92f * x[j], x[j] <= 0.0031308f);
+        }
+        worst = glint_vmax(worst, fabs(e[0] - e[1]));
+    }
+    float w = worst.s0;
+    w = fmax(w, fmax(worst.s1, fmax(worst.s2, worst.s3)));
+    w = fmax(w, fmax(worst.s4, fmax(worst.s5, fmax(worst.s6, worst.s7))));
+    return isnan(w) ? INFINITY : w * top;
+}
+
+#endif
+
+/* Adaptive shading's choice, one work-item per triangle, between the
+ * setup and the raster (docs/pipeline.md, "Adaptive shading"): a drawn
+ * triangle is lit per pixel (GLINT_TF_PIXEL) when the error its vertex
+ * colours' interpolation makes, sampled, exceeds limit steps of the
+ * output. The samples: the three edge midpoints and the centroid, and
+ * where each light's specular lobe may peak inside it: the point whose
+ * interpolated normal is along H (H at the centroid; a curved triangle)
+ * and the mirror point of the light and the viewer in its plane (a flat
+ * one). More than 12 peaks inside one triangle, a clipped triangle, or a
+ * non-finite error: per pixel. Transmissive triangles stay per vertex.
+ * counts: GLINT_AD_TRI_PIXEL and GLINT_AD_TRI. */
+__kernel void glint_adaptive(__constant glint_gpu_view *view, __global const uint *restrict idx,
+                             __global const float *restrict vin,
+                             __global const uint *restrict vmat,
+                             __global const glint_gpu_material *restrict materials,
+                             __global const glint_gpu_light8 *restrict lights,
+                             GLINT_SHADOW_PARAMS, __global const float *restrict vout,
+                             __global int *restrict tri,
+                             __global const float *restrict tkt, __global uint *restrict counts,
+                             __global const uchar *restrict seen,
+                             __global uchar *restrict tile_flags, float scale, float inv_gamma,
+                             float top, float limit, uint transparent, uint two_sided)
+{
+#if GLINT_ADAPTIVE
+    const uint t = get_global_id(0);
+    if (t >= view->num_triangles)
+        return;
+    const uint ts = view->tri_stride;
+    const uint flags = (uint)tri[GLINT_T_FLAGS * ts + t];
+    if (flags == GLINT_TF_EMPTY || !seen[t] || (transparent && tkt[t] > 0.0f))
+        return;
+    atomic_inc(&counts[GLINT_AD_TRI]);
+    bool pixel = (flags & GLINT_TF_DIRECT) == 0; /* clipped: per pixel */
+    if (!pixel) {
+        const bool back = (flags & GLINT_TF_BACK) != 0;
+        const uint st = view->vertex_stride;
+        float P[3][3], N[3][3];
+        for (int k = 0; k < 3; ++k) {
+            const uint v = idx[3 * t + k];
+            for (int i = 0; i < 3; ++i)
+                P[k][i] = vin[(GLINT_VIN_PX + i) * st + v], N[k][i] = vin[(GLINT_VIN_NX + i) * st + v];
+            glint_unit3(N[k]);
+        }
+        const bool flip = back && materials[vmat[idx[3 * t]]].double_sided;
+        float Pc[3], Nc[3];
+        for (int i = 0; i < 3; ++i) {
+            if (flip)
+                N[0][i] = -N[0][i], N[1][i] = -N[1][i], N[2][i] = -N[2][i];
+            Pc[i] = (P[0][i] + P[1][i] + P[2][i]) * (1.0f / 3.0f);
+            Nc[i] = N[0][i] + N[1][i] + N[2][i];
+        }
+        glint_unit3(Nc);
+        /* cofactors of [N0 N1 N2]: x = M^-1 H is (H.(N1 x N2), H.(N2 x N0), H.(N0 x N1)) / det */
+        float cx[3][3];
+        for (int k = 0; k < 3; ++k) {
+            const float *a = N[(k + 1) % 3], *b = N[(k + 2) % 3];
+            cx[k][0] = a[1] * b[2] - a[2] * b[1];
+            cx[k][1] = a[2] * b[0] - a[0] * b[2];
+            cx[k][2] = a[0] * b[1] - a[1] * b[0];
+        }
+        const float det = glint_dot3(N[0], cx[0]);
+        const bool curved = fabs(det) > 1e-6f;
+        float E[3];
+#if GLINT_INFINITE_VIEWER
+        const bool vfin = false;
+        for (int i = 0; i < 3; ++i)
+            E[i] = view->to_viewer[i];
+#else
+        const bool vfin = true;
+        for (int i = 0; i < 3; ++i)
+            E[i] = view->eye[i];
+#endif
+        /* the viewer's direction at the centroid (one for all lights) */
+        float v[3];
+        for (int i = 0; i < 3; ++i)
+            v[i] = vfin ? E[i] - Pc[i] : E[i];
+        glint_unit3(v);
+        /* the plane's barycentrics: the Gram matrix of the edges */
+        float e1[3], e2[3];
+        for (int i = 0; i < 3; ++i)
+            e1[i] = P[1][i] - P[0][i], e2[i] = P[2][i] - P[0][i];
+        const float d11 = glint_dot3(e1, e1), d12 = glint_dot3(e1, e2), d22 = glint_dot3(e2, e2);
+        const float gden = d11 * d22 - d12 * d12, pcn = glint_dot3(Pc, Nc);
+        const float de = vfin ? glint_dot3(E, Nc) - pcn : 0.0f, vn = glint_dot3(v, Nc);
+        float s1[GLINT_AD_SAMPLES], s2[GLINT_AD_SAMPLES];
+        s1[0] = 0.5f, s2[0] = 0.0f, s1[1] = 0.5f, s2[1] = 0.5f; /* edge midpoints */
+        s1[2] = 0.0f, s2[2] = 0.5f, s1[3] = s2[3] = 1.0f / 3.0f; /* and the centroid */
+        int ns = 4;
+        for (uint g = 0; g < view->num_light_groups && !pixel; ++g) {
+            /* the 8 lights of group g at once: where each one's lobe peaks */
+            __global const glint_gpu_light8 *L = &lights[g];
+            const glint_vi live = vload8(0, (__global const int *)L->live) != 0;
+            const glint_vi lfin = vload8(0, (__global const int *)L->type) != (int)GLINT_L_DIRECTIONAL;
+            const glint_vf lx = vload8(0, L->px), ly = vload8(0, L->py), lz = vload8(0, L->pz);
+            glint_vf dx = select(lx, lx - Pc[0], lfin), dy = select(ly, ly - Pc[1], lfin),
+                     dz = select(lz, lz - Pc[2], lfin);
+            glint_vf il = glint_vrsqrt(dx * dx + dy * dy + dz * dz);
+            dx *= il, dy *= il, dz *= il; /* L, unit */
+            glint_vf hx = dx + v[0], hy = dy + v[1], hz = dz + v[2];
+            const glint_vf ih = glint_vrsqrt(hx * hx + hy * hy + hz * hz);
+            hx *= ih, hy *= ih, hz *= ih;
+            glint_vf b1, b2;
+            glint_vi in;
+            if (curved) { /* the interpolated normal along H */
+                const glint_vf x0 = hx * cx[0][0] + hy * cx[0][1] + hz * cx[0][2];
+                const glint_vf x1 = hx * cx[1][0] + hy * cx[1][1] + hz * cx[1][2];
+                const glint_vf x2 = hx * cx[2][0] + hy * cx[2][1] + hz * cx[2][2];
+                const glint_vf sum = x0 + x1 + x2, is = 1.0f / sum;
+                b1 = x1 * is, b2 = x2 * is;
+                in = (sum * det > 0.0f) & (x0 * is >= 0.0f) & (b1 >= 0.0f) & (b2 >= 0.0f);
+            } else { /* the mirror point of the light and the viewer in the plane */
+                const glint_vf dl = lx * Nc[0] + ly * Nc[1] + lz * Nc[2] - pcn; /* finite lights */
+                const glint_vf ln = dx * Nc[0] + dy * Nc[1] + dz * Nc[2];
+                glint_vf qx, qy, qz;
+                glint_vi ok;
+                if (vfin) {
+                    /* a finite light: towards the eye reflected in the plane; a
+                     * directional one: back from the eye along L reflected */
+                    const glint_vf t = dl / (dl + de), u = de / ln;
+                    const float erx = E[0] - 2.0f * de * Nc[0], ery = E[1] - 2.0f * de * Nc[1],
+                                erz = E[2] - 2.0f * de * Nc[2];
+                    qx = select(E[0] - (2.0f * ln * Nc[0] - dx) * u, lx + (erx - lx) * t, lfin);
+                    qy = select(E[1] - (2.0f * ln * Nc[1] - dy) * u, ly + (ery - ly) * t, lfin);
+                    qz = select(E[2] - (2.0f * ln * Nc[2] - dz) * u, lz + (erz - lz) * t, lfin);
+                    ok = (de > 0.0f) & select(ln > 0.0f, dl > 0.0f, lfin);
+                } else { /* the viewer at infinity: back from a finite light along V reflected */
+                    const glint_vf u = dl / vn;
+                    qx = lx - (2.0f * vn * Nc[0] - v[0]) * u;
+                    qy = ly - (2.0f * vn * Nc[1] - v[1]) * u;
+                    qz = lz - (2.0f * vn * Nc[2] - v[2]) * u;
+                    ok = lfin & (dl > 0.0f) & (vn > 0.0f);
+                }
+                const glint_vf rx = qx - P[0][0], ry = qy - P[0][1], rz = qz - P[0][2];
+                const glint_vf r1 = rx * e1[0] + ry * e1[1] + rz * e1[2];
+                const glint_vf r2 = rx * e2[0] + ry * e2[1] + rz * e2[2];
+                b1 = (d22 * r1 - d12 * r2) / gden, b2 = (d11 * r2 - d12 * r1) / gden;
+                in = ok & (gden > 0.0f) & (b1 >= 0.0f) & (b2 >= 0.0f) & (b1 + b2 <= 1.0f);
+            }
+            in &= live & isfinite(b1) & isfinite(b2);
+            if (!glint_any(in))
+                continue;
+            const int m[8] = {in.s0, in.s1, in.s2, in.s3, in.s4, in.s5, in.s6, in.s7};
+            const float p1[8] = {b1.s0, b1.s1, b1.s2, b1.s3, b1.s4, b1.s5, b1.s6, b1.s7};
+            const float p2[8] = {b2.s0, b2.s1, b2.s2, b2.s3, b2.s4, b2.s5, b2.s6, b2.s7};
+            for (int k = 0; k < 8; ++k)
+                if (m[k]) {
+                    if (ns == GLINT_AD_SAMPLES) {
+                        pixel = true; /* more peaks than the samples hold */
+                        break;
+                    }
+                    s1[ns] = p1[k], s2[ns] = p2[k], ++ns;
+                }
+        }
+        if (!pixel) {
+            /* the vertex colours the setup read, in the order of idx (its
+             * record may hold them reordered): the back side's where the
+             * raster lights two sides */
+            float c[9];
+            const uint f0 = back && two_sided ? GLINT_VOUT_BR : GLINT_VOUT_R;
+            for (int k = 0; k < 3; ++k)
+                for (int j = 0; j < 3; ++j)
+                    c[3 * k + j] = vout[(f0 + (uint)j) * st + idx[3 * t + k]];
+            const glint_vi ids = (glint_vi)(int)(t | (back ? GLINT_VIS_BACK : 0u));
+            for (int b0 = 0; b0 < ns && !pixel; b0 += 8) {
+                float l1[8], l2[8];
+                for (int j = 0; j < 8; ++j) { /* short batches repeat the centroid */
+                    const int s = b0 + j < ns ? b0 + j : 3;
+                    l1[j] = s1[s], l2[j] = s2[s];
+                }
+                pixel = glint_adaptive_batch(view, idx, vin, vmat, materials, lights, casters,
+                                             shadows, maps, ids, c, l1, l2, scale, inv_gamma,
+                                             top) > limit;
+            }
+        }
+    }
+    if (pixel) { /* and the tiles its box reaches (every writer stores the same 1) */
+        tri[GLINT_T_FLAGS * ts + t] = (int)(flags | GLINT_TF_PIXEL);
+        atomic_inc(&counts[GLINT_AD_TRI_PIXEL]);
+        const int b0 = tri[GLINT_T_BB0 * ts + t], b1 = tri[GLINT_T_BB1 * ts + t];
+        for (int ty = (b0 >> 16) / GLINT_TILE; ty <= (b1 >> 16) / GLINT_TILE; ++ty)
+            for (int tx = (b0 & 0xffff) / GLINT_TILE; tx <= (b1 & 0xffff) / GLINT_TILE; ++tx)
+                tile_flags[(uint)ty * view->tiles_x + (uint)tx] = 1;
+    }
+#else
+    (void)view, (void)idx, (void)vin, (void)vmat, (void)materials, (void)lights, (void)casters;
+    (void)shadows, (void)maps, (void)tri, (void)tkt, (void)counts, (void)seen, (void)tile_flags;
+    (void)scale, (void)inv_gamma, (void)top, (void)limit, (void)transparent, (void)vout;
+    (void)two_sided;
+#endif
 }

@@ -63,6 +63,12 @@ static void test_programs_build_clean(void **state)
     build_clean(e, "Gouraud, shadows: the triangle plane", GLINT_PROGRAM_RASTER, &f);
     f.transparent = true;
     build_clean(e, "Gouraud glass, shadows", GLINT_PROGRAM_RASTER_LIT, &f);
+    f = general, f.adaptive = true;
+    build_clean(e, "adaptive: the estimator and the pixel pass", GLINT_PROGRAM_SHADE, &f);
+    build_clean(e, "adaptive: the triangle plane, seen triangles", GLINT_PROGRAM_RASTER, &f);
+    f.shadows = f.shadow_vis = f.transparent = true;
+    build_clean(e, "adaptive glass, shadows", GLINT_PROGRAM_SHADE, &f);
+    build_clean(e, "adaptive glass, shadows", GLINT_PROGRAM_RASTER_LIT, &f);
     f = (glint_kernel_features){.depth_only = true, .transparent = true};
     build_clean(e, "shadow maps: depth only", GLINT_PROGRAM_RASTER, &f);
     f = general, f.no_cull = true, f.coverage = true;

@@ -270,13 +270,15 @@ static void test_visibility(void **state)
                   {GLINT_LIGHT_TYPE_POINT, "point (cube)"}};
     for (size_t k = 0; k < sizeof lights / sizeof lights[0]; ++k) {
         glint_scene *s = occluder_scene(e, lights[k].type);
-        for (int mode = 0; mode < 4; ++mode) {
-            const glint_shading sh = mode & 1 ? GLINT_SHADING_PHONG : GLINT_SHADING_GOURAUD;
-            const int32_t filter = mode & 2 ? 0 : -1; /* the default radius 1, or hard */
+        for (int mode = 0; mode < 6; ++mode) { /* adaptive: the casting light per pixel too */
+            const glint_shading sh = (glint_shading)(mode % 3);
+            const int32_t filter = mode >= 3 ? 0 : -1; /* the default radius 1, or hard */
             const vis_report r = compare_visibility(e, s, sh, filter, 512);
             printf("  %-13s %-8s %-6s %zu pixels, %zu lit, %zu (%.2f%%) differ from exact, all "
                    "near an edge: %s\n",
-                   lights[k].name, sh == GLINT_SHADING_PHONG ? "phong" : "gouraud",
+                   lights[k].name,
+                   sh == GLINT_SHADING_PHONG ? "phong" : sh == GLINT_SHADING_ADAPTIVE ? "adaptive"
+                                                                                      : "gouraud",
                    filter < 0 ? "hard" : "pcf r1", r.checked, r.lit_pixels, r.wrong,
                    100.0 * r.wrong / (double)r.checked, r.wrong_off_edge ? "NO" : "yes");
             assert_true(r.checked > W * H / 3);

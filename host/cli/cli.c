@@ -427,19 +427,6 @@ int name_index(const char *s, const char *const *names, int n)
     return -1;
 }
 
-int parse_double(const char *s, double lo, double hi, double *out)
-{
-    if (!s || !*s || !(s[0] == '+' || s[0] == '-' || s[0] == '.' || (s[0] >= '0' && s[0] <= '9')))
-        return 0;
-    char *end = NULL;
-    errno = 0;
-    double v = strtod(s, &end);
-    if (end == s || *end != '\0' || errno == ERANGE || !isfinite(v) || v < lo || v > hi)
-        return 0;
-    *out = v;
-    return 1;
-}
-
 /* One post stage option: 0 = not one, 1 = taken, EXIT_USAGE (2) = a usage error,
  * reported. */
 int post_option(const char *cmd, int c, const char *arg, cli_post *p)

@@ -47,8 +47,6 @@ int finish_stdout(int status);
 
 /* An integer in [lo, hi] (the whole string). */
 int parse_long(const char *s, long lo, long hi, long *out);
-/* A finite number in [lo, hi] (the whole string). */
-int parse_double(const char *s, double lo, double hi, double *out);
 /* The index of s among names[0..n), -1 when it is none of them. */
 int name_index(const char *s, const char *const *names, int n);
 /* --device, else GLINT_DEVICE, else NULL. */
@@ -115,7 +113,8 @@ enum {
     OPT_SHADOWS,
     OPT_SHADOW_RES,
     OPT_SHADOW_FILTER,
-    OPT_SHADOW_BIAS
+    OPT_SHADOW_BIAS,
+    OPT_TOLERANCE
 };
 
 /* The post stage's options, shared by render and encode. */

@@ -21,7 +21,11 @@ const char usage_render[] =
     "      --height H            image height, 1..32767 (default 1080); large frames\n"
     "                            need about 19 bytes of device memory per pixel\n"
     "      --interp MODE         perspective (default) or linear Gouraud interpolation\n"
-    "      --shading MODE        gouraud (default) or phong (per-pixel lighting)\n"
+    "      --shading MODE        gouraud (default), phong (per-pixel lighting) or\n"
+    "                            adaptive (per pixel only where Gouraud would be off by\n"
+    "                            more than the tolerance)\n"
+    "      --tolerance T         adaptive shading's error allowed, in steps of the 8-bit\n"
+    "                            output, 0.01..255 (default 1)\n"
     "      --area-samples N      sample every area light on an N x N grid, 1..1024\n"
     "                            (default: each light's own samples from the file)\n"
     "      --refraction MODE     none (default: what lies behind glass is seen at the same\n"
@@ -52,7 +56,7 @@ const char usage_render[] =
 
 /* The choices' names, in their enums' order. */
 static const char *const interp_names[] = {"perspective", "linear"};    /* glint_interp */
-static const char *const shading_names[] = {"gouraud", "phong"};        /* glint_shading */
+static const char *const shading_names[] = {"gouraud", "phong", "adaptive"}; /* glint_shading */
 static const char *const kernel_names[] = {"specialized", "general"};   /* glint_kernel */
 static const char *const staging_names[] = {"auto", "global", "local"}; /* glint_light_staging */
 static const char *const refraction_names[] = {"none", "shift"};        /* glint_refraction */
@@ -69,7 +73,7 @@ typedef struct render_opts {
     glint_refraction refraction;
     glint_shadows shadows;
     long shadow_res, shadow_filter;
-    double shadow_bias;
+    double shadow_bias, tolerance;
     cli_post post;
     int json, exr_float;
     out_format fmt;
@@ -93,6 +97,7 @@ static int parse_render_args(int argc, char **argv, render_opts *o)
         {"shadow-resolution", required_argument, NULL, OPT_SHADOW_RES},
         {"shadow-filter", required_argument, NULL, OPT_SHADOW_FILTER},
         {"shadow-bias", required_argument, NULL, OPT_SHADOW_BIAS},
+        {"tolerance", required_argument, NULL, OPT_TOLERANCE},
         POST_LONG_OPTIONS,
         {"device", required_argument, NULL, OPT_DEVICE},
         {"frames", required_argument, NULL, OPT_FRAMES},
@@ -111,6 +116,7 @@ static int parse_render_args(int argc, char **argv, render_opts *o)
     o->shadows = GLINT_SHADOWS_SCENE;
     o->shadow_filter = 1;
     o->shadow_bias = 1;
+    o->tolerance = 1;
     cli_post_init(&o->post);
 
     opterr = 0;
@@ -148,8 +154,9 @@ static int parse_render_args(int argc, char **argv, render_opts *o)
             o->interp = (glint_interp)i;
             break;
         case OPT_SHADING:
-            if ((i = name_index(optarg, shading_names, 2)) < 0)
-                return usage_error(cmd, "--shading must be 'gouraud' or 'phong', not '%s'",
+            if ((i = name_index(optarg, shading_names, 3)) < 0)
+                return usage_error(cmd,
+                                   "--shading must be 'gouraud', 'phong' or 'adaptive', not '%s'",
                                    optarg);
             o->shading = (glint_shading)i;
             break;
@@ -192,6 +199,11 @@ static int parse_render_args(int argc, char **argv, render_opts *o)
         case OPT_SHADOW_BIAS:
             if (!parse_double(optarg, 0, 64, &o->shadow_bias))
                 return usage_error(cmd, "--shadow-bias must be a number in 0..64, not '%s'",
+                                   optarg);
+            break;
+        case OPT_TOLERANCE:
+            if (!parse_double(optarg, 0.01, 255, &o->tolerance))
+                return usage_error(cmd, "--tolerance must be a number in 0.01..255, not '%s'",
                                    optarg);
             break;
         case OPT_AREA_SAMPLES:
@@ -248,6 +260,7 @@ static int render_frames(cli_log *lg, glint_context *ctx, glint_scene *scene, gl
         rd.shadow_resolution = (uint32_t)o->shadow_res;
         rd.shadow_filter = o->shadow_filter ? (int32_t)o->shadow_filter : -1;
         rd.shadow_bias = o->shadow_bias > 0 ? (float)o->shadow_bias : -1.0f;
+        rd.tolerance = (float)o->tolerance;
         unsigned mark = lg->errors;
         glint_result rc = glint_render(ctx, scene, &rd, frame);
         st[i].size = sizeof st[i];
@@ -379,6 +392,22 @@ static void report_json(const render_opts *o, glint_context *ctx, const glint_sc
     jw_str(&w, "shadows", shadows_names[o->shadows]);
     jw_uint(&w, "shadow_lights", last->shadow_lights);
     jw_uint(&w, "shadow_maps", last->shadow_maps);
+    if (o->shading == GLINT_SHADING_ADAPTIVE) {
+        jw_num(&w, "tolerance", o->tolerance);
+        jw_num(&w, "adaptive_ms", last->adaptive_ms);
+        jw_uint(&w, "adaptive_triangles", last->adaptive_triangles);
+        jw_uint(&w, "adaptive_pixel_triangles", last->adaptive_pixel_triangles);
+        jw_num(&w, "adaptive_triangle_share",
+               last->adaptive_triangles
+                   ? (double)last->adaptive_pixel_triangles / (double)last->adaptive_triangles
+                   : 0.0);
+        jw_uint(&w, "adaptive_pixels", last->adaptive_pixels);
+        jw_uint(&w, "adaptive_pixel_pixels", last->adaptive_pixel_pixels);
+        jw_num(&w, "adaptive_pixel_share",
+               last->adaptive_pixels
+                   ? (double)last->adaptive_pixel_pixels / (double)last->adaptive_pixels
+                   : 0.0);
+    }
     jw_post(&w, &o->post);
     jw_num(&w, "load_ms", fg->load_ms);
     jw_num(&w, "upload_ms", st[0].upload_ms);

@@ -1,5 +1,6 @@
-/* shared.c: what the CLI and glint-bench both print with: a JSON string
- * (always valid JSON) and the median of a set of timings. */
+/* shared.c: what the CLI and glint-bench both use: a JSON string (always
+ * valid JSON), the median of a set of timings and a number option's parse. */
+#include <errno.h>
 #include <math.h>
 #include <stdlib.h>
 
@@ -69,3 +70,16 @@ double median(double *v, size_t n)
     return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
+
+int parse_double(const char *s, double lo, double hi, double *out)
+{
+    if (!s || !*s || !(s[0] == '+' || s[0] == '-' || s[0] == '.' || (s[0] >= '0' && s[0] <= '9')))
+        return 0;
+    char *end = NULL;
+    errno = 0;
+    double v = strtod(s, &end);
+    if (end == s || *end != '\0' || errno == ERANGE || !isfinite(v) || v < lo || v > hi)
+        return 0;
+    *out = v;
+    return 1;
+}

@@ -1,4 +1,4 @@
-/* shared.h: the CLI's and glint-bench's common output helpers (shared.c). */
+/* shared.h: the CLI's and glint-bench's common helpers (shared.c). */
 #ifndef GLINT_CLI_SHARED_H
 #define GLINT_CLI_SHARED_H
 #include <stddef.h>
@@ -9,5 +9,7 @@
 void json_string(FILE *f, const char *s);
 /* The median of v[0..n) (sorts v); NAN when n == 0. */
 double median(double *v, size_t n);
+/* A finite number in [lo, hi] (the whole string). */
+int parse_double(const char *s, double lo, double hi, double *out);
 
 #endif

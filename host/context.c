@@ -152,6 +152,7 @@ glint_result glint_context_create(const glint_context_desc *desc, glint_context 
         return GLINT_ERROR_OUT_OF_MEMORY;
     }
     *ctx = tmp;
+    ctx->allow_outside_uris = desc->allow_outside_uris != 0;
 
     glint_result r = GLINT_OK;
     device_entry e;

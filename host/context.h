@@ -24,6 +24,7 @@ struct glint_context {
     cl_ulong max_alloc, global_mem;
     bool local_mem_dedicated; /* CL_DEVICE_LOCAL_MEM_TYPE is CL_LOCAL (GPUs) */
     bool is_gpu;
+    bool allow_outside_uris; /* glint_context_desc's: glTF URIs may leave the scene's tree */
     char device_name[512];
     char driver_version[128];
     /* built programs, least recently used first; each allocated on its own,

@@ -2,12 +2,16 @@
  * API of OpenEXR 3.1 (OpenEXRCore). Scanline files only; the reader takes
  * the first part of a multi-part file and the channels named R, G, B. */
 #include <errno.h>
+#include <math.h>
 #include <openexr.h>
 #include <stdio.h>
 #include <string.h>
 #include <unistd.h>
 
 #include "image.h"
+
+#define GLINT_HALF_MAX 65504.0f /* the largest finite half float */
+#define GLINT_HALF_INF 65520.0f /* the smallest float that rounds to infinity */
 
 
 /* ------------------------------------------------------------ errors
@@ -144,7 +148,8 @@ static exr_result_t encode_rgb(exr_context_t exr, uint32_t width, uint32_t heigh
         if (rv != EXR_ERR_SUCCESS)
             break;
         /* The library converts our floats to the file's type (half: round
-         * to nearest even, overflow to infinity) while it packs. */
+         * to nearest even; nothing finite overflows: glint_exr_write clamped
+         * it) while it packs. */
         for (int c = 0; c < enc.channel_count; c++) {
             exr_coding_channel_info_t *ch = &enc.channels[c];
             int k = rgb_component(ch->channel_name);
@@ -187,8 +192,40 @@ glint_result glint_exr_write(glint_context *ctx, const char *path, uint32_t widt
         return glint__fail(ctx, GLINT_ERROR_TOO_LARGE,
                            "EXR writer: image size %ux%u exceeds the library's limit", width,
                            height);
+    /* Half: a finite value that would round to infinity (|v| >= 65520) is
+     * clamped to the largest half (65504) instead, with a warning. */
+    float *clamped = NULL;
+    if (type == GLINT_EXR_TYPE_HALF) {
+        const size_t n = (size_t)width * height * 3;
+        size_t over = 0;
+        float top = 0;
+        for (size_t i = 0; i < n; ++i)
+            if (isfinite(rgb[i]) && fabsf(rgb[i]) >= GLINT_HALF_INF)
+                over++, top = fmaxf(top, fabsf(rgb[i]));
+        if (over) {
+            clamped = glint__alloc(ctx, n * sizeof *clamped);
+            if (!clamped)
+                return glint__fail(ctx, GLINT_ERROR_OUT_OF_MEMORY,
+                                   "out of host memory (EXR writer, %zu bytes)",
+                                   n * sizeof *clamped);
+            for (size_t i = 0; i < n; ++i)
+                clamped[i] = isfinite(rgb[i]) && fabsf(rgb[i]) >= GLINT_HALF_INF
+                                 ? copysignf(GLINT_HALF_MAX, rgb[i])
+                                 : rgb[i];
+            glint__warn(ctx,
+                        "EXR '%s': %zu values above the largest half float clamped to it "
+                        "(65504; the largest was %g); a float EXR keeps them (glint "
+                        "--exr-float, GLINT_EXR_TYPE_FLOAT)",
+                        path, over, (double)top);
+            rgb = clamped;
+        }
+    }
     FILE *f;
-    GLINT_TRY(glint__image_open(ctx, "EXR", path, &f));
+    glint_result r = glint__image_open(ctx, "EXR", path, &f);
+    if (r != GLINT_OK) {
+        glint__free(ctx, clamped);
+        return r;
+    }
 
     exr_context_initializer_t init = make_initializer();
     init.user_data = f;
@@ -203,7 +240,8 @@ glint_result glint_exr_write(glint_context *ctx, const char *path, uint32_t widt
     if (rv == EXR_ERR_SUCCESS)
         rv = frv;
 
-    glint_result r = rv == EXR_ERR_SUCCESS ? GLINT_OK : fail_exr(ctx, "write", path, rv);
+    r = rv == EXR_ERR_SUCCESS ? GLINT_OK : fail_exr(ctx, "write", path, rv);
+    glint__free(ctx, clamped);
     return glint__image_close(ctx, "EXR", path, f, r);
 }
 

@@ -34,6 +34,7 @@ const char *glint_result_name(glint_result r)
         G(GLINT_ERROR_BUILD)
         G(GLINT_ERROR_NOT_READY)
         G(GLINT_ERROR_INTERNAL)
+        G(GLINT_ERROR_ACCESS)
 #undef G
 #define C(name) \
     case name:  \

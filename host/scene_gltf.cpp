@@ -28,6 +28,9 @@
 #include <string>
 #include <vector>
 
+#include <cstdlib>
+
+#include "context.h"
 #include "linalg.h"
 #include "scene.h"
 
@@ -242,15 +245,50 @@ bool ignorable_extension(const std::string &e)
 /* ------------------------------------------------------------ file access
  * tinygltf reads external buffers through these. Without a base directory
  * (glint_scene_load_memory of JSON) nothing outside the input may be read;
- * with one, only files under it (tinygltf would also try the current
- * directory). The failures are remembered to report GLINT_ERROR_IO. */
+ * with one, a URI resolves against it (tinygltf would also try the current
+ * directory: never), and unless the context allows URIs outside
+ * (glint_context_desc.allow_outside_uris) the file must lie in the base's
+ * directory tree once both are resolved (realpath: "..", symbolic links),
+ * and absolute paths and file: URIs are refused. The failures are
+ * remembered to report GLINT_ERROR_IO and GLINT_ERROR_ACCESS. */
 
 struct FsState {
     bool allow = false;
+    bool confine = true;
     std::string base;
+    std::string real_base; /* realpath(base) + "/", "" where it does not resolve */
     std::string denied; /* first path refused for want of a base directory */
+    std::string refused, refused_why; /* first URI refused by the confinement */
     bool io_failed = false;
 };
+
+/* Why the confinement refuses uri (resolved to path), or nullptr. */
+const char *confined_out(const FsState *fs, const std::string &uri, const std::string &path)
+{
+    if (uri.compare(0, 5, "file:") == 0)
+        return "a file: URI";
+    if (!uri.empty() && uri[0] == '/')
+        return "an absolute path";
+    char *real = realpath(path.c_str(), nullptr);
+    if (!real)
+        return nullptr; /* no such file: the read fails as any missing file does */
+    const bool inside = !fs->real_base.empty() &&
+                        std::strncmp(real, fs->real_base.c_str(), fs->real_base.size()) == 0;
+    free(real);
+    return inside ? nullptr : "it resolves outside that tree";
+}
+
+/* The URI tinygltf joined to the base into path, or false where path is
+ * not under the base (another search path: the current directory). */
+bool uri_of(const FsState *fs, const std::string &path, std::string *uri)
+{
+    if (path.compare(0, fs->base.size(), fs->base) != 0)
+        return false;
+    *uri = path.substr(fs->base.size());
+    if (!uri->empty() && (*uri)[0] == '/' && (fs->base.empty() || fs->base.back() != '/'))
+        uri->erase(0, 1); /* JoinPath's separator */
+    return true;
+}
 
 bool fs_exists(const std::string &path, void *user)
 {
@@ -260,15 +298,34 @@ bool fs_exists(const std::string &path, void *user)
             fs->denied = path;
         return false;
     }
-    if (path.compare(0, fs->base.size(), fs->base) != 0)
-        return false;
+    if (fs->confine) {
+        std::string uri;
+        if (!uri_of(fs, path, &uri))
+            return false;
+        if (const char *why = confined_out(fs, uri, path)) {
+            if (fs->refused.empty())
+                fs->refused = uri, fs->refused_why = why;
+            return false;
+        }
+    }
     if (tinygltf::FileExists(path, nullptr))
         return true;
     fs->io_failed = true;
     return false;
 }
 
-std::string fs_expand(const std::string &path, void *) { return path; } /* no ~ or $VAR */
+/* No ~ or $VAR. Where URIs may leave the scene's tree, an absolute path or
+ * a file: URI names its file itself (tinygltf joined it to the base). */
+std::string fs_expand(const std::string &path, void *user)
+{
+    const FsState *fs = static_cast<const FsState *>(user);
+    std::string uri;
+    if (fs->confine || !uri_of(fs, path, &uri))
+        return path;
+    if (uri.compare(0, 7, "file://") == 0)
+        return uri.substr(7);
+    return !uri.empty() && uri[0] == '/' ? uri : path;
+}
 
 bool fs_read(std::vector<unsigned char> *out, std::string *err, const std::string &path, void *user)
 {
@@ -415,6 +472,15 @@ glint_result Loader::run(const void *data, size_t size, bool is_glb, const char 
     FsState fs;
     fs.allow = base_dir != nullptr;
     fs.base = base_dir ? base_dir : "";
+    fs.confine = !s->ctx->allow_outside_uris;
+    if (base_dir) {
+        if (char *real = realpath(base_dir, nullptr)) {
+            fs.real_base = real;
+            if (fs.real_base.empty() || fs.real_base.back() != '/')
+                fs.real_base += '/';
+            free(real);
+        }
+    }
     tinygltf::TinyGLTF gltf;
     gltf.SetImageLoader(ignore_image, nullptr);
     gltf.SetFsCallbacks(tinygltf::FsCallbacks{fs_exists, fs_expand, fs_read, fs_write, &fs});
@@ -428,6 +494,12 @@ glint_result Loader::run(const void *data, size_t size, bool is_glb, const char 
     if (!warning.empty())
         warn("%s", one_line(warning).c_str());
     if (!ok) {
+        if (!fs.refused.empty())
+            return fail(GLINT_ERROR_ACCESS,
+                        "buffer URI \"%s\" refused (%s): a glTF file reads only files in its own "
+                        "directory tree (\"%s\") unless the context allows others "
+                        "(glint_context_desc.allow_outside_uris, glint --allow-outside-uris)",
+                        fs.refused.c_str(), fs.refused_why.c_str(), fs.base.c_str());
         if (!fs.denied.empty())
             return fail(GLINT_ERROR_IO,
                         "buffer URI \"%s\" is not a data: URI, and there is no base directory "

@@ -95,7 +95,10 @@ enum {
     GLINT_ERROR_TOO_LARGE = 1007,        /* size beyond limits or device memory */
     GLINT_ERROR_BUILD = 1008,            /* kernel program build failed */
     GLINT_ERROR_NOT_READY = 1009,        /* frame read before any render */
-    GLINT_ERROR_INTERNAL = 1010          /* a glint bug: please report */
+    GLINT_ERROR_INTERNAL = 1010,         /* a glint bug: please report */
+    GLINT_ERROR_ACCESS = 1011            /* a file the input may not read: a glTF buffer
+                                            URI outside the scene's directory tree
+                                            (glint_context_desc.allow_outside_uris) */
 };
 
 /* Static name of a result: "GLINT_OK", "CL_OUT_OF_RESOURCES", ... Never NULL. */
@@ -144,6 +147,10 @@ typedef struct glint_context_desc {
     void *log_user;           /* passed to log */
     glint_log_level log_level; /* 0 = GLINT_LOG_LEVEL_ERROR: the most verbose level passed to log */
     glint_allocator allocator; /* zero = malloc/free */
+    /* 0 (the default): a glTF file's buffer URIs may name files in its own
+     * directory tree only (after "..", symbolic links); absolute paths and
+     * file: URIs are GLINT_ERROR_ACCESS. 1: any file the process can read. */
+    uint32_t allow_outside_uris;
 } glint_context_desc;
 #define GLINT_CONTEXT_DESC_INIT GLINT_INIT_(glint_context_desc)
 

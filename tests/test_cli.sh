@@ -302,6 +302,26 @@ assert "-DGLINT_HAS_POSITIONAL=1" in d["kernel_options"], d  # the quad has a po
   run 2 "render --shadow-resolution 100 -> 2" render "$sh" -o "$tmp/sh.png" --shadow-resolution 100
   expect_stderr "--shadow-resolution 100: names the rule" "multiple of 32"
 
+  # adaptive shading: the choice's figures in the JSON, the tolerance's range
+  run 0 "render --shading adaptive --json" render "$quad" -o "$tmp/ad.png" --width 64 --height 36 \
+    --shading adaptive --tolerance 2 --json
+  json_check "adaptive: the quad's two triangles per pixel" \
+    'assert d["shading"] == "adaptive" and d["tolerance"] == 2 and d["adaptive_triangles"] == 2 and d["adaptive_pixel_triangles"] == 2 and d["adaptive_pixel_share"] == 1, d'
+  run 2 "render --tolerance 0 -> 2" render "$quad" -o "$tmp/ad.png" --tolerance 0
+  expect_stderr "--tolerance 0: names the range" "0.01..255"
+
+  # buffer URIs outside the scene's directory: refused, unless allowed
+  mkdir -p "$tmp/uri/scene"
+  cp "$quad" "$tmp/uri/scene/q.gltf"
+  cp "${quad%.gltf}.bin" "$tmp/uri/q.bin"
+  sed -i 's#"uri" *: *"[^"]*"#"uri": "../q.bin"#' "$tmp/uri/scene/q.gltf"
+  run 1 "render a scene whose buffer is in ../ -> 1" render "$tmp/uri/scene/q.gltf" -o "$tmp/u.png" \
+    --width 16 --height 16
+  expect_stderr "the refusal names the URI and the option" "../q.bin.*allow-outside-uris"
+  run 0 "--allow-outside-uris renders it" render "$tmp/uri/scene/q.gltf" -o "$tmp/u.png" \
+    --width 16 --height 16 --allow-outside-uris
+  run 0 "info --allow-outside-uris" info "$tmp/uri/scene/q.gltf" --allow-outside-uris
+
   if [ "${GLINT_TEST_VALGRIND:-0}" = 1 ] && command -v valgrind >/dev/null 2>&1; then
     for args in "render $quad -o $tmp/vg.png --width 16 --height 16 --frames 1 --json" \
                 "encode $tmp/x.exr -o $tmp/vg.ppm --dither fs --bits 1" \

@@ -11,6 +11,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include "util.h"
 
@@ -387,6 +388,121 @@ static void test_external_uri_needs_base_dir(void **state)
     assert_error(glint_scene_load_memory(env->ctx, d, n, "/nonexistent-dir", &scene),
                  GLINT_ERROR_IO, "Box0.bin");
     free(d);
+}
+
+/* Writes a one-triangle glTF whose buffer has URI uri into dir/name. */
+static void write_uri_scene(const char *dir, const char *name, const char *uri)
+{
+    char path[1024];
+    snprintf(path, sizeof path, "%s/%s", dir, name);
+    FILE *f = fopen(path, "w");
+    assert_non_null(f);
+    fprintf(f,
+            "{\"asset\":{\"version\":\"2.0\"},\"scene\":0,\"scenes\":[{\"nodes\":[0]}],"
+            "\"nodes\":[{\"mesh\":0}],\"meshes\":[{\"primitives\":[{\"attributes\":"
+            "{\"POSITION\":0}}]}],\"buffers\":[{\"uri\":\"%s\",\"byteLength\":36}],"
+            "\"bufferViews\":[{\"buffer\":0,\"byteLength\":36}],\"accessors\":[{"
+            "\"bufferView\":0,\"componentType\":5126,\"count\":3,\"type\":\"VEC3\","
+            "\"min\":[0,0,0],\"max\":[1,1,0]}]}",
+            uri);
+    fclose(f);
+}
+
+static void write_triangle_bin(const char *path)
+{
+    const float pos[9] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+    FILE *f = fopen(path, "wb");
+    assert_non_null(f);
+    assert_int_equal(fwrite(pos, sizeof pos, 1, f), 1);
+    fclose(f);
+}
+
+/* Buffer URIs stay in the scene file's directory tree by default: a file
+ * beside it or below it loads; "..", an absolute path, a file: URI and a
+ * symbolic link out of the tree are GLINT_ERROR_ACCESS, naming the URI and
+ * the option (and nothing is read: the target holds a valid buffer); with
+ * glint_context_desc.allow_outside_uris they load. */
+static void test_uri_confinement(void **state)
+{
+    (void)state;
+    char root[] = "/tmp/glint-uri-XXXXXX";
+    assert_non_null(mkdtemp(root));
+    char dir[256], sub[256], path[1024], uri[1024];
+    snprintf(dir, sizeof dir, "%s/scene", root);
+    snprintf(sub, sizeof sub, "%s/scene/data", root);
+    assert_int_equal(mkdir(dir, 0700), 0);
+    assert_int_equal(mkdir(sub, 0700), 0);
+    snprintf(path, sizeof path, "%s/outside.bin", root);
+    write_triangle_bin(path);
+    snprintf(path, sizeof path, "%s/inside.bin", sub);
+    write_triangle_bin(path);
+    snprintf(path, sizeof path, "%s/link.bin", dir);
+    char target[512];
+    snprintf(target, sizeof target, "%s/outside.bin", root);
+    assert_int_equal(symlink(target, path), 0);
+    write_uri_scene(dir, "below.gltf", "data/inside.bin");
+    write_uri_scene(dir, "below_dots.gltf", "data/../data/inside.bin");
+    write_uri_scene(dir, "up.gltf", "../outside.bin");
+    snprintf(uri, sizeof uri, "%s/outside.bin", root);
+    write_uri_scene(dir, "absolute.gltf", uri);
+    snprintf(uri, sizeof uri, "file://%s/outside.bin", root);
+    write_uri_scene(dir, "file.gltf", uri);
+    write_uri_scene(dir, "link.gltf", "link.bin");
+    const char *ok[] = {"below.gltf", "below_dots.gltf"};
+    for (int i = 0; i < 2; ++i) {
+        snprintf(path, sizeof path, "%s/%s", dir, ok[i]);
+        assert_int_equal(glint_scene_load_file(env->ctx, path, &scene), GLINT_OK);
+        assert_int_equal(info().triangles, 1);
+        glint_scene_destroy(scene);
+        scene = NULL;
+    }
+    const struct {
+        const char *name, *why;
+    } refused[] = {{"up.gltf", "outside"},
+                   {"absolute.gltf", "absolute path"},
+                   {"file.gltf", "file: URI"},
+                   {"link.gltf", "outside"}};
+    for (int i = 0; i < 4; ++i) {
+        snprintf(path, sizeof path, "%s/%s", dir, refused[i].name);
+        assert_error(glint_scene_load_file(env->ctx, path, &scene), GLINT_ERROR_ACCESS,
+                     refused[i].why);
+        assert_contains(env->last_error, "allow_outside_uris");
+        assert_null(scene);
+    }
+    /* the same from memory with the directory as the base */
+    size_t n;
+    snprintf(path, sizeof path, "%s/up.gltf", dir);
+    unsigned char *d = read_all(path, &n);
+    assert_error(glint_scene_load_memory(env->ctx, d, n, dir, &scene), GLINT_ERROR_ACCESS,
+                 "../outside.bin");
+    /* and without a base: nothing is read at all */
+    assert_error(glint_scene_load_memory(env->ctx, d, n, NULL, &scene), GLINT_ERROR_IO,
+                 "base directory");
+    /* allowed: "..", the absolute path, the file: URI and the link load */
+    glint_context_desc cd = GLINT_CONTEXT_DESC_INIT;
+    cd.allow_outside_uris = 1;
+    glint_context *open_ctx = NULL;
+    assert_int_equal(glint_context_create(&cd, &open_ctx), GLINT_OK);
+    const char *allowed[] = {"up.gltf", "absolute.gltf", "file.gltf", "link.gltf"};
+    for (int i = 0; i < 4; ++i) {
+        snprintf(path, sizeof path, "%s/%s", dir, allowed[i]);
+        glint_scene *s2 = NULL;
+        assert_int_equal(glint_scene_load_file(open_ctx, path, &s2), GLINT_OK);
+        glint_scene_destroy(s2);
+    }
+    assert_int_equal(glint_scene_load_memory(open_ctx, d, n, dir, &scene), GLINT_OK);
+    glint_scene_destroy(scene);
+    scene = NULL;
+    glint_context_destroy(open_ctx);
+    free(d);
+    const char *files[] = {"scene/below.gltf", "scene/below_dots.gltf", "scene/up.gltf",
+                           "scene/absolute.gltf", "scene/file.gltf", "scene/link.gltf",
+                           "scene/link.bin", "scene/data/inside.bin", "outside.bin"};
+    for (size_t i = 0; i < sizeof files / sizeof files[0]; ++i) {
+        snprintf(path, sizeof path, "%s/%s", root, files[i]);
+        unlink(path);
+    }
+    rmdir(sub), rmdir(dir), rmdir(root);
 }
 
 static void test_file_errors(void **state)
@@ -889,6 +1005,7 @@ int main(int argc, char **argv)
         T(test_point_light_glb),
         T(test_vertex_color_model),
         T(test_external_uri_needs_base_dir),
+        T(test_uri_confinement),
         T(test_file_errors),
         T(test_memory_triangle),
         T(test_malformed_memory),

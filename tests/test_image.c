@@ -332,7 +332,10 @@ static void test_exr_half_round_trip(void **state)
     assert_int_equal(w, EW);
     assert_int_equal(h, EH);
     for (size_t i = 0; i < (size_t)EW * EH * 3; i++) {
-        float want = ref_half(rgb[i]);
+        /* finite values beyond the half range are clamped to it, not infinite */
+        float want = isfinite(rgb[i]) && fabsf(rgb[i]) >= 65520.0f ? copysignf(65504.0f, rgb[i])
+                                                                    : ref_half(rgb[i]);
+        assert_true(!isfinite(rgb[i]) || isfinite(back[i]));
         if (isnan(want)) {
             assert_true(isnan(back[i]));
             continue;
@@ -443,6 +446,43 @@ static void make_exr(const char *path, bool tiled, int ox, int oy, int w, int h,
  * A before G and R in the file), mixed types, an extra channel, a data
  * window away from the origin, 20 rows = two ZIP chunks. Also checks the
  * buffer comes from the context's allocator. */
+/* A finite image stays finite in a half EXR: 271,148 (10,000 point lights
+ * on a small mesh) and FLT_MAX become 65504, with one warning that names
+ * the float EXR; an image within the half range writes no warning. */
+static void test_exr_half_stays_finite(void **state)
+{
+    (void)state;
+    void *st = NULL; /* a context whose log the test reads */
+    assert_int_equal(test_env_setup(&st), 0);
+    test_env *e = st;
+    char path[256];
+    const float rgb[6] = {271148.0f, -FLT_MAX, 65504.0f, 1.0f, 65519.0f, 0.5f};
+    test_env_clear(e);
+    assert_int_equal(glint_exr_write(e->ctx, tmp_path(path, "big.exr"), 2, 1, rgb,
+                                     GLINT_EXR_TYPE_HALF),
+                     GLINT_OK);
+    assert_int_equal(e->warnings, 1);
+    assert_contains(e->last_warning, "2 values above the largest half");
+    assert_contains(e->last_warning, "--exr-float");
+    uint32_t w = 0, h = 0;
+    float *back = NULL;
+    assert_int_equal(glint_exr_read(e->ctx, path, &w, &h, &back), GLINT_OK);
+    const float want[6] = {65504.0f, -65504.0f, 65504.0f, 1.0f, 65504.0f, 0.5f};
+    assert_memory_equal(back, want, sizeof want);
+    glint_free(e->ctx, back);
+    const float small[6] = {1, 2, 3, 4, 5, 65504};
+    test_env_clear(e);
+    assert_int_equal(glint_exr_write(e->ctx, path, 2, 1, small, GLINT_EXR_TYPE_HALF), GLINT_OK);
+    assert_int_equal(e->warnings, 0);
+    /* float keeps the value */
+    assert_int_equal(glint_exr_write(e->ctx, path, 2, 1, rgb, GLINT_EXR_TYPE_FLOAT), GLINT_OK);
+    assert_int_equal(glint_exr_read(e->ctx, path, &w, &h, &back), GLINT_OK);
+    assert_true(back[0] == 271148.0f);
+    glint_free(e->ctx, back);
+    unlink(path);
+    test_env_teardown(&st);
+}
+
 static void test_exr_read_foreign(void **state)
 {
     char path[256];
@@ -726,6 +766,7 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_half_reference),
         cmocka_unit_test(test_exr_float_round_trip),
         cmocka_unit_test(test_exr_half_round_trip),
+        cmocka_unit_test(test_exr_half_stays_finite),
         cmocka_unit_test(test_exr_read_foreign),
         cmocka_unit_test(test_exr_read_unsupported),
         cmocka_unit_test(test_write_invalid_arguments),

@@ -23,6 +23,7 @@
 #define NOTICE_MS 300
 
 int g_verbose;
+int g_allow_outside_uris;
 
 /* ------------------------------------------------------------------ logging */
 
@@ -105,6 +106,7 @@ void cli_context_desc(glint_context_desc *cd, cli_log *lg, const char *device)
     cd->device = device;
     cd->log = cli_log_fn;
     cd->log_user = lg;
+    cd->allow_outside_uris = g_allow_outside_uris != 0;
     cd->log_level = g_verbose >= 2 ? GLINT_LOG_LEVEL_DEBUG : GLINT_LOG_LEVEL_INFO; /* INFO: the notice */
 }
 

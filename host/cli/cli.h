@@ -16,6 +16,7 @@ enum { EXIT_OK = 0, EXIT_FAIL = 1, EXIT_USAGE = 2 };
 
 /* Verbosity from -v/--verbose (global or per command): 1 = info, 2 = debug. */
 extern int g_verbose;
+extern int g_allow_outside_uris; /* --allow-outside-uris: glint_context_desc's */
 
 /* ------------------------------------------------------------------ logging and errors */
 
@@ -114,7 +115,8 @@ enum {
     OPT_SHADOW_RES,
     OPT_SHADOW_FILTER,
     OPT_SHADOW_BIAS,
-    OPT_TOLERANCE
+    OPT_TOLERANCE,
+    OPT_ALLOW_OUTSIDE_URIS
 };
 
 /* The post stage's options, shared by render and encode. */

@@ -16,6 +16,9 @@ const char usage_info[] =
     "\n"
     "options:\n"
     "      --json                print one line of JSON on stdout\n"
+    "      --allow-outside-uris  let the glTF's buffer URIs name files outside its\n"
+    "                            directory tree (absolute paths, ../, file:); refused\n"
+    "                            by default\n"
     "      --device SEL          OpenCL device (default: $GLINT_DEVICE, else the first CPU)\n"
     "  -v, --verbose             log more\n"
     "  -h, --help                print this text and exit\n";
@@ -39,6 +42,7 @@ int cmd_info(int argc, char **argv)
     static const struct option opts[] = {
         {"json", no_argument, NULL, OPT_JSON},
         {"device", required_argument, NULL, OPT_DEVICE},
+        {"allow-outside-uris", no_argument, NULL, OPT_ALLOW_OUTSIDE_URIS},
         {"verbose", no_argument, NULL, 'v'},
         {"help", no_argument, NULL, 'h'},
         {NULL, 0, NULL, 0}};
@@ -65,6 +69,7 @@ int cmd_info(int argc, char **argv)
         case OPT_JSON: json = 1; break;
         case OPT_DEVICE: device_opt = optarg; break;
         case 'v': g_verbose++; break;
+        case OPT_ALLOW_OUTSIDE_URIS: g_allow_outside_uris = 1; break;
         case 'h': fputs(usage_info, stdout); return finish_stdout(EXIT_OK);
         default: return option_error(cmd, c, opts, argv);
         }

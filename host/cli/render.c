@@ -44,6 +44,9 @@ const char usage_render[] =
     "      --light-staging WHERE auto (default: local memory on GPUs, else global),\n"
     "                            global or local: where the vertex stage reads the\n"
     "                            lights (the same image either way)\n"
+    "      --allow-outside-uris  let the glTF's buffer URIs name files outside its\n"
+    "                            directory tree (absolute paths, ../, file:); refused\n"
+    "                            by default\n"
     "      --device SEL          OpenCL device: \"P:D\" or part of \"platform / device\"\n"
     "                            (default: $GLINT_DEVICE, else the first CPU device)\n"
     "      --frames N            render one warm-up frame, then N timed frames,\n"
@@ -100,6 +103,7 @@ static int parse_render_args(int argc, char **argv, render_opts *o)
         {"tolerance", required_argument, NULL, OPT_TOLERANCE},
         POST_LONG_OPTIONS,
         {"device", required_argument, NULL, OPT_DEVICE},
+        {"allow-outside-uris", no_argument, NULL, OPT_ALLOW_OUTSIDE_URIS},
         {"frames", required_argument, NULL, OPT_FRAMES},
         {"json", no_argument, NULL, OPT_JSON},
         {"exr-float", no_argument, NULL, OPT_EXR_FLOAT},
@@ -220,6 +224,7 @@ static int parse_render_args(int argc, char **argv, render_opts *o)
         case OPT_JSON: o->json = 1; break;
         case OPT_EXR_FLOAT: o->exr_float = 1; break;
         case 'v': g_verbose++; break;
+        case OPT_ALLOW_OUTSIDE_URIS: g_allow_outside_uris = 1; break;
         case 'h': fputs(usage_render, stdout); return finish_stdout(EXIT_OK);
         default: {
             int taken = post_option(cmd, c, optarg, &o->post);

@@ -125,8 +125,9 @@ void test_hdr_out_of_gamut_and_infinite(void **state)
         assert_int_equal(w * h, W * H);
         for (int i = 0; i < 12; ++i) {
             float want = x[i];
-            if (half) /* 65520 rounds to even: up to 2^16, beyond half */
-                want = i == 1 || i == 9 || i == 11 ? INFINITY : i == 10 ? 0x1p-24f * 0 : x[i];
+            if (half) /* 65520 and beyond would round to infinity: the largest half,
+                         65504, instead (a finite image stays finite) */
+                want = i == 1 || i == 9 || i == 11 ? 65504.0f : i == 10 ? 0x1p-24f * 0 : x[i];
             if (half && i == 10) /* 1e-8 is below the smallest half denormal 2^-24 / 2 */
                 want = 0;
             if (isnan(x[i]) ? !isnan(back[i]) : memcmp(&back[i], &want, 4) != 0)

@@ -128,7 +128,13 @@ $(BUILD_DIR)/tests/%: $(BUILD_DIR)/tests/%.o $(TEST_COMMON) $(STATIC)
 
 # The corpus replay links the fuzz target itself (without libFuzzer); the eye
 # filter's test, the bench's metric (bench/eye.c).
-$(BUILD_DIR)/tests/test_fuzz_corpus: $(BUILD_DIR)/tests/fuzz/fuzz_gltf.o
+$(BUILD_DIR)/tests/test_fuzz_corpus: $(BUILD_DIR)/tests/fuzz/fuzz_gltf.o \
+    $(BUILD_DIR)/tests/fuzz/fuzz_exr_replay.o
+# the EXR target under another entry name beside the glTF one
+$(BUILD_DIR)/tests/fuzz/fuzz_exr_replay.o: tests/fuzz/fuzz_exr.c
+	@mkdir -p $(@D)
+	@$(if $(Q),echo "  CC   $< (replay)")
+	$(Q)$(CC) $(CPPFLAGS) $(CFLAGS) $(DEPFLAGS) -DFUZZ_ENTRY=glint_fuzz_exr_one -c -o $@ $<
 $(BUILD_DIR)/tests/test_eye: $(BUILD_DIR)/bench/eye.o
 # the stability suite's topics (tests/stability/)
 $(BUILD_DIR)/tests/test_stability: $(patsubst %.c,$(BUILD_DIR)/%.o,$(wildcard tests/stability/*.c))
@@ -164,13 +170,34 @@ FUZZ_SAN := -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-om
 FUZZ_ABS := $(abspath $(FUZZ_DIR))
 FUZZ_FLAGS := -dict=$(CURDIR)/tests/fuzz/gltf.dict -max_len=65536 -timeout=10 -rss_limit_mb=2048
 
+FUZZ_TARGETS := gltf exr
 fuzz-build:
 	$(Q)$(MAKE) --no-print-directory BUILD_DIR=$(FUZZ_DIR) CC=$(FUZZ_CC) CXX=$(FUZZ_CXX) \
 	    SAN="-fsanitize=fuzzer-no-link $(FUZZ_SAN)" $(FUZZ_DIR)/libglint.a
-	$(Q)$(FUZZ_CC) $(CPPFLAGS) $(OPT) $(WARN) -std=c11 -fsanitize=fuzzer $(FUZZ_SAN) \
-	    -c -o $(FUZZ_DIR)/fuzz_gltf.o tests/fuzz/fuzz_gltf.c
-	$(Q)$(FUZZ_CXX) -fsanitize=fuzzer $(FUZZ_SAN) -o $(FUZZ_DIR)/fuzz_gltf \
-	    $(FUZZ_DIR)/fuzz_gltf.o $(FUZZ_DIR)/libglint.a $(LDLIBS)
+	$(Q)for t in $(FUZZ_TARGETS); do \
+	    $(FUZZ_CC) $(CPPFLAGS) $(OPT) $(WARN) -std=c11 -fsanitize=fuzzer $(FUZZ_SAN) \
+	        -c -o $(FUZZ_DIR)/fuzz_$$t.o tests/fuzz/fuzz_$$t.c && \
+	    $(FUZZ_CXX) -fsanitize=fuzzer $(FUZZ_SAN) -o $(FUZZ_DIR)/fuzz_$$t \
+	        $(FUZZ_DIR)/fuzz_$$t.o $(FUZZ_DIR)/libglint.a $(LDLIBS) || exit 1; done
+
+# The EXR reader's campaign (as make fuzz): seeds are glint's own EXR files
+# (tests/fuzz/make_exr_seeds.sh: half and float, odd sizes, every
+# compression glint writes), the dictionary tests/fuzz/exr.dict; the
+# committed corpus is tests/fuzz/exr_corpus.
+FUZZ_EXR_FLAGS := -dict=$(CURDIR)/tests/fuzz/exr.dict -max_len=16384 -timeout=10 -rss_limit_mb=4096
+fuzz-exr: fuzz-build $(CLI)
+	$(Q)mkdir -p $(FUZZ_DIR)/exr_corpus $(FUZZ_DIR)/exr_seeds
+	$(Q)sh tests/fuzz/make_exr_seeds.sh $(CLI) $(FUZZ_DIR)/exr_seeds
+	$(Q)cd $(FUZZ_DIR) && ./fuzz_exr $(FUZZ_EXR_FLAGS) -fork=$(FUZZ_JOBS) -ignore_crashes=1 \
+	    -max_total_time=$(FUZZ_TIME) -artifact_prefix=$(FUZZ_ABS)/exr- exr_corpus \
+	    $(CURDIR)/tests/fuzz/exr_corpus exr_seeds
+fuzz-exr-merge: fuzz-build
+	$(Q)rm -rf $(FUZZ_DIR)/exr_merged && mkdir -p $(FUZZ_DIR)/exr_merged tests/fuzz/exr_corpus
+	$(Q)$(FUZZ_DIR)/fuzz_exr -set_cover_merge=1 $(FUZZ_EXR_FLAGS) $(FUZZ_DIR)/exr_merged \
+	    tests/fuzz/exr_corpus $(FUZZ_DIR)/exr_corpus $(FUZZ_DIR)/exr_seeds
+	$(Q)rm -f tests/fuzz/exr_corpus/* && mv $(FUZZ_DIR)/exr_merged/* tests/fuzz/exr_corpus/
+	@echo "fuzz-exr-merge: $$(ls tests/fuzz/exr_corpus | wc -l) inputs," \
+	    "$$(cat tests/fuzz/exr_corpus/* | wc -c) bytes in tests/fuzz/exr_corpus"
 
 fuzz: fuzz-build
 	$(Q)mkdir -p $(FUZZ_DIR)/corpus
@@ -320,7 +347,7 @@ uninstall:
 clean:
 	rm -rf $(BUILD_DIR)
 
-.PHONY: all tests test valgrind demo deps install uninstall clean fuzz fuzz-build fuzz-merge bench bench-shadows \
+.PHONY: all tests test valgrind demo deps install uninstall clean fuzz fuzz-build fuzz-merge fuzz-exr fuzz-exr-merge bench bench-shadows \
         bench-dither bench-specialize bench-lights bench-peak bench-mix bench-build
 .SECONDARY:
 

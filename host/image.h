@@ -1,4 +1,5 @@
-/* image.h: what the image file writers share (image_ppm.c). */
+/* image.h: what the image file writers share (image_ppm.c), and the EXR
+ * reader's memory entry (image_exr.c). */
 #ifndef GLINT_IMAGE_H
 #define GLINT_IMAGE_H
 #include "result.h"
@@ -16,6 +17,11 @@ glint_result glint__image_open(const glint_context *ctx, const char *format, con
                                FILE **out);
 glint_result glint__image_close(const glint_context *ctx, const char *format, const char *path,
                                 FILE *f, glint_result r);
+/* glint_exr_read of an EXR in memory (label names it in messages): the EXR
+ * fuzz target's entry (tests/fuzz/fuzz_exr.c). */
+glint_result glint__exr_read_memory(glint_context *ctx, const void *data, size_t size,
+                                    const char *label, uint32_t *width, uint32_t *height,
+                                    float **rgb);
 
 #ifdef __cplusplus
 }

@@ -12,6 +12,8 @@
 
 #define GLINT_HALF_MAX 65504.0f /* the largest finite half float */
 #define GLINT_HALF_INF 65520.0f /* the smallest float that rounds to infinity */
+/* The most pixels an EXR input may declare (16384^2: 3 GiB as float RGB). */
+#define GLINT_EXR_MAX_PIXELS (1ull << 28)
 
 
 /* ------------------------------------------------------------ errors
@@ -288,17 +290,22 @@ static glint_result check_input(const glint_context *ctx, exr_const_context_t ex
         return glint__fail(ctx, GLINT_ERROR_UNSUPPORTED,
                            "EXR file '%s': R, G and B channels are required", path);
 
-    /* In 64 bits: no window, however corrupt, overflows. */
+    /* In 64 bits: no window, however corrupt, overflows. The pixels an
+     * input declares are bounded before anything is allocated: a frame's
+     * (GLINT_FRAME_MAX_SIDE a side, GLINT_EXR_MAX_PIXELS in all), whatever
+     * a crafted header claims. */
     int64_t w = (int64_t)window->max.x - window->min.x + 1;
     int64_t h = (int64_t)window->max.y - window->min.y + 1;
     if (w <= 0 || h <= 0)
         return glint__fail(ctx, GLINT_ERROR_UNSUPPORTED, "EXR file '%s': empty data window",
                            path);
-    if (w > INT32_MAX / (int64_t)(3 * sizeof(float)) || h > UINT32_MAX ||
-        (uint64_t)w * (uint64_t)h > SIZE_MAX / (3 * sizeof(float)))
+    if (w > GLINT_FRAME_MAX_SIDE || h > GLINT_FRAME_MAX_SIDE ||
+        (uint64_t)w * (uint64_t)h > GLINT_EXR_MAX_PIXELS)
         return glint__fail(ctx, GLINT_ERROR_TOO_LARGE,
-                           "EXR file '%s': image of %lldx%lld is too large", path, (long long)w,
-                           (long long)h);
+                           "EXR file '%s': its data window declares %lld x %lld pixels; glint "
+                           "reads at most %u a side and %llu in all",
+                           path, (long long)w, (long long)h, GLINT_FRAME_MAX_SIDE,
+                           (unsigned long long)GLINT_EXR_MAX_PIXELS);
     *width = (uint32_t)w;
     *height = (uint32_t)h;
     return GLINT_OK;
@@ -351,15 +358,46 @@ static exr_result_t decode_rgb(exr_const_context_t exr, const exr_attr_box2i_t *
     return rv;
 }
 
+/* Reads part 0 of the open exr (label: what messages name) into *rgb. */
+static glint_result read_rgb(glint_context *ctx, exr_context_t exr, const char *label,
+                             uint32_t *width, uint32_t *height, float **rgb)
+{
+    exr_attr_box2i_t window;
+    uint32_t w = 0, h = 0;
+    GLINT_TRY(check_input(ctx, exr, label, &window, &w, &h));
+    size_t bytes = (size_t)w * h * 3 * sizeof(float);
+    float *out = glint__alloc(ctx, bytes);
+    if (!out)
+        return glint__fail(ctx, GLINT_ERROR_OUT_OF_MEMORY,
+                           "EXR file '%s': out of host memory (%zu bytes)", label, bytes);
+    exr_result_t rv = decode_rgb(exr, &window, out);
+    if (rv != EXR_ERR_SUCCESS) {
+        glint__free(ctx, out);
+        return fail_exr(ctx, "read", label, rv);
+    }
+    *rgb = out;
+    *width = w;
+    *height = h;
+    return GLINT_OK;
+}
+
+static glint_result read_args(glint_context *ctx, uint32_t *width, uint32_t *height, float **rgb)
+{
+    if (!width || !height || !rgb)
+        return glint__fail(ctx, GLINT_ERROR_INVALID_ARGUMENT,
+                           "EXR reader: output pointers must not be NULL");
+    *rgb = NULL;
+    *width = *height = 0;
+    return GLINT_OK;
+}
+
 glint_result glint_exr_read(glint_context *ctx, const char *path, uint32_t *width,
                             uint32_t *height, float **rgb)
 {
-    if (!path || !path[0] || !width || !height || !rgb)
+    if (!path || !path[0])
         return glint__fail(ctx, GLINT_ERROR_INVALID_ARGUMENT,
                            "EXR reader: path and output pointers must not be NULL");
-    *rgb = NULL;
-    *width = *height = 0;
-
+    GLINT_TRY(read_args(ctx, width, height, rgb));
     exr_context_initializer_t init = make_initializer();
     exr_context_t exr = NULL;
     exr_result_t rv = exr_start_read(&exr, path, &init);
@@ -367,31 +405,56 @@ glint_result glint_exr_read(glint_context *ctx, const char *path, uint32_t *widt
         exr_finish(&exr); /* start_read has freed it already; NULL is accepted */
         return fail_exr(ctx, "read", path, rv);
     }
+    glint_result r = read_rgb(ctx, exr, path, width, height, rgb);
+    exr_finish(&exr);
+    return r;
+}
 
-    exr_attr_box2i_t window;
-    uint32_t w = 0, h = 0;
-    float *out = NULL;
-    glint_result r;
-    GLINT_CHECK(r, check_input(ctx, exr, path, &window, &w, &h));
-    size_t bytes = (size_t)w * h * 3 * sizeof(float);
-    out = glint__alloc(ctx, bytes);
-    if (!out) {
-        r = glint__fail(ctx, GLINT_ERROR_OUT_OF_MEMORY,
-                        "EXR file '%s': out of host memory (%zu bytes)", path, bytes);
-        goto cleanup;
+/* The memory an EXR is read from (glint__exr_read_memory). */
+typedef struct exr_memory {
+    const uint8_t *data;
+    uint64_t size;
+} exr_memory;
+
+static int64_t memory_read(exr_const_context_t exr, void *user, void *buffer, uint64_t size,
+                           uint64_t offset, exr_stream_error_func_ptr_t error_cb)
+{
+    const exr_memory *m = user;
+    if (offset > m->size) {
+        error_cb(exr, EXR_ERR_READ_IO, "read at %llu, past the end (%llu bytes)",
+                 (unsigned long long)offset, (unsigned long long)m->size);
+        return -1;
     }
-    rv = decode_rgb(exr, &window, out);
+    const uint64_t n = size < m->size - offset ? size : m->size - offset;
+    memcpy(buffer, m->data + offset, (size_t)n);
+    return (int64_t)n;
+}
+
+static int64_t memory_size(exr_const_context_t exr, void *user)
+{
+    (void)exr;
+    return (int64_t)((const exr_memory *)user)->size;
+}
+
+glint_result glint__exr_read_memory(glint_context *ctx, const void *data, size_t size,
+                                    const char *label, uint32_t *width, uint32_t *height,
+                                    float **rgb)
+{
+    if (!data && size)
+        return glint__fail(ctx, GLINT_ERROR_INVALID_ARGUMENT, "EXR reader: NULL data");
+    GLINT_TRY(read_args(ctx, width, height, rgb));
+    exr_memory m = {data, size};
+    exr_context_initializer_t init = make_initializer();
+    init.user_data = &m;
+    init.read_fn = memory_read;
+    init.size_fn = memory_size;
+    exr_context_t exr = NULL;
+    exr_result_t rv = exr_start_read(&exr, label, &init);
     if (rv != EXR_ERR_SUCCESS) {
-        r = fail_exr(ctx, "read", path, rv);
-        goto cleanup;
+        exr_finish(&exr);
+        return fail_exr(ctx, "read", label, rv);
     }
-    *rgb = out;
-    *width = w;
-    *height = h;
-    out = NULL;
-
-cleanup:
-    glint__free(ctx, out);
+    glint_result r = read_rgb(ctx, exr, label, width, height, rgb);
     exr_finish(&exr);
     return r;
 }

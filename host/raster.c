@@ -80,7 +80,7 @@ void glint__planes_release(glint_planes *pl)
     release_mem(&pl->d_pyramid);
     release_mem(&pl->d_counts);
     release_mem(&pl->d_seen);
-    pl->seen_bytes = 0;
+    pl->seen_bytes = pl->counts_bytes = 0;
     pl->layers_bytes = pl->pyramid_bytes = 0;
 }
 
@@ -96,25 +96,50 @@ glint_result glint__planes_reserve_vis(glint_context *ctx, glint_planes *pl)
                               "the colour image");
 }
 
+static size_t counts_bytes(uint32_t tiles)
+{
+    return ((size_t)GLINT_AD_COUNTS + tiles) * sizeof(cl_uint);
+}
+
 glint_result glint__planes_reserve_adaptive(glint_context *ctx, glint_planes *pl, uint32_t nt)
 {
-    if (!pl->d_counts)
-        GLINT_TRY(glint__device_buffer(ctx, CL_MEM_READ_WRITE, GLINT_AD_COUNTS * sizeof(cl_uint),
-                                       NULL, &pl->d_counts, "the adaptive shading counters"));
+    const size_t cb = counts_bytes(pl->tiles_x * pl->tiles_y);
+    GLINT_TRY(glint__buffer_grow(ctx, &pl->d_counts, &pl->counts_bytes, cb,
+                                 "the adaptive shading counters"));
     GLINT_TRY(glint__buffer_grow(ctx, &pl->d_seen, &pl->seen_bytes, nt ? nt : 1,
                                  "the triangles seen (adaptive shading)"));
     const cl_uchar zero = 0;
-    cl_int err = clEnqueueFillBuffer(ctx->queue, pl->d_counts, &zero, 1, 0,
-                                     GLINT_AD_COUNTS * sizeof(cl_uint), 0, NULL, NULL);
+    cl_int err = clEnqueueFillBuffer(ctx->queue, pl->d_counts, &zero, 1, 0, cb, 0, NULL, NULL);
     if (err == CL_SUCCESS)
         err = clEnqueueFillBuffer(ctx->queue, pl->d_seen, &zero, 1, 0, nt ? nt : 1, 0, NULL, NULL);
     return err == CL_SUCCESS ? GLINT_OK
                              : glint__fail_cl(ctx, err, "clEnqueueFillBuffer (adaptive shading)");
 }
 
-void glint__need_adaptive(glint_device_need *n, uint32_t nt)
+glint_result glint__adaptive_counts(glint_context *ctx, const glint_planes *pl,
+                                    uint64_t out[GLINT_AD_COUNTS])
 {
-    glint__need_add(n, GLINT_AD_COUNTS * sizeof(cl_uint), "the adaptive shading counters");
+    const uint32_t tiles = pl->tiles_x * pl->tiles_y;
+    cl_uint *c = glint__alloc(ctx, counts_bytes(tiles));
+    if (!c)
+        return glint__fail(ctx, GLINT_ERROR_OUT_OF_MEMORY, "out of host memory (counters)");
+    const cl_int err = clEnqueueReadBuffer(ctx->queue, pl->d_counts, CL_TRUE, 0,
+                                           counts_bytes(tiles), c, 0, NULL, NULL);
+    if (err == CL_SUCCESS) {
+        for (int k = 0; k < GLINT_AD_COUNTS; ++k)
+            out[k] = c[k];
+        for (uint32_t t = 0; t < tiles; ++t)
+            out[GLINT_AD_PIX_PIXEL] += c[GLINT_AD_COUNTS + t];
+    }
+    glint__free(ctx, c);
+    return err == CL_SUCCESS ? GLINT_OK
+                             : glint__fail_cl(ctx, err, "clEnqueueReadBuffer (adaptive counters)");
+}
+
+void glint__need_adaptive(glint_device_need *n, uint32_t nt, uint32_t w, uint32_t h)
+{
+    const uint32_t tiles = ((w + GLINT_TILE - 1) / GLINT_TILE) * ((h + GLINT_TILE - 1) / GLINT_TILE);
+    glint__need_add(n, counts_bytes(tiles), "the adaptive shading counters");
     glint__need_add(n, nt, "the triangles seen (adaptive shading)");
 }
 

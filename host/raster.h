@@ -38,7 +38,8 @@ typedef struct glint_planes {
     cl_mem d_layers; /* GLINT_LAYER_PLANES float planes: the transparency pass's, or NULL */
     size_t layers_bytes;
     cl_mem d_pyramid; /* frosted glass: the opaque image's levels 1.. (glint__pyramid_levels) */
-    cl_mem d_counts;  /* adaptive shading's GLINT_AD_COUNTS counters, or NULL */
+    cl_mem d_counts;  /* adaptive shading's GLINT_AD_COUNTS counters and one per tile, or NULL */
+    size_t counts_bytes;
     cl_mem d_seen;    /* adaptive shading: a byte per triangle, 1 where it is seen */
     size_t seen_bytes;
     size_t pyramid_bytes;
@@ -110,7 +111,11 @@ glint_result glint__raster_stage(glint_context *ctx, glint_program *p, const gli
 /* Adaptive shading's counters (GLINT_AD_COUNTS uints) and seen bytes (nt),
  * kept in pl, zeroed. */
 glint_result glint__planes_reserve_adaptive(glint_context *ctx, glint_planes *pl, uint32_t nt);
-void glint__need_adaptive(glint_device_need *n, uint32_t nt);
+void glint__need_adaptive(glint_device_need *n, uint32_t nt, uint32_t width, uint32_t height);
+/* The counters of the frame drawn into pl (after it finished), the
+ * per-tile ones summed into GLINT_AD_PIX_PIXEL. */
+glint_result glint__adaptive_counts(glint_context *ctx, const glint_planes *pl,
+                                    uint64_t out[GLINT_AD_COUNTS]);
 /* The deferred composite (glint__composite_deferred; kernels/raster.cl,
  * glint_composite), after the raster and the shade pass: with frost the
  * pyramid of the opaque image first; then the planes' colour becomes the

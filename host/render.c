@@ -272,11 +272,8 @@ glint_result glint__render(glint_context *ctx, glint_scene *s, const glint_rende
     GLINT_CL(ctx, r, clFinish(ctx->queue), "clFinish");
     st.frame_ms = glint__now_ms() - t0;
     if (kf.adaptive) {
-        cl_uint c[GLINT_AD_COUNTS];
-        GLINT_CL(ctx, r,
-                 clEnqueueReadBuffer(ctx->queue, f->planes.d_counts, CL_TRUE, 0, sizeof c, c, 0,
-                                     NULL, NULL),
-                 "clEnqueueReadBuffer (adaptive counters)");
+        uint64_t c[GLINT_AD_COUNTS];
+        GLINT_CHECK(r, glint__adaptive_counts(ctx, &f->planes, c));
         st.adaptive_triangles = c[GLINT_AD_TRI], st.adaptive_pixel_triangles = c[GLINT_AD_TRI_PIXEL];
         st.adaptive_pixels = c[GLINT_AD_PIX], st.adaptive_pixel_pixels = c[GLINT_AD_PIX_PIXEL];
         st.adaptive_ms = event_ms(ev.adaptive);
@@ -329,7 +326,7 @@ void glint__render_need(glint_device_need *n, const glint_scene *s, const glint_
     if (kf->shadow_vis || kf->adaptive)
         glint__need_planes_vis(n, f->width, f->height);
     if (kf->adaptive)
-        glint__need_adaptive(n, s->nt);
+        glint__need_adaptive(n, s->nt, f->width, f->height);
 }
 
 uint64_t glint__held_bytes(const glint_frame *f, const glint_scene *s)

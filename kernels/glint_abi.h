@@ -266,8 +266,9 @@ typedef struct glint_gpu_shadow {
 #define GLINT_VIS_INDEX 0x7fffffffu
 
 /* Adaptive shading's counters (uint): triangles lit per pixel, triangles
- * seen (glint_adaptive's), covered pixels lit per pixel (glint_shadow_add's),
- * covered pixels (the raster's). */
+ * seen (glint_adaptive's), covered pixels lit per pixel (the host's sum of
+ * glint_shadow_add's per-tile counters, which follow these), covered pixels
+ * (the raster's). */
 #define GLINT_AD_TRI_PIXEL 0
 #define GLINT_AD_TRI 1
 #define GLINT_AD_PIX_PIXEL 2

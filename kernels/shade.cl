@@ -187,25 +187,27 @@ GLINT_INLINE void glint_pixel_ndc(uint p, uint width, uint height, glint_vf *X, 
  * triangle in the colour image's fourth plane: GLINT_SHADOW_VIS or
  * GLINT_ADAPTIVE there), 8 pixels per work-item: a pixel of a triangle
  * glint_adaptive chose (GLINT_TF_PIXEL in its setup record) is lit per
- * pixel, its colour replaced (counts: GLINT_AD_PIX_PIXEL); at every other
+ * pixel, its colour replaced (counted per tile after the GLINT_AD_COUNTS
+ * counters: the host sums them into GLINT_AD_PIX_PIXEL); at every other
  * covered pixel the casting lights, lit per pixel and weighted by their
  * visibility, are added to the vertex colour (which holds the other
  * lights). Without casting lights a block in a tile glint_adaptive did not
  * flag returns at once. */
-__kernel void glint_shadow_add(__constant glint_gpu_view *view, __global const uint *restrict idx,
-                               __global const float *restrict vin,
-                               __global const uint *restrict vmat,
-                               __global const glint_gpu_material *restrict materials,
-                               __global const float *restrict vout,
-                               __global const glint_gpu_light8 *restrict lights,
-                               GLINT_SHADOW_PARAMS, __global float *restrict color,
-                               __global const float *restrict depth,
-                               __global const uchar *restrict tile_flags,
-                               __global const int *restrict tri, __global uint *restrict counts)
+GLINT_BODY void glint_pixel_body(__constant glint_gpu_view *view,
+                                 __global const uint *restrict idx,
+                                 __global const float *restrict vin,
+                                 __global const uint *restrict vmat,
+                                 __global const glint_gpu_material *restrict materials,
+                                 __global const float *restrict vout,
+                                 __global const glint_gpu_light8 *restrict lights,
+                                 GLINT_SHADOW_PARAMS, __global float *restrict color,
+                                 __global const float *restrict depth,
+                                 __global const uchar *restrict tile_flags,
+                                 __global const int *restrict tri, __global uint *restrict counts,
+                                 uint gid)
 {
 #if GLINT_SHADOWS || GLINT_ADAPTIVE
     const uint width = view->width, plane = width * view->height;
-    const uint gid = get_global_id(0);
 #if GLINT_ADAPTIVE && !GLINT_SHADOWS
     { /* the tiles of the block's first and last pixels (a block spans at most two rows) */
         const uint p0 = 8 * gid, p1 = min(p0 + 7, plane - 1);
@@ -240,8 +242,10 @@ __kernel void glint_shadow_add(__constant glint_gpu_view *view, __global const u
                         : 0;
         pix = vload8(0, px);
         const uint np = popcount(glint_bits8(pix));
-        if (np)
-            atomic_add(&counts[GLINT_AD_PIX_PIXEL], np);
+        if (np) /* one counter per tile: the blocks running at once rarely share one */
+            atomic_add(&counts[GLINT_AD_COUNTS + (p / width / GLINT_TILE) * view->tiles_x +
+                               (p % width) / GLINT_TILE],
+                       np);
     }
 #else
     const glint_vi pix = 0;
@@ -277,8 +281,23 @@ __kernel void glint_shadow_add(__constant glint_gpu_view *view, __global const u
 #else
     (void)view, (void)idx, (void)vin, (void)vmat, (void)materials, (void)vout, (void)lights;
     (void)casters, (void)shadows, (void)maps, (void)color, (void)depth, (void)tile_flags;
-    (void)tri, (void)counts;
+    (void)tri, (void)counts, (void)gid;
 #endif
+}
+
+__kernel void glint_shadow_add(__constant glint_gpu_view *view, __global const uint *restrict idx,
+                               __global const float *restrict vin,
+                               __global const uint *restrict vmat,
+                               __global const glint_gpu_material *restrict materials,
+                               __global const float *restrict vout,
+                               __global const glint_gpu_light8 *restrict lights,
+                               GLINT_SHADOW_PARAMS, __global float *restrict color,
+                               __global const float *restrict depth,
+                               __global const uchar *restrict tile_flags,
+                               __global const int *restrict tri, __global uint *restrict counts)
+{
+    glint_pixel_body(view, idx, vin, vmat, materials, vout, lights, casters, shadows, maps, color,
+                     depth, tile_flags, tri, counts, get_global_id(0));
 }
 
 GLINT_BODY void glint_shade_body(__constant glint_gpu_view *view,

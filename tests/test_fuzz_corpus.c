@@ -1,10 +1,12 @@
-/* test_fuzz_corpus.c: the regression driver of the glTF fuzz target
- * (tests/fuzz/fuzz_gltf.c, linked in), in zstd's way: every input of the
- * committed corpus (tests/fuzz/corpus, minimized by make fuzz-merge) and
- * every past crasher (tests/fuzz/crashers) goes through the target without
- * libFuzzer, so make test (under the sanitizers too) keeps them fixed. The
- * target aborts on a broken contract; the sanitizers catch the rest.
- * GLINT_FUZZ_INPUT=FILE_OR_DIR replays something else (a fresh crash). */
+/* test_fuzz_corpus.c: the regression driver of the fuzz targets
+ * (tests/fuzz/fuzz_gltf.c and fuzz_exr.c, linked in), in zstd's way: every
+ * input of the committed corpora (tests/fuzz/corpus, minimized by make
+ * fuzz-merge; tests/fuzz/exr_corpus, by make fuzz-exr-merge) and every past
+ * crasher (tests/fuzz/crashers) goes through its target without libFuzzer,
+ * so make test (under the sanitizers too) keeps them fixed. A target aborts
+ * on a broken contract; the sanitizers catch the rest.
+ * GLINT_FUZZ_INPUT=FILE_OR_DIR replays something else through the glTF
+ * target (GLINT_FUZZ_EXR_INPUT through the EXR one): a fresh crash. */
 #include <dirent.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -13,10 +15,13 @@
 #include "util.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
+int glint_fuzz_exr_one(const uint8_t *data, size_t size); /* fuzz_exr.c, renamed */
 
-/* Runs the target on path, or on every regular file in it; returns how
- * many inputs ran. */
-static int replay(const char *path)
+typedef int (*fuzz_target)(const uint8_t *data, size_t size);
+
+/* Runs target on path, or on every regular file in it; returns how many
+ * inputs ran. */
+static int replay_with(fuzz_target target, const char *path)
 {
     struct stat st;
     if (stat(path, &st) != 0)
@@ -24,7 +29,7 @@ static int replay(const char *path)
     if (S_ISREG(st.st_mode)) {
         size_t n;
         uint8_t *data = test_read_file(path, &n);
-        LLVMFuzzerTestOneInput(data, n);
+        target(data, n);
         free(data);
         return 1;
     }
@@ -38,10 +43,15 @@ static int replay(const char *path)
         char sub[4096];
         snprintf(sub, sizeof sub, "%s/%s", path, e->d_name);
         if (stat(sub, &st) == 0 && S_ISREG(st.st_mode))
-            count += replay(sub);
+            count += replay_with(target, sub);
     }
     closedir(d);
     return count;
+}
+
+static int replay(const char *path)
+{
+    return replay_with(LLVMFuzzerTestOneInput, path);
 }
 
 static void test_replay_corpus(void **state)
@@ -60,10 +70,30 @@ static void test_replay_corpus(void **state)
     assert_true(crashers >= 1);
 }
 
+/* The EXR reader's corpus: glint's own files (half, float, odd sizes) and
+ * hostile ones (data windows at the int32 limits and past the pixel limit,
+ * duplicate and unknown channels, chunk tables out of the file, truncated
+ * files); the target aborts on a broken contract. */
+static void test_replay_exr_corpus(void **state)
+{
+    (void)state;
+    const char *input = getenv("GLINT_FUZZ_EXR_INPUT");
+    if (input && *input) {
+        int n = replay_with(glint_fuzz_exr_one, input);
+        printf("  %d inputs from %s\n", n, input);
+        assert_true(n > 0);
+        return;
+    }
+    int corpus = replay_with(glint_fuzz_exr_one, "tests/fuzz/exr_corpus");
+    printf("  %d EXR corpus inputs\n", corpus);
+    assert_true(corpus >= 20);
+}
+
 int main(int argc, char **argv)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_replay_corpus),
+        cmocka_unit_test(test_replay_exr_corpus),
     };
     return test_main(argc, argv, "fuzz corpus", tests, NULL, NULL);
 }

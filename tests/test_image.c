@@ -27,6 +27,7 @@
 #include <sys/sysmacros.h>
 #include <unistd.h>
 
+#include "../host/image.h"
 #include "util.h"
 
 /* ------------------------------------------------------------ fixtures */
@@ -724,6 +725,28 @@ static void test_read_exr_errors(void **state)
     assert_null(rgb);
     assert_int_equal(cap.errors, 1);
     assert_non_null(strstr(cap.message, path));
+
+    /* A header that declares more pixels than glint reads (46341 x 46341,
+     * tests/fuzz/craft_exr.py): refused before anything is allocated. */
+    ctx = fake_context(&cap);
+    assert_int_equal(glint_exr_read(ctx, "tests/fuzz/exr_corpus/window_wide.exr", &w, &h, &rgb),
+                     GLINT_ERROR_TOO_LARGE);
+    assert_null(rgb);
+    assert_int_equal(cap.errors, 1);
+    assert_non_null(strstr(cap.message, "declares 46341 x 46341 pixels"));
+    assert_int_equal(cap.alloc.allocs, 0);
+    /* the same bytes from memory: the fuzz target's entry */
+    size_t nb = 0;
+    uint8_t *bytes = test_read_file("tests/fuzz/exr_corpus/window_wide.exr", &nb);
+    assert_int_equal(glint__exr_read_memory(ctx, bytes, nb, "mem", &w, &h, &rgb),
+                     GLINT_ERROR_TOO_LARGE);
+    free(bytes);
+    bytes = test_read_file("tests/fuzz/exr_corpus/quad_5x3_float.exr", &nb);
+    assert_int_equal(glint__exr_read_memory(ctx, bytes, nb, "mem", &w, &h, &rgb), GLINT_OK);
+    assert_int_equal(w, 5);
+    assert_int_equal(h, 3);
+    glint_free(ctx, rgb);
+    free(bytes);
 
     /* Not an EXR: a PPM, then an empty file. */
     uint8_t px[12] = {0};

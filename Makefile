@@ -129,12 +129,12 @@ $(BUILD_DIR)/tests/%: $(BUILD_DIR)/tests/%.o $(TEST_COMMON) $(STATIC)
 # The corpus replay links the fuzz target itself (without libFuzzer); the eye
 # filter's test, the bench's metric (bench/eye.c).
 $(BUILD_DIR)/tests/test_fuzz_corpus: $(BUILD_DIR)/tests/fuzz/fuzz_gltf.o \
-    $(BUILD_DIR)/tests/fuzz/fuzz_exr_replay.o
-# the EXR target under another entry name beside the glTF one
-$(BUILD_DIR)/tests/fuzz/fuzz_exr_replay.o: tests/fuzz/fuzz_exr.c
+    $(BUILD_DIR)/tests/fuzz/fuzz_exr_replay.o $(BUILD_DIR)/tests/fuzz/fuzz_api_replay.o
+# the EXR and API targets under entry names of their own beside the glTF one
+$(BUILD_DIR)/tests/fuzz/fuzz_%_replay.o: tests/fuzz/fuzz_%.c
 	@mkdir -p $(@D)
 	@$(if $(Q),echo "  CC   $< (replay)")
-	$(Q)$(CC) $(CPPFLAGS) $(CFLAGS) $(DEPFLAGS) -DFUZZ_ENTRY=glint_fuzz_exr_one -c -o $@ $<
+	$(Q)$(CC) $(CPPFLAGS) $(CFLAGS) $(DEPFLAGS) -DFUZZ_ENTRY=glint_fuzz_$*_one -c -o $@ $<
 $(BUILD_DIR)/tests/test_eye: $(BUILD_DIR)/bench/eye.o
 # the stability suite's topics (tests/stability/)
 $(BUILD_DIR)/tests/test_stability: $(patsubst %.c,$(BUILD_DIR)/%.o,$(wildcard tests/stability/*.c))
@@ -170,7 +170,7 @@ FUZZ_SAN := -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-om
 FUZZ_ABS := $(abspath $(FUZZ_DIR))
 FUZZ_FLAGS := -dict=$(CURDIR)/tests/fuzz/gltf.dict -max_len=65536 -timeout=10 -rss_limit_mb=2048
 
-FUZZ_TARGETS := gltf exr
+FUZZ_TARGETS := gltf exr api
 fuzz-build:
 	$(Q)$(MAKE) --no-print-directory BUILD_DIR=$(FUZZ_DIR) CC=$(FUZZ_CC) CXX=$(FUZZ_CXX) \
 	    SAN="-fsanitize=fuzzer-no-link $(FUZZ_SAN)" $(FUZZ_DIR)/libglint.a
@@ -191,6 +191,14 @@ fuzz-exr: fuzz-build $(CLI)
 	$(Q)cd $(FUZZ_DIR) && ./fuzz_exr $(FUZZ_EXR_FLAGS) -fork=$(FUZZ_JOBS) -ignore_crashes=1 \
 	    -max_total_time=$(FUZZ_TIME) -artifact_prefix=$(FUZZ_ABS)/exr- exr_corpus \
 	    $(CURDIR)/tests/fuzz/exr_corpus exr_seeds
+# The API's campaign: programs of calls (tests/fuzz/fuzz_api.c) on PoCL's
+# CPU device, seeded from tests/fuzz/api_corpus (tests/fuzz/make_api_seeds.py).
+FUZZ_API_FLAGS := -max_len=4096 -timeout=60 -rss_limit_mb=6144
+fuzz-api: fuzz-build
+	$(Q)mkdir -p $(FUZZ_DIR)/api_corpus
+	$(Q)cd $(FUZZ_DIR) && ./fuzz_api $(FUZZ_API_FLAGS) -fork=$(FUZZ_JOBS) -ignore_crashes=1 \
+	    -max_total_time=$(FUZZ_TIME) -artifact_prefix=$(FUZZ_ABS)/api- api_corpus \
+	    $(CURDIR)/tests/fuzz/api_corpus
 fuzz-exr-merge: fuzz-build
 	$(Q)rm -rf $(FUZZ_DIR)/exr_merged && mkdir -p $(FUZZ_DIR)/exr_merged tests/fuzz/exr_corpus
 	$(Q)$(FUZZ_DIR)/fuzz_exr -set_cover_merge=1 $(FUZZ_EXR_FLAGS) $(FUZZ_DIR)/exr_merged \
@@ -294,6 +302,13 @@ bench-peak: deps
 	$(Q)$(MAKE) --no-print-directory $(BENCH_PEAK)
 	$(Q)$(BENCH_PEAK) $(or $(BENCH_ROUNDS),3)
 
+# The soak at length (never part of make test, which runs 100 frames): one
+# context, 10^4 frames, 50 states a round (tests/test_soak.c).
+SOAK_FRAMES ?= 10000
+bench-soak: deps
+	$(Q)$(MAKE) --no-print-directory $(BUILD_DIR)/tests/test_soak
+	$(Q)GLINT_SOAK_FRAMES=$(SOAK_FRAMES) GLINT_SOAK_PERIOD=50 $(BUILD_DIR)/tests/test_soak
+
 # The shadows' speed-accuracy chart (bench/shadows.c; never part of make test).
 BENCH_SHADOWS := $(BUILD_DIR)/bench-shadows
 $(BENCH_SHADOWS): $(BUILD_DIR)/bench/shadows.o $(BUILD_DIR)/tests/reference.o $(STATIC)
@@ -347,7 +362,7 @@ uninstall:
 clean:
 	rm -rf $(BUILD_DIR)
 
-.PHONY: all tests test valgrind demo deps install uninstall clean fuzz fuzz-build fuzz-merge fuzz-exr fuzz-exr-merge bench bench-shadows \
+.PHONY: all tests test valgrind demo deps install uninstall clean fuzz fuzz-build fuzz-merge fuzz-exr fuzz-exr-merge fuzz-api bench-soak bench bench-shadows \
         bench-dither bench-specialize bench-lights bench-peak bench-mix bench-build
 .SECONDARY:
 

@@ -10,7 +10,12 @@ extern "C" {
 
 /* ------------------------------------------------------------ context */
 
-#define GLINT_MAX_PROGRAMS 24
+/* Built programs a context keeps (least recently used dropped past it).
+ * Rebuilding a dropped one costs PoCL 3.1 about 1 MiB that it never gives
+ * back (measured by tests/test_soak.c: 50 states cycling through 24 slots
+ * grew 1.3 MiB a round, none with room for all), so the room is generous:
+ * a program's own resident cost is small. */
+#define GLINT_MAX_PROGRAMS 64
 
 /* The programs it holds (program.h). */
 typedef struct glint_program glint_program;

@@ -80,7 +80,8 @@ glint_result glint_scene_get_kernel_options(const glint_scene *s, const glint_re
                                             char *buf, size_t size)
 {
     if (!s || !buf)
-        return GLINT_ERROR_INVALID_ARGUMENT;
+        return glint__fail(s ? s->ctx : NULL, GLINT_ERROR_INVALID_ARGUMENT,
+                           "glint_scene_get_kernel_options: NULL argument");
     glint_render_desc d = GLINT_RENDER_DESC_INIT;
     if (desc)
         GLINT_TRY(GLINT_STRUCT_IN(s->ctx, desc, &d));

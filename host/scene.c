@@ -126,7 +126,7 @@ glint_result glint_scene_create(glint_context *ctx, glint_scene **out)
         return glint__fail(ctx, GLINT_ERROR_INVALID_ARGUMENT, "glint_scene_create: out is NULL");
     *out = NULL;
     if (!ctx)
-        return GLINT_ERROR_INVALID_ARGUMENT;
+        return glint__fail(NULL, GLINT_ERROR_INVALID_ARGUMENT, "glint_scene_create: ctx is NULL");
     glint_scene *s = glint__calloc(ctx, 1, sizeof *s);
     if (!s)
         return glint__fail(ctx, GLINT_ERROR_OUT_OF_MEMORY, "out of host memory (scene)");
@@ -188,7 +188,8 @@ glint_result glint_scene_add_material(glint_scene *s, const glint_material_desc 
                                       uint32_t *out_index)
 {
     if (!s || !m_in)
-        return GLINT_ERROR_INVALID_ARGUMENT;
+        return glint__fail(s ? s->ctx : NULL, GLINT_ERROR_INVALID_ARGUMENT,
+                           "glint_scene_add_material: NULL argument");
     glint_material_desc m_v;
     GLINT_TRY(GLINT_STRUCT_IN(s->ctx, m_in, &m_v));
     const glint_material_desc *m = &m_v;
@@ -270,7 +271,8 @@ static uint32_t tri_vertex(const glint_mesh_desc *m, uint32_t t, int k)
 glint_result glint_scene_add_mesh(glint_scene *s, const glint_mesh_desc *m_in)
 {
     if (!s || !m_in)
-        return GLINT_ERROR_INVALID_ARGUMENT;
+        return glint__fail(s ? s->ctx : NULL, GLINT_ERROR_INVALID_ARGUMENT,
+                           "glint_scene_add_mesh: NULL argument");
     glint_mesh_desc m_v;
     GLINT_TRY(GLINT_STRUCT_IN(s->ctx, m_in, &m_v));
     const glint_mesh_desc *m = &m_v;
@@ -475,7 +477,8 @@ static void light_color(const float color[3], double scale, float out[3])
 glint_result glint_scene_add_light(glint_scene *s, const glint_light_desc *l_in)
 {
     if (!s || !l_in)
-        return GLINT_ERROR_INVALID_ARGUMENT;
+        return glint__fail(s ? s->ctx : NULL, GLINT_ERROR_INVALID_ARGUMENT,
+                           "glint_scene_add_light: NULL argument");
     glint_light_desc l_v;
     GLINT_TRY(GLINT_STRUCT_IN(s->ctx, l_in, &l_v));
     const glint_light_desc *l = &l_v;
@@ -609,7 +612,8 @@ static void area_grid(const glint_scene *s, const glint_area_rec *a, uint32_t n[
 glint_result glint_scene_add_area_light(glint_scene *s, const glint_area_light_desc *a_in)
 {
     if (!s || !a_in)
-        return GLINT_ERROR_INVALID_ARGUMENT;
+        return glint__fail(s ? s->ctx : NULL, GLINT_ERROR_INVALID_ARGUMENT,
+                           "glint_scene_add_area_light: NULL argument");
     glint_area_light_desc a_v;
     GLINT_TRY(GLINT_STRUCT_IN(s->ctx, a_in, &a_v));
     const glint_area_light_desc *a = &a_v;
@@ -657,7 +661,8 @@ glint_result glint_scene_add_area_light(glint_scene *s, const glint_area_light_d
 glint_result glint_scene_set_area_samples(glint_scene *s, uint32_t n)
 {
     if (!s)
-        return GLINT_ERROR_INVALID_ARGUMENT;
+        return glint__fail(s ? s->ctx : NULL, GLINT_ERROR_INVALID_ARGUMENT,
+                           "glint_scene_set_area_samples: NULL argument");
     if ((uint64_t)n * n > MAX_AREA_SAMPLES)
         return scene_fail(s, GLINT_ERROR_TOO_LARGE,
                           "%u x %u area light samples: at most %u samples per light", n, n,
@@ -723,7 +728,8 @@ glint_result glint_scene_set_area_samples(glint_scene *s, uint32_t n)
 glint_result glint_scene_set_camera(glint_scene *s, const glint_camera_desc *c_in)
 {
     if (!s || !c_in)
-        return GLINT_ERROR_INVALID_ARGUMENT;
+        return glint__fail(s ? s->ctx : NULL, GLINT_ERROR_INVALID_ARGUMENT,
+                           "glint_scene_set_camera: NULL argument");
     glint_camera_desc c_v;
     GLINT_TRY(GLINT_STRUCT_IN(s->ctx, c_in, &c_v));
     const glint_camera_desc *c = &c_v;
@@ -779,7 +785,8 @@ glint_result glint_scene_set_camera(glint_scene *s, const glint_camera_desc *c_i
 glint_result glint_scene_set_settings(glint_scene *s, const glint_scene_settings *st_in)
 {
     if (!s || !st_in)
-        return GLINT_ERROR_INVALID_ARGUMENT;
+        return glint__fail(s ? s->ctx : NULL, GLINT_ERROR_INVALID_ARGUMENT,
+                           "glint_scene_set_settings: NULL argument");
     glint_scene_settings st_v;
     GLINT_TRY(GLINT_STRUCT_IN(s->ctx, st_in, &st_v));
     const glint_scene_settings *st = &st_v;
@@ -865,7 +872,8 @@ void glint__scene_kernel_features(const glint_scene *s, glint_kernel_features *k
 glint_result glint_scene_get_info(const glint_scene *s, glint_scene_info *out)
 {
     if (!s || !out)
-        return GLINT_ERROR_INVALID_ARGUMENT;
+        return glint__fail(s ? s->ctx : NULL, GLINT_ERROR_INVALID_ARGUMENT,
+                           "glint_scene_get_info: NULL argument");
     glint_scene_info full = GLINT_SCENE_INFO_INIT, *info = &full;
     info->triangles = s->nt;
     info->vertices = s->nv;

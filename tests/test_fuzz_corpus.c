@@ -6,7 +6,8 @@
  * so make test (under the sanitizers too) keeps them fixed. A target aborts
  * on a broken contract; the sanitizers catch the rest.
  * GLINT_FUZZ_INPUT=FILE_OR_DIR replays something else through the glTF
- * target (GLINT_FUZZ_EXR_INPUT through the EXR one): a fresh crash. */
+ * target (GLINT_FUZZ_EXR_INPUT, GLINT_FUZZ_API_INPUT through the others): a
+ * fresh crash. */
 #include <dirent.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -16,6 +17,7 @@
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 int glint_fuzz_exr_one(const uint8_t *data, size_t size); /* fuzz_exr.c, renamed */
+int glint_fuzz_api_one(const uint8_t *data, size_t size); /* fuzz_api.c, renamed */
 
 typedef int (*fuzz_target)(const uint8_t *data, size_t size);
 
@@ -89,11 +91,23 @@ static void test_replay_exr_corpus(void **state)
     assert_true(corpus >= 20);
 }
 
+/* The API's corpus: programs of calls with hostile values (NaN, inf,
+ * denormals, huge counts, NULL pointers), rendered on the device. */
+static void test_replay_api_corpus(void **state)
+{
+    (void)state;
+    const char *input = getenv("GLINT_FUZZ_API_INPUT");
+    const int n = replay_with(glint_fuzz_api_one, input && *input ? input : "tests/fuzz/api_corpus");
+    printf("  %d API programs\n", n);
+    assert_true(n >= (input && *input ? 1 : 10));
+}
+
 int main(int argc, char **argv)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_replay_corpus),
         cmocka_unit_test(test_replay_exr_corpus),
+        cmocka_unit_test(test_replay_api_corpus),
     };
     return test_main(argc, argv, "fuzz corpus", tests, NULL, NULL);
 }

@@ -24,10 +24,17 @@ static void capture(void *user, glint_log_level level, glint_result code, const 
 
 int test_env_setup(void **state)
 {
+    return test_env_setup_with(state, NULL);
+}
+
+int test_env_setup_with(void **state, const glint_allocator *allocator)
+{
     test_env *e = calloc(1, sizeof *e);
     if (!e)
         return -1;
     glint_context_desc d = GLINT_CONTEXT_DESC_INIT;
+    if (allocator)
+        d.allocator = *allocator;
     d.log = capture;
     d.log_user = e;
     d.log_level = GLINT_LOG_LEVEL_WARNING;

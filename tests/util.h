@@ -45,6 +45,8 @@ typedef struct test_env {
 
 /* cmocka group setup/teardown: *state = test_env * */
 int test_env_setup(void **state);
+/* The same with the context's allocator (NULL: malloc/free). */
+int test_env_setup_with(void **state, const glint_allocator *allocator);
 int test_env_teardown(void **state);
 void test_env_clear(test_env *e);
 

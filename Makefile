@@ -196,7 +196,7 @@ fuzz-exr: fuzz-build $(CLI)
 FUZZ_API_FLAGS := -max_len=4096 -timeout=60 -rss_limit_mb=6144
 fuzz-api: fuzz-build
 	$(Q)mkdir -p $(FUZZ_DIR)/api_corpus
-	$(Q)cd $(FUZZ_DIR) && ./fuzz_api $(FUZZ_API_FLAGS) -fork=$(FUZZ_JOBS) -ignore_crashes=1 \
+	$(Q)cd $(FUZZ_DIR) && LSAN_OPTIONS=suppressions=$(CURDIR)/tests/lsan.supp ./fuzz_api $(FUZZ_API_FLAGS) -fork=$(FUZZ_JOBS) -ignore_crashes=1 \
 	    -max_total_time=$(FUZZ_TIME) -artifact_prefix=$(FUZZ_ABS)/api- api_corpus \
 	    $(CURDIR)/tests/fuzz/api_corpus
 fuzz-exr-merge: fuzz-build

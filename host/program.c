@@ -350,26 +350,28 @@ glint_result glint__kernel_mems(glint_context *ctx, cl_kernel k, cl_uint first, 
     return GLINT_OK;
 }
 
-glint_result glint__kernel_uints(glint_context *ctx, cl_kernel k, cl_uint first,
-                                 const cl_uint *vals, cl_uint n)
+/* n scalar arguments of size bytes each, from vals, from index first on. */
+static glint_result kernel_scalars(glint_context *ctx, cl_kernel k, cl_uint first,
+                                   const void *vals, size_t size, cl_uint n)
 {
     for (cl_uint i = 0; i < n; ++i) {
-        cl_int err = clSetKernelArg(k, first + i, sizeof(cl_uint), &vals[i]);
+        cl_int err = clSetKernelArg(k, first + i, size, (const char *)vals + i * size);
         if (err != CL_SUCCESS)
             return arg_fail(ctx, k, first + i, err);
     }
     return GLINT_OK;
 }
 
+glint_result glint__kernel_uints(glint_context *ctx, cl_kernel k, cl_uint first,
+                                 const cl_uint *vals, cl_uint n)
+{
+    return kernel_scalars(ctx, k, first, vals, sizeof *vals, n);
+}
+
 glint_result glint__kernel_floats(glint_context *ctx, cl_kernel k, cl_uint first,
                                   const cl_float *vals, cl_uint n)
 {
-    for (cl_uint i = 0; i < n; ++i) {
-        cl_int err = clSetKernelArg(k, first + i, sizeof(cl_float), &vals[i]);
-        if (err != CL_SUCCESS)
-            return arg_fail(ctx, k, first + i, err);
-    }
-    return GLINT_OK;
+    return kernel_scalars(ctx, k, first, vals, sizeof *vals, n);
 }
 
 glint_result glint__launch(glint_context *ctx, cl_kernel k, cl_uint dims, const size_t *global,

@@ -699,7 +699,8 @@ glint_result glint_scene_set_area_samples(glint_scene *s, uint32_t n)
     glint_result r = GLINT_OK;
     for (uint32_t k = 0; k < s->nareas && r == GLINT_OK; ++k) {
         glint_area_rec *a = &s->areas[k];
-        memcpy(lights + at, s->lights + in, (size_t)(a->first - in) * sizeof *lights);
+        if (a->first > in) /* s->lights may be NULL where there are none to copy */
+            memcpy(lights + at, s->lights + in, (size_t)(a->first - in) * sizeof *lights);
         at += a->first - in;
         in = a->first + a->count;
         uint32_t g[2];
@@ -714,7 +715,8 @@ glint_result glint_scene_set_area_samples(glint_scene *s, uint32_t n)
         s->area_samples = old;
         return r;
     }
-    memcpy(lights + at, s->lights + in, (size_t)(s->nl - in) * sizeof *lights);
+    if (s->nl > in)
+        memcpy(lights + at, s->lights + in, (size_t)(s->nl - in) * sizeof *lights);
     glint__free(s->ctx, s->lights);
     s->lights = lights;
     s->nl = (uint32_t)total;

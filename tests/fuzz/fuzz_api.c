@@ -306,11 +306,21 @@ int FUZZ_ENTRY(const uint8_t *data, size_t size)
             }
             break;
         }
-        case 12: { /* a desc whose size field is wrong */
-            glint_light_desc l = GLINT_LIGHT_DESC_INIT;
-            l.size = u8(&in) < 128 ? 0 : sizeof l + 8 + u8(&in);
+        case 12: { /* a desc of a size glint does not know: 0, or larger, its tail
+                      (which must be zero) in the caller's memory */
+            union {
+                glint_light_desc l;
+                uint8_t bytes[sizeof(glint_light_desc) + 64];
+            } big;
+            memset(&big, 0, sizeof big);
+            const glint_light_desc init = GLINT_LIGHT_DESC_INIT;
+            big.l = init;
+            const uint8_t k = u8(&in);
+            big.l.size = k < 64 ? 0 : sizeof big.l + k % 64;
+            if (k % 3 == 0)
+                big.bytes[sizeof big.l + u8(&in) % 64] = u8(&in); /* a non-zero tail */
             if (s)
-                CALL(glint_scene_add_light(s, &l));
+                CALL(glint_scene_add_light(s, &big.l));
             break;
         }
         default: { /* the stats and the image before or after a render */

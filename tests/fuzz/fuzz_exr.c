@@ -20,6 +20,7 @@
 
 #include "../../host/context.h"
 #include "../../host/image.h"
+#include "fuzz_log.h"
 
 #ifndef FUZZ_ENTRY
 #define FUZZ_ENTRY LLVMFuzzerTestOneInput
@@ -27,27 +28,12 @@
 
 int FUZZ_ENTRY(const uint8_t *data, size_t size);
 
-typedef struct fuzz_log {
-    int errors;
-    glint_result code;
-} fuzz_log;
-
-static void count(void *user, glint_log_level level, glint_result code, const char *message)
-{
-    fuzz_log *l = user;
-    (void)message;
-    if (level == GLINT_LOG_LEVEL_ERROR) {
-        l->errors++;
-        l->code = code;
-    }
-}
-
 int FUZZ_ENTRY(const uint8_t *data, size_t size)
 {
     fuzz_log log = {0, GLINT_OK};
     glint_context ctx;
     memset(&ctx, 0, sizeof ctx);
-    ctx.host.log = count;
+    ctx.host.log = fuzz_log_count;
     ctx.host.log_user = &log;
     ctx.host.log_level = GLINT_LOG_LEVEL_DEBUG; /* every message is formatted */
 

@@ -23,23 +23,9 @@
 #include <string.h>
 
 #include "../../host/camera.h"
+#include "fuzz_log.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
-
-typedef struct fuzz_log {
-    int errors;
-    glint_result code;
-} fuzz_log;
-
-static void count(void *user, glint_log_level level, glint_result code, const char *message)
-{
-    fuzz_log *l = user;
-    (void)message; /* formatted all the same: the messages are fuzzed too */
-    if (level == GLINT_LOG_LEVEL_ERROR) {
-        l->errors++;
-        l->code = code;
-    }
-}
 
 /* The default camera stands r / sin(half fov) from the centre of the
  * bounds, up to 4e4 r for a 1 x 16384 frame: beyond float range once the
@@ -70,7 +56,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     fuzz_log log = {0, GLINT_OK};
     glint_context ctx;
     memset(&ctx, 0, sizeof ctx);
-    ctx.host.log = count;
+    ctx.host.log = fuzz_log_count;
     ctx.host.log_user = &log;
     ctx.host.log_level = GLINT_LOG_LEVEL_DEBUG; /* every message is formatted */
 

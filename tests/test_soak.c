@@ -4,12 +4,14 @@
  * a light with a NaN position); afterwards every frame's image is rendered
  * again by a fresh context from the same state and must be the same bytes;
  * the states come round twice (or every GLINT_SOAK_PERIOD frames), each
- * frame is the bytes of its twin in the round before, device_bytes repeat,
+ * frame is the bytes of its twin in the first round, device_bytes repeat,
  * glint's own host memory (counted through the context's allocator) is the
- * same to the byte at every round's end, and the resident set grows by at
- * most 8 MiB + 4 KiB a frame (PoCL's and the C library's slack).
+ * same to the byte at every round's end, and so are the C heap's bytes in
+ * use within 1 MiB, and the resident set within 8 MiB (PoCL's and the C
+ * library's slack).
  * GLINT_SOAK_FRAMES sets the length (default 100, in make test; the bench's
  * soak, bench/soak.sh, runs 10^4). */
+#include <malloc.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -222,7 +224,7 @@ static void test_soak(void **state)
     test_env *env = est;
     const char *fs = getenv("GLINT_SOAK_FRAMES");
     const uint32_t frames = fs && atoi(fs) > 0 ? (uint32_t)atoi(fs) : 100;
-    uint8_t **images = calloc(frames, sizeof *images);
+    uint8_t **images = calloc(frames, sizeof *images); /* the first round's */
     uint64_t *dev = calloc(frames, sizeof *dev);
     assert_non_null(images);
     assert_non_null(dev);
@@ -239,6 +241,7 @@ static void test_soak(void **state)
     soak_state prev = {UINT32_MAX, 0, 0, 0, 0, 0, GLINT_SHADING_GOURAUD};
     size_t rss_warm = 0, rss_end = 0; /* at the end of the first round, and of the last */
     size_t mem_warm = 0, mem_end = 0;  /* glint's own host bytes, likewise */
+    size_t heap_warm = 0, heap_end = 0; /* the C heap's bytes in use (everyone's), likewise */
     for (uint32_t i = 0; i < frames; ++i) {
         const soak_state st = state_of(first + i % period);
         if (!s || st.scene != prev.scene || st.extra_lights != prev.extra_lights) {
@@ -246,23 +249,29 @@ static void test_soak(void **state)
             s = build(env->ctx, &st);
         }
         set_camera(s, &st); /* the camera changes in place */
-        images[i] = render(env->ctx, s, &st, &f, &dev[i]);
-        if (i % 7 == 3)
+        uint64_t bytes;
+        uint8_t *img = render(env->ctx, s, &st, &f, &bytes);
+        if (i % 7 == 3 && !getenv("GLINT_SOAK_NO_INJECT"))
             inject(env, i, s, f);
         prev = st;
         const size_t rss = resident_bytes();
-        if (i + 1 == period)
-            rss_warm = rss, mem_warm = mem.live_bytes;
-        if ((i + 1) % period == 0)
-            rss_end = rss, mem_end = mem.live_bytes;
+        if ((i + 1) % period == 0) {
+            const size_t heap = mallinfo2().uordblks;
+            if (i + 1 == period)
+                rss_warm = rss, mem_warm = mem.live_bytes, heap_warm = heap;
+            rss_end = rss, mem_end = mem.live_bytes, heap_end = heap;
+        }
         if (getenv("GLINT_SOAK_VERBOSE"))
             printf("    frame %u: scene %u, shading %d, %u x %u: resident %.1f MiB\n", i, st.scene,
                    (int)st.shading, st.width, st.height, rss / 1048576.0);
-        if (i >= period) { /* the same state a round before */
-            const uint32_t twin = i - period;
-            if (memcmp(images[i], images[twin], (size_t)st.width * st.height * 3) != 0)
+        if (i < period) { /* the first round's images are kept, the others compared */
+            images[i] = img, dev[i] = bytes;
+        } else {
+            const uint32_t twin = i % period; /* the same state, the first round */
+            if (memcmp(img, images[twin], (size_t)st.width * st.height * 3) != 0)
                 fail_msg("frame %u: not the bytes of frame %u, the same state", i, twin);
-            assert_true(dev[i] == dev[twin]);
+            assert_true(bytes == dev[twin]);
+            free(img);
         }
     }
     /* the first state again, in the same context: the same bytes and memory */
@@ -282,15 +291,17 @@ static void test_soak(void **state)
      * glint's, the allocators' slack (the bound; a program evicted from the
      * LRU, GLINT_MAX_PROGRAMS, and rebuilt cost PoCL ~1 MiB it kept) */
     const double growth = rss_end > rss_warm ? (double)(rss_end - rss_warm) : 0.0;
-    const double bound = 8.0 * 1048576.0 + 4096.0 * (frames - period);
+    const double bound = 8.0 * 1048576.0;
     printf("  %u frames (%u states, %u rounds): resident set %.1f MiB after the first round, "
            "%.1f MiB after the last (growth %.2f MiB; bound %.1f MiB)\n",
            frames, period, frames / period, rss_warm / 1048576.0, rss_end / 1048576.0,
            growth / 1048576.0, bound / 1048576.0);
-    printf("  glint's own host memory: %zu bytes after the first round, %zu after the last\n",
-           mem_warm, mem_end);
+    printf("  glint's own host memory: %zu bytes after the first round, %zu after the last; the C "
+           "heap in use (PoCL's too): %.1f MiB, %.1f MiB\n",
+           mem_warm, mem_end, heap_warm / 1048576.0, heap_end / 1048576.0);
     if (frames >= 2 * period) {
         assert_true(mem_end == mem_warm); /* glint keeps nothing from a frame */
+        assert_true(heap_end <= heap_warm + 1048576); /* nor does anyone else */
         assert_true(growth <= bound);  /* PoCL's and the C library's slack */
     }
     /* every state against a fresh context's render of it */
@@ -320,7 +331,7 @@ static void test_soak(void **state)
     printf("  %u states: every frame equals a fresh context's render of its state\n", checked);
     test_env_teardown(&est);
     assert_int_equal(mem.live_blocks, 0); /* and nothing is left once the context is gone */
-    for (uint32_t i = 0; i < frames; ++i)
+    for (uint32_t i = 0; i < period; ++i)
         free(images[i]);
     free(images);
     free(dev);

@@ -302,7 +302,12 @@ static void test_soak(void **state)
     if (frames >= 2 * period) {
         assert_true(mem_end == mem_warm); /* glint keeps nothing from a frame */
         assert_true(heap_end <= heap_warm + 1048576); /* nor does anyone else */
-        assert_true(growth <= bound);  /* PoCL's and the C library's slack */
+#if !defined(__SANITIZE_ADDRESS__) /* ASan's quarantine keeps freed memory resident:
+                                      LeakSanitizer checks instead */
+        assert_true(growth <= bound); /* PoCL's and the C library's slack */
+#else
+        (void)bound;
+#endif
     }
     /* every state against a fresh context's render of it */
     uint32_t checked = 0;

@@ -747,6 +747,18 @@ static void test_read_exr_errors(void **state)
     assert_int_equal(h, 3);
     glint_free(ctx, rgb);
     free(bytes);
+    /* a data window offset in x reads at its size; a tiled image (built by
+     * craft_exr.py) is refused by name */
+    assert_int_equal(glint_exr_read(ctx, "tests/fuzz/exr_corpus/window_offset_x.exr", &w, &h, &rgb),
+                     GLINT_OK);
+    assert_int_equal(w, 5);
+    assert_int_equal(h, 3);
+    glint_free(ctx, rgb);
+    ctx = fake_context(&cap);
+    assert_int_equal(glint_exr_read(ctx, "tests/fuzz/exr_corpus/tiled_8x8.exr", &w, &h, &rgb),
+                     GLINT_ERROR_UNSUPPORTED);
+    assert_int_equal(cap.errors, 1);
+    assert_non_null(strstr(cap.message, "not tiled"));
 
     /* Not an EXR: a PPM, then an empty file. */
     uint8_t px[12] = {0};

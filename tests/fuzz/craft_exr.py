@@ -1,9 +1,9 @@
 #!/usr/bin/env python3
 """craft_exr.py IN.exr OUT_DIR: hostile EXR inputs made from one of glint's
 own files, for the EXR fuzz target's seeds and committed corpus
-(tests/fuzz/fuzz_exr.c): data windows near the int32 limits, channel lists
-with unknown and duplicate names, chunk tables pointing outside the file,
-a truncated file."""
+(tests/fuzz/fuzz_exr.c): data windows near the int32 limits and offset in
+x, channel lists with unknown and duplicate names, chunk tables pointing
+outside the file, truncated files, and a tiled image built by hand."""
 import os
 import struct
 import sys
@@ -22,6 +22,30 @@ def attributes(b):
         out.append((name, typ, t + 5, size))
         at = t + 5 + size
     return out, at + 1
+
+
+def attr(name, typ, value):
+    return name.encode() + b"\0" + typ.encode() + b"\0" + struct.pack("<i", len(value)) + value
+
+
+def tiled(chlist, w, h):
+    """A single-part tiled EXR of w x h half pixels (channels chlist: B, G,
+    R), one 8 x 8 tile, uncompressed: what OpenEXR writes, by hand."""
+    box = struct.pack("<iiii", 0, 0, w - 1, h - 1)
+    head = (attr("channels", "chlist", chlist) + attr("compression", "compression", b"\0") +
+            attr("dataWindow", "box2i", box) + attr("displayWindow", "box2i", box) +
+            attr("lineOrder", "lineOrder", b"\0") +
+            attr("pixelAspectRatio", "float", struct.pack("<f", 1)) +
+            attr("screenWindowCenter", "v2f", struct.pack("<ff", 0, 0)) +
+            attr("screenWindowWidth", "float", struct.pack("<f", 1)) +
+            attr("tiles", "tiledesc", struct.pack("<IIB", 8, 8, 0)) +
+            attr("type", "string", b"tiledimage") + b"\0")
+    data = b"".join(struct.pack("<e", 0.25 * (c + 1) + 0.01 * x)
+                    for y in range(h) for c in range(3) for x in range(w))
+    chunk = struct.pack("<iiiii", 0, 0, 0, 0, len(data)) + data
+    start = 8 + len(head) + 8  # magic and version, header, a one-entry offset table
+    return (b"\x76\x2f\x31\x01" + b"\x02\x02\x00\x00" + head + struct.pack("<Q", start) +
+            chunk)
 
 
 def main():
@@ -58,6 +82,14 @@ def main():
         c = bytearray(b)
         struct.pack_into("<Q", c, end, off)
         save(name, c)
+    # a data window offset in x (valid: scanline chunks name their y only)
+    c = bytearray(b)
+    x0, y0, x1, y1 = struct.unpack_from("<iiii", c, dw)
+    struct.pack_into("<iiii", c, dw, x0 - 3, y0, x1 - 3, y1)
+    save("window_offset_x.exr", c)
+    # a tiled image (one 8 x 8 tile, no compression) with the same channels
+    save("tiled_8x8.exr", tiled(b[where["channels"][2]:where["channels"][2] + where["channels"][3]],
+                                 x1 - x0 + 1, y1 - y0 + 1))
     save("truncated_header.exr", b[:end - 3])
     save("truncated_chunks.exr", b[:end + 8 * 1 + 5])
     save("magic_only.exr", b[:8])

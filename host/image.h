@@ -17,6 +17,9 @@ glint_result glint__image_open(const glint_context *ctx, const char *format, con
                                FILE **out);
 glint_result glint__image_close(const glint_context *ctx, const char *format, const char *path,
                                 FILE *f, glint_result r);
+/* The most pixels an EXR input may declare (16384^2: 3 GiB as float RGB),
+ * and GLINT_FRAME_MAX_SIDE a side. */
+#define GLINT_EXR_MAX_PIXELS (1ull << 28)
 /* glint_exr_read of an EXR in memory (label names it in messages): the EXR
  * fuzz target's entry (tests/fuzz/fuzz_exr.c). */
 glint_result glint__exr_read_memory(glint_context *ctx, const void *data, size_t size,

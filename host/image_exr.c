@@ -12,8 +12,6 @@
 
 #define GLINT_HALF_MAX 65504.0f /* the largest finite half float */
 #define GLINT_HALF_INF 65520.0f /* the smallest float that rounds to infinity */
-/* The most pixels an EXR input may declare (16384^2: 3 GiB as float RGB). */
-#define GLINT_EXR_MAX_PIXELS (1ull << 28)
 
 
 /* ------------------------------------------------------------ errors

@@ -118,8 +118,7 @@ int glint__program_kind_options(glint_program_kind kind, const glint_kernel_feat
         s.coverage = s.light_tiles = false; /* not used there */
         /* the shading reads two-sidedness per lane; the lit raster's setup
          * reads the back colours as the raster's does */
-        s.two_sided = kind == GLINT_PROGRAM_RASTER_LIT && (f->general || f->two_sided) &&
-                      !f->per_pixel;
+        s.two_sided = kind == GLINT_PROGRAM_RASTER_LIT && glint__raster_two_sided(f);
         s.per_pixel = kind == GLINT_PROGRAM_SHADE || f->per_pixel;
         const int k = glint__program_options(&s, buf, n);
         if (k < 0 || (size_t)k >= n)
@@ -137,7 +136,7 @@ int glint__program_kind_options(glint_program_kind kind, const glint_kernel_feat
                         "-DGLINT_COVERAGE=%d -DGLINT_TRANSPARENT=%d -DGLINT_REFRACT=%d "
                         "-DGLINT_FROST=%d -DGLINT_DEPTH_ONLY=%d -DGLINT_SHADOW_VIS=%d "
                         "-DGLINT_ADAPTIVE=%d",
-                        (f->general || f->two_sided) && !f->per_pixel && !f->depth_only,
+                        glint__raster_two_sided(f),
                         f->per_pixel || f->depth_only, f->coverage, f->transparent, f->refract,
                         f->frost, f->depth_only, f->shadow_vis, f->adaptive && !f->depth_only);
     default:

@@ -84,12 +84,23 @@ const char *glint__program_kind_name(glint_program_kind kind);
  * raster lights transmissive layers per pixel (all lights, or the casting
  * ones), else GLINT_PROGRAM_RASTER. */
 glint_program_kind glint__raster_kind(const glint_kernel_features *f);
+/* The raster records each pixel's triangle in a fourth colour plane
+ * (GLINT_SHADOW_VIS, GLINT_ADAPTIVE) for glint_shadow_add's per-pixel work. */
+static inline bool glint__triangle_plane(const glint_kernel_features *f)
+{
+    return f->shadow_vis || f->adaptive;
+}
+/* The raster interpolates the back side's vertex colours on back faces
+ * (GLINT_TWO_SIDED in the raster program). */
+static inline bool glint__raster_two_sided(const glint_kernel_features *f)
+{
+    return (f->general || f->two_sided) && !f->per_pixel && !f->depth_only;
+}
 /* The composite waits for every tile (glint_composite, kernels/raster.cl):
  * I_0 is read elsewhere than at the pixel, or lit after the raster. */
 static inline bool glint__composite_deferred(const glint_kernel_features *f)
 {
-    return f->transparent &&
-           (f->refract || f->frost || f->per_pixel || f->shadow_vis || f->adaptive);
+    return f->transparent && (f->refract || f->frost || f->per_pixel || glint__triangle_plane(f));
 }
 /* The embedded sources of kind's program, in order (*count of them, at
  * most GLINT_PROGRAM_MAX_FILES). */

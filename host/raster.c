@@ -96,6 +96,12 @@ glint_result glint__planes_reserve_vis(glint_context *ctx, glint_planes *pl)
                               "the colour image");
 }
 
+/* Tiles of a width x height raster. */
+static uint64_t tile_count(uint32_t w, uint32_t h)
+{
+    return (uint64_t)((w + GLINT_TILE - 1) / GLINT_TILE) * ((h + GLINT_TILE - 1) / GLINT_TILE);
+}
+
 static size_t counts_bytes(uint32_t tiles)
 {
     return ((size_t)GLINT_AD_COUNTS + tiles) * sizeof(cl_uint);
@@ -138,8 +144,7 @@ glint_result glint__adaptive_counts(glint_context *ctx, const glint_planes *pl,
 
 void glint__need_adaptive(glint_device_need *n, uint32_t nt, uint32_t w, uint32_t h)
 {
-    const uint32_t tiles = ((w + GLINT_TILE - 1) / GLINT_TILE) * ((h + GLINT_TILE - 1) / GLINT_TILE);
-    glint__need_add(n, counts_bytes(tiles), "the adaptive shading counters");
+    glint__need_add(n, counts_bytes((uint32_t)tile_count(w, h)), "the adaptive shading counters");
     glint__need_add(n, nt, "the triangles seen (adaptive shading)");
 }
 
@@ -178,9 +183,7 @@ void glint__need_planes(glint_device_need *n, uint32_t w, uint32_t h)
     const uint64_t px = (uint64_t)w * h;
     glint__need_add(n, glint__mul_sat(px, 3 * sizeof(float)), "the colour image");
     glint__need_add(n, glint__mul_sat(px, sizeof(float)), "the depth image");
-    const uint64_t tiles = (uint64_t)((w + GLINT_TILE - 1) / GLINT_TILE) *
-                           ((h + GLINT_TILE - 1) / GLINT_TILE);
-    glint__need_add(n, tiles, "the tile flags");
+    glint__need_add(n, tile_count(w, h), "the tile flags");
 }
 
 /* Rows y0.. of plane c (0..2: colour R, G, B; 3: depth), columns x0..x0 + w

@@ -7,7 +7,6 @@
  *   per pixel) -> (the deferred transparency composite) -> encode or dither. frame_ms is the wall time from the first enqueue of
  *   the frame to its completion on the device; stage times come from the
  *   queue's profiling events. */
-#include <stdlib.h>
 #include <string.h>
 
 #include "render.h"
@@ -154,7 +153,7 @@ glint_result glint__render(glint_context *ctx, glint_scene *s, const glint_rende
     glint_program *vprog, *rprog, *sprog = NULL, *tprog = NULL, *dprog = NULL;
     GLINT_CHECK(r, glint__program_get(ctx, GLINT_PROGRAM_VERTEX, &kf, &vprog, &st.build_ms));
     GLINT_CHECK(r, glint__program_get(ctx, glint__raster_kind(&kf), &kf, &rprog, &st.build_ms));
-    if ((kf.per_pixel && !kf.coverage) || kf.shadow_vis || kf.adaptive)
+    if ((kf.per_pixel && !kf.coverage) || glint__triangle_plane(&kf))
         GLINT_CHECK(r, glint__program_get(ctx, GLINT_PROGRAM_SHADE, &kf, &sprog, &st.build_ms));
     if (kf.shadows) { /* the maps: the transform alone, then the depth-only raster */
         glint_kernel_features tf = {0}, df = {0};
@@ -204,7 +203,7 @@ glint_result glint__render(glint_context *ctx, glint_scene *s, const glint_rende
     const glint_raster_lit lit = {lights, kf.shadows ? f->shadows.d_casters : NULL,
                                   kf.shadows ? f->shadows.d_records : NULL,
                                   kf.shadows ? f->shadows.d_maps : NULL};
-    if (kf.shadow_vis || kf.adaptive)
+    if (glint__triangle_plane(&kf))
         GLINT_CHECK(r, glint__planes_reserve_vis(ctx, &f->planes));
     const bool transparent = kf.transparent;
     GLINT_CHECK(r, glint__bins_reserve(ctx, &f->bins, vs.view.tri_stride, nchunks, transparent));
@@ -236,7 +235,7 @@ glint_result glint__render(glint_context *ctx, glint_scene *s, const glint_rende
         const cl_float fv[] = {glint__post_scale(&post, post.display_max),
                                post.gamma > 0 ? 1.0f / post.gamma : 0.0f, 255.0f,
                                desc->tolerance > 0 ? desc->tolerance : 1.0f};
-        const cl_uint uv[] = {kf.transparent, (kf.general || kf.two_sided) && !kf.per_pixel};
+        const cl_uint uv[] = {kf.transparent, glint__raster_two_sided(&kf)};
         GLINT_CHECK(r, glint__kernel_floats(ctx, estimator, 15, fv, 4));
         GLINT_CHECK(r, glint__kernel_uints(ctx, estimator, 19, uv, 2));
     }
@@ -261,7 +260,7 @@ glint_result glint__render(glint_context *ctx, glint_scene *s, const glint_rende
     if (sprog && kf.per_pixel)
         GLINT_CHECK(r, glint__shade_stage(ctx, sprog, s, &f->view, &f->planes, lights,
                                           &f->shadows, &ev.shade));
-    if (kf.shadow_vis || kf.adaptive)
+    if (glint__triangle_plane(&kf))
         GLINT_CHECK(r, glint__shadow_add_stage(ctx, sprog, s, &f->view, &f->vout, &f->planes,
                                                lights, &f->shadows, f->bins.d_tri, &ev.shade));
     if (deferred)
@@ -324,7 +323,7 @@ void glint__render_need(glint_device_need *n, const glint_scene *s, const glint_
         glint__need_layers(n, f->width, f->height, kf->frost);
     if (shp && shp->count)
         glint__need_shadows(n, s, shp);
-    if (kf->shadow_vis || kf->adaptive)
+    if (glint__triangle_plane(kf))
         glint__need_planes_vis(n, f->width, f->height);
     if (kf->adaptive)
         glint__need_adaptive(n, s->nt, f->width, f->height);

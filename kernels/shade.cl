@@ -183,6 +183,12 @@ GLINT_INLINE void glint_pixel_ndc(uint p, uint width, uint height, glint_vf *X, 
 #define GLINT_ADAPTIVE 0 /* adaptive shading: some triangles are lit per pixel */
 #endif
 
+/* The raster tile holding pixel p (row-major pixel index). */
+GLINT_INLINE uint glint_tile_of(__constant glint_gpu_view *view, uint p)
+{
+    return (p / view->width / GLINT_TILE) * view->tiles_x + (p % view->width) / GLINT_TILE;
+}
+
 /* The per-pixel work of a Gouraud frame (the raster recorded each pixel's
  * triangle in the colour image's fourth plane: GLINT_SHADOW_VIS or
  * GLINT_ADAPTIVE there), 8 pixels per work-item: a pixel of a triangle
@@ -213,9 +219,7 @@ GLINT_BODY void glint_pixel_body(__constant glint_gpu_view *view,
         const uint p0 = 8 * gid, p1 = min(p0 + 7, plane - 1);
         if (p0 >= plane)
             return;
-        const uint t0 = (p0 / width / GLINT_TILE) * view->tiles_x + (p0 % width) / GLINT_TILE;
-        const uint t1 = (p1 / width / GLINT_TILE) * view->tiles_x + (p1 % width) / GLINT_TILE;
-        if (!tile_flags[t0] && !tile_flags[t1])
+        if (!tile_flags[glint_tile_of(view, p0)] && !tile_flags[glint_tile_of(view, p1)])
             return;
     }
 #else
@@ -243,9 +247,7 @@ GLINT_BODY void glint_pixel_body(__constant glint_gpu_view *view,
         pix = vload8(0, px);
         const uint np = popcount(glint_bits8(pix));
         if (np) /* one counter per tile: the blocks running at once rarely share one */
-            atomic_add(&counts[GLINT_AD_COUNTS + (p / width / GLINT_TILE) * view->tiles_x +
-                               (p % width) / GLINT_TILE],
-                       np);
+            atomic_add(&counts[GLINT_AD_COUNTS + glint_tile_of(view, p)], np);
     }
 #else
     const glint_vi pix = 0;
@@ -355,8 +357,9 @@ GLINT_INLINE void glint_unit3(float *a)
 }
 
 /* The largest error, in output steps after the display transfer, of the
- * vertex colours' interpolation (c: the setup record's, as the raster
- * draws them) against the model at the 8 points (l1, l2) of triangle t
+ * vertex colours' interpolation (c: the three vertices' colours in the
+ * order of idx, as the setup read them) against the model at the 8 points
+ * (l1, l2) of triangle t
  * (ids: its visibility id in every lane): transfer E(sat(scale I)), E
  * sRGB where inv_gamma is 0, else x^inv_gamma; top steps to 1. */
 GLINT_INLINE float glint_adaptive_batch(__constant glint_gpu_view *view,
@@ -395,15 +398,17 @@ GLINT_INLINE float glint_adaptive_batch(__constant glint_gpu_view *view,
 
 #endif
 
-/* Adaptive shading's choice, one work-item per triangle, between the
- * setup and the raster (docs/pipeline.md, "Adaptive shading"): a drawn
- * triangle is lit per pixel (GLINT_TF_PIXEL) when the error its vertex
+/* Adaptive shading's choice, one work-item per triangle, after the raster
+ * marked the triangles it shows (seen; docs/pipeline.md, "Adaptive
+ * shading"): a seen triangle is lit per pixel (GLINT_TF_PIXEL, and the
+ * tiles its box reaches flagged) when the error its vertex
  * colours' interpolation makes, sampled, exceeds limit steps of the
  * output. The samples: the three edge midpoints and the centroid, and
  * where each light's specular lobe may peak inside it: the point whose
  * interpolated normal is along H (H at the centroid; a curved triangle)
  * and the mirror point of the light and the viewer in its plane (a flat
- * one). More than 12 peaks inside one triangle, a clipped triangle, or a
+ * one). More peaks inside one triangle than GLINT_AD_SAMPLES leaves room for
+ * (16), a clipped triangle, or a
  * non-finite error: per pixel. Transmissive triangles stay per vertex.
  * counts: GLINT_AD_TRI_PIXEL and GLINT_AD_TRI. */
 __kernel void glint_adaptive(__constant glint_gpu_view *view, __global const uint *restrict idx,

@@ -9,8 +9,10 @@
  * same to the byte at every round's end, and so are the C heap's bytes in
  * use within 1 MiB, and the resident set within 8 MiB (PoCL's and the C
  * library's slack).
+ * GLINT_SOAK_FIRST starts at another state and GLINT_SOAK_VERBOSE prints each
+ * frame's resident set, to look closer.
  * GLINT_SOAK_FRAMES sets the length (default 100, in make test; the bench's
- * soak, bench/soak.sh, runs 10^4). */
+ * soak, make bench-soak, runs 10^4 in rounds of 50 states). */
 #include <malloc.h>
 #include <math.h>
 #include <stdio.h>
@@ -251,7 +253,7 @@ static void test_soak(void **state)
         set_camera(s, &st); /* the camera changes in place */
         uint64_t bytes;
         uint8_t *img = render(env->ctx, s, &st, &f, &bytes);
-        if (i % 7 == 3 && !getenv("GLINT_SOAK_NO_INJECT"))
+        if (i % 7 == 3)
             inject(env, i, s, f);
         prev = st;
         const size_t rss = resident_bytes();

@@ -372,6 +372,12 @@ static void figures_of(const glint_render_stats *st, size_t renders, size_t time
         fg->evals_per_s = (double)last->vertex_light_evals / (fg->vertex * 1e-3);
 }
 
+/* part / whole, 0 where whole is 0 */
+static double share(uint64_t part, uint64_t whole)
+{
+    return whole ? (double)part / (double)whole : 0.0;
+}
+
 static void report_json(const render_opts *o, glint_context *ctx, const glint_scene_info *info,
                         const glint_render_stats *st, size_t renders, const render_figures *fg)
 {
@@ -403,15 +409,10 @@ static void report_json(const render_opts *o, glint_context *ctx, const glint_sc
         jw_uint(&w, "adaptive_triangles", last->adaptive_triangles);
         jw_uint(&w, "adaptive_pixel_triangles", last->adaptive_pixel_triangles);
         jw_num(&w, "adaptive_triangle_share",
-               last->adaptive_triangles
-                   ? (double)last->adaptive_pixel_triangles / (double)last->adaptive_triangles
-                   : 0.0);
+               share(last->adaptive_pixel_triangles, last->adaptive_triangles));
         jw_uint(&w, "adaptive_pixels", last->adaptive_pixels);
         jw_uint(&w, "adaptive_pixel_pixels", last->adaptive_pixel_pixels);
-        jw_num(&w, "adaptive_pixel_share",
-               last->adaptive_pixels
-                   ? (double)last->adaptive_pixel_pixels / (double)last->adaptive_pixels
-                   : 0.0);
+        jw_num(&w, "adaptive_pixel_share", share(last->adaptive_pixel_pixels, last->adaptive_pixels));
     }
     jw_post(&w, &o->post);
     jw_num(&w, "load_ms", fg->load_ms);

@@ -32,10 +32,7 @@ int FUZZ_ENTRY(const uint8_t *data, size_t size)
 {
     fuzz_log log = {0, GLINT_OK};
     glint_context ctx;
-    memset(&ctx, 0, sizeof ctx);
-    ctx.host.log = fuzz_log_count;
-    ctx.host.log_user = &log;
-    ctx.host.log_level = GLINT_LOG_LEVEL_DEBUG; /* every message is formatted */
+    fuzz_bare_context(&ctx, &log);
 
     uint32_t w = 7, h = 7;
     float *rgb = (float *)&ctx; /* must come back NULL on failure */
@@ -47,7 +44,7 @@ int FUZZ_ENTRY(const uint8_t *data, size_t size)
         return 0;
     }
     if (!rgb || !w || !h || log.errors != 0 || w > GLINT_FRAME_MAX_SIDE ||
-        h > GLINT_FRAME_MAX_SIDE || (uint64_t)w * h > (1ull << 28))
+        h > GLINT_FRAME_MAX_SIDE || (uint64_t)w * h > GLINT_EXR_MAX_PIXELS)
         abort();
     /* every value is there to read (ASan: within the allocation) */
     volatile float sink = 0;

@@ -55,10 +55,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
     fuzz_log log = {0, GLINT_OK};
     glint_context ctx;
-    memset(&ctx, 0, sizeof ctx);
-    ctx.host.log = fuzz_log_count;
-    ctx.host.log_user = &log;
-    ctx.host.log_level = GLINT_LOG_LEVEL_DEBUG; /* every message is formatted */
+    fuzz_bare_context(&ctx, &log);
 
     glint_scene *scene = (glint_scene *)&ctx; /* must come back NULL on failure */
     glint_result r = glint_scene_load_memory(&ctx, data, size, NULL, &scene);

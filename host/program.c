@@ -135,10 +135,11 @@ int glint__program_kind_options(glint_program_kind kind, const glint_kernel_feat
         return snprintf(buf, n, "-cl-std=CL1.2 -DGLINT_TWO_SIDED=%d -DGLINT_PER_PIXEL=%d "
                         "-DGLINT_COVERAGE=%d -DGLINT_TRANSPARENT=%d -DGLINT_REFRACT=%d "
                         "-DGLINT_FROST=%d -DGLINT_DEPTH_ONLY=%d -DGLINT_SHADOW_VIS=%d "
-                        "-DGLINT_ADAPTIVE=%d",
+                        "-DGLINT_ADAPTIVE=%d -DGLINT_LAYER_TILE=%d",
                         glint__raster_two_sided(f),
                         f->per_pixel || f->depth_only, f->coverage, f->transparent, f->refract,
-                        f->frost, f->depth_only, f->shadow_vis, f->adaptive && !f->depth_only);
+                        f->frost, f->depth_only, f->shadow_vis, f->adaptive && !f->depth_only,
+                        f->tile_layers && !f->depth_only);
     default:
         return snprintf(buf, n, "-cl-std=CL1.2");
     }

@@ -64,6 +64,10 @@ typedef struct glint_kernel_features {
     bool shadow_vis;  /* a Gouraud frame with casting lights: the raster records each
                          pixel's triangle, glint_shadow_add lights the casting lights */
     bool depth_only;  /* the shadow maps' raster program: depth, nothing else */
+    bool tile_layers; /* transparent, composited within the tile on a CPU: the raster keeps
+                         the layers in each tile's own array (GLINT_LAYER_TILE), and the
+                         frame's layers buffer is not made */
+    bool global_layers; /* tests: the layers in the frame's buffer, as on a GPU */
     bool adaptive;    /* GLINT_SHADING_ADAPTIVE: glint_adaptive marks the triangles lit per
                          pixel, the raster records each pixel's triangle, glint_shadow_add
                          lights those pixels */

@@ -171,9 +171,10 @@ uint64_t glint__pyramid_bytes(uint32_t w, uint32_t h)
     return sum;
 }
 
-void glint__need_layers(glint_device_need *n, uint32_t w, uint32_t h, bool frost)
+void glint__need_layers(glint_device_need *n, uint32_t w, uint32_t h, bool frost, bool tile_layers)
 {
-    glint__need_add(n, layers_bytes(w, h), "the transparency layers");
+    if (!tile_layers)
+        glint__need_add(n, layers_bytes(w, h), "the transparency layers");
     if (frost)
         glint__need_add(n, glint__pyramid_bytes(w, h), "the frosted glass's image pyramid");
 }
@@ -312,7 +313,9 @@ glint_result glint__raster_stage(glint_context *ctx, glint_program *p, const gli
         enc = &none;
     pl->fused = enc->rgb8 != NULL;
     pl->colour_cleared = pl->fused && transparent;
-    const bool layers = transparent && !pl->depth_only; /* a map draws no glass */
+    /* a map draws no glass; a CPU's raster keeps a composite within the
+     * tile in the tile's own array */
+    const bool layers = transparent && !pl->depth_only && !pl->tile_layers;
     if (layers)
         GLINT_TRY(glint__buffer_grow(ctx, &pl->d_layers, &pl->layers_bytes,
                                      (size_t)layers_bytes(pl->width, pl->height),

@@ -46,6 +46,8 @@ typedef struct glint_planes {
     size_t color_bytes; /* of d_color: 3 planes, or 4 with the shadows' triangle plane */
     bool fused;
     bool depth_only; /* a shadow map: d_depth only (d_color NULL) */
+    bool tile_layers; /* the raster keeps the transparency layers per tile (GLINT_LAYER_TILE):
+                         no d_layers */
     bool colour_cleared; /* the fused raster cleared the colour of the tiles it drew too
                             (transparency): only the tile flags mask what is read back */
 } glint_planes;
@@ -61,7 +63,8 @@ glint_result glint__planes_reserve_vis(glint_context *ctx, glint_planes *pl);
 void glint__need_planes_vis(glint_device_need *n, uint32_t width, uint32_t height);
 /* The transparency pass's planes of a width x height raster, and with
  * frost the pyramid of the opaque image. */
-void glint__need_layers(glint_device_need *n, uint32_t width, uint32_t height, bool frost);
+void glint__need_layers(glint_device_need *n, uint32_t width, uint32_t height, bool frost,
+                        bool tile_layers);
 /* Levels of the pyramid above a width x height image (halving, rounded
  * up, down to 1 x 1), and their bytes (three float planes each). */
 uint32_t glint__pyramid_levels(uint32_t width, uint32_t height);

@@ -73,6 +73,10 @@ void glint__render_features(const glint_scene *s, const glint_render_desc *desc,
     kf->transparent = kf->transparent && !kf->coverage;
     kf->refract = kf->refract && kf->transparent;
     kf->frost = kf->frost && kf->transparent;
+    /* a GPU keeps the layers in the frame's buffer (a tile's 86 KB array
+     * would spill from its registers) */
+    kf->tile_layers = kf->transparent && !glint__composite_deferred(kf) && !s->ctx->is_gpu &&
+                      !(extra && extra->global_layers);
 }
 
 glint_result glint_scene_get_kernel_options(const glint_scene *s, const glint_render_desc *desc,
@@ -248,6 +252,7 @@ glint_result glint__render(glint_context *ctx, glint_scene *s, const glint_rende
                                            &f->bins, transparent, desc->local_size,
                                            &ev.shadow_first, &ev.shadow_last));
     GLINT_CHECK(r, glint__vertex_stage(ctx, vprog, s, &f->view, lights, &f->vout, &ev.vertex));
+    f->planes.tile_layers = kf.tile_layers;
     GLINT_CHECK(r, glint__raster_stage(ctx, rprog, s, &f->view, &f->vout, &f->bins, &f->planes,
                                        fused ? &enc : NULL, transparent,
                                        glint__raster_kind(&kf) == GLINT_PROGRAM_RASTER_LIT ? &lit
@@ -320,7 +325,7 @@ void glint__render_need(glint_device_need *n, const glint_scene *s, const glint_
     glint__need_scene(n, s);
     glint__post_need(n, &f->post, f->width, f->height, p);
     if (transparent)
-        glint__need_layers(n, f->width, f->height, kf->frost);
+        glint__need_layers(n, f->width, f->height, kf->frost, kf->tile_layers);
     if (shp && shp->count)
         glint__need_shadows(n, s, shp);
     if (glint__triangle_plane(kf))

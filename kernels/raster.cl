@@ -55,6 +55,24 @@ typedef struct glint_cvert {
 #define GLINT_DEFERRED                                                                  \
     (GLINT_TRANSPARENT && !GLINT_DEPTH_ONLY &&                                           \
      (GLINT_REFRACT || GLINT_FROST || GLINT_PER_PIXEL || GLINT_SHADOW_VIS || GLINT_ADAPTIVE))
+/* Where the peeling's planes live: GLINT_LAYER_TILE=1 (a composite within
+ * the tile, on a CPU: host/render.c) in the tile's own array (private: the
+ * worker's stack, 86 KB, hot in its cache from tile to tile, where the
+ * frame's planes cost a trip to memory for every tile; GLINT_TILE^2 pixels
+ * a plane, row-major in the tile), else in the frame's layers buffer (W H
+ * pixels a plane), which glint_composite reads. glint_lload8 /
+ * glint_lstore8 reach either. */
+#ifndef GLINT_LAYER_TILE
+#define GLINT_LAYER_TILE 0
+#endif
+#if GLINT_LAYER_TILE && (!GLINT_TRANSPARENT || GLINT_DEPTH_ONLY || GLINT_DEFERRED)
+#error "GLINT_LAYER_TILE: a transparent raster that composites within the tile only"
+#endif
+#if GLINT_LAYER_TILE
+#define GLINT_LAYER_AS /* private */
+#else
+#define GLINT_LAYER_AS __global
+#endif
 /* The scene's vertices, materials and lights: the raster lights its
  * transmissive layers itself with per-pixel shading (glint_shade_lanes). */
 #define GLINT_LIT_PARAMS                                                              \
@@ -568,6 +586,39 @@ GLINT_INLINE uint glint_overlaps8(int8 b0, int8 b1, int x0, int y0, int x1, int 
     return glint_bits8(m);
 }
 
+/* The layers' plane stride and the index of pixel (x, y) of the tile at
+ * (tx0, ty0) in them. */
+#if GLINT_LAYER_TILE
+#define GLINT_LPLANE(plane) ((uint)(GLINT_TILE * GLINT_TILE))
+#define GLINT_LINDEX(x, y, tx0, ty0, width) ((uint)(((y) - (ty0)) * GLINT_TILE + ((x) - (tx0))))
+#else
+#define GLINT_LPLANE(plane) (plane)
+#define GLINT_LINDEX(x, y, tx0, ty0, width) ((uint)(y) * (width) + (uint)(x))
+#endif
+
+/* 8 floats of the layers from i (a tile's rows are whole in its array:
+ * the lanes past the image's edge read and write its spare room) */
+GLINT_INLINE float8 glint_lload8(GLINT_LAYER_AS const float *restrict l, uint i, bool whole, int n)
+{
+#if GLINT_LAYER_TILE
+    (void)whole, (void)n;
+    return vload8(0, l + i);
+#else
+    return glint_load8(l, i, whole, n);
+#endif
+}
+
+GLINT_INLINE void glint_lstore8(GLINT_LAYER_AS float *restrict l, uint i, float8 old, float8 v,
+                                int8 mask, bool whole)
+{
+#if GLINT_LAYER_TILE
+    (void)whole;
+    vstore8(select(old, v, mask), 0, l + i);
+#else
+    glint_store8(l, i, old, v, mask, whole);
+#endif
+}
+
 #if GLINT_TRANSPARENT
 /* a is before b in the layer order: nearer (greater reversed depth), or
  * as near and earlier in the scene (lower triangle index) */
@@ -583,18 +634,18 @@ GLINT_INLINE int8 glint_before(float8 za, int8 ka, float8 zb, int8 kb)
  * the visibility id): where it lies behind the layer the last pass took, it
  * is counted and kept if it is one of the two nearest such (slot 1 before
  * slot 2; glint_peel_tile). */
-GLINT_INLINE void glint_peel_offer(__global float *restrict layers, uint plane, uint p, bool whole,
-                                   int n, int8 mask, float8 z, int key, float id, float kt,
-                                   float8 q0, float8 q1, float8 q2, const float *c)
+GLINT_INLINE void glint_peel_offer(GLINT_LAYER_AS float *restrict layers, uint plane, uint p,
+                                   bool whole, int n, int8 mask, float8 z, int key, float id,
+                                   float kt, float8 q0, float8 q1, float8 q2, const float *c)
 {
-#define GLINT_L8(f) glint_load8(layers, (f)*plane + p, whole, n)
+#define GLINT_L8(f) glint_lload8(layers, (f)*plane + p, whole, n)
     const int8 k = (int8)key;
     mask &=
         glint_before(GLINT_L8(GLINT_LAYER_LAST_Z), as_int8(GLINT_L8(GLINT_LAYER_LAST_KEY)), z, k);
     if (!glint_any(mask))
         return;
     const float8 cnt = GLINT_L8(GLINT_LAYER_COUNT);
-    glint_store8(layers, GLINT_LAYER_COUNT * plane + p, cnt, cnt + 1.0f, mask, whole);
+    glint_lstore8(layers, GLINT_LAYER_COUNT * plane + p, cnt, cnt + 1.0f, mask, whole);
     /* before[j]: the fragment goes before slot j (then before every later one) */
     int8 before[GLINT_LAYER_K];
     bool any_before = false;
@@ -629,7 +680,7 @@ GLINT_INLINE void glint_peel_offer(__global float *restrict layers, uint plane, 
                                     ? select(fr[f], GLINT_L8(GLINT_LAYER_S(j > 0 ? j - 1 : 0) + f),
                                              before[j > 0 ? j - 1 : 0])
                                     : fr[f];
-            glint_store8(layers, pj, GLINT_L8(GLINT_LAYER_S(j) + f), from, before[j], whole);
+            glint_lstore8(layers, pj, GLINT_L8(GLINT_LAYER_S(j) + f), from, before[j], whole);
         }
     }
 #undef GLINT_L8
@@ -644,9 +695,10 @@ GLINT_INLINE void glint_peel_offer(__global float *restrict layers, uint plane, 
 GLINT_INLINE void glint_draw(const glint_stri *t, int x0, int y0, int x1, int y1, uint width,
                              uint plane, bool linear, float id, __global float *restrict color,
                              __global float *restrict depth, const bool peel, uint key, float kt,
-                             __global float *restrict layers)
+                             GLINT_LAYER_AS float *restrict layers)
 {
-    const int tile_x0 = x0;
+    const int tile_x0 = x0, tile_y0 = y0;
+    (void)tile_y0;
     x0 = max(x0, t->bx0), y0 = max(y0, t->by0);
     x1 = min(x1, t->bx1), y1 = min(y1, t->by1);
     if (x0 > x1 || y0 > y1)
@@ -720,8 +772,9 @@ GLINT_INLINE void glint_draw(const glint_stri *t, int x0, int y0, int x1, int y1
             }
 #if GLINT_TRANSPARENT
             if (peel) {
-                glint_peel_offer(layers, plane, p, whole, n, pass, z, (int)key, id, kt, q0, q1,
-                                 q2, t->c);
+                glint_peel_offer(layers, GLINT_LPLANE(plane),
+                                 GLINT_LINDEX(xb, y, tile_x0, tile_y0, width), whole, n, pass, z,
+                                 (int)key, id, kt, q0, q1, q2, t->c);
                 continue;
             }
 #endif
@@ -784,7 +837,7 @@ GLINT_INLINE void glint_draw_triangle(__constant glint_gpu_view *view,
                                       __global const int *restrict tri, uint t, uint flags, int x0,
                                       int y0, int x1, int y1, __global float *restrict color,
                                       __global float *restrict depth, const bool peel, float kt,
-                                      __global float *restrict layers)
+                                      GLINT_LAYER_AS float *restrict layers)
 {
     const uint ts = view->tri_stride, width = view->width, plane = width * view->height;
     const bool back = (flags & GLINT_TF_BACK) != 0;
@@ -831,15 +884,15 @@ GLINT_INLINE int8 glint_lanes_below(int n)
 }
 
 /* Stores v to plane f of the block (its lanes only). */
-GLINT_INLINE void glint_layer_put(__global float *restrict layers, uint f, uint plane, uint p,
-                                  float8 v, int8 lanes, bool whole)
+GLINT_INLINE void glint_layer_put(GLINT_LAYER_AS float *restrict layers, uint f, uint plane,
+                                  uint p, float8 v, int8 lanes, bool whole)
 {
-    glint_store8(layers, f * plane + p, v, v, lanes, whole);
+    glint_lstore8(layers, f * plane + p, v, v, lanes, whole);
 }
 
 /* Empties the slots of the block's lanes and zeroes their count. */
-GLINT_INLINE void glint_peel_clear_slots(__global float *restrict layers, uint plane, uint p,
-                                         int8 lanes, bool whole)
+GLINT_INLINE void glint_peel_clear_slots(GLINT_LAYER_AS float *restrict layers, uint plane,
+                                         uint p, int8 lanes, bool whole)
 {
 #pragma unroll
     for (int j = 0; j < GLINT_LAYER_K; ++j) {
@@ -853,11 +906,12 @@ GLINT_INLINE void glint_peel_clear_slots(__global float *restrict layers, uint p
 /* The peeling's start at a tile: no layer taken, nothing summed, T = 1,
  * the slots empty. */
 GLINT_INLINE void glint_peel_init(int x0, int y0, int x1, int y1, uint width, uint plane,
-                                  __global float *restrict layers)
+                                  GLINT_LAYER_AS float *restrict layers)
 {
+    plane = GLINT_LPLANE(plane);
     for (int y = y0; y <= y1; ++y)
         for (int xb = x0; xb <= x1; xb += 8) { /* blocks of 8 along the tile's rows */
-            const uint p = (uint)y * width + (uint)xb;
+            const uint p = GLINT_LINDEX(xb, y, x0, y0, width);
             const int n = min(8, x1 - xb + 1);
             const bool whole = n == 8;
             const int8 lanes = glint_lanes_below(n);
@@ -887,9 +941,9 @@ GLINT_PASS bool glint_tile_pass(__constant glint_gpu_view *view, __global const 
                                 __global const int *restrict tri,
                                 __global const int *restrict bounds,
                                 __global const float *restrict tkt, __global float *restrict color,
-                                __global float *restrict depth, __global float *restrict layers,
-                                int tx, int ty, int x0, int y0, int x1, int y1, const bool peel,
-                                bool clear, bool init)
+                                __global float *restrict depth,
+                                GLINT_LAYER_AS float *restrict layers, int tx, int ty, int x0,
+                                int y0, int x1, int y1, const bool peel, bool clear, bool init)
 {
     const uint ts = view->tri_stride, nc = view->num_chunks, nt = view->num_triangles;
     const uint width = view->width, plane = view->width * view->height;
@@ -978,10 +1032,11 @@ glint_peel_tile(__constant glint_gpu_view *view, __global const uint *restrict i
                 __global const float *restrict vout, __global const int *restrict tri,
                 __global const int *restrict bounds, __global const float *restrict tkt,
                 __global float *restrict color, __global float *restrict depth,
-                __global float *restrict layers, GLINT_LIT_PARAMS, int tx, int ty, int x0, int y0,
+                GLINT_LAYER_AS float *restrict layers, GLINT_LIT_PARAMS, int tx, int ty, int x0, int y0,
                 int x1, int y1, bool clear)
 {
     const uint width = view->width, plane = view->width * view->height;
+    const uint lplane = GLINT_LPLANE(plane);
     for (bool took = true, first = true; took; first = false) {
         took = false;
         if (!glint_tile_pass(view, idx, vout, tri, bounds, tkt, color, depth, layers, tx, ty, x0,
@@ -989,11 +1044,11 @@ glint_peel_tile(__constant glint_gpu_view *view, __global const uint *restrict i
             return false; /* no transmissive triangle reaches the tile: colour stays I_0 */
         for (int y = y0; y <= y1; ++y)
             for (int xb = x0; xb <= x1; xb += 8) {
-                const uint p = (uint)y * width + (uint)xb;
+                const uint p = (uint)y * width + (uint)xb, lp = GLINT_LINDEX(xb, y, x0, y0, width);
                 const int n = min(8, x1 - xb + 1);
                 const bool whole = n == 8;
                 const int8 lanes = glint_lanes_below(n);
-#define GLINT_G8(f) glint_load8(layers, (f)*plane + p, whole, n)
+#define GLINT_G8(f) glint_lload8(layers, (f)*lplane + lp, whole, n)
                 const float8 cnt = GLINT_G8(GLINT_LAYER_COUNT);
                 const int8 any1 = lanes & (cnt > 0.0f);
                 if (!glint_any(any1))
@@ -1005,9 +1060,9 @@ glint_peel_tile(__constant glint_gpu_view *view, __global const uint *restrict i
                 /* the first layer a pixel takes is its nearest of all */
                 const int8 first = any1 & (as_int8(lk) == -1);
                 if (glint_any(first)) {
-                    glint_layer_put(layers, GLINT_LAYER_NEAR_KEY, plane, p,
+                    glint_layer_put(layers, GLINT_LAYER_NEAR_KEY, lplane, lp,
                                     GLINT_G8(GLINT_LAYER_S(0) + 1), first, whole);
-                    glint_layer_put(layers, GLINT_LAYER_NEAR_Z, plane, p,
+                    glint_layer_put(layers, GLINT_LAYER_NEAR_Z, lplane, lp,
                                     GLINT_G8(GLINT_LAYER_S(0)), first, whole);
                 }
                 for (int c = 0; c < 3; ++c)
@@ -1049,24 +1104,24 @@ glint_peel_tile(__constant glint_gpu_view *view, __global const uint *restrict i
                 }
 #undef GLINT_G8
                 for (int c = 0; c < 3; ++c)
-                    glint_layer_put(layers, GLINT_LAYER_ACC_R + c, plane, p, acc[c], any1, whole);
-                glint_layer_put(layers, GLINT_LAYER_T, plane, p, T, any1, whole);
-                glint_layer_put(layers, GLINT_LAYER_LAST_Z, plane, p, lz, any1, whole);
-                glint_layer_put(layers, GLINT_LAYER_LAST_KEY, plane, p, lk, any1, whole);
-                glint_peel_clear_slots(layers, plane, p, any1, whole);
+                    glint_layer_put(layers, GLINT_LAYER_ACC_R + c, lplane, lp, acc[c], any1, whole);
+                glint_layer_put(layers, GLINT_LAYER_T, lplane, lp, T, any1, whole);
+                glint_layer_put(layers, GLINT_LAYER_LAST_Z, lplane, lp, lz, any1, whole);
+                glint_layer_put(layers, GLINT_LAYER_LAST_KEY, lplane, lp, lk, any1, whole);
+                glint_peel_clear_slots(layers, lplane, lp, any1, whole);
             }
     }
 #if !GLINT_DEFERRED /* else glint_composite composites, once every tile is drawn */
     for (int y = y0; y <= y1; ++y)
         for (int xb = x0; xb <= x1; xb += 8) { /* blocks of 8 along the tile's rows */
-            const uint p = (uint)y * width + (uint)xb;
+            const uint p = (uint)y * width + (uint)xb, lp = GLINT_LINDEX(xb, y, x0, y0, width);
             const int n = min(8, x1 - xb + 1);
             const bool whole = n == 8;
             const int8 lanes = glint_lanes_below(n);
-            const float8 T = glint_load8(layers, GLINT_LAYER_T * plane + p, whole, n);
+            const float8 T = glint_lload8(layers, GLINT_LAYER_T * lplane + lp, whole, n);
             for (int c = 0; c < 3; ++c) {
                 const float8 acc =
-                    glint_load8(layers, (GLINT_LAYER_ACC_R + c) * plane + p, whole, n);
+                    glint_lload8(layers, (GLINT_LAYER_ACC_R + c) * lplane + lp, whole, n);
                 const float8 i0 = glint_load8(color, c * plane + p, whole, n);
                 glint_store8(color, c * plane + p, i0, acc + T * i0, lanes, whole);
             }
@@ -1113,10 +1168,17 @@ glint_raster_body(__constant glint_gpu_view *view, __global const uint *restrict
 #endif
     if (!fused)
         glint_clear_tile(x0, y0, x1, y1, width, plane, !GLINT_DEPTH_ONLY, color, depth);
-    bool drawn = glint_tile_pass(view, idx, vout, tri, bounds, tkt, color, depth, layers, tx, ty,
-                                 x0, y0, x1, y1, false, fused, false);
+#if GLINT_LAYER_TILE /* the tile's own planes (the frame's layers buffer goes unread) */
+    float tile_layers[GLINT_LAYER_PLANES * GLINT_TILE * GLINT_TILE];
+    float *restrict tl = tile_layers;
+    (void)layers;
+#else
+    __global float *restrict tl = layers;
+#endif
+    bool drawn = glint_tile_pass(view, idx, vout, tri, bounds, tkt, color, depth, tl, tx, ty, x0,
+                                 y0, x1, y1, false, fused, false);
 #if GLINT_TRANSPARENT && !GLINT_DEPTH_ONLY
-    const bool glass = glint_peel_tile(view, idx, vout, tri, bounds, tkt, color, depth, layers,
+    const bool glass = glint_peel_tile(view, idx, vout, tri, bounds, tkt, color, depth, tl,
                                        vin, vmat, materials, lights, casters, shadows, maps, tx,
                                        ty, x0, y0, x1, y1, fused && !drawn);
     drawn |= glass;

@@ -200,6 +200,23 @@ static void test_64_layers(void **state)
     glint_scene *s = quad_scene(e, q, N + 1);
     glint_frame *f = test_render(e, s, W, H, NULL);
     expect_composite(f, q, N + 1, "64 layers");
+    /* the layers in each tile's own array (a CPU's default) and in the
+     * frame's buffer (a GPU's): the same bytes and floats, and the buffer's
+     * bytes counted only where it is made */
+    const glint_kernel_features global = {.global_layers = true};
+    glint_frame *g = test_render_with(e, s, W, H, NULL, &global);
+    uint8_t *ra = rgb8_copy(f), *rb = rgb8_copy(g);
+    assert_memory_equal(ra, rb, (size_t)W * H * 3);
+    glint_image la = GLINT_IMAGE_INIT, lb = GLINT_IMAGE_INIT;
+    assert_int_equal(glint_frame_get_image(f, GLINT_IMAGE_KIND_RGB_LINEAR, &la), GLINT_OK);
+    assert_int_equal(glint_frame_get_image(g, GLINT_IMAGE_KIND_RGB_LINEAR, &lb), GLINT_OK);
+    assert_memory_equal(la.data, lb.data, (size_t)W * H * 3 * sizeof(float));
+    const glint_render_stats sf = test_stats(f), sg = test_stats(g);
+    assert_int_equal(sg.device_bytes - sf.device_bytes,
+                     (uint64_t)W * H * GLINT_LAYER_PLANES * sizeof(float));
+    free(ra);
+    free(rb);
+    glint_frame_destroy(g);
     glint_frame_destroy(f);
     glint_render_desc rd = GLINT_RENDER_DESC_INIT;
     rd.shading = GLINT_SHADING_PHONG; /* each layer lit per pixel as it is composited */

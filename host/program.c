@@ -92,7 +92,7 @@ static const kind_info kinds[GLINT_PROGRAM_KINDS] = {
 
 glint_program_kind glint__raster_kind(const glint_kernel_features *f)
 {
-    return f->transparent && !f->depth_only && (f->per_pixel || f->shadow_vis)
+    return f->transparent && !f->depth_only && (f->per_pixel || f->shadow_vis || f->adaptive)
                ? GLINT_PROGRAM_RASTER_LIT
                : GLINT_PROGRAM_RASTER;
 }

@@ -85,8 +85,9 @@ int glint__program_kind_options(glint_program_kind kind, const glint_kernel_feat
                                 char *buf, size_t n);
 const char *glint__program_kind_name(glint_program_kind kind);
 /* The program of the raster stage for f: GLINT_PROGRAM_RASTER_LIT where the
- * raster lights transmissive layers per pixel (all lights, or the casting
- * ones), else GLINT_PROGRAM_RASTER. */
+ * raster lights transmissive layers per pixel (all lights: per-pixel and
+ * adaptive shading; or the casting ones: a shadowed Gouraud frame), else
+ * GLINT_PROGRAM_RASTER. */
 glint_program_kind glint__raster_kind(const glint_kernel_features *f);
 /* The raster records each pixel's triangle in a fourth colour plane
  * (GLINT_SHADOW_VIS, GLINT_ADAPTIVE) for glint_shadow_add's per-pixel work. */

@@ -15,8 +15,10 @@
  * far and background), so of two equal depths the earlier primitive wins.
  *
  * Uses: glint_abi.h, glint_target.h, glint_post.h, output.cl (glint_encode_tile).
- * Its per-pixel transparency (GLINT_PER_PIXEL with GLINT_TRANSPARENT) lights
- * the layers with shade.cl's glint_shade_lanes: the raster_lit program
+ * Its per-pixel transparency (GLINT_PER_PIXEL or GLINT_ADAPTIVE with
+ * GLINT_TRANSPARENT) lights the layers with shade.cl's glint_shade_lanes, and
+ * a shadowed Gouraud frame's (GLINT_SHADOW_VIS) adds their casting lights
+ * so: the raster_lit program
  * compiles lighting.cl, shadow.cl and shade.cl before it. GLINT_DEPTH_ONLY
  * (the shadow maps: host/shadow.c) draws the opaque triangles' depth and
  * nothing else.
@@ -663,7 +665,7 @@ GLINT_INLINE void glint_peel_offer(GLINT_LAYER_AS float *restrict layers, uint p
     for (int ch = 0; ch < 3; ++ch)
         fr[2 + ch] = q0 * c[ch] + q1 * c[3 + ch] + q2 * c[6 + ch];
 #if GLINT_PER_PIXEL
-    fr[2] = (float8)id;
+    fr[2] = (float8)id; /* the setup's corners are the identity: r g b are l0 l1 l2 */
 #else
     (void)id;
 #endif
@@ -1080,7 +1082,11 @@ glint_peel_tile(__constant glint_gpu_view *view, __global const uint *restrict i
 #else
                     for (int c = 0; c < 3; ++c)
                         I[c] = GLINT_G8(f + 2 + c);
-#if GLINT_SHADOW_VIS /* the casting lights, per pixel, on the vertex colour of the rest */
+#if GLINT_SHADOW_VIS || GLINT_ADAPTIVE
+                    /* per pixel at the pixel centre's barycentrics (the setup's
+                     * vertex order may be another): the casting lights on the
+                     * vertex colour of the rest; with adaptive shading the
+                     * whole model (glass is not judged: it is exact) */
                     if (glint_any(has)) {
                         glint_vf X, Y, l1, l2, cr, cg, cb;
                         glint_vi back;
@@ -1090,9 +1096,13 @@ glint_peel_tile(__constant glint_gpu_view *view, __global const uint *restrict i
                                         &back);
                         const glint_vi ids = keys | (back & (glint_vi)(int)GLINT_VIS_BACK);
                         glint_shade_lanes(view, idx, vin, vmat, materials, lights, casters,
-                                          shadows, maps, ids, l1, l2, has, GLINT_PART_CASTING, &cr,
-                                          &cg, &cb);
-                        I[0] += cr, I[1] += cg, I[2] += cb;
+                                          shadows, maps, ids, l1, l2, has,
+                                          GLINT_ADAPTIVE ? GLINT_PART_ALL : GLINT_PART_CASTING,
+                                          &cr, &cg, &cb);
+                        if (GLINT_ADAPTIVE)
+                            I[0] = cr, I[1] = cg, I[2] = cb;
+                        else
+                            I[0] += cr, I[1] += cg, I[2] += cb;
                     }
 #endif
 #endif

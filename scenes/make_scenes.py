@@ -284,7 +284,8 @@ def flat_box(sx=1.0, sy=1.0, sz=1.0):
 
 # ------------------------------------------------------------------ scenes
 def scene_demo():
-    """Default demo: seven UV spheres on a tessellated floor under five coloured lights."""
+    """Default demo: six UV spheres and a glass ball on a tessellated floor under five coloured
+    lights."""
     d = Doc("demo")
     roots = []
     floor = d.geometry(*ground(20.0, 20.0, 40, 40))
@@ -299,14 +300,16 @@ def scene_demo():
         ("blue_glossy", (2.0, -1.6), 1.1, dict(kd=[0.06, 0.13, 0.65], ks=0.7, ns=200)),
         ("teal_fresnel", (2.3, 1.5), 0.7, dict(kd=[0.05, 0.28, 0.30], ks=0.35, ns=150, fresnel=True)),
         ("violet_satin", (4.6, 0.0), 0.85, dict(kd=[0.42, 0.10, 0.50], ks=0.35, ns=20)),
-        ("ivory_small", (-1.0, 2.9), 0.45, dict(kd=[0.75, 0.72, 0.62], ks=0.4, ns=100)),
+        # glass in front of the gold sphere and the orange pool (both sides lit:
+        # the far inside of the ball is a second layer)
+        ("clear_glass", (-1.0, 2.9), 0.75, dict(kd=[0.85, 0.9, 0.95], ks=0.8, ns=200, kt=0.75,
+                                                double_sided=True)),
     ]
     for name, (x, z), r, mat in balls:
         prim = dict(sphere, material=phong(d, name, **mat))
         roots.append(d.node(name, mesh=d.mesh(name, [prim]), translation=r6([x, r, z]), scale=r6([r] * 3)))
-    # no glass here (yet): the transparent raster program would double the
-    # first run's time on a fresh machine (11.3 s against 5.8 s measured);
-    # scenes/glass.gltf shows transparency
+    # the glass costs a fresh machine's first run about 0.5 s (the
+    # transparent raster program; docs/bench.md, "The first run")
 
     roots.append(d.light("sun", {"type": "directional", "color": [1.0, 0.93, 0.82], "intensity": 0.45},
                          [-7.0, 9.0, 5.0], [0.0, 0.0, 0.0]))

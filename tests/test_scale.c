@@ -319,8 +319,10 @@ static void test_device_bytes(void **state)
         glint_frame_destroy(f);
         glint_scene_destroy(s);
     }
-    /* transparency: the layer planes, the glass per triangle and the second set
-     * of chunk bounds, as docs/pipeline.md's formula has them */
+    /* transparency: the glass per triangle and the second set of chunk bounds,
+     * as docs/pipeline.md's formula has them, and the layer planes where the
+     * composite is deferred (frost here; a plain Gouraud frame's on a CPU
+     * stay in each tile's own array) */
     {
         glint_scene *g = grid_scene(e, w, h, 300);
         glint_material_desc md = GLINT_MATERIAL_DESC_INIT;
@@ -333,7 +335,8 @@ static void test_device_bytes(void **state)
         glint_frame *f = test_render(e, g, w, h, &rd);
         st = test_stats(f);
         const uint64_t nt = g->nt, ts = (nt + 15) / 16 * 16, nc = (nt + 127) / 128;
-        const uint64_t extra = 84ull * w * h + 16 * ts + (nc + (nc + 31) / 32 + 1) * 8;
+        const uint64_t extra = (e->ctx->is_gpu ? 84ull * w * h : 0) + 16 * ts +
+                               (nc + (nc + 31) / 32 + 1) * 8;
         assert_int_equal(st.device_bytes,
                          formula(w, h, g->nv, g->nt, g->nm, g->nl) + extra);
         assert_int_equal(st.device_bytes, glint__held_bytes(f, g));

@@ -127,8 +127,8 @@ static void test_adaptive_promise(void **state)
 static void test_adaptive_gouraud_limit(void **state)
 {
     test_env *e = *state, *env = e;
-    glint_scene *s;
-    assert_int_equal(glint_scene_load_file(e->ctx, "scenes/demo.gltf", &s), GLINT_OK);
+    glint_scene *s; /* curved, lit by many light samples, and no glass (lit per pixel) */
+    assert_int_equal(glint_scene_load_file(e->ctx, "scenes/area_light.gltf", &s), GLINT_OK);
     glint_render_desc rd = GLINT_RENDER_DESC_INIT;
     glint_frame *g = test_render(e, s, 320, 180, &rd);
     rd.shading = GLINT_SHADING_ADAPTIVE;

@@ -648,13 +648,16 @@ GLINT_INLINE void glint_peel_offer(GLINT_LAYER_AS float *restrict layers, uint p
         return;
     const float8 cnt = GLINT_L8(GLINT_LAYER_COUNT);
     glint_lstore8(layers, GLINT_LAYER_COUNT * plane + p, cnt, cnt + 1.0f, mask, whole);
-    /* before[j]: the fragment goes before slot j (then before every later one) */
+    /* before[j]: the fragment goes before slot j (then before every later
+     * one); slot j holds a candidate where more than j were counted (the
+     * others hold anything: nothing is cleared) */
     int8 before[GLINT_LAYER_K];
     bool any_before = false;
 #pragma unroll
     for (int j = 0; j < GLINT_LAYER_K; ++j) {
-        before[j] = mask & glint_before(z, k, GLINT_L8(GLINT_LAYER_S(j)),
-                                        as_int8(GLINT_L8(GLINT_LAYER_S(j) + 1)));
+        before[j] = mask & ((cnt <= (float)j) |
+                            glint_before(z, k, GLINT_L8(GLINT_LAYER_S(j)),
+                                         as_int8(GLINT_L8(GLINT_LAYER_S(j) + 1))));
         any_before |= glint_any(before[j]);
     }
     if (!any_before)
@@ -885,28 +888,27 @@ GLINT_INLINE int8 glint_lanes_below(int n)
     return (int8)(0, 1, 2, 3, 4, 5, 6, 7) < n;
 }
 
-/* Stores v to plane f of the block (its lanes only). */
+/* Stores v to plane f of the block: every lane of a whole block (v must
+ * hold the others' own values there), the lanes of a block at the image's
+ * edge. */
 GLINT_INLINE void glint_layer_put(GLINT_LAYER_AS float *restrict layers, uint f, uint plane,
                                   uint p, float8 v, int8 lanes, bool whole)
 {
     glint_lstore8(layers, f * plane + p, v, v, lanes, whole);
 }
 
-/* Empties the slots of the block's lanes and zeroes their count. */
+/* Empties the slots of the block's lanes: their count is 0 (a slot holds
+ * a candidate only where the count is above its rank). */
 GLINT_INLINE void glint_peel_clear_slots(GLINT_LAYER_AS float *restrict layers, uint plane,
                                          uint p, int8 lanes, bool whole)
 {
-#pragma unroll
-    for (int j = 0; j < GLINT_LAYER_K; ++j) {
-        glint_layer_put(layers, GLINT_LAYER_S(j), plane, p, -1.0f, lanes, whole);
-        glint_layer_put(layers, GLINT_LAYER_S(j) + 1, plane, p, as_float8((int8)GLINT_LAYER_NONE),
-                        lanes, whole);
-    }
     glint_layer_put(layers, GLINT_LAYER_COUNT, plane, p, 0.0f, lanes, whole);
 }
 
-/* The peeling's start at a tile: no layer taken, nothing summed, T = 1,
- * the slots empty. */
+/* The peeling's start at a tile: no layer taken, the slots empty; in the
+ * frame's planes also nothing summed, T = 1 and no nearest layer (what
+ * glint_composite reads at every pixel). In a tile's own array those wait
+ * for the pixel's first layer (glint_peel_tile). */
 GLINT_INLINE void glint_peel_init(int x0, int y0, int x1, int y1, uint width, uint plane,
                                   GLINT_LAYER_AS float *restrict layers)
 {
@@ -917,16 +919,18 @@ GLINT_INLINE void glint_peel_init(int x0, int y0, int x1, int y1, uint width, ui
             const int n = min(8, x1 - xb + 1);
             const bool whole = n == 8;
             const int8 lanes = glint_lanes_below(n);
-            const float8 zero = 0.0f;
-            for (uint f = GLINT_LAYER_ACC_R; f <= GLINT_LAYER_ACC_B; ++f)
-                glint_layer_put(layers, f, plane, p, zero, lanes, whole);
-            glint_layer_put(layers, GLINT_LAYER_T, plane, p, 1.0f, lanes, whole);
             glint_layer_put(layers, GLINT_LAYER_LAST_Z, plane, p, INFINITY, lanes, whole);
             glint_layer_put(layers, GLINT_LAYER_LAST_KEY, plane, p, as_float8((int8)-1), lanes,
                             whole);
             glint_peel_clear_slots(layers, plane, p, lanes, whole);
+#if !GLINT_LAYER_TILE
+            const float8 zero = 0.0f;
+            for (uint f = GLINT_LAYER_ACC_R; f <= GLINT_LAYER_ACC_B; ++f)
+                glint_layer_put(layers, f, plane, p, zero, lanes, whole);
+            glint_layer_put(layers, GLINT_LAYER_T, plane, p, 1.0f, lanes, whole);
             glint_layer_put(layers, GLINT_LAYER_NEAR_KEY, plane, p,
                             as_float8((int8)GLINT_LAYER_NONE), lanes, whole);
+#endif
         }
 }
 
@@ -1059,16 +1063,26 @@ glint_peel_tile(__constant glint_gpu_view *view, __global const uint *restrict i
                     glint_any(lanes & (cnt > 2.0f)); /* more behind the two kept: another pass */
                 float8 T = GLINT_G8(GLINT_LAYER_T), acc[3], lz = GLINT_G8(GLINT_LAYER_LAST_Z);
                 float8 lk = GLINT_G8(GLINT_LAYER_LAST_KEY);
-                /* the first layer a pixel takes is its nearest of all */
+                /* the first layer a pixel takes is its nearest of all (the
+                 * other lanes keep theirs: a store of the first lanes only) */
                 const int8 first = any1 & (as_int8(lk) == -1);
+#if GLINT_DEFERRED /* the refraction shift's (a composite within the tile reads none) */
                 if (glint_any(first)) {
-                    glint_layer_put(layers, GLINT_LAYER_NEAR_KEY, lplane, lp,
-                                    GLINT_G8(GLINT_LAYER_S(0) + 1), first, whole);
-                    glint_layer_put(layers, GLINT_LAYER_NEAR_Z, lplane, lp,
-                                    GLINT_G8(GLINT_LAYER_S(0)), first, whole);
+                    glint_lstore8(layers, GLINT_LAYER_NEAR_KEY * lplane + lp,
+                                  GLINT_G8(GLINT_LAYER_NEAR_KEY), GLINT_G8(GLINT_LAYER_S(0) + 1),
+                                  first, whole);
+                    glint_lstore8(layers, GLINT_LAYER_NEAR_Z * lplane + lp,
+                                  GLINT_G8(GLINT_LAYER_NEAR_Z), GLINT_G8(GLINT_LAYER_S(0)), first,
+                                  whole);
                 }
+#endif
                 for (int c = 0; c < 3; ++c)
                     acc[c] = GLINT_G8(GLINT_LAYER_ACC_R + c);
+#if GLINT_LAYER_TILE /* nothing summed before the first layer: the array was not cleared */
+                T = select(T, 1.0f, first);
+                for (int c = 0; c < 3; ++c)
+                    acc[c] = select(acc[c], 0.0f, first);
+#endif
                 for (int slot = 0; slot < GLINT_LAYER_K; ++slot) { /* nearest first */
                     const uint f = GLINT_LAYER_S(slot);
                     const int8 has = any1 & (cnt > (float)slot);
@@ -1127,7 +1141,12 @@ glint_peel_tile(__constant glint_gpu_view *view, __global const uint *restrict i
             const uint p = (uint)y * width + (uint)xb, lp = GLINT_LINDEX(xb, y, x0, y0, width);
             const int n = min(8, x1 - xb + 1);
             const bool whole = n == 8;
-            const int8 lanes = glint_lanes_below(n);
+            /* the pixels with a layer (the others keep I_0) */
+            const int8 lanes = glint_lanes_below(n) &
+                               (as_int8(glint_lload8(layers, GLINT_LAYER_LAST_KEY * lplane + lp,
+                                                     whole, n)) != -1);
+            if (!glint_any(lanes))
+                continue;
             const float8 T = glint_lload8(layers, GLINT_LAYER_T * lplane + lp, whole, n);
             for (int c = 0; c < 3; ++c) {
                 const float8 acc =

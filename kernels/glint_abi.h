@@ -249,6 +249,13 @@ typedef struct glint_gpu_shadow {
 #define GLINT_T_BB1 23
 #define GLINT_T_FIELDS 24
 #define GLINT_BB_EMPTY 0x7fff7fff
+/* FLAGS, BB0 and BB1 are planes (field f of triangle t at f ts + t: the
+ * raster tests 8 boxes at once), the rest, what drawing a triangle reads,
+ * lies per triangle in the planes between: field f (X0..C0 + 8) of t at
+ * GLINT_T_AT(f, t, ts) = ts + GLINT_T_PAYLOAD t + f - 1, two cache lines
+ * where a triangle's 21 planes cost 21. */
+#define GLINT_T_PAYLOAD 21
+#define GLINT_T_AT(f, t, ts) ((ts) + GLINT_T_PAYLOAD * (t) + (f)-1)
 
 /* GLINT_T_FLAGS values */
 #define GLINT_TF_EMPTY 0u  /* culled: outside, degenerate, non-finite */

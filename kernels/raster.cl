@@ -342,13 +342,13 @@ static __attribute__((noinline)) void glint_setup_one(__constant glint_gpu_view 
         return;
     tri[GLINT_T_FLAGS * ts + t] = (int)(GLINT_TF_DIRECT | side);
     for (int k = 0; k < 3; ++k) {
-        tri[(GLINT_T_X0 + 2 * k) * ts + t] = s.x[k];
-        tri[(GLINT_T_Y0 + 2 * k) * ts + t] = s.y[k];
-        tri[(GLINT_T_Z0 + k) * ts + t] = as_int(s.z[k]);
-        tri[(GLINT_T_IW0 + k) * ts + t] = as_int(s.iw[k]);
+        tri[GLINT_T_AT(GLINT_T_X0 + 2 * k, t, ts)] = s.x[k];
+        tri[GLINT_T_AT(GLINT_T_Y0 + 2 * k, t, ts)] = s.y[k];
+        tri[GLINT_T_AT(GLINT_T_Z0 + k, t, ts)] = as_int(s.z[k]);
+        tri[GLINT_T_AT(GLINT_T_IW0 + k, t, ts)] = as_int(s.iw[k]);
     }
     for (int k = 0; k < 9; ++k)
-        tri[(GLINT_T_C0 + k) * ts + t] = as_int(s.c[k]);
+        tri[GLINT_T_AT(GLINT_T_C0 + k, t, ts)] = as_int(s.c[k]);
     glint_put_box(tri, ts, t, s.bx0, s.by0, s.bx1, s.by1);
 }
 
@@ -499,16 +499,20 @@ __kernel void glint_setup(__constant glint_gpu_view *view, __global const uint *
     vstore8(flags, 0, r + GLINT_T_FLAGS * ts);
     vstore8(select((int8)GLINT_BB_EMPTY, bx0 | by0 << 16, drawn), 0, r + GLINT_T_BB0 * ts);
     vstore8(select((int8)0, bx1 | by1 << 16, drawn), 0, r + GLINT_T_BB1 * ts);
-    vstore8(xa, 0, r + GLINT_T_X0 * ts), vstore8(ya, 0, r + GLINT_T_Y0 * ts);
-    vstore8(xb, 0, r + GLINT_T_X1 * ts), vstore8(yb, 0, r + GLINT_T_Y1 * ts);
-    vstore8(xc, 0, r + GLINT_T_X2 * ts), vstore8(yc, 0, r + GLINT_T_Y2 * ts);
-    vstore8(as_int8(a.z * iwa), 0, r + GLINT_T_Z0 * ts);
-    vstore8(as_int8(zb), 0, r + GLINT_T_Z1 * ts), vstore8(as_int8(zc), 0, r + GLINT_T_Z2 * ts);
-    vstore8(as_int8(iwa), 0, r + GLINT_T_IW0 * ts);
-    vstore8(as_int8(wb), 0, r + GLINT_T_IW1 * ts), vstore8(as_int8(wc), 0, r + GLINT_T_IW2 * ts);
-    const float8 col[9] = {a.r, a.g, a.b, rb, gb, bb, rc, gc, bc};
-    for (int k = 0; k < 9; ++k)
-        vstore8(as_int8(col[k]), 0, r + (GLINT_T_C0 + k) * ts);
+    /* the payload, per triangle (GLINT_T_AT): the 21 fields of each lane */
+    const int8 f[GLINT_T_PAYLOAD] = {xa, ya, xb, yb, xc, yc, as_int8(a.z * iwa), as_int8(zb),
+                                    as_int8(zc), as_int8(iwa), as_int8(wb), as_int8(wc),
+                                    as_int8(a.r), as_int8(a.g), as_int8(a.b), as_int8(rb),
+                                    as_int8(gb), as_int8(bb), as_int8(rc), as_int8(gc),
+                                    as_int8(bc)};
+    int lanes[GLINT_T_PAYLOAD][8];
+    for (int k = 0; k < GLINT_T_PAYLOAD; ++k)
+        vstore8(f[k], 0, lanes[k]);
+    for (int j = 0; j < 8; ++j) {
+        __global int *restrict q = tri + GLINT_T_AT(GLINT_T_X0, t0 + (uint)j, ts);
+        for (int k = 0; k < GLINT_T_PAYLOAD; ++k)
+            q[k] = lanes[k][j];
+    }
     if (any(clip)) { /* rare: the scalar path clips and bounds those lanes */
         int cl[8];
         vstore8(clip, 0, cl);
@@ -851,14 +855,14 @@ GLINT_INLINE void glint_draw_triangle(__constant glint_gpu_view *view,
     if (flags & GLINT_TF_DIRECT) {
 #pragma unroll
         for (int k = 0; k < 3; ++k) {
-            s[0].x[k] = tri[(GLINT_T_X0 + 2 * k) * ts + t];
-            s[0].y[k] = tri[(GLINT_T_Y0 + 2 * k) * ts + t];
-            s[0].z[k] = as_float(tri[(GLINT_T_Z0 + k) * ts + t]);
-            s[0].iw[k] = as_float(tri[(GLINT_T_IW0 + k) * ts + t]);
+            s[0].x[k] = tri[GLINT_T_AT(GLINT_T_X0 + 2 * k, t, ts)];
+            s[0].y[k] = tri[GLINT_T_AT(GLINT_T_Y0 + 2 * k, t, ts)];
+            s[0].z[k] = as_float(tri[GLINT_T_AT(GLINT_T_Z0 + k, t, ts)]);
+            s[0].iw[k] = as_float(tri[GLINT_T_AT(GLINT_T_IW0 + k, t, ts)]);
         }
 #pragma unroll
         for (int k = 0; k < 9; ++k)
-            s[0].c[k] = as_float(tri[(GLINT_T_C0 + k) * ts + t]);
+            s[0].c[k] = as_float(tri[GLINT_T_AT(GLINT_T_C0 + k, t, ts)]);
         const int b0 = tri[GLINT_T_BB0 * ts + t], b1 = tri[GLINT_T_BB1 * ts + t];
         s[0].bx0 = b0 & 0xffff, s[0].by0 = b0 >> 16, s[0].bx1 = b1 & 0xffff, s[0].by1 = b1 >> 16;
     } else {

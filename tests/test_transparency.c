@@ -151,6 +151,19 @@ static void test_composite_formula(void **state)
     glint_scene_destroy(s);
 }
 
+/* a and b hold the same 8-bit image and the same linear floats */
+static void expect_same_frames(glint_frame *a, glint_frame *b)
+{
+    uint8_t *ra = rgb8_copy(a), *rb = rgb8_copy(b);
+    assert_memory_equal(ra, rb, (size_t)W * H * 3);
+    glint_image la = GLINT_IMAGE_INIT, lb = GLINT_IMAGE_INIT;
+    assert_int_equal(glint_frame_get_image(a, GLINT_IMAGE_KIND_RGB_LINEAR, &la), GLINT_OK);
+    assert_int_equal(glint_frame_get_image(b, GLINT_IMAGE_KIND_RGB_LINEAR, &lb), GLINT_OK);
+    assert_memory_equal(la.data, lb.data, (size_t)W * H * 3 * sizeof(float));
+    free(ra);
+    free(rb);
+}
+
 /* The same bytes whatever the order of the quads (and their triangles) in
  * the scene: the composite orders by depth (Gouraud and per pixel). */
 static void test_order_independent(void **state)
@@ -166,16 +179,9 @@ static void test_order_independent(void **state)
         glint_render_desc rd = GLINT_RENDER_DESC_INIT;
         rd.shading = per_pixel ? GLINT_SHADING_PHONG : GLINT_SHADING_GOURAUD;
         glint_frame *fa = test_render(e, a, W, H, &rd), *fb = test_render(e, b, W, H, &rd);
-        uint8_t *ra = rgb8_copy(fa), *rb = rgb8_copy(fb);
-        assert_memory_equal(ra, rb, (size_t)W * H * 3);
-        glint_image la = GLINT_IMAGE_INIT, lb = GLINT_IMAGE_INIT;
-        assert_int_equal(glint_frame_get_image(fa, GLINT_IMAGE_KIND_RGB_LINEAR, &la), GLINT_OK);
-        assert_int_equal(glint_frame_get_image(fb, GLINT_IMAGE_KIND_RGB_LINEAR, &lb), GLINT_OK);
-        assert_memory_equal(la.data, lb.data, (size_t)W * H * 3 * sizeof(float));
+        expect_same_frames(fa, fb);
         if (per_pixel) /* flat quads lit per pixel: the same composite */
             expect_composite(fa, layered, n, "per pixel");
-        free(ra);
-        free(rb);
         glint_frame_destroy(fa);
         glint_frame_destroy(fb);
     }
@@ -205,17 +211,10 @@ static void test_64_layers(void **state)
      * bytes counted only where it is made */
     const glint_kernel_features global = {.global_layers = true};
     glint_frame *g = test_render_with(e, s, W, H, NULL, &global);
-    uint8_t *ra = rgb8_copy(f), *rb = rgb8_copy(g);
-    assert_memory_equal(ra, rb, (size_t)W * H * 3);
-    glint_image la = GLINT_IMAGE_INIT, lb = GLINT_IMAGE_INIT;
-    assert_int_equal(glint_frame_get_image(f, GLINT_IMAGE_KIND_RGB_LINEAR, &la), GLINT_OK);
-    assert_int_equal(glint_frame_get_image(g, GLINT_IMAGE_KIND_RGB_LINEAR, &lb), GLINT_OK);
-    assert_memory_equal(la.data, lb.data, (size_t)W * H * 3 * sizeof(float));
+    expect_same_frames(f, g);
     const glint_render_stats sf = test_stats(f), sg = test_stats(g);
     assert_int_equal(sg.device_bytes - sf.device_bytes,
                      (uint64_t)W * H * GLINT_LAYER_PLANES * sizeof(float));
-    free(ra);
-    free(rb);
     glint_frame_destroy(g);
     glint_frame_destroy(f);
     glint_render_desc rd = GLINT_RENDER_DESC_INIT;

@@ -32,7 +32,7 @@ run() { # name scene args...
             best=$wall
             b=$(sed -n 's/.*"build_ms":\([0-9.]*\).*/\1/p' "$tmp/json")
             f=$(sed -n 's/.*"first_frame_ms":\([0-9.]*\).*/\1/p' "$tmp/json")
-            progs=$(sed -n 's/^glint: info: \([a-z]*\) kernel program built in \([0-9.]*\) ms/\1 \2/p' \
+            progs=$(sed -n 's/^glint: info: \([a-z_]*\) kernel program built in \([0-9.]*\) ms/\1 \2/p' \
                 "$tmp/log" | awk '{printf "%s%s %.0f", (NR>1?", ":""), $1, $2}')
             t2=$(date +%s.%N)
             POCL_CACHE_DIR=$cache "$glint" render "$@" -o "$tmp/out.png" > /dev/null 2>&1

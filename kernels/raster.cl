@@ -1042,8 +1042,8 @@ glint_peel_tile(__constant glint_gpu_view *view, __global const uint *restrict i
                 __global const float *restrict vout, __global const int *restrict tri,
                 __global const int *restrict bounds, __global const float *restrict tkt,
                 __global float *restrict color, __global float *restrict depth,
-                GLINT_LAYER_AS float *restrict layers, GLINT_LIT_PARAMS, int tx, int ty, int x0, int y0,
-                int x1, int y1, bool clear)
+                GLINT_LAYER_AS float *restrict layers, GLINT_LIT_PARAMS, int tx, int ty, int x0,
+                int y0, int x1, int y1, bool clear)
 {
     const uint width = view->width, plane = view->width * view->height;
     const uint lplane = GLINT_LPLANE(plane);
@@ -1217,7 +1217,7 @@ glint_raster_body(__constant glint_gpu_view *view, __global const uint *restrict
     drawn |= glass;
 #if GLINT_DEFERRED
     if (!glass) /* glint_composite reads every pixel's layers */
-        glint_peel_init(x0, y0, x1, y1, width, plane, layers);
+        glint_peel_init(x0, y0, x1, y1, width, plane, tl);
 #endif
 #endif
 #if GLINT_ADAPTIVE

@@ -191,14 +191,6 @@ typedef struct glint_gpu_shadow {
 #define GLINT_VOUT_FIELDS_ONE_SIDED 7
 #define GLINT_VOUT_FIELDS 10
 
-/* The planes of the transparency pass (float, plane k of pixel p at
- * k * W * H + p; kernels/raster.cl, glint_peel_tile): the sums
- * acc = sum T (1 - kt) I, the transmittance T, the last layer taken (depth,
- * triangle index as int bits), GLINT_LAYER_K slots for the pass's nearest
- * candidates (depth, index, intensity r g b, kt; per-pixel shading keeps
- * the fragment's visibility id and barycentrics l1 l2 where r g b go, and
- * lights it when it is composited) and their count, and the nearest layer
- * of all. */
 /* Per-triangle glass (float SoA, stride glint_gpu_view.tri_stride): kt,
  * ior, thickness, frost. */
 #define GLINT_TGLASS_KT 0
@@ -206,6 +198,15 @@ typedef struct glint_gpu_shadow {
 #define GLINT_TGLASS_THICKNESS 2
 #define GLINT_TGLASS_FROST 3
 #define GLINT_TGLASS_FIELDS 4
+
+/* The planes of the transparency pass (float, plane k of pixel p at
+ * k * W * H + p; kernels/raster.cl, glint_peel_tile): the sums
+ * acc = sum T (1 - kt) I, the transmittance T, the last layer taken (depth,
+ * triangle index as int bits), GLINT_LAYER_K slots for the pass's nearest
+ * candidates in either order (depth, index, intensity r g b, kt; per-pixel
+ * shading keeps the fragment's visibility id and barycentrics l1 l2 where
+ * r g b go, and lights it when it is composited) and their count, and the
+ * nearest layer of all. */
 #define GLINT_LAYER_ACC_R 0
 #define GLINT_LAYER_ACC_G 1
 #define GLINT_LAYER_ACC_B 2
@@ -214,7 +215,7 @@ typedef struct glint_gpu_shadow {
 #define GLINT_LAYER_LAST_KEY 5
 #define GLINT_LAYER_K 2    /* candidates a pass keeps per pixel (the k-buffer's k) */
 #define GLINT_LAYER_SLOT 6 /* planes of a slot: z, key, r, g, b, kt */
-#define GLINT_LAYER_S(j) (6 + GLINT_LAYER_SLOT * (j)) /* slot j, nearest first */
+#define GLINT_LAYER_S(j) (6 + GLINT_LAYER_SLOT * (j)) /* slot j (either order) */
 #define GLINT_LAYER_COUNT GLINT_LAYER_S(GLINT_LAYER_K)
 /* the nearest layer of all (the refraction shift's): triangle index, depth */
 #define GLINT_LAYER_NEAR_KEY (GLINT_LAYER_COUNT + 1)

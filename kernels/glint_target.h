@@ -57,8 +57,19 @@ GLINT_INLINE uint glint_bits8(glint_vi m)
 #endif
 }
 
+/* the largest lane, NaN lanes left out (fmax; once per block) */
+GLINT_INLINE float glint_hmax(glint_vf x)
+{
+    const float4 a = fmax(x.lo, x.hi);
+    const float2 b = fmax(a.lo, a.hi);
+    return fmax(b.x, b.y);
+}
+
 /* the lowest set bit's index (x != 0) */
 GLINT_INLINE uint glint_lowest(uint x) { return 31 - clz(x & (0u - x)); }
+
+/* the highest set bit's index (x != 0) */
+GLINT_INLINE uint glint_highest(uint x) { return 31 - clz(x); }
 
 /* any lane set (0 or -1 lanes): PoCL's any() tests the lanes one branch
  * at a time, so an OR tree the compiler lowers to a few vector ops, or

@@ -487,14 +487,6 @@ typedef struct glint_vbound {
     bool cone;
 } glint_vbound;
 
-/* the largest lane, NaN lanes left out (fmax; once per block) */
-GLINT_INLINE float glint_hmax(glint_vf x)
-{
-    const float4 a = fmax(x.lo, x.hi);
-    const float2 b = fmax(a.lo, a.hi);
-    return fmax(b.x, b.y);
-}
-
 GLINT_INLINE float glint_hsum(glint_vf x)
 {
     const float4 a = x.lo + x.hi;

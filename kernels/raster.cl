@@ -637,34 +637,40 @@ GLINT_INLINE int8 glint_before(float8 za, int8 ka, float8 zb, int8 kb)
  * opaque depth) a transmissive fragment at depth z of triangle key with
  * transmission kt and intensity q0 c[0..2] + q1 c[3..5] + q2 c[6..8] (with
  * per-pixel shading the barycentrics l0 l1 l2, of which l0 is replaced by
- * the visibility id): where it lies behind the layer the last pass took, it
- * is counted and kept if it is one of the two nearest such (slot 1 before
- * slot 2; glint_peel_tile). */
+ * the visibility id): where it lies behind the layer the last pass took
+ * (taken: some pass took one; zlim < inf in glint_draw), it is counted
+ * and kept if it is one of the two nearest such. The two slots hold those
+ * in either order (glint_peel_tile sorts them): a fragment takes the first
+ * empty slot, else the farther one's where it goes before that; one
+ * slot's planes are written, none moved. */
+#if GLINT_LAYER_K != 2
+#error "glint_peel_offer and glint_peel_tile keep two candidates a pixel"
+#endif
 GLINT_INLINE void glint_peel_offer(GLINT_LAYER_AS float *restrict layers, uint plane, uint p,
-                                   bool whole, int n, int8 mask, float8 z, int key, float id,
-                                   float kt, float8 q0, float8 q1, float8 q2, const float *c)
+                                   bool whole, int n, bool taken, int8 mask, float8 z, int key,
+                                   float id, float kt, float8 q0, float8 q1, float8 q2,
+                                   const float *c)
 {
 #define GLINT_L8(f) glint_lload8(layers, (f)*plane + p, whole, n)
     const int8 k = (int8)key;
-    mask &=
-        glint_before(GLINT_L8(GLINT_LAYER_LAST_Z), as_int8(GLINT_L8(GLINT_LAYER_LAST_KEY)), z, k);
-    if (!glint_any(mask))
-        return;
+    if (taken) {
+        mask &= glint_before(GLINT_L8(GLINT_LAYER_LAST_Z), as_int8(GLINT_L8(GLINT_LAYER_LAST_KEY)),
+                             z, k);
+        if (!glint_any(mask))
+            return;
+    }
     const float8 cnt = GLINT_L8(GLINT_LAYER_COUNT);
     glint_lstore8(layers, GLINT_LAYER_COUNT * plane + p, cnt, cnt + 1.0f, mask, whole);
-    /* before[j]: the fragment goes before slot j (then before every later
-     * one); slot j holds a candidate where more than j were counted (the
-     * others hold anything: nothing is cleared) */
-    int8 before[GLINT_LAYER_K];
-    bool any_before = false;
-#pragma unroll
-    for (int j = 0; j < GLINT_LAYER_K; ++j) {
-        before[j] = mask & ((cnt <= (float)j) |
-                            glint_before(z, k, GLINT_L8(GLINT_LAYER_S(j)),
-                                         as_int8(GLINT_L8(GLINT_LAYER_S(j) + 1))));
-        any_before |= glint_any(before[j]);
-    }
-    if (!any_before)
+    /* slot j holds a candidate where more than j were counted (the others
+     * hold anything: nothing is cleared) */
+    const float8 z0 = GLINT_L8(GLINT_LAYER_S(0)), z1 = GLINT_L8(GLINT_LAYER_S(1));
+    const int8 k0 = as_int8(GLINT_L8(GLINT_LAYER_S(0) + 1));
+    const int8 k1 = as_int8(GLINT_L8(GLINT_LAYER_S(1) + 1));
+    const int8 both = cnt > 1.0f, far1 = glint_before(z0, k0, z1, k1);
+    int8 to[2];
+    to[0] = mask & select(cnt <= 0.0f, ~far1 & glint_before(z, k, z0, k0), both);
+    to[1] = mask & select(cnt > 0.0f, far1 & glint_before(z, k, z1, k1), both);
+    if (!glint_any(to[0] | to[1]))
         return;
     float8 fr[GLINT_LAYER_SLOT];
     fr[0] = z, fr[1] = as_float8(k), fr[5] = (float8)kt;
@@ -676,38 +682,35 @@ GLINT_INLINE void glint_peel_offer(GLINT_LAYER_AS float *restrict layers, uint p
 #else
     (void)id;
 #endif
-        /* insertion from the last slot down: slot j takes slot j - 1 where the
-         * fragment goes before that one too, else the fragment */
 #pragma unroll
-    for (int j = GLINT_LAYER_K - 1; j >= 0; --j) {
-        if (!glint_any(before[j]))
+    for (int j = 0; j < 2; ++j) {
+        if (!glint_any(to[j]))
             continue;
 #pragma unroll
-        for (int f = 0; f < GLINT_LAYER_SLOT; ++f) {
-            const uint pj = (GLINT_LAYER_S(j) + f) * plane + p;
-            const float8 from = j > 0
-                                    ? select(fr[f], GLINT_L8(GLINT_LAYER_S(j > 0 ? j - 1 : 0) + f),
-                                             before[j > 0 ? j - 1 : 0])
-                                    : fr[f];
-            glint_lstore8(layers, pj, GLINT_L8(GLINT_LAYER_S(j) + f), from, before[j], whole);
-        }
+        for (int f = 0; f < GLINT_LAYER_SLOT; ++f)
+            glint_lstore8(layers, (GLINT_LAYER_S(j) + f) * plane + p,
+                          GLINT_L8(GLINT_LAYER_S(j) + f), fr[f], to[j], whole);
     }
 #undef GLINT_L8
 }
 #endif
 
 /* Draws one snapped triangle into the pixel rectangle [x0,x1] x [y0,y1] of
- * a tile, in blocks of 8 pixels aligned to the tile (explicit vectors:
- * PoCL keeps them as SIMD). Coverage is decided by the exact 64-bit edge
- * functions; barycentrics are float32 from the edge value at each block
- * start plus the per-pixel step. */
-GLINT_INLINE void glint_draw(const glint_stri *t, int x0, int y0, int x1, int y1, uint width,
-                             uint plane, bool linear, float id, __global float *restrict color,
-                             __global float *restrict depth, const bool peel, uint key, float kt,
+ * the tile whose first pixel is (tile_x0, tile_y0), in blocks of 8 pixels
+ * aligned to the tile (explicit vectors: PoCL keeps them as SIMD).
+ * Coverage is decided by the exact 64-bit edge functions; barycentrics are
+ * float32 from the edge value at each block start plus the per-pixel step.
+ * A peeling pass skips a triangle whose every depth is above zlim: all of
+ * it lies in front of the layers the pass looks for. */
+GLINT_INLINE void glint_draw(const glint_stri *t, int tile_x0, int tile_y0, int x0, int y0, int x1,
+                             int y1, float zlim, uint width, uint plane, bool linear, float id,
+                             __global float *restrict color, __global float *restrict depth,
+                             const bool peel, uint key, float kt,
                              GLINT_LAYER_AS float *restrict layers)
 {
-    const int tile_x0 = x0, tile_y0 = y0;
     (void)tile_y0;
+    if (peel && fmin(fmin(t->z[0], t->z[1]), t->z[2]) > zlim)
+        return;
     x0 = max(x0, t->bx0), y0 = max(y0, t->by0);
     x1 = min(x1, t->bx1), y1 = min(y1, t->by1);
     if (x0 > x1 || y0 > y1)
@@ -782,8 +785,8 @@ GLINT_INLINE void glint_draw(const glint_stri *t, int x0, int y0, int x1, int y1
 #if GLINT_TRANSPARENT
             if (peel) {
                 glint_peel_offer(layers, GLINT_LPLANE(plane),
-                                 GLINT_LINDEX(xb, y, tile_x0, tile_y0, width), whole, n, pass, z,
-                                 (int)key, id, kt, q0, q1, q2, t->c);
+                                 GLINT_LINDEX(xb, y, tile_x0, tile_y0, width), whole, n,
+                                 zlim < INFINITY, pass, z, (int)key, id, kt, q0, q1, q2, t->c);
                 continue;
             }
 #endif
@@ -839,12 +842,14 @@ static __attribute__((noinline)) int glint_clip_fan(__constant glint_gpu_view *v
 }
 
 /* Draws triangle t (its setup record, or clipped again from the vertex
- * data) into the tile's pixel rectangle. */
+ * data) into the pixel rectangle [x0,x1] x [y0,y1] of the tile at
+ * (tile_x0, tile_y0) (glint_draw). */
 GLINT_INLINE void glint_draw_triangle(__constant glint_gpu_view *view,
                                       __global const uint *restrict idx,
                                       __global const float *restrict vout,
-                                      __global const int *restrict tri, uint t, uint flags, int x0,
-                                      int y0, int x1, int y1, __global float *restrict color,
+                                      __global const int *restrict tri, uint t, uint flags,
+                                      int tile_x0, int tile_y0, int x0, int y0, int x1, int y1,
+                                      float zlim, __global float *restrict color,
                                       __global float *restrict depth, const bool peel, float kt,
                                       GLINT_LAYER_AS float *restrict layers)
 {
@@ -869,7 +874,8 @@ GLINT_INLINE void glint_draw_triangle(__constant glint_gpu_view *view,
         n = glint_clip_fan(view, idx, vout, t, back, s);
     }
     for (int k = 0; k < n; ++k)
-        glint_draw(&s[k], x0, y0, x1, y1, width, plane, view->interp_linear != 0,
+        glint_draw(&s[k], tile_x0, tile_y0, x0, y0, x1, y1, zlim, width, plane,
+                   view->interp_linear != 0,
                    glint_vis_id(t, back), color, depth, peel, t, kt, layers);
 }
 
@@ -938,7 +944,12 @@ GLINT_INLINE void glint_peel_init(int x0, int y0, int x1, int y1, uint width, ui
         }
 }
 
-/* One copy of the pass (and of glint_draw inside it) for both the opaque
+/* One pass over the triangles that reach tile (tx, ty), pixels [x0,x1] x
+ * [y0,y1]: the opaque ones, or with peel the transmissive ones, drawn
+ * into the part rect (x0, y0, x1, y1) of the tile, zlim the peeling's
+ * depth limit (glint_draw); clear and init: the tile's lazy clear and the
+ * peeling's start, at its first triangle. Returns whether one reached it.
+ * One copy of the pass (and of glint_draw inside it) for both the opaque
  * and the peeling passes where there are both: two inlined copies made
  * the transparent raster's first build 1.3 s longer. */
 #if GLINT_TRANSPARENT
@@ -953,7 +964,8 @@ GLINT_PASS bool glint_tile_pass(__constant glint_gpu_view *view, __global const 
                                 __global const float *restrict tkt, __global float *restrict color,
                                 __global float *restrict depth,
                                 GLINT_LAYER_AS float *restrict layers, int tx, int ty, int x0,
-                                int y0, int x1, int y1, const bool peel, bool clear, bool init)
+                                int y0, int x1, int y1, int4 rect, float zlim, const bool peel,
+                                bool clear, bool init)
 {
     const uint ts = view->tri_stride, nc = view->num_chunks, nt = view->num_triangles;
     const uint width = view->width, plane = view->width * view->height;
@@ -989,8 +1001,8 @@ GLINT_PASS bool glint_tile_pass(__constant glint_gpu_view *view, __global const 
                 const uint t1 = min((c + 1) * GLINT_CHUNK, nt);
                 for (uint t8 = c * GLINT_CHUNK; t8 < t1; t8 += 8) {
                     uint hits = glint_overlaps8(vload8(0, tri + GLINT_T_BB0 * ts + t8),
-                                                vload8(0, tri + GLINT_T_BB1 * ts + t8), x0, y0, x1,
-                                                y1, t1 - t8);
+                                                vload8(0, tri + GLINT_T_BB1 * ts + t8), rect.x,
+                                                rect.y, rect.z, rect.w, t1 - t8);
 #if GLINT_TRANSPARENT
                     /* the pass's own triangles (tkt is padded to the SoA stride) */
                     const int8 glass = vload8(0, tkt + t8) > 0.0f;
@@ -1013,8 +1025,9 @@ GLINT_PASS bool glint_tile_pass(__constant glint_gpu_view *view, __global const 
                         }
                         reached = true;
                         glint_draw_triangle(view, idx, vout, tri, t,
-                                            (uint)tri[GLINT_T_FLAGS * ts + t], x0, y0, x1, y1,
-                                            color, depth, peel, kt, layers);
+                                            (uint)tri[GLINT_T_FLAGS * ts + t], x0, y0, rect.x,
+                                            rect.y, rect.z, rect.w, zlim, color, depth, peel, kt,
+                                            layers);
                     }
                 }
             }
@@ -1047,13 +1060,20 @@ glint_peel_tile(__constant glint_gpu_view *view, __global const uint *restrict i
 {
     const uint width = view->width, plane = view->width * view->height;
     const uint lplane = GLINT_LPLANE(plane);
-    for (bool took = true, first = true; took; first = false) {
-        took = false;
+    /* a later pass draws only the box of the pixels that counted more than
+     * two, and only triangles that reach behind their last layers (zlim:
+     * the farthest of those, glint_draw) */
+    int4 rect = (int4)(x0, y0, x1, y1);
+    float zlim = INFINITY;
+    for (bool first = true; rect.x <= rect.z; first = false) {
         if (!glint_tile_pass(view, idx, vout, tri, bounds, tkt, color, depth, layers, tx, ty, x0,
-                             y0, x1, y1, true, first && clear, first))
+                             y0, x1, y1, rect, zlim, true, first && clear, first) &&
+            first)
             return false; /* no transmissive triangle reaches the tile: colour stays I_0 */
-        for (int y = y0; y <= y1; ++y)
-            for (int xb = x0; xb <= x1; xb += 8) {
+        int4 next = (int4)(x1 + 1, y1 + 1, x0 - 1, y0 - 1); /* empty */
+        float znext = -INFINITY;
+        for (int y = rect.y; y <= rect.w; ++y)
+            for (int xb = x0 + ((rect.x - x0) & ~7); xb <= rect.z; xb += 8) {
                 const uint p = (uint)y * width + (uint)xb, lp = GLINT_LINDEX(xb, y, x0, y0, width);
                 const int n = min(8, x1 - xb + 1);
                 const bool whole = n == 8;
@@ -1063,21 +1083,29 @@ glint_peel_tile(__constant glint_gpu_view *view, __global const uint *restrict i
                 const int8 any1 = lanes & (cnt > 0.0f);
                 if (!glint_any(any1))
                     continue;
-                took |=
-                    glint_any(lanes & (cnt > 2.0f)); /* more behind the two kept: another pass */
+                /* more behind the two kept: another pass */
+                const int8 more = lanes & (cnt > 2.0f);
+                const uint mbits = glint_bits8(more);
                 float8 T = GLINT_G8(GLINT_LAYER_T), acc[3], lz = GLINT_G8(GLINT_LAYER_LAST_Z);
                 float8 lk = GLINT_G8(GLINT_LAYER_LAST_KEY);
+                /* the slots in either order (glint_peel_offer): slot 1 the
+                 * nearer where both hold and it goes first */
+                const int8 swap = any1 & (cnt > 1.0f) &
+                                  glint_before(GLINT_G8(GLINT_LAYER_S(1)),
+                                               as_int8(GLINT_G8(GLINT_LAYER_S(1) + 1)),
+                                               GLINT_G8(GLINT_LAYER_S(0)),
+                                               as_int8(GLINT_G8(GLINT_LAYER_S(0) + 1)));
+#define GLINT_N8(j, x) /* field x of the pass's j-th nearest */                                    \
+    select(GLINT_G8(GLINT_LAYER_S(j) + (x)), GLINT_G8(GLINT_LAYER_S(1 - (j)) + (x)), swap)
                 /* the first layer a pixel takes is its nearest of all (the
                  * other lanes keep theirs: a store of the first lanes only) */
                 const int8 first = any1 & (as_int8(lk) == -1);
 #if GLINT_DEFERRED /* the refraction shift's (a composite within the tile reads none) */
                 if (glint_any(first)) {
                     glint_lstore8(layers, GLINT_LAYER_NEAR_KEY * lplane + lp,
-                                  GLINT_G8(GLINT_LAYER_NEAR_KEY), GLINT_G8(GLINT_LAYER_S(0) + 1),
-                                  first, whole);
+                                  GLINT_G8(GLINT_LAYER_NEAR_KEY), GLINT_N8(0, 1), first, whole);
                     glint_lstore8(layers, GLINT_LAYER_NEAR_Z * lplane + lp,
-                                  GLINT_G8(GLINT_LAYER_NEAR_Z), GLINT_G8(GLINT_LAYER_S(0)), first,
-                                  whole);
+                                  GLINT_G8(GLINT_LAYER_NEAR_Z), GLINT_N8(0, 0), first, whole);
                 }
 #endif
                 for (int c = 0; c < 3; ++c)
@@ -1088,18 +1116,18 @@ glint_peel_tile(__constant glint_gpu_view *view, __global const uint *restrict i
                     acc[c] = select(acc[c], 0.0f, first);
 #endif
                 for (int slot = 0; slot < GLINT_LAYER_K; ++slot) { /* nearest first */
-                    const uint f = GLINT_LAYER_S(slot);
                     const int8 has = any1 & (cnt > (float)slot);
-                    const float8 kt = GLINT_G8(f + 5), w = T * (1.0f - kt);
+                    const float8 kt = GLINT_N8(slot, 5), w = T * (1.0f - kt);
                     float8 I[3] = {0.0f, 0.0f, 0.0f};
 #if GLINT_PER_PIXEL /* the fragment is lit here, once: it is a layer */
                     if (glint_any(has))
-                        glint_shade_lanes(view, idx, vin, vmat, materials, lights, casters,
-                                          shadows, maps, as_int8(GLINT_G8(f + 2)), GLINT_G8(f + 3),
-                                          GLINT_G8(f + 4), has, GLINT_PART_ALL, &I[0], &I[1], &I[2]);
+                        glint_shade_lanes(view, idx, vin, vmat, materials, lights, casters, shadows,
+                                          maps, as_int8(GLINT_N8(slot, 2)), GLINT_N8(slot, 3),
+                                          GLINT_N8(slot, 4), has, GLINT_PART_ALL, &I[0], &I[1],
+                                          &I[2]);
 #else
                     for (int c = 0; c < 3; ++c)
-                        I[c] = GLINT_G8(f + 2 + c);
+                        I[c] = GLINT_N8(slot, 2 + c);
 #if GLINT_SHADOW_VIS || GLINT_ADAPTIVE
                     /* per pixel at the pixel centre's barycentrics (the setup's
                      * vertex order may be another): the casting lights on the
@@ -1108,15 +1136,15 @@ glint_peel_tile(__constant glint_gpu_view *view, __global const uint *restrict i
                     if (glint_any(has)) {
                         glint_vf X, Y, l1, l2, cr, cg, cb;
                         glint_vi back;
-                        const glint_vi keys = as_int8(GLINT_G8(f + 1));
+                        const glint_vi keys = as_int8(GLINT_N8(slot, 1));
                         glint_pixel_ndc(p, width, view->height, &X, &Y);
                         glint_clip_bary(idx, vout, view->vertex_stride, keys, has, X, Y, &l1, &l2,
                                         &back);
                         const glint_vi ids = keys | (back & (glint_vi)(int)GLINT_VIS_BACK);
-                        glint_shade_lanes(view, idx, vin, vmat, materials, lights, casters,
-                                          shadows, maps, ids, l1, l2, has,
-                                          GLINT_ADAPTIVE ? GLINT_PART_ALL : GLINT_PART_CASTING,
-                                          &cr, &cg, &cb);
+                        glint_shade_lanes(view, idx, vin, vmat, materials, lights, casters, shadows,
+                                          maps, ids, l1, l2, has,
+                                          GLINT_ADAPTIVE ? GLINT_PART_ALL : GLINT_PART_CASTING, &cr,
+                                          &cg, &cb);
                         if (GLINT_ADAPTIVE)
                             I[0] = cr, I[1] = cg, I[2] = cb;
                         else
@@ -1127,9 +1155,10 @@ glint_peel_tile(__constant glint_gpu_view *view, __global const uint *restrict i
                     for (int c = 0; c < 3; ++c)
                         acc[c] = select(acc[c], acc[c] + w * I[c], has);
                     T = select(T, T * kt, has);
-                    lz = select(lz, GLINT_G8(f), has);
-                    lk = select(lk, GLINT_G8(f + 1), has);
+                    lz = select(lz, GLINT_N8(slot, 0), has);
+                    lk = select(lk, GLINT_N8(slot, 1), has);
                 }
+#undef GLINT_N8
 #undef GLINT_G8
                 for (int c = 0; c < 3; ++c)
                     glint_layer_put(layers, GLINT_LAYER_ACC_R + c, lplane, lp, acc[c], any1, whole);
@@ -1137,7 +1166,13 @@ glint_peel_tile(__constant glint_gpu_view *view, __global const uint *restrict i
                 glint_layer_put(layers, GLINT_LAYER_LAST_Z, lplane, lp, lz, any1, whole);
                 glint_layer_put(layers, GLINT_LAYER_LAST_KEY, lplane, lp, lk, any1, whole);
                 glint_peel_clear_slots(layers, lplane, lp, any1, whole);
+                if (mbits) {
+                    next = (int4)(min(next.x, xb + (int)glint_lowest(mbits)), min(next.y, y),
+                                  max(next.z, xb + (int)glint_highest(mbits)), y);
+                    znext = fmax(znext, glint_hmax(select((float8)(-INFINITY), lz, more)));
+                }
             }
+        rect = next, zlim = znext;
     }
 #if !GLINT_DEFERRED /* else glint_composite composites, once every tile is drawn */
     for (int y = y0; y <= y1; ++y)
@@ -1209,7 +1244,8 @@ glint_raster_body(__constant glint_gpu_view *view, __global const uint *restrict
     __global float *restrict tl = layers;
 #endif
     bool drawn = glint_tile_pass(view, idx, vout, tri, bounds, tkt, color, depth, tl, tx, ty, x0,
-                                 y0, x1, y1, false, fused, false);
+                                 y0, x1, y1, (int4)(x0, y0, x1, y1), INFINITY, false, fused,
+                                 false);
 #if GLINT_TRANSPARENT && !GLINT_DEPTH_ONLY
     const bool glass = glint_peel_tile(view, idx, vout, tri, bounds, tkt, color, depth, tl,
                                        vin, vmat, materials, lights, casters, shadows, maps, tx,

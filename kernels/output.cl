@@ -50,7 +50,8 @@ __kernel void glint_encode_grey(__constant glint_gpu_post *pp, __global const fl
  * nothing of a tile it does not) gets the background's code, the code of
  * 0, which is what the separate encode gives the cleared colour. With
  * masked false (a program with transmissive triangles, whose raster clears
- * the colour of a drawn tile too) every pixel of a drawn tile is encoded. */
+ * the colour of a drawn tile too: glass over the background has no depth)
+ * a pixel whose colour is still the cleared +0 gets that code too. */
 GLINT_INLINE void glint_encode_tile(__constant glint_gpu_post *pp, __global const float *restrict t,
                                     __global const ushort *restrict index,
                                     __global const uchar *restrict qtab,
@@ -73,8 +74,10 @@ GLINT_INLINE void glint_encode_tile(__constant glint_gpu_post *pp, __global cons
         for (int x = x0; x <= x1; ++x, o += 3) {
             const uint p = row + (uint)x;
             uchar r = bg, g = bg, b = bg;
-            if (!masked || depth[p] != 0.0f) {
-                const float cr = color[p], cg = color[plane + p], cb = color[2 * plane + p];
+            const float cr = color[p], cg = color[plane + p], cb = color[2 * plane + p];
+            /* the background: no triangle's depth, or with glass the cleared
+             * colour, +0 (the code of 0: bg) */
+            if (masked ? depth[p] != 0.0f : (as_uint(cr) | as_uint(cg) | as_uint(cb)) != 0u) {
                 if (grey) {
                     r = g = b = qtab[glint_post_code(pp, t, index, glint_post_luma(cr, cg, cb))];
                 } else {

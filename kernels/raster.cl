@@ -858,16 +858,26 @@ GLINT_INLINE void glint_draw_triangle(__constant glint_gpu_view *view,
     glint_stri s[GLINT_CLIP_MAX - 2];
     int n = 1;
     if (flags & GLINT_TF_DIRECT) {
+        /* the record's 21 words in three plain loads (indexed one by one,
+         * they became gathers) */
+        __global const int *restrict rec = tri + GLINT_T_AT(1, t, ts);
+        int w[GLINT_T_PAYLOAD];
+        vstore8(vload8(0, rec), 0, w); /* 256-bit: no zmm on AVX-512 parts */
+        vstore8(vload8(0, rec + 8), 0, w + 8);
+        vstore4(vload4(0, rec + 16), 0, w + 16);
+        w[20] = rec[20];
+#define GLINT_W(f) w[(f)-1]
 #pragma unroll
         for (int k = 0; k < 3; ++k) {
-            s[0].x[k] = tri[GLINT_T_AT(GLINT_T_X0 + 2 * k, t, ts)];
-            s[0].y[k] = tri[GLINT_T_AT(GLINT_T_Y0 + 2 * k, t, ts)];
-            s[0].z[k] = as_float(tri[GLINT_T_AT(GLINT_T_Z0 + k, t, ts)]);
-            s[0].iw[k] = as_float(tri[GLINT_T_AT(GLINT_T_IW0 + k, t, ts)]);
+            s[0].x[k] = GLINT_W(GLINT_T_X0 + 2 * k);
+            s[0].y[k] = GLINT_W(GLINT_T_Y0 + 2 * k);
+            s[0].z[k] = as_float(GLINT_W(GLINT_T_Z0 + k));
+            s[0].iw[k] = as_float(GLINT_W(GLINT_T_IW0 + k));
         }
 #pragma unroll
         for (int k = 0; k < 9; ++k)
-            s[0].c[k] = as_float(tri[GLINT_T_AT(GLINT_T_C0 + k, t, ts)]);
+            s[0].c[k] = as_float(GLINT_W(GLINT_T_C0 + k));
+#undef GLINT_W
         const int b0 = tri[GLINT_T_BB0 * ts + t], b1 = tri[GLINT_T_BB1 * ts + t];
         s[0].bx0 = b0 & 0xffff, s[0].by0 = b0 >> 16, s[0].bx1 = b1 & 0xffff, s[0].by1 = b1 >> 16;
     } else {

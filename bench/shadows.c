@@ -42,10 +42,29 @@ static const float *linear(glint_frame *f)
     return im.data;
 }
 
+static void usage(void)
+{
+    fprintf(stderr, "usage: bench-shadows [ROUNDS [W H]]  (ROUNDS 1..100, W H 1..4096)\n");
+    exit(2);
+}
+
+/* argv[i] as a whole number in [1, max], or exit with the usage */
+static uint32_t arg_count(char **argv, int i, long max)
+{
+    char *end;
+    const long v = strtol(argv[i], &end, 10);
+    if (end == argv[i] || *end || v < 1 || v > max)
+        usage();
+    return (uint32_t)v;
+}
+
 int main(int argc, char **argv)
 {
-    const int rounds = argc > 1 ? atoi(argv[1]) : 3;
-    const uint32_t W = argc > 3 ? (uint32_t)atoi(argv[2]) : 480, H = argc > 3 ? (uint32_t)atoi(argv[3]) : 270;
+    if (argc != 1 && argc != 2 && argc != 4)
+        usage();
+    const int rounds = argc > 1 ? (int)arg_count(argv, 1, 100) : 3;
+    const uint32_t W = argc > 3 ? arg_count(argv, 2, 4096) : 480;
+    const uint32_t H = argc > 3 ? arg_count(argv, 3, 4096) : 270;
     glint_context *ctx;
     glint_context_desc cd = GLINT_CONTEXT_DESC_INIT;
     glint_result r = glint_context_create(&cd, &ctx);

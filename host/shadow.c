@@ -83,6 +83,13 @@ glint_result glint__shadow_params(glint_context *ctx, const glint_scene *s,
                            "%u lights cast shadows: at most %d per render (mark fewer, or render "
                            "with shadows none)",
                            out->count, GLINT_MAX_SHADOW_LIGHTS);
+    /* the lookups index the maps' texels as 32-bit signed (glint_gather) */
+    const uint64_t texels = (uint64_t)res * res * out->faces;
+    if (texels > INT32_MAX)
+        return glint__fail(ctx, GLINT_ERROR_TOO_LARGE,
+                           "%u shadow maps of %u x %u texels: %llu texels, more than 2^31 - 1 "
+                           "(a lower resolution, or fewer casting lights)",
+                           out->faces, res, res, (unsigned long long)texels);
     if (!out->count)
         return GLINT_OK;
     /* the other lights' groups, as glint__shadow_prepare packs them */

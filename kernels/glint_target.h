@@ -86,13 +86,17 @@ GLINT_INLINE bool glint_any(glint_vi m)
 }
 
 /* Lane k of the 8 values of field f at the elements vi (one per lane) of a
- * SoA buffer with stride st. */
+ * SoA buffer with stride st. Every vi[k] is below 2^31 (a vertex index is
+ * below GLINT_MAX_VERTICES; the host keeps the shadow maps' texels below
+ * it too): as int, its sign extension is the hardware gather's own, so
+ * x86 gathers 8 lanes with 32-bit indices in one instruction (unsigned,
+ * each index was widened to 64 bits and the gather took two). */
 GLINT_INLINE glint_vf glint_gather(__global const float *restrict v, uint f, uint st,
                                    const uint *vi)
 {
-    const uint b = f * st;
-    return (glint_vf)(v[b + vi[0]], v[b + vi[1]], v[b + vi[2]], v[b + vi[3]], v[b + vi[4]],
-                      v[b + vi[5]], v[b + vi[6]], v[b + vi[7]]);
+    __global const float *restrict b = v + (size_t)(f * st);
+    return (glint_vf)(b[(int)vi[0]], b[(int)vi[1]], b[(int)vi[2]], b[(int)vi[3]], b[(int)vi[4]],
+                      b[(int)vi[5]], b[(int)vi[6]], b[(int)vi[7]]);
 }
 
 /* glint_gather where uni says every lane names the same element vi[0]:

@@ -540,6 +540,28 @@ static void test_settings_and_errors(void **state)
     rd.shadows = GLINT_SHADOWS_ALL;
     assert_error(glint_render(e->ctx, many, &rd, f), GLINT_ERROR_TOO_LARGE,
                  "17 lights cast shadows: at most 16 per render");
+    /* more texels than the lookups' 32-bit signed indices reach: 6 cubes
+     * at 8192 (5 fit) */
+    glint_scene *cubes;
+    assert_int_equal(glint_scene_create(e->ctx, &cubes), GLINT_OK);
+    add_box(cubes, lo, hi, material(cubes, 0));
+    for (int i = 0; i < 6; ++i) {
+        glint_light_desc l = GLINT_LIGHT_DESC_INIT;
+        l.type = GLINT_LIGHT_TYPE_POINT;
+        l.position[0] = (float)i, l.position[1] = 5, l.intensity = 1, l.shadows = i < 5;
+        assert_int_equal(glint_scene_add_light(cubes, &l), GLINT_OK);
+    }
+    rd.shadow_resolution = 8192;
+    rd.shadows = GLINT_SHADOWS_SCENE; /* 30 faces: past this check, stopped by the memory one */
+    const cl_ulong mem = e->ctx->global_mem;
+    e->ctx->global_mem = 64u << 20;
+    assert_error(glint_render(e->ctx, cubes, &rd, f), GLINT_ERROR_TOO_LARGE,
+                 "of device memory, device has 64 MiB");
+    e->ctx->global_mem = mem;
+    rd.shadows = GLINT_SHADOWS_ALL;
+    assert_error(glint_render(e->ctx, cubes, &rd, f), GLINT_ERROR_TOO_LARGE,
+                 "36 shadow maps of 8192 x 8192 texels: 2415919104 texels, more than 2^31 - 1");
+    glint_scene_destroy(cubes);
     /* the maps count in the device memory check */
     rd = (glint_render_desc)GLINT_RENDER_DESC_INIT;
     rd.shadow_resolution = 8192;

@@ -3,7 +3,9 @@
  * share of pixels whose visibility differs from the exact one (the float64
  * segment test of tests/reference.c, ref_lit), light by light at W x H, and
  * the frame time of scenes/shadows.gltf with all its casting lights at
- * 1920x1080, Gouraud, best of ROUNDS.
+ * 1920x1080, Gouraud, best of ROUNDS: with every map drawn again each frame
+ * (shadow_redraw, a scene whose lights or objects move) and with the maps
+ * kept (nothing moved: a frame after the first draws none).
  *   bench-shadows [ROUNDS [W H]]   (make bench-shadows) */
 #include <math.h>
 #include <stdio.h>
@@ -97,9 +99,10 @@ int main(int argc, char **argv)
                 exact[((size_t)y * W + x) * nl + j] =
                     hit && saved[j].casts ? (int8_t)ref_lit(s, &saved[j], P, tri) : -1;
         }
-    printf("\n| map texels | filter radius | wrong pixels (share of %ux%u) | frame at 1920x1080 (ms) |\n",
+    printf("\n| map texels | filter radius | wrong pixels (share of %ux%u) | frame at 1920x1080, "
+           "maps drawn (ms) | maps kept (ms) |\n",
            W, H);
-    printf("|---|---|---|---|\n");
+    printf("|---|---|---|---|---|\n");
     const float ambient[3] = {s->settings.ambient[0], s->settings.ambient[1], s->settings.ambient[2]};
     for (size_t a = 0; a < sizeof res / sizeof res[0]; ++a)
         for (size_t b = 0; b < sizeof filt / sizeof filt[0]; ++b) {
@@ -117,7 +120,7 @@ int main(int argc, char **argv)
                         memset(s->lights[i].color, 0, sizeof s->lights[i].color);
                 }
                 memset(s->settings.ambient, 0, sizeof s->settings.ambient);
-                s->generation++;
+                glint__scene_changed(s);
                 glint_render_desc ra = rd, rn = rd;
                 ra.shading = rn.shading = GLINT_SHADING_PHONG;
                 rn.shadows = GLINT_SHADOWS_NONE;
@@ -137,20 +140,26 @@ int main(int argc, char **argv)
             }
             memcpy(s->lights, saved, nl * sizeof *saved);
             memcpy(s->settings.ambient, ambient, sizeof ambient);
-            s->generation++;
-            /* speed: the scene as it is, Gouraud, 1080p */
-            double best = INFINITY;
+            glint__scene_changed(s);
+            /* speed: the scene as it is, Gouraud, 1080p, the maps drawn
+             * every frame, then kept (interleaved) */
+            double best[2] = {INFINITY, INFINITY};
             glint_frame *f = render(ctx, s, 1920, 1080, &rd); /* warm */
-            for (int k = 0; k < rounds; ++k) {
-                if ((r = glint_render(ctx, s, &rd, f)) != GLINT_OK)
-                    die("render", r);
-                glint_render_stats st = GLINT_RENDER_STATS_INIT;
-                glint_frame_get_stats(f, &st);
-                best = fmin(best, st.frame_ms);
-            }
+            for (int k = 0; k < rounds; ++k)
+                for (int kept = 0; kept < 2; ++kept) {
+                    glint_render_desc rk = rd;
+                    rk.shadow_redraw = !kept;
+                    for (int n = 0; n < 1 + kept; ++n) /* kept: the second frame */
+                        if ((r = glint_render(ctx, s, &rk, f)) != GLINT_OK)
+                            die("render", r);
+                    glint_render_stats st = GLINT_RENDER_STATS_INIT;
+                    glint_frame_get_stats(f, &st);
+                    best[kept] = fmin(best[kept], st.frame_ms);
+                }
             glint_frame_destroy(f);
-            printf("| %u | %d | %.3f%% | %.1f |\n", res[a], filt[b] < 0 ? 0 : filt[b] ? filt[b] : 1,
-                   100.0 * wrong / (double)(checked ? checked : 1), best);
+            printf("| %u | %d | %.3f%% | %.1f | %.1f |\n", res[a],
+                   filt[b] < 0 ? 0 : filt[b] ? filt[b] : 1,
+                   100.0 * wrong / (double)(checked ? checked : 1), best[0], best[1]);
             fflush(stdout);
         }
     glint_render_desc rd = GLINT_RENDER_DESC_INIT;
@@ -164,7 +173,7 @@ int main(int argc, char **argv)
         best = fmin(best, st.frame_ms);
     }
     glint_frame_destroy(f);
-    printf("| (no shadows) | - | - | %.1f |\n", best);
+    printf("| (no shadows) | - | - | %.1f | %.1f |\n", best, best);
     free(exact);
     ref_frame_free(&rf);
     glint_scene_destroy(s);

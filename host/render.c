@@ -116,6 +116,10 @@ glint_result glint__render(glint_context *ctx, glint_scene *s, const glint_rende
         return glint__fail(ctx, GLINT_ERROR_INVALID_ARGUMENT,
                            "tolerance %g: 0.01 to 255 steps of the 8-bit output (0: 1)",
                            (double)desc->tolerance);
+    if (desc->shadow_redraw > 1)
+        return glint__fail(ctx, GLINT_ERROR_INVALID_ARGUMENT,
+                           "shadow_redraw %u: 0 (keep the maps that would not change) or 1",
+                           desc->shadow_redraw);
     if (desc->kernel != GLINT_KERNEL_SPECIALIZED && desc->kernel != GLINT_KERNEL_GENERAL)
         return glint__fail(ctx, GLINT_ERROR_INVALID_ARGUMENT, "unknown kernel choice %d",
                            (int)desc->kernel);
@@ -249,8 +253,8 @@ glint_result glint__render(glint_context *ctx, glint_scene *s, const glint_rende
                                             vs.use_headlight ? &headlight : NULL));
     if (kf.shadows)
         GLINT_CHECK(r, glint__shadow_stage(ctx, tprog, dprog, s, &f->shadows, &f->view, &f->vout,
-                                           &f->bins, transparent, desc->local_size,
-                                           &ev.shadow_first, &ev.shadow_last));
+                                           &f->bins, transparent, desc->shadow_redraw != 0,
+                                           desc->local_size, &ev.shadow_first, &ev.shadow_last));
     GLINT_CHECK(r, glint__vertex_stage(ctx, vprog, s, &f->view, lights, &f->vout, &ev.vertex));
     f->planes.tile_layers = kf.tile_layers;
     GLINT_CHECK(r, glint__raster_stage(ctx, rprog, s, &f->view, &f->vout, &f->bins, &f->planes,
@@ -294,6 +298,7 @@ glint_result glint__render(glint_context *ctx, glint_scene *s, const glint_rende
     st.shadow_ms = span_ms(ev.shadow_first, ev.shadow_last);
     st.shadow_lights = kf.shadows ? shp.count : 0;
     st.shadow_maps = kf.shadows ? shp.faces : 0;
+    st.shadow_maps_drawn = kf.shadows ? f->shadows.redrawn : 0;
     f->rendered = true;
     glint__programs_store(ctx); /* the first frame's programs, for the next process */
     f->stats = st;

@@ -10,6 +10,7 @@
 #include <errno.h>
 #include <float.h>
 #include <math.h>
+#include <stdatomic.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -120,6 +121,12 @@ static double normalize3(double v[3])
 
 /* ------------------------------------------------------------ create / destroy */
 
+void glint__scene_changed(glint_scene *s)
+{
+    static _Atomic uint64_t last; /* every scene of the process draws from it */
+    s->generation = atomic_fetch_add(&last, 1) + 1;
+}
+
 glint_result glint_scene_create(glint_context *ctx, glint_scene **out)
 {
     if (!out)
@@ -135,7 +142,7 @@ glint_result glint_scene_create(glint_context *ctx, glint_scene **out)
         s->bmin[i] = FLT_MAX;
         s->bmax[i] = -FLT_MAX;
     }
-    s->generation = 1; /* uploaded_generation 0: never uploaded */
+    glint__scene_changed(s); /* uploaded_generation 0: never uploaded */
     *out = s;
     return GLINT_OK;
 }
@@ -222,7 +229,7 @@ glint_result glint_scene_add_material(glint_scene *s, const glint_material_desc 
     if (out_index)
         *out_index = s->nm;
     s->nm++;
-    s->generation++;
+    glint__scene_changed(s);
     return GLINT_OK;
 }
 
@@ -449,7 +456,7 @@ glint_result glint_scene_add_mesh(glint_scene *s, const glint_mesh_desc *m_in)
     s->used_features |= material_features(mat);
     if (m->colors)
         s->used_features |= GLINT_FEATURE_VERTEX_COLOR;
-    s->generation++;
+    glint__scene_changed(s);
 cleanup:
     glint__free(s->ctx, acc);
     return r;
@@ -563,7 +570,7 @@ glint_result glint_scene_add_light(glint_scene *s, const glint_light_desc *l_in)
     s->lights[s->nl++] = g;
     s->punctual_lights++;
     s->used_features |= features;
-    s->generation++;
+    glint__scene_changed(s);
     return GLINT_OK;
 }
 
@@ -654,7 +661,7 @@ glint_result glint_scene_add_area_light(glint_scene *s, const glint_area_light_d
     s->nl += count;
     s->area_lights++;
     s->used_features |= GLINT_FEATURE_AREA | GLINT_FEATURE_ATT_INVSQ;
-    s->generation++;
+    glint__scene_changed(s);
     return GLINT_OK;
 }
 
@@ -721,7 +728,7 @@ glint_result glint_scene_set_area_samples(glint_scene *s, uint32_t n)
     s->lights = lights;
     s->nl = (uint32_t)total;
     s->cap_l = (size_t)total;
-    s->generation++;
+    glint__scene_changed(s);
     return GLINT_OK;
 }
 
@@ -780,7 +787,7 @@ glint_result glint_scene_set_camera(glint_scene *s, const glint_camera_desc *c_i
     cam.zfar = zf;
     cam.present = true;
     s->camera = cam;
-    s->generation++;
+    glint__scene_changed(s);
     return GLINT_OK;
 }
 
@@ -799,7 +806,7 @@ glint_result glint_scene_set_settings(glint_scene *s, const glint_scene_settings
     s->settings = *st;
     s->settings.infinite_viewer = st->infinite_viewer != 0;
     s->settings.shadows = st->shadows != 0;
-    s->generation++;
+    glint__scene_changed(s);
     return GLINT_OK;
 }
 

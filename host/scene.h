@@ -86,6 +86,10 @@ static inline float glint__frost_weight(const glint_material_desc *m)
 #define GLINT_CLASS_COPIES_LIGHTS 64
 /* Kernel features of a scene (program specialization). */
 void glint__scene_kernel_features(const glint_scene *s, glint_kernel_features *f);
+/* A new generation for s after a change: one counter for every scene of
+ * the process, so a generation names one state of one scene (what the
+ * upload and a frame's shadow maps compare). */
+void glint__scene_changed(glint_scene *s);
 void glint__scene_release_device(glint_scene *s);
 
 /* glTF loading (scene_gltf.cpp): fills an empty scene through the public

@@ -336,8 +336,11 @@ glint_result glint__shadow_prepare(glint_context *ctx, const glint_scene *s,
         face += sm->records[j].faces;
         ++j;
     }
+    const size_t held = sm->maps_bytes;
     GLINT_CHECK(r, glint__buffer_grow(ctx, &sm->d_maps, &sm->maps_bytes, (size_t)maps_bytes(p),
                                       "the shadow maps"));
+    if (sm->maps_bytes != held) /* a new buffer: no map in it yet */
+        sm->drawn_faces = 0;
     GLINT_CHECK(r, glint__buffer_grow(ctx, &sm->d_records, &sm->records_bytes,
                                       p->count * sizeof(glint_gpu_shadow), "shadow records"));
     GLINT_CHECK(r, glint__buffer_grow(ctx, &sm->d_casters, &sm->casters_bytes,
@@ -371,15 +374,24 @@ cleanup:
 glint_result glint__shadow_stage(glint_context *ctx, glint_program *tprog, glint_program *dprog,
                                  const glint_scene *s, glint_shadow_maps *sm,
                                  const glint_view_device *camera, const glint_vertex_out *vo,
-                                 const glint_bins *b, bool transparent, uint32_t local_size,
-                                 cl_event *first, cl_event *last)
+                                 const glint_bins *b, bool transparent, bool redraw,
+                                 uint32_t local_size, cl_event *first, cl_event *last)
 {
     glint_result r = GLINT_OK;
     glint_view_device vd = {sm->d_view, camera->d_headlight};
     const size_t face_bytes = (size_t)sm->res * sm->res * sizeof(float);
+    /* the faces drawn before that still hold what they would draw now */
+    const bool same = !redraw && sm->drawn_generation == s->generation &&
+                      sm->drawn_res == sm->res && sm->drawn_transparent == transparent;
+    const uint32_t valid = same ? sm->drawn_faces : 0;
+    sm->drawn_faces = 0; /* none, until every face is drawn */
+    sm->redrawn = 0;
+    *first = *last = NULL;
     for (uint32_t f = 0; f < sm->faces; ++f) {
+        if (f < valid && !memcmp(&sm->drawn[f], &sm->views[f], sizeof sm->views[f]))
+            continue;
         GLINT_TRY(glint__view_device_write(ctx, &vd, &sm->views[f], NULL));
-        GLINT_TRY(glint__vertex_stage(ctx, tprog, s, &vd, sm->d_lights, vo, f ? NULL : first));
+        GLINT_TRY(glint__vertex_stage(ctx, tprog, s, &vd, sm->d_lights, vo, *first ? NULL : first));
         const cl_buffer_region region = {f * face_bytes, face_bytes};
         cl_int err = CL_SUCCESS;
         cl_mem map = clCreateSubBuffer(sm->d_maps, CL_MEM_READ_WRITE, CL_BUFFER_CREATE_TYPE_REGION,
@@ -406,11 +418,16 @@ glint_result glint__shadow_stage(glint_context *ctx, glint_program *tprog, glint
                 clReleaseEvent(ev.raster);
             return r;
         }
-        if (f + 1 == sm->faces)
-            *last = ev.raster;
-        else if (ev.raster)
-            clReleaseEvent(ev.raster);
+        if (*last)
+            clReleaseEvent(*last);
+        *last = ev.raster;
+        sm->drawn[f] = sm->views[f];
+        sm->redrawn++;
     }
+    sm->drawn_generation = s->generation;
+    sm->drawn_res = sm->res;
+    sm->drawn_transparent = transparent;
+    sm->drawn_faces = sm->faces;
     return r;
 }
 
@@ -428,4 +445,5 @@ void glint__shadow_release(glint_context *ctx, glint_shadow_maps *sm)
     sm->maps_bytes = sm->records_bytes = sm->casters_bytes = sm->lights_bytes = 0;
     sm->tiles_bytes = 0;
     sm->count = sm->faces = 0;
+    sm->drawn_faces = sm->redrawn = 0;
 }

@@ -33,6 +33,15 @@ typedef struct glint_shadow_maps {
     glint_gpu_shadow records[GLINT_MAX_SHADOW_LIGHTS];
     glint_gpu_light8 casters[GLINT_MAX_SHADOW_LIGHTS];
     glint_gpu_light8 *lights; /* light_groups of them (glint__alloc) */
+    /* What d_maps holds, so that a render draws only the faces whose
+     * content would change (glint__shadow_stage): the scene's generation,
+     * the resolution, the bins' kind and each face's view as it was drawn;
+     * drawn_faces 0: nothing valid. */
+    uint64_t drawn_generation;
+    uint32_t drawn_faces, drawn_res;
+    bool drawn_transparent;
+    uint32_t redrawn; /* the faces the last render drew */
+    glint_gpu_view drawn[GLINT_MAX_SHADOW_LIGHTS * GLINT_SHADOW_FACES];
 } glint_shadow_maps;
 
 /* The render's shadow settings, resolved: which lights cast (*count of s's
@@ -61,16 +70,19 @@ glint_result glint__shadow_prepare(glint_context *ctx, const glint_scene *s,
                                    const glint_view_setup *vs, const glint_shadow_params *p,
                                    glint_shadow_maps *sm);
 
-/* Renders every map: per face, the vertex stage's transform (tprog, the
+/* Renders the maps: per face, the vertex stage's transform (tprog, the
  * transform-only vertex program) into vo and the raster's depth-only pass
  * (dprog) through the bins b (reserved for the frame: transparent says
- * whether they bound the transmissive triangles apart). *first and *last:
- * the first and last commands' events (the caller releases them). */
+ * whether they bound the transmissive triangles apart). A face whose map
+ * already holds what it would draw (the same scene generation, resolution,
+ * bins and face view) is kept, unless redraw; sm->redrawn counts the
+ * faces drawn. *first and *last: the first and last commands' events,
+ * NULL where nothing was drawn (the caller releases them). */
 glint_result glint__shadow_stage(glint_context *ctx, glint_program *tprog, glint_program *dprog,
                                  const glint_scene *s, glint_shadow_maps *sm,
                                  const glint_view_device *camera, const glint_vertex_out *vo,
-                                 const glint_bins *b, bool transparent, uint32_t local_size,
-                                 cl_event *first, cl_event *last);
+                                 const glint_bins *b, bool transparent, bool redraw,
+                                 uint32_t local_size, cl_event *first, cl_event *last);
 
 void glint__shadow_release(glint_context *ctx, glint_shadow_maps *sm);
 

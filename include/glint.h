@@ -512,7 +512,7 @@ typedef struct glint_render_stats {
                               with the device's memory) */
     double shadow_ms;      /* the shadow maps' passes (device time), 0 without */
     uint32_t shadow_lights; /* lights that cast shadows in this render */
-    uint32_t shadow_maps;   /* maps rendered (a point light's cube counts 6) */
+    uint32_t shadow_maps;   /* maps the render used (a point light's cube counts 6) */
     /* GLINT_SHADING_ADAPTIVE (else 0): triangles seen (covering a pixel) and
      * the ones of them lit per pixel; covered pixels and the ones of them
      * lit per pixel */
@@ -520,6 +520,10 @@ typedef struct glint_render_stats {
     uint64_t adaptive_pixels, adaptive_pixel_pixels;
     double adaptive_ms; /* the per-triangle choice (device time); the per-pixel
                            lighting of the chosen pixels is in shade_ms */
+    uint32_t shadow_maps_drawn; /* of shadow_maps, those this render drew: a map
+                                   is kept from the frame's last render while the
+                                   scene and its light's view are unchanged
+                                   (glint_render_desc.shadow_redraw) */
 } glint_render_stats;
 #define GLINT_RENDER_STATS_INIT GLINT_INIT_(glint_render_stats)
 
@@ -590,6 +594,9 @@ typedef struct glint_render_desc {
                                    in texels; 0 = 1; negative = none (tests) */
     float tolerance;            /* GLINT_SHADING_ADAPTIVE: the error allowed, in steps of
                                    the 8-bit output, finite, 0.01..255; 0 = 1 */
+    uint32_t shadow_redraw;     /* 0 = keep the frame's shadow maps that the scene (no
+                                   glint_scene_* change since) and their light's view
+                                   would draw the same; 1 = draw every map (timing) */
 } glint_render_desc;
 #define GLINT_RENDER_DESC_INIT GLINT_INIT_(glint_render_desc)
 

@@ -297,6 +297,16 @@ assert "-DGLINT_HAS_POSITIONAL=1" in d["kernel_options"], d  # the quad has a po
   run 0 "render --shadows none" render "$sh" -o "$tmp/sh.png" --width 64 --height 36 \
     --shadows none --json
   json_check "--shadows none: no map" 'assert d["shadow_lights"] == 0 and d["shadow_maps"] == 0, d'
+  run 0 "render shadows.gltf --frames 3" render "$sh" -o "$tmp/sh.png" --width 64 --height 36 \
+    --shadow-resolution 256 --frames 3 --json
+  json_check "--frames 3: the last frame kept its 8 maps" \
+    'assert d["shadow_maps"] == 8 and d["shadow_maps_drawn"] == 0, d'
+  run 0 "render --shadow-maps redraw" render "$sh" -o "$tmp/sh.png" --width 64 --height 36 \
+    --shadow-resolution 256 --frames 3 --shadow-maps redraw --json
+  json_check "--shadow-maps redraw: every frame draws its 8 maps" \
+    'assert d["shadow_maps_drawn"] == 8 and d["shadow_ms"] > 0, d'
+  run 2 "render --shadow-maps bogus -> 2" render "$sh" -o "$tmp/sh.png" --shadow-maps bogus
+  expect_stderr "--shadow-maps bogus: names the choices" "'keep' or 'redraw'"
   run 2 "render --shadows bogus -> 2" render "$sh" -o "$tmp/sh.png" --shadows bogus
   expect_stderr "--shadows bogus: names the choices" "'scene', 'none' or 'all'"
   run 2 "render --shadow-resolution 100 -> 2" render "$sh" -o "$tmp/sh.png" --shadow-resolution 100

@@ -11,6 +11,7 @@
  * - peter-panning: the gap at a wall's foot is at most the bias plus a
  *   texel; light leaks: a slab thicker than the bias shadows all below it;
  * - glass casts nothing; the same bytes on every run and work-group size;
+ * - a frame keeps the maps nothing changed for, with a fresh frame's bytes;
  * - bad settings get clear errors; no shadow work where no light casts. */
 #include <math.h>
 #include <stdio.h>
@@ -493,6 +494,90 @@ static void test_deterministic(void **state)
     glint_scene_destroy(s);
 }
 
+/* The frame's RGB8 image, copied (the caller frees it). */
+static uint8_t *rgb8_copy(glint_frame *f)
+{
+    glint_image im = GLINT_IMAGE_INIT;
+    assert_int_equal(glint_frame_get_image(f, GLINT_IMAGE_KIND_RGB8, &im), GLINT_OK);
+    uint8_t *c = malloc((size_t)im.width * im.height * 3);
+    assert_non_null(c);
+    memcpy(c, im.data, (size_t)im.width * im.height * 3);
+    return c;
+}
+
+/* Renders s into f with rd: the maps it drew must be drawn, and the image
+ * must be the bytes of a fresh frame's render (which draws every map). */
+static void render_kept(test_env *e, glint_scene *s, const glint_render_desc *rd, glint_frame *f,
+                        uint32_t drawn)
+{
+    assert_int_equal(glint_render(e->ctx, s, rd, f), GLINT_OK);
+    const glint_render_stats st = test_stats(f);
+    assert_int_equal(st.shadow_maps_drawn, drawn);
+    assert_true(drawn ? st.shadow_ms > 0 : st.shadow_ms == 0);
+    glint_frame *fresh = test_render(e, s, W, H, rd);
+    assert_int_equal(test_stats(fresh).shadow_maps_drawn, test_stats(fresh).shadow_maps);
+    uint8_t *a = rgb8_copy(f), *b = rgb8_copy(fresh);
+    assert_memory_equal(a, b, (size_t)W * H * 3);
+    free(a);
+    free(b);
+    glint_frame_destroy(fresh);
+}
+
+/* A frame keeps its maps while nothing they depend on changed (the scene's
+ * generation, the resolution, each face's view), draws again the faces
+ * that did change, and gives the bytes of a fresh frame either way. */
+static void test_kept_maps(void **state)
+{
+    test_env *e = *state, *env = e; /* assert_error's name */
+    glint_scene *s = occluder_scene(e, GLINT_LIGHT_TYPE_POINT), *t;
+    glint_light_desc l = GLINT_LIGHT_DESC_INIT; /* a directional light that casts with all */
+    l.type = GLINT_LIGHT_TYPE_DIRECTIONAL;
+    l.intensity = 0.5f;
+    l.direction[0] = -0.3f, l.direction[1] = -1.0f, l.direction[2] = 0.2f;
+    assert_int_equal(glint_scene_add_light(s, &l), GLINT_OK);
+    glint_frame *f;
+    glint_frame_desc fd = {sizeof(glint_frame_desc), W, H};
+    assert_int_equal(glint_frame_create(e->ctx, &fd, &f), GLINT_OK);
+    glint_render_desc rd = GLINT_RENDER_DESC_INIT;
+    rd.shadow_resolution = 256;
+    rd.shadows = GLINT_SHADOWS_ALL; /* the point light's cube and the directional map */
+    render_kept(e, s, &rd, f, 7);
+    render_kept(e, s, &rd, f, 0); /* nothing changed */
+    rd.shadow_redraw = 1;
+    render_kept(e, s, &rd, f, 7);
+    rd.shadow_redraw = 0;
+    rd.shadows = GLINT_SHADOWS_SCENE; /* the cube alone: kept */
+    render_kept(e, s, &rd, f, 0);
+    rd.shadows = GLINT_SHADOWS_ALL; /* the cube kept, the directional map drawn again */
+    render_kept(e, s, &rd, f, 1);
+    rd.shadows = GLINT_SHADOWS_NONE; /* no map used: they stay */
+    render_kept(e, s, &rd, f, 0);
+    rd.shadows = GLINT_SHADOWS_ALL;
+    render_kept(e, s, &rd, f, 0);
+    rd.shadow_filter = 3; /* wider faces */
+    render_kept(e, s, &rd, f, 7);
+    rd.shadow_resolution = 512;
+    render_kept(e, s, &rd, f, 7);
+    /* a change to the scene: a new box (it casts), then the camera */
+    const float lo[3] = {-3.0f, 0.0f, 1.0f}, hi[3] = {-2.5f, 1.5f, 1.5f};
+    add_box(s, lo, hi, 0);
+    render_kept(e, s, &rd, f, 7);
+    look_from(s, (const double[3]){1.5, 6.0, 8.0}, (const double[3]){0, 0.3, 0});
+    render_kept(e, s, &rd, f, 7);
+    /* another scene in the same frame, then the first again */
+    t = occluder_scene(e, GLINT_LIGHT_TYPE_POINT);
+    assert_int_equal(glint_scene_add_light(t, &l), GLINT_OK);
+    render_kept(e, t, &rd, f, 7);
+    render_kept(e, s, &rd, f, 7);
+    render_kept(e, s, &rd, f, 0);
+    rd.shadow_redraw = 2;
+    assert_error(glint_render(e->ctx, s, &rd, f), GLINT_ERROR_INVALID_ARGUMENT,
+                 "shadow_redraw 2");
+    glint_frame_destroy(f);
+    glint_scene_destroy(t);
+    glint_scene_destroy(s);
+}
+
 static void test_settings_and_errors(void **state)
 {
     test_env *e = *state, *env = e; /* assert_error's name */
@@ -586,7 +671,8 @@ int main(int argc, char **argv)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_visibility),       cmocka_unit_test(test_acne),
         cmocka_unit_test(test_contact_and_leaks), cmocka_unit_test(test_glass_casts_none),
-        cmocka_unit_test(test_deterministic),    cmocka_unit_test(test_settings_and_errors),
+        cmocka_unit_test(test_deterministic),    cmocka_unit_test(test_kept_maps),
+        cmocka_unit_test(test_settings_and_errors),
     };
     return test_main(argc, argv, "shadows", tests, test_env_setup, test_env_teardown);
 }

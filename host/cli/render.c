@@ -39,6 +39,8 @@ const char usage_render[] =
     "                            (default 1; 0: one hard tap)\n"
     "      --shadow-bias B       the depth bias and normal offset in texels, 0..64\n"
     "                            (default 1; 0: none)\n"
+    "      --shadow-maps WHEN    keep (default: a frame after the first keeps the maps\n"
+    "                            nothing changed for) or redraw (every map, every frame)\n"
     "      --kernel KIND         specialized (default: built for the scene's features,\n"
     "                            see glint info) or general (every feature compiled in)\n"
     "      --light-staging WHERE auto (default: local memory on GPUs, else global),\n"
@@ -64,6 +66,7 @@ static const char *const kernel_names[] = {"specialized", "general"};   /* glint
 static const char *const staging_names[] = {"auto", "global", "local"}; /* glint_light_staging */
 static const char *const refraction_names[] = {"none", "shift"};        /* glint_refraction */
 static const char *const shadows_names[] = {"scene", "none", "all"};    /* glint_shadows */
+static const char *const shadow_maps_names[] = {"keep", "redraw"}; /* shadow_redraw */
 
 /* What the command line asks for. */
 typedef struct render_opts {
@@ -75,7 +78,7 @@ typedef struct render_opts {
     glint_light_staging staging;
     glint_refraction refraction;
     glint_shadows shadows;
-    long shadow_res, shadow_filter;
+    long shadow_res, shadow_filter, shadow_redraw;
     double shadow_bias, tolerance;
     cli_post post;
     int json, exr_float;
@@ -100,6 +103,7 @@ static int parse_render_args(int argc, char **argv, render_opts *o)
         {"shadow-resolution", required_argument, NULL, OPT_SHADOW_RES},
         {"shadow-filter", required_argument, NULL, OPT_SHADOW_FILTER},
         {"shadow-bias", required_argument, NULL, OPT_SHADOW_BIAS},
+        {"shadow-maps", required_argument, NULL, OPT_SHADOW_MAPS},
         {"tolerance", required_argument, NULL, OPT_TOLERANCE},
         POST_LONG_OPTIONS,
         {"device", required_argument, NULL, OPT_DEVICE},
@@ -205,6 +209,12 @@ static int parse_render_args(int argc, char **argv, render_opts *o)
                 return usage_error(cmd, "--shadow-bias must be a number in 0..64, not '%s'",
                                    optarg);
             break;
+        case OPT_SHADOW_MAPS:
+            if ((i = name_index(optarg, shadow_maps_names, 2)) < 0)
+                return usage_error(cmd, "--shadow-maps must be 'keep' or 'redraw', not '%s'",
+                                   optarg);
+            o->shadow_redraw = i;
+            break;
         case OPT_TOLERANCE:
             if (!parse_double(optarg, 0.01, 255, &o->tolerance))
                 return usage_error(cmd, "--tolerance must be a number in 0.01..255, not '%s'",
@@ -265,6 +275,7 @@ static int render_frames(cli_log *lg, glint_context *ctx, glint_scene *scene, gl
         rd.shadow_resolution = (uint32_t)o->shadow_res;
         rd.shadow_filter = o->shadow_filter ? (int32_t)o->shadow_filter : -1;
         rd.shadow_bias = o->shadow_bias > 0 ? (float)o->shadow_bias : -1.0f;
+        rd.shadow_redraw = (uint32_t)o->shadow_redraw;
         rd.tolerance = (float)o->tolerance;
         unsigned mark = lg->errors;
         glint_result rc = glint_render(ctx, scene, &rd, frame);
@@ -403,6 +414,7 @@ static void report_json(const render_opts *o, glint_context *ctx, const glint_sc
     jw_str(&w, "shadows", shadows_names[o->shadows]);
     jw_uint(&w, "shadow_lights", last->shadow_lights);
     jw_uint(&w, "shadow_maps", last->shadow_maps);
+    jw_uint(&w, "shadow_maps_drawn", last->shadow_maps_drawn);
     if (o->shading == GLINT_SHADING_ADAPTIVE) {
         jw_num(&w, "tolerance", o->tolerance);
         jw_num(&w, "adaptive_ms", last->adaptive_ms);

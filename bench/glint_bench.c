@@ -62,6 +62,9 @@ static const char usage[] =
     "  transparency 40% transmissive spheres and crossing panes, 100k and 1M triangles,\n"
     "               1920x1080: gl-peer --transparency sorted side by side, and the\n"
     "               same scenes with kt 0 (in default)\n"
+    "  shadows      4 lights casting (a directional and 3 spots) in the spheres scene at\n"
+    "               100k x 8, 1M x 8 and 100k x 256 lights, 1920x1080, beside no shadows,\n"
+    "               the maps kept and drawn every frame (in default)\n"
     "  models       every model of $GLINT_SHARED/models with at least 1000 triangles,\n"
     "               1920x1080, gl-peer side by side (in default)\n"
     "  scale        not in default: the tess-quad at 8192x8192 and 16384x16384, and\n"
@@ -241,7 +244,7 @@ static int parse_args(bench *b, int argc, char **argv)
         return usage_error("--width and --height go with --scene (the suites set sizes)");
     static const char *const suites[] = {"default",    "speed",    "triangles", "lights",
                                          "resolution", "accuracy", "dither",    "scale",
-                                         "models",     "transparency"};
+                                         "models",     "transparency", "shadows"};
     if (!b->suite)
         b->suite = "default";
     int known = 0;
@@ -324,8 +327,10 @@ int main(int argc, char **argv)
     }
     int models = !b.scene_file && has(b.suite, "models");
     int transparency = !b.scene_file && has(b.suite, "transparency");
+    int shadows = !b.scene_file && has(b.suite, "shadows");
     int speed = b.scene_file || has(b.suite, "triangles") || has(b.suite, "lights") ||
-                has(b.suite, "resolution") || has(b.suite, "scale") || models || transparency;
+                has(b.suite, "resolution") || has(b.suite, "scale") || models || transparency ||
+                shadows;
     int accuracy = b.scene_accuracy || (!b.scene_file && has(b.suite, "accuracy"));
     int dither = !b.scene_file && has(b.suite, "dither");
     if (b.out_dir) {
@@ -353,6 +358,8 @@ int main(int argc, char **argv)
         b.steps += (unsigned)nmodels;
         if (transparency)
             b.steps += (unsigned)transparency_steps(&b);
+        if (shadows)
+            b.steps += (unsigned)shadows_steps(&b);
         for (size_t i = 0; i < nsweeps; ++i)
             if (has(b.suite, sweeps[i].name))
                 run_sweep(&b, &sweeps[i]);
@@ -360,6 +367,8 @@ int main(int argc, char **argv)
             run_models(&b, model_paths, nmodels);
         if (transparency)
             run_transparency(&b);
+        if (shadows)
+            run_shadows(&b);
         if (accuracy)
             run_accuracy(&b);
         if (dither)

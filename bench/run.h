@@ -59,6 +59,9 @@ typedef struct speed_result {
     peer_timing p;
     int peer_sorted; /* the peer blends sorted transmissive triangles (transparency suite) */
     int kt_ignored;  /* every material's kt set to 0 after loading (the opaque twin) */
+    uint32_t cast_lights; /* shadows suite: the scene's first directional light and first
+                             spots cast, this many in all (0: the file's marks) */
+    int shadow_redraw;    /* glint_render_desc.shadow_redraw */
 } speed_result;
 
 typedef struct acc_result {
@@ -215,6 +218,8 @@ void run_models(bench *b, char **files, size_t n);
 /* suite_transparency.c */
 size_t transparency_steps(const bench *b);
 void run_transparency(bench *b);
+size_t shadows_steps(const bench *b);
+void run_shadows(bench *b);
 
 /* suite_speed.c */
 void rec_case(record *r, const char *scene, const char *kind, uint32_t nominal, const glint_scene_info *info, uint32_t width, uint32_t height, glint_interp interp, glint_shading shading);

@@ -85,7 +85,25 @@ int speed_measure(bench *b, speed_result *c)
         for (uint32_t i = 0; i < s->nm; ++i)
             s->materials[i].kt = 0;
         s->transmissive_tris = 0;
-        s->generation++;
+        glint__scene_changed(s);
+    }
+    if (c->cast_lights) { /* the first directional light and the first spots cast */
+        uint32_t cast = 0;
+        for (int pass = 0; pass < 2; ++pass)
+            for (uint32_t i = 0; i < s->nl && cast < c->cast_lights; ++i) {
+                glint_gpu_light *l = &s->lights[i];
+                const uint32_t t = l->type;
+                const int want = pass ? t == GLINT_L_SPOT_SMOOTH || t == GLINT_L_SPOT_WARN
+                                      : t == GLINT_L_DIRECTIONAL;
+                if (want && !l->casts && (pass || cast == 0))
+                    l->casts = 1, cast++;
+            }
+        if (cast < c->cast_lights) {
+            bench_fail("%s: %u of %u casting lights (too few directional and spot lights)",
+                       c->scene, cast, c->cast_lights);
+            goto done;
+        }
+        glint__scene_changed(s);
     }
     glint_frame_desc fd = {sizeof(glint_frame_desc), c->width, c->height};
     glint_result r = glint_frame_create(b->ctx, &fd, &f);
@@ -104,9 +122,10 @@ int speed_measure(bench *b, speed_result *c)
     rd.interp = b->interp;
     rd.shading = b->shading;
     rd.tolerance = b->tolerance;
+    rd.shadow_redraw = (uint32_t)c->shadow_redraw;
     uint32_t frames = 0;
     size_t n = 0;
-    c->p.ok = b->peer != NULL && !c->kt_ignored;
+    c->p.ok = b->peer != NULL && !c->kt_ignored && !c->cast_lights; /* gl-peer has no shadows */
     c->p.min = INFINITY;
     for (uint32_t round = 0; round < b->rounds; ++round) {
         progress(b, "%s %s: glint, round %u of %u", c->sweep, c->name, round + 1, b->rounds);

@@ -126,6 +126,9 @@ int speed_measure(bench *b, speed_result *c)
     uint32_t frames = 0;
     size_t n = 0;
     c->p.ok = b->peer != NULL && !c->kt_ignored && !c->cast_lights; /* gl-peer has no shadows */
+    /* glass, as an application draws it: sorted and blended after the rest
+     * (a model with a transmissive material, not only the transparency suite) */
+    c->peer_sorted |= s->transmissive_tris > 0;
     c->p.min = INFINITY;
     for (uint32_t round = 0; round < b->rounds; ++round) {
         progress(b, "%s %s: glint, round %u of %u", c->sweep, c->name, round + 1, b->rounds);

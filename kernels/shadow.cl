@@ -70,13 +70,29 @@ GLINT_INLINE glint_vf glint_shadow_vis8(__global const glint_gpu_shadow *restric
     }
     uint f[8];
     glint_lanes_u(face, f);
+    /* the lanes that need no test take the first testing lane's face, so a
+     * block whose points all fall on one face (most of them) loads each of
+     * its matrix's elements once instead of gathering it */
+    bool one_face = true;
+    {
+        int nd[8];
+        vstore8(need, 0, nd);
+        uint f0 = 0;
+        for (int j = 7; j >= 0; --j)
+            f0 = nd[j] ? f[j] : f0;
+        for (int j = 0; j < 8; ++j) {
+            one_face = one_face && (!nd[j] || f[j] == f0);
+            f[j] = nd[j] ? f[j] : f0;
+        }
+    }
     glint_vf m[16];
     __global const float *restrict mb = &sh->m[0][0];
     for (int k = 0; k < 16; ++k) {
         uint e[8];
         for (int j = 0; j < 8; ++j)
             e[j] = f[j] * 16u + (uint)k;
-        m[k] = sh->faces == GLINT_SHADOW_FACES ? glint_gather(mb, 0, 0, e) : (glint_vf)mb[k];
+        m[k] = sh->faces == GLINT_SHADOW_FACES ? glint_gather_u(mb, 0, 0, e, one_face)
+                                               : (glint_vf)mb[k];
     }
     /* the texel's world size at P: its view distance times the per-unit size */
     const glint_vf wp = m[3] * px + m[7] * py + m[11] * pz + m[15];

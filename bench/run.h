@@ -226,6 +226,11 @@ void rec_case(record *r, const char *scene, const char *kind, uint32_t nominal, 
 void run_sweep(bench *b, const sweep *sw);
 int speed_measure(bench *b, speed_result *c);
 speed_result *speed_push(bench *b);
+/* The next speed case (a step of the run) of sweep_name at w x h, zeroed
+ * but for those; NULL when out of memory (counted as a failure). */
+speed_result *speed_next(bench *b, const char *sweep_name, uint32_t w, uint32_t h);
+/* Measures c and records it, or counts a failure. */
+void speed_finish(bench *b, speed_result *c);
 void speed_record(bench *b, const speed_result *c);
 size_t sweep_size(const bench *b, const sweep *sw);
 extern const sweep sweeps[];

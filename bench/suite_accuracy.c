@@ -358,16 +358,9 @@ void run_accuracy(bench *b)
 /* --scene FILE: one speed case, and its accuracy when asked. */
 void run_scene(bench *b)
 {
-    b->step++;
-    speed_result *c = speed_push(b);
-    if (!c) {
-        bench_fail("out of memory");
-        b->failures++;
+    speed_result *c = speed_next(b, "scene", b->width, b->height);
+    if (!c)
         return;
-    }
-    c->sweep = "scene";
-    c->width = b->width;
-    c->height = b->height;
     snprintf(c->scene, sizeof c->scene, "%s", b->scene_file);
     const char *base = strrchr(b->scene_file, '/');
     snprintf(c->name, sizeof c->name, "%s-%ux%u", base ? base + 1 : b->scene_file, b->width,

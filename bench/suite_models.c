@@ -102,10 +102,7 @@ void run_models(bench *b, char **files, size_t n)
                 --start;
             snprintf(c->name, sizeof c->name, "%.*s", end ? (int)(end - start) : 0,
                      end ? start : "");
-            if (speed_measure(b, c))
-                b->failures++;
-            else
-                speed_record(b, c);
+            speed_finish(b, c);
         }
         free(files[i]);
     }

@@ -28,27 +28,19 @@ void run_shadows(bench *b)
     const shadow_point *pts = b->quick ? quick : points;
     for (size_t i = 0; i < npoints(b); ++i)
         for (size_t m = 0; m < COUNT(modes); ++m) {
-            b->step++;
-            speed_result *c = speed_push(b);
-            if (!c) {
-                bench_fail("out of memory");
-                b->failures++;
+            speed_result *c = speed_next(b, "shadows", pts[i].w, pts[i].h);
+            if (!c)
                 return;
-            }
-            c->sweep = "shadows";
             c->kind = "spheres";
             c->nominal = pts[i].tris;
-            c->width = pts[i].w;
-            c->height = pts[i].h;
             c->cast_lights = m ? 4 : 0;
             c->shadow_redraw = m == 2;
             snprintf(c->name, sizeof c->name, "spheres-%uk-%uL%s", pts[i].tris / 1000,
                      pts[i].lights, modes[m]);
             if (scene_generate(b, "spheres", pts[i].tris, pts[i].lights, NULL, c->scene,
-                               sizeof c->scene) ||
-                speed_measure(b, c))
+                               sizeof c->scene))
                 b->failures++;
             else
-                speed_record(b, c);
+                speed_finish(b, c);
         }
 }

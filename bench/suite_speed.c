@@ -43,6 +43,29 @@ speed_result *speed_push(bench *b)
     return r;
 }
 
+speed_result *speed_next(bench *b, const char *sweep_name, uint32_t w, uint32_t h)
+{
+    b->step++;
+    speed_result *c = speed_push(b);
+    if (!c) {
+        bench_fail("out of memory");
+        b->failures++;
+        return NULL;
+    }
+    c->sweep = sweep_name;
+    c->width = w;
+    c->height = h;
+    return c;
+}
+
+void speed_finish(bench *b, speed_result *c)
+{
+    if (speed_measure(b, c))
+        b->failures++;
+    else
+        speed_record(b, c);
+}
+
 void speed_record(bench *b, const speed_result *c)
 {
     record r;
@@ -169,18 +192,11 @@ done:
 static void speed_case(bench *b, const char *sweep_name, const char *kind, uint32_t tris,
                        uint32_t lights, uint32_t w, uint32_t h)
 {
-    b->step++;
-    speed_result *c = speed_push(b);
-    if (!c) {
-        bench_fail("out of memory");
-        b->failures++;
+    speed_result *c = speed_next(b, sweep_name, w, h);
+    if (!c)
         return;
-    }
-    c->sweep = sweep_name;
     c->kind = kind;
     c->nominal = tris;
-    c->width = w;
-    c->height = h;
     const char *unit = tris >= 1000000 && tris % 1000000 == 0 ? "M" : tris % 1000 == 0 ? "k" : "";
     uint32_t shown = *unit == 'M' ? tris / 1000000 : *unit == 'k' ? tris / 1000 : tris;
     snprintf(c->name, sizeof c->name, "%s-%u%s-%uL-%ux%u", kind, shown, unit, lights, w, h);

@@ -26,27 +26,19 @@ void run_transparency(bench *b)
     const transparency_point *pts = b->quick ? quick : points;
     for (size_t i = 0; i < npoints(b); ++i)
         for (int opaque = 0; opaque < 2; ++opaque) {
-            b->step++;
-            speed_result *c = speed_push(b);
-            if (!c) {
-                bench_fail("out of memory");
-                b->failures++;
+            speed_result *c = speed_next(b, "transparency", pts[i].w, pts[i].h);
+            if (!c)
                 return;
-            }
-            c->sweep = "transparency";
             c->kind = "spheres";
             c->nominal = pts[i].tris;
-            c->width = pts[i].w;
-            c->height = pts[i].h;
             c->peer_sorted = 1;
             c->kt_ignored = opaque;
             snprintf(c->name, sizeof c->name, "spheres-%uk-t%s%s", pts[i].tris / 1000, SHARE,
                      opaque ? "-kt0" : "");
             if (scene_generate(b, "spheres", pts[i].tris, pts[i].lights, SHARE, c->scene,
-                               sizeof c->scene) ||
-                speed_measure(b, c))
+                               sizeof c->scene))
                 b->failures++;
             else
-                speed_record(b, c);
+                speed_finish(b, c);
         }
 }

@@ -187,6 +187,41 @@ int write_dat(bench *b)
     return rc | close_out(b, f, "accuracy.dat");
 }
 
+/* The case c is measured against in the same run: the same scene and size
+ * with no light casting (a shadows case) or with every kt 0 (a glass case
+ * of the transparency suite); NULL where there is none. */
+static const speed_result *plain_twin(const bench *b, const speed_result *c)
+{
+    if (c->kt_ignored)
+        return NULL;
+    for (size_t i = 0; i < b->nspeed; ++i) {
+        const speed_result *o = &b->speed[i];
+        if (o == c || !o->ok || strcmp(o->scene, c->scene) || o->width != c->width ||
+            o->height != c->height || o->cast_lights)
+            continue;
+        if (c->cast_lights ? !o->kt_ignored : o->kt_ignored)
+            return o;
+    }
+    return NULL;
+}
+
+/* Each case against its plain twin: what shadows or glass cost, side by
+ * side in one run. */
+static void speed_twins(const bench *b, FILE *f)
+{
+    int header = 0;
+    for (size_t i = 0; i < b->nspeed; ++i) {
+        const speed_result *c = &b->speed[i], *t = c->ok ? plain_twin(b, c) : NULL;
+        if (!t)
+            continue;
+        if (!header++)
+            fprintf(f, "against the same scene without shadows or glass (frame ratio, best / "
+                       "median):\n");
+        fprintf(f, "  %-28s %5.2f / %5.2f  x %s\n", c->name, c->g.min / t->g.min,
+                c->g.med / t->g.med, t->name);
+    }
+}
+
 void summary(bench *b, FILE *f)
 {
     if (b->nspeed) {
@@ -220,6 +255,7 @@ void summary(bench *b, FILE *f)
         }
         fprintf(f, "ratio = gl-peer best / glint best (> 1: glint faster)%s\n",
                 b->peer ? "" : "; gl-peer not run (set GLINT_PEER=path)");
+        speed_twins(b, f);
         fprintf(f, "dev MiB = device memory the render needs; RSS = host resident set after "
                    "the case's first round\n");
     }

@@ -91,6 +91,11 @@ GLINT_INLINE void glint_shade_lanes(__constant glint_gpu_view *view,
                                     glint_vi covered, const int part, glint_vf *r,
                                     glint_vf *g, glint_vf *b)
 {
+    /* the lanes outside covered read planes nothing wrote (the background,
+     * an empty slot): zeros there, so that no value of theirs, defined or
+     * not, steers a branch or an address of the block's (valgrind) */
+    ids = select((glint_vi)0, ids, covered);
+    l1 = select((glint_vf)0.0f, l1, covered), l2 = select((glint_vf)0.0f, l2, covered);
     const glint_vf l0 = 1.0f - l1 - l2;
     const glint_vi back = select((glint_vi)0, (glint_vi)-1, ids < 0); /* bit 31 */
     uint v[3][8];

@@ -44,16 +44,6 @@ static glint_scene *quad_scene(test_env *e)
     return s;
 }
 
-static uint8_t *rgb8_of(glint_frame *f, size_t n)
-{
-    glint_image im = GLINT_IMAGE_INIT;
-    assert_int_equal(glint_frame_get_image(f, GLINT_IMAGE_KIND_RGB8, &im), GLINT_OK);
-    uint8_t *copy = malloc(n);
-    assert_non_null(copy);
-    memcpy(copy, im.data, n);
-    return copy;
-}
-
 /* The render desc as a caller built before `encode` was added would have
  * it: the same fields, in the same places, ending earlier. */
 typedef struct older_render_desc {
@@ -79,15 +69,15 @@ static void test_older_and_newer_render_desc(void **state)
     glint_render_desc cur = GLINT_RENDER_DESC_INIT;
     cur.shading = GLINT_SHADING_PHONG;
     glint_frame *f = test_render(e, s, W, H, &cur);
-    uint8_t *want = rgb8_of(f, W * H * 3), *gouraud;
+    uint8_t *want = test_rgb8_copy(f), *gouraud;
     glint_render_desc plain = GLINT_RENDER_DESC_INIT;
     assert_int_equal(glint_render(e->ctx, s, &plain, f), GLINT_OK);
-    gouraud = rgb8_of(f, W * H * 3);
+    gouraud = test_rgb8_copy(f);
     assert_memory_not_equal(want, gouraud, W * H * 3); /* the shading field shows */
     /* older: its fields read, the missing encode the default */
     older_render_desc old = {sizeof old, GLINT_INTERP_PERSPECTIVE, GLINT_SHADING_PHONG, 0, 0, 0};
     assert_int_equal(glint_render(e->ctx, s, (const glint_render_desc *)&old, f), GLINT_OK);
-    uint8_t *got = rgb8_of(f, W * H * 3);
+    uint8_t *got = test_rgb8_copy(f);
     assert_memory_equal(got, want, W * H * 3);
     free(got);
     /* newer: accepted while its unknown field is zero, refused when set */
@@ -96,7 +86,7 @@ static void test_older_and_newer_render_desc(void **state)
     nd.known = cur;
     nd.known.size = sizeof nd;
     assert_int_equal(glint_render(e->ctx, s, &nd.known, f), GLINT_OK);
-    got = rgb8_of(f, W * H * 3);
+    got = test_rgb8_copy(f);
     assert_memory_equal(got, want, W * H * 3);
     free(got);
     nd.future = 1;

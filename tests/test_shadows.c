@@ -442,10 +442,7 @@ static void test_glass_casts_none(void **state)
             rd.shading = GLINT_SHADING_PHONG; /* the casting light per pixel either way */
             rd.shadows = sh ? GLINT_SHADOWS_SCENE : GLINT_SHADOWS_NONE;
             glint_frame *f = test_render(e, sc[k], W, H, &rd);
-            glint_image im = GLINT_IMAGE_INIT;
-            assert_int_equal(glint_frame_get_image(f, GLINT_IMAGE_KIND_RGB8, &im), GLINT_OK);
-            img[k][sh] = malloc((size_t)W * H * 3);
-            memcpy(img[k][sh], im.data, (size_t)W * H * 3);
+            img[k][sh] = test_rgb8_copy(f);
             glint_frame_destroy(f);
         }
     size_t unseen = 0, glass = 0, opaque = 0;
@@ -477,10 +474,8 @@ static void test_deterministic(void **state)
     glint_render_desc rd = GLINT_RENDER_DESC_INIT;
     rd.shadow_resolution = 256;
     glint_frame *f0 = test_render(e, s, W, H, &rd);
-    uint8_t *ref = malloc((size_t)W * H * 3);
+    uint8_t *ref = test_rgb8_copy(f0);
     glint_image im = GLINT_IMAGE_INIT;
-    assert_int_equal(glint_frame_get_image(f0, GLINT_IMAGE_KIND_RGB8, &im), GLINT_OK);
-    memcpy(ref, im.data, (size_t)W * H * 3);
     const uint32_t sizes[] = {0, 1, 2, 8, 16};
     for (size_t k = 0; k < sizeof sizes / sizeof sizes[0]; ++k) {
         rd.local_size = sizes[k];
@@ -494,17 +489,6 @@ static void test_deterministic(void **state)
     glint_scene_destroy(s);
 }
 
-/* The frame's RGB8 image, copied (the caller frees it). */
-static uint8_t *rgb8_copy(glint_frame *f)
-{
-    glint_image im = GLINT_IMAGE_INIT;
-    assert_int_equal(glint_frame_get_image(f, GLINT_IMAGE_KIND_RGB8, &im), GLINT_OK);
-    uint8_t *c = malloc((size_t)im.width * im.height * 3);
-    assert_non_null(c);
-    memcpy(c, im.data, (size_t)im.width * im.height * 3);
-    return c;
-}
-
 /* Renders s into f with rd: the maps it drew must be drawn, and the image
  * must be the bytes of a fresh frame's render (which draws every map). */
 static void render_kept(test_env *e, glint_scene *s, const glint_render_desc *rd, glint_frame *f,
@@ -516,7 +500,7 @@ static void render_kept(test_env *e, glint_scene *s, const glint_render_desc *rd
     assert_true(drawn ? st.shadow_ms > 0 : st.shadow_ms == 0);
     glint_frame *fresh = test_render(e, s, W, H, rd);
     assert_int_equal(test_stats(fresh).shadow_maps_drawn, test_stats(fresh).shadow_maps);
-    uint8_t *a = rgb8_copy(f), *b = rgb8_copy(fresh);
+    uint8_t *a = test_rgb8_copy(f), *b = test_rgb8_copy(fresh);
     assert_memory_equal(a, b, (size_t)W * H * 3);
     free(a);
     free(b);

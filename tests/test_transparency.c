@@ -112,16 +112,6 @@ static void expect_composite(glint_frame *f, const quad *q, size_t n, const char
     printf("  %s: largest relative error %.3g\n", what, worst);
 }
 
-static uint8_t *rgb8_copy(glint_frame *f)
-{
-    glint_image im = GLINT_IMAGE_INIT;
-    assert_int_equal(glint_frame_get_image(f, GLINT_IMAGE_KIND_RGB8, &im), GLINT_OK);
-    uint8_t *c = malloc((size_t)W * H * 3);
-    assert_non_null(c);
-    memcpy(c, im.data, (size_t)W * H * 3);
-    return c;
-}
-
 static const quad layered[] = {
     {0, 0, 40, 48, -8, {0.8f, 0.2f, 0.1f}, 0},      /* opaque, left part */
     {30, 0, 64, 30, -9, {0.1f, 0.7f, 0.3f}, 0},     /* opaque, behind, upper right */
@@ -140,7 +130,7 @@ static void test_composite_formula(void **state)
     expect_composite(f, layered, n, "layers over opaque and over the background");
     /* glass over the black background is glass, not background: its 8-bit
      * code is the encode of its composite */
-    uint8_t *rgb = rgb8_copy(f);
+    uint8_t *rgb = test_rgb8_copy(f);
     double want[3];
     const int y = 42, x = 50; /* the white glass alone, over the background */
     composite(layered, n, x, y, want);
@@ -154,7 +144,7 @@ static void test_composite_formula(void **state)
 /* a and b hold the same 8-bit image and the same linear floats */
 static void expect_same_frames(glint_frame *a, glint_frame *b)
 {
-    uint8_t *ra = rgb8_copy(a), *rb = rgb8_copy(b);
+    uint8_t *ra = test_rgb8_copy(a), *rb = test_rgb8_copy(b);
     assert_memory_equal(ra, rb, (size_t)W * H * 3);
     glint_image la = GLINT_IMAGE_INIT, lb = GLINT_IMAGE_INIT;
     assert_int_equal(glint_frame_get_image(a, GLINT_IMAGE_KIND_RGB_LINEAR, &la), GLINT_OK);

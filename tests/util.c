@@ -172,6 +172,17 @@ glint_render_stats test_stats(const glint_frame *f)
     return st;
 }
 
+uint8_t *test_rgb8_copy(glint_frame *f)
+{
+    glint_image im = GLINT_IMAGE_INIT;
+    assert_int_equal(glint_frame_get_image(f, GLINT_IMAGE_KIND_RGB8, &im), GLINT_OK);
+    const size_t n = (size_t)im.width * im.height * 3;
+    uint8_t *c = malloc(n);
+    assert_non_null(c);
+    memcpy(c, im.data, n);
+    return c;
+}
+
 uint8_t *test_encode_planes(glint_context *ctx, uint32_t w, uint32_t h, const float *planes,
                             float gamma)
 {

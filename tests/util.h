@@ -78,6 +78,8 @@ glint_frame *test_render_with(test_env *e, glint_scene *s, uint32_t w, uint32_t 
 float *test_vertex_out(test_env *e, const glint_scene *s, const glint_frame *f);
 /* The stats of the last render into f (glint_frame_get_stats). */
 glint_render_stats test_stats(const glint_frame *f);
+/* The frame's 8-bit RGB image, copied (the caller frees it). */
+uint8_t *test_rgb8_copy(glint_frame *f);
 /* The device encode (glint_image_encode, gamma as given) of w x h linear RGB given as
  * three planes (R, G, B, each w * h floats); returns RGB8 interleaved (malloc'd). */
 uint8_t *test_encode_planes(glint_context *ctx, uint32_t w, uint32_t h, const float *planes,

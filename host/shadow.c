@@ -382,7 +382,7 @@ glint_result glint__shadow_stage(glint_context *ctx, glint_program *tprog, glint
     const size_t face_bytes = (size_t)sm->res * sm->res * sizeof(float);
     /* the faces drawn before that still hold what they would draw now */
     const bool same = !redraw && sm->drawn_generation == s->generation &&
-                      sm->drawn_res == sm->res && sm->drawn_transparent == transparent;
+                      sm->drawn_transparent == transparent;
     const uint32_t valid = same ? sm->drawn_faces : 0;
     sm->drawn_faces = 0; /* none, until every face is drawn */
     sm->redrawn = 0;
@@ -425,7 +425,6 @@ glint_result glint__shadow_stage(glint_context *ctx, glint_program *tprog, glint
         sm->redrawn++;
     }
     sm->drawn_generation = s->generation;
-    sm->drawn_res = sm->res;
     sm->drawn_transparent = transparent;
     sm->drawn_faces = sm->faces;
     return r;

@@ -35,10 +35,10 @@ typedef struct glint_shadow_maps {
     glint_gpu_light8 *lights; /* light_groups of them (glint__alloc) */
     /* What d_maps holds, so that a render draws only the faces whose
      * content would change (glint__shadow_stage): the scene's generation,
-     * the resolution, the bins' kind and each face's view as it was drawn;
-     * drawn_faces 0: nothing valid. */
+     * the bins' kind and each face's view as it was drawn (its width and
+     * height are the resolution); drawn_faces 0: nothing valid. */
     uint64_t drawn_generation;
-    uint32_t drawn_faces, drawn_res;
+    uint32_t drawn_faces;
     bool drawn_transparent;
     uint32_t redrawn; /* the faces the last render drew */
     glint_gpu_view drawn[GLINT_MAX_SHADOW_LIGHTS * GLINT_SHADOW_FACES];

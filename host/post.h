@@ -91,6 +91,8 @@ float glint__post_max(const float *planes, size_t plane, uint32_t grey);
 typedef struct glint_post_tables {
     glint_post_params key; /* the params they were built for (scale-free fields) */
     glint_encode_lut code; /* output codes: method none */
+    uint32_t *packed;      /* method none: code and qtab folded, code.count entries
+                            * (glint_post_pack); context allocator */
     glint_encode_lut fine; /* display-domain X, or the halftone cell level */
     bool have_fine;
     int32_t levels[2 * 256]; /* L_0..L_top, then the thresholds q_1..q_top at 256 + k */

@@ -77,8 +77,8 @@ static void release_mem(cl_mem *m)
 
 static void release_tables(glint_context *ctx, glint_post *st)
 {
-    cl_mem *ms[] = {&st->d_code_t,     &st->d_code_index, &st->d_fine_t,
-                    &st->d_fine_index, &st->d_levels,     &st->d_qtab};
+    cl_mem *ms[] = {&st->d_packed, &st->d_fine_t, &st->d_fine_index, &st->d_levels,
+                    &st->d_qtab};
     for (size_t i = 0; i < sizeof ms / sizeof ms[0]; ++i)
         release_mem(ms[i]);
     if (st->have_tables)
@@ -131,15 +131,16 @@ static glint_result load_tables(glint_context *ctx, glint_post *st)
 {
     glint_post_tables *tb = &st->tables;
     glint_result r = GLINT_OK;
-    const glint_encode_lut *luts[2] = {&tb->code, &tb->fine};
-    cl_mem *ts[2] = {&st->d_code_t, &st->d_fine_t}, *is[2] = {&st->d_code_index, &st->d_fine_index};
-    for (int i = 0; i < 2; ++i)
-        if (luts[i]->t) {
-            GLINT_CHECK(r, upload(ctx, (luts[i]->levels + 3) * sizeof(float), luts[i]->t, ts[i],
-                                  "a post stage table"));
-            GLINT_CHECK(r, upload(ctx, luts[i]->count * sizeof(uint16_t), luts[i]->index, is[i],
-                                  "a post stage index"));
-        }
+    const glint_encode_lut *fine = &tb->fine; /* the code table goes as the packed one */
+    if (fine->t) {
+        GLINT_CHECK(r, upload(ctx, (fine->levels + 3) * sizeof(float), fine->t, &st->d_fine_t,
+                              "a post stage table"));
+        GLINT_CHECK(r, upload(ctx, fine->count * sizeof(uint16_t), fine->index, &st->d_fine_index,
+                              "a post stage index"));
+    }
+    if (tb->packed)
+        GLINT_CHECK(r, upload(ctx, tb->code.count * sizeof *tb->packed, tb->packed, &st->d_packed,
+                              "the packed encode table"));
     GLINT_CHECK(r, upload(ctx, sizeof tb->levels, tb->levels, &st->d_levels, "dither levels"));
     GLINT_CHECK(r, upload(ctx, sizeof tb->qtab, tb->qtab, &st->d_qtab, "dither output values"));
     return GLINT_OK;
@@ -212,12 +213,12 @@ void glint__post_need(glint_device_need *n, const glint_post *st, uint32_t width
 {
     const glint_post_tables *tb = &st->tables;
     glint__need_add(n, sizeof(glint_gpu_post), "post stage constants");
-    const glint_encode_lut *luts[2] = {&tb->code, &tb->fine};
-    for (int i = 0; st->have_tables && i < 2; ++i)
-        if (luts[i]->t) {
-            glint__need_add(n, (luts[i]->levels + 3) * sizeof(float), "a post stage table");
-            glint__need_add(n, luts[i]->count * sizeof(uint16_t), "a post stage index");
-        }
+    if (st->have_tables && tb->fine.t) {
+        glint__need_add(n, (tb->fine.levels + 3) * sizeof(float), "a post stage table");
+        glint__need_add(n, tb->fine.count * sizeof(uint16_t), "a post stage index");
+    }
+    if (st->have_tables && tb->packed)
+        glint__need_add(n, tb->code.count * sizeof *tb->packed, "the packed encode table");
     glint__need_add(n, sizeof tb->levels, "dither levels");
     glint__need_add(n, sizeof tb->qtab, "dither output values");
     if (GLINT_PM_IS_DIFFUSION(p->method) && p->scan == GLINT_SCAN_RASTER) {
@@ -331,9 +332,7 @@ glint_result glint__post_constants(glint_context *ctx, glint_post *st, float max
 void glint__post_raster_encode(const glint_post *st, glint_raster_encode *out)
 {
     out->constants = st->d_post;
-    out->code_t = st->d_code_t;
-    out->code_index = st->d_code_index;
-    out->qtab = st->d_qtab;
+    out->packed = st->d_packed;
     out->rgb8 = st->d_rgb8;
 }
 
@@ -367,11 +366,10 @@ glint_result glint__post_stage(glint_context *ctx, glint_program *raster, glint_
     const size_t plane = (size_t)pl->width * pl->height;
     size_t gs2[2] = {pl->width, pl->height};
     if (p->method == GLINT_PM_NONE) {
-        cl_mem mems[] = {st->d_post,       pl->d_color, st->d_code_t,
-                         st->d_code_index, st->d_qtab, st->d_rgb8};
+        cl_mem mems[] = {st->d_post, pl->d_color, st->d_packed, st->d_rgb8};
         cl_kernel k = p->grey ? prog->k_encode_grey : prog->k_encode;
-        GLINT_CHECK(r, glint__kernel_mems(ctx, k, 0, mems, 6));
-        size_t ls = 64, gs = (plane + ls - 1) / ls * ls;
+        GLINT_CHECK(r, glint__kernel_mems(ctx, k, 0, mems, 4));
+        size_t ls = 64, gs = ((plane + 7) / 8 + ls - 1) / ls * ls; /* 8 pixels a work-item */
         GLINT_CHECK(r, enqueue(ctx, k, 1, &gs, &ls, &ev));
     } else if (p->method == GLINT_PM_BAYER || p->method == GLINT_PM_RANDOM) {
         cl_mem mems[] = {st->d_post,   pl->d_color, st->d_fine_t, st->d_fine_index,

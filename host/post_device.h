@@ -20,7 +20,7 @@ typedef struct glint_post {
     glint_post_tables tables;
     bool have_tables;
     cl_mem d_post;                 /* glint_gpu_post */
-    cl_mem d_code_t, d_code_index; /* output code table */
+    cl_mem d_packed;               /* method none: the code table and qtab folded */
     cl_mem d_fine_t, d_fine_index; /* fine / cell table (a 1-entry dummy when unused) */
     cl_mem d_levels, d_qtab;
     cl_mem d_ring; /* int4 error ring of the raster wavefront */

@@ -159,6 +159,23 @@ static glint_result cell_linear_table(const glint_context *ctx, const glint_post
     return r;
 }
 
+/* The code table and qtab as one entry per bucket (glint_post_pack). */
+static glint_result pack_codes(const glint_context *ctx, glint_post_tables *tb)
+{
+    const glint_encode_lut *c = &tb->code;
+    tb->packed = glint__alloc(ctx, c->count * sizeof *tb->packed);
+    if (!tb->packed)
+        return glint__fail(ctx, GLINT_ERROR_OUT_OF_MEMORY, "out of host memory (encode table)");
+    for (uint32_t i = 0; i < c->count; ++i) {
+        const uint32_t k = c->index[i];
+        uint32_t tb1;
+        memcpy(&tb1, &c->t[k + 1], 4);
+        tb->packed[i] = glint_post_pack(c->shift, i, tb1, tb->qtab[k],
+                                        tb->qtab[k < c->levels ? k + 1 : k]);
+    }
+    return GLINT_OK;
+}
+
 glint_result glint__post_tables_build(const glint_context *ctx, const glint_post_params *p,
                                       glint_post_tables *tb)
 {
@@ -189,6 +206,7 @@ glint_result glint__post_tables_build(const glint_context *ctx, const glint_post
     if (m == GLINT_PM_NONE) {
         GLINT_CHECK(r, glint__code_lut_build(ctx, p->gamma, (uint32_t)tb->top,
                                              GLINT_POST_PROBES_CODE, &tb->code));
+        GLINT_CHECK(r, pack_codes(ctx, tb));
     } else if (tb->cell > 1) {
         tb->have_fine = true;
         if (linear)
@@ -212,6 +230,8 @@ void glint__post_tables_free(const glint_context *ctx, glint_post_tables *tb)
 {
     glint__encode_lut_free(ctx, &tb->code);
     glint__encode_lut_free(ctx, &tb->fine);
+    glint__free(ctx, tb->packed);
+    tb->packed = NULL;
 }
 
 /* ------------------------------------------------------------ serial reference */

@@ -308,7 +308,7 @@ glint_result glint__raster_stage(glint_context *ctx, glint_program *p, const gli
     size_t nchunks = ((size_t)s->nt + GLINT_CHUNK - 1) / GLINT_CHUNK;
     n = (nchunks + GLINT_GROUP - 1) / GLINT_GROUP, ls = 4;
     GLINT_TRY(glint__launch(ctx, p->k_chunks, 1, &n, &ls, &ev->chunks));
-    const glint_raster_encode none = {NULL, NULL, NULL, NULL, NULL};
+    const glint_raster_encode none = {NULL, NULL, NULL};
     if (!enc)
         enc = &none;
     pl->fused = enc->rgb8 != NULL;
@@ -322,15 +322,15 @@ glint_result glint__raster_stage(glint_context *ctx, glint_program *p, const gli
                                      "the transparency layers"));
     cl_mem raster_args[] = {v->d_view,     s->d_idx,        vo->d_vout,      b->d_tri,
                             b->d_chunks,   pl->d_color,     pl->d_depth,     enc->constants,
-                            enc->code_t,   enc->code_index, enc->qtab,       enc->rgb8,
-                            pl->d_tiles,   transparent ? s->d_tkt : NULL,
+                            enc->packed,   enc->rgb8,       pl->d_tiles,
+                            transparent ? s->d_tkt : NULL,
                             layers ? pl->d_layers : NULL,
                             lights ? s->d_vin : NULL,
                             lights ? s->d_vmat : NULL,
                             lights ? s->d_mat : NULL,
                             lit->lights,   lit->casters,    lit->records,    lit->maps,
                             ad ? ad->counts : NULL, ad ? ad->seen : NULL};
-    GLINT_TRY(glint__kernel_mems(ctx, p->k_raster, 0, raster_args, 24));
+    GLINT_TRY(glint__kernel_mems(ctx, p->k_raster, 0, raster_args, 22));
     /* one work-item per tile: any local size gives the same bytes */
     n = (size_t)pl->tiles_x * pl->tiles_y, ls = local_size ? local_size : 4;
     return glint__launch(ctx, p->k_raster, 1, &n, &ls, &ev->raster);

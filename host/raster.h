@@ -75,10 +75,10 @@ glint_result glint__planes_region(glint_context *ctx, const glint_planes *pl, ui
                                   uint32_t x0, uint32_t y0, uint32_t w, uint32_t h, float *out);
 
 /* What a raster that encodes its tiles reads and writes
- * (glint_gpu_view.encode_fused): the post stage's constants, code tables
- * and stored values, and the 8-bit image (post_device.h fills it). */
+ * (glint_gpu_view.encode_fused): the post stage's constants, its packed
+ * table (glint_post_pack), and the 8-bit image (post_device.h fills it). */
 typedef struct glint_raster_encode {
-    cl_mem constants, code_t, code_index, qtab, rgb8;
+    cl_mem constants, packed, rgb8;
 } glint_raster_encode;
 
 typedef struct glint_raster_events {

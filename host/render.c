@@ -347,7 +347,7 @@ uint64_t glint__held_bytes(const glint_frame *f, const glint_scene *s)
         const cl_mem ms[] = {f->view.d_view,   f->view.d_headlight, f->vout.d_vout,
                              f->bins.d_tri,    f->bins.d_chunks,    f->planes.d_color,
                              f->planes.d_depth, f->planes.d_tiles,  st->d_rgb8,
-                             st->d_post,       st->d_code_t,        st->d_code_index,
+                             st->d_post,       st->d_packed,
                              st->d_fine_t,     st->d_fine_index,    st->d_levels,
                              st->d_qtab,       st->d_ring,          st->d_acc,
                              st->d_partial,    f->planes.d_layers, f->planes.d_pyramid,

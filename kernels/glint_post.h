@@ -339,6 +339,32 @@ GLINT_PI void glint_post_put(GLINT_PG glint_u8 *rgb8, glint_u32 o, glint_u32 c, 
     }
 }
 
+/* Method none in one lookup: the code table (probes 1) and qtab folded
+ * into one 32-bit entry per bucket (host/post_serial.c builds it from them,
+ * so it gives their bytes). With k = index[i] and t[k + 1] the one threshold
+ * the bucket may hold: bits 0-15 the low shift bits of t[k + 1] (shift <= 16:
+ * the table builder starts there), bits 16-23 qtab[k] (below it), bits
+ * 24-31 qtab[k + 1] (from it on); a bucket without a threshold holds 0 and
+ * qtab[k] twice. In a bucket the floats order like their low bits, so
+ * w >= t[k + 1] is one integer compare. */
+GLINT_PI glint_u32 glint_post_pack(glint_u32 shift, glint_u32 bucket, glint_u32 threshold_bits,
+                                   glint_u8 below, glint_u8 from)
+{
+    if (threshold_bits >> shift != bucket)
+        return (glint_u32)below << 16 | (glint_u32)below << 24;
+    return (threshold_bits & ((1u << shift) - 1u)) | (glint_u32)below << 16 |
+           (glint_u32)from << 24;
+}
+
+/* The stored byte of channel value u through the packed table. */
+GLINT_PI glint_u8 glint_post_byte(GLINT_PC const glint_gpu_post *pp,
+                                  GLINT_PG const glint_u32 *packed, float u)
+{
+    const glint_u32 b = glint_post_bits(glint_post_value(u, pp->scale));
+    const glint_u32 e = packed[b >> pp->code_shift];
+    return (glint_u8)((b & ((1u << pp->code_shift) - 1u)) >= (e & 0xffffu) ? e >> 24 : e >> 16);
+}
+
 /* Method none: the output code of channel value u. */
 GLINT_PI glint_u32 glint_post_code(GLINT_PC const glint_gpu_post *pp, GLINT_PG const float *t,
                                    GLINT_PG const glint_u16 *index, float u)

@@ -85,6 +85,13 @@ GLINT_INLINE bool glint_any(glint_vi m)
 #endif
 }
 
+/* The 8 lanes of an int8, as an array (the indices of a gather). */
+GLINT_INLINE void glint_lanes_u(glint_vi v, uint out[8])
+{
+    out[0] = (uint)v.s0, out[1] = (uint)v.s1, out[2] = (uint)v.s2, out[3] = (uint)v.s3;
+    out[4] = (uint)v.s4, out[5] = (uint)v.s5, out[6] = (uint)v.s6, out[7] = (uint)v.s7;
+}
+
 /* Lane k of the 8 values of field f at the elements vi (one per lane) of a
  * SoA buffer with stride st. Every vi[k] is below 2^31 (a vertex index is
  * below GLINT_MAX_VERTICES; the host keeps the shadow maps' texels below

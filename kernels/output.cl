@@ -1,46 +1,86 @@
-/* output.cl: stage 3 without dithering, one work-item per pixel: exposure
- * and clamp, then the output code through the tables of host/post_lut.c,
- * which make it equal a correctly rounded float64 evaluation of the sRGB or
- * pure-power curve for every float (NaN and negatives give 0), stored as 8
- * bits through qtab. No branch and no loop, so that PoCL may vectorize them
- * across work-items (a select between grey and RGB stopped it, hence two
- * kernels); on pthread-skylake-avx512 (PoCL 3.1) it does not: the RGB
- * kernel runs as scalar code, about 40 instructions a pixel, 10-18 ms at
- * 1080p (docs/bench.md). An explicit 8-pixel form was 4x slower, and one
- * with the AVX2 gathers by name (__builtin_ia32_gatherd_ps256) 2x slower
- * on this Skylake-SP (gathers take tens of cycles there). A Gouraud frame
- * skips this pass: the raster encodes each tile (glint_encode_tile).
+/* output.cl: stage 3 without dithering: exposure and clamp, then the
+ * stored byte through the packed table (glint_post.h, glint_post_pack:
+ * host/post_lut.c's code table and qtab folded, one 32-bit entry per
+ * bucket), which makes it equal a correctly rounded float64 evaluation of
+ * the sRGB or pure-power curve for every float (NaN and negatives give 0).
+ * The separate pass (per-pixel shading, glint_image_encode) takes 8 pixels
+ * a work-item, one gather per channel: 5.7 -> 3.0 ms at 1080p on Zen 4
+ * against the scalar one-pixel kernel with three dependent lookups
+ * (docs/bench.md). A Gouraud frame skips this pass: the raster encodes each
+ * tile (glint_encode_tile).
  *
- * Uses: glint_abi.h, glint_post.h.
+ * Uses: glint_abi.h, glint_target.h, glint_post.h.
  */
 
-__kernel void glint_encode(__constant glint_gpu_post *pp, __global const float *restrict color,
-                           __global const float *restrict t, __global const ushort *restrict index,
-                           __global const uchar *restrict qtab, __global uchar *restrict rgb8)
+/* glint_post_byte of 8 channel values: the same float product, compares
+ * and entries, so the same bytes bit for bit; one 32-bit gather (x86:
+ * vgatherdps) where the code table and qtab took three dependent ones. */
+GLINT_INLINE glint_vi glint_post_byte8(__constant glint_gpu_post *pp,
+                                       __global const uint *restrict packed, glint_vf u)
 {
-    const uint p = get_global_id(0), plane = pp->plane;
-    if (p >= plane)
-        return;
-    const float r = color[p], g = color[plane + p], b = color[2 * plane + p];
-    rgb8[3 * p] = qtab[glint_post_code(pp, t, index, r)];
-    rgb8[3 * p + 1] = qtab[glint_post_code(pp, t, index, g)];
-    rgb8[3 * p + 2] = qtab[glint_post_code(pp, t, index, b)];
+    glint_vf w = u * pp->scale;
+    w = select((glint_vf)0.0f, w, w > 0.0f); /* glint_post_sat: NaN gives 0 */
+    w = select((glint_vf)1.0f, w, w < 1.0f);
+    const uint8 bits = as_uint8(w), low = (1u << pp->code_shift) - 1u;
+    uint at[8];
+    glint_lanes_u(as_int8(bits >> pp->code_shift), at);
+    const uint8 e = as_uint8(glint_gather((__global const float *)packed, 0, 0, at));
+    return as_int8(select(e >> 16, e >> 24, (bits & low) >= (e & 0xffffu)) & 0xffu);
 }
 
-/* Grey: the Rec. 709 luminance, in all three channels. */
-__kernel void glint_encode_grey(__constant glint_gpu_post *pp, __global const float *restrict color,
-                                __global const float *restrict t,
-                                __global const ushort *restrict index,
-                                __global const uchar *restrict qtab, __global uchar *restrict rgb8)
+/* The 24 bytes of 8 RGB pixels from o, 8-byte aligned (24 bytes a block
+ * from the buffer's start): three 64-bit stores (PoCL's vstore8 of uchar
+ * stores byte by byte). */
+GLINT_INLINE void glint_rgb8_store(__global uchar *restrict o, glint_vi vr, glint_vi vg,
+                                   glint_vi vb)
 {
-    const uint p = get_global_id(0), plane = pp->plane;
+    const uchar8 r = convert_uchar8(vr), g = convert_uchar8(vg), b = convert_uchar8(vb);
+    __global ulong *restrict q = (__global ulong *)o;
+    q[0] = as_ulong((uchar8)(r.s0, g.s0, b.s0, r.s1, g.s1, b.s1, r.s2, g.s2));
+    q[1] = as_ulong((uchar8)(b.s2, r.s3, g.s3, b.s3, r.s4, g.s4, b.s4, r.s5));
+    q[2] = as_ulong((uchar8)(g.s5, b.s5, r.s6, g.s6, b.s6, r.s7, g.s7, b.s7));
+}
+
+/* The 8-bit RGB of the 8 pixels from 8 gid (the last work-item: those
+ * left), through the packed table (glint_post_byte). */
+__kernel void glint_encode(__constant glint_gpu_post *pp, __global const float *restrict color,
+                           __global const uint *restrict packed, __global uchar *restrict rgb8)
+{
+    const uint p = 8 * get_global_id(0), plane = pp->plane;
     if (p >= plane)
         return;
-    const uchar v = qtab[glint_post_code(
-        pp, t, index, glint_post_luma(color[p], color[plane + p], color[2 * plane + p]))];
-    rgb8[3 * p] = v;
-    rgb8[3 * p + 1] = v;
-    rgb8[3 * p + 2] = v;
+    if (plane - p < 8) {
+        for (uint q = p; q < plane; ++q)
+            for (uint c = 0; c < 3; ++c)
+                rgb8[3 * q + c] = glint_post_byte(pp, packed, color[c * plane + q]);
+        return;
+    }
+    glint_rgb8_store(rgb8 + 3 * p, glint_post_byte8(pp, packed, vload8(0, color + p)),
+                     glint_post_byte8(pp, packed, vload8(0, color + plane + p)),
+                     glint_post_byte8(pp, packed, vload8(0, color + 2 * plane + p)));
+}
+
+/* Grey: the Rec. 709 luminance (glint_post_luma, lane by lane the same
+ * products and sums), in all three channels. */
+__kernel void glint_encode_grey(__constant glint_gpu_post *pp, __global const float *restrict color,
+                                __global const uint *restrict packed, __global uchar *restrict rgb8)
+{
+    const uint p = 8 * get_global_id(0), plane = pp->plane;
+    if (p >= plane)
+        return;
+    if (plane - p < 8) {
+        for (uint q = p; q < plane; ++q) {
+            const uchar v = glint_post_byte(
+                pp, packed, glint_post_luma(color[q], color[plane + q], color[2 * plane + q]));
+            rgb8[3 * q] = rgb8[3 * q + 1] = rgb8[3 * q + 2] = v;
+        }
+        return;
+    }
+    const glint_vf yr = 0.2126f * vload8(0, color + p), yg = 0.7152f * vload8(0, color + plane + p),
+                   yb = 0.0722f * vload8(0, color + 2 * plane + p);
+    const glint_vf s = yr + yg;
+    const glint_vi v = glint_post_byte8(pp, packed, s + yb);
+    glint_rgb8_store(rgb8 + 3 * p, v, v, v);
 }
 
 /* The same encode for one raster tile, from the raster kernel while the
@@ -52,9 +92,8 @@ __kernel void glint_encode_grey(__constant glint_gpu_post *pp, __global const fl
  * masked false (a program with transmissive triangles, whose raster clears
  * the colour of a drawn tile too: glass over the background has no depth)
  * a pixel whose colour is still the cleared +0 gets that code too. */
-GLINT_INLINE void glint_encode_tile(__constant glint_gpu_post *pp, __global const float *restrict t,
-                                    __global const ushort *restrict index,
-                                    __global const uchar *restrict qtab,
+GLINT_INLINE void glint_encode_tile(__constant glint_gpu_post *pp,
+                                    __global const uint *restrict packed,
                                     __global const float *restrict color,
                                     __global const float *restrict depth,
                                     __global uchar *restrict rgb8, int x0, int y0, int x1, int y1,
@@ -62,7 +101,7 @@ GLINT_INLINE void glint_encode_tile(__constant glint_gpu_post *pp, __global cons
 {
     const uint plane = pp->plane;
     const bool grey = pp->grey != 0;
-    const uchar bg = qtab[glint_post_code(pp, t, index, 0.0f)];
+    const uchar bg = glint_post_byte(pp, packed, 0.0f);
     for (int y = y0; y <= y1; ++y) {
         const uint row = (uint)y * width;
         __global uchar *restrict o = rgb8 + 3 * (row + (uint)x0);
@@ -79,11 +118,11 @@ GLINT_INLINE void glint_encode_tile(__constant glint_gpu_post *pp, __global cons
              * colour, +0 (the code of 0: bg) */
             if (masked ? depth[p] != 0.0f : (as_uint(cr) | as_uint(cg) | as_uint(cb)) != 0u) {
                 if (grey) {
-                    r = g = b = qtab[glint_post_code(pp, t, index, glint_post_luma(cr, cg, cb))];
+                    r = g = b = glint_post_byte(pp, packed, glint_post_luma(cr, cg, cb));
                 } else {
-                    r = qtab[glint_post_code(pp, t, index, cr)];
-                    g = qtab[glint_post_code(pp, t, index, cg)];
-                    b = qtab[glint_post_code(pp, t, index, cb)];
+                    r = glint_post_byte(pp, packed, cr);
+                    g = glint_post_byte(pp, packed, cg);
+                    b = glint_post_byte(pp, packed, cb);
                 }
             }
             o[0] = r, o[1] = g, o[2] = b;

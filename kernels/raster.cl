@@ -1224,8 +1224,7 @@ glint_raster_body(__constant glint_gpu_view *view, __global const uint *restrict
                   __global const float *restrict vout, __global const int *restrict tri,
                   __global const int *restrict bounds, __global float *restrict color,
                   __global float *restrict depth, __constant glint_gpu_post *pp,
-                  __global const float *restrict ct, __global const ushort *restrict ci,
-                  __global const uchar *restrict qtab, __global uchar *restrict rgb8,
+                  __global const uint *restrict packed, __global uchar *restrict rgb8,
                   __global uchar *restrict flags, __global const float *restrict tkt,
                   __global float *restrict layers, GLINT_LIT_PARAMS,
                   __global uint *restrict counts, __global uchar *restrict seen, uint gid)
@@ -1300,13 +1299,13 @@ glint_raster_body(__constant glint_gpu_view *view, __global const uint *restrict
 #if !(GLINT_PER_PIXEL || GLINT_COVERAGE)
     if (fused) {
         flags[tile] = drawn ? 1 : 0;
-        glint_encode_tile(pp, ct, ci, qtab, color, depth, rgb8, x0, y0, x1, y1, width, drawn,
+        glint_encode_tile(pp, packed, color, depth, rgb8, x0, y0, x1, y1, width, drawn,
                           !GLINT_TRANSPARENT);
     }
 #endif
 }
 
-/* pp .. flags: the plain encode's constants and tables, the 8-bit image
+/* pp .. flags: the plain encode's constants and packed table, the 8-bit image
  * and the tile flags, read only where view->encode_fused is set; tkt, the
  * transmission of each triangle, and layers, the peeling's planes, only in
  * a GLINT_TRANSPARENT program; vin .. lights, the scene's vertices,
@@ -1315,13 +1314,12 @@ __kernel void glint_raster(__constant glint_gpu_view *view, __global const uint 
                            __global const float *restrict vout, __global const int *restrict tri,
                            __global const int *restrict bounds, __global float *restrict color,
                            __global float *restrict depth, __constant glint_gpu_post *pp,
-                           __global const float *restrict ct, __global const ushort *restrict ci,
-                           __global const uchar *restrict qtab, __global uchar *restrict rgb8,
+                           __global const uint *restrict packed, __global uchar *restrict rgb8,
                            __global uchar *restrict flags, __global const float *restrict tkt,
                            __global float *restrict layers, GLINT_LIT_PARAMS,
                            __global uint *restrict counts, __global uchar *restrict seen)
 {
-    glint_raster_body(view, idx, vout, tri, bounds, color, depth, pp, ct, ci, qtab, rgb8, flags,
+    glint_raster_body(view, idx, vout, tri, bounds, color, depth, pp, packed, rgb8, flags,
                       tkt, layers, vin, vmat, materials, lights, casters, shadows, maps, counts,
                       seen, get_global_id(0));
 }

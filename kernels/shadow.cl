@@ -28,13 +28,6 @@
         __global const glint_gpu_shadow *restrict shadows, __global const float *restrict maps
 
 #if GLINT_SHADOWS
-/* The 8 lanes of an int8 and of a float8, as arrays (gathers). */
-GLINT_INLINE void glint_lanes_u(glint_vi v, uint out[8])
-{
-    out[0] = (uint)v.s0, out[1] = (uint)v.s1, out[2] = (uint)v.s2, out[3] = (uint)v.s3;
-    out[4] = (uint)v.s4, out[5] = (uint)v.s5, out[6] = (uint)v.s6, out[7] = (uint)v.s7;
-}
-
 /* The visibility of shadow record sh's light at 8 points (world position,
  * unit normal) in the lanes of on, 1 elsewhere. The bias is applied in view
  * distance and then turned into the map's z, so that each tap is one

@@ -34,11 +34,16 @@ GLINT_INLINE glint_vi glint_post_byte8(__constant glint_gpu_post *pp,
 GLINT_INLINE void glint_rgb8_store(__global uchar *restrict o, glint_vi vr, glint_vi vg,
                                    glint_vi vb)
 {
-    const uchar8 r = convert_uchar8(vr), g = convert_uchar8(vg), b = convert_uchar8(vb);
-    __global ulong *restrict q = (__global ulong *)o;
-    q[0] = as_ulong((uchar8)(r.s0, g.s0, b.s0, r.s1, g.s1, b.s1, r.s2, g.s2));
-    q[1] = as_ulong((uchar8)(b.s2, r.s3, g.s3, b.s3, r.s4, g.s4, b.s4, r.s5));
-    q[2] = as_ulong((uchar8)(g.s5, b.s5, r.s6, g.s6, b.s6, r.s7, g.s7, b.s7));
+    /* each pixel's bytes in one int, then the first three of each packed
+     * (one constant byte shuffle) */
+    typedef uchar glint_b32 __attribute__((ext_vector_type(32)));
+    const glint_b32 px = __builtin_astype(vr | vg << 8 | vb << 16, glint_b32);
+    const ulong4 q = __builtin_astype(__builtin_shufflevector(px, px, 0, 1, 2, 4, 5, 6, 8, 9, 10, 12, 13,
+                                                       14, 16, 17, 18, 20, 21, 22, 24, 25, 26, 28,
+                                                       29, 30, 0, 0, 0, 0, 0, 0, 0, 0),
+                                      ulong4);
+    __global ulong *restrict d = (__global ulong *)o;
+    d[0] = q.s0, d[1] = q.s1, d[2] = q.s2;
 }
 
 /* The 8-bit RGB of the 8 pixels from 8 gid (the last work-item: those

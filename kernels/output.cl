@@ -31,19 +31,34 @@ GLINT_INLINE glint_vi glint_post_byte8(__constant glint_gpu_post *pp,
 /* The 24 bytes of 8 RGB pixels from o, 8-byte aligned (24 bytes a block
  * from the buffer's start): three 64-bit stores (PoCL's vstore8 of uchar
  * stores byte by byte). */
+#if defined(__clang__) && defined(__has_builtin)
+#if __has_builtin(__builtin_shufflevector)
+#define GLINT_BYTE_SHUFFLE 1
+#endif
+#endif
+
 GLINT_INLINE void glint_rgb8_store(__global uchar *restrict o, glint_vi vr, glint_vi vg,
                                    glint_vi vb)
 {
+    __global ulong *restrict d = (__global ulong *)o;
+#ifdef GLINT_BYTE_SHUFFLE
     /* each pixel's bytes in one int, then the first three of each packed
-     * (one constant byte shuffle) */
+     * (one constant byte shuffle; LLVM made a dozen unpacks of the three
+     * uchar8 interleaves below) */
     typedef uchar glint_b32 __attribute__((ext_vector_type(32)));
     const glint_b32 px = __builtin_astype(vr | vg << 8 | vb << 16, glint_b32);
-    const ulong4 q = __builtin_astype(__builtin_shufflevector(px, px, 0, 1, 2, 4, 5, 6, 8, 9, 10, 12, 13,
-                                                       14, 16, 17, 18, 20, 21, 22, 24, 25, 26, 28,
-                                                       29, 30, 0, 0, 0, 0, 0, 0, 0, 0),
+    const ulong4 q = __builtin_astype(__builtin_shufflevector(px, px, 0, 1, 2, 4, 5, 6, 8, 9, 10, 12,
+                                                              13, 14, 16, 17, 18, 20, 21, 22, 24,
+                                                              25, 26, 28, 29, 30, 0, 0, 0, 0, 0, 0,
+                                                              0, 0),
                                       ulong4);
-    __global ulong *restrict d = (__global ulong *)o;
     d[0] = q.s0, d[1] = q.s1, d[2] = q.s2;
+#else
+    const uchar8 r = convert_uchar8(vr), g = convert_uchar8(vg), b = convert_uchar8(vb);
+    d[0] = as_ulong((uchar8)(r.s0, g.s0, b.s0, r.s1, g.s1, b.s1, r.s2, g.s2));
+    d[1] = as_ulong((uchar8)(b.s2, r.s3, g.s3, b.s3, r.s4, g.s4, b.s4, r.s5));
+    d[2] = as_ulong((uchar8)(g.s5, b.s5, r.s6, g.s6, b.s6, r.s7, g.s7, b.s7));
+#endif
 }
 
 /* The 8-bit RGB of the 8 pixels from 8 gid (the last work-item: those

@@ -28,6 +28,14 @@ GLINT_INLINE glint_vi glint_post_byte8(__constant glint_gpu_post *pp,
     return as_int8(select(e >> 16, e >> 24, (bits & low) >= (e & 0xffffu)) & 0xffu);
 }
 
+/* glint_post_luma of 8 pixels: lane by lane the same products and sums. */
+GLINT_INLINE glint_vf glint_post_luma8(glint_vf r, glint_vf g, glint_vf b)
+{
+    const glint_vf yr = 0.2126f * r, yg = 0.7152f * g, yb = 0.0722f * b;
+    const glint_vf s = yr + yg;
+    return s + yb;
+}
+
 /* The 24 bytes of 8 RGB pixels from o, 8-byte aligned (24 bytes a block
  * from the buffer's start): three 64-bit stores (PoCL's vstore8 of uchar
  * stores byte by byte). */
@@ -80,8 +88,7 @@ __kernel void glint_encode(__constant glint_gpu_post *pp, __global const float *
                      glint_post_byte8(pp, packed, vload8(0, color + 2 * plane + p)));
 }
 
-/* Grey: the Rec. 709 luminance (glint_post_luma, lane by lane the same
- * products and sums), in all three channels. */
+/* Grey: the Rec. 709 luminance, in all three channels. */
 __kernel void glint_encode_grey(__constant glint_gpu_post *pp, __global const float *restrict color,
                                 __global const uint *restrict packed, __global uchar *restrict rgb8)
 {
@@ -96,10 +103,10 @@ __kernel void glint_encode_grey(__constant glint_gpu_post *pp, __global const fl
         }
         return;
     }
-    const glint_vf yr = 0.2126f * vload8(0, color + p), yg = 0.7152f * vload8(0, color + plane + p),
-                   yb = 0.0722f * vload8(0, color + 2 * plane + p);
-    const glint_vf s = yr + yg;
-    const glint_vi v = glint_post_byte8(pp, packed, s + yb);
+    const glint_vi v = glint_post_byte8(pp, packed,
+                                        glint_post_luma8(vload8(0, color + p),
+                                                         vload8(0, color + plane + p),
+                                                         vload8(0, color + 2 * plane + p)));
     glint_rgb8_store(rgb8 + 3 * p, v, v, v);
 }
 
@@ -130,7 +137,27 @@ GLINT_INLINE void glint_encode_tile(__constant glint_gpu_post *pp,
                 o[i] = bg;
             continue;
         }
-        for (int x = x0; x <= x1; ++x, o += 3) {
+        int x = x0;
+        /* 8 pixels at once where they start a block of the image (their 24
+         * bytes 8-byte aligned: every row where width is a multiple of 8) */
+        for (; x + 7 <= x1 && ((row + (uint)x) & 7u) == 0; x += 8, o += 24) {
+            const uint p = row + (uint)x;
+            const glint_vf cr = vload8(0, color + p), cg = vload8(0, color + plane + p),
+                           cb = vload8(0, color + 2 * plane + p);
+            const glint_vi on = masked ? vload8(0, depth + p) != 0.0f
+                                       : (as_int8(cr) | as_int8(cg) | as_int8(cb)) != 0;
+            glint_vi r, g, b;
+            if (grey) {
+                r = g = b = glint_post_byte8(pp, packed, glint_post_luma8(cr, cg, cb));
+            } else {
+                r = glint_post_byte8(pp, packed, cr);
+                g = glint_post_byte8(pp, packed, cg);
+                b = glint_post_byte8(pp, packed, cb);
+            }
+            const glint_vi vbg = (int)bg;
+            glint_rgb8_store(o, select(vbg, r, on), select(vbg, g, on), select(vbg, b, on));
+        }
+        for (; x <= x1; ++x, o += 3) {
             const uint p = row + (uint)x;
             uchar r = bg, g = bg, b = bg;
             const float cr = color[p], cg = color[plane + p], cb = color[2 * plane + p];

@@ -634,10 +634,9 @@ static void test_odd_width(void **state)
  * images read back are 0 wherever the second scene drew nothing, in the
  * tiles it did not reach too (the device keeps the first scene there), and
  * the same as from a fresh frame. */
-static void test_fused_encode(void **state)
+static void fused_encode_at(test_env *e, const uint32_t FW, const uint32_t FH)
 {
-    test_env *e = *state;
-    enum { FW = 200, FH = 100, NT = 12 }; /* 7 x 4 tiles, the last column 8 wide */
+    enum { NT = 12 };
     glint_scene *full = new_scene(e), *part = new_scene(e);
     const double cover[12] = {-1, -1, 2 * FW, -1, -1, 2 * FH, 2 * FW, -1, 2 * FW, 2 * FH, -1, 2 * FH};
     const float white[18] = {4, 4, 4, 4, 4, 4, 4, 4, 4, 4, 4, 4, 4, 4, 4, 4, 4, 4};
@@ -705,6 +704,15 @@ static void test_fused_encode(void **state)
     }
     glint_scene_destroy(full);
     glint_scene_destroy(part);
+}
+
+/* 7 x 4 tiles, the last column 8 wide: every row's pixels in whole blocks
+ * of 8 (the tile encode's 8-pixel path); then a width that is no multiple
+ * of 8 (most rows start inside a block: its pixel-by-pixel path). */
+static void test_fused_encode(void **state)
+{
+    fused_encode_at(*state, 200, 100);
+    fused_encode_at(*state, 203, 100);
 }
 
 int main(int argc, char **argv)

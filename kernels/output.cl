@@ -69,45 +69,72 @@ GLINT_INLINE void glint_rgb8_store(__global uchar *restrict o, glint_vi vr, glin
 #endif
 }
 
-/* The 8-bit RGB of the 8 pixels from 8 gid (the last work-item: those
- * left), through the packed table (glint_post_byte). */
-__kernel void glint_encode(__constant glint_gpu_post *pp, __global const float *restrict color,
-                           __global const uint *restrict packed, __global uchar *restrict rgb8)
+/* The stored bytes of 8 pixels (the luminance's in all three where grey),
+ * bg where on is not set, at o (8-byte aligned). */
+GLINT_INLINE void glint_encode8(__constant glint_gpu_post *pp, __global const uint *restrict packed,
+                                glint_vf cr, glint_vf cg, glint_vf cb, bool grey, glint_vi on,
+                                int bg, __global uchar *restrict o)
+{
+    glint_vi r, g, b;
+    if (grey) {
+        r = g = b = glint_post_byte8(pp, packed, glint_post_luma8(cr, cg, cb));
+    } else {
+        r = glint_post_byte8(pp, packed, cr);
+        g = glint_post_byte8(pp, packed, cg);
+        b = glint_post_byte8(pp, packed, cb);
+    }
+    const glint_vi vbg = bg;
+    glint_rgb8_store(o, select(vbg, r, on), select(vbg, g, on), select(vbg, b, on));
+}
+
+/* The same for one pixel (cr, cg, cb read only where on). */
+GLINT_INLINE void glint_encode1(__constant glint_gpu_post *pp, __global const uint *restrict packed,
+                                __global const float *restrict c, uint plane, uint p, bool grey,
+                                bool on, uchar bg, __global uchar *restrict o)
+{
+    uchar r = bg, g = bg, b = bg;
+    if (on) {
+        const float cr = c[p], cg = c[plane + p], cb = c[2 * plane + p];
+        if (grey) {
+            r = g = b = glint_post_byte(pp, packed, glint_post_luma(cr, cg, cb));
+        } else {
+            r = glint_post_byte(pp, packed, cr);
+            g = glint_post_byte(pp, packed, cg);
+            b = glint_post_byte(pp, packed, cb);
+        }
+    }
+    o[0] = r, o[1] = g, o[2] = b;
+}
+
+/* The 8 pixels from 8 gid (the last work-item: those left). */
+GLINT_INLINE void glint_encode_block(__constant glint_gpu_post *pp,
+                                     __global const float *restrict color,
+                                     __global const uint *restrict packed,
+                                     __global uchar *restrict rgb8, bool grey)
 {
     const uint p = 8 * get_global_id(0), plane = pp->plane;
     if (p >= plane)
         return;
     if (plane - p < 8) {
         for (uint q = p; q < plane; ++q)
-            for (uint c = 0; c < 3; ++c)
-                rgb8[3 * q + c] = glint_post_byte(pp, packed, color[c * plane + q]);
+            glint_encode1(pp, packed, color, plane, q, grey, true, 0, rgb8 + 3 * q);
         return;
     }
-    glint_rgb8_store(rgb8 + 3 * p, glint_post_byte8(pp, packed, vload8(0, color + p)),
-                     glint_post_byte8(pp, packed, vload8(0, color + plane + p)),
-                     glint_post_byte8(pp, packed, vload8(0, color + 2 * plane + p)));
+    glint_encode8(pp, packed, vload8(0, color + p), vload8(0, color + plane + p),
+                  vload8(0, color + 2 * plane + p), grey, (glint_vi)-1, 0, rgb8 + 3 * p);
+}
+
+__kernel void glint_encode(__constant glint_gpu_post *pp, __global const float *restrict color,
+                           __global const uint *restrict packed, __global uchar *restrict rgb8)
+{
+    glint_encode_block(pp, color, packed, rgb8, false);
 }
 
 /* Grey: the Rec. 709 luminance, in all three channels. */
 __kernel void glint_encode_grey(__constant glint_gpu_post *pp, __global const float *restrict color,
                                 __global const uint *restrict packed, __global uchar *restrict rgb8)
 {
-    const uint p = 8 * get_global_id(0), plane = pp->plane;
-    if (p >= plane)
-        return;
-    if (plane - p < 8) {
-        for (uint q = p; q < plane; ++q) {
-            const uchar v = glint_post_byte(
-                pp, packed, glint_post_luma(color[q], color[plane + q], color[2 * plane + q]));
-            rgb8[3 * q] = rgb8[3 * q + 1] = rgb8[3 * q + 2] = v;
-        }
-        return;
-    }
-    const glint_vi v = glint_post_byte8(pp, packed,
-                                        glint_post_luma8(vload8(0, color + p),
-                                                         vload8(0, color + plane + p),
-                                                         vload8(0, color + 2 * plane + p)));
-    glint_rgb8_store(rgb8 + 3 * p, v, v, v);
+    glint_encode_block(pp, color, packed, rgb8, true);
 }
 
 /* The same encode for one raster tile, from the raster kernel while the
@@ -139,40 +166,23 @@ GLINT_INLINE void glint_encode_tile(__constant glint_gpu_post *pp,
         }
         int x = x0;
         /* 8 pixels at once where they start a block of the image (their 24
-         * bytes 8-byte aligned: every row where width is a multiple of 8) */
+         * bytes 8-byte aligned: every row where width is a multiple of 8).
+         * The background: no triangle's depth, or with glass the cleared
+         * colour, +0 (the code of 0: bg) */
         for (; x + 7 <= x1 && ((row + (uint)x) & 7u) == 0; x += 8, o += 24) {
             const uint p = row + (uint)x;
             const glint_vf cr = vload8(0, color + p), cg = vload8(0, color + plane + p),
                            cb = vload8(0, color + 2 * plane + p);
             const glint_vi on = masked ? vload8(0, depth + p) != 0.0f
                                        : (as_int8(cr) | as_int8(cg) | as_int8(cb)) != 0;
-            glint_vi r, g, b;
-            if (grey) {
-                r = g = b = glint_post_byte8(pp, packed, glint_post_luma8(cr, cg, cb));
-            } else {
-                r = glint_post_byte8(pp, packed, cr);
-                g = glint_post_byte8(pp, packed, cg);
-                b = glint_post_byte8(pp, packed, cb);
-            }
-            const glint_vi vbg = (int)bg;
-            glint_rgb8_store(o, select(vbg, r, on), select(vbg, g, on), select(vbg, b, on));
+            glint_encode8(pp, packed, cr, cg, cb, grey, on, bg, o);
         }
         for (; x <= x1; ++x, o += 3) {
             const uint p = row + (uint)x;
-            uchar r = bg, g = bg, b = bg;
-            const float cr = color[p], cg = color[plane + p], cb = color[2 * plane + p];
-            /* the background: no triangle's depth, or with glass the cleared
-             * colour, +0 (the code of 0: bg) */
-            if (masked ? depth[p] != 0.0f : (as_uint(cr) | as_uint(cg) | as_uint(cb)) != 0u) {
-                if (grey) {
-                    r = g = b = glint_post_byte(pp, packed, glint_post_luma(cr, cg, cb));
-                } else {
-                    r = glint_post_byte(pp, packed, cr);
-                    g = glint_post_byte(pp, packed, cg);
-                    b = glint_post_byte(pp, packed, cb);
-                }
-            }
-            o[0] = r, o[1] = g, o[2] = b;
+            const bool on = masked ? depth[p] != 0.0f
+                                   : (as_uint(color[p]) | as_uint(color[plane + p]) |
+                                      as_uint(color[2 * plane + p])) != 0u;
+            glint_encode1(pp, packed, color, plane, p, grey, on, bg, o);
         }
     }
 }

@@ -277,7 +277,7 @@ static glint_scene *grid_scene(test_env *e, uint32_t w, uint32_t h, uint32_t n)
 }
 
 /* docs/pipeline.md's formula, for the default post stage (8-bit sRGB: a
- * 258-entry threshold table and a 16,257-entry index). */
+ * packed table of 16,257 32-bit entries: the code table and qtab folded). */
 static uint64_t formula(uint64_t w, uint64_t h, uint64_t nv, uint64_t nt, uint64_t nm, uint64_t nl)
 {
     const uint64_t vs = nv ? (nv + 15) / 16 * 16 : 16, ts = nt ? (nt + 15) / 16 * 16 : 16;
@@ -287,7 +287,7 @@ static uint64_t formula(uint64_t w, uint64_t h, uint64_t nv, uint64_t nt, uint64
     const uint64_t per_vertex = vs * (40 + 36 + 4);              /* output, input, material */
     const uint64_t per_triangle = ts * 96 + (nt ? nt * 12 : 64) + (nc + ng + 1) * 8;
     const uint64_t scene = (nm ? nm : 1) * 48 + (nl ? (nl + 7) / 8 : 1) * 640;
-    const uint64_t fixed = 240 + 640 + 96 + 258 * 4 + 16257 * 2 + 2048 + 256;
+    const uint64_t fixed = 240 + 640 + 96 + 16257 * 4 + 2048 + 256;
     return per_pixel + per_tile + per_vertex + per_triangle + scene + fixed;
 }
 

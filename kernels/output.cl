@@ -69,12 +69,17 @@ GLINT_INLINE void glint_rgb8_store(__global uchar *restrict o, glint_vi vr, glin
 #endif
 }
 
-/* The stored bytes of 8 pixels (the luminance's in all three where grey),
- * bg where on is not set, at o (8-byte aligned). */
+/* The stored bytes of the first n (1..8) of 8 pixels (the luminance's in
+ * all three where grey), bg where on is not set, at o: three 64-bit stores
+ * where all 8 are stored and o is 8-byte aligned, else byte by byte. */
 GLINT_INLINE void glint_encode8(__constant glint_gpu_post *pp, __global const uint *restrict packed,
                                 glint_vf cr, glint_vf cg, glint_vf cb, bool grey, glint_vi on,
-                                int bg, __global uchar *restrict o)
+                                int bg, __global uchar *restrict o, int n, bool aligned)
 {
+    /* lanes off: pixels no triangle drew, whose colour nothing wrote (it
+     * must not steer the table's addresses: valgrind) */
+    const glint_vf zero = 0.0f;
+    cr = select(zero, cr, on), cg = select(zero, cg, on), cb = select(zero, cb, on);
     glint_vi r, g, b;
     if (grey) {
         r = g = b = glint_post_byte8(pp, packed, glint_post_luma8(cr, cg, cb));
@@ -84,26 +89,15 @@ GLINT_INLINE void glint_encode8(__constant glint_gpu_post *pp, __global const ui
         b = glint_post_byte8(pp, packed, cb);
     }
     const glint_vi vbg = bg;
-    glint_rgb8_store(o, select(vbg, r, on), select(vbg, g, on), select(vbg, b, on));
-}
-
-/* The same for one pixel (cr, cg, cb read only where on). */
-GLINT_INLINE void glint_encode1(__constant glint_gpu_post *pp, __global const uint *restrict packed,
-                                __global const float *restrict c, uint plane, uint p, bool grey,
-                                bool on, uchar bg, __global uchar *restrict o)
-{
-    uchar r = bg, g = bg, b = bg;
-    if (on) {
-        const float cr = c[p], cg = c[plane + p], cb = c[2 * plane + p];
-        if (grey) {
-            r = g = b = glint_post_byte(pp, packed, glint_post_luma(cr, cg, cb));
-        } else {
-            r = glint_post_byte(pp, packed, cr);
-            g = glint_post_byte(pp, packed, cg);
-            b = glint_post_byte(pp, packed, cb);
-        }
+    r = select(vbg, r, on), g = select(vbg, g, on), b = select(vbg, b, on);
+    if (n == 8 && aligned) {
+        glint_rgb8_store(o, r, g, b);
+        return;
     }
-    o[0] = r, o[1] = g, o[2] = b;
+    int vr[8], vg[8], vb[8];
+    vstore8(r, 0, vr), vstore8(g, 0, vg), vstore8(b, 0, vb);
+    for (int k = 0; k < n; ++k)
+        o[3 * k] = (uchar)vr[k], o[3 * k + 1] = (uchar)vg[k], o[3 * k + 2] = (uchar)vb[k];
 }
 
 /* The 8 pixels from 8 gid (the last work-item: those left). */
@@ -115,13 +109,11 @@ GLINT_INLINE void glint_encode_block(__constant glint_gpu_post *pp,
     const uint p = 8 * get_global_id(0), plane = pp->plane;
     if (p >= plane)
         return;
-    if (plane - p < 8) {
-        for (uint q = p; q < plane; ++q)
-            glint_encode1(pp, packed, color, plane, q, grey, true, 0, rgb8 + 3 * q);
-        return;
-    }
-    glint_encode8(pp, packed, vload8(0, color + p), vload8(0, color + plane + p),
-                  vload8(0, color + 2 * plane + p), grey, (glint_vi)-1, 0, rgb8 + 3 * p);
+    const int n = (int)min(8u, plane - p);
+    const bool whole = n == 8;
+    glint_encode8(pp, packed, glint_load8(color, p, whole, n),
+                  glint_load8(color, plane + p, whole, n), glint_load8(color, 2 * plane + p, whole, n),
+                  grey, (glint_vi)-1, 0, rgb8 + 3 * p, n, true);
 }
 
 __kernel void glint_encode(__constant glint_gpu_post *pp, __global const float *restrict color,
@@ -164,25 +156,20 @@ GLINT_INLINE void glint_encode_tile(__constant glint_gpu_post *pp,
                 o[i] = bg;
             continue;
         }
-        int x = x0;
-        /* 8 pixels at once where they start a block of the image (their 24
-         * bytes 8-byte aligned: every row where width is a multiple of 8).
+        /* 8 pixels at a time (their bytes stored whole where they start a
+         * block of the image: every row where width is a multiple of 8).
          * The background: no triangle's depth, or with glass the cleared
          * colour, +0 (the code of 0: bg) */
-        for (; x + 7 <= x1 && ((row + (uint)x) & 7u) == 0; x += 8, o += 24) {
+        for (int x = x0; x <= x1; x += 8, o += 24) {
             const uint p = row + (uint)x;
-            const glint_vf cr = vload8(0, color + p), cg = vload8(0, color + plane + p),
-                           cb = vload8(0, color + 2 * plane + p);
-            const glint_vi on = masked ? vload8(0, depth + p) != 0.0f
+            const int n = min(8, x1 - x + 1);
+            const bool whole = n == 8;
+            const glint_vf cr = glint_load8(color, p, whole, n),
+                           cg = glint_load8(color, plane + p, whole, n),
+                           cb = glint_load8(color, 2 * plane + p, whole, n);
+            const glint_vi on = masked ? glint_load8(depth, p, whole, n) != 0.0f
                                        : (as_int8(cr) | as_int8(cg) | as_int8(cb)) != 0;
-            glint_encode8(pp, packed, cr, cg, cb, grey, on, bg, o);
-        }
-        for (; x <= x1; ++x, o += 3) {
-            const uint p = row + (uint)x;
-            const bool on = masked ? depth[p] != 0.0f
-                                   : (as_uint(color[p]) | as_uint(color[plane + p]) |
-                                      as_uint(color[2 * plane + p])) != 0u;
-            glint_encode1(pp, packed, color, plane, p, grey, on, bg, o);
+            glint_encode8(pp, packed, cr, cg, cb, grey, on, bg, o, n, (p & 7u) == 0);
         }
     }
 }

@@ -223,3 +223,34 @@ glint_result glint__view_device_write(glint_context *ctx, glint_view_device *v,
 cleanup:
     return r;
 }
+
+/* Each clip plane's expression (w - z: near; g w -+ x, g w -+ y: the guard
+ * band) is affine in the world position, so its least value over the
+ * scene's box is at a corner; every vertex lies in the box. A corner must
+ * clear each plane by 1e-5 of the sum of the magnitudes of the expression's
+ * terms there: the device evaluates the clip coordinates in float (error a
+ * few ulps of that sum), and a vertex it puts on the outside would be drawn
+ * by no path. */
+bool glint__view_needs_no_clip(const glint_gpu_view *v, const glint_scene *s)
+{
+    if (!s->nv)
+        return true;
+    const float *M = v->view_proj;
+    const double g = v->guard, margin = 1e-5;
+    for (int k = 0; k < 8; ++k) {
+        const double p[4] = {k & 1 ? s->bmax[0] : s->bmin[0], k & 2 ? s->bmax[1] : s->bmin[1],
+                             k & 4 ? s->bmax[2] : s->bmin[2], 1.0};
+        double c[4], a[4]; /* the clip coordinates and their terms' magnitudes */
+        for (int i = 0; i < 4; ++i) {
+            c[i] = a[i] = 0.0;
+            for (int j = 0; j < 4; ++j)
+                c[i] += (double)M[4 * j + i] * p[j], a[i] += fabs((double)M[4 * j + i] * p[j]);
+        }
+        if (!(c[3] - c[2] > margin * (a[3] + a[2])))
+            return false;
+        for (int i = 0; i < 2; ++i)
+            if (!(g * c[3] - fabs(c[i]) > margin * (g * a[3] + a[i])))
+                return false;
+    }
+    return true;
+}

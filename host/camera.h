@@ -24,6 +24,11 @@ typedef struct glint_view_setup {
 glint_result glint__view_setup(const glint_scene *s, uint32_t width, uint32_t height,
                                glint_view_setup *out);
 
+/* True when no triangle of s can need the raster's clip path in view v
+ * (every vertex inside the near plane and the guard band, with a margin for
+ * the device's float arithmetic): the programs may leave it out. */
+bool glint__view_needs_no_clip(const glint_gpu_view *v, const glint_scene *s);
+
 /* The view constants on the device, one copy per render target: the
  * glint_gpu_view and the headlight's group (used when the scene has no
  * lights). Every stage reads them. */

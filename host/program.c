@@ -128,18 +128,20 @@ int glint__program_kind_options(glint_program_kind kind, const glint_kernel_feat
                                 f->shadows, f->adaptive);
         return k + snprintf(buf + k, n - (size_t)k,
                             " -DGLINT_TRANSPARENT=1 -DGLINT_REFRACT=%d -DGLINT_FROST=%d "
-                            "-DGLINT_SHADOWS=%d -DGLINT_SHADOW_VIS=%d -DGLINT_ADAPTIVE=%d",
-                            f->refract, f->frost, f->shadows, f->shadow_vis, f->adaptive);
+                            "-DGLINT_SHADOWS=%d -DGLINT_SHADOW_VIS=%d -DGLINT_ADAPTIVE=%d "
+                            "-DGLINT_CLIP=%d",
+                            f->refract, f->frost, f->shadows, f->shadow_vis, f->adaptive,
+                            !f->no_clip);
     }
     case GLINT_PROGRAM_RASTER: /* and the encode kernels */
         return snprintf(buf, n, "-cl-std=CL1.2 -DGLINT_TWO_SIDED=%d -DGLINT_PER_PIXEL=%d "
                         "-DGLINT_COVERAGE=%d -DGLINT_TRANSPARENT=%d -DGLINT_REFRACT=%d "
                         "-DGLINT_FROST=%d -DGLINT_DEPTH_ONLY=%d -DGLINT_SHADOW_VIS=%d "
-                        "-DGLINT_ADAPTIVE=%d -DGLINT_LAYER_TILE=%d",
+                        "-DGLINT_ADAPTIVE=%d -DGLINT_LAYER_TILE=%d -DGLINT_CLIP=%d",
                         glint__raster_two_sided(f),
                         f->per_pixel || f->depth_only, f->coverage, f->transparent, f->refract,
                         f->frost, f->depth_only, f->shadow_vis, f->adaptive && !f->depth_only,
-                        f->tile_layers && !f->depth_only);
+                        f->tile_layers && !f->depth_only, !f->no_clip);
     default:
         return snprintf(buf, n, "-cl-std=CL1.2");
     }

@@ -64,6 +64,10 @@ typedef struct glint_kernel_features {
     bool shadow_vis;  /* a Gouraud frame with casting lights: the raster records each
                          pixel's triangle, glint_shadow_add lights the casting lights */
     bool depth_only;  /* the shadow maps' raster program: depth, nothing else */
+    bool no_clip;     /* no triangle of the render can reach the near plane or the guard
+                         band (glint__view_needs_no_clip): the setup's and the raster's
+                         clip path left out (GLINT_CLIP=0) */
+    bool clip;        /* tests: the clip path kept where the view needs none */
     bool tile_layers; /* transparent, composited within the tile on a CPU: the raster keeps
                          the layers in each tile's own array (GLINT_LAYER_TILE), and the
                          frame's layers buffer is not made */

@@ -158,6 +158,11 @@ glint_result glint__render(glint_context *ctx, glint_scene *s, const glint_rende
     f->have_rgb = f->have_linear = f->have_depth = false;
 
     GLINT_CHECK(r, glint__scene_upload(s, &st.upload_ms));
+    glint_view_setup vs;
+    GLINT_CHECK(r, glint__view_setup(s, f->width, f->height, &vs));
+    /* the camera's raster needs no clip path where no vertex can reach a
+     * clip plane (the shadow maps' views keep theirs) */
+    kf.no_clip = glint__view_needs_no_clip(&vs.view, s) && !(extra && extra->clip);
     glint_program *vprog, *rprog, *sprog = NULL, *tprog = NULL, *dprog = NULL;
     GLINT_CHECK(r, glint__program_get(ctx, GLINT_PROGRAM_VERTEX, &kf, &vprog, &st.build_ms));
     GLINT_CHECK(r, glint__program_get(ctx, glint__raster_kind(&kf), &kf, &rprog, &st.build_ms));
@@ -172,8 +177,6 @@ glint_result glint__render(glint_context *ctx, glint_scene *s, const glint_rende
         GLINT_CHECK(r, glint__program_get(ctx, GLINT_PROGRAM_RASTER, &df, &dprog, &st.build_ms));
     }
 
-    glint_view_setup vs;
-    GLINT_CHECK(r, glint__view_setup(s, f->width, f->height, &vs));
     uint32_t nchunks = (s->nt + GLINT_CHUNK - 1) / GLINT_CHUNK; /* nt <= GLINT_MAX_TRIANGLES */
     glint_gpu_light8 headlight; /* lives on: the write does not block */
     if (vs.use_headlight)

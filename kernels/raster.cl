@@ -30,6 +30,12 @@ typedef struct glint_cvert {
     float x, y, z, w, r, g, b;
 } glint_cvert;
 
+#ifndef GLINT_CLIP
+/* some triangle may cross the near plane or the guard band: the setup's
+ * scalar clip path and the raster's fan (0 where the host proved none can:
+ * glint__view_needs_no_clip; they were a third of the program's build) */
+#define GLINT_CLIP 1
+#endif
 #ifndef GLINT_TRANSPARENT
 #define GLINT_TRANSPARENT 0 /* transmissive triangles: depth-peeled layers per tile */
 #endif
@@ -513,7 +519,7 @@ __kernel void glint_setup(__constant glint_gpu_view *view, __global const uint *
         for (int k = 0; k < GLINT_T_PAYLOAD; ++k)
             q[k] = lanes[k][j];
     }
-    if (any(clip)) { /* rare: the scalar path clips and bounds those lanes */
+    if (GLINT_CLIP && any(clip)) { /* rare: the scalar path clips and bounds those lanes */
         int cl[8];
         vstore8(clip, 0, cl);
         for (int k = 0; k < 8; ++k)
@@ -820,6 +826,7 @@ GLINT_INLINE float glint_vis_id(uint t, bool back)
     return as_float(t | (back ? GLINT_VIS_BACK : 0u));
 }
 
+#if GLINT_CLIP
 /* A clipped triangle (rare): the same clip the setup did, then a fan; the
  * fan's triangles that cover a pixel centre go to out (at most
  * GLINT_CLIP_MAX - 2), and their count is returned. Kept out of line, and
@@ -840,6 +847,7 @@ static __attribute__((noinline)) int glint_clip_fan(__constant glint_gpu_view *v
             ++m;
     return m;
 }
+#endif
 
 /* Draws triangle t (its setup record, or clipped again from the vertex
  * data) into the pixel rectangle [x0,x1] x [y0,y1] of the tile at
@@ -881,7 +889,11 @@ GLINT_INLINE void glint_draw_triangle(__constant glint_gpu_view *view,
         const int b0 = tri[GLINT_T_BB0 * ts + t], b1 = tri[GLINT_T_BB1 * ts + t];
         s[0].bx0 = b0 & 0xffff, s[0].by0 = b0 >> 16, s[0].bx1 = b1 & 0xffff, s[0].by1 = b1 >> 16;
     } else {
+#if GLINT_CLIP
         n = glint_clip_fan(view, idx, vout, t, back, s);
+#else
+        n = 0; /* no triangle of the render has TF_CLIP */
+#endif
     }
     for (int k = 0; k < n; ++k)
         glint_draw(&s[k], tile_x0, tile_y0, x0, y0, x1, y1, zlim, width, plane,

@@ -77,6 +77,10 @@ static void test_programs_build_clean(void **state)
     f = (glint_kernel_features){.diffuse = true}; /* the smallest programs */
     build_clean(e, "diffuse only, no light kinds", GLINT_PROGRAM_VERTEX, &f);
     build_clean(e, "one-sided", GLINT_PROGRAM_RASTER, &f);
+    f.no_clip = true;
+    build_clean(e, "one-sided, no clip path", GLINT_PROGRAM_RASTER, &f);
+    f = general, f.transparent = f.shadows = f.shadow_vis = f.no_clip = true;
+    build_clean(e, "Gouraud glass, shadows, no clip path", GLINT_PROGRAM_RASTER_LIT, &f);
     build_clean(e, "", GLINT_PROGRAM_DITHER, &f);
 }
 

@@ -280,6 +280,13 @@ static void test_guard_band(void **state)
     glint_scene_destroy(s);
 }
 
+static bool needs_no_clip(glint_scene *s, uint32_t w, uint32_t h)
+{
+    glint_view_setup vs;
+    assert_int_equal(glint__view_setup(s, w, h, &vs), GLINT_OK);
+    return glint__view_needs_no_clip(&vs.view, s);
+}
+
 /* A ground plane from behind the camera to far ahead: near-plane clipped.
  * Its colour is affine in world position, so each pixel must show that
  * function at the ray's hit point (float64, ray-plane intersection). */
@@ -320,6 +327,7 @@ static void test_near_clip(void **state)
     m.material = mat;
     assert_int_equal(glint_scene_add_mesh(s, &m), GLINT_OK);
     enum { PW = 128, PH = 96 };
+    assert_false(needs_no_clip(s, PW, PH)); /* the programs keep the clip path */
     glint_frame *f = test_render(e, s, PW, PH, NULL);
     glint_image im = GLINT_IMAGE_INIT;
     assert_int_equal(glint_frame_get_image(f, GLINT_IMAGE_KIND_RGB_LINEAR, &im), GLINT_OK);
@@ -706,6 +714,76 @@ static void fused_encode_at(test_env *e, const uint32_t FW, const uint32_t FH)
     glint_scene_destroy(part);
 }
 
+/* A 10 x 10 quad facing the camera (at the origin, looking down -Z, near
+ * plane 0.5) from z = -z0 to -z0 - 10, with vertex colours across it. */
+static glint_scene *depth_quad(test_env *e, float z0)
+{
+    glint_scene *s = new_scene(e);
+    glint_material_desc md = GLINT_MATERIAL_DESC_INIT;
+    md.kd[0] = md.kd[1] = md.kd[2] = 1;
+    uint32_t mat;
+    assert_int_equal(glint_scene_add_material(s, &md, &mat), GLINT_OK);
+    glint_light_desc l = GLINT_LIGHT_DESC_INIT;
+    l.type = GLINT_LIGHT_TYPE_DIRECTIONAL;
+    l.direction[2] = -1;
+    l.intensity = 1;
+    assert_int_equal(glint_scene_add_light(s, &l), GLINT_OK);
+    glint_camera_desc c = GLINT_CAMERA_DESC_INIT;
+    c.yfov = 1.2f;
+    c.znear = 0.5f;
+    c.zfar = 500;
+    assert_int_equal(glint_scene_set_camera(s, &c), GLINT_OK);
+    const float P[4][3] = {{-5, -5, -z0}, {5, -5, -z0}, {5, 5, -z0 - 10}, {-5, 5, -z0 - 10}};
+    const float N[12] = {0, 0, 1, 0, 0, 1, 0, 0, 1, 0, 0, 1};
+    const float C[12] = {1, 0, 0, 0, 1, 0, 0, 0, 1, 1, 1, 0};
+    const uint32_t idx[6] = {0, 1, 2, 0, 2, 3};
+    glint_mesh_desc m = GLINT_MESH_DESC_INIT;
+    m.vertex_count = 4;
+    m.positions = &P[0][0];
+    m.normals = N;
+    m.colors = C;
+    m.index_count = 6;
+    m.indices = idx;
+    m.material = mat;
+    assert_int_equal(glint_scene_add_mesh(s, &m), GLINT_OK);
+    return s;
+}
+
+/* The setup's and the raster's clip path are left out of a render's
+ * programs only where the host proves that no vertex can reach a clip
+ * plane (glint__view_needs_no_clip): not for a quad reaching behind the
+ * near plane, nor for one whose nearest edge is a hair in front of it
+ * (inside the margin kept for the device's float arithmetic), nor for
+ * test_near_clip's ground plane; yes for the quad well in front. There
+ * the image without the path equals the image with it, byte for byte. */
+static void test_clip_path_left_out(void **state)
+{
+    test_env *e = *state;
+    enum { CW = 96, CH = 64 };
+    glint_scene *behind = depth_quad(e, 0.2f), *hair = depth_quad(e, 0.5000001f);
+    glint_scene *front = depth_quad(e, 3.0f);
+    assert_false(needs_no_clip(behind, CW, CH));
+    assert_false(needs_no_clip(hair, CW, CH));
+    assert_true(needs_no_clip(front, CW, CH));
+    glint_kernel_features keep = {0};
+    keep.clip = true;
+    glint_frame *a = test_render(e, front, CW, CH, NULL);
+    glint_frame *b = test_render_with(e, front, CW, CH, NULL, &keep);
+    glint_image ia = GLINT_IMAGE_INIT, ib = GLINT_IMAGE_INIT;
+    assert_int_equal(glint_frame_get_image(a, GLINT_IMAGE_KIND_RGB_LINEAR, &ia), GLINT_OK);
+    assert_int_equal(glint_frame_get_image(b, GLINT_IMAGE_KIND_RGB_LINEAR, &ib), GLINT_OK);
+    size_t lit = 0;
+    for (size_t i = 0; i < (size_t)CW * CH * 3; ++i)
+        lit += ((const float *)ia.data)[i] > 0;
+    assert_true(lit > CW * CH); /* the quad fills much of the view */
+    assert_memory_equal(ia.data, ib.data, (size_t)CW * CH * 3 * sizeof(float));
+    glint_frame_destroy(a);
+    glint_frame_destroy(b);
+    glint_scene_destroy(behind);
+    glint_scene_destroy(hair);
+    glint_scene_destroy(front);
+}
+
 /* 7 x 4 tiles, the last column 8 wide: every row's pixels in whole blocks
  * of 8 (the tile encode's 8-pixel path); then a width that is no multiple
  * of 8 (most rows start inside a block: its pixel-by-pixel path). */
@@ -724,6 +802,7 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_rejects),
         cmocka_unit_test(test_guard_band),
         cmocka_unit_test(test_near_clip),
+        cmocka_unit_test(test_clip_path_left_out),
         cmocka_unit_test(test_depth_order),
         cmocka_unit_test(test_depth_precision),
         cmocka_unit_test(test_perspective_vs_linear),

@@ -84,9 +84,16 @@ void glint__planes_release(glint_planes *pl)
     pl->layers_bytes = pl->pyramid_bytes = 0;
 }
 
+/* The layers' rows: the width rounded up to a multiple of 8 (raster.cl's
+ * GLINT_LWIDTH: a block's 8 lanes stay in their row). */
+static uint64_t layer_row(uint32_t w)
+{
+    return ((uint64_t)w + 7) & ~(uint64_t)7;
+}
+
 static uint64_t layers_bytes(uint32_t w, uint32_t h)
 {
-    return glint__mul_sat((uint64_t)w * h, GLINT_LAYER_PLANES * sizeof(float));
+    return glint__mul_sat(layer_row(w) * h, GLINT_LAYER_PLANES * sizeof(float));
 }
 
 glint_result glint__planes_reserve_vis(glint_context *ctx, glint_planes *pl)
@@ -282,10 +289,16 @@ glint_result glint__composite_stage(glint_context *ctx, glint_program *p, const 
     GLINT_TRY(glint__launch(ctx, p->k_composite, 1, &n, &ls, NULL));
     if (in_place)
         return GLINT_OK;
-    /* the sum planes (the first three) are the composite */
-    err = clEnqueueCopyBuffer(ctx->queue, pl->d_layers, pl->d_color, 0, 0, n * 3 * sizeof(float),
-                              0, NULL, NULL);
-    return err == CL_SUCCESS ? GLINT_OK : glint__fail_cl(ctx, err, "clEnqueueCopyBuffer (composite)");
+    /* the sum planes (the first three) are the composite: their rows, less
+     * the padding, to the colour planes */
+    const size_t row = (size_t)layer_row(pl->width) * sizeof(float);
+    const size_t origin[3] = {0, 0, 0};
+    const size_t region[3] = {(size_t)pl->width * sizeof(float), pl->height, 3};
+    err = clEnqueueCopyBufferRect(ctx->queue, pl->d_layers, pl->d_color, origin, origin, region,
+                                  row, row * pl->height, (size_t)pl->width * sizeof(float),
+                                  n * sizeof(float), 0, NULL, NULL);
+    return err == CL_SUCCESS ? GLINT_OK
+                             : glint__fail_cl(ctx, err, "clEnqueueCopyBufferRect (composite)");
 }
 
 glint_result glint__raster_stage(glint_context *ctx, glint_program *p, const glint_scene *s,

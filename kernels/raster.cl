@@ -67,9 +67,13 @@ typedef struct glint_cvert {
  * the tile, on a CPU: host/render.c) in the tile's own array (private: the
  * worker's stack, 86 KB, hot in its cache from tile to tile, where the
  * frame's planes cost a trip to memory for every tile; GLINT_TILE^2 pixels
- * a plane, row-major in the tile), else in the frame's layers buffer (W H
- * pixels a plane), which glint_composite reads. glint_lload8 /
- * glint_lstore8 reach either. */
+ * a plane, row-major in the tile), else in the frame's layers buffer (a
+ * plane of H rows of the width rounded up to a multiple of 8, so that a
+ * block's lanes past the image's edge fall in its own row's spare room, as
+ * in a tile's array), which glint_composite reads. glint_lload8 /
+ * glint_lstore8 reach either, always 8 lanes at once (the lane-by-lane
+ * edge code at every plane's access made the peeling raster's first build
+ * twice as long). */
 #ifndef GLINT_LAYER_TILE
 #define GLINT_LAYER_TILE 0
 #endif
@@ -600,35 +604,28 @@ GLINT_INLINE uint glint_overlaps8(int8 b0, int8 b1, int x0, int y0, int x1, int 
 
 /* The layers' plane stride and the index of pixel (x, y) of the tile at
  * (tx0, ty0) in them. */
+#define GLINT_LWIDTH(width) (((width) + 7u) & ~7u) /* the frame's layer rows */
 #if GLINT_LAYER_TILE
-#define GLINT_LPLANE(plane) ((uint)(GLINT_TILE * GLINT_TILE))
+#define GLINT_LPLANE(plane, width) ((uint)(GLINT_TILE * GLINT_TILE))
 #define GLINT_LINDEX(x, y, tx0, ty0, width) ((uint)(((y) - (ty0)) * GLINT_TILE + ((x) - (tx0))))
 #else
-#define GLINT_LPLANE(plane) (plane)
-#define GLINT_LINDEX(x, y, tx0, ty0, width) ((uint)(y) * (width) + (uint)(x))
+#define GLINT_LPLANE(plane, width) ((plane) / (width) * GLINT_LWIDTH(width))
+#define GLINT_LINDEX(x, y, tx0, ty0, width) ((uint)(y) * GLINT_LWIDTH(width) + (uint)(x))
 #endif
 
-/* 8 floats of the layers from i (a tile's rows are whole in its array:
- * the lanes past the image's edge read and write its spare room) */
+/* 8 floats of the layers from i (their rows are whole: the lanes past the
+ * image's edge read and write the spare room) */
 GLINT_INLINE float8 glint_lload8(GLINT_LAYER_AS const float *restrict l, uint i, bool whole, int n)
 {
-#if GLINT_LAYER_TILE
     (void)whole, (void)n;
     return vload8(0, l + i);
-#else
-    return glint_load8(l, i, whole, n);
-#endif
 }
 
 GLINT_INLINE void glint_lstore8(GLINT_LAYER_AS float *restrict l, uint i, float8 old, float8 v,
                                 int8 mask, bool whole)
 {
-#if GLINT_LAYER_TILE
     (void)whole;
     vstore8(select(old, v, mask), 0, l + i);
-#else
-    glint_store8(l, i, old, v, mask, whole);
-#endif
 }
 
 #if GLINT_TRANSPARENT
@@ -790,7 +787,7 @@ GLINT_INLINE void glint_draw(const glint_stri *t, int tile_x0, int tile_y0, int 
             }
 #if GLINT_TRANSPARENT
             if (peel) {
-                glint_peel_offer(layers, GLINT_LPLANE(plane),
+                glint_peel_offer(layers, GLINT_LPLANE(plane, width),
                                  GLINT_LINDEX(xb, y, tile_x0, tile_y0, width), whole, n,
                                  zlim < INFINITY, pass, z, (int)key, id, kt, q0, q1, q2, t->c);
                 continue;
@@ -944,7 +941,7 @@ GLINT_INLINE void glint_peel_clear_slots(GLINT_LAYER_AS float *restrict layers, 
 GLINT_INLINE void glint_peel_init(int x0, int y0, int x1, int y1, uint width, uint plane,
                                   GLINT_LAYER_AS float *restrict layers)
 {
-    plane = GLINT_LPLANE(plane);
+    plane = GLINT_LPLANE(plane, width);
     for (int y = y0; y <= y1; ++y)
         for (int xb = x0; xb <= x1; xb += 8) { /* blocks of 8 along the tile's rows */
             const uint p = GLINT_LINDEX(xb, y, x0, y0, width);
@@ -1081,7 +1078,7 @@ glint_peel_tile(__constant glint_gpu_view *view, __global const uint *restrict i
                 int y0, int x1, int y1, bool clear)
 {
     const uint width = view->width, plane = view->width * view->height;
-    const uint lplane = GLINT_LPLANE(plane);
+    const uint lplane = GLINT_LPLANE(plane, width);
     /* a later pass draws only the box of the pixels that counted more than
      * two, and only triangles that reach behind their last layers (zlim:
      * the farthest of those, glint_draw) */
@@ -1421,15 +1418,18 @@ __kernel void glint_composite(__constant glint_gpu_view *view, __global const ui
     const uint plane = width * height;
     if (p >= plane)
         return;
-    const float T = layers[GLINT_LAYER_T * plane + p];
-    const int key = as_int(layers[GLINT_LAYER_NEAR_KEY * plane + p]);
+    /* the pixel in the layers' padded rows */
+    const uint lp = p / width * GLINT_LWIDTH(width) + p % width;
+    const uint lplane = height * GLINT_LWIDTH(width);
+    const float T = layers[GLINT_LAYER_T * lplane + lp];
+    const int key = as_int(layers[GLINT_LAYER_NEAR_KEY * lplane + lp]);
 #if !GLINT_REFRACT && !GLINT_FROST
     /* I_0 is read at the pixel alone: the composite goes in place, and a
      * pixel with no layer keeps its colour (the host copies nothing back) */
     if (key == GLINT_LAYER_NONE)
         return;
     for (int c = 0; c < 3; ++c)
-        color[c * plane + p] = layers[(GLINT_LAYER_ACC_R + c) * plane + p] + T * color[c * plane + p];
+        color[c * plane + p] = layers[(GLINT_LAYER_ACC_R + c) * lplane + lp] + T * color[c * plane + p];
     (void)idx, (void)vin, (void)tglass, (void)pyramid, (void)lod_scale, (void)levels;
     return;
 #endif
@@ -1442,7 +1442,7 @@ __kernel void glint_composite(__constant glint_gpu_view *view, __global const ui
     /* P: the pixel centre at the layer's depth, back to world space */
     const float ndx = ((float)(p % width) + 0.5f) / (float)width * 2.0f - 1.0f;
     const float ndy = 1.0f - ((float)(p / width) + 0.5f) / (float)height * 2.0f;
-    const float ndz = layers[GLINT_LAYER_NEAR_Z * plane + p];
+    const float ndz = layers[GLINT_LAYER_NEAR_Z * lplane + lp];
     __constant const float *im = view->inv_view_proj;
     float h[4];
     for (int r = 0; r < 4; ++r)
@@ -1532,7 +1532,7 @@ __kernel void glint_composite(__constant glint_gpu_view *view, __global const ui
     (void)pyramid, (void)lod_scale, (void)levels;
 #endif
     for (int c = 0; c < 3; ++c)
-        layers[(GLINT_LAYER_ACC_R + c) * plane + p] += T * i0[c];
+        layers[(GLINT_LAYER_ACC_R + c) * lplane + lp] += T * i0[c];
 #else
     (void)view, (void)idx, (void)vin, (void)tglass, (void)color, (void)pyramid, (void)layers;
     (void)lod_scale, (void)levels;

@@ -144,12 +144,14 @@ static void test_composite_formula(void **state)
 /* a and b hold the same 8-bit image and the same linear floats */
 static void expect_same_frames(glint_frame *a, glint_frame *b)
 {
+    assert_true(a->width == b->width && a->height == b->height);
+    const size_t px = (size_t)a->width * a->height;
     uint8_t *ra = test_rgb8_copy(a), *rb = test_rgb8_copy(b);
-    assert_memory_equal(ra, rb, (size_t)W * H * 3);
+    assert_memory_equal(ra, rb, px * 3);
     glint_image la = GLINT_IMAGE_INIT, lb = GLINT_IMAGE_INIT;
     assert_int_equal(glint_frame_get_image(a, GLINT_IMAGE_KIND_RGB_LINEAR, &la), GLINT_OK);
     assert_int_equal(glint_frame_get_image(b, GLINT_IMAGE_KIND_RGB_LINEAR, &lb), GLINT_OK);
-    assert_memory_equal(la.data, lb.data, (size_t)W * H * 3 * sizeof(float));
+    assert_memory_equal(la.data, lb.data, px * 3 * sizeof(float));
     free(ra);
     free(rb);
 }
@@ -205,6 +207,15 @@ static void test_64_layers(void **state)
     const glint_render_stats sf = test_stats(f), sg = test_stats(g);
     assert_int_equal(sg.device_bytes - sf.device_bytes,
                      (uint64_t)W * H * GLINT_LAYER_PLANES * sizeof(float));
+    glint_frame_destroy(g);
+    glint_frame_destroy(f);
+    /* a width that is no multiple of 8: the buffer's rows are padded to one
+     * (61 -> 64 floats), and the blocks at the right edge use the padding */
+    f = test_render(e, s, W - 3, H - 1, NULL);
+    g = test_render_with(e, s, W - 3, H - 1, NULL, &global);
+    expect_same_frames(f, g);
+    assert_int_equal(test_stats(g).device_bytes - test_stats(f).device_bytes,
+                     (uint64_t)W * (H - 1) * GLINT_LAYER_PLANES * sizeof(float));
     glint_frame_destroy(g);
     glint_frame_destroy(f);
     glint_render_desc rd = GLINT_RENDER_DESC_INIT;

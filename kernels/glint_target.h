@@ -9,6 +9,10 @@
  *    loop over lights or triangles;
  *  - movmskps by name on x86 with AVX (GLINT_X86_MOVMSK): LLVM lowers the
  *    portable OR tree of glint_any to a chain of extracts there;
+ *  - vmaskmovps by name for the blocks at the image's right edge
+ *    (GLINT_X86_MASKMOV): one masked load or store where the portable
+ *    lane-by-lane loop was inlined at every access, which made the raster's
+ *    work-group compile about a quarter longer;
  *  - no estimate instructions: 1/sqrt(x) and 1/x are the IEEE square root
  *    and division, correctly rounded on every device. The x86 estimates
  *    (rsqrtps, rcpps) differ between Intel and AMD, and one Newton step
@@ -36,6 +40,9 @@ typedef int8 glint_vi;
 #if defined(__AVX__) && defined(__has_builtin)
 #if __has_builtin(__builtin_ia32_movmskps256) /* the lanes' sign bits in one instruction */
 #define GLINT_X86_MOVMSK 1
+#endif
+#if __has_builtin(__builtin_ia32_maskstoreps256) && __has_builtin(__builtin_ia32_maskloadps256)
+#define GLINT_X86_MASKMOV 1 /* vmaskmovps: the lanes of a block past the image's edge */
 #endif
 #endif
 
@@ -127,11 +134,15 @@ GLINT_INLINE void glint_store8(__global float *restrict dst, uint p, glint_vf ol
         vstore8(out, 0, dst + p);
         return;
     }
+#ifdef GLINT_X86_MASKMOV
+    __builtin_ia32_maskstoreps256((__global float8 *)(dst + p), mask, out);
+#else
     const float o[8] = {out.s0, out.s1, out.s2, out.s3, out.s4, out.s5, out.s6, out.s7};
     const int m[8] = {mask.s0, mask.s1, mask.s2, mask.s3, mask.s4, mask.s5, mask.s6, mask.s7};
     for (int k = 0; k < 8; ++k)
         if (m[k])
             dst[p + k] = o[k];
+#endif
 }
 
 /* The 8 floats from p, or the first n of them (the rest 0) where the block
@@ -140,6 +151,10 @@ GLINT_INLINE glint_vf glint_load8(__global const float *restrict src, uint p, bo
 {
     if (whole)
         return vload8(0, src + p);
+#ifdef GLINT_X86_MASKMOV
+    return __builtin_ia32_maskloadps256((__global const float8 *)(src + p),
+                                        (glint_vi)(0, 1, 2, 3, 4, 5, 6, 7) < n);
+#endif
     float v[8] = {0, 0, 0, 0, 0, 0, 0, 0};
     for (int k = 0; k < n; ++k)
         v[k] = src[p + k];

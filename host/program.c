@@ -123,9 +123,10 @@ int glint__program_kind_options(glint_program_kind kind, const glint_kernel_feat
         const int k = glint__program_options(&s, buf, n);
         if (k < 0 || (size_t)k >= n)
             return k;
-        if (kind == GLINT_PROGRAM_SHADE)
-            return k + snprintf(buf + k, n - (size_t)k, " -DGLINT_SHADOWS=%d -DGLINT_ADAPTIVE=%d",
-                                f->shadows, f->adaptive);
+        if (kind == GLINT_PROGRAM_SHADE) /* glint_shade only for per-pixel shading */
+            return k + snprintf(buf + k, n - (size_t)k,
+                                " -DGLINT_SHADOWS=%d -DGLINT_ADAPTIVE=%d -DGLINT_SHADE_PASS=%d",
+                                f->shadows, f->adaptive, f->per_pixel);
         return k + snprintf(buf + k, n - (size_t)k,
                             " -DGLINT_TRANSPARENT=1 -DGLINT_REFRACT=%d -DGLINT_FROST=%d "
                             "-DGLINT_SHADOWS=%d -DGLINT_SHADOW_VIS=%d -DGLINT_ADAPTIVE=%d "

@@ -307,6 +307,10 @@ __kernel void glint_shadow_add(__constant glint_gpu_view *view, __global const u
                      depth, tile_flags, tri, counts, get_global_id(0));
 }
 
+#ifndef GLINT_SHADE_PASS
+#define GLINT_SHADE_PASS 1 /* glint_shade is used (per-pixel shading): else an empty kernel */
+#endif
+#if GLINT_SHADE_PASS
 GLINT_BODY void glint_shade_body(__constant glint_gpu_view *view,
                                  __global const uint *restrict idx,
                                  __global const float *restrict vin,
@@ -335,6 +339,8 @@ GLINT_BODY void glint_shade_body(__constant glint_gpu_view *view,
     glint_store8(color, 2 * plane + p, zero, b, covered, whole);
 }
 
+#endif
+
 __kernel void glint_shade(__constant glint_gpu_view *view, __global const uint *restrict idx,
                           __global const float *restrict vin, __global const uint *restrict vmat,
                           __global const glint_gpu_material *restrict materials,
@@ -342,8 +348,13 @@ __kernel void glint_shade(__constant glint_gpu_view *view, __global const uint *
                           GLINT_SHADOW_PARAMS, __global float *restrict color,
                           __global const float *restrict depth)
 {
+#if GLINT_SHADE_PASS
     glint_shade_body(view, idx, vin, vmat, materials, lights, casters, shadows, maps, color, depth,
                      get_global_id(0));
+#else
+    (void)view, (void)idx, (void)vin, (void)vmat, (void)materials, (void)lights, (void)casters;
+    (void)shadows, (void)maps, (void)color, (void)depth;
+#endif
 }
 
 #if GLINT_ADAPTIVE

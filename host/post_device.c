@@ -353,8 +353,11 @@ glint_result glint__post_stage(glint_context *ctx, glint_program *raster, glint_
      * in the raster's (a render has built it already) */
     glint_program *prog = NULL;
     const bool dither = p->saturate == GLINT_SATURATE_MAX || p->method != GLINT_PM_NONE;
-    if (dither)
-        GLINT_CHECK(r, glint__program_get(ctx, GLINT_PROGRAM_DITHER, NULL, &prog, build_ms));
+    if (dither) { /* its own method's kernels alone (the saturation maximum's is in every one) */
+        glint_kernel_features df = {0};
+        df.dither_mask = 1u << p->method;
+        GLINT_CHECK(r, glint__program_get(ctx, GLINT_PROGRAM_DITHER, &df, &prog, build_ms));
+    }
     if (p->saturate == GLINT_SATURATE_MAX)
         GLINT_CHECK(r, saturation_max(ctx, prog, st, pl, &ev, &max));
     if (p->method == GLINT_PM_NONE) {

@@ -143,6 +143,8 @@ int glint__program_kind_options(glint_program_kind kind, const glint_kernel_feat
                         f->per_pixel || f->depth_only, f->coverage, f->transparent, f->refract,
                         f->frost, f->depth_only, f->shadow_vis, f->adaptive && !f->depth_only,
                         f->tile_layers && !f->depth_only, !f->no_clip);
+    case GLINT_PROGRAM_DITHER:
+        return snprintf(buf, n, "-cl-std=CL1.2 -DGLINT_DITHER_MASK=0x%x", f->dither_mask);
     default:
         return snprintf(buf, n, "-cl-std=CL1.2");
     }

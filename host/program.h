@@ -75,6 +75,8 @@ typedef struct glint_kernel_features {
     bool adaptive;    /* GLINT_SHADING_ADAPTIVE: glint_adaptive marks the triangles lit per
                          pixel, the raster records each pixel's triangle, glint_shadow_add
                          lights those pixels */
+    uint32_t dither_mask; /* the dither program: the methods whose kernels it compiles (bit
+                             GLINT_PM_*; 0: every one) */
     /* a bit per light class (GLINT_LIGHT_CLASS_KEY) with a copy of the light loop
      * of its own, and whether any other class may occur */
     uint32_t classes;

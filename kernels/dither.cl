@@ -21,6 +21,13 @@
 /* The saturation maximum of the colour planes: work-item g takes pixels
  * [g chunk, (g + 1) chunk); the host takes the largest of the partials. A
  * value is finite when u - u == 0. */
+#ifndef GLINT_DITHER_MASK
+/* the methods whose kernels have bodies (bit GLINT_PM_*; 0: every one): a
+ * render builds the program for its own method alone (host/post_device.c) */
+#define GLINT_DITHER_MASK 0
+#endif
+#define GLINT_DITHER_HAS(m) (GLINT_DITHER_MASK == 0 || ((GLINT_DITHER_MASK >> (m)) & 1))
+
 __kernel void glint_post_max(__global const float *restrict color, __global float *restrict partial,
                              uint plane, uint grey, uint chunk)
 {
@@ -68,7 +75,8 @@ GLINT_INLINE void glint_ordered_body(const bool grey, const int linear,
                        __global const int *restrict lv, __global const uchar *restrict qtab,       \
                        __global uchar *restrict rgb8)                                              \
     {                                                                                              \
-        glint_ordered_body(GREY, LINEAR, pp, color, ft, fi, lv, qtab, rgb8);                       \
+        if (GLINT_DITHER_HAS(GLINT_PM_BAYER) || GLINT_DITHER_HAS(GLINT_PM_RANDOM))                 \
+            glint_ordered_body(GREY, LINEAR, pp, color, ft, fi, lv, qtab, rgb8);                   \
     }
 
 GLINT_ORDERED_KERNEL(glint_ordered, false, 0)
@@ -84,8 +92,10 @@ __kernel void glint_halftone(__constant glint_gpu_post *pp, __global const float
     const uint x = get_global_id(0), y = get_global_id(1);
     if (x >= pp->width || y >= pp->height)
         return;
-    for (uint c = 0; c < (pp->grey ? 1u : 3u); ++c)
-        glint_post_halftone_pixel(pp, color, ft, fi, qtab, x, y, c, rgb8);
+    if (GLINT_DITHER_HAS(GLINT_PM_HALFTONE2) || GLINT_DITHER_HAS(GLINT_PM_HALFTONE3) ||
+        GLINT_DITHER_HAS(GLINT_PM_HALFTONE4))
+        for (uint c = 0; c < (pp->grey ? 1u : 3u); ++c)
+            glint_post_halftone_pixel(pp, color, ft, fi, qtab, x, y, c, rgb8);
 }
 
 /* X of the three channels of pixel px (grey: lane 0). */
@@ -208,7 +218,8 @@ GLINT_INLINE void glint_diffuse_tile(const int M, __constant glint_gpu_post *pp,
         __global const int *restrict lv, __global const uchar *restrict qtab,                      \
         __global int4 *restrict ring, __global uchar *restrict rgb8, uint band0, uint launch)      \
     {                                                                                              \
-        glint_diffuse_tile(M, pp, color, ft, fi, lv, qtab, ring, rgb8, band0, launch);             \
+        if (GLINT_DITHER_HAS(M))                                                                   \
+            glint_diffuse_tile(M, pp, color, ft, fi, lv, qtab, ring, rgb8, band0, launch);         \
     }                                                                                              \
     __kernel void glint_serpentine_##NAME(                                                         \
         __constant glint_gpu_post *pp, __global const float *restrict color,                       \
@@ -217,7 +228,7 @@ GLINT_INLINE void glint_diffuse_tile(const int M, __constant glint_gpu_post *pp,
         __global int *restrict acc, __global uchar *restrict rgb8)                                 \
     {                                                                                              \
         const uint c = get_global_id(0);                                                           \
-        if (c < (pp->grey ? 1u : 3u))                                                              \
+        if (GLINT_DITHER_HAS(M) && c < (pp->grey ? 1u : 3u))                                       \
             glint_post_diffuse_serial(M, pp->grey, (int)pp->domain, pp, color, ft, fi, lv, qtab,   \
                                       acc + c * 3 * (pp->width + 4), c, c + 1, rgb8);              \
     }

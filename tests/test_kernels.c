@@ -81,7 +81,9 @@ static void test_programs_build_clean(void **state)
     build_clean(e, "one-sided, no clip path", GLINT_PROGRAM_RASTER, &f);
     f = general, f.transparent = f.shadows = f.shadow_vis = f.no_clip = true;
     build_clean(e, "Gouraud glass, shadows, no clip path", GLINT_PROGRAM_RASTER_LIT, &f);
-    build_clean(e, "", GLINT_PROGRAM_DITHER, &f);
+    build_clean(e, "every method", GLINT_PROGRAM_DITHER, &f);
+    f.dither_mask = 1u << GLINT_PM_FS; /* what a render builds: its method alone */
+    build_clean(e, "Floyd-Steinberg alone", GLINT_PROGRAM_DITHER, &f);
 }
 
 int main(int argc, char **argv)

@@ -280,6 +280,51 @@ static void test_guard_band(void **state)
     glint_scene_destroy(s);
 }
 
+/* A quad (two triangles 0 1 2, 0 2 3) with normals N and vertex colours
+ * C, kd 1, under a directional light shining along -axis (0: x, 1: y, 2:
+ * z), seen by the camera at the origin looking down -Z (yfov 1.2, near
+ * 0.5, far 500). */
+static glint_scene *lit_quad(test_env *e, const float P[4][3], const float N[12],
+                             const float C[12], int axis)
+{
+    glint_scene *s = new_scene(e);
+    glint_material_desc md = GLINT_MATERIAL_DESC_INIT;
+    md.kd[0] = md.kd[1] = md.kd[2] = 1;
+    uint32_t mat;
+    assert_int_equal(glint_scene_add_material(s, &md, &mat), GLINT_OK);
+    glint_light_desc l = GLINT_LIGHT_DESC_INIT;
+    l.type = GLINT_LIGHT_TYPE_DIRECTIONAL;
+    l.direction[axis] = -1;
+    l.intensity = 1;
+    assert_int_equal(glint_scene_add_light(s, &l), GLINT_OK);
+    glint_camera_desc c = GLINT_CAMERA_DESC_INIT;
+    c.yfov = 1.2f;
+    c.znear = 0.5f;
+    c.zfar = 500;
+    assert_int_equal(glint_scene_set_camera(s, &c), GLINT_OK);
+    const uint32_t idx[6] = {0, 1, 2, 0, 2, 3};
+    glint_mesh_desc m = GLINT_MESH_DESC_INIT;
+    m.vertex_count = 4;
+    m.positions = &P[0][0];
+    m.normals = N;
+    m.colors = C;
+    m.index_count = 6;
+    m.indices = idx;
+    m.material = mat;
+    assert_int_equal(glint_scene_add_mesh(s, &m), GLINT_OK);
+    return s;
+}
+
+/* A 10 x 10 quad facing the camera from z = -z0 to -z0 - 10, with vertex
+ * colours across it. */
+static glint_scene *depth_quad(test_env *e, float z0)
+{
+    const float P[4][3] = {{-5, -5, -z0}, {5, -5, -z0}, {5, 5, -z0 - 10}, {-5, 5, -z0 - 10}};
+    const float N[12] = {0, 0, 1, 0, 0, 1, 0, 0, 1, 0, 0, 1};
+    const float C[12] = {1, 0, 0, 0, 1, 0, 0, 0, 1, 1, 1, 0};
+    return lit_quad(e, P, N, C, 2);
+}
+
 static bool needs_no_clip(glint_scene *s, uint32_t w, uint32_t h)
 {
     glint_view_setup vs;
@@ -293,21 +338,6 @@ static bool needs_no_clip(glint_scene *s, uint32_t w, uint32_t h)
 static void test_near_clip(void **state)
 {
     test_env *e = *state;
-    glint_scene *s = new_scene(e);
-    glint_material_desc md = GLINT_MATERIAL_DESC_INIT;
-    md.kd[0] = md.kd[1] = md.kd[2] = 1;
-    uint32_t mat;
-    assert_int_equal(glint_scene_add_material(s, &md, &mat), GLINT_OK);
-    glint_light_desc l = GLINT_LIGHT_DESC_INIT;
-    l.type = GLINT_LIGHT_TYPE_DIRECTIONAL;
-    l.direction[1] = -1;
-    l.intensity = 1;
-    assert_int_equal(glint_scene_add_light(s, &l), GLINT_OK);
-    glint_camera_desc c = GLINT_CAMERA_DESC_INIT;
-    c.yfov = 1.2f;
-    c.znear = 0.5f;
-    c.zfar = 500;
-    assert_int_equal(glint_scene_set_camera(s, &c), GLINT_OK); /* at the origin, -Z */
     const float P[4][3] = {{-50, -1, 20}, {50, -1, 20}, {50, -1, -100}, {-50, -1, -100}};
     float N[12], C[12];
     for (int k = 0; k < 4; ++k) {
@@ -316,16 +346,7 @@ static void test_near_clip(void **state)
         C[3 * k + 1] = (P[k][2] + 100) / 120;
         C[3 * k + 2] = 0.5f;
     }
-    const uint32_t idx[6] = {0, 1, 2, 0, 2, 3};
-    glint_mesh_desc m = GLINT_MESH_DESC_INIT;
-    m.vertex_count = 4;
-    m.positions = &P[0][0];
-    m.normals = N;
-    m.colors = C;
-    m.index_count = 6;
-    m.indices = idx;
-    m.material = mat;
-    assert_int_equal(glint_scene_add_mesh(s, &m), GLINT_OK);
+    glint_scene *s = lit_quad(e, P, N, C, 1);
     enum { PW = 128, PH = 96 };
     assert_false(needs_no_clip(s, PW, PH)); /* the programs keep the clip path */
     glint_frame *f = test_render(e, s, PW, PH, NULL);
@@ -714,40 +735,6 @@ static void fused_encode_at(test_env *e, const uint32_t FW, const uint32_t FH)
     glint_scene_destroy(part);
 }
 
-/* A 10 x 10 quad facing the camera (at the origin, looking down -Z, near
- * plane 0.5) from z = -z0 to -z0 - 10, with vertex colours across it. */
-static glint_scene *depth_quad(test_env *e, float z0)
-{
-    glint_scene *s = new_scene(e);
-    glint_material_desc md = GLINT_MATERIAL_DESC_INIT;
-    md.kd[0] = md.kd[1] = md.kd[2] = 1;
-    uint32_t mat;
-    assert_int_equal(glint_scene_add_material(s, &md, &mat), GLINT_OK);
-    glint_light_desc l = GLINT_LIGHT_DESC_INIT;
-    l.type = GLINT_LIGHT_TYPE_DIRECTIONAL;
-    l.direction[2] = -1;
-    l.intensity = 1;
-    assert_int_equal(glint_scene_add_light(s, &l), GLINT_OK);
-    glint_camera_desc c = GLINT_CAMERA_DESC_INIT;
-    c.yfov = 1.2f;
-    c.znear = 0.5f;
-    c.zfar = 500;
-    assert_int_equal(glint_scene_set_camera(s, &c), GLINT_OK);
-    const float P[4][3] = {{-5, -5, -z0}, {5, -5, -z0}, {5, 5, -z0 - 10}, {-5, 5, -z0 - 10}};
-    const float N[12] = {0, 0, 1, 0, 0, 1, 0, 0, 1, 0, 0, 1};
-    const float C[12] = {1, 0, 0, 0, 1, 0, 0, 0, 1, 1, 1, 0};
-    const uint32_t idx[6] = {0, 1, 2, 0, 2, 3};
-    glint_mesh_desc m = GLINT_MESH_DESC_INIT;
-    m.vertex_count = 4;
-    m.positions = &P[0][0];
-    m.normals = N;
-    m.colors = C;
-    m.index_count = 6;
-    m.indices = idx;
-    m.material = mat;
-    assert_int_equal(glint_scene_add_mesh(s, &m), GLINT_OK);
-    return s;
-}
 
 /* The setup's and the raster's clip path are left out of a render's
  * programs only where the host proves that no vertex can reach a clip

@@ -130,7 +130,7 @@ int glint__program_kind_options(glint_program_kind kind, const glint_kernel_feat
         return k + snprintf(buf + k, n - (size_t)k,
                             " -DGLINT_TRANSPARENT=1 -DGLINT_REFRACT=%d -DGLINT_FROST=%d "
                             "-DGLINT_SHADOWS=%d -DGLINT_SHADOW_VIS=%d -DGLINT_ADAPTIVE=%d "
-                            "-DGLINT_CLIP=%d",
+                            "-DGLINT_CLIP=%d -DGLINT_SHADE_KERNELS=0",
                             f->refract, f->frost, f->shadows, f->shadow_vis, f->adaptive,
                             !f->no_clip);
     }

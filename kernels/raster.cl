@@ -1372,6 +1372,12 @@ GLINT_INLINE void glint_level_sample(__global const float *restrict color,
             lv = pyramid;
         w = (w + 1) / 2, h = (h + 1) / 2;
     }
+    if (l == 0) { /* (x, y) is a pixel's centre: that pixel alone (the in-place
+                   * composite must read no other pixel of the colour image) */
+        for (int c = 0; c < 3; ++c)
+            out[c] = color[(uint)c * w * h + (uint)y * w + (uint)x];
+        return;
+    }
     const float s = 1.0f / (float)(1u << l);
     const float u = x * s - 0.5f, v = y * s - 0.5f;
     const float fu0 = floor(u), fv0 = floor(v), fu = u - fu0, fv = v - fv0;
@@ -1423,11 +1429,15 @@ __kernel void glint_composite(__constant glint_gpu_view *view, __global const ui
     const uint lplane = height * GLINT_LWIDTH(width);
     const float T = layers[GLINT_LAYER_T * lplane + lp];
     const int key = as_int(layers[GLINT_LAYER_NEAR_KEY * lplane + lp]);
-#if !GLINT_REFRACT && !GLINT_FROST
-    /* I_0 is read at the pixel alone: the composite goes in place, and a
-     * pixel with no layer keeps its colour (the host copies nothing back) */
+#if !GLINT_REFRACT
+    /* I_0 is read at the pixel alone (frost: at its centre, in level 0 the
+     * pixel itself, above it in the pyramid, made before): the composite
+     * goes in place, and a pixel with no layer keeps its colour (the host
+     * copies nothing back) */
     if (key == GLINT_LAYER_NONE)
         return;
+#endif
+#if !GLINT_REFRACT && !GLINT_FROST
     for (int c = 0; c < 3; ++c)
         color[c * plane + p] = layers[(GLINT_LAYER_ACC_R + c) * lplane + lp] + T * color[c * plane + p];
     (void)idx, (void)vin, (void)tglass, (void)pyramid, (void)lod_scale, (void)levels;
@@ -1531,8 +1541,12 @@ __kernel void glint_composite(__constant glint_gpu_view *view, __global const ui
 #else
     (void)pyramid, (void)lod_scale, (void)levels;
 #endif
-    for (int c = 0; c < 3; ++c)
+    for (int c = 0; c < 3; ++c) /* the shift reads other pixels: not in place */
+#if GLINT_REFRACT
         layers[(GLINT_LAYER_ACC_R + c) * lplane + lp] += T * i0[c];
+#else
+        color[c * plane + p] = layers[(GLINT_LAYER_ACC_R + c) * lplane + lp] + T * i0[c];
+#endif
 #else
     (void)view, (void)idx, (void)vin, (void)tglass, (void)color, (void)pyramid, (void)layers;
     (void)lod_scale, (void)levels;

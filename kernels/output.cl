@@ -4,10 +4,11 @@
  * bucket), which makes it equal a correctly rounded float64 evaluation of
  * the sRGB or pure-power curve for every float (NaN and negatives give 0).
  * The separate pass (per-pixel shading, glint_image_encode) takes 8 pixels
- * a work-item, one gather per channel: 5.7 -> 3.0 ms at 1080p on Zen 4
+ * a work-item, one gather per channel: 4.7 -> 2.0 ms at 1080p on Zen 4
  * against the scalar one-pixel kernel with three dependent lookups
- * (docs/bench.md). A Gouraud frame skips this pass: the raster encodes each
- * tile (glint_encode_tile).
+ * (docs/bench.md; where gathers are slow, measure it again). A Gouraud
+ * frame skips this pass: the raster encodes each tile (glint_encode_tile,
+ * the same 8-pixel code).
  *
  * Uses: glint_abi.h, glint_target.h, glint_post.h.
  */

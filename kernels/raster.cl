@@ -615,16 +615,14 @@ GLINT_INLINE uint glint_overlaps8(int8 b0, int8 b1, int x0, int y0, int x1, int 
 
 /* 8 floats of the layers from i (their rows are whole: the lanes past the
  * image's edge read and write the spare room) */
-GLINT_INLINE float8 glint_lload8(GLINT_LAYER_AS const float *restrict l, uint i, bool whole, int n)
+GLINT_INLINE float8 glint_lload8(GLINT_LAYER_AS const float *restrict l, uint i)
 {
-    (void)whole, (void)n;
     return vload8(0, l + i);
 }
 
 GLINT_INLINE void glint_lstore8(GLINT_LAYER_AS float *restrict l, uint i, float8 old, float8 v,
-                                int8 mask, bool whole)
+                                int8 mask)
 {
-    (void)whole;
     vstore8(select(old, v, mask), 0, l + i);
 }
 
@@ -650,11 +648,10 @@ GLINT_INLINE int8 glint_before(float8 za, int8 ka, float8 zb, int8 kb)
 #error "glint_peel_offer and glint_peel_tile keep two candidates a pixel"
 #endif
 GLINT_INLINE void glint_peel_offer(GLINT_LAYER_AS float *restrict layers, uint plane, uint p,
-                                   bool whole, int n, bool taken, int8 mask, float8 z, int key,
-                                   float id, float kt, float8 q0, float8 q1, float8 q2,
-                                   const float *c)
+                                   bool taken, int8 mask, float8 z, int key, float id, float kt,
+                                   float8 q0, float8 q1, float8 q2, const float *c)
 {
-#define GLINT_L8(f) glint_lload8(layers, (f)*plane + p, whole, n)
+#define GLINT_L8(f) glint_lload8(layers, (f)*plane + p)
     const int8 k = (int8)key;
     if (taken) {
         mask &= glint_before(GLINT_L8(GLINT_LAYER_LAST_Z), as_int8(GLINT_L8(GLINT_LAYER_LAST_KEY)),
@@ -663,7 +660,7 @@ GLINT_INLINE void glint_peel_offer(GLINT_LAYER_AS float *restrict layers, uint p
             return;
     }
     const float8 cnt = GLINT_L8(GLINT_LAYER_COUNT);
-    glint_lstore8(layers, GLINT_LAYER_COUNT * plane + p, cnt, cnt + 1.0f, mask, whole);
+    glint_lstore8(layers, GLINT_LAYER_COUNT * plane + p, cnt, cnt + 1.0f, mask);
     /* slot j holds a candidate where more than j were counted (the others
      * hold anything: nothing is cleared) */
     const float8 z0 = GLINT_L8(GLINT_LAYER_S(0)), z1 = GLINT_L8(GLINT_LAYER_S(1));
@@ -692,7 +689,7 @@ GLINT_INLINE void glint_peel_offer(GLINT_LAYER_AS float *restrict layers, uint p
 #pragma unroll
         for (int f = 0; f < GLINT_LAYER_SLOT; ++f)
             glint_lstore8(layers, (GLINT_LAYER_S(j) + f) * plane + p,
-                          GLINT_L8(GLINT_LAYER_S(j) + f), fr[f], to[j], whole);
+                          GLINT_L8(GLINT_LAYER_S(j) + f), fr[f], to[j]);
     }
 #undef GLINT_L8
 }
@@ -788,8 +785,8 @@ GLINT_INLINE void glint_draw(const glint_stri *t, int tile_x0, int tile_y0, int 
 #if GLINT_TRANSPARENT
             if (peel) {
                 glint_peel_offer(layers, GLINT_LPLANE(plane, width),
-                                 GLINT_LINDEX(xb, y, tile_x0, tile_y0, width), whole, n,
-                                 zlim < INFINITY, pass, z, (int)key, id, kt, q0, q1, q2, t->c);
+                                 GLINT_LINDEX(xb, y, tile_x0, tile_y0, width), zlim < INFINITY,
+                                 pass, z, (int)key, id, kt, q0, q1, q2, t->c);
                 continue;
             }
 #endif
@@ -917,21 +914,21 @@ GLINT_INLINE int8 glint_lanes_below(int n)
     return (int8)(0, 1, 2, 3, 4, 5, 6, 7) < n;
 }
 
-/* Stores v to plane f of the block: every lane of a whole block (v must
- * hold the others' own values there), the lanes of a block at the image's
- * edge. */
+/* Stores v to plane f of the block, all 8 lanes (v must hold the values
+ * the lanes it does not change keep; the lanes past the image's edge are
+ * the rows' spare room). */
 GLINT_INLINE void glint_layer_put(GLINT_LAYER_AS float *restrict layers, uint f, uint plane,
-                                  uint p, float8 v, int8 lanes, bool whole)
+                                  uint p, float8 v)
 {
-    glint_lstore8(layers, f * plane + p, v, v, lanes, whole);
+    vstore8(v, 0, layers + f * plane + p);
 }
 
-/* Empties the slots of the block's lanes: their count is 0 (a slot holds
- * a candidate only where the count is above its rank). */
+/* Empties the block's slots: their count is 0 (a slot holds a candidate
+ * only where the count is above its rank). */
 GLINT_INLINE void glint_peel_clear_slots(GLINT_LAYER_AS float *restrict layers, uint plane,
-                                         uint p, int8 lanes, bool whole)
+                                         uint p)
 {
-    glint_layer_put(layers, GLINT_LAYER_COUNT, plane, p, 0.0f, lanes, whole);
+    glint_layer_put(layers, GLINT_LAYER_COUNT, plane, p, 0.0f);
 }
 
 /* The peeling's start at a tile: no layer taken, the slots empty; in the
@@ -945,20 +942,16 @@ GLINT_INLINE void glint_peel_init(int x0, int y0, int x1, int y1, uint width, ui
     for (int y = y0; y <= y1; ++y)
         for (int xb = x0; xb <= x1; xb += 8) { /* blocks of 8 along the tile's rows */
             const uint p = GLINT_LINDEX(xb, y, x0, y0, width);
-            const int n = min(8, x1 - xb + 1);
-            const bool whole = n == 8;
-            const int8 lanes = glint_lanes_below(n);
-            glint_layer_put(layers, GLINT_LAYER_LAST_Z, plane, p, INFINITY, lanes, whole);
-            glint_layer_put(layers, GLINT_LAYER_LAST_KEY, plane, p, as_float8((int8)-1), lanes,
-                            whole);
-            glint_peel_clear_slots(layers, plane, p, lanes, whole);
+            glint_layer_put(layers, GLINT_LAYER_LAST_Z, plane, p, INFINITY);
+            glint_layer_put(layers, GLINT_LAYER_LAST_KEY, plane, p, as_float8((int8)-1));
+            glint_peel_clear_slots(layers, plane, p);
 #if !GLINT_LAYER_TILE
             const float8 zero = 0.0f;
             for (uint f = GLINT_LAYER_ACC_R; f <= GLINT_LAYER_ACC_B; ++f)
-                glint_layer_put(layers, f, plane, p, zero, lanes, whole);
-            glint_layer_put(layers, GLINT_LAYER_T, plane, p, 1.0f, lanes, whole);
+                glint_layer_put(layers, f, plane, p, zero);
+            glint_layer_put(layers, GLINT_LAYER_T, plane, p, 1.0f);
             glint_layer_put(layers, GLINT_LAYER_NEAR_KEY, plane, p,
-                            as_float8((int8)GLINT_LAYER_NONE), lanes, whole);
+                            as_float8((int8)GLINT_LAYER_NONE));
 #endif
         }
 }
@@ -1094,10 +1087,8 @@ glint_peel_tile(__constant glint_gpu_view *view, __global const uint *restrict i
         for (int y = rect.y; y <= rect.w; ++y)
             for (int xb = x0 + ((rect.x - x0) & ~7); xb <= rect.z; xb += 8) {
                 const uint p = (uint)y * width + (uint)xb, lp = GLINT_LINDEX(xb, y, x0, y0, width);
-                const int n = min(8, x1 - xb + 1);
-                const bool whole = n == 8;
-                const int8 lanes = glint_lanes_below(n);
-#define GLINT_G8(f) glint_lload8(layers, (f)*lplane + lp, whole, n)
+                const int8 lanes = glint_lanes_below(min(8, x1 - xb + 1));
+#define GLINT_G8(f) glint_lload8(layers, (f)*lplane + lp)
                 const float8 cnt = GLINT_G8(GLINT_LAYER_COUNT);
                 const int8 any1 = lanes & (cnt > 0.0f);
                 if (!glint_any(any1))
@@ -1122,9 +1113,9 @@ glint_peel_tile(__constant glint_gpu_view *view, __global const uint *restrict i
 #if GLINT_DEFERRED /* the refraction shift's (a composite within the tile reads none) */
                 if (glint_any(first)) {
                     glint_lstore8(layers, GLINT_LAYER_NEAR_KEY * lplane + lp,
-                                  GLINT_G8(GLINT_LAYER_NEAR_KEY), GLINT_N8(0, 1), first, whole);
+                                  GLINT_G8(GLINT_LAYER_NEAR_KEY), GLINT_N8(0, 1), first);
                     glint_lstore8(layers, GLINT_LAYER_NEAR_Z * lplane + lp,
-                                  GLINT_G8(GLINT_LAYER_NEAR_Z), GLINT_N8(0, 0), first, whole);
+                                  GLINT_G8(GLINT_LAYER_NEAR_Z), GLINT_N8(0, 0), first);
                 }
 #endif
                 for (int c = 0; c < 3; ++c)
@@ -1180,11 +1171,11 @@ glint_peel_tile(__constant glint_gpu_view *view, __global const uint *restrict i
 #undef GLINT_N8
 #undef GLINT_G8
                 for (int c = 0; c < 3; ++c)
-                    glint_layer_put(layers, GLINT_LAYER_ACC_R + c, lplane, lp, acc[c], any1, whole);
-                glint_layer_put(layers, GLINT_LAYER_T, lplane, lp, T, any1, whole);
-                glint_layer_put(layers, GLINT_LAYER_LAST_Z, lplane, lp, lz, any1, whole);
-                glint_layer_put(layers, GLINT_LAYER_LAST_KEY, lplane, lp, lk, any1, whole);
-                glint_peel_clear_slots(layers, lplane, lp, any1, whole);
+                    glint_layer_put(layers, GLINT_LAYER_ACC_R + c, lplane, lp, acc[c]);
+                glint_layer_put(layers, GLINT_LAYER_T, lplane, lp, T);
+                glint_layer_put(layers, GLINT_LAYER_LAST_Z, lplane, lp, lz);
+                glint_layer_put(layers, GLINT_LAYER_LAST_KEY, lplane, lp, lk);
+                glint_peel_clear_slots(layers, lplane, lp);
                 if (mbits) {
                     next = (int4)(min(next.x, xb + (int)glint_lowest(mbits)), min(next.y, y),
                                   max(next.z, xb + (int)glint_highest(mbits)), y);
@@ -1201,14 +1192,14 @@ glint_peel_tile(__constant glint_gpu_view *view, __global const uint *restrict i
             const bool whole = n == 8;
             /* the pixels with a layer (the others keep I_0) */
             const int8 lanes = glint_lanes_below(n) &
-                               (as_int8(glint_lload8(layers, GLINT_LAYER_LAST_KEY * lplane + lp,
-                                                     whole, n)) != -1);
+                               (as_int8(glint_lload8(layers, GLINT_LAYER_LAST_KEY * lplane + lp)) !=
+                                -1);
             if (!glint_any(lanes))
                 continue;
-            const float8 T = glint_lload8(layers, GLINT_LAYER_T * lplane + lp, whole, n);
+            const float8 T = glint_lload8(layers, GLINT_LAYER_T * lplane + lp);
             for (int c = 0; c < 3; ++c) {
                 const float8 acc =
-                    glint_lload8(layers, (GLINT_LAYER_ACC_R + c) * lplane + lp, whole, n);
+                    glint_lload8(layers, (GLINT_LAYER_ACC_R + c) * lplane + lp);
                 const float8 i0 = glint_load8(color, c * plane + p, whole, n);
                 glint_store8(color, c * plane + p, i0, acc + T * i0, lanes, whole);
             }

@@ -65,10 +65,15 @@ static const kind_info kinds[GLINT_PROGRAM_KINDS] = {
                                    K(k_encode_grey, "glint_encode_grey"),
                                    K(k_composite, "glint_composite"),
                                    K(k_pyramid, "glint_pyramid")}},
+    /* the vertex stage's kernel with the per-pixel ones: a render that
+     * shades per pixel builds one program with the lighting, not two (a
+     * program of its own costs PoCL ~0.15 s more: the lighting is parsed
+     * and linked once) */
     [GLINT_PROGRAM_SHADE] = {"shade",
-                             {"glint_abi.h", "glint_target.h", "lighting.cl", "shadow.cl",
-                              "shade.cl"},
-                             {K(k_shade, "glint_shade"), K(k_shadow_add, "glint_shadow_add"),
+                             {"glint_abi.h", "glint_target.h", "lighting.cl", "vertex.cl",
+                              "shadow.cl", "shade.cl"},
+                             {K(k_vertex, "glint_vertex"), K(k_shade, "glint_shade"),
+                              K(k_shadow_add, "glint_shadow_add"),
                               K(k_adaptive, "glint_adaptive")}},
     [GLINT_PROGRAM_DITHER] = {"dither",
                               {"glint_abi.h", "glint_post.h", "dither.cl"},
@@ -112,21 +117,28 @@ int glint__program_kind_options(glint_program_kind kind, const glint_kernel_feat
         if (f->per_pixel) /* it only transforms: no lighting code */
             return snprintf(buf, n, "-cl-std=CL1.2 -DGLINT_PER_PIXEL=1");
         return glint__program_options(f, buf, n);
-    case GLINT_PROGRAM_SHADE:
-    case GLINT_PROGRAM_RASTER_LIT: {
+    case GLINT_PROGRAM_SHADE: { /* the vertex program's options, and the shading's */
         glint_kernel_features s = *f;
-        s.coverage = s.light_tiles = false; /* not used there */
-        /* the shading reads two-sidedness per lane; the lit raster's setup
-         * reads the back colours as the raster's does */
-        s.two_sided = kind == GLINT_PROGRAM_RASTER_LIT && glint__raster_two_sided(f);
-        s.per_pixel = kind == GLINT_PROGRAM_SHADE || f->per_pixel;
+        /* its kernels read the lights from global memory (a render that
+         * stages them builds the vertex program as well); no coverage there */
+        s.light_tiles = s.coverage = false;
         const int k = glint__program_options(&s, buf, n);
         if (k < 0 || (size_t)k >= n)
             return k;
-        if (kind == GLINT_PROGRAM_SHADE) /* glint_shade only for per-pixel shading */
-            return k + snprintf(buf + k, n - (size_t)k,
-                                " -DGLINT_SHADOWS=%d -DGLINT_ADAPTIVE=%d -DGLINT_SHADE_PASS=%d",
-                                f->shadows, f->adaptive, f->per_pixel);
+        /* glint_shade only for per-pixel shading */
+        return k + snprintf(buf + k, n - (size_t)k,
+                            " -DGLINT_SHADOWS=%d -DGLINT_ADAPTIVE=%d -DGLINT_SHADE_PASS=%d",
+                            f->shadows, f->adaptive, f->per_pixel);
+    }
+    case GLINT_PROGRAM_RASTER_LIT: {
+        glint_kernel_features s = *f;
+        s.coverage = s.light_tiles = false; /* not used there */
+        /* the lit raster's setup reads the back colours as the raster's does */
+        s.two_sided = glint__raster_two_sided(f);
+        s.per_pixel = f->per_pixel;
+        const int k = glint__program_options(&s, buf, n);
+        if (k < 0 || (size_t)k >= n)
+            return k;
         return k + snprintf(buf + k, n - (size_t)k,
                             " -DGLINT_TRANSPARENT=1 -DGLINT_REFRACT=%d -DGLINT_FROST=%d "
                             "-DGLINT_SHADOWS=%d -DGLINT_SHADOW_VIS=%d -DGLINT_ADAPTIVE=%d "

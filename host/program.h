@@ -16,7 +16,10 @@ typedef enum glint_program_kind {
     GLINT_PROGRAM_RASTER, /* glint_setup, glint_chunks, glint_raster; glint_encode(_grey) */
     GLINT_PROGRAM_RASTER_LIT, /* the raster's kernels with the lighting: it lights the
                                  transmissive layers of a per-pixel frame itself */
-    GLINT_PROGRAM_SHADE,  /* glint_shade (per-pixel lighting) */
+    GLINT_PROGRAM_SHADE,  /* glint_vertex, and glint_shade / glint_shadow_add /
+                             glint_adaptive (per-pixel lighting): the vertex program's
+                             place where a render lights any pixel itself (and reads
+                             its lights from global memory) */
     GLINT_PROGRAM_DITHER, /* the post stage's maximum, ordered, halftone, diffusion */
     GLINT_PROGRAM_KINDS
 } glint_program_kind;
@@ -68,6 +71,8 @@ typedef struct glint_kernel_features {
                          band (glint__view_needs_no_clip): the setup's and the raster's
                          clip path left out (GLINT_CLIP=0) */
     bool clip;        /* tests: the clip path kept where the view needs none */
+    bool maps_apart;  /* tests: the shadow maps drawn by programs of their own (the transform
+                         alone, depth alone) where the camera's could draw them */
     bool tile_layers; /* transparent, composited within the tile on a CPU: the raster keeps
                          the layers in each tile's own array (GLINT_LAYER_TILE), and the
                          frame's layers buffer is not made */
@@ -106,6 +111,16 @@ static inline bool glint__triangle_plane(const glint_kernel_features *f)
 static inline bool glint__raster_two_sided(const glint_kernel_features *f)
 {
     return (f->general || f->two_sided) && !f->per_pixel && !f->depth_only;
+}
+/* The camera's raster program draws the shadow maps as well (in a map's
+ * view, depth_only, it writes depth alone), so that a shadowed render
+ * builds one raster program and its kernels once: where it is the plain
+ * raster, with no per-pixel work in its tiles that would read the colour
+ * image (layers, the adaptive tally, the coverage count). Else the maps
+ * have a depth-only program of their own. */
+static inline bool glint__raster_draws_maps(const glint_kernel_features *f)
+{
+    return !f->transparent && !f->adaptive && !f->coverage;
 }
 /* The composite waits for every tile (glint_composite, kernels/raster.cl):
  * I_0 is read elsewhere than at the pixel, or lit after the raster. */

@@ -163,20 +163,6 @@ glint_result glint__render(glint_context *ctx, glint_scene *s, const glint_rende
     /* the camera's raster needs no clip path where no vertex can reach a
      * clip plane (the shadow maps' views keep theirs) */
     kf.no_clip = glint__view_needs_no_clip(&vs.view, s) && !(extra && extra->clip);
-    glint_program *vprog, *rprog, *sprog = NULL, *tprog = NULL, *dprog = NULL;
-    GLINT_CHECK(r, glint__program_get(ctx, GLINT_PROGRAM_VERTEX, &kf, &vprog, &st.build_ms));
-    GLINT_CHECK(r, glint__program_get(ctx, glint__raster_kind(&kf), &kf, &rprog, &st.build_ms));
-    if ((kf.per_pixel && !kf.coverage) || glint__triangle_plane(&kf))
-        GLINT_CHECK(r, glint__program_get(ctx, GLINT_PROGRAM_SHADE, &kf, &sprog, &st.build_ms));
-    if (kf.shadows) { /* the maps: the transform alone, then the depth-only raster */
-        glint_kernel_features tf = {0}, df = {0};
-        tf.per_pixel = true;
-        df.depth_only = true;
-        df.transparent = kf.transparent; /* the frame's bins bound the glass apart */
-        GLINT_CHECK(r, glint__program_get(ctx, GLINT_PROGRAM_VERTEX, &tf, &tprog, &st.build_ms));
-        GLINT_CHECK(r, glint__program_get(ctx, GLINT_PROGRAM_RASTER, &df, &dprog, &st.build_ms));
-    }
-
     uint32_t nchunks = (s->nt + GLINT_CHUNK - 1) / GLINT_CHUNK; /* nt <= GLINT_MAX_TRIANGLES */
     glint_gpu_light8 headlight; /* lives on: the write does not block */
     if (vs.use_headlight)
@@ -205,6 +191,33 @@ glint_result glint__render(glint_context *ctx, glint_scene *s, const glint_rende
     /* the shadow maps' cameras and the lights split: the casting ones one
      * per group, the others lit as any (per vertex in a Gouraud frame) */
     GLINT_CHECK(r, glint__shadow_prepare(ctx, s, &vs, &shp, &f->shadows));
+    /* the programs (the maps' views decide whether a raster program they
+     * share may leave its clip path out) */
+    const bool share =
+        kf.shadows && glint__raster_draws_maps(&kf) && !(extra && extra->maps_apart);
+    if (share && !glint__shadow_needs_no_clip(&f->shadows, s))
+        kf.no_clip = false;
+    glint_program *vprog, *rprog, *sprog = NULL, *dprog = NULL;
+    if ((kf.per_pixel && !kf.coverage) || glint__triangle_plane(&kf))
+        GLINT_CHECK(r, glint__program_get(ctx, GLINT_PROGRAM_SHADE, &kf, &sprog, &st.build_ms));
+    if (sprog && !kf.light_tiles) /* its glint_vertex is the vertex stage's */
+        vprog = sprog;
+    else
+        GLINT_CHECK(r, glint__program_get(ctx, GLINT_PROGRAM_VERTEX, &kf, &vprog, &st.build_ms));
+    GLINT_CHECK(r, glint__program_get(ctx, glint__raster_kind(&kf), &kf, &rprog, &st.build_ms));
+    if (share) {
+        dprog = rprog;
+    } else if (kf.shadows) { /* the maps' own depth-only raster */
+        glint_kernel_features df = {0};
+        df.depth_only = true;
+        df.transparent = kf.transparent; /* the frame's bins bound the glass apart */
+        GLINT_CHECK(r, glint__program_get(ctx, GLINT_PROGRAM_RASTER, &df, &dprog, &st.build_ms));
+    }
+    glint_program *tprog = vprog; /* the maps' transform */
+    if (kf.shadows && extra && extra->maps_apart) {
+        const glint_kernel_features tf = {.per_pixel = true}; /* the transform alone */
+        GLINT_CHECK(r, glint__program_get(ctx, GLINT_PROGRAM_VERTEX, &tf, &tprog, &st.build_ms));
+    }
     vs.view.num_light_groups = kf.shadows ? f->shadows.light_groups
                                : vs.use_headlight ? 1 : s->d_ngroups;
     vs.view.num_shadow_lights = kf.shadows ? shp.count : 0;

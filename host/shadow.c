@@ -1,8 +1,9 @@
 /* shadow.c: stage 1b, the shadow maps (docs/pipeline.md, "Shadows").
  *
  * Each casting light gets its map(s), rendered by glint's own vertex
- * transform and raster, depth only (GLINT_DEPTH_ONLY: the opaque triangles,
- * reversed Z), before the frame's passes:
+ * transform and raster, depth only (the opaque triangles, reversed Z; the
+ * view's depth_only, in the camera's programs where they can draw it, else
+ * GLINT_DEPTH_ONLY's), before the frame's passes:
  * - a directional light: an orthographic square along its direction over
  *   the part of the scene's box the camera's frustum covers (the receivers;
  *   the depth range spans the whole box, so casters outside the view cast);
@@ -15,6 +16,7 @@
 #include <math.h>
 #include <string.h>
 
+#include "camera.h"
 #include "linalg.h"
 #include "shadow.h"
 
@@ -332,6 +334,7 @@ glint_result glint__shadow_prepare(glint_context *ctx, const glint_scene *s,
             v->guard = (float)(2.0 * GLINT_GUARD_PIXELS / p->res - 1.0);
             v->interp_linear = 0, v->encode_fused = 0, v->num_shadow_lights = 0;
             v->num_light_groups = 1;
+            v->depth_only = 1;
         }
         face += sm->records[j].faces;
         ++j;
@@ -428,6 +431,14 @@ glint_result glint__shadow_stage(glint_context *ctx, glint_program *tprog, glint
     sm->drawn_transparent = transparent;
     sm->drawn_faces = sm->faces;
     return r;
+}
+
+bool glint__shadow_needs_no_clip(const glint_shadow_maps *sm, const glint_scene *s)
+{
+    for (uint32_t f = 0; f < sm->faces; ++f)
+        if (!glint__view_needs_no_clip(&sm->views[f], s))
+            return false;
+    return true;
 }
 
 void glint__shadow_release(glint_context *ctx, glint_shadow_maps *sm)

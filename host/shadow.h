@@ -70,9 +70,16 @@ glint_result glint__shadow_prepare(glint_context *ctx, const glint_scene *s,
                                    const glint_view_setup *vs, const glint_shadow_params *p,
                                    glint_shadow_maps *sm);
 
-/* Renders the maps: per face, the vertex stage's transform (tprog, the
- * transform-only vertex program) into vo and the raster's depth-only pass
- * (dprog) through the bins b (reserved for the frame: transparent says
+/* Whether no map's view (glint__shadow_prepare's) can meet a clip plane
+ * (glint__view_needs_no_clip): a raster program the maps share with the
+ * camera may leave its clip path out only then. */
+bool glint__shadow_needs_no_clip(const glint_shadow_maps *sm, const glint_scene *s);
+
+/* Renders the maps: per face, the vertex stage's transform (tprog: the
+ * camera's vertex program, which in a map's view, depth_only, transforms
+ * alone) into vo and the raster's depth-only pass (dprog: the camera's
+ * raster program where glint__raster_draws_maps says, else the depth-only
+ * one) through the bins b (reserved for the frame: transparent says
  * whether they bound the transmissive triangles apart). A face whose map
  * already holds what it would draw (the same scene generation, resolution,
  * bins and face view) is kept, unless redraw; sm->redrawn counts the

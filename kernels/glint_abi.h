@@ -134,7 +134,8 @@ typedef struct glint_gpu_view {
     glint_u32 encode_fused; /* 1: the raster encodes its tiles (glint_raster) */
     glint_u32 infinite_viewer; /* V is to_viewer, else eye - P (glint_composite) */
     glint_u32 num_shadow_lights; /* casting lights (glint_gpu_shadow records), 0 = none */
-    glint_u32 pad2;
+    glint_u32 depth_only; /* 1: a shadow map's view: the vertex stage transforms alone, the
+                             raster writes depth alone (its colour image is none) */
     glint_f32 inv_view_proj[16]; /* clip -> world (the refraction shift's unprojection) */
 } glint_gpu_view; /* 240 bytes */
 

@@ -232,14 +232,19 @@ GLINT_INLINE bool glint_snap_tri(const glint_cvert *a, const glint_cvert *b, con
  * its intensity (front or back side), or in per-pixel mode the unit
  * barycentric basis of its corner, so that interpolation (and clipping,
  * which interpolates linearly in clip space) yields perspective-correct
- * barycentrics in the original triangle. */
+ * barycentrics in the original triangle; in a shadow map's view
+ * (depth_only: the vertex stage wrote the clip position alone) zeros. */
 GLINT_INLINE void glint_load_cvert(__global const float *vout, uint st, uint i, int corner,
-                                   bool back, glint_cvert *v)
+                                   bool back, bool depth_only, glint_cvert *v)
 {
     v->x = vout[GLINT_VOUT_CX * st + i];
     v->y = vout[GLINT_VOUT_CY * st + i];
     v->z = vout[GLINT_VOUT_CZ * st + i];
     v->w = vout[GLINT_VOUT_CW * st + i];
+    if (depth_only) {
+        v->r = v->g = v->b = 0.0f;
+        return;
+    }
 #if GLINT_PER_PIXEL
     v->r = corner == 0 ? 1.0f : 0.0f;
     v->g = corner == 1 ? 1.0f : 0.0f;
@@ -284,7 +289,7 @@ GLINT_INLINE int glint_load_clipped(__constant glint_gpu_view *view, __global co
 {
     const uint st = view->vertex_stride;
     for (int k = 0; k < 3; ++k)
-        glint_load_cvert(vout, st, idx[3 * t + k], k, back, &poly[k]);
+        glint_load_cvert(vout, st, idx[3 * t + k], k, back, view->depth_only != 0, &poly[k]);
     return glint_clip(poly, 3, view->guard);
 }
 
@@ -309,11 +314,12 @@ static __attribute__((noinline)) void glint_setup_one(__constant glint_gpu_view 
 {
     const uint ts = view->tri_stride, st = view->vertex_stride;
     const float width = (float)view->width, height = (float)view->height, g = view->guard;
+    const bool depth_only = view->depth_only != 0;
     const uint i0 = idx[3 * t], i1 = idx[3 * t + 1], i2 = idx[3 * t + 2];
     glint_cvert a, b, c; /* scalars, not an array: the common path stays in registers */
-    glint_load_cvert(vout, st, i0, 0, false, &a);
-    glint_load_cvert(vout, st, i1, 1, false, &b);
-    glint_load_cvert(vout, st, i2, 2, false, &c);
+    glint_load_cvert(vout, st, i0, 0, false, depth_only, &a);
+    glint_load_cvert(vout, st, i1, 1, false, depth_only, &b);
+    glint_load_cvert(vout, st, i2, 2, false, depth_only, &c);
     tri[GLINT_T_FLAGS * ts + t] = (int)GLINT_TF_EMPTY;
     glint_put_box(tri, ts, t, 0x7fff, 0x7fff, 0, 0); /* GLINT_BB_EMPTY */
     if (!glint_finite(&a) || !glint_finite(&b) || !glint_finite(&c) ||
@@ -326,9 +332,9 @@ static __attribute__((noinline)) void glint_setup_one(__constant glint_gpu_view 
     const uint side = back ? GLINT_TF_BACK : 0u;
 #if GLINT_TWO_SIDED
     if (back) {
-        glint_load_cvert(vout, st, i0, 0, true, &a);
-        glint_load_cvert(vout, st, i1, 1, true, &b);
-        glint_load_cvert(vout, st, i2, 2, true, &c);
+        glint_load_cvert(vout, st, i0, 0, true, depth_only, &a);
+        glint_load_cvert(vout, st, i1, 1, true, depth_only, &b);
+        glint_load_cvert(vout, st, i2, 2, true, depth_only, &c);
     }
 #endif
     glint_stri s;
@@ -382,12 +388,16 @@ typedef struct glint_corner8 {
 } glint_corner8;
 
 GLINT_INLINE void glint_load_corner8(__global const float *restrict vout, uint st, const uint *vi,
-                                     int corner, int8 back, glint_corner8 *c)
+                                     int corner, int8 back, bool depth_only, glint_corner8 *c)
 {
     c->x = glint_gather(vout, GLINT_VOUT_CX, st, vi);
     c->y = glint_gather(vout, GLINT_VOUT_CY, st, vi);
     c->z = glint_gather(vout, GLINT_VOUT_CZ, st, vi);
     c->w = glint_gather(vout, GLINT_VOUT_CW, st, vi);
+    if (depth_only) { /* glint_load_cvert's zeros */
+        c->r = c->g = c->b = 0.0f;
+        return;
+    }
 #if GLINT_PER_PIXEL
     c->r = corner == 0 ? 1.0f : 0.0f;
     c->g = corner == 1 ? 1.0f : 0.0f;
@@ -456,9 +466,9 @@ __kernel void glint_setup(__constant glint_gpu_view *view, __global const uint *
     const float8 det = a.x * (b.y * c.w - c.y * b.w) - b.x * (a.y * c.w - c.y * a.w) +
                        c.x * (a.y * b.w - b.y * a.w);
     const int8 back = det < 0.0f;
-    glint_load_corner8(vout, st, via, 0, back, &a);
-    glint_load_corner8(vout, st, vib, 1, back, &b);
-    glint_load_corner8(vout, st, vic, 2, back, &c);
+    glint_load_corner8(vout, st, via, 0, back, view->depth_only != 0, &a);
+    glint_load_corner8(vout, st, vib, 1, back, view->depth_only != 0, &b);
+    glint_load_corner8(vout, st, vic, 2, back, view->depth_only != 0, &c);
     const int8 live = glint_corner_finite(&a) & glint_corner_finite(&b) & glint_corner_finite(&c) &
                       ((glint_outcode8(&a) & glint_outcode8(&b) & glint_outcode8(&c)) == 0);
     const int8 clip =
@@ -705,7 +715,7 @@ GLINT_INLINE void glint_peel_offer(GLINT_LAYER_AS float *restrict layers, uint p
 GLINT_INLINE void glint_draw(const glint_stri *t, int tile_x0, int tile_y0, int x0, int y0, int x1,
                              int y1, float zlim, uint width, uint plane, bool linear, float id,
                              __global float *restrict color, __global float *restrict depth,
-                             const bool peel, uint key, float kt,
+                             const bool peel, uint key, float kt, const bool depth_only,
                              GLINT_LAYER_AS float *restrict layers)
 {
     (void)tile_y0;
@@ -791,9 +801,8 @@ GLINT_INLINE void glint_draw(const glint_stri *t, int tile_x0, int tile_y0, int 
             }
 #endif
             glint_store8(depth, p, d, z, pass, whole);
-#if GLINT_DEPTH_ONLY
-            continue;
-#endif
+            if (GLINT_DEPTH_ONLY || depth_only)
+                continue;
 #pragma unroll
             for (int c = 0; c < 3; ++c) {
                 const uint pc = c * plane + p;
@@ -892,7 +901,8 @@ GLINT_INLINE void glint_draw_triangle(__constant glint_gpu_view *view,
     for (int k = 0; k < n; ++k)
         glint_draw(&s[k], tile_x0, tile_y0, x0, y0, x1, y1, zlim, width, plane,
                    view->interp_linear != 0,
-                   glint_vis_id(t, back), color, depth, peel, t, kt, layers);
+                   glint_vis_id(t, back), color, depth, peel, t, kt, view->depth_only != 0,
+                   layers);
 }
 
 /* Clears the tile's depth (and its colour where all = true). */
@@ -1244,7 +1254,8 @@ glint_raster_body(__constant glint_gpu_view *view, __global const uint *restrict
     const bool fused = view->encode_fused != 0;
 #endif
     if (!fused)
-        glint_clear_tile(x0, y0, x1, y1, width, plane, !GLINT_DEPTH_ONLY, color, depth);
+        glint_clear_tile(x0, y0, x1, y1, width, plane, !GLINT_DEPTH_ONLY && !view->depth_only,
+                         color, depth);
 #if GLINT_LAYER_TILE /* the tile's own planes (the frame's layers buffer goes unread) */
     float tile_layers[GLINT_LAYER_PLANES * GLINT_TILE * GLINT_TILE];
     float *restrict tl = tile_layers;

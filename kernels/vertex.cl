@@ -79,6 +79,10 @@ GLINT_VERTEX_BODY void glint_vertex_body(__constant glint_gpu_view *view,
         vstore8(M[2] * px + M[6] * py + M[10] * pz + M[14], 0, vout + GLINT_VOUT_CZ * st + i);
         vstore8(M[3] * px + M[7] * py + M[11] * pz + M[15], 0, vout + GLINT_VOUT_CW * st + i);
     }
+#if !GLINT_VERTEX_STAGED /* (staged, every work-item must reach the barriers: it lights) */
+    if (view->depth_only) /* a shadow map: the raster reads the clip position alone */
+        return;
+#endif
 #if !GLINT_PER_PIXEL /* per-pixel shading: the vertex stage only transforms */
     glint_vmaterial vm;
     glint_vi two;

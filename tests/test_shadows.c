@@ -12,6 +12,7 @@
  *   texel; light leaks: a slab thicker than the bias shadows all below it;
  * - glass casts nothing; the same bytes on every run and work-group size;
  * - a frame keeps the maps nothing changed for, with a fresh frame's bytes;
+ * - the camera's programs draw the maps: the maps and bytes of their own;
  * - bad settings get clear errors; no shadow work where no light casts. */
 #include <math.h>
 #include <stdio.h>
@@ -489,6 +490,78 @@ static void test_deterministic(void **state)
     glint_scene_destroy(s);
 }
 
+static size_t programs_with(const glint_context *ctx, glint_program_kind kind, const char *opt)
+{
+    size_t n = 0;
+    for (uint32_t i = 0; i < ctx->num_programs; ++i)
+        n += ctx->programs[i]->kind == kind && (!opt || strstr(ctx->programs[i]->options, opt));
+    return n;
+}
+
+/* The camera's programs draw the maps (in a map's view the vertex kernel
+ * transforms alone and the raster writes depth alone): for each kind of
+ * light, Gouraud and per pixel, the same maps and the same bytes as the
+ * programs of their own draw, and the render builds no program for the
+ * maps. The point light's cube faces cut the floor at their near planes:
+ * the shared raster keeps the clip path the camera's view alone would
+ * leave out. */
+static void test_maps_share_programs(void **state)
+{
+    test_env *e = *state;
+    const glint_light_type types[] = {GLINT_LIGHT_TYPE_DIRECTIONAL, GLINT_LIGHT_TYPE_SPOT,
+                                      GLINT_LIGHT_TYPE_POINT};
+    const glint_shading shadings[] = {GLINT_SHADING_GOURAUD, GLINT_SHADING_PHONG};
+    glint_kernel_features apart = {0};
+    apart.maps_apart = true;
+    for (size_t t = 0; t < 3; ++t)
+        for (size_t k = 0; k < 2; ++k) {
+            glint_scene *s = occluder_scene(e, types[t]);
+            glint_render_desc rd = GLINT_RENDER_DESC_INIT;
+            rd.shadow_resolution = 256;
+            rd.shadow_filter = -1; /* hard taps: a texel's change shows */
+            rd.shading = shadings[k];
+            glint__programs_release(e->ctx); /* what this render builds, alone */
+            glint_frame *a = test_render(e, s, W, H, &rd);
+            assert_int_equal(programs_with(e->ctx, GLINT_PROGRAM_VERTEX, NULL), 0);
+            assert_int_equal(programs_with(e->ctx, GLINT_PROGRAM_SHADE, NULL), 1);
+            assert_int_equal(programs_with(e->ctx, GLINT_PROGRAM_RASTER, NULL), 1);
+            assert_int_equal(e->ctx->num_programs, 2);
+            if (types[t] == GLINT_LIGHT_TYPE_POINT) {
+                glint_view_setup vs;
+                assert_int_equal(glint__view_setup(s, W, H, &vs), GLINT_OK);
+                assert_true(glint__view_needs_no_clip(&vs.view, s));
+                assert_int_equal(programs_with(e->ctx, GLINT_PROGRAM_RASTER, "GLINT_CLIP=1"), 1);
+            }
+            glint_frame *b = test_render_with(e, s, W, H, &rd, &apart);
+            assert_int_equal(programs_with(e->ctx, GLINT_PROGRAM_RASTER, "GLINT_DEPTH_ONLY=1"), 1);
+            const size_t bytes = a->shadows.maps_bytes;
+            assert_int_equal(b->shadows.maps_bytes, bytes);
+            float *ma = malloc(bytes), *mb = malloc(bytes);
+            assert_non_null(ma);
+            assert_non_null(mb);
+            assert_int_equal(clEnqueueReadBuffer(e->ctx->queue, a->shadows.d_maps, CL_TRUE, 0,
+                                                 bytes, ma, 0, NULL, NULL),
+                             CL_SUCCESS);
+            assert_int_equal(clEnqueueReadBuffer(e->ctx->queue, b->shadows.d_maps, CL_TRUE, 0,
+                                                 bytes, mb, 0, NULL, NULL),
+                             CL_SUCCESS);
+            size_t drawn = 0;
+            for (size_t i = 0; i < bytes / sizeof(float); ++i)
+                drawn += ma[i] > 0.0f;
+            assert_true(drawn > bytes / sizeof(float) / 8); /* the maps hold the scene */
+            assert_memory_equal(ma, mb, bytes);
+            uint8_t *ia = test_rgb8_copy(a), *ib = test_rgb8_copy(b);
+            assert_memory_equal(ia, ib, (size_t)W * H * 3);
+            free(ma);
+            free(mb);
+            free(ia);
+            free(ib);
+            glint_frame_destroy(a);
+            glint_frame_destroy(b);
+            glint_scene_destroy(s);
+        }
+}
+
 /* Renders s into f with rd: the maps it drew must be drawn, and the image
  * must be the bytes of a fresh frame's render (which draws every map). */
 static void render_kept(test_env *e, glint_scene *s, const glint_render_desc *rd, glint_frame *f,
@@ -656,6 +729,7 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_visibility),       cmocka_unit_test(test_acne),
         cmocka_unit_test(test_contact_and_leaks), cmocka_unit_test(test_glass_casts_none),
         cmocka_unit_test(test_deterministic),    cmocka_unit_test(test_kept_maps),
+        cmocka_unit_test(test_maps_share_programs),
         cmocka_unit_test(test_settings_and_errors),
     };
     return test_main(argc, argv, "shadows", tests, test_env_setup, test_env_teardown);

@@ -786,6 +786,10 @@ GLINT_INLINE void glint_draw(const glint_stri *t, int tile_x0, int tile_y0, int 
             int8 pass = in & (z > d);
             if (!glint_any(pass))
                 continue;
+            if (GLINT_DEPTH_ONLY || depth_only) { /* a shadow map: no barycentrics */
+                glint_store8(depth, p, d, z, pass, whole);
+                continue;
+            }
             float8 q0 = l0, q1 = l1, q2 = l2;
             if (!linear) {
                 q0 *= w0, q1 *= w1, q2 *= w2;
@@ -801,8 +805,6 @@ GLINT_INLINE void glint_draw(const glint_stri *t, int tile_x0, int tile_y0, int 
             }
 #endif
             glint_store8(depth, p, d, z, pass, whole);
-            if (GLINT_DEPTH_ONLY || depth_only)
-                continue;
 #pragma unroll
             for (int c = 0; c < 3; ++c) {
                 const uint pc = c * plane + p;

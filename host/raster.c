@@ -252,7 +252,7 @@ cleanup:
 
 glint_result glint__composite_stage(glint_context *ctx, glint_program *p, const glint_scene *s,
                                     const glint_view_device *v, glint_planes *pl, bool frost,
-                                    bool in_place)
+                                    bool in_place, bool by_tile)
 {
     const uint32_t levels = frost ? glint__pyramid_levels(pl->width, pl->height) : 0;
     if (levels) {
@@ -274,19 +274,27 @@ glint_result glint__composite_stage(glint_context *ctx, glint_program *p, const 
             w = dw, h = dh;
         }
     }
-    cl_mem args[] = {v->d_view,   s->d_idx,                          s->d_vin, s->d_tkt,
-                     pl->d_color, levels ? pl->d_pyramid : NULL, pl->d_layers};
-    GLINT_TRY(glint__kernel_mems(ctx, p->k_composite, 0, args, 7));
+    cl_mem args[] = {v->d_view,   s->d_idx,    s->d_vin,
+                     s->d_tkt,    pl->d_color, levels ? pl->d_pyramid : NULL,
+                     pl->d_layers, pl->d_tiles};
+    GLINT_TRY(glint__kernel_mems(ctx, p->k_composite, 0, args, 8));
     const uint32_t big = pl->width > pl->height ? pl->width : pl->height;
     const cl_float lod_scale = (cl_float)log2((double)big);
     const cl_int nlev = (cl_int)levels;
-    cl_int err = clSetKernelArg(p->k_composite, 7, sizeof lod_scale, &lod_scale);
+    cl_int err = clSetKernelArg(p->k_composite, 8, sizeof lod_scale, &lod_scale);
     if (err == CL_SUCCESS)
-        err = clSetKernelArg(p->k_composite, 8, sizeof nlev, &nlev);
+        err = clSetKernelArg(p->k_composite, 9, sizeof nlev, &nlev);
     if (err != CL_SUCCESS)
         return glint__fail_cl(ctx, err, "clSetKernelArg (glint_composite)");
     size_t n = (size_t)pl->width * pl->height, ls = 64;
-    GLINT_TRY(glint__launch(ctx, p->k_composite, 1, &n, &ls, NULL));
+    if (by_tile) { /* 2D (GLINT_COMPOSITE_TILES), work-groups of 1024 pixels along a row:
+                      those of 64 cost ~1 ns a pixel more, where a tile without glass
+                      returns at once */
+        const size_t g2[2] = {pl->width, pl->height}, l2[2] = {1024, 1};
+        GLINT_TRY(glint__launch(ctx, p->k_composite, 2, g2, l2, NULL));
+    } else {
+        GLINT_TRY(glint__launch(ctx, p->k_composite, 1, &n, &ls, NULL));
+    }
     if (in_place)
         return GLINT_OK;
     /* the sum planes (the first three) are the composite: their rows, less

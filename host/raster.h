@@ -122,11 +122,12 @@ glint_result glint__adaptive_counts(glint_context *ctx, const glint_planes *pl,
 /* The deferred composite (glint__composite_deferred; kernels/raster.cl,
  * glint_composite), after the raster and the shade pass: with frost the
  * pyramid of the opaque image first; then the planes' colour becomes the
- * layers' composite (in_place: the program has neither the shift nor
- * frost, and writes the colour image itself). */
+ * layers' composite (in_place: the program has no shift, and writes the
+ * colour image itself; by_tile: GLINT_COMPOSITE_TILES, a work-item per
+ * tile row, the tiles no glass reached skipped). */
 glint_result glint__composite_stage(glint_context *ctx, glint_program *p, const glint_scene *s,
                                     const glint_view_device *v, glint_planes *pl, bool frost,
-                                    bool in_place);
+                                    bool in_place, bool by_tile);
 
 #ifdef __cplusplus
 }

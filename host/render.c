@@ -290,7 +290,7 @@ glint_result glint__render(glint_context *ctx, glint_scene *s, const glint_rende
                                                lights, &f->shadows, f->bins.d_tri, &ev.shade));
     if (deferred)
         GLINT_CHECK(r, glint__composite_stage(ctx, rprog, s, &f->view, &f->planes, kf.frost,
-                                              !kf.refract));
+                                              !kf.refract, !kf.refract && !kf.adaptive));
     if (!fused)
         GLINT_CHECK(r, glint__post_stage(ctx, rprog, &f->post, &f->planes, &ev.encode,
                                          &ev.encode_last, &st.build_ms));

@@ -63,6 +63,12 @@ typedef struct glint_cvert {
 #define GLINT_DEFERRED                                                                  \
     (GLINT_TRANSPARENT && !GLINT_DEPTH_ONLY &&                                           \
      (GLINT_REFRACT || GLINT_FROST || GLINT_PER_PIXEL || GLINT_SHADOW_VIS || GLINT_ADAPTIVE))
+/* A deferred composite that reads I_0 at the pixel (no refraction shift)
+ * composites the tiles some glass reached alone: the raster flags them
+ * (its tile flags, unused there otherwise: no fused encode; adaptive
+ * shading has them for its own marks) and leaves the others' layers
+ * unwritten, and glint_composite skips their pixels. */
+#define GLINT_COMPOSITE_TILES (GLINT_DEFERRED && !GLINT_REFRACT && !GLINT_ADAPTIVE)
 /* Where the peeling's planes live: GLINT_LAYER_TILE=1 (a composite within
  * the tile, on a CPU: host/render.c) in the tile's own array (private: the
  * worker's stack, 86 KB, hot in its cache from tile to tile, where the
@@ -1273,7 +1279,9 @@ glint_raster_body(__constant glint_gpu_view *view, __global const uint *restrict
                                        vin, vmat, materials, lights, casters, shadows, maps, tx,
                                        ty, x0, y0, x1, y1, fused && !drawn);
     drawn |= glass;
-#if GLINT_DEFERRED
+#if GLINT_COMPOSITE_TILES
+    flags[tile] = glass ? 1 : 0;
+#elif GLINT_DEFERRED
     if (!glass) /* glint_composite reads every pixel's layers */
         glint_peel_init(x0, y0, x1, y1, width, plane, tl);
 #endif
@@ -1396,12 +1404,12 @@ GLINT_INLINE void glint_level_sample(__global const float *restrict color,
 }
 #endif
 
-/* The last step of a deferred composite (GLINT_DEFERRED), one work-item
- * per pixel once every tile is drawn (and, per pixel, lit): the colour is
+/* The last step of a deferred composite (GLINT_DEFERRED) at pixel p,
+ * once every tile is drawn (and, per pixel, lit): the colour is
  * acc + T I_0, written to the layers' sum planes (the host copies them to
- * the colour image), or, where I_0 is read at the pixel alone (neither the
- * shift nor frost: per-pixel or shadowed Gouraud frames), into the colour
- * image in place, at the pixels with a layer only.
+ * the colour image), or, where I_0 is read at the pixel alone (no shift:
+ * frost, per-pixel or shadowed Gouraud frames), into the colour image in
+ * place, at the pixels with a layer only (of the tiles glass reached).
  * - I_0 is the opaque image at the pixel, or, with the refraction shift
  *   (scene conventions, "Transparency"; --refraction shift), at the pixel
  *   where P + thickness T projects: for the nearest transmissive layer, P
@@ -1416,18 +1424,18 @@ GLINT_INLINE void glint_level_sample(__global const float *restrict color,
  *   log2(max(W, H)), from the host), I_0 is the pyramid read at the centre
  *   of that pixel, linearly between levels floor(lod) and floor(lod) + 1
  *   (the last level at most: levels of them above the colour image). */
-__kernel void glint_composite(__constant glint_gpu_view *view, __global const uint *restrict idx,
-                              __global const float *restrict vin,
-                              __global const float *restrict tglass,
-                              __global float *restrict color,
-                              __global const float *restrict pyramid,
-                              __global float *restrict layers, float lod_scale, int levels)
-{
 #if GLINT_DEFERRED
-    const uint p = get_global_id(0), width = view->width, height = view->height;
+GLINT_INLINE void glint_composite_pixel(__constant glint_gpu_view *view,
+                                        __global const uint *restrict idx,
+                                        __global const float *restrict vin,
+                                        __global const float *restrict tglass,
+                                        __global float *restrict color,
+                                        __global const float *restrict pyramid,
+                                        __global float *restrict layers, float lod_scale,
+                                        int levels, uint p)
+{
+    const uint width = view->width, height = view->height;
     const uint plane = width * height;
-    if (p >= plane)
-        return;
     /* the pixel in the layers' padded rows */
     const uint lp = p / width * GLINT_LWIDTH(width) + p % width;
     const uint lplane = height * GLINT_LWIDTH(width);
@@ -1551,8 +1559,35 @@ __kernel void glint_composite(__constant glint_gpu_view *view, __global const ui
 #else
         color[c * plane + p] = layers[(GLINT_LAYER_ACC_R + c) * lplane + lp] + T * i0[c];
 #endif
+}
+#endif
+
+/* One work-item per pixel (PoCL vectorizes across them: a work-item per
+ * row of a tile, with a loop, ran a third slower). With
+ * GLINT_COMPOSITE_TILES the launch is 2D and a pixel of a tile no glass
+ * reached (the raster's flag) returns at once. */
+__kernel void glint_composite(__constant glint_gpu_view *view, __global const uint *restrict idx,
+                              __global const float *restrict vin,
+                              __global const float *restrict tglass,
+                              __global float *restrict color,
+                              __global const float *restrict pyramid,
+                              __global float *restrict layers,
+                              __global const uchar *restrict flags, float lod_scale, int levels)
+{
+#if GLINT_COMPOSITE_TILES
+    const uint x = get_global_id(0), y = get_global_id(1);
+    if (x < view->width && y < view->height &&
+        flags[y / GLINT_TILE * view->tiles_x + x / GLINT_TILE])
+        glint_composite_pixel(view, idx, vin, tglass, color, pyramid, layers, lod_scale, levels,
+                              y * view->width + x);
+#elif GLINT_DEFERRED
+    const uint p = get_global_id(0);
+    (void)flags;
+    if (p < view->width * view->height)
+        glint_composite_pixel(view, idx, vin, tglass, color, pyramid, layers, lod_scale, levels,
+                              p);
 #else
     (void)view, (void)idx, (void)vin, (void)tglass, (void)color, (void)pyramid, (void)layers;
-    (void)lod_scale, (void)levels;
+    (void)flags, (void)lod_scale, (void)levels;
 #endif
 }

@@ -420,13 +420,17 @@ static void test_refraction_shift(void **state)
  * between levels, bilinearly within one (tests/reference.c, written from
  * the conventions); the glass's own term is the clear render's. Frost 0,
  * or an ior of 1, blurs nothing: the same bytes as clear glass. */
-static void test_frost(void **state)
+/* Frosted glass over the ramp at w x h (the scene's W x H scaled by
+ * w / W): every pixel against the reference pyramid's blur of the opaque
+ * image; with the raster's tile flags, where the frame has tiles no glass
+ * reaches, exactly the tiles the glass reaches composited. */
+static void frost_at(test_env *e, uint32_t w, uint32_t h)
 {
-    test_env *e = *state;
     const float kt = 0.6f;
     const struct {
         float frost, ior;
     } cases[] = {{0.3f, 1.5f}, {0.55f, 1.2f}, {1.0f, 1.5f}};
+    const uint32_t sc = w / W;
     /* stripes over the ramp, so that a blur shows */
     quad stripes[8];
     for (int i = 0; i < 8; ++i)
@@ -435,30 +439,33 @@ static void test_frost(void **state)
     glint_scene *clear = ramp_scene(e, true, kt, 1.5f, 0, 0, 0);
     add_quads(ramp, stripes, 8);
     add_quads(clear, stripes, 8);
-    glint_frame *f0 = test_render(e, ramp, W, H, NULL), *fc = test_render(e, clear, W, H, NULL);
+    glint_frame *f0 = test_render(e, ramp, w, h, NULL), *fc = test_render(e, clear, w, h, NULL);
     const float *i0 = linear_of(f0), *none = linear_of(fc);
-    double *img = malloc(sizeof(double) * W * H * 3);
+    double *img = malloc(sizeof(double) * w * h * 3);
     assert_non_null(img);
-    for (size_t i = 0; i < (size_t)W * H * 3; ++i)
+    for (size_t i = 0; i < (size_t)w * h * 3; ++i)
         img[i] = i0[i];
     ref_pyramid py;
-    ref_pyramid_build(&py, img, W, H);
-    assert_int_equal(py.levels, 6); /* 64 x 48 -> 32 x 24 ... 2 x 2, 1 x 1 */
+    ref_pyramid_build(&py, img, w, h);
+    if (w == W)
+        assert_int_equal(py.levels, 6); /* 64 x 48 -> 32 x 24 ... 2 x 2, 1 x 1 */
+    /* the glass's pixels (ramp_scene's box, scaled) */
+    const uint32_t gx0 = 2 * sc, gx1 = 56 * sc, gy0 = 8 * sc, gy1 = 40 * sc;
     for (size_t k = 0; k < sizeof cases / sizeof cases[0]; ++k) {
         glint_scene *fr = ramp_scene(e, true, kt, cases[k].ior, 0, cases[k].frost, 0);
         add_quads(fr, stripes, 8);
-        glint_frame *ff = test_render(e, fr, W, H, NULL);
+        glint_frame *ff = test_render(e, fr, w, h, NULL);
         const float *got = linear_of(ff);
         const double g = fmin(fmax(2.0 * cases[k].ior - 2, 0), 1);
-        const double lod = log2((double)W) * cases[k].frost * g;
+        const double lod = log2((double)w) * cases[k].frost * g;
         double worst = 0, moved = 0;
-        for (int y = 0; y < H; ++y)
-            for (int x = 0; x < W; ++x) {
-                const bool in_glass = x >= 2 && x < 56 && y >= 8 && y < 40;
+        for (uint32_t y = 0; y < h; ++y)
+            for (uint32_t x = 0; x < w; ++x) {
+                const bool in_glass = x >= gx0 && x < gx1 && y >= gy0 && y < gy1;
                 double blur[3];
                 ref_pyramid_read(&py, lod, x + 0.5, y + 0.5, blur);
                 for (int ch = 0; ch < 3; ++ch) {
-                    const size_t p = 3 * ((size_t)y * W + x);
+                    const size_t p = 3 * ((size_t)y * w + x);
                     const double want =
                         in_glass ? none[p + ch] - kt * (double)i0[p + ch] + kt * blur[ch]
                                  : none[p + ch];
@@ -467,17 +474,54 @@ static void test_frost(void **state)
                     if (in_glass)
                         moved = fmax(moved, fabs(got[p + ch] - none[p + ch]));
                     if (err > 2e-6)
-                        fail_msg("frost %g, ior %g: pixel (%d,%d) channel %d: glint %.7g, want "
-                                 "%.7g (lod %.3f)",
-                                 cases[k].frost, cases[k].ior, x, y, ch, got[p + ch], want, lod);
+                        fail_msg("%u x %u, frost %g, ior %g: pixel (%u,%u) channel %d: glint "
+                                 "%.7g, want %.7g (lod %.3f)",
+                                 w, h, cases[k].frost, cases[k].ior, x, y, ch, got[p + ch], want,
+                                 lod);
                 }
             }
         assert_true(moved > 0.01); /* the blur changed what is seen behind the glass */
-        printf("  frost %.2f ior %.2f: lod %.3f, largest error %.2g, largest change %.3f\n",
-               cases[k].frost, cases[k].ior, lod, worst, moved);
+        printf("  %u x %u, frost %.2f ior %.2f: lod %.3f, largest error %.2g, largest change "
+               "%.3f\n",
+               w, h, cases[k].frost, cases[k].ior, lod, worst, moved);
+        /* the tiles composited: those the glass reaches, and only those */
+        const uint32_t tx = ff->planes.tiles_x, ty = ff->planes.tiles_y;
+        uint8_t *flags = malloc((size_t)tx * ty);
+        assert_non_null(flags);
+        assert_int_equal(clEnqueueReadBuffer(e->ctx->queue, ff->planes.d_tiles, CL_TRUE, 0,
+                                             (size_t)tx * ty, flags, 0, NULL, NULL),
+                         CL_SUCCESS);
+        uint32_t skipped = 0;
+        for (uint32_t t = 0; t < tx * ty; ++t) {
+            const uint32_t x0 = t % tx * GLINT_TILE, y0 = t / tx * GLINT_TILE;
+            const bool reached = x0 < gx1 && x0 + GLINT_TILE > gx0 && y0 < gy1 &&
+                                 y0 + GLINT_TILE > gy0;
+            assert_int_equal(flags[t], reached);
+            skipped += !reached;
+        }
+        if (w > W)
+            assert_true(skipped > 0);
+        free(flags);
         glint_frame_destroy(ff);
         glint_scene_destroy(fr);
     }
+    ref_pyramid_free(&py);
+    free(img);
+    glint_frame_destroy(f0);
+    glint_frame_destroy(fc);
+    glint_scene_destroy(ramp);
+    glint_scene_destroy(clear);
+}
+
+static void test_frost(void **state)
+{
+    test_env *e = *state;
+    frost_at(e, W, H);
+    frost_at(e, 4 * W, 4 * H); /* 8 x 6 tiles: a column and two rows without glass */
+    const float kt = 0.6f;
+    quad stripes[8];
+    for (int i = 0; i < 8; ++i)
+        stripes[i] = (quad){8.0 * i + 1, 2, 8.0 * i + 4, 46, -40, {0.9f, 0.8f, 0.2f * i}, 0};
     /* no blur: frost 0, or ior 1 (clamp(2 ior - 2, 0, 1) = 0) */
     glint_scene *f1 = ramp_scene(e, true, kt, 1.0f, 0, 0.8f, 0);
     add_quads(f1, stripes, 8);
@@ -490,12 +534,6 @@ static void test_frost(void **state)
     glint_frame_destroy(fc1);
     glint_scene_destroy(f1);
     glint_scene_destroy(c1);
-    ref_pyramid_free(&py);
-    free(img);
-    glint_frame_destroy(f0);
-    glint_frame_destroy(fc);
-    glint_scene_destroy(ramp);
-    glint_scene_destroy(clear);
 }
 
 /* scenes/glass.gltf (tinted and crossing panes, a glass sphere, a

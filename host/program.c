@@ -56,15 +56,21 @@ static const kind_info kinds[GLINT_PROGRAM_KINDS] = {
                                K(k_composite, "glint_composite"), K(k_pyramid, "glint_pyramid")}},
     /* the same with the lighting: per-pixel transparency lights each layer
      * as it composites it (the lighting's options, so it is rebuilt with
-     * the scene's features, as the shade program is) */
+     * the scene's features, as the shade program is); and the vertex and
+     * shade programs' kernels, so that such a render builds one program
+     * with the lighting, not two (the lighting parsed and linked once:
+     * ~0.25 s less at clBuildProgram, demo --shading phong, Zen 4) */
     [GLINT_PROGRAM_RASTER_LIT] = {"raster_lit",
                                   {"glint_abi.h", "glint_target.h", "glint_post.h", "output.cl",
-                                   "lighting.cl", "shadow.cl", "shade.cl", "raster.cl"},
+                                   "lighting.cl", "vertex.cl", "shadow.cl", "shade.cl",
+                                   "raster.cl"},
                                   {K(k_setup, "glint_setup"), K(k_chunks, "glint_chunks"),
                                    K(k_raster, "glint_raster"), K(k_encode, "glint_encode"),
                                    K(k_encode_grey, "glint_encode_grey"),
                                    K(k_composite, "glint_composite"),
-                                   K(k_pyramid, "glint_pyramid")}},
+                                   K(k_pyramid, "glint_pyramid"), K(k_vertex, "glint_vertex"),
+                                   K(k_shade, "glint_shade"), K(k_shadow_add, "glint_shadow_add"),
+                                   K(k_adaptive, "glint_adaptive")}},
     /* the vertex stage's kernel with the per-pixel ones: a render that
      * shades per pixel builds one program with the lighting, not two (a
      * program of its own costs PoCL ~0.15 s more: the lighting is parsed
@@ -142,9 +148,9 @@ int glint__program_kind_options(glint_program_kind kind, const glint_kernel_feat
         return k + snprintf(buf + k, n - (size_t)k,
                             " -DGLINT_TRANSPARENT=1 -DGLINT_REFRACT=%d -DGLINT_FROST=%d "
                             "-DGLINT_SHADOWS=%d -DGLINT_SHADOW_VIS=%d -DGLINT_ADAPTIVE=%d "
-                            "-DGLINT_CLIP=%d -DGLINT_SHADE_KERNELS=0",
+                            "-DGLINT_CLIP=%d -DGLINT_SHADE_PASS=%d",
                             f->refract, f->frost, f->shadows, f->shadow_vis, f->adaptive,
-                            !f->no_clip);
+                            !f->no_clip, f->per_pixel);
     }
     case GLINT_PROGRAM_RASTER: /* and the encode kernels */
         return snprintf(buf, n, "-cl-std=CL1.2 -DGLINT_TWO_SIDED=%d -DGLINT_PER_PIXEL=%d "

@@ -24,7 +24,7 @@ typedef enum glint_program_kind {
     GLINT_PROGRAM_KINDS
 } glint_program_kind;
 #define GLINT_PROGRAM_MAX_KERNELS 16
-#define GLINT_PROGRAM_MAX_FILES 8 /* kernels/ files a program compiles */
+#define GLINT_PROGRAM_MAX_FILES 9 /* kernels/ files a program compiles */
 
 struct glint_program {
     glint_program_kind kind;

@@ -197,14 +197,22 @@ glint_result glint__render(glint_context *ctx, glint_scene *s, const glint_rende
         kf.shadows && glint__raster_draws_maps(&kf) && !(extra && extra->maps_apart);
     if (share && !glint__shadow_needs_no_clip(&f->shadows, s))
         kf.no_clip = false;
-    glint_program *vprog, *rprog, *sprog = NULL, *dprog = NULL;
-    if ((kf.per_pixel && !kf.coverage) || glint__triangle_plane(&kf))
-        GLINT_CHECK(r, glint__program_get(ctx, GLINT_PROGRAM_SHADE, &kf, &sprog, &st.build_ms));
+    /* one program with the lighting where it can: the lit raster's holds
+     * the shade and vertex kernels, the shade program the vertex kernel
+     * (each reads its lights from global memory: not where they are staged) */
+    glint_program *vprog = NULL, *rprog, *sprog = NULL, *dprog = NULL;
+    const glint_program_kind rkind = glint__raster_kind(&kf);
+    GLINT_CHECK(r, glint__program_get(ctx, rkind, &kf, &rprog, &st.build_ms));
+    if ((kf.per_pixel && !kf.coverage) || glint__triangle_plane(&kf)) {
+        if (rkind == GLINT_PROGRAM_RASTER_LIT)
+            sprog = rprog;
+        else
+            GLINT_CHECK(r, glint__program_get(ctx, GLINT_PROGRAM_SHADE, &kf, &sprog, &st.build_ms));
+    }
     if (sprog && !kf.light_tiles) /* its glint_vertex is the vertex stage's */
         vprog = sprog;
     else
         GLINT_CHECK(r, glint__program_get(ctx, GLINT_PROGRAM_VERTEX, &kf, &vprog, &st.build_ms));
-    GLINT_CHECK(r, glint__program_get(ctx, glint__raster_kind(&kf), &kf, &rprog, &st.build_ms));
     if (share) {
         dprog = rprog;
     } else if (kf.shadows) { /* the maps' own depth-only raster */

@@ -35,6 +35,13 @@
  * Uses: glint_abi.h, glint_target.h.
  */
 
+/* The model is contracted to FMA where the compiler chooses (OpenCL's
+ * default), in every program alike: a file before this one may have turned
+ * contraction off for its own arithmetic (glint_post.h, in the lit raster),
+ * and the lit raster's layers, the shade pass and the vertex stage must
+ * light a point with the same operations. */
+#pragma OPENCL FP_CONTRACT ON
+
 /* GLINT_CULL=0 (tests): no work skipped, to show that skipping changes no
  * result bit. */
 #ifndef GLINT_CULL

@@ -187,12 +187,6 @@ GLINT_INLINE void glint_pixel_ndc(uint p, uint width, uint height, glint_vf *X, 
 #ifndef GLINT_ADAPTIVE
 #define GLINT_ADAPTIVE 0 /* adaptive shading: some triangles are lit per pixel */
 #endif
-#ifndef GLINT_SHADE_KERNELS
-/* the kernels below have bodies: 0 in the lit raster program, which
- * compiles this file for glint_shade_lanes alone (the shade program
- * launches them) */
-#define GLINT_SHADE_KERNELS 1
-#endif
 
 /* The raster tile holding pixel p (row-major pixel index). */
 GLINT_INLINE uint glint_tile_of(__constant glint_gpu_view *view, uint p)
@@ -223,7 +217,7 @@ GLINT_BODY void glint_pixel_body(__constant glint_gpu_view *view,
                                  __global const int *restrict tri, __global uint *restrict counts,
                                  uint gid)
 {
-#if (GLINT_SHADOWS || GLINT_ADAPTIVE) && GLINT_SHADE_KERNELS
+#if GLINT_SHADOWS || GLINT_ADAPTIVE
     const uint width = view->width, plane = width * view->height;
 #if GLINT_ADAPTIVE && !GLINT_SHADOWS
     { /* the tiles of the block's first and last pixels (a block spans at most two rows) */
@@ -316,7 +310,7 @@ __kernel void glint_shadow_add(__constant glint_gpu_view *view, __global const u
 #ifndef GLINT_SHADE_PASS
 #define GLINT_SHADE_PASS 1 /* glint_shade is used (per-pixel shading): else an empty kernel */
 #endif
-#if GLINT_SHADE_PASS && GLINT_SHADE_KERNELS
+#if GLINT_SHADE_PASS
 GLINT_BODY void glint_shade_body(__constant glint_gpu_view *view,
                                  __global const uint *restrict idx,
                                  __global const float *restrict vin,
@@ -354,7 +348,7 @@ __kernel void glint_shade(__constant glint_gpu_view *view, __global const uint *
                           GLINT_SHADOW_PARAMS, __global float *restrict color,
                           __global const float *restrict depth)
 {
-#if GLINT_SHADE_PASS && GLINT_SHADE_KERNELS
+#if GLINT_SHADE_PASS
     glint_shade_body(view, idx, vin, vmat, materials, lights, casters, shadows, maps, color, depth,
                      get_global_id(0));
 #else
@@ -445,7 +439,7 @@ __kernel void glint_adaptive(__constant glint_gpu_view *view, __global const uin
                              __global uchar *restrict tile_flags, float scale, float inv_gamma,
                              float top, float limit, uint transparent, uint two_sided)
 {
-#if GLINT_ADAPTIVE && GLINT_SHADE_KERNELS
+#if GLINT_ADAPTIVE
     const uint t = get_global_id(0);
     if (t >= view->num_triangles)
         return;

@@ -420,6 +420,13 @@ static void test_refraction_shift(void **state)
  * between levels, bilinearly within one (tests/reference.c, written from
  * the conventions); the glass's own term is the clear render's. Frost 0,
  * or an ior of 1, blurs nothing: the same bytes as clear glass. */
+/* Stripes over the ramp, so that a blur shows. */
+static void frost_stripes(quad stripes[8])
+{
+    for (int i = 0; i < 8; ++i)
+        stripes[i] = (quad){8.0 * i + 1, 2, 8.0 * i + 4, 46, -40, {0.9f, 0.8f, 0.2f * i}, 0};
+}
+
 /* Frosted glass over the ramp at w x h (the scene's W x H scaled by
  * w / W): every pixel against the reference pyramid's blur of the opaque
  * image; with the raster's tile flags, where the frame has tiles no glass
@@ -431,10 +438,8 @@ static void frost_at(test_env *e, uint32_t w, uint32_t h)
         float frost, ior;
     } cases[] = {{0.3f, 1.5f}, {0.55f, 1.2f}, {1.0f, 1.5f}};
     const uint32_t sc = w / W;
-    /* stripes over the ramp, so that a blur shows */
     quad stripes[8];
-    for (int i = 0; i < 8; ++i)
-        stripes[i] = (quad){8.0 * i + 1, 2, 8.0 * i + 4, 46, -40, {0.9f, 0.8f, 0.2f * i}, 0};
+    frost_stripes(stripes);
     glint_scene *ramp = ramp_scene(e, false, 0, 0, 0, 0, 0);
     glint_scene *clear = ramp_scene(e, true, kt, 1.5f, 0, 0, 0);
     add_quads(ramp, stripes, 8);
@@ -520,8 +525,7 @@ static void test_frost(void **state)
     frost_at(e, 4 * W, 4 * H); /* 8 x 6 tiles: a column and two rows without glass */
     const float kt = 0.6f;
     quad stripes[8];
-    for (int i = 0; i < 8; ++i)
-        stripes[i] = (quad){8.0 * i + 1, 2, 8.0 * i + 4, 46, -40, {0.9f, 0.8f, 0.2f * i}, 0};
+    frost_stripes(stripes);
     /* no blur: frost 0, or ior 1 (clamp(2 ior - 2, 0, 1) = 0) */
     glint_scene *f1 = ramp_scene(e, true, kt, 1.0f, 0, 0.8f, 0);
     add_quads(f1, stripes, 8);

@@ -231,6 +231,45 @@ cleanup:
  * terms there: the device evaluates the clip coordinates in float (error a
  * few ulps of that sum), and a vertex it puts on the outside would be drawn
  * by no path. */
+bool glint__view_box_tiles(const glint_gpu_view *v, const float lo[3], const float hi[3],
+                           uint32_t tiles[4])
+{
+    tiles[0] = tiles[1] = 0, tiles[2] = v->tiles_x - 1, tiles[3] = v->tiles_y - 1;
+    if (!(lo[0] <= hi[0] && lo[1] <= hi[1] && lo[2] <= hi[2]))
+        return false;
+    const float *M = v->view_proj;
+    const double margin = 1e-5;
+    double x0 = INFINITY, y0 = INFINITY, x1 = -INFINITY, y1 = -INFINITY;
+    for (int k = 0; k < 8; ++k) {
+        const double p[4] = {k & 1 ? hi[0] : lo[0], k & 2 ? hi[1] : lo[1], k & 4 ? hi[2] : lo[2],
+                             1.0};
+        double c[4], a[4];
+        for (int i = 0; i < 4; ++i) {
+            c[i] = a[i] = 0.0;
+            for (int j = 0; j < 4; ++j)
+                c[i] += (double)M[4 * j + i] * p[j], a[i] += fabs((double)M[4 * j + i] * p[j]);
+        }
+        if (!(c[3] > margin * a[3])) /* at or behind the eye: no bound from the corners */
+            return false;
+        /* the pixel, y down (kernels/raster.cl, glint_snap_x / glint_snap_y) */
+        const double x = (c[0] / c[3] * 0.5 + 0.5) * v->width;
+        const double y = (0.5 - c[1] / c[3] * 0.5) * v->height;
+        x0 = fmin(x0, x), x1 = fmax(x1, x), y0 = fmin(y0, y), y1 = fmax(y1, y);
+    }
+    if (!(x1 >= 0 && y1 >= 0 && x0 <= v->width && y0 <= v->height)) {
+        tiles[0] = tiles[1] = 1, tiles[2] = tiles[3] = 0; /* none: off the image */
+        return true;
+    }
+    /* a tile's margin for the float error of the corners' projection */
+    const double t = GLINT_TILE;
+    const double tx0 = fmax(floor(x0 / t) - 1, 0), ty0 = fmax(floor(y0 / t) - 1, 0);
+    const double tx1 = fmin(floor(x1 / t) + 1, v->tiles_x - 1.0);
+    const double ty1 = fmin(floor(y1 / t) + 1, v->tiles_y - 1.0);
+    tiles[0] = (uint32_t)tx0, tiles[1] = (uint32_t)ty0, tiles[2] = (uint32_t)tx1,
+    tiles[3] = (uint32_t)ty1;
+    return true;
+}
+
 bool glint__view_needs_no_clip(const glint_gpu_view *v, const glint_scene *s)
 {
     if (!s->nv)

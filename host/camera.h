@@ -29,6 +29,14 @@ glint_result glint__view_setup(const glint_scene *s, uint32_t width, uint32_t he
  * the device's float arithmetic): the programs may leave it out. */
 bool glint__view_needs_no_clip(const glint_gpu_view *v, const glint_scene *s);
 
+/* The tiles of view v (tiles_x x tiles_y) the box [lo, hi] can reach, with
+ * a tile's margin, into tiles[4] (x0, y0, x1, y1, inclusive): true when the
+ * box lies in front of the eye with the same float margin as
+ * glint__view_needs_no_clip, so that its corners' projections bound it;
+ * false (every tile) where it does not, or the box is empty. */
+bool glint__view_box_tiles(const glint_gpu_view *v, const float lo[3], const float hi[3],
+                           uint32_t tiles[4]);
+
 /* The view constants on the device, one copy per render target: the
  * glint_gpu_view and the headlight's group (used when the scene has no
  * lights). Every stage reads them. */

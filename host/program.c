@@ -400,6 +400,12 @@ glint_result glint__kernel_floats(glint_context *ctx, cl_kernel k, cl_uint first
 glint_result glint__launch(glint_context *ctx, cl_kernel k, cl_uint dims, const size_t *global,
                            const size_t *local, cl_event *ev)
 {
+    return glint__launch_at(ctx, k, dims, NULL, global, local, ev);
+}
+
+glint_result glint__launch_at(glint_context *ctx, cl_kernel k, cl_uint dims, const size_t *offset,
+                              const size_t *global, const size_t *local, cl_event *ev)
+{
     size_t gs[2];
     for (cl_uint d = 0; d < dims && d < 2; ++d) {
         const size_t ls = local ? local[d] : 1;
@@ -407,7 +413,7 @@ glint_result glint__launch(glint_context *ctx, cl_kernel k, cl_uint dims, const 
         if (gs[d] == 0)
             gs[d] = ls;
     }
-    cl_int err = clEnqueueNDRangeKernel(ctx->queue, k, dims, NULL, gs, local, 0, NULL, ev);
+    cl_int err = clEnqueueNDRangeKernel(ctx->queue, k, dims, offset, gs, local, 0, NULL, ev);
     if (err == CL_SUCCESS)
         return GLINT_OK;
     char name[64], what[96];

@@ -169,6 +169,9 @@ glint_result glint__kernel_floats(glint_context *ctx, cl_kernel k, cl_uint first
  * chooses), at least one work-group; *ev (ev may be NULL) gets its event. */
 glint_result glint__launch(glint_context *ctx, cl_kernel k, cl_uint dims, const size_t *global,
                            const size_t *local, cl_event *ev);
+/* The same from the global offset offset (NULL: 0). */
+glint_result glint__launch_at(glint_context *ctx, cl_kernel k, cl_uint dims, const size_t *offset,
+                              const size_t *global, const size_t *local, cl_event *ev);
 
 #ifdef __cplusplus
 }

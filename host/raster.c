@@ -252,8 +252,9 @@ cleanup:
 
 glint_result glint__composite_stage(glint_context *ctx, glint_program *p, const glint_scene *s,
                                     const glint_view_device *v, glint_planes *pl, bool frost,
-                                    bool in_place, bool by_tile)
+                                    bool in_place, const uint32_t *tiles)
 {
+    const bool by_tile = tiles != NULL;
     const uint32_t levels = frost ? glint__pyramid_levels(pl->width, pl->height) : 0;
     if (levels) {
         GLINT_TRY(glint__buffer_grow(ctx, &pl->d_pyramid, &pl->pyramid_bytes,
@@ -287,11 +288,18 @@ glint_result glint__composite_stage(glint_context *ctx, glint_program *p, const 
     if (err != CL_SUCCESS)
         return glint__fail_cl(ctx, err, "clSetKernelArg (glint_composite)");
     size_t n = (size_t)pl->width * pl->height, ls = 64;
-    if (by_tile) { /* 2D (GLINT_COMPOSITE_TILES), work-groups of 1024 pixels along a row:
-                      those of 64 cost ~1 ns a pixel more, where a tile without glass
-                      returns at once */
-        const size_t g2[2] = {pl->width, pl->height}, l2[2] = {1024, 1};
-        GLINT_TRY(glint__launch(ctx, p->k_composite, 2, g2, l2, NULL));
+    if (by_tile) { /* 2D (GLINT_COMPOSITE_TILES) over the tiles glass can reach, in
+                      work-groups of up to 1024 pixels along a row: those of 64 cost
+                      ~1 ns a pixel more, where a tile without glass returns at once */
+        if (tiles[0] > tiles[2] || tiles[1] > tiles[3])
+            return GLINT_OK; /* no glass in the image */
+        const size_t o2[2] = {(size_t)tiles[0] * GLINT_TILE, (size_t)tiles[1] * GLINT_TILE};
+        const size_t g2[2] = {(size_t)(tiles[2] - tiles[0] + 1) * GLINT_TILE,
+                              (size_t)(tiles[3] - tiles[1] + 1) * GLINT_TILE};
+        size_t l2[2] = {GLINT_TILE, 1};
+        while (l2[0] < 1024 && l2[0] < g2[0])
+            l2[0] *= 2;
+        GLINT_TRY(glint__launch_at(ctx, p->k_composite, 2, o2, g2, l2, NULL));
     } else {
         GLINT_TRY(glint__launch(ctx, p->k_composite, 1, &n, &ls, NULL));
     }

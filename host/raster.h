@@ -123,11 +123,13 @@ glint_result glint__adaptive_counts(glint_context *ctx, const glint_planes *pl,
  * glint_composite), after the raster and the shade pass: with frost the
  * pyramid of the opaque image first; then the planes' colour becomes the
  * layers' composite (in_place: the program has no shift, and writes the
- * colour image itself; by_tile: GLINT_COMPOSITE_TILES, a work-item per
- * tile row, the tiles no glass reached skipped). */
+ * colour image itself; tiles, where the program composites by tile
+ * (GLINT_COMPOSITE_TILES; else NULL): the inclusive tile rectangle x0 y0 x1
+ * y1 all glass lies in (glint__view_box_tiles), the tiles no glass reached
+ * returning at once). */
 glint_result glint__composite_stage(glint_context *ctx, glint_program *p, const glint_scene *s,
                                     const glint_view_device *v, glint_planes *pl, bool frost,
-                                    bool in_place, bool by_tile);
+                                    bool in_place, const uint32_t *tiles);
 
 #ifdef __cplusplus
 }

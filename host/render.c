@@ -296,9 +296,12 @@ glint_result glint__render(glint_context *ctx, glint_scene *s, const glint_rende
     if (glint__triangle_plane(&kf))
         GLINT_CHECK(r, glint__shadow_add_stage(ctx, sprog, s, &f->view, &f->vout, &f->planes,
                                                lights, &f->shadows, f->bins.d_tri, &ev.shade));
-    if (deferred)
+    if (deferred) { /* by tile where I_0 is read at the pixel: over the glass's tiles */
+        uint32_t gt[4];
+        glint__view_box_tiles(&vs.view, s->glass_bmin, s->glass_bmax, gt);
         GLINT_CHECK(r, glint__composite_stage(ctx, rprog, s, &f->view, &f->planes, kf.frost,
-                                              !kf.refract, !kf.refract && !kf.adaptive));
+                                              !kf.refract, !kf.refract && !kf.adaptive ? gt : NULL));
+    }
     if (!fused)
         GLINT_CHECK(r, glint__post_stage(ctx, rprog, &f->post, &f->planes, &ev.encode,
                                          &ev.encode_last, &st.build_ms));

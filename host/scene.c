@@ -139,8 +139,8 @@ glint_result glint_scene_create(glint_context *ctx, glint_scene **out)
         return glint__fail(ctx, GLINT_ERROR_OUT_OF_MEMORY, "out of host memory (scene)");
     s->ctx = ctx;
     for (int i = 0; i < 3; ++i) {
-        s->bmin[i] = FLT_MAX;
-        s->bmax[i] = -FLT_MAX;
+        s->bmin[i] = s->glass_bmin[i] = FLT_MAX;
+        s->bmax[i] = s->glass_bmax[i] = -FLT_MAX;
     }
     glint__scene_changed(s); /* uploaded_generation 0: never uploaded */
     *out = s;
@@ -452,6 +452,10 @@ glint_result glint_scene_add_mesh(glint_scene *s, const glint_mesh_desc *m_in)
     for (int k = 0; k < 3; ++k) {
         s->bmin[k] = fminf(s->bmin[k], lo[k]);
         s->bmax[k] = fmaxf(s->bmax[k], hi[k]);
+        if (s->materials[m->material].kt > 0 && ntri) {
+            s->glass_bmin[k] = fminf(s->glass_bmin[k], lo[k]);
+            s->glass_bmax[k] = fmaxf(s->glass_bmax[k], hi[k]);
+        }
     }
     s->used_features |= material_features(mat);
     if (m->colors)

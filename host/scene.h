@@ -57,6 +57,7 @@ struct glint_scene {
     uint32_t thick_tris;        /* of them, those with a thickness > 0 (the refraction shift) */
     uint32_t frost_tris;        /* of them, those frosted (glint__frost_weight > 0) */
     float bmin[3], bmax[3];
+    float glass_bmin[3], glass_bmax[3]; /* the transmissive meshes' box (empty: min > max) */
     /* device copy (upload.c) */
     uint64_t generation, uploaded_generation;
     cl_mem d_vin, d_vmat, d_idx, d_mat, d_lights;

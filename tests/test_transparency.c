@@ -420,6 +420,82 @@ static void test_refraction_shift(void **state)
  * between levels, bilinearly within one (tests/reference.c, written from
  * the conventions); the glass's own term is the clear render's. Frost 0,
  * or an ior of 1, blurs nothing: the same bytes as clear glass. */
+/* The tile of world point p in view vs (double precision), as the raster
+ * maps clip space to pixels; false behind the eye. */
+static bool tile_of(const glint_view_setup *vs, const double p[3], int *tx, int *ty)
+{
+    double c[4] = {0, 0, 0, 0};
+    for (int r = 0; r < 4; ++r)
+        for (int k = 0; k < 4; ++k)
+            c[r] += (double)vs->view.view_proj[4 * k + r] * (k < 3 ? p[k] : 1.0);
+    if (!(c[3] > 0))
+        return false;
+    *tx = (int)floor((c[0] / c[3] * 0.5 + 0.5) * vs->view.width / GLINT_TILE);
+    *ty = (int)floor((0.5 - c[1] / c[3] * 0.5) * vs->view.height / GLINT_TILE);
+    return true;
+}
+
+/* glint__view_box_tiles, the composite's launch over the glass: the tiles
+ * of every point of a box in front of the eye (sampled) lie in its
+ * rectangle; a box off the image gives none; a box around the eye, or an
+ * empty one, every tile. */
+static void test_glass_box_tiles(void **state)
+{
+    test_env *e = *state;
+    glint_scene *s;
+    assert_int_equal(glint_scene_create(e->ctx, &s), GLINT_OK);
+    const float p[12] = {-1, -1, 0, 1, -1, 0, 1, 1, 0, -1, 1, 0};
+    const float n[12] = {0, 0, 1, 0, 0, 1, 0, 0, 1, 0, 0, 1};
+    const uint32_t idx[6] = {0, 1, 2, 0, 2, 3};
+    glint_mesh_desc mesh = GLINT_MESH_DESC_INIT;
+    mesh.vertex_count = 4, mesh.positions = p, mesh.normals = n;
+    mesh.index_count = 6, mesh.indices = idx, mesh.material = test_flat_material(s);
+    assert_int_equal(glint_scene_add_mesh(s, &mesh), GLINT_OK);
+    glint_view_setup vs; /* the default camera, in perspective */
+    assert_int_equal(glint__view_setup(s, 320, 200, &vs), GLINT_OK);
+    const uint32_t nx = vs.view.tiles_x, ny = vs.view.tiles_y;
+    uint32_t t[4];
+    /* a small box off the quad's centre, and one the size of the quad */
+    const float boxes[2][2][3] = {{{0.2f, -0.5f, -0.3f}, {0.6f, -0.1f, 0.2f}},
+                                  {{-1, -1, -0.1f}, {1, 1, 0.1f}}};
+    for (int b = 0; b < 2; ++b) {
+        assert_true(glint__view_box_tiles(&vs.view, boxes[b][0], boxes[b][1], t));
+        assert_true(t[0] <= t[2] && t[1] <= t[3] && t[2] < nx && t[3] < ny);
+        if (b == 0)
+            assert_true((t[2] - t[0] + 1) * (t[3] - t[1] + 1) < nx * ny); /* a part */
+        uint32_t seed = 7;
+        for (int k = 0; k < 2000; ++k) {
+            double q[3];
+            for (int c = 0; c < 3; ++c) {
+                seed = seed * 1664525u + 1013904223u;
+                const double u = (seed >> 8) / 16777216.0;
+                q[c] = boxes[b][0][c] + u * (boxes[b][1][c] - boxes[b][0][c]);
+            }
+            int tx = -1, ty = -1;
+            assert_true(tile_of(&vs, q, &tx, &ty));
+            if (tx >= 0 && ty >= 0 && tx < (int)nx && ty < (int)ny)
+                assert_true((uint32_t)tx >= t[0] && (uint32_t)tx <= t[2] &&
+                            (uint32_t)ty >= t[1] && (uint32_t)ty <= t[3]);
+        }
+    }
+    /* far to the side (along the image's x axis, as the view matrix has it) */
+    double right[3] = {vs.view.view_proj[0], vs.view.view_proj[4], vs.view.view_proj[8]};
+    const double rl = sqrt(right[0] * right[0] + right[1] * right[1] + right[2] * right[2]);
+    float lo[3], hi[3];
+    for (int c = 0; c < 3; ++c)
+        lo[c] = (float)(100 * right[c] / rl) - 0.1f, hi[c] = lo[c] + 0.2f;
+    assert_true(glint__view_box_tiles(&vs.view, lo, hi, t));
+    assert_true(t[0] > t[2] || t[1] > t[3]);
+    /* around the eye; empty */
+    for (int c = 0; c < 3; ++c)
+        lo[c] = (float)vs.eye[c] - 0.5f, hi[c] = (float)vs.eye[c] + 0.5f;
+    assert_false(glint__view_box_tiles(&vs.view, lo, hi, t));
+    assert_true(t[0] == 0 && t[1] == 0 && t[2] == nx - 1 && t[3] == ny - 1);
+    assert_false(glint__view_box_tiles(&vs.view, s->glass_bmin, s->glass_bmax, t)); /* no glass */
+    assert_true(t[0] == 0 && t[1] == 0 && t[2] == nx - 1 && t[3] == ny - 1);
+    glint_scene_destroy(s);
+}
+
 /* Stripes over the ramp, so that a blur shows. */
 static void frost_stripes(quad stripes[8])
 {
@@ -626,6 +702,7 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_glass_parameters),
         cmocka_unit_test(test_refraction_shift),
         cmocka_unit_test(test_frost),
+        cmocka_unit_test(test_glass_box_tiles),
         cmocka_unit_test(test_glass_reference),
     };
     return test_main(argc, argv, "transparency", tests, test_env_setup, test_env_teardown);

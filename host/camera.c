@@ -224,32 +224,62 @@ cleanup:
     return r;
 }
 
+/* Corner k (bit 0: x, 1: y, 2: z from hi, else lo) of the box [lo, hi] in
+ * view v's clip space, in double precision: *c its coordinates, *a the sum
+ * of the magnitudes of each one's terms (the scale of the device's float
+ * error there). */
+static void box_corner_clip(const glint_gpu_view *v, const float lo[3], const float hi[3], int k,
+                            double c[4], double a[4])
+{
+    const float *M = v->view_proj;
+    const double p[4] = {k & 1 ? hi[0] : lo[0], k & 2 ? hi[1] : lo[1], k & 4 ? hi[2] : lo[2], 1.0};
+    for (int i = 0; i < 4; ++i) {
+        c[i] = a[i] = 0.0;
+        for (int j = 0; j < 4; ++j)
+            c[i] += (double)M[4 * j + i] * p[j], a[i] += fabs((double)M[4 * j + i] * p[j]);
+    }
+}
+
+/* The float margin a corner must clear a plane by: 1e-5 of the sum of the
+ * magnitudes of the expression's terms. */
+#define CLIP_MARGIN 1e-5
+
 /* Each clip plane's expression (w - z: near; g w -+ x, g w -+ y: the guard
  * band) is affine in the world position, so its least value over the
  * scene's box is at a corner; every vertex lies in the box. A corner must
- * clear each plane by 1e-5 of the sum of the magnitudes of the expression's
- * terms there: the device evaluates the clip coordinates in float (error a
- * few ulps of that sum), and a vertex it puts on the outside would be drawn
- * by no path. */
+ * clear each plane by CLIP_MARGIN: the device evaluates the clip
+ * coordinates in float (error a few ulps of that sum), and a vertex it puts
+ * on the outside would be drawn by no path. */
+bool glint__view_needs_no_clip(const glint_gpu_view *v, const glint_scene *s)
+{
+    if (!s->nv)
+        return true;
+    const double g = v->guard;
+    for (int k = 0; k < 8; ++k) {
+        double c[4], a[4];
+        box_corner_clip(v, s->bmin, s->bmax, k, c, a);
+        if (!(c[3] - c[2] > CLIP_MARGIN * (a[3] + a[2])))
+            return false;
+        for (int i = 0; i < 2; ++i)
+            if (!(g * c[3] - fabs(c[i]) > CLIP_MARGIN * (g * a[3] + a[i])))
+                return false;
+    }
+    return true;
+}
+
+/* In front of the eye (w clear of 0 by CLIP_MARGIN at every corner), the
+ * box's projection lies in the bounding rectangle of its corners'. */
 bool glint__view_box_tiles(const glint_gpu_view *v, const float lo[3], const float hi[3],
                            uint32_t tiles[4])
 {
     tiles[0] = tiles[1] = 0, tiles[2] = v->tiles_x - 1, tiles[3] = v->tiles_y - 1;
     if (!(lo[0] <= hi[0] && lo[1] <= hi[1] && lo[2] <= hi[2]))
         return false;
-    const float *M = v->view_proj;
-    const double margin = 1e-5;
     double x0 = INFINITY, y0 = INFINITY, x1 = -INFINITY, y1 = -INFINITY;
     for (int k = 0; k < 8; ++k) {
-        const double p[4] = {k & 1 ? hi[0] : lo[0], k & 2 ? hi[1] : lo[1], k & 4 ? hi[2] : lo[2],
-                             1.0};
         double c[4], a[4];
-        for (int i = 0; i < 4; ++i) {
-            c[i] = a[i] = 0.0;
-            for (int j = 0; j < 4; ++j)
-                c[i] += (double)M[4 * j + i] * p[j], a[i] += fabs((double)M[4 * j + i] * p[j]);
-        }
-        if (!(c[3] > margin * a[3])) /* at or behind the eye: no bound from the corners */
+        box_corner_clip(v, lo, hi, k, c, a);
+        if (!(c[3] > CLIP_MARGIN * a[3])) /* at or behind the eye: no bound from the corners */
             return false;
         /* the pixel, y down (kernels/raster.cl, glint_snap_x / glint_snap_y) */
         const double x = (c[0] / c[3] * 0.5 + 0.5) * v->width;
@@ -267,29 +297,5 @@ bool glint__view_box_tiles(const glint_gpu_view *v, const float lo[3], const flo
     const double ty1 = fmin(floor(y1 / t) + 1, v->tiles_y - 1.0);
     tiles[0] = (uint32_t)tx0, tiles[1] = (uint32_t)ty0, tiles[2] = (uint32_t)tx1,
     tiles[3] = (uint32_t)ty1;
-    return true;
-}
-
-bool glint__view_needs_no_clip(const glint_gpu_view *v, const glint_scene *s)
-{
-    if (!s->nv)
-        return true;
-    const float *M = v->view_proj;
-    const double g = v->guard, margin = 1e-5;
-    for (int k = 0; k < 8; ++k) {
-        const double p[4] = {k & 1 ? s->bmax[0] : s->bmin[0], k & 2 ? s->bmax[1] : s->bmin[1],
-                             k & 4 ? s->bmax[2] : s->bmin[2], 1.0};
-        double c[4], a[4]; /* the clip coordinates and their terms' magnitudes */
-        for (int i = 0; i < 4; ++i) {
-            c[i] = a[i] = 0.0;
-            for (int j = 0; j < 4; ++j)
-                c[i] += (double)M[4 * j + i] * p[j], a[i] += fabs((double)M[4 * j + i] * p[j]);
-        }
-        if (!(c[3] - c[2] > margin * (a[3] + a[2])))
-            return false;
-        for (int i = 0; i < 2; ++i)
-            if (!(g * c[3] - fabs(c[i]) > margin * (g * a[3] + a[i])))
-                return false;
-    }
     return true;
 }

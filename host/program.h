@@ -128,6 +128,12 @@ static inline bool glint__composite_deferred(const glint_kernel_features *f)
 {
     return f->transparent && (f->refract || f->frost || f->per_pixel || glint__triangle_plane(f));
 }
+/* A deferred composite of the tiles glass reached alone (GLINT_COMPOSITE_TILES
+ * in kernels/raster.cl): I_0 read at the pixel, the tile flags free. */
+static inline bool glint__composite_by_tile(const glint_kernel_features *f)
+{
+    return glint__composite_deferred(f) && !f->refract && !f->adaptive;
+}
 /* The embedded sources of kind's program, in order (*count of them, at
  * most GLINT_PROGRAM_MAX_FILES). */
 glint_result glint__program_source(glint_program_kind kind, const char **src, cl_uint *count);

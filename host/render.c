@@ -296,11 +296,13 @@ glint_result glint__render(glint_context *ctx, glint_scene *s, const glint_rende
     if (glint__triangle_plane(&kf))
         GLINT_CHECK(r, glint__shadow_add_stage(ctx, sprog, s, &f->view, &f->vout, &f->planes,
                                                lights, &f->shadows, f->bins.d_tri, &ev.shade));
-    if (deferred) { /* by tile where I_0 is read at the pixel: over the glass's tiles */
+    if (deferred) { /* by tile where it can: over the tiles the glass can reach */
         uint32_t gt[4];
-        glint__view_box_tiles(&vs.view, s->glass_bmin, s->glass_bmax, gt);
+        const bool by_tile = glint__composite_by_tile(&kf);
+        if (by_tile)
+            glint__view_box_tiles(&vs.view, s->glass_bmin, s->glass_bmax, gt);
         GLINT_CHECK(r, glint__composite_stage(ctx, rprog, s, &f->view, &f->planes, kf.frost,
-                                              !kf.refract, !kf.refract && !kf.adaptive ? gt : NULL));
+                                              !kf.refract, by_tile ? gt : NULL));
     }
     if (!fused)
         GLINT_CHECK(r, glint__post_stage(ctx, rprog, &f->post, &f->planes, &ev.encode,

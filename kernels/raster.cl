@@ -472,9 +472,10 @@ __kernel void glint_setup(__constant glint_gpu_view *view, __global const uint *
     const float8 det = a.x * (b.y * c.w - c.y * b.w) - b.x * (a.y * c.w - c.y * a.w) +
                        c.x * (a.y * b.w - b.y * a.w);
     const int8 back = det < 0.0f;
-    glint_load_corner8(vout, st, via, 0, back, view->depth_only != 0, &a);
-    glint_load_corner8(vout, st, vib, 1, back, view->depth_only != 0, &b);
-    glint_load_corner8(vout, st, vic, 2, back, view->depth_only != 0, &c);
+    const bool depth_only = view->depth_only != 0;
+    glint_load_corner8(vout, st, via, 0, back, depth_only, &a);
+    glint_load_corner8(vout, st, vib, 1, back, depth_only, &b);
+    glint_load_corner8(vout, st, vic, 2, back, depth_only, &c);
     const int8 live = glint_corner_finite(&a) & glint_corner_finite(&b) & glint_corner_finite(&c) &
                       ((glint_outcode8(&a) & glint_outcode8(&b) & glint_outcode8(&c)) == 0);
     const int8 clip =

@@ -65,6 +65,8 @@ static const char usage[] =
     "  shadows      4 lights casting (a directional and 3 spots) in the spheres scene at\n"
     "               100k x 8, 1M x 8 and 100k x 256 lights, 1920x1080, beside no shadows,\n"
     "               the maps kept and drawn every frame (in default)\n"
+    "  lanes        the vertex stage at 8 and 16 vertices a work-item, spheres at 100k\n"
+    "               and 1M triangles x 8 and 256 lights, 1920x1080 (in default)\n"
     "  models       every model of $GLINT_SHARED/models with at least 1000 triangles,\n"
     "               1920x1080, gl-peer side by side (in default)\n"
     "  scale        not in default: the tess-quad at 8192x8192 and 16384x16384, and\n"
@@ -244,7 +246,7 @@ static int parse_args(bench *b, int argc, char **argv)
         return usage_error("--width and --height go with --scene (the suites set sizes)");
     static const char *const suites[] = {"default",    "speed",    "triangles", "lights",
                                          "resolution", "accuracy", "dither",    "scale",
-                                         "models",     "transparency", "shadows"};
+                                         "models",     "transparency", "shadows",  "lanes"};
     if (!b->suite)
         b->suite = "default";
     int known = 0;
@@ -328,9 +330,10 @@ int main(int argc, char **argv)
     int models = !b.scene_file && has(b.suite, "models");
     int transparency = !b.scene_file && has(b.suite, "transparency");
     int shadows = !b.scene_file && has(b.suite, "shadows");
+    int lanes = !b.scene_file && has(b.suite, "lanes");
     int speed = b.scene_file || has(b.suite, "triangles") || has(b.suite, "lights") ||
                 has(b.suite, "resolution") || has(b.suite, "scale") || models || transparency ||
-                shadows;
+                shadows || lanes;
     int accuracy = b.scene_accuracy || (!b.scene_file && has(b.suite, "accuracy"));
     int dither = !b.scene_file && has(b.suite, "dither");
     if (b.out_dir) {
@@ -360,6 +363,8 @@ int main(int argc, char **argv)
             b.steps += (unsigned)transparency_steps(&b);
         if (shadows)
             b.steps += (unsigned)shadows_steps(&b);
+        if (lanes)
+            b.steps += (unsigned)lanes_steps(&b);
         for (size_t i = 0; i < nsweeps; ++i)
             if (has(b.suite, sweeps[i].name))
                 run_sweep(&b, &sweeps[i]);
@@ -369,6 +374,8 @@ int main(int argc, char **argv)
             run_transparency(&b);
         if (shadows)
             run_shadows(&b);
+        if (lanes)
+            run_lanes(&b);
         if (accuracy)
             run_accuracy(&b);
         if (dither)

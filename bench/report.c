@@ -188,18 +188,20 @@ int write_dat(bench *b)
 }
 
 /* The case c is measured against in the same run: the same scene and size
- * with no light casting (a shadows case) or with every kt 0 (a glass case
- * of the transparency suite); NULL where there is none. */
+ * with no light casting (a shadows case), with every kt 0 (a glass case of
+ * the transparency suite) or at 8 vertex lanes (a 16-lane case of the
+ * lanes suite); NULL where there is none. */
 static const speed_result *plain_twin(const bench *b, const speed_result *c)
 {
-    if (c->kt_ignored)
+    if (c->kt_ignored || c->vertex_lanes == 8)
         return NULL;
+    const uint32_t lanes = c->vertex_lanes == 16 ? 8 : 0;
     for (size_t i = 0; i < b->nspeed; ++i) {
         const speed_result *o = &b->speed[i];
         if (o == c || !o->ok || strcmp(o->scene, c->scene) || o->width != c->width ||
-            o->height != c->height || o->cast_lights)
+            o->height != c->height || o->cast_lights || o->vertex_lanes != lanes)
             continue;
-        if (c->cast_lights ? !o->kt_ignored : o->kt_ignored)
+        if (lanes || (c->cast_lights ? !o->kt_ignored : o->kt_ignored))
             return o;
     }
     return NULL;
@@ -215,10 +217,12 @@ static void speed_twins(const bench *b, FILE *f)
         if (!t)
             continue;
         if (!header++)
-            fprintf(f, "against the same scene without shadows or glass (frame ratio, best / "
-                       "median):\n");
-        fprintf(f, "  %-28s %5.2f / %5.2f  x %s\n", c->name, c->g.min / t->g.min,
-                c->g.med / t->g.med, t->name);
+            fprintf(f, "against the same scene without shadows or glass, or at 8 vertex lanes "
+                       "(frame ratio, best / median; vertex stage, median):\n");
+        fprintf(f, "  %-28s %5.2f / %5.2f", c->name, c->g.min / t->g.min, c->g.med / t->g.med);
+        if (c->vertex_lanes && t->g.stage[0] > 0)
+            fprintf(f, "  vertex %5.2f", c->g.stage[0] / t->g.stage[0]);
+        fprintf(f, "  x %s\n", t->name);
     }
 }
 

@@ -62,6 +62,7 @@ typedef struct speed_result {
     uint32_t cast_lights; /* shadows suite: the scene's first directional light and first
                              spots cast, this many in all (0: the file's marks) */
     int shadow_redraw;    /* glint_render_desc.shadow_redraw */
+    uint32_t vertex_lanes; /* lanes suite: glint_render_desc.vertex_lanes (0: the device's) */
 } speed_result;
 
 typedef struct acc_result {
@@ -220,6 +221,10 @@ size_t transparency_steps(const bench *b);
 void run_transparency(bench *b);
 size_t shadows_steps(const bench *b);
 void run_shadows(bench *b);
+
+/* suite_lanes.c */
+size_t lanes_steps(const bench *b);
+void run_lanes(bench *b);
 
 /* suite_speed.c */
 void rec_case(record *r, const char *scene, const char *kind, uint32_t nominal, const glint_scene_info *info, uint32_t width, uint32_t height, glint_interp interp, glint_shading shading);

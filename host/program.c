@@ -119,10 +119,15 @@ int glint__program_kind_options(glint_program_kind kind, const glint_kernel_feat
                                 char *buf, size_t n)
 {
     switch (kind) {
-    case GLINT_PROGRAM_VERTEX:
+    case GLINT_PROGRAM_VERTEX: { /* the one program built at the vertex width */
+        const unsigned lanes = f->lanes == 16 ? 16 : 8;
         if (f->per_pixel) /* it only transforms: no lighting code */
-            return snprintf(buf, n, "-cl-std=CL1.2 -DGLINT_PER_PIXEL=1");
-        return glint__program_options(f, buf, n);
+            return snprintf(buf, n, "-cl-std=CL1.2 -DGLINT_PER_PIXEL=1 -DGLINT_LANES=%u", lanes);
+        const int k = glint__program_options(f, buf, n);
+        if (k < 0 || (size_t)k >= n)
+            return k;
+        return k + snprintf(buf + k, n - (size_t)k, " -DGLINT_LANES=%u", lanes);
+    }
     case GLINT_PROGRAM_SHADE: { /* the vertex program's options, and the shading's */
         glint_kernel_features s = *f;
         /* its kernels read the lights from global memory (a render that
@@ -274,6 +279,7 @@ glint_result glint__program_get(glint_context *ctx, glint_program_kind kind,
     const kind_info *ki = &kinds[kind];
     glint_program p = {0};
     p.kind = kind;
+    p.lanes = kind == GLINT_PROGRAM_VERTEX && f && f->lanes == 16 ? 16 : 8;
     glint_result r = GLINT_OK;
     cl_int err = CL_SUCCESS;
     double t0 = glint__now_ms();

@@ -32,6 +32,7 @@ struct glint_program {
     cl_program program;
     bool stored; /* in the binary cache (loaded from it, or written after its first use) */
     bool cached; /* loaded from the binary cache */
+    uint32_t lanes; /* the points a work-item of its glint_vertex lights: 8 or 16 */
     /* the kernels of its kind; the others stay NULL */
     cl_kernel k_vertex, k_setup, k_chunks, k_raster, k_shade, k_encode, k_composite;
     cl_kernel k_adaptive;
@@ -58,6 +59,7 @@ typedef struct glint_kernel_features {
     bool per_pixel; /* GLINT_SHADING_PHONG: visibility buffer, then a shade pass */
     bool coverage; /* tests only: raster counts covering triangles per pixel in R */
     bool light_tiles; /* the vertex stage stages the lights in local memory */
+    uint32_t lanes;   /* the vertex program's points per vector, 8 or 16 (0: 8) */
     bool transparent; /* some triangle is transmissive and the frame is Gouraud (not
                          per-pixel, not coverage): the raster peels its layers */
     bool refract;     /* transparent, with the refraction shift, where some glass has a

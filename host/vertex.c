@@ -30,7 +30,7 @@ glint_result glint__vertex_stage(glint_context *ctx, glint_program *p, const gli
     cl_kernel k = p->k_vertex;
     cl_mem args[] = {v->d_view, s->d_vin, s->d_vmat, s->d_mat, lights, vo->d_vout};
     GLINT_TRY(glint__kernel_mems(ctx, k, 0, args, sizeof args / sizeof args[0]));
-    size_t items = ((size_t)s->nv + 7) / 8; /* 8 vertices per work-item */
+    size_t items = ((size_t)s->nv + p->lanes - 1) / p->lanes; /* p->lanes vertices each */
     /* whole work-groups only (the light tiles' barriers need them); a
      * GPU's group spans 64 work-items, so that a staged light serves 512
      * vertices */

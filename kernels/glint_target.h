@@ -34,8 +34,28 @@
  * work-items (output.cl's) keep their code inline. */
 #define GLINT_BODY static __attribute__((noinline))
 
+/* GLINT_LANES: the points a vector of the lighting holds, 8 or 16. The
+ * vertex program is built with the width that measured fastest on the
+ * device (host/program.c, glint__vertex_lanes); every other program holds
+ * pixel blocks of 8 and is built with 8. A lane's arithmetic is the same at
+ * either width (no operation mixes lanes but the blocks' bounds, which
+ * only skip exact zeros), so both give the same bits. GLINT_VN(f) names
+ * f's overload of that width: GLINT_VN(vload) is vload8 or vload16. */
+#ifndef GLINT_LANES
+#define GLINT_LANES 8
+#endif
+#define GLINT_CAT_(a, b) a##b
+#define GLINT_CAT(a, b) GLINT_CAT_(a, b)
+#define GLINT_VN(f) GLINT_CAT(f, GLINT_LANES)
+#if GLINT_LANES == 8
 typedef float8 glint_vf;
 typedef int8 glint_vi;
+#elif GLINT_LANES == 16
+typedef float16 glint_vf;
+typedef int16 glint_vi;
+#else
+#error "GLINT_LANES is 8 or 16"
+#endif
 
 #if defined(__AVX__) && defined(__has_builtin)
 #if __has_builtin(__builtin_ia32_movmskps256) /* the lanes' sign bits in one instruction */
@@ -51,13 +71,13 @@ typedef int8 glint_vi;
 GLINT_INLINE glint_vf glint_vrsqrt(glint_vf x) { return 1.0f / sqrt(x); }
 GLINT_INLINE glint_vf glint_vrcp(glint_vf x) { return 1.0f / x; }
 
-/* the lanes' sign bits as a mask, lane k in bit k */
-GLINT_INLINE uint glint_bits8(glint_vi m)
+/* the 8 lanes' sign bits as a mask, lane k in bit k */
+GLINT_INLINE uint glint_bits8(int8 m)
 {
 #ifdef GLINT_X86_MOVMSK
     return (uint)__builtin_ia32_movmskps256(as_float8(m));
 #else
-    const glint_vi bit = (glint_vi)(1, 2, 4, 8, 16, 32, 64, 128) & (m >> 31);
+    const int8 bit = (int8)(1, 2, 4, 8, 16, 32, 64, 128) & (m >> 31);
     const int4 o4 = bit.lo | bit.hi;
     const int2 o2 = o4.lo | o4.hi;
     return (uint)(o2.x | o2.y);
@@ -67,7 +87,12 @@ GLINT_INLINE uint glint_bits8(glint_vi m)
 /* the largest lane, NaN lanes left out (fmax; once per block) */
 GLINT_INLINE float glint_hmax(glint_vf x)
 {
-    const float4 a = fmax(x.lo, x.hi);
+#if GLINT_LANES == 16
+    const float8 x8 = fmax(x.lo, x.hi);
+#else
+    const float8 x8 = x;
+#endif
+    const float4 a = fmax(x8.lo, x8.hi);
     const float2 b = fmax(a.lo, a.hi);
     return fmax(b.x, b.y);
 }
@@ -83,17 +108,24 @@ GLINT_INLINE uint glint_highest(uint x) { return 31 - clz(x); }
  * movmskps */
 GLINT_INLINE bool glint_any(glint_vi m)
 {
-#ifdef GLINT_X86_MOVMSK
-    return glint_bits8(m) != 0;
+#if GLINT_LANES == 16
+    const int8 m8 = m.lo | m.hi;
 #else
-    const int4 a = m.lo | m.hi;
+    const int8 m8 = m;
+#endif
+#ifdef GLINT_X86_MOVMSK
+    return glint_bits8(m8) != 0;
+#else
+    const int4 a = m8.lo | m8.hi;
     const int2 b = a.lo | a.hi;
     return (b.x | b.y) < 0;
 #endif
 }
 
+/* The pixel blocks' helpers: 8 lanes, whatever GLINT_LANES (the programs
+ * that use them are built with 8). */
 /* The 8 lanes of an int8, as an array (the indices of a gather). */
-GLINT_INLINE void glint_lanes_u(glint_vi v, uint out[8])
+GLINT_INLINE void glint_lanes_u(int8 v, uint out[8])
 {
     out[0] = (uint)v.s0, out[1] = (uint)v.s1, out[2] = (uint)v.s2, out[3] = (uint)v.s3;
     out[4] = (uint)v.s4, out[5] = (uint)v.s5, out[6] = (uint)v.s6, out[7] = (uint)v.s7;
@@ -105,31 +137,31 @@ GLINT_INLINE void glint_lanes_u(glint_vi v, uint out[8])
  * it too): as int, its sign extension is the hardware gather's own, so
  * x86 gathers 8 lanes with 32-bit indices in one instruction (unsigned,
  * each index was widened to 64 bits and the gather took two). */
-GLINT_INLINE glint_vf glint_gather(__global const float *restrict v, uint f, uint st,
+GLINT_INLINE float8 glint_gather(__global const float *restrict v, uint f, uint st,
                                    const uint *vi)
 {
     __global const float *restrict b = v + (size_t)(f * st);
-    return (glint_vf)(b[(int)vi[0]], b[(int)vi[1]], b[(int)vi[2]], b[(int)vi[3]], b[(int)vi[4]],
+    return (float8)(b[(int)vi[0]], b[(int)vi[1]], b[(int)vi[2]], b[(int)vi[3]], b[(int)vi[4]],
                       b[(int)vi[5]], b[(int)vi[6]], b[(int)vi[7]]);
 }
 
 /* glint_gather where uni says every lane names the same element vi[0]:
  * one load, broadcast (a block inside one triangle or one material, the
  * common case, costs no gather). */
-GLINT_INLINE glint_vf glint_gather_u(__global const float *restrict v, uint f, uint st,
+GLINT_INLINE float8 glint_gather_u(__global const float *restrict v, uint f, uint st,
                                      const uint *vi, bool uni)
 {
-    return uni ? (glint_vf)v[f * st + vi[0]] : glint_gather(v, f, st, vi);
+    return uni ? (float8)v[f * st + vi[0]] : glint_gather(v, f, st, vi);
 }
 
 /* Stores v into the 8 pixels from p where mask is set (old holds their
  * current values). A block inside the image is one vector store; a block
  * reaching past the right edge (width not a multiple of 8) stores lane by
  * lane, since the pixels past the edge belong to another tile's row. */
-GLINT_INLINE void glint_store8(__global float *restrict dst, uint p, glint_vf old, glint_vf v,
-                               glint_vi mask, bool whole)
+GLINT_INLINE void glint_store8(__global float *restrict dst, uint p, float8 old, float8 v,
+                               int8 mask, bool whole)
 {
-    const glint_vf out = select(old, v, mask);
+    const float8 out = select(old, v, mask);
     if (whole) {
         vstore8(out, 0, dst + p);
         return;
@@ -147,18 +179,18 @@ GLINT_INLINE void glint_store8(__global float *restrict dst, uint p, glint_vf ol
 
 /* The 8 floats from p, or the first n of them (the rest 0) where the block
  * is not whole. */
-GLINT_INLINE glint_vf glint_load8(__global const float *restrict src, uint p, bool whole, int n)
+GLINT_INLINE float8 glint_load8(__global const float *restrict src, uint p, bool whole, int n)
 {
     if (whole)
         return vload8(0, src + p);
 #ifdef GLINT_X86_MASKMOV
     return __builtin_ia32_maskloadps256((__global const float8 *)(src + p),
-                                        (glint_vi)(0, 1, 2, 3, 4, 5, 6, 7) < n);
+                                        (int8)(0, 1, 2, 3, 4, 5, 6, 7) < n);
 #endif
     float v[8] = {0, 0, 0, 0, 0, 0, 0, 0};
     for (int k = 0; k < n; ++k)
         v[k] = src[p + k];
-    return (glint_vf)(v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7]);
+    return (float8)(v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7]);
 }
 
 #endif

@@ -71,9 +71,9 @@ GLINT_INLINE glint_vf glint_vmax(glint_vf a, glint_vf b)
  * where t < -125 (callers may skip lanes that are sure to get there). */
 GLINT_INLINE glint_vf glint_vpow(glint_vf x, glint_vf y)
 {
-    const glint_vi xi = as_int8(x);
+    const glint_vi xi = GLINT_VN(as_int)(x);
     glint_vi e = (xi >> 23) - 127;
-    glint_vf m = as_float8((xi & 0x007fffff) | 0x3f800000); /* [1, 2) */
+    glint_vf m = GLINT_VN(as_float)((xi & 0x007fffff) | 0x3f800000); /* [1, 2) */
     const glint_vi big = m > 1.41421356f;
     m = select(m, 0.5f * m, big);
     e = e - big; /* big is -1 where true */
@@ -83,7 +83,7 @@ GLINT_INLINE glint_vf glint_vpow(glint_vf x, glint_vf y)
     p = p * z + 0.57707801635558540f;
     p = p * z + 0.96179669392597560f;
     p = p * z + 2.88539008177792680f;
-    const glint_vf t0 = y * (convert_float8(e) + sv * p); /* log2 of the result */
+    const glint_vf t0 = y * (GLINT_VN(convert_float)(e) + sv * p); /* log2 of the result */
     const glint_vf t = select(t0, (glint_vf)127.0f, t0 > 127.0f);
     const glint_vf tm = t + 12582912.0f; /* 1.5 2^23: rounds t to an integer */
     const glint_vf n = tm - 12582912.0f, r = t - n;
@@ -94,8 +94,8 @@ GLINT_INLINE glint_vf glint_vpow(glint_vf x, glint_vf y)
     q = q * r + 2.402264791363012e-1f;
     q = q * r + 6.931472028550421e-1f;
     q = q * r + 1.0f;
-    const glint_vi ni = as_int8(tm) - 0x4b400000; /* n */
-    const glint_vf v = q * as_float8((ni + 127) << 23);
+    const glint_vi ni = GLINT_VN(as_int)(tm) - 0x4b400000; /* n */
+    const glint_vf v = q * GLINT_VN(as_float)((ni + 127) << 23);
     return select(v, (glint_vf)0.0f, t < -125.0f); /* underflow */
 }
 
@@ -179,7 +179,7 @@ GLINT_INLINE void glint_load_vmaterial(__global const glint_gpu_material *restri
                                        const uint *mi, glint_vmaterial *vm, glint_vi *two_sided)
 {
     bool uni = true;
-    for (int k = 1; k < 8; ++k)
+    for (int k = 1; k < GLINT_LANES; ++k)
         uni = uni && mi[k] == mi[0];
     if (uni) { /* one material (the common case): its fields, broadcast */
         __global const glint_gpu_material *m = &materials[mi[0]];
@@ -195,9 +195,9 @@ GLINT_INLINE void glint_load_vmaterial(__global const glint_gpu_material *restri
         vm->mixed = false;
         return;
     }
-    float ka[3][8], ks[3][8], ns[8], cut[8];
-    int fr[8], two[8], ni[8];
-    for (int k = 0; k < 8; ++k) {
+    float ka[3][GLINT_LANES], ks[3][GLINT_LANES], ns[GLINT_LANES], cut[GLINT_LANES];
+    int fr[GLINT_LANES], two[GLINT_LANES], ni[GLINT_LANES];
+    for (int k = 0; k < GLINT_LANES; ++k) {
         __global const glint_gpu_material *m = &materials[mi[k]];
         for (int c = 0; c < 3; ++c)
             ka[c][k] = m->ka[c], ks[c][k] = m->ks[c];
@@ -207,16 +207,18 @@ GLINT_INLINE void glint_load_vmaterial(__global const glint_gpu_material *restri
         fr[k] = m->fresnel ? -1 : 0;
         two[k] = m->double_sided ? -1 : 0;
     }
-    vm->kar = vload8(0, ka[0]), vm->kag = vload8(0, ka[1]), vm->kab = vload8(0, ka[2]);
-    vm->ksr = vload8(0, ks[0]), vm->ksg = vload8(0, ks[1]), vm->ksb = vload8(0, ks[2]);
-    vm->ns = vload8(0, ns);
-    vm->cut = vload8(0, cut);
-    vm->fresnel = vload8(0, fr);
-    *two_sided = vload8(0, two);
+#define GLINT_VLOAD GLINT_VN(vload)
+    vm->kar = GLINT_VLOAD(0, ka[0]), vm->kag = GLINT_VLOAD(0, ka[1]), vm->kab = GLINT_VLOAD(0, ka[2]);
+    vm->ksr = GLINT_VLOAD(0, ks[0]), vm->ksg = GLINT_VLOAD(0, ks[1]), vm->ksb = GLINT_VLOAD(0, ks[2]);
+    vm->ns = GLINT_VLOAD(0, ns);
+    vm->cut = GLINT_VLOAD(0, cut);
+    vm->fresnel = GLINT_VLOAD(0, fr);
+    *two_sided = GLINT_VLOAD(0, two);
     bool same = true, some = ni[0] != 0;
-    for (int k = 1; k < 8; ++k)
+    for (int k = 1; k < GLINT_LANES; ++k)
         same = same && ni[k] == ni[0], some = some || ni[k] != 0;
-    vm->nsv = vload8(0, ni);
+    vm->nsv = GLINT_VLOAD(0, ni);
+#undef GLINT_VLOAD
     vm->nsi = same ? (uint)ni[0] : 0u;
     vm->mixed = some && !vm->nsi;
 }
@@ -496,7 +498,12 @@ typedef struct glint_vbound {
 
 GLINT_INLINE float glint_hsum(glint_vf x)
 {
-    const float4 a = x.lo + x.hi;
+#if GLINT_LANES == 16
+    const float8 x8 = x.lo + x.hi;
+#else
+    const float8 x8 = x;
+#endif
+    const float4 a = x8.lo + x8.hi;
     const float2 b = a.lo + a.hi;
     return b.x + b.y;
 }
@@ -540,10 +547,19 @@ GLINT_INLINE void glint_vbound_flip(glint_vbound *b)
     b->ax = -b->ax, b->ay = -b->ay, b->az = -b->az;
 }
 
-/* The lanes of a glint_gpu_light8 as vectors (the fields the test reads). */
+/* The lanes of a glint_gpu_light8 as vectors (the fields the test reads):
+ * 8 lights, whatever GLINT_LANES. */
+typedef float8 glint_lf;
+typedef int8 glint_li;
+
+GLINT_INLINE glint_lf glint_lmax(glint_lf a, glint_lf b)
+{
+    return select(b, a, a > b);
+}
+
 typedef struct glint_lbound8 {
-    glint_vf px, py, pz, ax, ay, az, cos_outer, sin_outer, inv_range2;
-    glint_vi type, att, live;
+    glint_lf px, py, pz, ax, ay, az, cos_outer, sin_outer, inv_range2;
+    glint_li type, att, live;
 } glint_lbound8;
 
 /* A bit per light of the group that may add something at the block: live,
@@ -565,43 +581,43 @@ typedef struct glint_lbound8 {
 /* a lane mask: the lanes' test where the class is GLINT_CLASS_ANY, else
  * the class's own answer for all 8 (a constant the compiler folds) */
 #define GLINT_CLASS_MASK(C, LANES, WHOLE)                                                        \
-    ((C) == GLINT_CLASS_ANY ? (LANES) : (glint_vi)((WHOLE) ? -1 : 0))
+    ((C) == GLINT_CLASS_ANY ? (LANES) : (glint_li)((WHOLE) ? -1 : 0))
 
 GLINT_INLINE uint glint_live8(const glint_vbound *b, const glint_lbound8 *g, uint type, uint att)
 {
-    glint_vi live = g->live;
+    glint_li live = g->live;
 #if GLINT_CULL
     const float tol = 1e-3f;
-    const glint_vf zero = 0.0f;
-    const glint_vf vx = g->px - b->cx, vy = g->py - b->cy, vz = g->pz - b->cz;
-    const glint_vf vv = vx * vx + vy * vy + vz * vz;
-    const glint_vi finite = (vv < 1e30f) & (glint_vi)(b->r < 1e15f ? -1 : 0);
+    const glint_lf zero = 0.0f;
+    const glint_lf vx = g->px - b->cx, vy = g->py - b->cy, vz = g->pz - b->cz;
+    const glint_lf vv = vx * vx + vy * vy + vz * vz;
+    const glint_li finite = (vv < 1e30f) & (glint_li)(b->r < 1e15f ? -1 : 0);
 #if GLINT_HAS_DIRECTIONAL
-    const glint_vi dir = GLINT_CLASS_MASK(type, g->type == (int)GLINT_L_DIRECTIONAL,
+    const glint_li dir = GLINT_CLASS_MASK(type, g->type == (int)GLINT_L_DIRECTIONAL,
                                           type == GLINT_L_DIRECTIONAL);
-    const glint_vf wx = select(vx, g->px, dir), wy = select(vy, g->py, dir),
-                   wz = select(vz, g->pz, dir), ww = select(vv, (glint_vf)1.0f, dir),
-                   rr = select((glint_vf)b->r, zero, dir);
-    const glint_vi ok = finite | dir;
+    const glint_lf wx = select(vx, g->px, dir), wy = select(vy, g->py, dir),
+                   wz = select(vz, g->pz, dir), ww = select(vv, (glint_lf)1.0f, dir),
+                   rr = select((glint_lf)b->r, zero, dir);
+    const glint_li ok = finite | dir;
 #else
-    const glint_vf wx = vx, wy = vy, wz = vz, ww = vv, rr = b->r;
-    const glint_vi ok = finite;
+    const glint_lf wx = vx, wy = vy, wz = vz, ww = vv, rr = b->r;
+    const glint_li ok = finite;
 #endif
-    const glint_vf wl = sqrt(ww), m = tol * (wl + rr);
-    glint_vi dark = 0;
+    const glint_lf wl = sqrt(ww), m = tol * (wl + rr);
+    glint_li dark = 0;
     if (b->cone) {
-        const glint_vf t = b->ax * wx + b->ay * wy + b->az * wz;
-        const glint_vf mx = t * b->ca + sqrt(glint_vmax(zero, ww - t * t)) * b->sa + rr;
+        const glint_lf t = b->ax * wx + b->ay * wy + b->az * wz;
+        const glint_lf mx = t * b->ca + sqrt(glint_lmax(zero, ww - t * t)) * b->sa + rr;
         dark = ok & (mx < -m);
     }
 #if GLINT_HAS_RANGE
-    const glint_vf gap = wl - b->r; /* (1 + tol)^2 > 1.002 */
+    const glint_lf gap = wl - b->r; /* (1 + tol)^2 > 1.002 */
     dark |= finite & GLINT_CLASS_MASK(att, g->att == (int)GLINT_A_RANGE, att == GLINT_A_RANGE) &
             (gap > 0.0f) & (gap * gap * g->inv_range2 > 1.002f);
 #endif
 #if GLINT_HAS_SPOT_SMOOTH || GLINT_HAS_SPOT_WARN
-    const glint_vf t = -(g->ax * vx + g->ay * vy + g->az * vz);
-    const glint_vf dcl = g->cos_outer * sqrt(glint_vmax(zero, vv - t * t)) - t * g->sin_outer;
+    const glint_lf t = -(g->ax * vx + g->ay * vy + g->az * vz);
+    const glint_lf dcl = g->cos_outer * sqrt(glint_lmax(zero, vv - t * t)) - t * g->sin_outer;
     dark |= finite &
             GLINT_CLASS_MASK(type, g->type >= (int)GLINT_L_SPOT_SMOOTH,
                              type == GLINT_L_SPOT_SMOOTH || type == GLINT_L_SPOT_WARN) &

@@ -23,6 +23,9 @@
  * (the shadow maps: host/shadow.c) draws the opaque triangles' depth and
  * nothing else.
  */
+#if GLINT_LANES != 8 /* its pixel blocks are 8 wide (glint_target.h) */
+#error "built with GLINT_LANES 8 only"
+#endif
 
 #pragma OPENCL FP_CONTRACT OFF /* bit-identical snapping wherever a vertex is snapped */
 

@@ -17,6 +17,9 @@
  *
  * Uses: glint_abi.h, glint_target.h, lighting.cl.
  */
+#if GLINT_LANES != 8 /* its pixel blocks are 8 wide (glint_target.h) */
+#error "built with GLINT_LANES 8 only"
+#endif
 
 #ifndef GLINT_SHADOWS
 #define GLINT_SHADOWS 0 /* some light casts: shade.cl adds the casting lights here */

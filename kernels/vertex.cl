@@ -1,5 +1,5 @@
-/* vertex.cl: stage 1. Each work-item lights 8 consecutive unique vertices
- * (one per float8 lane) for all lights: clip position and the intensity of
+/* vertex.cl: stage 1. Each work-item lights GLINT_LANES (8 or 16)
+ * consecutive unique vertices (one per lane) for all lights: clip position and the intensity of
  * the front side, and for two-sided materials the back side with the
  * flipped normal. The SoA stride is a multiple of 16, so the last block
  * reads and writes padding, never past the buffers.
@@ -22,7 +22,7 @@
 
 GLINT_INLINE glint_vf glint_vload(__global const float *restrict v, uint field, uint st, uint i)
 {
-    return vload8(0, v + field * st + i);
+    return GLINT_VN(vload)(0, v + field * st + i);
 }
 
 GLINT_INLINE void glint_vertex_store(__constant glint_gpu_view *view, const glint_vpoint *p,
@@ -32,9 +32,9 @@ GLINT_INLINE void glint_vertex_store(__constant glint_gpu_view *view, const glin
     const uint st = view->vertex_stride;
     glint_vf r, g, b;
     glint_vfinish(view, p, sum, &r, &g, &b);
-    vstore8(r, 0, vout + field * st + i);
-    vstore8(g, 0, vout + (field + 1) * st + i);
-    vstore8(b, 0, vout + (field + 2) * st + i);
+    GLINT_VN(vstore)(r, 0, vout + field * st + i);
+    GLINT_VN(vstore)(g, 0, vout + (field + 1) * st + i);
+    GLINT_VN(vstore)(b, 0, vout + (field + 2) * st + i);
 }
 
 /* The lights staged in local memory (the per-pixel vertex stage lights
@@ -62,10 +62,10 @@ GLINT_VERTEX_BODY void glint_vertex_body(__constant glint_gpu_view *view,
 {
     const uint st = view->vertex_stride;
 #if GLINT_VERTEX_STAGED
-    const bool active = 8 * gid < view->num_vertices;
-    const uint i = active ? 8 * gid : 0;
+    const bool active = GLINT_LANES * gid < view->num_vertices;
+    const uint i = active ? GLINT_LANES * gid : 0;
 #else
-    const uint i = 8 * gid;
+    const uint i = GLINT_LANES * gid;
     if (i >= view->num_vertices)
         return;
     const bool active = true;
@@ -74,10 +74,10 @@ GLINT_VERTEX_BODY void glint_vertex_body(__constant glint_gpu_view *view,
                    pz = glint_vload(vin, GLINT_VIN_PZ, st, i);
     __constant const float *M = view->view_proj;
     if (active) {
-        vstore8(M[0] * px + M[4] * py + M[8] * pz + M[12], 0, vout + GLINT_VOUT_CX * st + i);
-        vstore8(M[1] * px + M[5] * py + M[9] * pz + M[13], 0, vout + GLINT_VOUT_CY * st + i);
-        vstore8(M[2] * px + M[6] * py + M[10] * pz + M[14], 0, vout + GLINT_VOUT_CZ * st + i);
-        vstore8(M[3] * px + M[7] * py + M[11] * pz + M[15], 0, vout + GLINT_VOUT_CW * st + i);
+        GLINT_VN(vstore)(M[0] * px + M[4] * py + M[8] * pz + M[12], 0, vout + GLINT_VOUT_CX * st + i);
+        GLINT_VN(vstore)(M[1] * px + M[5] * py + M[9] * pz + M[13], 0, vout + GLINT_VOUT_CY * st + i);
+        GLINT_VN(vstore)(M[2] * px + M[6] * py + M[10] * pz + M[14], 0, vout + GLINT_VOUT_CZ * st + i);
+        GLINT_VN(vstore)(M[3] * px + M[7] * py + M[11] * pz + M[15], 0, vout + GLINT_VOUT_CW * st + i);
     }
 #if !GLINT_VERTEX_STAGED /* (staged, every work-item must reach the barriers: it lights) */
     if (view->depth_only) /* a shadow map: the raster reads the clip position alone */
@@ -86,8 +86,8 @@ GLINT_VERTEX_BODY void glint_vertex_body(__constant glint_gpu_view *view,
 #if !GLINT_PER_PIXEL /* per-pixel shading: the vertex stage only transforms */
     glint_vmaterial vm;
     glint_vi two;
-    uint mi[8];
-    for (int k = 0; k < 8; ++k)
+    uint mi[GLINT_LANES];
+    for (int k = 0; k < GLINT_LANES; ++k)
         mi[k] = vmat[i + k];
     glint_load_vmaterial(materials, mi, &vm, &two);
     glint_vpoint p;

@@ -148,16 +148,19 @@ static glint_scene *random_scene(test_env *e, const config *cf, uint32_t nv)
 
 /* The vertex stage's output of scene s rendered with kernel features extra
  * and the lights read from global memory (local: staged in local memory,
- * and the render must say it did). */
+ * and the render must say it did), lanes vertices a work-item (0: the
+ * device's default; the render must say which it used). */
 static float *vertex_out_staged(test_env *e, glint_scene *s, const glint_kernel_features *extra,
-                                bool local)
+                                bool local, uint32_t lanes)
 {
     glint_render_stats st = GLINT_RENDER_STATS_INIT;
     glint_render_desc d = GLINT_RENDER_DESC_INIT;
     d.light_staging = local ? GLINT_LIGHT_STAGING_LOCAL : GLINT_LIGHT_STAGING_GLOBAL;
+    d.vertex_lanes = lanes;
     glint_frame *f = test_render_with(e, s, 32, 32, &d, extra);
     assert_int_equal(glint_frame_get_stats(f, &st), GLINT_OK);
     assert_int_equal(st.light_tiles, local);
+    assert_int_equal(st.vertex_lanes, lanes ? lanes : e->ctx->vertex_lanes);
     float *vout = test_vertex_out(e, s, f);
     glint_frame_destroy(f);
     return vout;
@@ -165,7 +168,7 @@ static float *vertex_out_staged(test_env *e, glint_scene *s, const glint_kernel_
 
 static float *vertex_out(test_env *e, glint_scene *s, const glint_kernel_features *extra)
 {
-    return vertex_out_staged(e, s, extra, false);
+    return vertex_out_staged(e, s, extra, false, 0);
 }
 
 /* Worst error of vout against the reference, in units of the term
@@ -233,7 +236,11 @@ static void check_config(test_env *e, const config *cf)
     general.general = true;
     no_cull.no_cull = true;
     float *spec = vertex_out(e, s, NULL), *gen = vertex_out(e, s, &general),
-          *all = vertex_out(e, s, &no_cull), *tiles = vertex_out_staged(e, s, NULL, true);
+          *all = vertex_out(e, s, &no_cull), *tiles = vertex_out_staged(e, s, NULL, true, 0);
+    /* the other vertex width than the device's default (both are in use:
+     * 16 on AVX-512 CPUs, 8 elsewhere), staged or not by turns */
+    const uint32_t other = e->ctx->vertex_lanes == 16 ? 8 : 16;
+    float *wide = vertex_out_staged(e, s, NULL, cf->lights_mask % 2 == 1, other);
     int bad = 0;
     double lit, lit_gen;
     double worst = against_reference(e, cf, s, spec, "specialized", &bad, &lit);
@@ -249,17 +256,22 @@ static void check_config(test_env *e, const config *cf)
     }
     /* skipping work whose value is exactly 0 changes no bit, and neither
      * does staging the lights in local memory (the vertex count leaves the
-     * last work-group partly past the vertices) */
+     * last work-group partly past the vertices) or the vertex width (the
+     * blocks' bounds cover 8 or 16 points; the count leaves the last block
+     * partly past the vertices) */
     glint_kernel_features kf;
     glint__scene_kernel_features(s, &kf);
-    assert_true(s->nv % 64 != 0);
+    assert_true(s->nv % 64 != 0 && s->nv % 16 != 0);
     const int fields = kf.two_sided ? GLINT_VOUT_FIELDS : GLINT_VOUT_FIELDS_ONE_SIDED;
     for (int fi = 0; fi < fields; ++fi) { /* the vertices, not the stride's padding */
         assert_memory_equal(spec + (size_t)fi * s->d_vstride, all + (size_t)fi * s->d_vstride,
                             s->nv * sizeof *spec);
         assert_memory_equal(spec + (size_t)fi * s->d_vstride, tiles + (size_t)fi * s->d_vstride,
                             s->nv * sizeof *spec);
+        assert_memory_equal(spec + (size_t)fi * s->d_vstride, wide + (size_t)fi * s->d_vstride,
+                            s->nv * sizeof *spec);
     }
+    free(wide);
     free(tiles);
     free(spec);
     free(gen);

@@ -193,13 +193,13 @@ int write_dat(bench *b)
  * lanes suite); NULL where there is none. */
 static const speed_result *plain_twin(const bench *b, const speed_result *c)
 {
-    if (c->kt_ignored || c->vertex_lanes == 8)
+    if (c->kt_ignored || c->lanes == 8)
         return NULL;
-    const uint32_t lanes = c->vertex_lanes == 16 ? 8 : 0;
+    const uint32_t lanes = c->lanes == 16 ? 8 : 0;
     for (size_t i = 0; i < b->nspeed; ++i) {
         const speed_result *o = &b->speed[i];
         if (o == c || !o->ok || strcmp(o->scene, c->scene) || o->width != c->width ||
-            o->height != c->height || o->cast_lights || o->vertex_lanes != lanes)
+            o->height != c->height || o->cast_lights || o->lanes != lanes)
             continue;
         if (lanes || (c->cast_lights ? !o->kt_ignored : o->kt_ignored))
             return o;
@@ -220,7 +220,7 @@ static void speed_twins(const bench *b, FILE *f)
             fprintf(f, "against the same scene without shadows or glass, or at 8 vertex lanes "
                        "(frame ratio, best / median; vertex stage, median):\n");
         fprintf(f, "  %-28s %5.2f / %5.2f", c->name, c->g.min / t->g.min, c->g.med / t->g.med);
-        if (c->vertex_lanes && t->g.stage[0] > 0)
+        if (c->lanes && t->g.stage[0] > 0)
             fprintf(f, "  vertex %5.2f", c->g.stage[0] / t->g.stage[0]);
         fprintf(f, "  x %s\n", t->name);
     }

@@ -62,7 +62,7 @@ typedef struct speed_result {
     uint32_t cast_lights; /* shadows suite: the scene's first directional light and first
                              spots cast, this many in all (0: the file's marks) */
     int shadow_redraw;    /* glint_render_desc.shadow_redraw */
-    uint32_t vertex_lanes; /* lanes suite: glint_render_desc.vertex_lanes (0: the device's) */
+    uint32_t lanes; /* lanes suite: glint_render_desc.lanes (0: the device's) */
 } speed_result;
 
 typedef struct acc_result {

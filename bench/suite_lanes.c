@@ -1,9 +1,9 @@
 /* suite_lanes.c: the vertex stage's width (issue 16): the spheres scene
  * (gen_scene.py --seed 1) at 100k and 1M triangles with 8 and 256 lights,
  * 1920x1080, Gouraud, rendered with 8 and with 16 vertices a work-item
- * (glint_render_desc.vertex_lanes), so that the width the device gets by
+ * (glint_render_desc.lanes), so that the width the device gets by
  * default (16 on AVX-512 CPUs) can be checked against the other on the CPU
- * at hand; the summary prints the ratio. docs/pipeline.md, "Vertex lanes"
+ * at hand; the summary prints the ratio. docs/pipeline.md, "Lanes"
  * (bench/run.h). */
 #include <stdio.h>
 
@@ -34,7 +34,7 @@ void run_lanes(bench *b)
                 return;
             c->kind = "spheres";
             c->nominal = pts[i].tris;
-            c->vertex_lanes = widths[k];
+            c->lanes = widths[k];
             snprintf(c->name, sizeof c->name, "spheres-%uk-%uL-x%u", pts[i].tris / 1000,
                      pts[i].lights, widths[k]);
             if (scene_generate(b, "spheres", pts[i].tris, pts[i].lights, NULL, c->scene,

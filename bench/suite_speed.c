@@ -72,7 +72,7 @@ void speed_record(bench *b, const speed_result *c)
     rec_common(b, &r);
     rec_str(&r, "sweep", c->sweep);
     rec_str(&r, "case", c->name);
-    rec_uint(&r, "vertex_lanes", c->vertex_lanes);
+    rec_uint(&r, "lanes", c->lanes);
     rec_case(&r, c->scene, c->kind, c->nominal, &c->info, c->width, c->height, b->interp,
              b->shading);
     rec_num(&r, "load_ms", c->load_ms);
@@ -147,7 +147,7 @@ int speed_measure(bench *b, speed_result *c)
     rd.shading = b->shading;
     rd.tolerance = b->tolerance;
     rd.shadow_redraw = (uint32_t)c->shadow_redraw;
-    rd.vertex_lanes = c->vertex_lanes;
+    rd.lanes = c->lanes;
     uint32_t frames = 0;
     size_t n = 0;
     c->p.ok = b->peer != NULL && !c->kt_ignored && !c->cast_lights; /* gl-peer has no shadows */

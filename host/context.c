@@ -174,7 +174,7 @@ glint_result glint_context_create(const glint_context_desc *desc, glint_context 
     cl_uint native_float = 0;
     clGetDeviceInfo(e.device, CL_DEVICE_NATIVE_VECTOR_WIDTH_FLOAT, sizeof native_float,
                     &native_float, NULL);
-    ctx->vertex_lanes = !ctx->is_gpu && native_float >= 16 ? 16 : 8;
+    ctx->lanes = !ctx->is_gpu && native_float >= 16 ? 16 : 8;
     cl_context_properties props[] = {CL_CONTEXT_PLATFORM, (cl_context_properties)e.platform, 0};
     ctx->cl = clCreateContext(props, 1, &e.device, NULL, NULL, &err);
     GLINT_CL(ctx, r, err, "clCreateContext");

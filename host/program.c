@@ -119,8 +119,8 @@ int glint__program_kind_options(glint_program_kind kind, const glint_kernel_feat
                                 char *buf, size_t n)
 {
     switch (kind) {
-    case GLINT_PROGRAM_VERTEX: { /* the one program built at the vertex width */
-        const unsigned lanes = f->lanes == 16 ? 16 : 8;
+    case GLINT_PROGRAM_VERTEX: {
+        const unsigned lanes = glint__program_lanes(kind, f);
         if (f->per_pixel) /* it only transforms: no lighting code */
             return snprintf(buf, n, "-cl-std=CL1.2 -DGLINT_PER_PIXEL=1 -DGLINT_LANES=%u", lanes);
         const int k = glint__program_options(f, buf, n);
@@ -138,8 +138,10 @@ int glint__program_kind_options(glint_program_kind kind, const glint_kernel_feat
             return k;
         /* glint_shade only for per-pixel shading */
         return k + snprintf(buf + k, n - (size_t)k,
-                            " -DGLINT_SHADOWS=%d -DGLINT_ADAPTIVE=%d -DGLINT_SHADE_PASS=%d",
-                            f->shadows, f->adaptive, f->per_pixel);
+                            " -DGLINT_SHADOWS=%d -DGLINT_ADAPTIVE=%d -DGLINT_SHADE_PASS=%d "
+                            "-DGLINT_LANES=%u",
+                            f->shadows, f->adaptive, f->per_pixel,
+                            (unsigned)glint__program_lanes(kind, f));
     }
     case GLINT_PROGRAM_RASTER_LIT: {
         glint_kernel_features s = *f;
@@ -279,7 +281,7 @@ glint_result glint__program_get(glint_context *ctx, glint_program_kind kind,
     const kind_info *ki = &kinds[kind];
     glint_program p = {0};
     p.kind = kind;
-    p.lanes = kind == GLINT_PROGRAM_VERTEX && f && f->lanes == 16 ? 16 : 8;
+    p.lanes = glint__program_lanes(kind, f);
     glint_result r = GLINT_OK;
     cl_int err = CL_SUCCESS;
     double t0 = glint__now_ms();

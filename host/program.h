@@ -32,7 +32,7 @@ struct glint_program {
     cl_program program;
     bool stored; /* in the binary cache (loaded from it, or written after its first use) */
     bool cached; /* loaded from the binary cache */
-    uint32_t lanes; /* the points a work-item of its glint_vertex lights: 8 or 16 */
+    uint32_t lanes; /* the points its kernels' work-items light at once: 8 or 16 */
     /* the kernels of its kind; the others stay NULL */
     cl_kernel k_vertex, k_setup, k_chunks, k_raster, k_shade, k_encode, k_composite;
     cl_kernel k_adaptive;
@@ -59,7 +59,8 @@ typedef struct glint_kernel_features {
     bool per_pixel; /* GLINT_SHADING_PHONG: visibility buffer, then a shade pass */
     bool coverage; /* tests only: raster counts covering triangles per pixel in R */
     bool light_tiles; /* the vertex stage stages the lights in local memory */
-    uint32_t lanes;   /* the vertex program's points per vector, 8 or 16 (0: 8) */
+    uint32_t lanes;   /* the points per vector the render asks for, 8 or 16 (0: 8);
+                         glint__program_lanes says which programs take it */
     bool transparent; /* some triangle is transmissive and the frame is Gouraud (not
                          per-pixel, not coverage): the raster peels its layers */
     bool refract;     /* transparent, with the refraction shift, where some glass has a
@@ -114,6 +115,20 @@ static inline bool glint__raster_two_sided(const glint_kernel_features *f)
 {
     return (f->general || f->two_sided) && !f->per_pixel && !f->depth_only;
 }
+/* The lanes kind's program is built with for f (GLINT_LANES): f's width
+ * for the vertex program, and for the shade program but where it holds
+ * adaptive shading's estimate (its batches of samples are mostly 8 or
+ * fewer: 16 lanes would light twice the points for the same answer); 8
+ * for the others, whose pixel blocks are 8 wide. */
+static inline uint32_t glint__program_lanes(glint_program_kind kind,
+                                            const glint_kernel_features *f)
+{
+    const bool wide = f && f->lanes == 16;
+    if (kind == GLINT_PROGRAM_VERTEX)
+        return wide ? 16 : 8;
+    return kind == GLINT_PROGRAM_SHADE && wide && !f->adaptive ? 16 : 8;
+}
+
 /* The camera's raster program draws the shadow maps as well (in a map's
  * view, depth_only, it writes depth alone), so that a shadowed render
  * builds one raster program and its kernels once: where it is the plain

@@ -59,7 +59,7 @@ void glint__render_features(const glint_scene *s, const glint_render_desc *desc,
     kf->light_tiles = !kf->per_pixel &&
                       (desc->light_staging == GLINT_LIGHT_STAGING_LOCAL ||
                        (desc->light_staging == GLINT_LIGHT_STAGING_AUTO && s->ctx->local_mem_dedicated));
-    kf->lanes = desc->vertex_lanes ? desc->vertex_lanes : s->ctx->vertex_lanes;
+    kf->lanes = desc->lanes ? desc->lanes : s->ctx->lanes;
     if (extra) {
         kf->coverage = extra->coverage;
         kf->general |= extra->general;
@@ -130,9 +130,9 @@ glint_result glint__render(glint_context *ctx, glint_scene *s, const glint_rende
     if ((unsigned)desc->light_staging > GLINT_LIGHT_STAGING_LOCAL)
         return glint__fail(ctx, GLINT_ERROR_INVALID_ARGUMENT, "unknown light staging %d",
                            (int)desc->light_staging);
-    if (desc->vertex_lanes != 0 && desc->vertex_lanes != 8 && desc->vertex_lanes != 16)
+    if (desc->lanes != 0 && desc->lanes != 8 && desc->lanes != 16)
         return glint__fail(ctx, GLINT_ERROR_INVALID_ARGUMENT,
-                           "vertex lanes %u: 0 (the device's), 8 or 16", desc->vertex_lanes);
+                           "lanes %u: 0 (the device's), 8 or 16", desc->lanes);
     glint_post_params post;
     GLINT_TRY(glint__post_params(ctx, desc->encode, &post));
     glint_shadow_params shp;
@@ -213,9 +213,9 @@ glint_result glint__render(glint_context *ctx, glint_scene *s, const glint_rende
         else
             GLINT_CHECK(r, glint__program_get(ctx, GLINT_PROGRAM_SHADE, &kf, &sprog, &st.build_ms));
     }
-    /* its glint_vertex is the vertex stage's (at 8 lanes: the program's
-     * pixel blocks are 8 wide), unless the desc asks for 16 */
-    if (sprog && !kf.light_tiles && desc->vertex_lanes != 16)
+    /* its glint_vertex is the vertex stage's (at its lanes: the lit
+     * raster's are 8), unless the desc asks for another width */
+    if (sprog && !kf.light_tiles && (!desc->lanes || desc->lanes == sprog->lanes))
         vprog = sprog;
     else
         GLINT_CHECK(r, glint__program_get(ctx, GLINT_PROGRAM_VERTEX, &kf, &vprog, &st.build_ms));
@@ -330,7 +330,7 @@ glint_result glint__render(glint_context *ctx, glint_scene *s, const glint_rende
     st.output_ms = span_ms(ev.encode, ev.encode_last); /* dithering: many launches */
     st.vertex_light_evals = kf.per_pixel ? 0 : (uint64_t)s->nv * real_lights;
     st.light_tiles = kf.light_tiles;
-    st.vertex_lanes = vprog->lanes;
+    st.lanes = vprog->lanes;
     st.shadow_ms = span_ms(ev.shadow_first, ev.shadow_last);
     st.shadow_lights = kf.shadows ? shp.count : 0;
     st.shadow_maps = kf.shadows ? shp.faces : 0;

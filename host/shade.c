@@ -1,5 +1,6 @@
 /* shade.c: per-pixel shading launches: after the raster pass has resolved
- * visibility, each covered pixel is lit once, 8 pixels per work-item
+ * visibility, each covered pixel is lit once, the program's lanes (8 or 16)
+ * pixels per work-item
  * (GLINT_SHADING_PHONG); or, in a Gouraud frame with shadows, the casting
  * lights are added per pixel to the vertex colours of the rest. */
 #include "shade.h"
@@ -15,7 +16,7 @@ glint_result glint__shade_stage(glint_context *ctx, glint_program *p, const glin
                      sh ? sm->d_casters : NULL, sh ? sm->d_records : NULL, sh ? sm->d_maps : NULL,
                      pl->d_color, pl->d_depth};
     GLINT_TRY(glint__kernel_mems(ctx, k, 0, args, sizeof args / sizeof args[0]));
-    size_t items = ((size_t)pl->width * pl->height + 7) / 8, ls = 8;
+    size_t items = ((size_t)pl->width * pl->height + p->lanes - 1) / p->lanes, ls = 8;
     return glint__launch(ctx, k, 1, &items, &ls, ev);
 }
 
@@ -31,6 +32,6 @@ glint_result glint__shadow_add_stage(glint_context *ctx, glint_program *p, const
                      sh ? sm->d_records : NULL, sh ? sm->d_maps : NULL, pl->d_color,
                      pl->d_depth, pl->d_tiles, tri, pl->d_counts};
     GLINT_TRY(glint__kernel_mems(ctx, k, 0, args, sizeof args / sizeof args[0]));
-    size_t items = ((size_t)pl->width * pl->height + 7) / 8, ls = 8;
+    size_t items = ((size_t)pl->width * pl->height + p->lanes - 1) / p->lanes, ls = 8;
     return glint__launch(ctx, k, 1, &items, &ls, ev);
 }

@@ -36,7 +36,7 @@
 
 /* GLINT_LANES: the points a vector of the lighting holds, 8 or 16. The
  * vertex program is built with the width that measured fastest on the
- * device (host/program.c, glint__vertex_lanes); every other program holds
+ * device (host/program.c, glint__lanes); every other program holds
  * pixel blocks of 8 and is built with 8. A lane's arithmetic is the same at
  * either width (no operation mixes lanes but the blocks' bounds, which
  * only skip exact zeros), so both give the same bits. GLINT_VN(f) names
@@ -103,27 +103,50 @@ GLINT_INLINE uint glint_lowest(uint x) { return 31 - clz(x & (0u - x)); }
 /* the highest set bit's index (x != 0) */
 GLINT_INLINE uint glint_highest(uint x) { return 31 - clz(x); }
 
-/* any lane set (0 or -1 lanes): PoCL's any() tests the lanes one branch
- * at a time, so an OR tree the compiler lowers to a few vector ops, or
- * movmskps */
-GLINT_INLINE bool glint_any(glint_vi m)
+/* any of 8 lanes set (0 or -1 lanes): PoCL's any() tests the lanes one
+ * branch at a time, so an OR tree the compiler lowers to a few vector ops,
+ * or movmskps */
+GLINT_INLINE bool glint_any8(int8 m)
 {
-#if GLINT_LANES == 16
-    const int8 m8 = m.lo | m.hi;
-#else
-    const int8 m8 = m;
-#endif
 #ifdef GLINT_X86_MOVMSK
-    return glint_bits8(m8) != 0;
+    return glint_bits8(m) != 0;
 #else
-    const int4 a = m8.lo | m8.hi;
+    const int4 a = m.lo | m.hi;
     const int2 b = a.lo | a.hi;
     return (b.x | b.y) < 0;
 #endif
 }
 
-/* The pixel blocks' helpers: 8 lanes, whatever GLINT_LANES (the programs
- * that use them are built with 8). */
+/* any of the GLINT_LANES lanes set */
+GLINT_INLINE bool glint_any(glint_vi m)
+{
+#if GLINT_LANES == 16
+    return glint_any8(m.lo | m.hi);
+#else
+    return glint_any8(m);
+#endif
+}
+
+/* the GLINT_LANES lanes' sign bits as a mask, lane k in bit k */
+GLINT_INLINE uint glint_bits(glint_vi m)
+{
+#if GLINT_LANES == 16
+    return glint_bits8(m.lo) | glint_bits8(m.hi) << 8;
+#else
+    return glint_bits8(m);
+#endif
+}
+
+/* 0, 1, ..., GLINT_LANES - 1 */
+#if GLINT_LANES == 16
+#define GLINT_IOTA ((glint_vi)(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15))
+#else
+#define GLINT_IOTA ((glint_vi)(0, 1, 2, 3, 4, 5, 6, 7))
+#endif
+
+/* The blocks' helpers, 8 lanes whatever GLINT_LANES (the raster's pixel
+ * blocks are 8 wide), and after them their GLINT_LANES versions (the
+ * per-pixel shading's blocks and the vertex stage's). */
 /* The 8 lanes of an int8, as an array (the indices of a gather). */
 GLINT_INLINE void glint_lanes_u(int8 v, uint out[8])
 {
@@ -143,15 +166,6 @@ GLINT_INLINE float8 glint_gather(__global const float *restrict v, uint f, uint 
     __global const float *restrict b = v + (size_t)(f * st);
     return (float8)(b[(int)vi[0]], b[(int)vi[1]], b[(int)vi[2]], b[(int)vi[3]], b[(int)vi[4]],
                       b[(int)vi[5]], b[(int)vi[6]], b[(int)vi[7]]);
-}
-
-/* glint_gather where uni says every lane names the same element vi[0]:
- * one load, broadcast (a block inside one triangle or one material, the
- * common case, costs no gather). */
-GLINT_INLINE float8 glint_gather_u(__global const float *restrict v, uint f, uint st,
-                                     const uint *vi, bool uni)
-{
-    return uni ? (float8)v[f * st + vi[0]] : glint_gather(v, f, st, vi);
 }
 
 /* Stores v into the 8 pixels from p where mask is set (old holds their
@@ -191,6 +205,56 @@ GLINT_INLINE float8 glint_load8(__global const float *restrict src, uint p, bool
     for (int k = 0; k < n; ++k)
         v[k] = src[p + k];
     return (float8)(v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7]);
+}
+
+/* The GLINT_LANES versions of the 8-lane helpers above: the same loads and
+ * stores, two halves at 16 lanes. */
+#if GLINT_LANES == 16
+GLINT_INLINE void glint_lanes_v(glint_vi v, uint out[GLINT_LANES])
+{
+    glint_lanes_u(v.lo, out);
+    glint_lanes_u(v.hi, out + 8);
+}
+
+GLINT_INLINE glint_vf glint_gatherv(__global const float *restrict v, uint f, uint st,
+                                    const uint *vi)
+{
+    return (glint_vf)(glint_gather(v, f, st, vi), glint_gather(v, f, st, vi + 8));
+}
+
+GLINT_INLINE glint_vf glint_loadv(__global const float *restrict src, uint p, bool whole, int n)
+{
+    if (whole)
+        return vload16(0, src + p);
+    const float8 lo = glint_load8(src, p, n >= 8, min(n, 8));
+    return (glint_vf)(lo, n > 8 ? glint_load8(src, p + 8, false, n - 8) : (float8)0.0f);
+}
+
+GLINT_INLINE void glint_storev(__global float *restrict dst, uint p, glint_vf old, glint_vf v,
+                               glint_vi mask, bool whole)
+{
+    if (whole) {
+        vstore16(select(old, v, mask), 0, dst + p);
+        return;
+    }
+    glint_store8(dst, p, old.lo, v.lo, mask.lo, false);
+    if (glint_any8(mask.hi)) /* (a half past the image's end has no lane set) */
+        glint_store8(dst, p + 8, old.hi, v.hi, mask.hi, false);
+}
+#else
+#define glint_lanes_v glint_lanes_u
+#define glint_gatherv glint_gather
+#define glint_loadv glint_load8
+#define glint_storev glint_store8
+#endif
+
+/* glint_gatherv where uni says every lane names the same element vi[0]:
+ * one load, broadcast (a block inside one triangle or one material, the
+ * common case, costs no gather). */
+GLINT_INLINE glint_vf glint_gatherv_u(__global const float *restrict v, uint f, uint st,
+                                      const uint *vi, bool uni)
+{
+    return uni ? (glint_vf)v[f * st + vi[0]] : glint_gatherv(v, f, st, vi);
 }
 
 #endif

@@ -557,6 +557,8 @@ GLINT_INLINE glint_lf glint_lmax(glint_lf a, glint_lf b)
     return select(b, a, a > b);
 }
 
+GLINT_INLINE glint_lf glint_lrsqrt(glint_lf x) { return 1.0f / sqrt(x); }
+
 typedef struct glint_lbound8 {
     glint_lf px, py, pz, ax, ay, az, cos_outer, sin_outer, inv_range2;
     glint_li type, att, live;

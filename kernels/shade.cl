@@ -2,7 +2,7 @@
  * left a visibility buffer: plane 0 the triangle index (bit 31: back
  * facing) as float bits, planes 1 and 2 its perspective-correct
  * barycentrics l1, l2 (l0 = 1 - l1 - l2); depth 0 marks the background.
- * Each work-item shades 8 consecutive pixels once each, whatever the
+ * Each work-item shades GLINT_LANES (8 or 16) consecutive pixels once each, whatever the
  * overdraw (glint_shade_lanes: the position, normal (renormalized) and kd
  * are interpolated from the triangle's world-space vertices, and the model
  * is the same glint_light8 the vertex stage uses). The result replaces the
@@ -16,50 +16,49 @@
  * stage's, contracted alike in both. */
 #pragma OPENCL FP_CONTRACT OFF
 
-/* Work-item gid's block of 8 pixels: its first pixel *p, whether it is
- * whole (else its *n pixels reach the image's end) and its covered lanes;
- * false where it has none. */
-GLINT_INLINE bool glint_block8(__constant glint_gpu_view *view, __global const float *restrict depth,
-                               uint gid, uint *p, bool *whole, int *n, glint_vi *covered)
+/* Work-item gid's block of GLINT_LANES pixels: its first pixel *p, whether
+ * it is whole (else its *n pixels reach the image's end) and its covered
+ * lanes; false where it has none. */
+GLINT_INLINE bool glint_block(__constant glint_gpu_view *view, __global const float *restrict depth,
+                              uint gid, uint *p, bool *whole, int *n, glint_vi *covered)
 {
     const uint plane = view->width * view->height;
-    *p = 8 * gid;
+    *p = GLINT_LANES * gid;
     if (*p >= plane)
         return false;
-    *whole = *p + 8 <= plane;
-    *n = *whole ? 8 : (int)(plane - *p);
-    *covered = glint_load8(depth, *p, *whole, *n) > 0.0f;
+    *whole = *p + GLINT_LANES <= plane;
+    *n = *whole ? GLINT_LANES : (int)(plane - *p);
+    *covered = glint_loadv(depth, *p, *whole, *n) > 0.0f;
     return glint_any(*covered);
 }
 
 /* The three vertices of each lane's triangle (ids: triangle index | bit
  * 31); a lane outside covered takes the first covered lane's. True where
- * every lane has the same triangle (then glint_gather_u loads once). */
+ * every lane has the same triangle (then glint_gatherv_u loads once). */
 GLINT_INLINE bool glint_lane_vertices(__global const uint *restrict idx, glint_vi ids,
-                                      glint_vi covered, uint v[3][8])
+                                      glint_vi covered, uint v[3][GLINT_LANES])
 {
-    const int id[8] = {ids.s0, ids.s1, ids.s2, ids.s3, ids.s4, ids.s5, ids.s6, ids.s7};
-    const int cov[8] = {covered.s0, covered.s1, covered.s2, covered.s3,
-                        covered.s4, covered.s5, covered.s6, covered.s7};
+    uint id[GLINT_LANES], cov[GLINT_LANES];
+    glint_lanes_v(ids, id), glint_lanes_v(covered, cov);
     uint t0 = 0;
-    for (int k = 0; k < 8; ++k)
+    for (int k = 0; k < GLINT_LANES; ++k)
         if (cov[k]) {
-            t0 = (uint)id[k] & GLINT_VIS_INDEX;
+            t0 = id[k] & GLINT_VIS_INDEX;
             break;
         }
-    uint t[8];
+    uint t[GLINT_LANES];
     bool uni = true;
-    for (int k = 0; k < 8; ++k) {
-        t[k] = cov[k] ? (uint)id[k] & GLINT_VIS_INDEX : t0;
+    for (int k = 0; k < GLINT_LANES; ++k) {
+        t[k] = cov[k] ? id[k] & GLINT_VIS_INDEX : t0;
         uni = uni && t[k] == t0;
     }
     for (int c = 0; c < 3; ++c) {
         if (uni) {
             const uint vc = idx[3 * t0 + c];
-            for (int k = 0; k < 8; ++k)
+            for (int k = 0; k < GLINT_LANES; ++k)
                 v[c][k] = vc;
         } else {
-            for (int k = 0; k < 8; ++k)
+            for (int k = 0; k < GLINT_LANES; ++k)
                 v[c][k] = idx[3 * t[k] + c];
         }
     }
@@ -74,7 +73,7 @@ GLINT_INLINE bool glint_lane_vertices(__global const uint *restrict idx, glint_v
 #define GLINT_PART_CASTING 1
 #define GLINT_PART_OTHERS 2
 
-/* The model at 8 visibility-buffer entries (ids: triangle index | bit
+/* The model at GLINT_LANES visibility-buffer entries (ids: triangle index | bit
  * 31 back facing; l1, l2 its perspective-correct barycentrics) in the lanes
  * of covered: the position, normal (renormalized) and kd interpolated from
  * the triangle's world-space vertices, lit by glint_light8 and the casting
@@ -98,13 +97,13 @@ GLINT_INLINE void glint_shade_lanes(__constant glint_gpu_view *view,
     l1 = select((glint_vf)0.0f, l1, covered), l2 = select((glint_vf)0.0f, l2, covered);
     const glint_vf l0 = 1.0f - l1 - l2;
     const glint_vi back = select((glint_vi)0, (glint_vi)-1, ids < 0); /* bit 31 */
-    uint v[3][8];
+    uint v[3][GLINT_LANES];
     const bool uni = glint_lane_vertices(idx, ids, covered, v);
     const uint *v0 = v[0], *v1 = v[1], *v2 = v[2];
     const uint st = view->vertex_stride;
 #define GLINT_LERP(f) \
-    (l0 * glint_gather_u(vin, f, st, v0, uni) + l1 * glint_gather_u(vin, f, st, v1, uni) + \
-     l2 * glint_gather_u(vin, f, st, v2, uni))
+    (l0 * glint_gatherv_u(vin, f, st, v0, uni) + l1 * glint_gatherv_u(vin, f, st, v1, uni) + \
+     l2 * glint_gatherv_u(vin, f, st, v2, uni))
     const glint_vf px = GLINT_LERP(GLINT_VIN_PX), py = GLINT_LERP(GLINT_VIN_PY),
                    pz = GLINT_LERP(GLINT_VIN_PZ);
     glint_vf nx = GLINT_LERP(GLINT_VIN_NX), ny = GLINT_LERP(GLINT_VIN_NY),
@@ -117,8 +116,8 @@ GLINT_INLINE void glint_shade_lanes(__constant glint_gpu_view *view,
     nx *= ninv, ny *= ninv, nz *= ninv;
     glint_vmaterial vm; /* materials are per primitive: vertex 0's */
     glint_vi two_sided;
-    uint mi[8];
-    for (int k = 0; k < 8; ++k)
+    uint mi[GLINT_LANES];
+    for (int k = 0; k < GLINT_LANES; ++k)
         mi[k] = vmat[v0[k]];
     glint_load_vmaterial(materials, mi, &vm, &two_sided);
     /* two-sided: a back-facing triangle is lit with the flipped normal */
@@ -153,13 +152,13 @@ GLINT_INLINE void glint_clip_bary(__global const uint *restrict idx,
                                   glint_vi covered, glint_vf X, glint_vf Y, glint_vf *l1,
                                   glint_vf *l2, glint_vi *back)
 {
-    uint v[3][8];
+    uint v[3][GLINT_LANES];
     const bool uni = glint_lane_vertices(idx, ids, covered, v);
     glint_vf x[3], y[3], w[3];
     for (int c = 0; c < 3; ++c) {
-        x[c] = glint_gather_u(vout, GLINT_VOUT_CX, st, v[c], uni);
-        y[c] = glint_gather_u(vout, GLINT_VOUT_CY, st, v[c], uni);
-        w[c] = glint_gather_u(vout, GLINT_VOUT_CW, st, v[c], uni);
+        x[c] = glint_gatherv_u(vout, GLINT_VOUT_CX, st, v[c], uni);
+        y[c] = glint_gatherv_u(vout, GLINT_VOUT_CY, st, v[c], uni);
+        w[c] = glint_gatherv_u(vout, GLINT_VOUT_CW, st, v[c], uni);
     }
     glint_vf b[3];
     for (int c = 0; c < 3; ++c) {
@@ -175,13 +174,13 @@ GLINT_INLINE void glint_clip_bary(__global const uint *restrict idx,
     *back = det < 0.0f;
 }
 
-/* The NDC x, y of the centres of the 8 pixels from p (the image's width
- * and height). */
+/* The NDC x, y of the centres of the GLINT_LANES pixels from p (the
+ * image's width and height). */
 GLINT_INLINE void glint_pixel_ndc(uint p, uint width, uint height, glint_vf *X, glint_vf *Y)
 {
-    const glint_vi pi = (int)p + (glint_vi)(0, 1, 2, 3, 4, 5, 6, 7);
-    *X = (convert_float8(pi % (int)width) + 0.5f) / (float)width * 2.0f - 1.0f;
-    *Y = 1.0f - (convert_float8(pi / (int)width) + 0.5f) / (float)height * 2.0f;
+    const glint_vi pi = (int)p + GLINT_IOTA;
+    *X = (GLINT_VN(convert_float)(pi % (int)width) + 0.5f) / (float)width * 2.0f - 1.0f;
+    *Y = 1.0f - (GLINT_VN(convert_float)(pi / (int)width) + 0.5f) / (float)height * 2.0f;
 }
 
 #ifndef GLINT_ADAPTIVE
@@ -196,7 +195,7 @@ GLINT_INLINE uint glint_tile_of(__constant glint_gpu_view *view, uint p)
 
 /* The per-pixel work of a Gouraud frame (the raster recorded each pixel's
  * triangle in the colour image's fourth plane: GLINT_SHADOW_VIS or
- * GLINT_ADAPTIVE there), 8 pixels per work-item: a pixel of a triangle
+ * GLINT_ADAPTIVE there), GLINT_LANES pixels per work-item: a pixel of a triangle
  * glint_adaptive chose (GLINT_TF_PIXEL in its setup record) is lit per
  * pixel, its colour replaced (counted per tile after the GLINT_AD_COUNTS
  * counters: the host sums them into GLINT_AD_PIX_PIXEL); at every other
@@ -221,7 +220,7 @@ GLINT_BODY void glint_pixel_body(__constant glint_gpu_view *view,
     const uint width = view->width, plane = width * view->height;
 #if GLINT_ADAPTIVE && !GLINT_SHADOWS
     { /* the tiles of the block's first and last pixels (a block spans at most two rows) */
-        const uint p0 = 8 * gid, p1 = min(p0 + 7, plane - 1);
+        const uint p0 = GLINT_LANES * gid, p1 = min(p0 + GLINT_LANES - 1, plane - 1);
         if (p0 >= plane)
             return;
         if (!tile_flags[glint_tile_of(view, p0)] && !tile_flags[glint_tile_of(view, p1)])
@@ -234,23 +233,23 @@ GLINT_BODY void glint_pixel_body(__constant glint_gpu_view *view,
     bool whole;
     int n;
     glint_vi covered;
-    if (!glint_block8(view, depth, gid, &p, &whole, &n, &covered))
+    if (!glint_block(view, depth, gid, &p, &whole, &n, &covered))
         return;
     /* the triangle ids: the colour image's fourth plane (the raster's) */
-    const glint_vi ids = as_int8(glint_load8(color, 3 * plane + p, whole, n));
+    const glint_vi ids = GLINT_VN(as_int)(glint_loadv(color, 3 * plane + p, whole, n));
 #if GLINT_ADAPTIVE /* the lanes whose triangle glint_adaptive chose */
     glint_vi pix;
     {
-        int id[8], cov[8], px[8];
-        vstore8(ids, 0, id), vstore8(covered, 0, cov);
+        int id[GLINT_LANES], cov[GLINT_LANES], px[GLINT_LANES];
+        GLINT_VN(vstore)(ids, 0, id), GLINT_VN(vstore)(covered, 0, cov);
         const uint ts = view->tri_stride;
-        for (int k = 0; k < 8; ++k)
+        for (int k = 0; k < GLINT_LANES; ++k)
             px[k] = cov[k] && (tri[GLINT_T_FLAGS * ts + ((uint)id[k] & GLINT_VIS_INDEX)] &
                                (int)GLINT_TF_PIXEL)
                         ? -1
                         : 0;
-        pix = vload8(0, px);
-        const uint np = popcount(glint_bits8(pix));
+        pix = GLINT_VN(vload)(0, px);
+        const uint np = popcount(glint_bits(pix));
         if (np) /* one counter per tile: the blocks running at once rarely share one */
             atomic_add(&counts[GLINT_AD_COUNTS + glint_tile_of(view, p)], np);
     }
@@ -282,8 +281,8 @@ GLINT_BODY void glint_pixel_body(__constant glint_gpu_view *view,
         c[0] = select(c[0], r, pix), c[1] = select(c[1], g, pix), c[2] = select(c[2], b, pix);
     }
     for (int k = 0; k < 3; ++k) {
-        const glint_vf old = glint_load8(color, k * plane + p, whole, n);
-        glint_store8(color, k * plane + p, old, select(old + c[k], c[k], pix), covered, whole);
+        const glint_vf old = glint_loadv(color, k * plane + p, whole, n);
+        glint_storev(color, k * plane + p, old, select(old + c[k], c[k], pix), covered, whole);
     }
 #else
     (void)view, (void)idx, (void)vin, (void)vmat, (void)materials, (void)vout, (void)lights;
@@ -325,18 +324,18 @@ GLINT_BODY void glint_shade_body(__constant glint_gpu_view *view,
     bool whole;
     int n;
     glint_vi covered;
-    if (!glint_block8(view, depth, gid, &p, &whole, &n, &covered))
+    if (!glint_block(view, depth, gid, &p, &whole, &n, &covered))
         return;
     glint_vf r, g, b;
     glint_shade_lanes(view, idx, vin, vmat, materials, lights, casters, shadows, maps,
-                      as_int8(glint_load8(color, p, whole, n)),
-                      glint_load8(color, plane + p, whole, n),
-                      glint_load8(color, 2 * plane + p, whole, n), covered, GLINT_PART_ALL, &r,
+                      GLINT_VN(as_int)(glint_loadv(color, p, whole, n)),
+                      glint_loadv(color, plane + p, whole, n),
+                      glint_loadv(color, 2 * plane + p, whole, n), covered, GLINT_PART_ALL, &r,
                       &g, &b);
     const glint_vf zero = 0.0f;
-    glint_store8(color, p, zero, r, covered, whole);
-    glint_store8(color, plane + p, zero, g, covered, whole);
-    glint_store8(color, 2 * plane + p, zero, b, covered, whole);
+    glint_storev(color, p, zero, r, covered, whole);
+    glint_storev(color, plane + p, zero, g, covered, whole);
+    glint_storev(color, 2 * plane + p, zero, b, covered, whole);
 }
 
 #endif
@@ -388,7 +387,7 @@ GLINT_INLINE float glint_adaptive_batch(__constant glint_gpu_view *view,
                                         const float *l1, const float *l2, float scale,
                                         float inv_gamma, float top)
 {
-    const glint_vf b1 = vload8(0, l1), b2 = vload8(0, l2), b0 = 1.0f - b1 - b2;
+    const glint_vf b1 = GLINT_VN(vload)(0, l1), b2 = GLINT_VN(vload)(0, l2), b0 = 1.0f - b1 - b2;
     glint_vf I[3];
     glint_shade_lanes(view, idx, vin, vmat, materials, lights, casters, shadows, maps, ids, b1, b2,
                       (glint_vi)-1, GLINT_PART_OTHERS, &I[0], &I[1], &I[2]);
@@ -406,10 +405,10 @@ GLINT_INLINE float glint_adaptive_batch(__constant glint_gpu_view *view,
         }
         worst = glint_vmax(worst, fabs(e[0] - e[1]));
     }
-    float w = worst.s0;
-    w = fmax(w, fmax(worst.s1, fmax(worst.s2, worst.s3)));
-    w = fmax(w, fmax(worst.s4, fmax(worst.s5, fmax(worst.s6, worst.s7))));
-    return isnan(w) ? INFINITY : w * top;
+    /* the largest lane, a NaN one included (it sends the triangle per pixel) */
+    const bool nan = glint_any(isnan(worst));
+    const float w = glint_hmax(worst);
+    return nan ? INFINITY : w * top;
 }
 
 #endif
@@ -507,34 +506,34 @@ __kernel void glint_adaptive(__constant glint_gpu_view *view, __global const uin
         for (uint g = 0; g < view->num_light_groups && !pixel; ++g) {
             /* the 8 lights of group g at once: where each one's lobe peaks */
             __global const glint_gpu_light8 *L = &lights[g];
-            const glint_vi live = vload8(0, (__global const int *)L->live) != 0;
-            const glint_vi lfin = vload8(0, (__global const int *)L->type) != (int)GLINT_L_DIRECTIONAL;
-            const glint_vf lx = vload8(0, L->px), ly = vload8(0, L->py), lz = vload8(0, L->pz);
-            glint_vf dx = select(lx, lx - Pc[0], lfin), dy = select(ly, ly - Pc[1], lfin),
+            const glint_li live = vload8(0, (__global const int *)L->live) != 0;
+            const glint_li lfin = vload8(0, (__global const int *)L->type) != (int)GLINT_L_DIRECTIONAL;
+            const glint_lf lx = vload8(0, L->px), ly = vload8(0, L->py), lz = vload8(0, L->pz);
+            glint_lf dx = select(lx, lx - Pc[0], lfin), dy = select(ly, ly - Pc[1], lfin),
                      dz = select(lz, lz - Pc[2], lfin);
-            glint_vf il = glint_vrsqrt(dx * dx + dy * dy + dz * dz);
+            glint_lf il = glint_lrsqrt(dx * dx + dy * dy + dz * dz);
             dx *= il, dy *= il, dz *= il; /* L, unit */
-            glint_vf hx = dx + v[0], hy = dy + v[1], hz = dz + v[2];
-            const glint_vf ih = glint_vrsqrt(hx * hx + hy * hy + hz * hz);
+            glint_lf hx = dx + v[0], hy = dy + v[1], hz = dz + v[2];
+            const glint_lf ih = glint_lrsqrt(hx * hx + hy * hy + hz * hz);
             hx *= ih, hy *= ih, hz *= ih;
-            glint_vf b1, b2;
-            glint_vi in;
+            glint_lf b1, b2;
+            glint_li in;
             if (curved) { /* the interpolated normal along H */
-                const glint_vf x0 = hx * cx[0][0] + hy * cx[0][1] + hz * cx[0][2];
-                const glint_vf x1 = hx * cx[1][0] + hy * cx[1][1] + hz * cx[1][2];
-                const glint_vf x2 = hx * cx[2][0] + hy * cx[2][1] + hz * cx[2][2];
-                const glint_vf sum = x0 + x1 + x2, is = 1.0f / sum;
+                const glint_lf x0 = hx * cx[0][0] + hy * cx[0][1] + hz * cx[0][2];
+                const glint_lf x1 = hx * cx[1][0] + hy * cx[1][1] + hz * cx[1][2];
+                const glint_lf x2 = hx * cx[2][0] + hy * cx[2][1] + hz * cx[2][2];
+                const glint_lf sum = x0 + x1 + x2, is = 1.0f / sum;
                 b1 = x1 * is, b2 = x2 * is;
                 in = (sum * det > 0.0f) & (x0 * is >= 0.0f) & (b1 >= 0.0f) & (b2 >= 0.0f);
             } else { /* the mirror point of the light and the viewer in the plane */
-                const glint_vf dl = lx * Nc[0] + ly * Nc[1] + lz * Nc[2] - pcn; /* finite lights */
-                const glint_vf ln = dx * Nc[0] + dy * Nc[1] + dz * Nc[2];
-                glint_vf qx, qy, qz;
-                glint_vi ok;
+                const glint_lf dl = lx * Nc[0] + ly * Nc[1] + lz * Nc[2] - pcn; /* finite lights */
+                const glint_lf ln = dx * Nc[0] + dy * Nc[1] + dz * Nc[2];
+                glint_lf qx, qy, qz;
+                glint_li ok;
                 if (vfin) {
                     /* a finite light: towards the eye reflected in the plane; a
                      * directional one: back from the eye along L reflected */
-                    const glint_vf t = dl / (dl + de), u = de / ln;
+                    const glint_lf t = dl / (dl + de), u = de / ln;
                     const float erx = E[0] - 2.0f * de * Nc[0], ery = E[1] - 2.0f * de * Nc[1],
                                 erz = E[2] - 2.0f * de * Nc[2];
                     qx = select(E[0] - (2.0f * ln * Nc[0] - dx) * u, lx + (erx - lx) * t, lfin);
@@ -542,20 +541,20 @@ __kernel void glint_adaptive(__constant glint_gpu_view *view, __global const uin
                     qz = select(E[2] - (2.0f * ln * Nc[2] - dz) * u, lz + (erz - lz) * t, lfin);
                     ok = (de > 0.0f) & select(ln > 0.0f, dl > 0.0f, lfin);
                 } else { /* the viewer at infinity: back from a finite light along V reflected */
-                    const glint_vf u = dl / vn;
+                    const glint_lf u = dl / vn;
                     qx = lx - (2.0f * vn * Nc[0] - v[0]) * u;
                     qy = ly - (2.0f * vn * Nc[1] - v[1]) * u;
                     qz = lz - (2.0f * vn * Nc[2] - v[2]) * u;
                     ok = lfin & (dl > 0.0f) & (vn > 0.0f);
                 }
-                const glint_vf rx = qx - P[0][0], ry = qy - P[0][1], rz = qz - P[0][2];
-                const glint_vf r1 = rx * e1[0] + ry * e1[1] + rz * e1[2];
-                const glint_vf r2 = rx * e2[0] + ry * e2[1] + rz * e2[2];
+                const glint_lf rx = qx - P[0][0], ry = qy - P[0][1], rz = qz - P[0][2];
+                const glint_lf r1 = rx * e1[0] + ry * e1[1] + rz * e1[2];
+                const glint_lf r2 = rx * e2[0] + ry * e2[1] + rz * e2[2];
                 b1 = (d22 * r1 - d12 * r2) / gden, b2 = (d11 * r2 - d12 * r1) / gden;
                 in = ok & (gden > 0.0f) & (b1 >= 0.0f) & (b2 >= 0.0f) & (b1 + b2 <= 1.0f);
             }
             in &= live & isfinite(b1) & isfinite(b2);
-            if (!glint_any(in))
+            if (!glint_any8(in))
                 continue;
             const int m[8] = {in.s0, in.s1, in.s2, in.s3, in.s4, in.s5, in.s6, in.s7};
             const float p1[8] = {b1.s0, b1.s1, b1.s2, b1.s3, b1.s4, b1.s5, b1.s6, b1.s7};
@@ -579,9 +578,9 @@ __kernel void glint_adaptive(__constant glint_gpu_view *view, __global const uin
                 for (int j = 0; j < 3; ++j)
                     c[3 * k + j] = vout[(f0 + (uint)j) * st + idx[3 * t + k]];
             const glint_vi ids = (glint_vi)(int)(t | (back ? GLINT_VIS_BACK : 0u));
-            for (int b0 = 0; b0 < ns && !pixel; b0 += 8) {
-                float l1[8], l2[8];
-                for (int j = 0; j < 8; ++j) { /* short batches repeat the centroid */
+            for (int b0 = 0; b0 < ns && !pixel; b0 += GLINT_LANES) {
+                float l1[GLINT_LANES], l2[GLINT_LANES];
+                for (int j = 0; j < GLINT_LANES; ++j) { /* short batches repeat the centroid */
                     const int s = b0 + j < ns ? b0 + j : 3;
                     l1[j] = s1[s], l2[j] = s2[s];
                 }

@@ -1,4 +1,4 @@
-/* shadow.cl: the casting lights at 8 points, each weighted by its
+/* shadow.cl: the casting lights at GLINT_LANES points, each weighted by its
  * visibility from its shadow map (scene conventions, "Shadows";
  * docs/pipeline.md, "Shadows"). The maps are depth-only renders of glint's
  * own raster from each light (host/shadow.c); a point is tested per pixel,
@@ -17,10 +17,6 @@
  *
  * Uses: glint_abi.h, glint_target.h, lighting.cl.
  */
-#if GLINT_LANES != 8 /* its pixel blocks are 8 wide (glint_target.h) */
-#error "built with GLINT_LANES 8 only"
-#endif
-
 #ifndef GLINT_SHADOWS
 #define GLINT_SHADOWS 0 /* some light casts: shade.cl adds the casting lights here */
 #endif
@@ -31,12 +27,12 @@
         __global const glint_gpu_shadow *restrict shadows, __global const float *restrict maps
 
 #if GLINT_SHADOWS
-/* The visibility of shadow record sh's light at 8 points (world position,
+/* The visibility of shadow record sh's light at GLINT_LANES points (world position,
  * unit normal) in the lanes of on, 1 elsewhere. The bias is applied in view
  * distance and then turned into the map's z, so that each tap is one
  * compare: a tap lights the point when the map's z (the nearest surface,
  * 0 where none) is at most the biased point's. */
-GLINT_INLINE glint_vf glint_shadow_vis8(__global const glint_gpu_shadow *restrict sh,
+GLINT_INLINE glint_vf glint_shadow_vis(__global const glint_gpu_shadow *restrict sh,
                                         __global const float *restrict maps, glint_vf px,
                                         glint_vf py, glint_vf pz, glint_vf nx, glint_vf ny,
                                         glint_vf nz, glint_vi on)
@@ -64,19 +60,19 @@ GLINT_INLINE glint_vf glint_shadow_vis8(__global const glint_gpu_shadow *restric
         const glint_vi fz = select((glint_vi)4, (glint_vi)5, dz < 0.0f);
         face = select(select(fz, fy, ay >= az), fx, (ax >= ay) & (ax >= az));
     }
-    uint f[8];
-    glint_lanes_u(face, f);
+    uint f[GLINT_LANES];
+    glint_lanes_v(face, f);
     /* the lanes that need no test take the first testing lane's face, so a
      * block whose points all fall on one face (most of them) loads each of
      * its matrix's elements once instead of gathering it */
     bool one_face = true;
     {
-        int nd[8];
-        vstore8(need, 0, nd);
+        int nd[GLINT_LANES];
+        GLINT_VN(vstore)(need, 0, nd);
         uint f0 = 0;
-        for (int j = 7; j >= 0; --j)
+        for (int j = GLINT_LANES - 1; j >= 0; --j)
             f0 = nd[j] ? f[j] : f0;
-        for (int j = 0; j < 8; ++j) {
+        for (int j = 0; j < GLINT_LANES; ++j) {
             one_face = one_face && (!nd[j] || f[j] == f0);
             f[j] = nd[j] ? f[j] : f0;
         }
@@ -84,10 +80,10 @@ GLINT_INLINE glint_vf glint_shadow_vis8(__global const glint_gpu_shadow *restric
     glint_vf m[16];
     __global const float *restrict mb = &sh->m[0][0];
     for (int k = 0; k < 16; ++k) {
-        uint e[8];
-        for (int j = 0; j < 8; ++j)
+        uint e[GLINT_LANES];
+        for (int j = 0; j < GLINT_LANES; ++j)
             e[j] = f[j] * 16u + (uint)k;
-        m[k] = sh->faces == GLINT_SHADOW_FACES ? glint_gather_u(mb, 0, 0, e, one_face)
+        m[k] = sh->faces == GLINT_SHADOW_FACES ? glint_gatherv_u(mb, 0, 0, e, one_face)
                                                : (glint_vf)mb[k];
     }
     /* the texel's world size at P: its view distance times the per-unit size */
@@ -106,8 +102,8 @@ GLINT_INLINE glint_vf glint_shadow_vis8(__global const glint_gpu_shadow *restric
         return one; /* outside every map: lit */
     const int res = (int)sh->res, r = (int)sh->radius;
     const glint_vf fres = (float)res;
-    const glint_vi ix = min(convert_int8((x * 0.5f + 0.5f) * fres), (glint_vi)(res - 1));
-    const glint_vi iy = min(convert_int8((0.5f - y * 0.5f) * fres), (glint_vi)(res - 1));
+    const glint_vi ix = min(GLINT_VN(convert_int)((x * 0.5f + 0.5f) * fres), (glint_vi)(res - 1));
+    const glint_vi iy = min(GLINT_VN(convert_int)((0.5f - y * 0.5f) * fres), (glint_vi)(res - 1));
     /* the biased view distance, back to the map's z */
     const float n = sh->near_z, fz = sh->far_z;
     const glint_vf d = sh->ortho ? fz - z * (fz - n) : n * fz / (z * (fz - n) + n);
@@ -116,25 +112,24 @@ GLINT_INLINE glint_vf glint_shadow_vis8(__global const glint_gpu_shadow *restric
     zq = select((glint_vf)INFINITY, glint_vmax(zq, zero), sh->ortho ? (glint_vi)-1 : dq > 0.0f);
     glint_vi base = (glint_vi)(int)sh->offset[0];
     if (sh->faces == GLINT_SHADOW_FACES) {
-        uint o[8];
-        for (int j = 0; j < 8; ++j)
-            o[j] = sh->offset[f[j]];
-        base = (glint_vi)((int)o[0], (int)o[1], (int)o[2], (int)o[3], (int)o[4], (int)o[5],
-                          (int)o[6], (int)o[7]);
+        int o[GLINT_LANES];
+        for (int j = 0; j < GLINT_LANES; ++j)
+            o[j] = (int)sh->offset[f[j]];
+        base = GLINT_VN(vload)(0, o);
     }
     glint_vf lit = zero;
     for (int oy = -r; oy <= r; ++oy) {
         const glint_vi row = base + clamp(iy + oy, 0, res - 1) * res;
         for (int ox = -r; ox <= r; ++ox) {
-            uint at[8];
-            glint_lanes_u(row + clamp(ix + ox, 0, res - 1), at);
-            lit += select(zero, one, glint_gather(maps, 0, 0, at) <= zq);
+            uint at[GLINT_LANES];
+            glint_lanes_v(row + clamp(ix + ox, 0, res - 1), at);
+            lit += select(zero, one, glint_gatherv(maps, 0, 0, at) <= zq);
         }
     }
     return select(one, lit * (1.0f / (float)((2 * r + 1) * (2 * r + 1))), need);
 }
 
-/* Adds the casting lights' sums at the 8 points of p (world position and
+/* Adds the casting lights' sums at the GLINT_LANES points of p (world position and
  * unit normal px..nz) into *sum, each light's weighted by its visibility
  * (casters: one light per group, group j the light of record j). */
 GLINT_INLINE void glint_shadow_lights(__constant glint_gpu_view *view, const glint_vpoint *p,
@@ -154,7 +149,7 @@ GLINT_INLINE void glint_shadow_lights(__constant glint_gpu_view *view, const gli
                                        (part.sr != 0.0f) | (part.sg != 0.0f) | (part.sb != 0.0f));
         if (!glint_any(adds))
             continue;
-        const glint_vf vis = glint_shadow_vis8(&shadows[j], maps, px, py, pz, nx, ny, nz, adds);
+        const glint_vf vis = glint_shadow_vis(&shadows[j], maps, px, py, pz, nx, ny, nz, adds);
         part.dr *= vis, part.dg *= vis, part.db *= vis;
         part.sr *= vis, part.sg *= vis, part.sb *= vis;
         glint_vsum_add(sum, &part);

@@ -322,14 +322,14 @@ assert "-DGLINT_HAS_POSITIONAL=1" in d["kernel_options"], d  # the quad has a po
 
   # the vertex width: either one by name, the same image, the JSON says which ran
   for l in 8 16; do
-    run 0 "render --vertex-lanes $l" render "$quad" -o "$tmp/vl$l.png" --width 64 --height 36 \
-      --vertex-lanes $l --json
-    json_check "--vertex-lanes $l: the JSON names it" "assert d['vertex_lanes'] == $l, d"
+    run 0 "render --lanes $l" render "$quad" -o "$tmp/vl$l.png" --width 64 --height 36 \
+      --lanes $l --json
+    json_check "--lanes $l: the JSON names it" "assert d['lanes'] == $l, d"
   done
-  if cmp -s "$tmp/vl8.png" "$tmp/vl16.png"; then ok "--vertex-lanes 8 and 16: the same bytes"
-  else bad "--vertex-lanes 8 and 16: the same bytes"; fi
-  run 2 "render --vertex-lanes 4 -> 2" render "$quad" -o "$tmp/vl.png" --vertex-lanes 4
-  expect_stderr "--vertex-lanes 4: names the choices" "'auto', '8' or '16'"
+  if cmp -s "$tmp/vl8.png" "$tmp/vl16.png"; then ok "--lanes 8 and 16: the same bytes"
+  else bad "--lanes 8 and 16: the same bytes"; fi
+  run 2 "render --lanes 4 -> 2" render "$quad" -o "$tmp/vl.png" --lanes 4
+  expect_stderr "--lanes 4: names the choices" "'auto', '8' or '16'"
 
   # buffer URIs outside the scene's directory: refused, unless allowed
   mkdir -p "$tmp/uri/scene"

@@ -162,9 +162,9 @@ static void test_absurd_sizes(void **state)
     rd.interp = (glint_interp)7;
     assert_int_equal(glint_render(e->ctx, s, &rd, f), GLINT_ERROR_INVALID_ARGUMENT);
     rd.interp = GLINT_INTERP_PERSPECTIVE;
-    rd.vertex_lanes = 4; /* 0, 8 or 16 */
+    rd.lanes = 4; /* 0, 8 or 16 */
     assert_int_equal(glint_render(e->ctx, s, &rd, f), GLINT_ERROR_INVALID_ARGUMENT);
-    assert_non_null(strstr(e->last_error, "vertex lanes 4"));
+    assert_non_null(strstr(e->last_error, "lanes 4: 0 (the device"));
     assert_int_equal(glint_render(e->ctx, NULL, NULL, f), GLINT_ERROR_INVALID_ARGUMENT);
     glint_frame_destroy(f);
     glint_scene_destroy(s);

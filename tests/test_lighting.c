@@ -156,11 +156,11 @@ static float *vertex_out_staged(test_env *e, glint_scene *s, const glint_kernel_
     glint_render_stats st = GLINT_RENDER_STATS_INIT;
     glint_render_desc d = GLINT_RENDER_DESC_INIT;
     d.light_staging = local ? GLINT_LIGHT_STAGING_LOCAL : GLINT_LIGHT_STAGING_GLOBAL;
-    d.vertex_lanes = lanes;
+    d.lanes = lanes;
     glint_frame *f = test_render_with(e, s, 32, 32, &d, extra);
     assert_int_equal(glint_frame_get_stats(f, &st), GLINT_OK);
     assert_int_equal(st.light_tiles, local);
-    assert_int_equal(st.vertex_lanes, lanes ? lanes : e->ctx->vertex_lanes);
+    assert_int_equal(st.lanes, lanes ? lanes : e->ctx->lanes);
     float *vout = test_vertex_out(e, s, f);
     glint_frame_destroy(f);
     return vout;
@@ -239,7 +239,7 @@ static void check_config(test_env *e, const config *cf)
           *all = vertex_out(e, s, &no_cull), *tiles = vertex_out_staged(e, s, NULL, true, 0);
     /* the other vertex width than the device's default (both are in use:
      * 16 on AVX-512 CPUs, 8 elsewhere), staged or not by turns */
-    const uint32_t other = e->ctx->vertex_lanes == 16 ? 8 : 16;
+    const uint32_t other = e->ctx->lanes == 16 ? 8 : 16;
     float *wide = vertex_out_staged(e, s, NULL, cf->lights_mask % 2 == 1, other);
     int bad = 0;
     double lit, lit_gen;

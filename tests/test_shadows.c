@@ -10,7 +10,8 @@
  *   no shadowed pixel, and has some with the bias off (the test can fail);
  * - peter-panning: the gap at a wall's foot is at most the bias plus a
  *   texel; light leaks: a slab thicker than the bias shadows all below it;
- * - glass casts nothing; the same bytes on every run and work-group size;
+ * - glass casts nothing; the same bytes on every run, work-group size and
+ *   lane width;
  * - a frame keeps the maps nothing changed for, with a fresh frame's bytes;
  * - the camera's programs draw the maps: the maps and bytes of their own;
  * - bad settings get clear errors; no shadow work where no light casts. */
@@ -498,6 +499,52 @@ static size_t programs_with(const glint_context *ctx, glint_program_kind kind, c
     return n;
 }
 
+/* The same bytes at 8 and 16 lanes (docs/pipeline.md, "Lanes"): the
+ * casting lights' pass of a Gouraud frame, per-pixel shading (each with the
+ * point light's cube faces gathered per lane) and adaptive shading, at a
+ * size whose last 16-lane block holds 11 pixels (63 x 37 = 2331 = 145 x 16
+ * + 11: both of its halves partly stored) and at W x H; the 16-lane renders build the shade
+ * program at 16 where it has no adaptive estimate. */
+static void test_lanes(void **state)
+{
+    test_env *e = *state;
+    glint_scene *s = occluder_scene(e, GLINT_LIGHT_TYPE_POINT);
+    /* nearer, so that the floor reaches the image's last pixels */
+    look_from(s, (const double[3]){0.5, 3.5, 4.0}, (const double[3]){0, 0.5, 0});
+    const glint_shading modes[] = {GLINT_SHADING_GOURAUD, GLINT_SHADING_PHONG,
+                                   GLINT_SHADING_ADAPTIVE};
+    const uint32_t sizes[2][2] = {{63, 37}, {W, H}};
+    for (size_t m = 0; m < sizeof modes / sizeof modes[0]; ++m)
+        for (int z = 0; z < 2; ++z) {
+            const uint32_t w = sizes[z][0], h = sizes[z][1];
+            uint8_t *img[2];
+            for (int k = 0; k < 2; ++k) {
+                glint_render_desc rd = GLINT_RENDER_DESC_INIT;
+                rd.shadow_resolution = 256;
+                rd.shading = modes[m];
+                rd.lanes = k ? 16 : 8;
+                glint_frame *f = test_render(e, s, w, h, &rd);
+                glint_render_stats st = GLINT_RENDER_STATS_INIT;
+                assert_int_equal(glint_frame_get_stats(f, &st), GLINT_OK);
+                assert_int_equal(st.lanes, rd.lanes);
+                assert_int_equal(st.shadow_lights, 1);
+                img[k] = test_rgb8_copy(f);
+                glint_frame_destroy(f);
+            }
+            if (memcmp(img[0], img[1], (size_t)w * h * 3))
+                fail_msg("shading %d at %u x %u: 8 and 16 lanes differ", (int)modes[m], w, h);
+            free(img[0]);
+            free(img[1]);
+        }
+    assert_true(programs_with(e->ctx, GLINT_PROGRAM_SHADE, "-DGLINT_ADAPTIVE=0") > 0 &&
+                programs_with(e->ctx, GLINT_PROGRAM_SHADE, "-DGLINT_LANES=16") > 0);
+    assert_int_equal(programs_with(e->ctx, GLINT_PROGRAM_SHADE, "-DGLINT_ADAPTIVE=1 "
+                                                                "-DGLINT_SHADE_PASS=0 "
+                                                                "-DGLINT_LANES=16"),
+                     0);
+    glint_scene_destroy(s);
+}
+
 /* The camera's programs draw the maps (in a map's view the vertex kernel
  * transforms alone and the raster writes depth alone): for each kind of
  * light, Gouraud and per pixel, the same maps and the same bytes as the
@@ -729,7 +776,7 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_visibility),       cmocka_unit_test(test_acne),
         cmocka_unit_test(test_contact_and_leaks), cmocka_unit_test(test_glass_casts_none),
         cmocka_unit_test(test_deterministic),    cmocka_unit_test(test_kept_maps),
-        cmocka_unit_test(test_maps_share_programs),
+        cmocka_unit_test(test_maps_share_programs), cmocka_unit_test(test_lanes),
         cmocka_unit_test(test_settings_and_errors),
     };
     return test_main(argc, argv, "shadows", tests, test_env_setup, test_env_teardown);

@@ -46,9 +46,9 @@ const char usage_render[] =
     "      --light-staging WHERE auto (default: local memory on GPUs, else global),\n"
     "                            global or local: where the vertex stage reads the\n"
     "                            lights (the same image either way)\n"
-    "      --vertex-lanes N      auto (default: 16 on an AVX-512 CPU, else 8), 8 or\n"
-    "                            16: the vertices a vertex work-item lights at once\n"
-    "                            (the same image either way)\n"
+    "      --lanes N             auto (default: 16 on an AVX-512 CPU, else 8), 8 or\n"
+    "                            16: the vertices or pixels a work-item lights at\n"
+    "                            once (the same image either way)\n"
     "      --allow-outside-uris  let the glTF's buffer URIs name files outside its\n"
     "                            directory tree (absolute paths, ../, file:); refused\n"
     "                            by default\n"
@@ -79,7 +79,7 @@ typedef struct render_opts {
     glint_shading shading;
     glint_kernel kernel;
     glint_light_staging staging;
-    uint32_t lanes; /* --vertex-lanes: 0 (auto), 8 or 16 */
+    uint32_t lanes; /* --lanes: 0 (auto), 8 or 16 */
     glint_refraction refraction;
     glint_shadows shadows;
     long shadow_res, shadow_filter, shadow_redraw;
@@ -101,7 +101,7 @@ static int parse_render_args(int argc, char **argv, render_opts *o)
         {"shading", required_argument, NULL, OPT_SHADING},
         {"kernel", required_argument, NULL, OPT_KERNEL},
         {"light-staging", required_argument, NULL, OPT_LIGHT_STAGING},
-        {"vertex-lanes", required_argument, NULL, OPT_VERTEX_LANES},
+        {"lanes", required_argument, NULL, OPT_LANES},
         {"area-samples", required_argument, NULL, OPT_AREA_SAMPLES},
         {"refraction", required_argument, NULL, OPT_REFRACTION},
         {"shadows", required_argument, NULL, OPT_SHADOWS},
@@ -186,13 +186,13 @@ static int parse_render_args(int argc, char **argv, render_opts *o)
                                    optarg);
             o->staging = (glint_light_staging)i;
             break;
-        case OPT_VERTEX_LANES:
+        case OPT_LANES:
             if (!strcmp(optarg, "auto"))
                 o->lanes = 0;
             else if (!strcmp(optarg, "8") || !strcmp(optarg, "16"))
                 o->lanes = (uint32_t)atoi(optarg);
             else
-                return usage_error(cmd, "--vertex-lanes must be 'auto', '8' or '16', not '%s'",
+                return usage_error(cmd, "--lanes must be 'auto', '8' or '16', not '%s'",
                                    optarg);
             break;
         case OPT_REFRACTION:
@@ -283,7 +283,7 @@ static int render_frames(cli_log *lg, glint_context *ctx, glint_scene *scene, gl
         rd.shading = o->shading;
         rd.kernel = o->kernel;
         rd.light_staging = o->staging;
-        rd.vertex_lanes = o->lanes;
+        rd.lanes = o->lanes;
         rd.encode = &o->post.d;
         rd.refraction = o->refraction;
         rd.shadows = o->shadows;
@@ -425,7 +425,7 @@ static void report_json(const render_opts *o, glint_context *ctx, const glint_sc
     jw_str(&w, "shading", shading_names[o->shading]);
     jw_str(&w, "kernel", kernel_names[o->kernel]);
     jw_str(&w, "light_staging", st[0].light_tiles ? "local" : "global");
-    jw_uint(&w, "vertex_lanes", st[0].vertex_lanes);
+    jw_uint(&w, "lanes", st[0].lanes);
     jw_str(&w, "refraction", refraction_names[o->refraction]);
     jw_str(&w, "shadows", shadows_names[o->shadows]);
     jw_uint(&w, "shadow_lights", last->shadow_lights);

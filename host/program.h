@@ -116,17 +116,20 @@ static inline bool glint__raster_two_sided(const glint_kernel_features *f)
     return (f->general || f->two_sided) && !f->per_pixel && !f->depth_only;
 }
 /* The lanes kind's program is built with for f (GLINT_LANES): f's width
- * for the vertex program, and for the shade program but where it holds
- * adaptive shading's estimate (its batches of samples are mostly 8 or
- * fewer: 16 lanes would light twice the points for the same answer); 8
- * for the others, whose pixel blocks are 8 wide. */
+ * for the vertex program, and for the shade program of per-pixel shading
+ * (0.75-0.83 of its 8-lane time on Zen 4); 8 for the others: the shade
+ * program of a Gouraud frame's casting lights (16 lanes bought 5% of that
+ * pass, its map taps being gathers, and cost its first build ~0.2 s) or of
+ * adaptive shading (its estimate's batches of samples are mostly 8 or
+ * fewer: 16 lanes would light twice the points for the same answer), and
+ * the programs whose pixel blocks are 8 wide. */
 static inline uint32_t glint__program_lanes(glint_program_kind kind,
                                             const glint_kernel_features *f)
 {
     const bool wide = f && f->lanes == 16;
     if (kind == GLINT_PROGRAM_VERTEX)
         return wide ? 16 : 8;
-    return kind == GLINT_PROGRAM_SHADE && wide && !f->adaptive ? 16 : 8;
+    return kind == GLINT_PROGRAM_SHADE && wide && f->per_pixel && !f->adaptive ? 16 : 8;
 }
 
 /* The camera's raster program draws the shadow maps as well (in a map's

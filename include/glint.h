@@ -525,8 +525,8 @@ typedef struct glint_render_stats {
                                    scene and its light's view are unchanged
                                    (glint_render_desc.shadow_redraw) */
     uint32_t lanes; /* the points a work-item of the vertex stage lit at once: 8 or 16
-                       (glint_render_desc.lanes; the shade pass's are the same
-                       where it ran in the shade program, else 8) */
+                       (glint_render_desc.lanes; per-pixel shading's pass ran
+                       at the same width unless the lit raster held it: 8) */
 } glint_render_stats;
 #define GLINT_RENDER_STATS_INIT GLINT_INIT_(glint_render_stats)
 
@@ -601,11 +601,11 @@ typedef struct glint_render_desc {
                                    glint_scene_* change since) and their light's view
                                    would draw the same; 1 = draw every map (timing) */
     /* The points a work-item lights at once, one per vector lane: the vertices
-     * of the vertex stage, the pixels of per-pixel shading and of the casting
-     * lights' pass; 8 or 16; 0 = the device's own width (16 on a CPU device
-     * whose native float vector holds 16, an AVX-512 one; else 8), where the
-     * stage's program has that choice (docs/pipeline.md, "Lanes"). The image
-     * is the same bit for bit either way. */
+     * of the vertex stage and the pixels of per-pixel shading's pass; 8 or 16;
+     * 0 = the device's own width (16 on a CPU device whose native float vector
+     * holds 16, an AVX-512 one; else 8), where the stage's program has that
+     * choice (docs/pipeline.md, "Lanes"). The image is the same bit for bit
+     * either way. */
     uint32_t lanes;
 } glint_render_desc;
 #define GLINT_RENDER_DESC_INIT GLINT_INIT_(glint_render_desc)

@@ -499,12 +499,13 @@ static size_t programs_with(const glint_context *ctx, glint_program_kind kind, c
     return n;
 }
 
-/* The same bytes at 8 and 16 lanes (docs/pipeline.md, "Lanes"): the
- * casting lights' pass of a Gouraud frame, per-pixel shading (each with the
- * point light's cube faces gathered per lane) and adaptive shading, at a
- * size whose last 16-lane block holds 11 pixels (63 x 37 = 2331 = 145 x 16
- * + 11: both of its halves partly stored) and at W x H; the 16-lane renders build the shade
- * program at 16 where it has no adaptive estimate. */
+/* The same bytes at 8 and 16 lanes (docs/pipeline.md, "Lanes"): Gouraud
+ * with the casting lights' pass (its vertex stage at the width asked for),
+ * per-pixel shading (its shade program at that width: the point light's
+ * cube faces gathered per lane) and adaptive shading, at a size whose last
+ * 16-pixel block holds 11 pixels (63 x 37 = 2331 = 145 x 16 + 11: both of
+ * its halves partly stored) and at W x H; only per-pixel shading builds
+ * the shade program at 16. */
 static void test_lanes(void **state)
 {
     test_env *e = *state;
@@ -536,10 +537,10 @@ static void test_lanes(void **state)
             free(img[0]);
             free(img[1]);
         }
-    assert_true(programs_with(e->ctx, GLINT_PROGRAM_SHADE, "-DGLINT_ADAPTIVE=0") > 0 &&
-                programs_with(e->ctx, GLINT_PROGRAM_SHADE, "-DGLINT_LANES=16") > 0);
-    assert_int_equal(programs_with(e->ctx, GLINT_PROGRAM_SHADE, "-DGLINT_ADAPTIVE=1 "
-                                                                "-DGLINT_SHADE_PASS=0 "
+    assert_int_equal(programs_with(e->ctx, GLINT_PROGRAM_SHADE, "-DGLINT_SHADE_PASS=1 "
+                                                                "-DGLINT_LANES=16"),
+                     1);
+    assert_int_equal(programs_with(e->ctx, GLINT_PROGRAM_SHADE, "-DGLINT_SHADE_PASS=0 "
                                                                 "-DGLINT_LANES=16"),
                      0);
     glint_scene_destroy(s);

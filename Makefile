@@ -238,7 +238,7 @@ BENCH_PACKAGES := gnuplot-nox
 BENCH := $(BUILD_DIR)/glint-bench
 BENCH_OBJ := $(patsubst %.c,$(BUILD_DIR)/%.o,bench/glint_bench.c bench/runner.c bench/suite_speed.c \
              bench/suite_accuracy.c bench/suite_models.c bench/suite_dither.c \
-             bench/suite_transparency.c bench/suite_shadows.c bench/suite_lanes.c \
+             bench/suite_transparency.c bench/suite_shadows.c \
              bench/report.c host/cli/shared.c) \
              $(BUILD_DIR)/bench/accuracy.o \
              $(BUILD_DIR)/bench/eye.o $(BUILD_DIR)/tests/reference.o

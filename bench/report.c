@@ -189,7 +189,7 @@ int write_dat(bench *b)
 
 /* The case c is measured against in the same run: the same scene and size
  * with no light casting (a shadows case), with every kt 0 (a glass case of
- * the transparency suite) or at 8 vertex lanes (a 16-lane case of the
+ * the transparency suite) or at 8 lanes (a 16-lane case of the
  * lanes suite); NULL where there is none. */
 static const speed_result *plain_twin(const bench *b, const speed_result *c)
 {
@@ -217,7 +217,7 @@ static void speed_twins(const bench *b, FILE *f)
         if (!t)
             continue;
         if (!header++)
-            fprintf(f, "against the same scene without shadows or glass, or at 8 vertex lanes "
+            fprintf(f, "against the same scene without shadows or glass, or at 8 lanes "
                        "(frame ratio, best / median; vertex stage, median):\n");
         fprintf(f, "  %-28s %5.2f / %5.2f", c->name, c->g.min / t->g.min, c->g.med / t->g.med);
         if (c->lanes && t->g.stage[0] > 0)

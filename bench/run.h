@@ -8,6 +8,7 @@
  *   suite_dither.c    the post stage's methods
  *   report.c          gnuplot data and the summary table
  *   suite_transparency.c  transmissive spheres and panes against gl-peer sorted
+ *   suite_shadows.c   casting lights against none; 16 lanes against 8
  * accuracy.c (bench.h) is the float64 truth they measure against. */
 #ifndef GLINT_BENCH_RUN_H
 #define GLINT_BENCH_RUN_H
@@ -219,10 +220,10 @@ void run_models(bench *b, char **files, size_t n);
 /* suite_transparency.c */
 size_t transparency_steps(const bench *b);
 void run_transparency(bench *b);
+
+/* suite_shadows.c: the shadows and lanes suites */
 size_t shadows_steps(const bench *b);
 void run_shadows(bench *b);
-
-/* suite_lanes.c */
 size_t lanes_steps(const bench *b);
 void run_lanes(bench *b);
 

@@ -214,8 +214,15 @@ glint_result glint__render(glint_context *ctx, glint_scene *s, const glint_rende
             GLINT_CHECK(r, glint__program_get(ctx, GLINT_PROGRAM_SHADE, &kf, &sprog, &st.build_ms));
     }
     /* its glint_vertex is the vertex stage's (at its lanes: the lit
-     * raster's are 8), unless the desc asks for another width */
-    if (sprog && !kf.light_tiles && (!desc->lanes || desc->lanes == sprog->lanes))
+     * raster's are 8, a Gouraud frame's shade program's too), unless the
+     * desc asks for another width, or the vertex stage lights many lights
+     * (GLINT_CLASS_COPIES_LIGHTS: it is then much of the frame, and a program
+     * at the render's width pays its build back: 100k triangles x 256
+     * lights with 4 casting, vertex stage 13.3 -> 10.8 ms) */
+    const uint32_t want = desc->lanes ? desc->lanes : kf.per_pixel ? 0 : kf.lanes;
+    const bool own_width = want && sprog && want != sprog->lanes &&
+                           (desc->lanes || s->nl >= GLINT_CLASS_COPIES_LIGHTS);
+    if (sprog && !kf.light_tiles && !own_width)
         vprog = sprog;
     else
         GLINT_CHECK(r, glint__program_get(ctx, GLINT_PROGRAM_VERTEX, &kf, &vprog, &st.build_ms));

@@ -610,6 +610,43 @@ static void test_maps_share_programs(void **state)
         }
 }
 
+/* A shadowed Gouraud frame's vertex stage runs in the shade program (8
+ * lanes) but where the scene has GLINT_CLASS_COPIES_LIGHTS lights or more:
+ * then in a vertex program at the device's width; the same bytes. */
+static void test_many_lights_vertex_width(void **state)
+{
+    test_env *e = *state;
+    glint_scene *s = occluder_scene(e, GLINT_LIGHT_TYPE_SPOT);
+    glint_render_desc rd = GLINT_RENDER_DESC_INIT;
+    rd.shadow_resolution = 256;
+    for (int many = 0; many < 2; ++many) {
+        if (many) /* dim point lights around the scene, none casting */
+            for (uint32_t i = 0; s->nl < GLINT_CLASS_COPIES_LIGHTS; ++i) {
+                glint_light_desc l = GLINT_LIGHT_DESC_INIT;
+                l.type = GLINT_LIGHT_TYPE_POINT;
+                l.intensity = 0.05f;
+                l.position[0] = -4.0f + (float)(i % 8), l.position[1] = 2.0f + (float)(i / 8 % 2);
+                l.position[2] = -4.0f + (float)(i / 16);
+                assert_int_equal(glint_scene_add_light(s, &l), GLINT_OK);
+            }
+        uint8_t *img[2];
+        for (int k = 0; k < 2; ++k) {
+            rd.lanes = k ? 8 : 0; /* the default, then 8 */
+            glint_frame *f = test_render(e, s, 63, 37, &rd);
+            glint_render_stats st = GLINT_RENDER_STATS_INIT;
+            assert_int_equal(glint_frame_get_stats(f, &st), GLINT_OK);
+            assert_int_equal(st.shadow_lights, 1);
+            assert_int_equal(st.lanes, k ? 8 : many ? e->ctx->lanes : 8);
+            img[k] = test_rgb8_copy(f);
+            glint_frame_destroy(f);
+        }
+        assert_memory_equal(img[0], img[1], 63 * 37 * 3);
+        free(img[0]);
+        free(img[1]);
+    }
+    glint_scene_destroy(s);
+}
+
 /* Renders s into f with rd: the maps it drew must be drawn, and the image
  * must be the bytes of a fresh frame's render (which draws every map). */
 static void render_kept(test_env *e, glint_scene *s, const glint_render_desc *rd, glint_frame *f,
@@ -778,6 +815,7 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_contact_and_leaks), cmocka_unit_test(test_glass_casts_none),
         cmocka_unit_test(test_deterministic),    cmocka_unit_test(test_kept_maps),
         cmocka_unit_test(test_maps_share_programs), cmocka_unit_test(test_lanes),
+        cmocka_unit_test(test_many_lights_vertex_width),
         cmocka_unit_test(test_settings_and_errors),
     };
     return test_main(argc, argv, "shadows", tests, test_env_setup, test_env_teardown);

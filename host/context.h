@@ -29,9 +29,10 @@ struct glint_context {
     cl_ulong max_alloc, global_mem;
     bool local_mem_dedicated; /* CL_DEVICE_LOCAL_MEM_TYPE is CL_LOCAL (GPUs) */
     bool is_gpu;
-    /* the lanes of the vertex stage and per-pixel shading by default: 16 on
+    /* the device's lanes for the vertex stage and per-pixel shading: 16 on
      * a CPU device whose native float vector holds 16 (AVX-512: 0.76-0.84 of
-     * the 8-lane time on Zen 4, docs/bench.md), else 8 */
+     * the 8-lane time on Zen 4, docs/bench.md), else 8; glint__auto_lanes
+     * takes them where the work is large */
     uint32_t lanes;
     bool allow_outside_uris; /* glint_context_desc's: glTF URIs may leave the scene's tree */
     char device_name[512];

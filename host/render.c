@@ -46,6 +46,12 @@ glint_result glint_frame_get_stats(const glint_frame *f, glint_render_stats *out
     return GLINT_STRUCT_OUT(f->ctx, &f->stats, out);
 }
 
+uint32_t glint__auto_lanes(const glint_scene *s, bool per_pixel)
+{
+    const bool large = per_pixel || (uint64_t)s->nv * s->nl >= GLINT_WIDE_EVALS;
+    return large ? s->ctx->lanes : 8;
+}
+
 void glint__render_features(const glint_scene *s, const glint_render_desc *desc,
                             const glint_kernel_features *extra, glint_kernel_features *kf)
 {
@@ -59,7 +65,7 @@ void glint__render_features(const glint_scene *s, const glint_render_desc *desc,
     kf->light_tiles = !kf->per_pixel &&
                       (desc->light_staging == GLINT_LIGHT_STAGING_LOCAL ||
                        (desc->light_staging == GLINT_LIGHT_STAGING_AUTO && s->ctx->local_mem_dedicated));
-    kf->lanes = desc->lanes ? desc->lanes : s->ctx->lanes;
+    kf->lanes = desc->lanes ? desc->lanes : glint__auto_lanes(s, kf->per_pixel);
     if (extra) {
         kf->coverage = extra->coverage;
         kf->general |= extra->general;

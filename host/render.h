@@ -13,6 +13,15 @@ typedef struct glint_stage_events {
     glint_raster_events raster;
 } glint_stage_events;
 
+/* The vertex-light evaluations a frame's vertex stage must reach before an
+ * automatic width takes the device's 16 lanes: below it the stage costs
+ * about a millisecond at 8 lanes, so the 16-lane program's first build
+ * (its vertex kernel's first launch ~0.23 s longer, Zen 4) would not pay. */
+#define GLINT_WIDE_EVALS (UINT64_C(1) << 21)
+/* The lanes an automatic width gives a render of s (per_pixel: per-pixel
+ * shading, whose pass lights pixels x lights, always large enough): the
+ * device's where the work is large (GLINT_WIDE_EVALS), else 8. */
+uint32_t glint__auto_lanes(const glint_scene *s, bool per_pixel);
 /* The features glint_render uses for s and desc (validated), with extra's
  * forced ones (tests) on top. */
 void glint__render_features(const glint_scene *s, const glint_render_desc *desc,

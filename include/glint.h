@@ -603,9 +603,10 @@ typedef struct glint_render_desc {
     /* The points a work-item lights at once, one per vector lane: the vertices
      * of the vertex stage and the pixels of per-pixel shading's pass; 8 or 16;
      * 0 = the device's own width (16 on a CPU device whose native float vector
-     * holds 16, an AVX-512 one; else 8), where the stage's program has that
-     * choice (docs/pipeline.md, "Lanes"). The image is the same bit for bit
-     * either way. */
+     * holds 16, an AVX-512 one; else 8) where the work is large (per-pixel
+     * shading; 2^21 vertex-light evaluations a frame), else 8, and where the
+     * stage's program has that choice (docs/pipeline.md, "Lanes"). The image
+     * is the same bit for bit either way. */
     uint32_t lanes;
 } glint_render_desc;
 #define GLINT_RENDER_DESC_INIT GLINT_INIT_(glint_render_desc)

@@ -149,7 +149,7 @@ static glint_scene *random_scene(test_env *e, const config *cf, uint32_t nv)
 /* The vertex stage's output of scene s rendered with kernel features extra
  * and the lights read from global memory (local: staged in local memory,
  * and the render must say it did), lanes vertices a work-item (0: the
- * device's default; the render must say which it used). */
+ * automatic width, glint__auto_lanes; the render must say which it used). */
 static float *vertex_out_staged(test_env *e, glint_scene *s, const glint_kernel_features *extra,
                                 bool local, uint32_t lanes)
 {
@@ -160,7 +160,7 @@ static float *vertex_out_staged(test_env *e, glint_scene *s, const glint_kernel_
     glint_frame *f = test_render_with(e, s, 32, 32, &d, extra);
     assert_int_equal(glint_frame_get_stats(f, &st), GLINT_OK);
     assert_int_equal(st.light_tiles, local);
-    assert_int_equal(st.lanes, lanes ? lanes : e->ctx->lanes);
+    assert_int_equal(st.lanes, lanes ? lanes : glint__auto_lanes(s, false));
     float *vout = test_vertex_out(e, s, f);
     glint_frame_destroy(f);
     return vout;
@@ -237,9 +237,9 @@ static void check_config(test_env *e, const config *cf)
     no_cull.no_cull = true;
     float *spec = vertex_out(e, s, NULL), *gen = vertex_out(e, s, &general),
           *all = vertex_out(e, s, &no_cull), *tiles = vertex_out_staged(e, s, NULL, true, 0);
-    /* the other vertex width than the device's default (both are in use:
-     * 16 on AVX-512 CPUs, 8 elsewhere), staged or not by turns */
-    const uint32_t other = e->ctx->lanes == 16 ? 8 : 16;
+    /* the other vertex width than the automatic one (both are in use: 16
+     * on AVX-512 CPUs for large scenes, 8 elsewhere), staged or not by turns */
+    const uint32_t other = glint__auto_lanes(s, false) == 16 ? 8 : 16;
     float *wide = vertex_out_staged(e, s, NULL, cf->lights_mask % 2 == 1, other);
     int bad = 0;
     double lit, lit_gen;

@@ -611,12 +611,41 @@ static void test_maps_share_programs(void **state)
 }
 
 /* A shadowed Gouraud frame's vertex stage runs in the shade program (8
- * lanes) but where the scene has GLINT_CLASS_COPIES_LIGHTS lights or more:
- * then in a vertex program at the device's width; the same bytes. */
+ * lanes) but where the scene has GLINT_CLASS_COPIES_LIGHTS lights or more
+ * (and work enough for the automatic width, GLINT_WIDE_EVALS): then in a
+ * vertex program at the device's width; the same bytes. */
 static void test_many_lights_vertex_width(void **state)
 {
     test_env *e = *state;
     glint_scene *s = occluder_scene(e, GLINT_LIGHT_TYPE_SPOT);
+    { /* a 200 x 200 vertex grid under the floor, hidden from the camera: vertices
+       * enough that 64 lights reach GLINT_WIDE_EVALS */
+        enum { G = 200 };
+        float *p = malloc(sizeof(float) * 3 * G * G);
+        uint32_t *idx = malloc(sizeof(uint32_t) * 6 * (G - 1) * (G - 1));
+        assert_non_null(p);
+        assert_non_null(idx);
+        for (int j = 0; j < G; ++j)
+            for (int i = 0; i < G; ++i) {
+                float *q = &p[3 * (j * G + i)];
+                q[0] = -4.0f + 8.0f * (float)i / (G - 1), q[1] = -2.0f;
+                q[2] = -4.0f + 8.0f * (float)j / (G - 1);
+            }
+        size_t n = 0;
+        for (uint32_t j = 0; j + 1 < G; ++j)
+            for (uint32_t i = 0; i + 1 < G; ++i) {
+                const uint32_t a = j * G + i;
+                const uint32_t t[6] = {a, a + G, a + 1, a + 1, a + G, a + G + 1};
+                memcpy(&idx[n], t, sizeof t);
+                n += 6;
+            }
+        glint_mesh_desc mesh = GLINT_MESH_DESC_INIT;
+        mesh.vertex_count = G * G, mesh.positions = p;
+        mesh.index_count = (uint32_t)n, mesh.indices = idx, mesh.material = 0;
+        assert_int_equal(glint_scene_add_mesh(s, &mesh), GLINT_OK);
+        free(p);
+        free(idx);
+    }
     glint_render_desc rd = GLINT_RENDER_DESC_INIT;
     rd.shadow_resolution = 256;
     for (int many = 0; many < 2; ++many) {
@@ -629,6 +658,8 @@ static void test_many_lights_vertex_width(void **state)
                 l.position[2] = -4.0f + (float)(i / 16);
                 assert_int_equal(glint_scene_add_light(s, &l), GLINT_OK);
             }
+        /* the scene's work takes the device's width (16 on an AVX-512 CPU) */
+        assert_int_equal(glint__auto_lanes(s, false), many ? e->ctx->lanes : 8);
         uint8_t *img[2];
         for (int k = 0; k < 2; ++k) {
             rd.lanes = k ? 8 : 0; /* the default, then 8 */
@@ -636,7 +667,7 @@ static void test_many_lights_vertex_width(void **state)
             glint_render_stats st = GLINT_RENDER_STATS_INIT;
             assert_int_equal(glint_frame_get_stats(f, &st), GLINT_OK);
             assert_int_equal(st.shadow_lights, 1);
-            assert_int_equal(st.lanes, k ? 8 : many ? e->ctx->lanes : 8);
+            assert_int_equal(st.lanes, k ? 8 : many ? glint__auto_lanes(s, false) : 8);
             img[k] = test_rgb8_copy(f);
             glint_frame_destroy(f);
         }

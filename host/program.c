@@ -139,9 +139,10 @@ int glint__program_kind_options(glint_program_kind kind, const glint_kernel_feat
         /* glint_shade only for per-pixel shading */
         return k + snprintf(buf + k, n - (size_t)k,
                             " -DGLINT_SHADOWS=%d -DGLINT_ADAPTIVE=%d -DGLINT_SHADE_PASS=%d "
-                            "-DGLINT_LANES=%u",
+                            "-DGLINT_LANES=%u%s",
                             f->shadows, f->adaptive, f->per_pixel,
-                            (unsigned)glint__program_lanes(kind, f));
+                            (unsigned)glint__program_lanes(kind, f),
+                            f->ad_single ? " -DGLINT_AD_PAIRS=0" : "");
     }
     case GLINT_PROGRAM_RASTER_LIT: {
         glint_kernel_features s = *f;
@@ -155,9 +156,9 @@ int glint__program_kind_options(glint_program_kind kind, const glint_kernel_feat
         return k + snprintf(buf + k, n - (size_t)k,
                             " -DGLINT_TRANSPARENT=1 -DGLINT_REFRACT=%d -DGLINT_FROST=%d "
                             "-DGLINT_SHADOWS=%d -DGLINT_SHADOW_VIS=%d -DGLINT_ADAPTIVE=%d "
-                            "-DGLINT_CLIP=%d -DGLINT_SHADE_PASS=%d",
+                            "-DGLINT_CLIP=%d -DGLINT_SHADE_PASS=%d%s",
                             f->refract, f->frost, f->shadows, f->shadow_vis, f->adaptive,
-                            !f->no_clip, f->per_pixel);
+                            !f->no_clip, f->per_pixel, f->ad_single ? " -DGLINT_AD_PAIRS=0" : "");
     }
     case GLINT_PROGRAM_RASTER: /* and the encode kernels */
         return snprintf(buf, n, "-cl-std=CL1.2 -DGLINT_TWO_SIDED=%d -DGLINT_PER_PIXEL=%d "

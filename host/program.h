@@ -74,6 +74,7 @@ typedef struct glint_kernel_features {
                          band (glint__view_needs_no_clip): the setup's and the raster's
                          clip path left out (GLINT_CLIP=0) */
     bool clip;        /* tests: the clip path kept where the view needs none */
+    bool ad_single;   /* tests: glint_adaptive samples every triangle alone (GLINT_AD_PAIRS=0) */
     bool maps_apart;  /* tests: the shadow maps drawn by programs of their own (the transform
                          alone, depth alone) where the camera's could draw them */
     bool tile_layers; /* transparent, composited within the tile on a CPU: the raster keeps

@@ -70,6 +70,7 @@ void glint__render_features(const glint_scene *s, const glint_render_desc *desc,
         kf->coverage = extra->coverage;
         kf->general |= extra->general;
         kf->no_cull = extra->no_cull;
+        kf->ad_single = extra->ad_single;
     }
     /* casting lights: the shading tests them per pixel; a Gouraud frame
      * adds them per pixel to its vertex colours (coverage draws none) */
@@ -305,8 +306,8 @@ glint_result glint__render(glint_context *ctx, glint_scene *s, const glint_rende
                                        glint__raster_kind(&kf) == GLINT_PROGRAM_RASTER_LIT ? &lit
                                                                                            : NULL,
                                        kf.adaptive ? &ad : NULL, desc->local_size, &ev.raster));
-    if (estimator) { /* one work-item per triangle: it marks its own record only */
-        size_t n = s->nt, ls = 8;
+    if (estimator) { /* a work-item per two triangles: it marks their records only */
+        size_t n = ((size_t)s->nt + 1) / 2, ls = 8;
         GLINT_CHECK(r, glint__launch(ctx, estimator, 1, &n, &ls, &ev.adaptive));
     }
     if (sprog && kf.per_pixel)

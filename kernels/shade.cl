@@ -358,6 +358,9 @@ __kernel void glint_shade(__constant glint_gpu_view *view, __global const uint *
 
 #if GLINT_ADAPTIVE
 #define GLINT_AD_SAMPLES 20 /* the estimator's samples per triangle: 4 fixed, 16 peaks */
+#ifndef GLINT_AD_PAIRS
+#define GLINT_AD_PAIRS 1 /* 0 (tests): every triangle sampled alone */
+#endif
 
 GLINT_INLINE float glint_dot3(const float *a, const float *b)
 {
@@ -372,28 +375,35 @@ GLINT_INLINE void glint_unit3(float *a)
 }
 
 /* The largest error, in output steps after the display transfer, of the
- * vertex colours' interpolation (c: the three vertices' colours in the
- * order of idx, as the setup read them) against the model at the 8 points
- * (l1, l2) of triangle t
- * (ids: its visibility id in every lane): transfer E(sat(scale I)), E
- * sRGB where inv_gamma is 0, else x^inv_gamma; top steps to 1. */
-GLINT_INLINE float glint_adaptive_batch(__constant glint_gpu_view *view,
-                                        __global const uint *restrict idx,
-                                        __global const float *restrict vin,
-                                        __global const uint *restrict vmat,
-                                        __global const glint_gpu_material *restrict materials,
-                                        __global const glint_gpu_light8 *restrict lights,
-                                        GLINT_SHADOW_PARAMS, glint_vi ids, const float *c,
-                                        const float *l1, const float *l2, float scale,
-                                        float inv_gamma, float top)
+ * vertex colours' interpolation against the model at the GLINT_LANES points
+ * (l1, l2) of a batch: the lanes below split are points of the triangle
+ * with colours ca (its three vertices' colours in the order of idx, as the
+ * setup read them), the others of the one with colours cb (ids: each
+ * lane's visibility id); *wa and *wb get the largest over each part (INF
+ * where a lane of it is NaN). Transfer E(sat(scale I)), E sRGB where
+ * inv_gamma is 0, else x^inv_gamma; top steps to 1. */
+GLINT_INLINE void glint_adaptive_batch(__constant glint_gpu_view *view,
+                                       __global const uint *restrict idx,
+                                       __global const float *restrict vin,
+                                       __global const uint *restrict vmat,
+                                       __global const glint_gpu_material *restrict materials,
+                                       __global const glint_gpu_light8 *restrict lights,
+                                       GLINT_SHADOW_PARAMS, glint_vi ids, const float *ca,
+                                       const float *cb, int split, const float *l1,
+                                       const float *l2, float scale, float inv_gamma, float top,
+                                       float *wa, float *wb)
 {
     const glint_vf b1 = GLINT_VN(vload)(0, l1), b2 = GLINT_VN(vload)(0, l2), b0 = 1.0f - b1 - b2;
     glint_vf I[3];
     glint_shade_lanes(view, idx, vin, vmat, materials, lights, casters, shadows, maps, ids, b1, b2,
                       (glint_vi)-1, GLINT_PART_OTHERS, &I[0], &I[1], &I[2]);
+    const glint_vi second = GLINT_IOTA >= split;
     glint_vf worst = 0.0f;
     for (int k = 0; k < 3; ++k) {
-        const glint_vf g = b0 * c[k] + b1 * c[3 + k] + b2 * c[6 + k];
+        const glint_vf c0 = select((glint_vf)ca[k], (glint_vf)cb[k], second);
+        const glint_vf c1 = select((glint_vf)ca[3 + k], (glint_vf)cb[3 + k], second);
+        const glint_vf c2 = select((glint_vf)ca[6 + k], (glint_vf)cb[6 + k], second);
+        const glint_vf g = b0 * c0 + b1 * c1 + b2 * c2;
         const glint_vf x[2] = {clamp(I[k] * scale, 0.0f, 1.0f), clamp(g * scale, 0.0f, 1.0f)};
         glint_vf e[2];
         for (int j = 0; j < 2; ++j) { /* lighting.cl's pow (x <= 0 masked) */
@@ -405,41 +415,41 @@ GLINT_INLINE float glint_adaptive_batch(__constant glint_gpu_view *view,
         }
         worst = glint_vmax(worst, fabs(e[0] - e[1]));
     }
-    /* the largest lane, a NaN one included (it sends the triangle per pixel) */
-    const bool nan = glint_any(isnan(worst));
-    const float w = glint_hmax(worst);
-    return nan ? INFINITY : w * top;
+    /* each part's largest lane (fmax leaves NaN out; a NaN lane sends it per pixel) */
+    const glint_vi nan = isnan(worst);
+    *wa = glint_any(nan & ~second) ? INFINITY : glint_hmax(select(worst, 0.0f, second)) * top;
+    *wb = glint_any(nan & second) ? INFINITY : glint_hmax(select(0.0f, worst, second)) * top;
 }
 
 #endif
 
-/* Adaptive shading's choice, one work-item per triangle, after the raster
- * marked the triangles it shows (seen; docs/pipeline.md, "Adaptive
- * shading"): a seen triangle is lit per pixel (GLINT_TF_PIXEL, and the
- * tiles its box reaches flagged) when the error its vertex
- * colours' interpolation makes, sampled, exceeds limit steps of the
- * output. The samples: the three edge midpoints and the centroid, and
- * where each light's specular lobe may peak inside it: the point whose
- * interpolated normal is along H (H at the centroid; a curved triangle)
- * and the mirror point of the light and the viewer in its plane (a flat
- * one). More peaks inside one triangle than GLINT_AD_SAMPLES leaves room for
- * (16), a clipped triangle, or a
- * non-finite error: per pixel. Transmissive triangles stay per vertex.
- * counts: GLINT_AD_TRI_PIXEL and GLINT_AD_TRI. */
-__kernel void glint_adaptive(__constant glint_gpu_view *view, __global const uint *restrict idx,
-                             __global const float *restrict vin,
-                             __global const uint *restrict vmat,
-                             __global const glint_gpu_material *restrict materials,
-                             __global const glint_gpu_light8 *restrict lights,
-                             GLINT_SHADOW_PARAMS, __global const float *restrict vout,
-                             __global int *restrict tri,
-                             __global const float *restrict tkt, __global uint *restrict counts,
-                             __global const uchar *restrict seen,
-                             __global uchar *restrict tile_flags, float scale, float inv_gamma,
-                             float top, float limit, uint transparent, uint two_sided)
-{
 #if GLINT_ADAPTIVE
-    const uint t = get_global_id(0);
+/* One triangle of glint_adaptive: judged (seen, opaque, not empty), and
+ * then pixel (decided per pixel before any sample: clipped, too many peaks)
+ * or its samples (s1, s2: barycentrics 1 and 2; ns of them) and vertex
+ * colours c, in the order of idx (its record may hold them reordered): the
+ * back side's where the raster lights two sides. */
+typedef struct glint_ad_tri {
+    float s1[GLINT_AD_SAMPLES], s2[GLINT_AD_SAMPLES], c[9];
+    uint t, flags;
+    int ns;
+    bool judged, pixel, back;
+} glint_ad_tri;
+
+GLINT_INLINE void glint_ad_prepare(__constant glint_gpu_view *view,
+                                   __global const uint *restrict idx,
+                                   __global const float *restrict vin,
+                                   __global const uint *restrict vmat,
+                                   __global const glint_gpu_material *restrict materials,
+                                   __global const glint_gpu_light8 *restrict lights,
+                                   __global const float *restrict vout,
+                                   __global const int *restrict tri,
+                                   __global const float *restrict tkt,
+                                   __global uint *restrict counts,
+                                   __global const uchar *restrict seen, uint transparent,
+                                   uint two_sided, uint t, glint_ad_tri *out)
+{
+    out->judged = false;
     if (t >= view->num_triangles)
         return;
     const uint ts = view->tri_stride;
@@ -447,6 +457,7 @@ __kernel void glint_adaptive(__constant glint_gpu_view *view, __global const uin
     if (flags == GLINT_TF_EMPTY || !seen[t] || (transparent && tkt[t] > 0.0f))
         return;
     atomic_inc(&counts[GLINT_AD_TRI]);
+    out->judged = true, out->t = t, out->flags = flags, out->ns = 0;
     bool pixel = (flags & GLINT_TF_DIRECT) == 0; /* clipped: per pixel */
     if (!pixel) {
         const bool back = (flags & GLINT_TF_BACK) != 0;
@@ -499,7 +510,7 @@ __kernel void glint_adaptive(__constant glint_gpu_view *view, __global const uin
         const float d11 = glint_dot3(e1, e1), d12 = glint_dot3(e1, e2), d22 = glint_dot3(e2, e2);
         const float gden = d11 * d22 - d12 * d12, pcn = glint_dot3(Pc, Nc);
         const float de = vfin ? glint_dot3(E, Nc) - pcn : 0.0f, vn = glint_dot3(v, Nc);
-        float s1[GLINT_AD_SAMPLES], s2[GLINT_AD_SAMPLES];
+        float *s1 = out->s1, *s2 = out->s2;
         s1[0] = 0.5f, s2[0] = 0.0f, s1[1] = 0.5f, s2[1] = 0.5f; /* edge midpoints */
         s1[2] = 0.0f, s2[2] = 0.5f, s1[3] = s2[3] = 1.0f / 3.0f; /* and the centroid */
         int ns = 4;
@@ -569,29 +580,104 @@ __kernel void glint_adaptive(__constant glint_gpu_view *view, __global const uin
                 }
         }
         if (!pixel) {
-            /* the vertex colours the setup read, in the order of idx (its
-             * record may hold them reordered): the back side's where the
-             * raster lights two sides */
-            float c[9];
             const uint f0 = back && two_sided ? GLINT_VOUT_BR : GLINT_VOUT_R;
             for (int k = 0; k < 3; ++k)
                 for (int j = 0; j < 3; ++j)
-                    c[3 * k + j] = vout[(f0 + (uint)j) * st + idx[3 * t + k]];
-            const glint_vi ids = (glint_vi)(int)(t | (back ? GLINT_VIS_BACK : 0u));
-            for (int b0 = 0; b0 < ns && !pixel; b0 += GLINT_LANES) {
-                float l1[GLINT_LANES], l2[GLINT_LANES];
-                for (int j = 0; j < GLINT_LANES; ++j) { /* short batches repeat the centroid */
-                    const int s = b0 + j < ns ? b0 + j : 3;
-                    l1[j] = s1[s], l2[j] = s2[s];
-                }
-                pixel = glint_adaptive_batch(view, idx, vin, vmat, materials, lights, casters,
-                                             shadows, maps, ids, c, l1, l2, scale, inv_gamma,
-                                             top) > limit;
-            }
+                    out->c[3 * k + j] = vout[(f0 + (uint)j) * st + idx[3 * t + k]];
         }
+        out->back = back, out->ns = ns;
     }
-    if (pixel) { /* and the tiles its box reaches (every writer stores the same 1) */
-        tri[GLINT_T_FLAGS * ts + t] = (int)(flags | GLINT_TF_PIXEL);
+    out->pixel = pixel;
+}
+
+/* Triangle a alone, batch by batch (short ones repeat the centroid), until
+ * one's error exceeds limit. */
+GLINT_INLINE void glint_ad_sample(__constant glint_gpu_view *view,
+                                  __global const uint *restrict idx,
+                                  __global const float *restrict vin,
+                                  __global const uint *restrict vmat,
+                                  __global const glint_gpu_material *restrict materials,
+                                  __global const glint_gpu_light8 *restrict lights,
+                                  GLINT_SHADOW_PARAMS, float scale, float inv_gamma, float top,
+                                  float limit, glint_ad_tri *a)
+{
+    const glint_vi ids = (glint_vi)(int)(a->t | (a->back ? GLINT_VIS_BACK : 0u));
+    for (int b0 = 0; b0 < a->ns && !a->pixel; b0 += GLINT_LANES) {
+        float l1[GLINT_LANES], l2[GLINT_LANES], w, unused;
+        for (int j = 0; j < GLINT_LANES; ++j) {
+            const int s = b0 + j < a->ns ? b0 + j : 3;
+            l1[j] = a->s1[s], l2[j] = a->s2[s];
+        }
+        glint_adaptive_batch(view, idx, vin, vmat, materials, lights, casters, shadows, maps, ids,
+                             a->c, a->c, GLINT_LANES, l1, l2, scale, inv_gamma, top, &w, &unused);
+        a->pixel = w > limit;
+    }
+}
+#endif
+
+/* Adaptive shading's choice, two triangles per work-item, after the raster
+ * marked the triangles it shows (seen; docs/pipeline.md, "Adaptive
+ * shading"): a seen triangle is lit per pixel (GLINT_TF_PIXEL, and the
+ * tiles its box reaches flagged) when the error its vertex
+ * colours' interpolation makes, sampled, exceeds limit steps of the
+ * output. The samples: the three edge midpoints and the centroid, and
+ * where each light's specular lobe may peak inside it: the point whose
+ * interpolated normal is along H (H at the centroid; a curved triangle)
+ * and the mirror point of the light and the viewer in its plane (a flat
+ * one). More peaks inside one triangle than GLINT_AD_SAMPLES leaves room for
+ * (16), a clipped triangle, or a
+ * non-finite error: per pixel. Transmissive triangles stay per vertex.
+ * counts: GLINT_AD_TRI_PIXEL and GLINT_AD_TRI. Two triangles without peaks
+ * inside are sampled in one batch (their 4 samples each in a half of the
+ * lanes: each lane's value is what a batch of its own triangle gives it),
+ * the others batch by batch alone. */
+__kernel void glint_adaptive(__constant glint_gpu_view *view, __global const uint *restrict idx,
+                             __global const float *restrict vin,
+                             __global const uint *restrict vmat,
+                             __global const glint_gpu_material *restrict materials,
+                             __global const glint_gpu_light8 *restrict lights,
+                             GLINT_SHADOW_PARAMS, __global const float *restrict vout,
+                             __global int *restrict tri,
+                             __global const float *restrict tkt, __global uint *restrict counts,
+                             __global const uchar *restrict seen,
+                             __global uchar *restrict tile_flags, float scale, float inv_gamma,
+                             float top, float limit, uint transparent, uint two_sided)
+{
+#if GLINT_ADAPTIVE
+    glint_ad_tri tr[2];
+    for (int i = 0; i < 2; ++i)
+        glint_ad_prepare(view, idx, vin, vmat, materials, lights, vout, tri, tkt, counts, seen,
+                         transparent, two_sided, 2 * (uint)get_global_id(0) + (uint)i, &tr[i]);
+    const int mid = GLINT_LANES / 2;
+    bool open[2];
+    for (int i = 0; i < 2; ++i)
+        open[i] = tr[i].judged && !tr[i].pixel;
+    if (GLINT_AD_PAIRS && open[0] && open[1] && tr[0].ns <= mid && tr[1].ns <= mid) {
+        float l1[GLINT_LANES], l2[GLINT_LANES], w[2];
+        int id[GLINT_LANES];
+        for (int j = 0; j < GLINT_LANES; ++j) {
+            const glint_ad_tri *q = &tr[j >= mid];
+            const int k = j - (j >= mid ? mid : 0), s = k < q->ns ? k : 3;
+            l1[j] = q->s1[s], l2[j] = q->s2[s];
+            id[j] = (int)(q->t | (q->back ? GLINT_VIS_BACK : 0u));
+        }
+        glint_adaptive_batch(view, idx, vin, vmat, materials, lights, casters, shadows, maps,
+                             GLINT_VN(vload)(0, id), tr[0].c, tr[1].c, mid, l1, l2, scale,
+                             inv_gamma, top, &w[0], &w[1]);
+        tr[0].pixel = w[0] > limit, tr[1].pixel = w[1] > limit;
+    } else {
+        for (int i = 0; i < 2; ++i)
+            if (open[i])
+                glint_ad_sample(view, idx, vin, vmat, materials, lights, casters, shadows, maps,
+                                scale, inv_gamma, top, limit, &tr[i]);
+    }
+    const uint ts = view->tri_stride;
+    for (int i = 0; i < 2; ++i) {
+        if (!tr[i].judged || !tr[i].pixel)
+            continue;
+        /* per pixel, and the tiles its box reaches (every writer stores the same 1) */
+        const uint t = tr[i].t;
+        tri[GLINT_T_FLAGS * ts + t] = (int)(tr[i].flags | GLINT_TF_PIXEL);
         atomic_inc(&counts[GLINT_AD_TRI_PIXEL]);
         const int b0 = tri[GLINT_T_BB0 * ts + t], b1 = tri[GLINT_T_BB1 * ts + t];
         for (int ty = (b0 >> 16) / GLINT_TILE; ty <= (b1 >> 16) / GLINT_TILE; ++ty)

@@ -121,6 +121,45 @@ static void test_adaptive_promise(void **state)
     }
 }
 
+/* glint_adaptive samples two triangles without peaks in one batch: the
+ * same choice as sampling each alone (GLINT_AD_PAIRS=0), triangle for
+ * triangle, so the same bytes and counts, on curved scenes at tolerances
+ * where some triangles go per pixel and some not. */
+static void test_adaptive_pairs(void **state)
+{
+    test_env *e = *state;
+    const char *const scenes[] = {"scenes/demo.gltf", "scenes/area_light.gltf",
+                                  "scenes/shadows.gltf"};
+    for (int k = 0; k < 3; ++k) {
+        glint_scene *s;
+        assert_int_equal(glint_scene_load_file(e->ctx, scenes[k], &s), GLINT_OK);
+        glint_render_desc rd = GLINT_RENDER_DESC_INIT;
+        rd.shading = GLINT_SHADING_ADAPTIVE;
+        rd.tolerance = 0.5f;
+        glint_kernel_features single = {0};
+        single.ad_single = true;
+        uint8_t *img[2];
+        glint_render_stats st[2] = {GLINT_RENDER_STATS_INIT, GLINT_RENDER_STATS_INIT};
+        for (int i = 0; i < 2; ++i) {
+            glint_frame *f = test_render_with(e, s, 200, 120, &rd, i ? &single : NULL);
+            assert_int_equal(glint_frame_get_stats(f, &st[i]), GLINT_OK);
+            img[i] = test_rgb8_copy(f);
+            glint_frame_destroy(f);
+        }
+        printf("  %-24s %llu of %llu triangles per pixel\n", scenes[k],
+               (unsigned long long)st[0].adaptive_pixel_triangles,
+               (unsigned long long)st[0].adaptive_triangles);
+        assert_true(st[0].adaptive_pixel_triangles > 0 &&
+                    st[0].adaptive_pixel_triangles < st[0].adaptive_triangles);
+        assert_int_equal(st[0].adaptive_pixel_triangles, st[1].adaptive_pixel_triangles);
+        assert_int_equal(st[0].adaptive_pixel_pixels, st[1].adaptive_pixel_pixels);
+        assert_memory_equal(img[0], img[1], 200 * 120 * 3);
+        free(img[0]);
+        free(img[1]);
+        glint_scene_destroy(s);
+    }
+}
+
 /* A tolerance no error reaches leaves every triangle Gouraud: the bytes
  * of the Gouraud frame, none lit per pixel; the same bytes on a second
  * render; a tolerance outside 0.01..255 is refused. */
@@ -213,7 +252,7 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_quad_highlight),    cmocka_unit_test(test_tessellated_quad),
         cmocka_unit_test(test_curved_area_light), cmocka_unit_test(test_two_sided),
         cmocka_unit_test(test_demo_many_lights),  cmocka_unit_test(test_primitives),
-        cmocka_unit_test(test_adaptive_promise),  cmocka_unit_test(test_adaptive_gouraud_limit),
+        cmocka_unit_test(test_adaptive_promise),  cmocka_unit_test(test_adaptive_pairs), cmocka_unit_test(test_adaptive_gouraud_limit),
     };
     return test_main(argc, argv, "shading", tests, test_env_setup, test_env_teardown);
 }

@@ -225,8 +225,9 @@ glint_result glint__render(glint_context *ctx, glint_scene *s, const glint_rende
      * desc asks for another width, or the vertex stage lights many lights
      * (GLINT_CLASS_COPIES_LIGHTS: it is then much of the frame, and a program
      * at the render's width pays its build back: 100k triangles x 256
-     * lights with 4 casting, vertex stage 13.3 -> 10.8 ms) */
-    const uint32_t want = desc->lanes ? desc->lanes : kf.per_pixel ? 0 : kf.lanes;
+     * lights with 4 casting, vertex stage 19.6 -> 9.7 ms); per-pixel
+     * shading's vertex stage only transforms, so auto asks nothing of it */
+    const uint32_t want = kf.per_pixel && !desc->lanes ? 0 : kf.lanes;
     const bool own_width = want && sprog && want != sprog->lanes &&
                            (desc->lanes || s->nl >= GLINT_CLASS_COPIES_LIGHTS);
     if (sprog && !kf.light_tiles && !own_width)

@@ -1,12 +1,12 @@
-/* glint_target.h: the one home of target quirks and of the 8-lane helpers
+/* glint_target.h: the one home of target quirks and of the lane helpers
  * every stage shares, so the model code (lighting.cl, raster.cl) reads the
  * same on every device. Included by each kernel program after glint_abi.h
  * (host/program.c lists every program's files in order).
  *
  * What is here and why:
- *  - explicit float8/int8 lanes (glint_vf, glint_vi): PoCL keeps explicit
- *    vectors as SIMD, but does not vectorize its work-item loop around a
- *    loop over lights or triangles;
+ *  - explicit float8/int8 or float16/int16 lanes (glint_vf, glint_vi;
+ *    GLINT_LANES): PoCL keeps explicit vectors as SIMD, but does not
+ *    vectorize its work-item loop around a loop over lights or triangles;
  *  - movmskps by name on x86 with AVX (GLINT_X86_MOVMSK): LLVM lowers the
  *    portable OR tree of glint_any to a chain of extracts there;
  *  - vmaskmovps by name for the blocks at the image's right edge
@@ -35,11 +35,12 @@
 #define GLINT_BODY static __attribute__((noinline))
 
 /* GLINT_LANES: the points a vector of the lighting holds, 8 or 16. The
- * vertex program is built with the width that measured fastest on the
- * device (host/program.c, glint__lanes); every other program holds
- * pixel blocks of 8 and is built with 8. A lane's arithmetic is the same at
- * either width (no operation mixes lanes but the blocks' bounds, which
- * only skip exact zeros), so both give the same bits. GLINT_VN(f) names
+ * vertex program and per-pixel shading's shade program are built with the
+ * render's width (host/program.h, glint__program_lanes); every other
+ * program is built with 8 (the raster's pixel blocks are 8 wide). A lane's
+ * arithmetic is the same at either width (the operations that mix lanes
+ * are the blocks' bounds, which only skip exact zeros, and maxima over a
+ * batch), so both give the same bits. GLINT_VN(f) names
  * f's overload of that width: GLINT_VN(vload) is vload8 or vload16. */
 #ifndef GLINT_LANES
 #define GLINT_LANES 8

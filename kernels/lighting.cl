@@ -208,8 +208,10 @@ GLINT_INLINE void glint_load_vmaterial(__global const glint_gpu_material *restri
         two[k] = m->double_sided ? -1 : 0;
     }
 #define GLINT_VLOAD GLINT_VN(vload)
-    vm->kar = GLINT_VLOAD(0, ka[0]), vm->kag = GLINT_VLOAD(0, ka[1]), vm->kab = GLINT_VLOAD(0, ka[2]);
-    vm->ksr = GLINT_VLOAD(0, ks[0]), vm->ksg = GLINT_VLOAD(0, ks[1]), vm->ksb = GLINT_VLOAD(0, ks[2]);
+    vm->kar = GLINT_VLOAD(0, ka[0]), vm->kag = GLINT_VLOAD(0, ka[1]);
+    vm->kab = GLINT_VLOAD(0, ka[2]);
+    vm->ksr = GLINT_VLOAD(0, ks[0]), vm->ksg = GLINT_VLOAD(0, ks[1]);
+    vm->ksb = GLINT_VLOAD(0, ks[2]);
     vm->ns = GLINT_VLOAD(0, ns);
     vm->cut = GLINT_VLOAD(0, cut);
     vm->fresnel = GLINT_VLOAD(0, fr);

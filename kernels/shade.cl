@@ -518,7 +518,8 @@ GLINT_INLINE void glint_ad_prepare(__constant glint_gpu_view *view,
             /* the 8 lights of group g at once: where each one's lobe peaks */
             __global const glint_gpu_light8 *L = &lights[g];
             const glint_li live = vload8(0, (__global const int *)L->live) != 0;
-            const glint_li lfin = vload8(0, (__global const int *)L->type) != (int)GLINT_L_DIRECTIONAL;
+            const glint_li lfin =
+                vload8(0, (__global const int *)L->type) != (int)GLINT_L_DIRECTIONAL;
             const glint_lf lx = vload8(0, L->px), ly = vload8(0, L->py), lz = vload8(0, L->pz);
             glint_lf dx = select(lx, lx - Pc[0], lfin), dy = select(ly, ly - Pc[1], lfin),
                      dz = select(lz, lz - Pc[2], lfin);

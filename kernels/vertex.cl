@@ -25,6 +25,11 @@ GLINT_INLINE glint_vf glint_vload(__global const float *restrict v, uint field, 
     return GLINT_VN(vload)(0, v + field * st + i);
 }
 
+GLINT_INLINE void glint_vput(__global float *restrict v, uint field, uint st, uint i, glint_vf x)
+{
+    GLINT_VN(vstore)(x, 0, v + field * st + i);
+}
+
 GLINT_INLINE void glint_vertex_store(__constant glint_gpu_view *view, const glint_vpoint *p,
                                      const glint_vsum *sum, __global float *restrict vout,
                                      uint field, uint i)
@@ -32,9 +37,9 @@ GLINT_INLINE void glint_vertex_store(__constant glint_gpu_view *view, const glin
     const uint st = view->vertex_stride;
     glint_vf r, g, b;
     glint_vfinish(view, p, sum, &r, &g, &b);
-    GLINT_VN(vstore)(r, 0, vout + field * st + i);
-    GLINT_VN(vstore)(g, 0, vout + (field + 1) * st + i);
-    GLINT_VN(vstore)(b, 0, vout + (field + 2) * st + i);
+    glint_vput(vout, field, st, i, r);
+    glint_vput(vout, field + 1, st, i, g);
+    glint_vput(vout, field + 2, st, i, b);
 }
 
 /* The lights staged in local memory (the per-pixel vertex stage lights
@@ -74,10 +79,10 @@ GLINT_VERTEX_BODY void glint_vertex_body(__constant glint_gpu_view *view,
                    pz = glint_vload(vin, GLINT_VIN_PZ, st, i);
     __constant const float *M = view->view_proj;
     if (active) {
-        GLINT_VN(vstore)(M[0] * px + M[4] * py + M[8] * pz + M[12], 0, vout + GLINT_VOUT_CX * st + i);
-        GLINT_VN(vstore)(M[1] * px + M[5] * py + M[9] * pz + M[13], 0, vout + GLINT_VOUT_CY * st + i);
-        GLINT_VN(vstore)(M[2] * px + M[6] * py + M[10] * pz + M[14], 0, vout + GLINT_VOUT_CZ * st + i);
-        GLINT_VN(vstore)(M[3] * px + M[7] * py + M[11] * pz + M[15], 0, vout + GLINT_VOUT_CW * st + i);
+        glint_vput(vout, GLINT_VOUT_CX, st, i, M[0] * px + M[4] * py + M[8] * pz + M[12]);
+        glint_vput(vout, GLINT_VOUT_CY, st, i, M[1] * px + M[5] * py + M[9] * pz + M[13]);
+        glint_vput(vout, GLINT_VOUT_CZ, st, i, M[2] * px + M[6] * py + M[10] * pz + M[14]);
+        glint_vput(vout, GLINT_VOUT_CW, st, i, M[3] * px + M[7] * py + M[11] * pz + M[15]);
     }
 #if !GLINT_VERTEX_STAGED /* (staged, every work-item must reach the barriers: it lights) */
     if (view->depth_only) /* a shadow map: the raster reads the clip position alone */

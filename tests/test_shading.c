@@ -252,7 +252,8 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_quad_highlight),    cmocka_unit_test(test_tessellated_quad),
         cmocka_unit_test(test_curved_area_light), cmocka_unit_test(test_two_sided),
         cmocka_unit_test(test_demo_many_lights),  cmocka_unit_test(test_primitives),
-        cmocka_unit_test(test_adaptive_promise),  cmocka_unit_test(test_adaptive_pairs), cmocka_unit_test(test_adaptive_gouraud_limit),
+        cmocka_unit_test(test_adaptive_promise),  cmocka_unit_test(test_adaptive_pairs),
+        cmocka_unit_test(test_adaptive_gouraud_limit),
     };
     return test_main(argc, argv, "shading", tests, test_env_setup, test_env_teardown);
 }
